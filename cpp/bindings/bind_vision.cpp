@@ -1,0 +1,5 @@
+#include "bindings/bindings.hpp"
+
+namespace snaphover::bindings {
+void bind_vision(pybind11::module_& /*m*/) {}
+}  // namespace snaphover::bindings

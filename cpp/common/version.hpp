@@ -1,0 +1,5 @@
+#pragma once
+
+namespace snaphover {
+const char* version();
+}  // namespace snaphover

@@ -1,0 +1,12 @@
+"""snaphover: vision-only hover of a 100 g flybarless helicopter.
+
+A nonlinear Revolutor H-610 model, an OSMesa camera over textured ground, Srinivasan's Image
+Interpolation Algorithm (I2A) for optic flow and snapshot displacement, and cascaded PID
+control, in a C++ core driven from Python.
+"""
+from __future__ import annotations
+
+from . import _core
+from ._core import __version__
+
+__all__ = ["__version__"]

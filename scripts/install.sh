@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Installs everything snaphover needs on Debian 12 (run as root): the system libraries the C++
+# core builds against, then the package itself with its test extras.
+# Usage: bash scripts/install.sh [pip-install-target]   (default: ".[test]")
+set -euo pipefail
+cd "$(dirname "$0")/.."
+packages=(build-essential libeigen3-dev libosmesa6-dev libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+python3 -m pip install --upgrade --quiet pip
+python3 -m pip install --quiet "${1:-.[test]}"
+# The notebooks run under the python3 kernel of this interpreter.
+python3 -m ipykernel install --sys-prefix --name python3 >/dev/null 2>&1 || true
