@@ -16,5 +16,3 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 python3 -m pip install --upgrade --quiet pip
 python3 -m pip install --quiet "${1:-.[test]}"
-# The notebooks run under the python3 kernel of this interpreter.
-python3 -m ipykernel install --sys-prefix --name python3 >/dev/null 2>&1 || true
