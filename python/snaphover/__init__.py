@@ -9,4 +9,7 @@ from __future__ import annotations
 from . import _core
 from ._core import __version__
 
+from .results import SimResult  # closed loop (issue 7)
+
 __all__ = ["__version__"]
+__all__ += ["SimResult"]  # closed loop (issue 7)

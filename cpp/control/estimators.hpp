@@ -1,0 +1,78 @@
+// Vision height estimators of the 3D snapshot and the bootstrapped take-off (SPEC section 7).
+//
+// Sign conventions (tested in tests/test_sim_estimators.py): every quantity here is *up*.
+//   height      Z  > 0 above the ground (m),      Z = -z_ned
+//   climb rate  w  > 0 climbing (m/s),            w = -zdot_ned
+//   loom        L  = Zdot / Z (1/s): > 0 climbing (image contracts), < 0 descending
+//   scale change s of the current image against the snapshot (vision/): > 0 when the image
+//               has expanded, i.e. the camera is lower than when the snapshot was taken.
+// The paper writes eq 11 with NED quantities, w_pred = w + (a_z + g) dT with a_z the vertical
+// specific force (NED, -g at rest); in the up convention used here that is
+// w_pred = w - (f_down + g) dT, with f_down the NED-down component of the specific force.
+#pragma once
+
+namespace snaphover {
+
+struct HeightFilterParams {
+  double alpha = 0.1;   // eq 14: weight of the loom climb-rate measurement, [0, 1]
+  double beta = 0.1;    // eq 15: weight of the snapshot range measurement, [0, 1]
+  double gravity = 9.81;
+  // Eq 14 scales the loom by the snapshot height Z0 (the paper). When true, by the current
+  // height estimate instead (w = L Z holds for any height; an option beyond the paper).
+  bool loom_scale_by_estimate = false;
+  void validate() const;
+};
+
+// Predictor-corrector of SPEC eq 11-15: predicted from the vertical accelerometer at the IMU
+// rate, corrected at the camera rate by frame-to-frame loom (climb rate) and by the range
+// from the snapshot scale change.
+class SnapshotHeightFilter {
+ public:
+  explicit SnapshotHeightFilter(const HeightFilterParams& params = {});
+
+  // Start at the snapshot: Z0 = the height that sets the scale (also the initial estimate).
+  void reset(double z0, double climb_rate = 0.0);
+  // Eq 11-12 over one IMU step dt; specific_force_down is the NED-down specific force
+  // (m/s^2, -g at rest).
+  void predict(double specific_force_down, double dt);
+  // Eq 14 with the frame-to-frame loom L (1/s).
+  void correct_climb_rate(double loom_per_second);
+  // Eq 15 with the range R (m), usually range_from_scale_change(z0(), s).
+  void correct_height(double range);
+
+  // Eq 13 / SPEC eq 10: the height at which the image is scaled by (1 + s) against a snapshot
+  // taken at z0. Exact for a level camera over flat ground (the first-order form is
+  // z0 (1 - s)); s <= -1 has no meaning and throws.
+  static double range_from_scale_change(double z0, double s);
+
+  double height() const { return height_; }
+  double climb_rate() const { return climb_rate_; }
+  double z0() const { return z0_; }
+  bool initialised() const { return initialised_; }
+  const HeightFilterParams& params() const { return params_; }
+
+ private:
+  HeightFilterParams params_;
+  double z0_ = 0.0, height_ = 0.0, climb_rate_ = 0.0;
+  bool initialised_ = false;
+};
+
+// Bootstrapped take-off: integrates the frame-to-frame loom from a known initial height.
+// With L_frame the loom per frame interval as vision measures it (-(u_R - u_L)/(2d), u the
+// displacement of image content from the previous to the current frame), a pure height change
+// h_prev -> h gives L_frame = 1 - h_prev / h exactly, so h = h_prev / (1 - L_frame).
+class LoomHeightIntegrator {
+ public:
+  explicit LoomHeightIntegrator(double initial_height = 1.0);
+  void reset(double initial_height);
+  // One frame: returns the new height estimate. Throws if L_frame >= 1 (infinite height).
+  double update(double loom_per_frame);
+  double height() const { return height_; }
+  int frames() const { return frames_; }
+
+ private:
+  double height_ = 1.0;
+  int frames_ = 0;
+};
+
+}  // namespace snaphover
