@@ -1,5 +1,157 @@
+// Bindings for control/: PID, the cascaded controller and its configuration. The JSON
+// round trip and the shipped defaults live in python/snaphover/control.py.
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <typeinfo>
+
 #include "bindings/bindings.hpp"
+#include "control/cascaded.hpp"
+#include "control/pid.hpp"
+
+namespace py = pybind11;
 
 namespace snaphover::bindings {
-void bind_control(pybind11::module_& /*m*/) {}
+
+namespace {
+
+// A PidGains field whose setter validates the new value (so `cfg.roll.kp = -1` raises).
+template <double PidGains::*Field>
+void gain_property(py::class_<PidGains>& cls, const char* name, bool limit, const char* doc) {
+  cls.def_property(
+      name, [](const PidGains& g) { return g.*Field; },
+      [name, limit](PidGains& g, double value) {
+        PidGains trial = g;
+        trial.*Field = value;
+        (void)limit;
+        trial.validate("PidGains");
+        g = trial;
+      },
+      doc);
+}
+
+}  // namespace
+
+void bind_control(py::module_& m) {
+  // model/ owns Controls; bind it here only while bind_model does not.
+  if (!py::detail::get_type_info(typeid(Controls))) {
+    py::class_<Controls>(m, "Controls", "Servo-input commands: cyclic (rad), rotor speed (rad/s), tail thrust (N).")
+        .def(py::init<>())
+        .def_readwrite("d_lon", &Controls::d_lon)
+        .def_readwrite("d_lat", &Controls::d_lat)
+        .def_readwrite("rotor_speed", &Controls::rotor_speed)
+        .def_readwrite("tail_thrust", &Controls::tail_thrust)
+        .def("__repr__", [](const Controls& c) {
+          return "Controls(d_lon=" + std::to_string(c.d_lon) + ", d_lat=" + std::to_string(c.d_lat) +
+                 ", rotor_speed=" + std::to_string(c.rotor_speed) +
+                 ", tail_thrust=" + std::to_string(c.tail_thrust) + ")";
+        });
+  }
+
+  py::class_<PidGains> gains(m, "PidGains",
+                             "Gains and limits of one PID: u = clamp(kp e + ki I + kd D, +-output_limit), "
+                             "D the measured error rate low-passed with tau_d, |ki I| <= integral_limit.");
+  gains.def(py::init([](double kp, double ki, double kd, double tau_d, double integral_limit,
+                        double output_limit) {
+              PidGains g;
+              g.kp = kp;
+              g.ki = ki;
+              g.kd = kd;
+              g.tau_d = tau_d;
+              g.integral_limit = integral_limit;
+              g.output_limit = output_limit;
+              g.validate("PidGains");
+              return g;
+            }),
+            py::arg("kp") = 0.0, py::arg("ki") = 0.0, py::arg("kd") = 0.0, py::arg("tau_d") = 0.0,
+            py::arg("integral_limit") = std::numeric_limits<double>::infinity(),
+            py::arg("output_limit") = std::numeric_limits<double>::infinity());
+  gain_property<&PidGains::kp>(gains, "kp", false, "proportional gain");
+  gain_property<&PidGains::ki>(gains, "ki", false, "integral gain, 1/s");
+  gain_property<&PidGains::kd>(gains, "kd", false, "derivative gain, s");
+  gain_property<&PidGains::tau_d>(gains, "tau_d", false, "derivative low-pass time constant, s (0: none)");
+  gain_property<&PidGains::integral_limit>(gains, "integral_limit", true,
+                                           "bound on |ki * integral| (output units; inf: none)");
+  gain_property<&PidGains::output_limit>(gains, "output_limit", true,
+                                         "symmetric output limit (output units; inf: none)");
+  gains.def("validate", [](const PidGains& g) { g.validate("PidGains"); })
+      .def("__repr__", [](const PidGains& g) {
+        return py::str("PidGains(kp={!r}, ki={!r}, kd={!r}, tau_d={!r}, integral_limit={!r}, output_limit={!r})")
+            .format(g.kp, g.ki, g.kd, g.tau_d, g.integral_limit, g.output_limit)
+            .cast<std::string>();
+      });
+
+  py::class_<Pid>(m, "Pid", "Discrete PID with filtered derivative, conditional-integration and clamping "
+                            "anti-windup, and output limits (see cpp/control/pid.hpp for the law).")
+      .def(py::init<const PidGains&>(), py::arg("gains") = PidGains{})
+      .def("update", py::overload_cast<double, double>(&Pid::update), py::arg("error"), py::arg("dt"),
+           "One step; the derivative is taken from successive errors (zero on the first call).")
+      .def("update", py::overload_cast<double, double, double>(&Pid::update), py::arg("error"),
+           py::arg("error_rate"), py::arg("dt"),
+           "One step with a measured error rate (e.g. -gyro rate) as the derivative input.")
+      .def("reset", &Pid::reset)
+      .def_property("gains", &Pid::gains, &Pid::set_gains)
+      .def_property_readonly("integral", &Pid::integral)
+      .def_property_readonly("filtered_rate", &Pid::filtered_rate)
+      .def_property_readonly("last_output", &Pid::last_output)
+      .def_property_readonly("saturated", &Pid::saturated);
+
+  py::class_<ControllerTrim>(m, "ControllerTrim", "Hover operating point the controller outputs are offsets about.")
+      .def(py::init<>())
+      .def_readwrite("roll", &ControllerTrim::roll, "rad")
+      .def_readwrite("pitch", &ControllerTrim::pitch, "rad")
+      .def_readwrite("d_lon", &ControllerTrim::d_lon, "rad")
+      .def_readwrite("d_lat", &ControllerTrim::d_lat, "rad")
+      .def_readwrite("rotor_speed", &ControllerTrim::rotor_speed, "rad/s")
+      .def_readwrite("tail_thrust", &ControllerTrim::tail_thrust, "N")
+      .def("validate", &ControllerTrim::validate);
+
+  py::class_<ControllerConfig>(m, "ControllerConfig", "All gains and limits of the cascaded controller (JSON round trip in snaphover.control).")
+      .def(py::init<>(), "The C++ built-in defaults (equal to the shipped tuned gains).")
+      .def_readwrite("roll", &ControllerConfig::roll, "roll error (rad) -> d_lat (rad)")
+      .def_readwrite("pitch", &ControllerConfig::pitch, "pitch error (rad) -> d_lon (rad)")
+      .def_readwrite("x", &ControllerConfig::x, "forward error (m) -> -pitch command (rad)")
+      .def_readwrite("y", &ControllerConfig::y, "right error (m) -> roll command (rad)")
+      .def_readwrite("height", &ControllerConfig::height, "height error (m) -> rotor-speed offset (rad/s)")
+      .def_readwrite("yaw", &ControllerConfig::yaw, "heading error (rad) -> -tail-thrust offset (N)")
+      .def_readwrite("trim", &ControllerConfig::trim)
+      .def("validate", &ControllerConfig::validate);
+
+  py::class_<AttitudeCommand>(m, "AttitudeCommand")
+      .def(py::init([](double roll, double pitch) { return AttitudeCommand{roll, pitch}; }),
+           py::arg("roll") = 0.0, py::arg("pitch") = 0.0)
+      .def_readwrite("roll", &AttitudeCommand::roll)
+      .def_readwrite("pitch", &AttitudeCommand::pitch)
+      .def("__repr__", [](const AttitudeCommand& a) {
+        return py::str("AttitudeCommand(roll={!r}, pitch={!r})").format(a.roll, a.pitch).cast<std::string>();
+      });
+
+  py::class_<CascadedController>(m, "CascadedController",
+                                 "Cascaded PID hover controller: outer position/velocity loop at the camera "
+                                 "rate, inner attitude, height and yaw loops at the dynamics rate.")
+      .def(py::init<const ControllerConfig&>(), py::arg("config") = ControllerConfig{})
+      .def("update_outer", &CascadedController::update_outer, py::arg("position_error_ne"),
+           py::arg("velocity_ne"), py::arg("yaw"), py::arg("dt"),
+           "Position error (reference - estimate, north/east m) and velocity estimate (north/east m/s) "
+           "-> AttitudeCommand (rad), held for update_inner.")
+      .def("update_inner", &CascadedController::update_inner, py::arg("euler"), py::arg("rates"),
+           py::arg("height_error"), py::arg("climb_rate"), py::arg("yaw_error"), py::arg("dt"),
+           "IMU attitude (roll, pitch, yaw) and rates (p, q, r), height error (m, up), climb rate (m/s), "
+           "heading error (rad) -> Controls.")
+      .def_property("position_feedback", &CascadedController::position_feedback,
+                    &CascadedController::set_position_feedback)
+      .def_property("attitude_command", &CascadedController::attitude_command,
+                    &CascadedController::set_attitude_command)
+      .def("reset", &CascadedController::reset)
+      .def_property_readonly("config", &CascadedController::config)
+      .def_property_readonly("roll_pid", &CascadedController::roll_pid, py::return_value_policy::reference_internal)
+      .def_property_readonly("pitch_pid", &CascadedController::pitch_pid, py::return_value_policy::reference_internal)
+      .def_property_readonly("x_pid", &CascadedController::x_pid, py::return_value_policy::reference_internal)
+      .def_property_readonly("y_pid", &CascadedController::y_pid, py::return_value_policy::reference_internal)
+      .def_property_readonly("height_pid", &CascadedController::height_pid, py::return_value_policy::reference_internal)
+      .def_property_readonly("yaw_pid", &CascadedController::yaw_pid, py::return_value_policy::reference_internal);
+
+  m.def("wrap_angle", &wrap_angle, py::arg("angle"), "Wraps an angle to [-pi, pi).");
+}
+
 }  // namespace snaphover::bindings

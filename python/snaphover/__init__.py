@@ -8,8 +8,11 @@ from __future__ import annotations
 
 from . import _core
 from ._core import __version__
+from . import control
+from .control import AttitudeCommand, CascadedController, ControllerConfig, ControllerTrim, Pid, PidGains  # control (issue 6)
 
 from .results import SimResult  # closed loop (issue 7)
 
 __all__ = ["__version__"]
 __all__ += ["SimResult"]  # closed loop (issue 7)
+__all__ += ["control", "AttitudeCommand", "CascadedController", "ControllerConfig", "ControllerTrim", "Pid", "PidGains"]

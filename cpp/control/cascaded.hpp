@@ -1,0 +1,116 @@
+// Cascaded PID hover controller (paper section 3.5; SPEC section 7).
+//
+//   outer loop, camera rate:  position error and velocity (NED) --rotate by yaw-->
+//                             heading axes (forward, right) --x, y PIDs--> pitch, roll commands
+//   inner loop, dynamics rate: attitude error, gyro rates --roll, pitch PIDs--> d_lat, d_lon;
+//                             height error, climb rate --height PID--> rotor-speed command;
+//                             heading error, yaw rate --yaw PID--> tail-rotor thrust command.
+// Every PID takes the measured rate as its derivative input (gyro p, q, r; velocity; climb
+// rate), so reference steps cause no derivative kick. Each output is an offset about the
+// hover trim in ControllerTrim.
+//
+// Sign conventions (checked against the linear models of SPEC eq 7/8 in the tests):
+//   +forward error (target ahead)  -> pitch command < 0 (nose down: u' = -g theta - g a)
+//   +right error (target to the right) -> roll command > 0 (v' = +g phi + g b)
+//   +roll error -> d_lat > 0 (b' ~ +Blat d_lat, p' = L_b b); +pitch error -> d_lon > 0
+//   +height error (target above)   -> rotor speed above trim (more thrust)
+//   +heading error (target to starboard) -> tail thrust below trim (N = Q_mr - l_tr Y_tr)
+#pragma once
+
+#include <Eigen/Core>
+
+#include "control/pid.hpp"
+
+#if __has_include("model/helicopter.hpp")
+#include "model/helicopter.hpp"
+#else
+namespace snaphover {
+// Transitional copy of docs/design.md's model/ Controls until model/helicopter.hpp lands.
+struct Controls {
+  double d_lon = 0.0, d_lat = 0.0, rotor_speed = 0.0, tail_thrust = 0.0;
+};
+}  // namespace snaphover
+#endif
+
+namespace snaphover {
+
+/// The hover operating point the controller's outputs are offsets about (from the model's
+/// trim solver; the defaults are the SPEC hover's approximate values).
+struct ControllerTrim {
+  double roll = 0.0;            ///< hover roll angle, rad
+  double pitch = 0.0;           ///< hover pitch angle, rad
+  double d_lon = 0.0;           ///< hover longitudinal cyclic, rad
+  double d_lat = 0.0;           ///< hover lateral cyclic, rad
+  double rotor_speed = 302.0;   ///< hover rotor speed, rad/s
+  double tail_thrust = 0.0712;  ///< hover tail-rotor thrust, N
+  void validate() const;
+};
+
+/// All gains and limits of the cascaded controller. Units of each PID: output units per unit
+/// of error (see the per-field comments); the limits are the PIDs' output_limit.
+struct ControllerConfig {
+  PidGains roll;    ///< roll error (rad) -> d_lat (rad); D input -p
+  PidGains pitch;   ///< pitch error (rad) -> d_lon (rad); D input -q
+  PidGains x;       ///< forward error (m) -> -pitch command (rad); D input -forward velocity
+  PidGains y;       ///< right error (m) -> roll command (rad); D input -right velocity
+  PidGains height;  ///< height error (m) -> rotor-speed offset (rad/s); D input -climb rate
+  PidGains yaw;     ///< heading error (rad) -> -tail-thrust offset (N); D input -r
+  ControllerTrim trim;
+
+  ControllerConfig();  ///< the package defaults (tuned; equal to data/controller_gains.json)
+  void validate() const;  ///< throws std::invalid_argument naming the field
+};
+
+struct AttitudeCommand {
+  double roll = 0.0;   ///< rad
+  double pitch = 0.0;  ///< rad
+};
+
+class CascadedController {
+ public:
+  explicit CascadedController(const ControllerConfig& config = ControllerConfig{});
+
+  /// Outer loop (camera rate). position_error_ne = reference - estimate (north, east; m),
+  /// velocity_ne = velocity estimate (north, east; m/s), yaw = heading used to rotate both
+  /// into heading axes. With position feedback off only the velocity (D) terms act.
+  /// Stores and returns the attitude command used by update_inner.
+  AttitudeCommand update_outer(const Eigen::Vector2d& position_error_ne,
+                               const Eigen::Vector2d& velocity_ne, double yaw, double dt);
+
+  /// Inner loop (dynamics rate). euler = IMU (roll, pitch, yaw), rates = gyro (p, q, r);
+  /// height_error = h_ref - h (m, height up), climb_rate = dh/dt (m/s, = -NED w);
+  /// yaw_error = psi_ref - psi (rad; wrapped to [-pi, pi) here). Returns servo commands.
+  Controls update_inner(const Eigen::Vector3d& euler, const Eigen::Vector3d& rates,
+                        double height_error, double climb_rate, double yaw_error, double dt);
+
+  /// Position feedback on (default) or off (velocity-only damping, paper 2D for t < 3 s).
+  /// Switching it on clears the x and y integrators.
+  void set_position_feedback(bool on);
+  bool position_feedback() const { return position_feedback_; }
+
+  /// Overrides the attitude command (e.g. to hold an attitude without the outer loop).
+  void set_attitude_command(const AttitudeCommand& command) { command_ = command; }
+  const AttitudeCommand& attitude_command() const { return command_; }
+
+  /// Clears all PID states and returns the attitude command to trim.
+  void reset();
+
+  const ControllerConfig& config() const { return config_; }
+  const Pid& roll_pid() const { return roll_; }
+  const Pid& pitch_pid() const { return pitch_; }
+  const Pid& x_pid() const { return x_; }
+  const Pid& y_pid() const { return y_; }
+  const Pid& height_pid() const { return height_; }
+  const Pid& yaw_pid() const { return yaw_; }
+
+ private:
+  ControllerConfig config_;
+  Pid roll_, pitch_, x_, y_, height_, yaw_;
+  AttitudeCommand command_;
+  bool position_feedback_ = true;
+};
+
+/// Wraps an angle to [-pi, pi).
+double wrap_angle(double angle);
+
+}  // namespace snaphover
