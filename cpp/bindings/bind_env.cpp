@@ -1,5 +1,139 @@
+// Bindings of env/ (Dryden turbulence, rotor vibration) and common/random.hpp. Types only.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <cstdint>
+#include <sstream>
+
 #include "bindings/bindings.hpp"
+#include "common/check.hpp"
+#include "common/random.hpp"
+#include "env/dryden.hpp"
+#include "env/vibration.hpp"
+
+namespace py = pybind11;
 
 namespace snaphover::bindings {
-void bind_env(pybind11::module_& /*m*/) {}
+namespace {
+
+using RowMatrix3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+void check_count(py::ssize_t n) {
+  if (n < 0) fail("n must be non-negative, got ", n);
+}
+
+template <typename Draw>
+py::array_t<double> draw_array(Rng& rng, py::ssize_t n, Draw draw) {
+  check_count(n);
+  py::array_t<double> out(n);
+  double* data = out.mutable_data();
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < n; ++i) data[i] = draw(rng);
+  }
+  return out;
+}
+
+}  // namespace
+
+void bind_env(py::module_& m) {
+  py::class_<Rng>(m, "Rng",
+                  "Seeded xoshiro256** stream, bit-identical on every platform (splitmix64 seeding,\n"
+                  "jump-separated substreams, Marsaglia polar normals with a portable logarithm).")
+      .def(py::init<std::uint64_t, std::uint64_t>(), py::arg("seed") = 0, py::arg("stream") = 0)
+      .def("reseed", &Rng::reseed, py::arg("seed"), py::arg("stream") = 0)
+      .def("next_u64", &Rng::next_u64, "The next 64 raw bits.")
+      .def("jump", &Rng::jump, "Advance by 2^128 steps.")
+      .def("uniform", [](Rng& r) { return r.uniform(); }, "Uniform on [0, 1) (top 53 bits).")
+      .def("uniform", [](Rng& r, py::ssize_t n) { return draw_array(r, n, [](Rng& g) { return g.uniform(); }); },
+           py::arg("n"), "n uniforms on [0, 1).")
+      .def("normal", [](Rng& r) { return r.normal(); }, "Standard normal.")
+      .def("normal", [](Rng& r, py::ssize_t n) { return draw_array(r, n, [](Rng& g) { return g.normal(); }); },
+           py::arg("n"), "n standard normals.");
+  m.def("_deterministic_log", py::vectorize(&deterministic_log),
+        "The portable natural logarithm used by Rng.normal (exposed for tests).");
+
+  py::class_<DrydenParams>(m, "DrydenParams", "MIL-F-8785C low-altitude Dryden turbulence settings (SI).")
+      .def(py::init<>())
+      .def_readwrite("w20", &DrydenParams::w20, "Wind speed at 20 ft, m/s (sigma_w = 0.1 W20).")
+      .def_readwrite("height", &DrydenParams::height, "Height above ground, m (clamped to 10 ft in the formulas).")
+      .def_readwrite("airspeed", &DrydenParams::airspeed, "Air speed, m/s (convection speed with |mean wind|).")
+      .def_readwrite("seed", &DrydenParams::seed)
+      .def_readwrite("mean_wind_ned", &DrydenParams::mean_wind_ned, "Steady wind (N, E, D), m/s.")
+      .def("validate", &DrydenParams::validate)
+      .def("__repr__", [](const DrydenParams& p) {
+        std::ostringstream s;
+        s << "DrydenParams(w20=" << p.w20 << ", height=" << p.height << ", airspeed=" << p.airspeed
+          << ", seed=" << p.seed << ", mean_wind_ned=(" << p.mean_wind_ned.x() << ", " << p.mean_wind_ned.y()
+          << ", " << p.mean_wind_ned.z() << "))";
+        return s.str();
+      });
+
+  py::class_<DrydenScales>(m, "DrydenScales", "Derived Dryden intensities, scale lengths and convection speed.")
+      .def_readonly("model_height", &DrydenScales::model_height)
+      .def_readonly("convection_speed", &DrydenScales::convection_speed)
+      .def_readonly("sigma", &DrydenScales::sigma)
+      .def_readonly("scale_length", &DrydenScales::scale_length)
+      .def_readonly("time_constant", &DrydenScales::time_constant)
+      .def_readonly("u_axis_ne", &DrydenScales::u_axis_ne);
+  m.def("dryden_scales", &dryden_scales, py::arg("params"));
+  m.def(
+      "dryden_psd",
+      [](const DrydenScales& scales, const Eigen::Ref<const Eigen::VectorXd>& f) {
+        RowMatrix3 out(f.size(), 3);
+        for (Eigen::Index i = 0; i < f.size(); ++i) out.row(i) = dryden_psd(scales, f[i]).transpose();
+        return out;
+      },
+      py::arg("scales"), py::arg("frequency_hz"),
+      "One-sided PSD of (u, v, w) per Hz, (m/s)^2/Hz, one row per frequency.");
+
+  py::class_<Dryden>(m, "DrydenGenerator", "Exactly discretised Dryden gust generator with a fixed step dt.")
+      .def(py::init<const DrydenParams&, double>(), py::arg("params"), py::arg("dt"))
+      .def("reset", &Dryden::reset)
+      .def("step", &Dryden::step, "Advance dt; the gust in NED, m/s.")
+      .def("step_wind_axes", &Dryden::step_wind_axes, "Advance dt; the gust (u, v, w) in wind axes, m/s.")
+      .def("gust_ned", &Dryden::gust_ned)
+      .def("gust_wind_axes", &Dryden::gust_wind_axes)
+      .def("sample", &Dryden::sample, py::arg("n"), py::arg("ned") = false,
+           py::call_guard<py::gil_scoped_release>(), "n consecutive steps as an (n, 3) array, m/s.")
+      .def_property_readonly("params", &Dryden::params)
+      .def_property_readonly("scales", &Dryden::scales)
+      .def_property_readonly("dt", &Dryden::dt)
+      .def_property_readonly("time", &Dryden::time);
+
+  py::class_<VibrationParams>(m, "VibrationParams", "Rotor vibration of the camera pose.")
+      .def(py::init<>())
+      .def_readwrite("horizontal_accel", &VibrationParams::horizontal_accel, "m/s^2 on body x and y.")
+      .def_readwrite("vertical_accel", &VibrationParams::vertical_accel, "m/s^2 on body z.")
+      .def_readwrite("frequency_hz", &VibrationParams::frequency_hz, "Hz; 0 means rotor speed / (2 pi).")
+      .def_readwrite("horizontal_phase", &VibrationParams::horizontal_phase, "rad")
+      .def_readwrite("vertical_phase", &VibrationParams::vertical_phase, "rad")
+      .def("validate", &VibrationParams::validate);
+  m.attr("NOMINAL_HOVER_ROTOR_SPEED") = kNominalHoverRotorSpeed;
+
+  py::class_<Vibration>(m, "VibrationModel", "Once-per-rev camera vibration (offset in body axes).")
+      .def(py::init<const VibrationParams&, double>(), py::arg("params"),
+           py::arg("rotor_speed") = kNominalHoverRotorSpeed)
+      .def_property_readonly("frequency_hz", &Vibration::frequency_hz)
+      .def_property_readonly("amplitude", &Vibration::amplitude)
+      .def_property_readonly("params", &Vibration::params)
+      .def(
+          "offset_body",
+          [](const Vibration& v, const Eigen::Ref<const Eigen::VectorXd>& t) {
+            RowMatrix3 out(t.size(), 3);
+            for (Eigen::Index i = 0; i < t.size(); ++i) out.row(i) = v.offset_body(t[i]).transpose();
+            return out;
+          },
+          py::arg("t"), "Offsets (m, body axes) at the times t (s), one row each.")
+      .def(
+          "acceleration_body",
+          [](const Vibration& v, const Eigen::Ref<const Eigen::VectorXd>& t) {
+            RowMatrix3 out(t.size(), 3);
+            for (Eigen::Index i = 0; i < t.size(); ++i) out.row(i) = v.acceleration_body(t[i]).transpose();
+            return out;
+          },
+          py::arg("t"), "Accelerations (m/s^2, body axes) at the times t (s), one row each.");
+}
+
 }  // namespace snaphover::bindings

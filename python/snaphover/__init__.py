@@ -12,7 +12,9 @@ from . import control
 from .control import AttitudeCommand, CascadedController, ControllerConfig, ControllerTrim, Pid, PidGains  # control (issue 6)
 
 from .results import SimResult  # closed loop (issue 7)
+from .wind import Dryden, Rng, Vibration  # disturbances (issue 5)
 
 __all__ = ["__version__"]
 __all__ += ["SimResult"]  # closed loop (issue 7)
 __all__ += ["control", "AttitudeCommand", "CascadedController", "ControllerConfig", "ControllerTrim", "Pid", "PidGains"]
+__all__ += ["Dryden", "Rng", "Vibration"]  # disturbances (issue 5)

@@ -1,0 +1,100 @@
+// Dryden turbulence, MIL-F-8785C low-altitude form (SPEC section 4).
+//
+// Intensities and scale lengths from the height h (in ft inside the formulas, clamped below
+// 10 ft to 10 ft) and the wind speed at 20 ft, W20:
+//   L_w = h,  L_u = L_v = h / (0.177 + 0.000823 h)^1.2,
+//   sigma_w = 0.1 W20,  sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)^0.4.
+// Frozen turbulence convected past the vehicle at V = max(airspeed, |mean wind|) (in hover the
+// mean wind carries the field past the vehicle). One-sided spectra per rad/s of omega:
+//   Phi_u = sigma_u^2 (2 L_u / (pi V)) / (1 + (L_u omega / V)^2)
+//   Phi_v = sigma_v^2 (L_v / (pi V)) (1 + 3 (L_v omega / V)^2) / (1 + (L_v omega / V)^2)^2
+// (Phi_w likewise), i.e. Phi = |H(j omega)|^2 for
+//   H_u = sigma_u sqrt(2 L_u/(pi V)) / (1 + T_u s),
+//   H_v = sigma_v sqrt(L_v/(pi V)) (1 + sqrt(3) T_v s) / (1 + T_v s)^2,   T = L / V,
+// driven by white noise of unit one-sided PSD per rad/s, i.e. intensity q = pi
+// (E[n(t) n(t')] = pi delta(t - t')).
+//
+// Realisation: H_u as one first-order lag; H_v and H_w as two equal lags in cascade,
+// x1 = n/(1 + T s), x2 = x1/(1 + T s), y = K (sqrt(3) x1 + (1 - sqrt(3)) x2), which is exactly
+// K (1 + sqrt(3) T s)/(1 + T s)^2 and keeps the states in the units of the output. Each axis is
+// discretised exactly once at construction (matrix exponential and Van Loan's discrete noise
+// covariance), so the sampled series has the Dryden autocovariance at the sample instants for
+// any dt; the initial state is drawn from the stationary distribution (no start-up transient).
+//
+// Axes: (u, v, w) are the longitudinal, lateral and vertical gusts of the wind axes: u along
+// the horizontal mean wind, or along north when there is none; v 90 deg to the right of u
+// (east for u north); w down. step() returns the gust in NED; the mean wind is not included
+// (the closed loop adds params.mean_wind_ned).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "common/random.hpp"
+
+namespace snaphover {
+
+struct DrydenParams {
+  double w20 = 5.0;       // wind speed at 20 ft (6.1 m) above ground, m/s; sets sigma_w = 0.1 W20
+  double height = 1.0;    // height above ground, m (0 .. 304.8 m; below 10 ft the model uses 10 ft)
+  double airspeed = 5.0;  // vehicle air speed used as convection speed, m/s
+  std::uint64_t seed = 0;
+  Eigen::Vector3d mean_wind_ned = Eigen::Vector3d::Zero();  // steady wind, m/s (added by the loop)
+
+  void validate() const;  // throws std::invalid_argument naming the field
+};
+
+// The model's derived numbers for one DrydenParams.
+struct DrydenScales {
+  double model_height = 0.0;      // height used by the formulas, m (>= 10 ft)
+  double convection_speed = 0.0;  // V = max(airspeed, |mean wind|), m/s
+  Eigen::Vector3d sigma = Eigen::Vector3d::Zero();          // (sigma_u, sigma_v, sigma_w), m/s
+  Eigen::Vector3d scale_length = Eigen::Vector3d::Zero();   // (L_u, L_v, L_w), m
+  Eigen::Vector3d time_constant = Eigen::Vector3d::Zero();  // L / V, s
+  Eigen::Vector2d u_axis_ne = Eigen::Vector2d(1.0, 0.0);    // unit (north, east) direction of u
+};
+
+DrydenScales dryden_scales(const DrydenParams& params);
+
+// Analytic one-sided PSD of (u, v, w) per Hz at frequency f >= 0 (Hz): 2 pi Phi(2 pi f), so
+// that its integral over f in [0, inf) is sigma^2.
+Eigen::Vector3d dryden_psd(const DrydenScales& scales, double frequency_hz);
+
+class Dryden {
+ public:
+  Dryden(const DrydenParams& params, double dt);
+
+  // Restart from the seed: the same series again.
+  void reset();
+  // Advance one dt; the new gust in NED (m/s).
+  Eigen::Vector3d step();
+  // Advance one dt; the new gust as (u, v, w) in wind axes (m/s).
+  Eigen::Vector3d step_wind_axes();
+  // The current gust without advancing (wind axes / NED).
+  Eigen::Vector3d gust_wind_axes() const;
+  Eigen::Vector3d gust_ned() const;
+  // n consecutive steps, one row each (wind axes, or NED if ned is true).
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> sample(Eigen::Index n, bool ned = false);
+
+  const DrydenParams& params() const { return params_; }
+  const DrydenScales& scales() const { return scales_; }
+  double dt() const { return dt_; }
+  double time() const { return static_cast<double>(steps_) * dt_; }
+
+ private:
+  Eigen::Vector3d to_ned(const Eigen::Vector3d& wind_axes) const;
+  void draw_initial_state();
+
+  DrydenParams params_;
+  DrydenScales scales_;
+  double dt_;
+  std::int64_t steps_ = 0;
+  Rng rng_;
+  // u: one state; v, w: two states each.
+  double phi_u_ = 0.0, noise_u_ = 0.0, out_u_ = 0.0, x_u_ = 0.0, stationary_u_ = 0.0;
+  Eigen::Matrix2d phi_v_, noise_v_, phi_w_, noise_w_, stationary_v_, stationary_w_;
+  Eigen::RowVector2d out_v_, out_w_;
+  Eigen::Vector2d x_v_, x_w_;
+};
+
+}  // namespace snaphover

@@ -1,0 +1,52 @@
+// Rotor vibration of the camera (SPEC section 4): sinusoidal accelerations of 2 g horizontal
+// and 3 g vertical at the rotor frequency (once per revolution), applied only to the pose the
+// camera is rendered from, never to the dynamics.
+//
+// Model: a once-per-rev rotating imbalance. The horizontal acceleration is a vector of constant
+// magnitude A_h turning with the rotor (counter-clockwise seen from above, SPEC section 2, i.e.
+// negative about body z down): body x and y sinusoids of amplitude A_h in quadrature,
+//   a_x = A_h cos(w t + phi_h),  a_y = -A_h sin(w t + phi_h),  a_z = A_v cos(w t + phi_v),
+// w = 2 pi f. The displacement is the periodic solution, offset = -a / w^2, with amplitude
+// A / (2 pi f)^2 on each axis (2 g at 48 Hz: 0.21 mm; 3 g: 0.32 mm).
+#pragma once
+
+#include <Eigen/Core>
+
+namespace snaphover {
+
+// Hover trim rotor speed of the H-610 (SPEC section 2: T = m g at Omega = 302 rad/s, about
+// 48 Hz); the default vibration frequency when none is given. The closed loop passes its own
+// trimmed rotor speed instead.
+inline constexpr double kNominalHoverRotorSpeed = 302.0;  // rad/s
+
+struct VibrationParams {
+  double horizontal_accel = 2.0 * 9.81;  // amplitude on body x and on body y, m/s^2
+  double vertical_accel = 3.0 * 9.81;    // amplitude on body z, m/s^2
+  double frequency_hz = 0.0;             // > 0: this frequency; 0: rotor speed / (2 pi)
+  double horizontal_phase = 0.0;         // rad
+  double vertical_phase = 0.0;           // rad
+
+  void validate() const;  // throws std::invalid_argument naming the field
+};
+
+class Vibration {
+ public:
+  // rotor_speed (rad/s) sets the frequency when params.frequency_hz == 0.
+  explicit Vibration(const VibrationParams& params = {}, double rotor_speed = kNominalHoverRotorSpeed);
+
+  double frequency_hz() const { return frequency_hz_; }
+  // Displacement amplitudes (x, y, z), m: A / (2 pi f)^2.
+  Eigen::Vector3d amplitude() const;
+  // Camera position offset in body axes at time t (s), m.
+  Eigen::Vector3d offset_body(double t) const;
+  // Its second time derivative, m/s^2.
+  Eigen::Vector3d acceleration_body(double t) const;
+  const VibrationParams& params() const { return params_; }
+
+ private:
+  VibrationParams params_;
+  double frequency_hz_;
+  double omega_;
+};
+
+}  // namespace snaphover

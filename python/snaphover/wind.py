@@ -1,0 +1,220 @@
+"""Disturbances: Dryden turbulence (MIL-F-8785C, low altitude) and rotor vibration.
+
+Both are small, immutable configuration objects with readable fields; the numbers come from the
+C++ core (``cpp/env/``), so what you sample here is exactly what the closed loop flies through.
+
+>>> import snaphover as sh
+>>> gusts = sh.Dryden(w20=5.0, height=1.0, airspeed=5.0, seed=0).sample(5000, dt=0.01)
+>>> gusts.shape
+(5000, 3)
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import operator
+from typing import Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["Dryden", "Vibration", "Rng", "G", "NOMINAL_HOVER_ROTOR_SPEED"]
+
+#: Standard gravity used for the vibration defaults, m/s^2 (SPEC section 1).
+G = 9.81
+#: Hover trim rotor speed of the H-610, rad/s (SPEC section 2); default vibration frequency / 2 pi.
+NOMINAL_HOVER_ROTOR_SPEED: float = _core.NOMINAL_HOVER_ROTOR_SPEED
+
+#: The core's seeded generator (xoshiro256**, identical streams on every platform).
+Rng = _core.Rng
+
+ArrayLike = Union[float, Sequence[float], np.ndarray]
+
+
+def _seed(value: int) -> int:
+    try:
+        seed = operator.index(value)
+    except TypeError:
+        raise TypeError(f"seed must be an integer, got {value!r}") from None
+    if not 0 <= seed < 2**64:
+        raise ValueError(f"seed must be in [0, 2**64), got {seed}")
+    return seed
+
+
+@dataclasses.dataclass(frozen=True)
+class Dryden:
+    """Dryden turbulence, MIL-F-8785C low-altitude form (SPEC section 4).
+
+    Parameters
+    ----------
+    w20 : wind speed at 20 ft (6.1 m), m/s. The paper's "5 m/s mean wind at ground height"
+        is ``w20=5``. Sets ``sigma_w = 0.1 * w20``.
+    height : height above ground, m. The formulas use feet and clamp heights below 10 ft
+        (3.05 m) to 10 ft; valid up to 1000 ft (304.8 m).
+    airspeed : the vehicle's air speed, m/s. The frozen turbulence field is convected past the
+        vehicle at ``V = max(airspeed, |mean_wind|)`` (in hover the mean wind does the carrying).
+    seed : seed of the core's generator; the same seed gives the same series, bit for bit.
+    mean_wind : steady wind (north, east, down), m/s. Not part of the gust: the closed loop adds
+        it. Its horizontal direction sets the u axis (north when it is zero).
+
+    Gusts are (u, v, w): longitudinal (along the mean wind, or north), lateral (90 deg to the
+    right, i.e. east for u north) and vertical (down), in m/s.
+    """
+
+    w20: float = 5.0
+    height: float = 1.0
+    airspeed: float = 5.0
+    seed: int = 0
+    mean_wind: Tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        mean = np.asarray(self.mean_wind, dtype=float)
+        if mean.shape != (3,):
+            raise ValueError(f"mean_wind must have 3 components (north, east, down), got shape {mean.shape}")
+        object.__setattr__(self, "mean_wind", tuple(float(x) for x in mean))
+        for name in ("w20", "height", "airspeed"):
+            object.__setattr__(self, name, float(getattr(self, name)))
+        object.__setattr__(self, "seed", _seed(self.seed))
+        self.params.validate()  # ValueError naming the field
+
+    # -- configuration -------------------------------------------------------------------
+    @property
+    def params(self) -> _core.DrydenParams:
+        """The C++ ``DrydenParams`` (a fresh copy) the closed loop is configured with."""
+        p = _core.DrydenParams()
+        p.w20, p.height, p.airspeed, p.seed = self.w20, self.height, self.airspeed, self.seed
+        p.mean_wind_ned = np.asarray(self.mean_wind, dtype=float)
+        return p
+
+    def replace(self, **changes) -> "Dryden":
+        """A copy with some fields changed, e.g. ``d.replace(seed=1)``."""
+        return dataclasses.replace(self, **changes)
+
+    # -- derived numbers -----------------------------------------------------------------
+    @property
+    def scales(self) -> _core.DrydenScales:
+        return _core.dryden_scales(self.params)
+
+    @property
+    def sigma(self) -> np.ndarray:
+        """Intensities (sigma_u, sigma_v, sigma_w), m/s."""
+        return np.array(self.scales.sigma)
+
+    @property
+    def scale_lengths(self) -> np.ndarray:
+        """Scale lengths (L_u, L_v, L_w), m."""
+        return np.array(self.scales.scale_length)
+
+    @property
+    def time_constants(self) -> np.ndarray:
+        """L / V for (u, v, w), s."""
+        return np.array(self.scales.time_constant)
+
+    @property
+    def convection_speed(self) -> float:
+        """V = max(airspeed, |mean_wind|), m/s."""
+        return float(self.scales.convection_speed)
+
+    @property
+    def model_height(self) -> float:
+        """The height the formulas use (the given height, at least 10 ft), m."""
+        return float(self.scales.model_height)
+
+    def psd(self, f: ArrayLike) -> np.ndarray:
+        """Analytic one-sided power spectral densities of (u, v, w) per Hz, (m/s)^2/Hz.
+
+        ``f`` in Hz (>= 0), scalar or array; returns shape ``f.shape + (3,)``. The integral over
+        f from 0 to infinity is ``sigma**2``; compare with ``scipy.signal.welch(x, fs=1/dt)``.
+        """
+        f = np.asarray(f, dtype=float)
+        out = _core.dryden_psd(self.scales, f.ravel())
+        return out.reshape(f.shape + (3,))
+
+    # -- sampling ------------------------------------------------------------------------
+    def generator(self, dt: float) -> _core.DrydenGenerator:
+        """A C++ generator stepping by ``dt`` seconds (``step()`` returns the NED gust)."""
+        return _core.DrydenGenerator(self.params, float(dt))
+
+    def sample(self, n: int, dt: float, frame: str = "wind") -> np.ndarray:
+        """``n`` consecutive gust samples every ``dt`` seconds, shape (n, 3), m/s.
+
+        ``frame="wind"`` gives (u, v, w) in wind axes (those of :attr:`sigma` and :meth:`psd`),
+        ``frame="ned"`` the same gusts in (north, east, down). Every call restarts from the
+        seed, so the same object always gives the same series. The series is stationary from
+        its first sample (the filter state starts in its stationary distribution).
+        """
+        if frame not in ("wind", "ned"):
+            raise ValueError(f"frame must be 'wind' or 'ned', got {frame!r}")
+        n = operator.index(n)
+        if n < 0:
+            raise ValueError(f"n must be non-negative, got {n}")
+        return self.generator(dt).sample(n, frame == "ned")
+
+
+@dataclasses.dataclass(frozen=True)
+class Vibration:
+    """Once-per-rev rotor vibration of the camera pose (SPEC section 4).
+
+    A rotating imbalance: body x and y accelerations of amplitude ``horizontal_accel`` in
+    quadrature (a vector of constant magnitude turning with the rotor, counter-clockwise seen
+    from above), body z of amplitude ``vertical_accel``, all at ``frequency_hz``:
+    ``a = (A_h cos(wt + phi_h), -A_h sin(wt + phi_h), A_v cos(wt + phi_v))``, offset ``-a / w^2``,
+    so the displacement amplitude is ``A / (2 pi f)^2``. Applied only to the pose the camera is
+    rendered from, never to the dynamics.
+
+    ``frequency_hz=None`` (or 0) means the rotor frequency: ``rotor_speed / (2 pi)`` where the
+    closed loop passes its trimmed rotor speed; standalone, the nominal hover trim
+    ``NOMINAL_HOVER_ROTOR_SPEED`` = 302 rad/s (48.1 Hz) is used.
+    """
+
+    horizontal_accel: float = 2.0 * G
+    vertical_accel: float = 3.0 * G
+    frequency_hz: Optional[float] = None
+    horizontal_phase: float = 0.0
+    vertical_phase: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.frequency_hz is not None and float(self.frequency_hz) == 0.0:
+            object.__setattr__(self, "frequency_hz", None)
+        for name in ("horizontal_accel", "vertical_accel", "horizontal_phase", "vertical_phase"):
+            object.__setattr__(self, name, float(getattr(self, name)))
+        if self.frequency_hz is not None:
+            object.__setattr__(self, "frequency_hz", float(self.frequency_hz))
+        self.params.validate()
+
+    @property
+    def params(self) -> _core.VibrationParams:
+        """The C++ ``VibrationParams`` (frequency_hz = 0 for "the rotor frequency")."""
+        p = _core.VibrationParams()
+        p.horizontal_accel, p.vertical_accel = self.horizontal_accel, self.vertical_accel
+        p.frequency_hz = 0.0 if self.frequency_hz is None else self.frequency_hz
+        p.horizontal_phase, p.vertical_phase = self.horizontal_phase, self.vertical_phase
+        return p
+
+    def model(self, rotor_speed: Optional[float] = None) -> _core.VibrationModel:
+        speed = NOMINAL_HOVER_ROTOR_SPEED if rotor_speed is None else float(rotor_speed)
+        return _core.VibrationModel(self.params, speed)
+
+    def frequency(self, rotor_speed: Optional[float] = None) -> float:
+        """The vibration frequency in Hz (given, or rotor_speed / (2 pi))."""
+        return self.model(rotor_speed).frequency_hz
+
+    def amplitude(self, rotor_speed: Optional[float] = None) -> np.ndarray:
+        """Displacement amplitudes (x, y, z) in body axes, m: A / (2 pi f)^2."""
+        return np.array(self.model(rotor_speed).amplitude)
+
+    def offset(self, t: ArrayLike, rotor_speed: Optional[float] = None) -> np.ndarray:
+        """Camera position offset in body axes (m) at times ``t`` (s); shape ``t.shape + (3,)``."""
+        return self._evaluate("offset_body", t, rotor_speed)
+
+    def acceleration(self, t: ArrayLike, rotor_speed: Optional[float] = None) -> np.ndarray:
+        """The offset's second time derivative (m/s^2, body axes); shape ``t.shape + (3,)``."""
+        return self._evaluate("acceleration_body", t, rotor_speed)
+
+    def _evaluate(self, method: str, t: ArrayLike, rotor_speed: Optional[float]) -> np.ndarray:
+        t = np.asarray(t, dtype=float)
+        if not np.all(np.isfinite(t)):
+            raise ValueError("t must be finite")
+        out = getattr(self.model(rotor_speed), method)(t.ravel())
+        return out.reshape(t.shape + (3,))
