@@ -1,5 +1,240 @@
+// Python bindings of render/: Camera, Ground, Renderer. Types only; the texture search path of
+// Ground.default() lives in snaphover/render.py.
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
 #include "bindings/bindings.hpp"
+#include "common/check.hpp"
+#include "render/camera.hpp"
+#include "render/ground.hpp"
+#include "render/renderer.hpp"
+
+namespace py = pybind11;
 
 namespace snaphover::bindings {
-void bind_render(pybind11::module_& /*m*/) {}
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+std::string dtype_name(const py::array& a) { return py::str(a.dtype()).cast<std::string>(); }
+
+std::string shape_string(const py::array& a) {
+  std::string s = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
+  return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+// A uint8 (H, W), (H, W, 1) or (H, W, 3) array -> Texture; anything else -> ValueError.
+Texture texture_from_array(const py::handle& object, const char* name) {
+  if (!py::isinstance<py::array>(object))
+    fail(name, " must be a NumPy uint8 array or a path, got ", py::str(py::type::of(object)).cast<std::string>());
+  py::array array = py::reinterpret_borrow<py::array>(object);
+  if (array.dtype().kind() != 'u' || array.itemsize() != 1)
+    fail(name, " must have dtype uint8, got ", dtype_name(array));
+  const bool gray = array.ndim() == 2 || (array.ndim() == 3 && array.shape(2) == 1);
+  const bool colour = array.ndim() == 3 && array.shape(2) == 3;
+  if (!gray && !colour) fail(name, " must have shape (H, W) or (H, W, 3), got ", shape_string(array));
+  if (array.size() == 0) fail(name, " must not be empty, got shape ", shape_string(array));
+  auto contiguous = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(array);
+  Texture texture;
+  texture.height = int(array.shape(0));
+  texture.width = int(array.shape(1));
+  texture.channels = colour ? 3 : 1;
+  texture.texels.assign(contiguous.data(), contiguous.data() + contiguous.size());
+  return texture;
+}
+
+bool is_path(const py::handle& object) {
+  return py::isinstance<py::str>(object) || py::hasattr(object, "__fspath__");
+}
+
+std::string fspath(const py::handle& object) {
+  return py::str(py::module_::import("os").attr("fspath")(object)).cast<std::string>();
+}
+
+Eigen::Vector3d vector3(const py::handle& object, const char* name) {
+  py::array_t<double> a;
+  try {
+    a = py::array_t<double, py::array::forcecast>::ensure(object);
+  } catch (const py::error_already_set&) {
+  }
+  if (!a || a.ndim() != 1 || a.shape(0) != 3)
+    fail(name, " must be 3 numbers, got ", py::repr(object).cast<std::string>());
+  return {a.at(0), a.at(1), a.at(2)};
+}
+
+}  // namespace
+
+void bind_render(py::module_& m) {
+  py::class_<Camera>(m, "Camera", R"doc(
+Downward-looking pinhole camera fixed to the body (SPEC section 5).
+
+Optical axis = camera +z (body down for the default mounting), image up = body forward (+x),
+image right = body right (+y). A point at camera coordinates (X, Y, Z), Z > 0, lands at
+``col = W/2 + f Y/Z``, ``row = H/2 - f X/Z`` with ``f = (W/2)/tan(fov/2)`` (horizontal fov);
+pixel (r, c) has its centre at (c + 0.5, r + 0.5).
+
+Parameters
+----------
+width, height : int
+    Image size in pixels.
+fov_deg : float
+    Horizontal field of view in degrees, 0 < fov_deg < 180.
+mount_offset : (3,) float
+    Camera centre in body axes, metres.
+mount_euler : (3,) float
+    Camera (roll, pitch, yaw) relative to the body, radians, 3-2-1.
+)doc")
+      .def(py::init([](int width, int height, double fov_deg, const py::object& mount_offset,
+                       const py::object& mount_euler) {
+             return Camera(width, height, fov_deg * kDeg, vector3(mount_offset, "mount_offset"),
+                           vector3(mount_euler, "mount_euler"));
+           }),
+           py::arg("width") = 400, py::arg("height") = 400, py::arg("fov_deg") = 60.0,
+           py::arg("mount_offset") = py::make_tuple(0.0, 0.0, 0.0),
+           py::arg("mount_euler") = py::make_tuple(0.0, 0.0, 0.0))
+      .def_property_readonly("width", &Camera::width)
+      .def_property_readonly("height", &Camera::height)
+      .def_property_readonly("shape", [](const Camera& c) { return py::make_tuple(c.height(), c.width()); },
+                             "(height, width) of the image.")
+      .def_property_readonly("fov", &Camera::fov, "Horizontal field of view, rad.")
+      .def_property_readonly("fov_deg", [](const Camera& c) { return c.fov() / kDeg; })
+      .def_property_readonly("focal_px", &Camera::focal_px, "Focal length in pixels, (W/2)/tan(fov/2).")
+      .def_property_readonly("principal_point", [](const Camera& c) { return py::make_tuple(c.cx(), c.cy()); },
+                             "(col, row) of the optical axis: (W/2, H/2).")
+      .def_property_readonly("mount_offset", &Camera::mount_offset_body)
+      .def_property_readonly("mount_euler", &Camera::mount_euler)
+      .def(
+          "project",
+          [](const Camera& camera, const py::object& points_ned, const py::object& position,
+             const py::object& euler) {
+            auto points = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(points_ned);
+            if (!points || points.ndim() != 2 || points.shape(1) != 3)
+              fail("points_ned must have shape (N, 3), got ",
+                   points ? shape_string(points) : py::repr(points_ned).cast<std::string>());
+            Eigen::Matrix<double, Eigen::Dynamic, 3> p(points.shape(0), 3);
+            for (py::ssize_t i = 0; i < points.shape(0); ++i)
+              for (int k = 0; k < 3; ++k) p(i, k) = points.at(i, k);
+            return camera.project(p, vector3(position, "position"), vector3(euler, "euler"));
+          },
+          py::arg("points_ned"), py::arg("position"), py::arg("euler"),
+          R"doc(Continuous image coordinates of world points.
+
+points_ned (N, 3) in metres, camera body pose ``position`` (NED, m) and ``euler``
+(roll, pitch, yaw, rad). Returns (N, 2) as (col, row); NaN for points on or behind the
+camera plane.)doc")
+      .def("__repr__", [](const Camera& c) {
+        return "Camera(width=" + std::to_string(c.width()) + ", height=" + std::to_string(c.height()) +
+               ", fov_deg=" + py::str("{:.10g}").format(c.fov() / kDeg).cast<std::string>() + ")";
+      });
+
+  py::class_<Ground>(m, "Ground", R"doc(
+Textured ground plane z = 0, laid like a map and mirrored into an endless field.
+
+Texel (row i, col j) covers north x in [-(i+1) s, -i s] and east y in [j s, (j+1) s] with
+s = metres_per_texel: texel (0, 0)'s corner is at the world origin, columns run east, rows run
+south. The texture repeats mirrored in x and y (the paper's tiling), so there are no seams.
+Build it with ``Ground.from_image``, ``Ground.from_tiles`` or ``Ground.default``.
+)doc")
+      .def_static(
+          "from_image",
+          [](const py::object& image, double metres_per_texel) {
+            if (is_path(image)) return Ground::from_file(fspath(image), metres_per_texel);
+            return Ground(texture_from_array(image, "image"), metres_per_texel);
+          },
+          py::arg("image"), py::arg("metres_per_texel") = 0.002,
+          "Ground from a uint8 array (H, W) gray or (H, W, 3) RGB, or from an image file path.")
+      .def_static(
+          "from_tiles",
+          [](const py::sequence& tiles, std::pair<int, int> grid, double metres_per_texel) {
+            std::vector<Texture> textures;
+            for (std::size_t k = 0; k < tiles.size(); ++k)
+              textures.push_back(texture_from_array(tiles[k], ("tiles[" + std::to_string(k) + "]").c_str()));
+            if (textures.empty()) fail("tiles must not be empty");
+            return Ground::from_tiles(textures, grid.first, grid.second, metres_per_texel);
+          },
+          py::arg("tiles"), py::arg("grid") = std::make_pair(6, 6), py::arg("metres_per_texel") = 0.002,
+          "Ground from equal uint8 tiles laid row-major in a (rows, cols) grid (the paper: 6 x 6 of 256 x 256).")
+      .def_property_readonly("metres_per_texel", &Ground::metres_per_texel)
+      .def_property_readonly("tile_size", [](const Ground& g) { return py::make_tuple(g.tile_north(), g.tile_east()); },
+                             "(north, east) extent of one texture tile, metres.")
+      .def_property_readonly(
+          "texture",
+          [](const Ground& g) {
+            const Texture& t = g.texture();
+            std::vector<py::ssize_t> shape = {t.height, t.width};
+            if (t.channels == 3) shape.push_back(3);
+            return py::array_t<std::uint8_t>(shape, t.texels.data());
+          },
+          "A copy of the texture, uint8 (H, W) or (H, W, 3).")
+      .def("__repr__", [](const Ground& g) {
+        const Texture& t = g.texture();
+        return "Ground(" + std::to_string(t.height) + " x " + std::to_string(t.width) + " x " +
+               std::to_string(t.channels) + " texels, metres_per_texel=" +
+               py::repr(py::float_(g.metres_per_texel())).cast<std::string>() + ")";
+      });
+
+  py::class_<Renderer>(m, "Renderer", R"doc(
+Offscreen OpenGL (OSMesa llvmpipe) view of a Ground through a Camera.
+
+Creates one GL context and uploads the mipmapped texture once (about 0.1 s): create it once
+and reuse it. Several renderers may live in one process; each can be used from any thread,
+one call at a time. Rendering releases the GIL.
+)doc")
+      .def(py::init<const Camera&, const Ground&>(), py::arg("camera"), py::arg("ground"))
+      .def_property_readonly("camera", &Renderer::camera)
+      .def_property_readonly("backend", &Renderer::backend)
+      .def_property_readonly("shape", [](const Renderer& r) {
+        return py::make_tuple(r.camera().height(), r.camera().width());
+      })
+      .def(
+          "render",
+          [](Renderer& renderer, const py::object& position, const py::object& euler, py::object out, bool rgb) {
+            const Eigen::Vector3d p = vector3(position, "position");
+            const Eigen::Vector3d e = vector3(euler, "euler");
+            const py::ssize_t h = renderer.camera().height(), w = renderer.camera().width();
+            std::vector<py::ssize_t> shape = {h, w};
+            if (rgb) shape.push_back(3);
+            py::array_t<std::uint8_t> target;
+            if (out.is_none()) {
+              target = py::array_t<std::uint8_t>(shape);
+            } else {
+              if (!py::isinstance<py::array>(out))
+                fail("out must be a NumPy uint8 array, got ", py::str(py::type::of(out)).cast<std::string>());
+              py::array a = py::reinterpret_borrow<py::array>(out);
+              if (a.dtype().kind() != 'u' || a.itemsize() != 1) fail("out must have dtype uint8, got ", dtype_name(a));
+              bool shape_ok = a.ndim() == py::ssize_t(shape.size());
+              for (std::size_t k = 0; shape_ok && k < shape.size(); ++k) shape_ok = a.shape(k) == shape[k];
+              if (!shape_ok)
+                fail("out must have shape (", h, ", ", w, rgb ? ", 3" : "", "), got ", shape_string(a));
+              if (!(a.flags() & py::array::c_style)) fail("out must be C-contiguous");
+              if (!a.writeable()) fail("out must be writeable");
+              target = py::reinterpret_borrow<py::array_t<std::uint8_t>>(a);
+            }
+            std::uint8_t* data = target.mutable_data();
+            {
+              py::gil_scoped_release release;
+              if (rgb)
+                renderer.render_rgb(p, e, data);
+              else
+                renderer.render(p, e, data);
+            }
+            return target;
+          },
+          py::arg("position"), py::arg("euler"), py::arg("out") = py::none(), py::arg("rgb") = false,
+          R"doc(Render the view from body pose ``position`` (NED, m) and ``euler`` (roll, pitch, yaw, rad).
+
+Returns uint8 (H, W) intensity, gray = (R + G + B + 1) // 3 (the channel average rounded to
+nearest) of the 24-bit render, or (H, W, 3) RGB with ``rgb=True``. ``out`` is filled and
+returned if given (uint8, C-contiguous, of that shape). Row 0 is the top of the image
+(body forward). Pixels that see no ground (above the horizon) are 0.)doc");
+}
+
 }  // namespace snaphover::bindings

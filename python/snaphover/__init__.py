@@ -13,8 +13,10 @@ from .control import AttitudeCommand, CascadedController, ControllerConfig, Cont
 
 from .results import SimResult  # closed loop (issue 7)
 from .wind import Dryden, Rng, Vibration  # disturbances (issue 5)
+from .render import Camera, Ground, Renderer  # renderer (issue 3)
 
 __all__ = ["__version__"]
 __all__ += ["SimResult"]  # closed loop (issue 7)
 __all__ += ["control", "AttitudeCommand", "CascadedController", "ControllerConfig", "ControllerTrim", "Pid", "PidGains"]
 __all__ += ["Dryden", "Rng", "Vibration"]  # disturbances (issue 5)
+__all__ += ["Camera", "Ground", "Renderer"]  # renderer (issue 3)

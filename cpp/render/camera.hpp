@@ -1,0 +1,64 @@
+// The downward-looking pinhole camera: intrinsics, mounting on the body, and the exact
+// projection that the renderer rasterises (SPEC section 1 and 5).
+//
+// Camera frame = body axes rotated by the mounting rotation: optical axis +z (down for the
+// default mounting), image up = camera +x (body forward), image right = camera +y (body right).
+// A point with camera coordinates (X, Y, Z), Z > 0, lands at the continuous image position
+//     col = cx + f Y / Z ,   row = cy - f X / Z ,
+// with cx = W/2, cy = H/2, f = (W/2) / tan(fov/2) (fov is horizontal). Pixel (r, c) covers
+// [c, c+1) x [r, r+1) and has its centre at (c + 0.5, r + 0.5).
+#pragma once
+
+#include <Eigen/Core>
+
+namespace snaphover {
+
+// Camera centre and orientation in the world for one body pose.
+struct CameraPose {
+  Eigen::Vector3d centre_ned = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d camera_to_ned = Eigen::Matrix3d::Identity();  // columns: camera axes in NED
+};
+
+class Camera {
+ public:
+  // fov is the horizontal field of view in radians, 0 < fov < pi. mount_offset_body is the
+  // camera centre in body axes (m); mount_euler the camera's (roll, pitch, yaw) relative to
+  // the body (3-2-1, rad).
+  Camera(int width = 400, int height = 400, double fov = 1.0471975511965976,
+         const Eigen::Vector3d& mount_offset_body = Eigen::Vector3d::Zero(),
+         const Eigen::Vector3d& mount_euler = Eigen::Vector3d::Zero());
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  double fov() const { return fov_; }
+  double focal_px() const { return focal_px_; }
+  double cx() const { return 0.5 * width_; }
+  double cy() const { return 0.5 * height_; }
+  const Eigen::Vector3d& mount_offset_body() const { return mount_offset_body_; }
+  const Eigen::Vector3d& mount_euler() const { return mount_euler_; }
+
+  // Body-to-NED rotation for Euler angles (roll, pitch, yaw), 3-2-1: Rz(yaw) Ry(pitch) Rx(roll).
+  static Eigen::Matrix3d body_to_ned(const Eigen::Vector3d& euler);
+
+  // Where the camera is for a body pose; throws std::invalid_argument on non-finite input.
+  CameraPose pose(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler) const;
+
+  // Continuous (col, row) of a world point; NaN for points on or behind the camera plane.
+  Eigen::Vector2d project(const Eigen::Vector3d& point_ned, const CameraPose& pose) const;
+
+  // Row i of the result is (col, row) of row i of points_ned (N x 3).
+  Eigen::Matrix<double, Eigen::Dynamic, 2> project(
+      const Eigen::Matrix<double, Eigen::Dynamic, 3>& points_ned,
+      const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler) const;
+
+ private:
+  int width_;
+  int height_;
+  double fov_;
+  double focal_px_;
+  Eigen::Vector3d mount_offset_body_;
+  Eigen::Vector3d mount_euler_;
+  Eigen::Matrix3d camera_to_body_;
+};
+
+}  // namespace snaphover

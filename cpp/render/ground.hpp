@@ -1,0 +1,47 @@
+// The ground plane z = 0 covered by a texture laid like a map and mirrored into an endless
+// field (the paper's tiling of photo tiles mirrored in x and y).
+//
+// Texel (row i, col j) covers north x in [-(i+1) s, -i s] and east y in [j s, (j+1) s], with
+// s = metres_per_texel: texel (0,0)'s corner is at the world origin, columns run east, rows
+// run south. Outside that rectangle the texture repeats mirrored (period two tiles in each
+// direction), so neighbouring tiles meet at equal texels and there is no seam.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace snaphover {
+
+// An 8-bit image, row-major, channels 1 (gray) or 3 (RGB), top row first.
+struct Texture {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  std::vector<std::uint8_t> texels;
+
+  // Throws std::invalid_argument for an empty image, a bad channel count or size mismatch.
+  void validate() const;
+};
+
+class Ground {
+ public:
+  explicit Ground(Texture texture, double metres_per_texel = 0.002);
+
+  // Reads an 8-bit PNG/JPEG/... with OpenCV: gray stays gray, colour becomes RGB, alpha dropped.
+  static Ground from_file(const std::string& path, double metres_per_texel = 0.002);
+  // Lays equal-sized tiles (row-major, grid_rows x grid_cols) side by side into one texture.
+  static Ground from_tiles(const std::vector<Texture>& tiles, int grid_rows, int grid_cols,
+                           double metres_per_texel = 0.002);
+
+  const Texture& texture() const { return texture_; }
+  double metres_per_texel() const { return metres_per_texel_; }
+  double tile_north() const { return texture_.height * metres_per_texel_; }  // m along x
+  double tile_east() const { return texture_.width * metres_per_texel_; }    // m along y
+
+ private:
+  Texture texture_;
+  double metres_per_texel_;
+};
+
+}  // namespace snaphover

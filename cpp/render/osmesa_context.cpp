@@ -1,0 +1,76 @@
+// OSMesa backend of GlContext: Mesa's llvmpipe rasterises straight into a buffer we own, so a
+// frame needs no glReadPixels (OSMesa fills the buffer bottom row first during glFinish).
+#include <GL/osmesa.h>
+
+#include <mutex>
+#include <stdexcept>
+#include <vector>
+
+#include "render/gl_context.hpp"
+
+namespace snaphover {
+
+namespace {
+
+// Context creation and destruction touch Mesa's global screen; keep them one at a time.
+std::mutex& osmesa_global_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+const char* kInstallHint =
+    " (libOSMesa, Mesa's off-screen renderer). Install it with `apt-get install libosmesa6` on "
+    "Debian/Ubuntu (Mesa <= 25.0; Mesa 25.1 removed OSMesa), and check that LIBGL_ALWAYS_SOFTWARE / "
+    "GALLIUM_DRIVER, if set, name an available driver such as llvmpipe";
+
+class OsmesaContext final : public GlContext {
+ public:
+  OsmesaContext(int width, int height)
+      : width_(width), height_(height), pixels_(std::size_t(width) * height * 4) {
+    std::lock_guard<std::mutex> lock(osmesa_global_mutex());
+    context_ = OSMesaCreateContextExt(OSMESA_RGBA, /*depthBits=*/0, /*stencilBits=*/0,
+                                      /*accumBits=*/0, /*sharelist=*/nullptr);
+    if (context_ == nullptr)
+      throw std::runtime_error(std::string("could not create an OSMesa context") + kInstallHint);
+  }
+
+  ~OsmesaContext() override {
+    std::lock_guard<std::mutex> lock(osmesa_global_mutex());
+    if (OSMesaGetCurrentContext() == context_) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+    OSMesaDestroyContext(context_);
+  }
+
+  OsmesaContext(const OsmesaContext&) = delete;
+  OsmesaContext& operator=(const OsmesaContext&) = delete;
+
+  void make_current() override {
+    if (!OSMesaMakeCurrent(context_, pixels_.data(), GL_UNSIGNED_BYTE, width_, height_))
+      throw std::runtime_error(std::string("OSMesaMakeCurrent failed for a ") + std::to_string(width_) +
+                               " x " + std::to_string(height_) + " buffer" + kInstallHint);
+  }
+
+  const std::uint8_t* finish_frame() override {
+    glFinish();
+    return pixels_.data();
+  }
+
+  void release() override { OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0); }
+
+  std::string backend() const override { return "osmesa"; }
+  int width() const override { return width_; }
+  int height() const override { return height_; }
+
+ private:
+  int width_;
+  int height_;
+  std::vector<std::uint8_t> pixels_;
+  OSMesaContext context_ = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<GlContext> create_gl_context(int width, int height) {
+  return std::make_unique<OsmesaContext>(width, height);
+}
+
+}  // namespace snaphover

@@ -1,0 +1,213 @@
+#include "render/renderer.hpp"
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+#include "common/check.hpp"
+
+namespace snaphover {
+
+namespace {
+
+// Unbinds the context on every exit path of a frame.
+class CurrentContext {
+ public:
+  explicit CurrentContext(GlContext& context) : context_(context) { context_.make_current(); }
+  ~CurrentContext() { context_.release(); }
+  CurrentContext(const CurrentContext&) = delete;
+  CurrentContext& operator=(const CurrentContext&) = delete;
+
+ private:
+  GlContext& context_;
+};
+
+void check_gl(const char* where) {
+  const GLenum error = glGetError();
+  if (error != GL_NO_ERROR)
+    throw std::runtime_error(std::string("OpenGL error 0x") + std::to_string(error) + " in " + where);
+}
+
+struct Plane {  // points p with normal . p >= offset are kept
+  Eigen::Vector3d normal;
+  double offset;
+};
+
+// Sutherland-Hodgman clip of a convex polygon by one half-space; returns the new vertex count.
+int clip_polygon(const Eigen::Vector3d* in, int n, const Plane& plane, Eigen::Vector3d* out) {
+  int m = 0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d& a = in[i];
+    const Eigen::Vector3d& b = in[(i + 1) % n];
+    const double da = plane.normal.dot(a) - plane.offset;
+    const double db = plane.normal.dot(b) - plane.offset;
+    if (da >= 0.0) out[m++] = a;
+    if ((da >= 0.0) != (db >= 0.0)) out[m++] = a + (b - a) * (da / (da - db));
+  }
+  return m;
+}
+
+}  // namespace
+
+Renderer::Renderer(const Camera& camera, const Ground& ground)
+    : camera_(camera),
+      metres_per_texel_(ground.metres_per_texel()),
+      tile_north_(ground.tile_north()),
+      tile_east_(ground.tile_east()),
+      context_(create_gl_context(camera.width(), camera.height())) {
+  const Texture& texture = ground.texture();
+  texture.validate();
+  CurrentContext current(*context_);
+  glDisable(GL_DITHER);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glDisable(GL_LIGHTING);
+  glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+  glViewport(0, 0, camera_.width(), camera_.height());
+
+  glGenTextures(1, &texture_id_);
+  glBindTexture(GL_TEXTURE_2D, texture_id_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  const bool gray = texture.channels == 1;
+  glTexImage2D(GL_TEXTURE_2D, 0, gray ? GL_LUMINANCE8 : GL_RGB8, texture.width, texture.height, 0,
+               gray ? GL_LUMINANCE : GL_RGB, GL_UNSIGNED_BYTE, texture.texels.data());
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_MIRRORED_REPEAT);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_MIRRORED_REPEAT);
+  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
+  glEnable(GL_TEXTURE_2D);
+
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+  glVertexPointer(3, GL_FLOAT, 0, positions_);
+  glTexCoordPointer(2, GL_FLOAT, 0, texcoords_);
+  check_gl("Renderer setup");
+}
+
+Renderer::~Renderer() {
+  try {
+    CurrentContext current(*context_);
+    glDeleteTextures(1, &texture_id_);
+  } catch (...) {
+    // The context is destroyed next anyway; never throw from a destructor.
+  }
+}
+
+const std::uint8_t* Renderer::draw(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler) {
+  const CameraPose pose = camera_.pose(position_ned, euler);
+  const double height = -pose.centre_ned.z();
+  if (!(height > 0.0))
+    fail("camera must be above the ground (NED z < 0), got camera z = ", pose.centre_ned.z(), " m");
+
+  // The visible ground: a large square around the nadir, clipped by the four image-border
+  // planes (1 px outside the image) and a near plane, all relative to the camera centre.
+  const Eigen::Matrix3d& r = pose.camera_to_ned;
+  const double f = camera_.focal_px(), w = camera_.width(), h = camera_.height();
+  const double cx = camera_.cx(), cy = camera_.cy(), margin = 1.0;
+  const double reach = 1000.0 * height;
+  const double z_near = 1e-3 * height;
+  const std::array<Plane, 5> planes = {{
+      {r * Eigen::Vector3d(0.0, f, cx + margin), 0.0},           // col >= -margin
+      {r * Eigen::Vector3d(0.0, -f, w + margin - cx), 0.0},      // col <= W + margin
+      {r * Eigen::Vector3d(-f, 0.0, cy + margin), 0.0},          // row >= -margin
+      {r * Eigen::Vector3d(f, 0.0, h + margin - cy), 0.0},       // row <= H + margin
+      {r.col(2), z_near},                                        // depth >= z_near
+  }};
+  Eigen::Vector3d buffer_a[16], buffer_b[16];
+  buffer_a[0] = {-reach, -reach, height};
+  buffer_a[1] = {reach, -reach, height};
+  buffer_a[2] = {reach, reach, height};
+  buffer_a[3] = {-reach, reach, height};
+  int n = 4;
+  Eigen::Vector3d* in = buffer_a;
+  Eigen::Vector3d* out = buffer_b;
+  for (const Plane& plane : planes) {
+    n = clip_polygon(in, n, plane, out);
+    std::swap(in, out);
+    if (n == 0) break;
+  }
+
+  // Texture coordinates: s east, t south, in tiles, offset by an even number of tiles (the
+  // mirrored period) so that the floats stay small wherever the camera is.
+  const double s_camera = pose.centre_ned.y() / tile_east_;
+  const double t_camera = -pose.centre_ned.x() / tile_north_;
+  const double s_base = s_camera - 2.0 * std::floor(0.5 * s_camera);
+  const double t_base = t_camera - 2.0 * std::floor(0.5 * t_camera);
+  double max_depth = z_near;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d& p = in[i];
+    positions_[3 * i + 0] = float(p.x());
+    positions_[3 * i + 1] = float(p.y());
+    positions_[3 * i + 2] = float(p.z());
+    texcoords_[2 * i + 0] = float(s_base + p.y() / tile_east_);
+    texcoords_[2 * i + 1] = float(t_base - p.x() / tile_north_);
+    max_depth = std::max(max_depth, r.col(2).dot(p));
+  }
+
+  // Clip = P * R^T * p. The row of clip y is negated relative to the usual GL camera so that
+  // the bottom-up GL framebuffer holds image row 0 first: buffer row k = image row k.
+  const double near_gl = 0.5 * z_near, far_gl = 2.0 * max_depth;
+  Eigen::Matrix4d projection = Eigen::Matrix4d::Zero();
+  projection(0, 1) = 2.0 * f / w;
+  projection(0, 2) = 2.0 * cx / w - 1.0;
+  projection(1, 0) = -2.0 * f / h;
+  projection(1, 2) = 2.0 * cy / h - 1.0;
+  projection(2, 2) = (far_gl + near_gl) / (far_gl - near_gl);
+  projection(2, 3) = -2.0 * far_gl * near_gl / (far_gl - near_gl);
+  projection(3, 2) = 1.0;
+  Eigen::Matrix4d world_to_camera = Eigen::Matrix4d::Identity();
+  world_to_camera.topLeftCorner<3, 3>() = r.transpose();
+  const Eigen::Matrix4d clip_from_world = projection * world_to_camera;  // column-major, as GL wants
+
+  // The footprint covers the whole image unless a border ray misses the ground.
+  bool covers_image = n > 0;
+  for (const double u : {0.0, w})
+    for (const double v : {0.0, h}) {
+      const Eigen::Vector3d ray = r * Eigen::Vector3d(cy - v, u - cx, f);
+      // Rays that meet the ground within reach (the polygon) keep the image covered.
+      if (!(ray.z() > 0.0) || (ray.head<2>() * (height / ray.z())).cwiseAbs().maxCoeff() > reach)
+        covers_image = false;
+    }
+
+  glMatrixMode(GL_PROJECTION);
+  glLoadMatrixd(clip_from_world.data());
+  if (!covers_image) glClear(GL_COLOR_BUFFER_BIT);
+  if (n >= 3) glDrawArrays(GL_TRIANGLE_FAN, 0, n);
+  return context_->finish_frame();
+}
+
+void Renderer::render(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler,
+                      std::uint8_t* gray_out) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  CurrentContext current(*context_);
+  const std::uint8_t* rgba = draw(position_ned, euler);
+  const std::size_t count = std::size_t(camera_.width()) * camera_.height();
+  for (std::size_t i = 0; i < count; ++i) {
+    const unsigned sum = unsigned(rgba[4 * i]) + rgba[4 * i + 1] + rgba[4 * i + 2];
+    gray_out[i] = std::uint8_t((sum + 1u) / 3u);
+  }
+}
+
+void Renderer::render_rgb(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler,
+                          std::uint8_t* rgb_out) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  CurrentContext current(*context_);
+  const std::uint8_t* rgba = draw(position_ned, euler);
+  const std::size_t count = std::size_t(camera_.width()) * camera_.height();
+  for (std::size_t i = 0; i < count; ++i) {
+    rgb_out[3 * i + 0] = rgba[4 * i + 0];
+    rgb_out[3 * i + 1] = rgba[4 * i + 1];
+    rgb_out[3 * i + 2] = rgba[4 * i + 2];
+  }
+}
+
+}  // namespace snaphover

@@ -1,0 +1,59 @@
+// Renders the camera's view of the endless mirrored ground (SPEC section 5).
+//
+// One GL context per renderer, created and given the mipmapped texture once. Each frame draws
+// the ground's visible footprint, computed in double precision relative to the camera, as one
+// convex polygon with trilinear (mipmapped, isotropic) sampling; pixels that see no ground
+// (above the horizon) are black. Gray = (R + G + B + 1) / 3 in integers, i.e. the average of
+// the three channels rounded to nearest (sums are integers, so no ties occur).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "render/camera.hpp"
+#include "render/gl_context.hpp"
+#include "render/ground.hpp"
+
+namespace snaphover {
+
+class Renderer {
+ public:
+  Renderer(const Camera& camera, const Ground& ground);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Fills height * width row-major intensities (row 0 = top of the image). Callable from any
+  // thread: the context is made current for the call and released after it; calls on one
+  // renderer are serialised. Throws std::invalid_argument if the pose is not finite or the
+  // camera is not above the ground (z < 0 in NED).
+  void render(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler, std::uint8_t* gray_out);
+  // The same view as height * width * 3 RGB bytes (the 24-bit render gray is averaged from).
+  void render_rgb(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler, std::uint8_t* rgb_out);
+
+  const Camera& camera() const { return camera_; }
+  double metres_per_texel() const { return metres_per_texel_; }
+  std::string backend() const { return context_->backend(); }
+
+ private:
+  // Draws one frame and returns the context's RGBA buffer (row 0 = top image row). Caller
+  // holds mutex_, and must release the context after reading the buffer.
+  const std::uint8_t* draw(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler);
+
+  Camera camera_;
+  double metres_per_texel_;
+  double tile_north_;
+  double tile_east_;
+  std::unique_ptr<GlContext> context_;
+  unsigned texture_id_ = 0;
+  std::mutex mutex_;
+  // Per-frame vertex arrays, reused (a clipped footprint has at most 4 + 5 vertices).
+  float positions_[16 * 3] = {};
+  float texcoords_[16 * 2] = {};
+};
+
+}  // namespace snaphover

@@ -1,0 +1,53 @@
+"""The downward camera's view of an endless textured ground (SPEC section 5).
+
+``Camera`` (pinhole model and ``project``), ``Ground`` (a texture laid like a map, mirrored
+into an endless field) and ``Renderer`` (an offscreen OSMesa/llvmpipe context per renderer)
+are implemented in C++; this module adds the shipped default texture and small helpers.
+
+Conventions: world NED with the ground at z = 0; body x forward, y right, z down; Euler
+(roll, pitch, yaw) 3-2-1 in radians. Image row 0 is body forward (top), columns grow to the
+body's right; pixel (r, c) has its centre at (c + 0.5, r + 0.5).
+"""
+from __future__ import annotations
+
+import importlib.resources
+import pathlib
+
+import numpy as np
+
+from ._core import Camera, Ground, Renderer
+
+__all__ = ["Camera", "Ground", "Renderer", "default_texture_path", "ground_to_image_homography"]
+
+
+def default_texture_path() -> pathlib.Path:
+    """Path of the shipped grass photograph (512 x 512 gray, CC0; see data/ATTRIBUTION.md)."""
+    return pathlib.Path(str(importlib.resources.files("snaphover") / "data" / "grass.png"))
+
+
+def _default_ground(metres_per_texel: float = 0.002) -> Ground:
+    """The shipped grass photograph as ground, 2 mm per texel by default (SPEC section 5)."""
+    return Ground.from_image(default_texture_path(), metres_per_texel=metres_per_texel)
+
+
+Ground.default = staticmethod(_default_ground)
+
+
+def ground_to_image_homography(camera: Camera, position, euler) -> np.ndarray:
+    """3 x 3 homography mapping ground (north x, east y, 1) in metres to image (col, row, 1).
+
+    The pinhole model of ``Camera.project`` (mounting included) restricted to the plane z = 0,
+    fitted exactly through four projected ground points, so it never drifts from the model.
+    Used by the benchmark's OpenCV ``warpPerspective`` baseline.
+    """
+    grid = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]])
+    position = np.asarray(position, dtype=float)
+    ground = np.column_stack([grid + position[:2], np.zeros(4)])
+    image = camera.project(ground, position, euler)
+    rows = []
+    for (x, y, _), (u, v) in zip(ground, image):
+        rows.append([x, y, 1, 0, 0, 0, -u * x, -u * y, -u])
+        rows.append([0, 0, 0, x, y, 1, -v * x, -v * y, -v])
+    _, _, vt = np.linalg.svd(np.asarray(rows))
+    h = vt[-1].reshape(3, 3)
+    return h / h[2, 2]
