@@ -1,5 +1,292 @@
+// Bindings of model/: parameters, controls, state, trim, Jacobians and the Helicopter.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "bindings/bindings.hpp"
+#include "model/helicopter.hpp"
+
+namespace py = pybind11;
 
 namespace snaphover::bindings {
-void bind_model(pybind11::module_& /*m*/) {}
+namespace {
+
+using ParamsClass = py::class_<HelicopterParams>;
+
+std::vector<std::string>& param_fields() {
+  static std::vector<std::string> names;
+  return names;
+}
+
+// A field whose setter validates the whole parameter set on a copy before committing, so a
+// bad value raises ValueError naming the field and leaves the object unchanged.
+template <typename T>
+void add_field(ParamsClass& cls, const char* name, T HelicopterParams::*member, const char* doc) {
+  param_fields().emplace_back(name);
+  cls.def_property(
+      name, [member](const HelicopterParams& p) { return p.*member; },
+      [member](HelicopterParams& p, T value) {
+        HelicopterParams candidate = p;
+        candidate.*member = value;
+        candidate.validate();
+        p = candidate;
+      },
+      doc);
+}
+
+py::dict params_to_dict(const HelicopterParams& p) {
+  py::object self = py::cast(p);
+  py::dict d;
+  for (const auto& name : param_fields()) d[name.c_str()] = self.attr(name.c_str());
+  return d;
+}
+
+HelicopterParams params_from_kwargs(const py::kwargs& kwargs) {
+  py::object self = py::cast(HelicopterParams());
+  const py::object fields = py::cast(param_fields());
+  for (const auto& item : kwargs) {
+    const std::string key = py::str(item.first);
+    bool known = false;
+    for (const auto& name : param_fields()) known = known || name == key;
+    if (!known) throw py::type_error("HelicopterParams has no field '" + key + "'");
+    py::setattr(self, key.c_str(), item.second);
+  }
+  return self.cast<HelicopterParams>();
+}
+
+template <typename T>
+std::string to_repr(const T& value) {
+  std::ostringstream s;
+  s.precision(10);
+  s << value;
+  return s.str();
+}
+
+}  // namespace
+
+void bind_model(py::module_& m) {
+  // ---- parameters -------------------------------------------------------------------------
+  ParamsClass params(m, "HelicopterParams",
+                     "Revolutor H-610 parameters (SPEC section 2). Every field is settable; a bad value "
+                     "raises ValueError naming the field. HelicopterParams(**fields) sets several at once.");
+  params.def(py::init([](const py::kwargs& kw) { return params_from_kwargs(kw); }));
+  add_field(params, "mass", &HelicopterParams::mass, "kg");
+  add_field(params, "ixx", &HelicopterParams::ixx, "roll inertia, kg m^2");
+  add_field(params, "iyy", &HelicopterParams::iyy, "pitch inertia, kg m^2");
+  add_field(params, "izz", &HelicopterParams::izz, "yaw inertia, kg m^2 (assumed)");
+  add_field(params, "blade_flap_inertia", &HelicopterParams::blade_flap_inertia, "Ib, kg m^2");
+  add_field(params, "blades", &HelicopterParams::blades, "number of main-rotor blades");
+  add_field(params, "rotor_radius", &HelicopterParams::rotor_radius, "R, m");
+  add_field(params, "blade_chord", &HelicopterParams::blade_chord, "c, m");
+  add_field(params, "lift_slope", &HelicopterParams::lift_slope, "a, 1/rad");
+  add_field(params, "blade_pitch", &HelicopterParams::blade_pitch, "fixed collective theta0, rad (6 deg)");
+  add_field(params, "profile_drag", &HelicopterParams::profile_drag, "Cd0 (assumed)");
+  add_field(params, "hub_height", &HelicopterParams::hub_height, "h_mr, hub above CG, m");
+  add_field(params, "hub_stiffness", &HelicopterParams::hub_stiffness, "K_beta, N m/rad");
+  add_field(params, "flap_lon_gain", &HelicopterParams::flap_lon_gain, "Alon, rad/rad");
+  add_field(params, "flap_lat_gain", &HelicopterParams::flap_lat_gain, "Blat, rad/rad");
+  add_field(params, "rotor_speed_tau", &HelicopterParams::rotor_speed_tau, "rotor-speed response, s (assumed)");
+  add_field(params, "tail_arm", &HelicopterParams::tail_arm, "l_tr, m (assumed)");
+  add_field(params, "tail_height", &HelicopterParams::tail_height, "h_tr, m (assumed)");
+  add_field(params, "tail_rotor_tau", &HelicopterParams::tail_rotor_tau, "tail-thrust lag, s (assumed)");
+  add_field(params, "servo_tau", &HelicopterParams::servo_tau, "servo lag tau_a, s");
+  add_field(params, "servo_delay", &HelicopterParams::servo_delay, "transport delay Td, s (whole steps)");
+  add_field(params, "cyclic_limit", &HelicopterParams::cyclic_limit, "|cyclic| limit at the rotor, rad");
+  add_field(params, "cyclic_rate_limit", &HelicopterParams::cyclic_rate_limit, "cyclic servo rate limit, rad/s");
+  add_field(params, "rotor_speed_min", &HelicopterParams::rotor_speed_min, "rad/s");
+  add_field(params, "rotor_speed_max", &HelicopterParams::rotor_speed_max, "rad/s");
+  add_field(params, "rotor_speed_rate_limit", &HelicopterParams::rotor_speed_rate_limit, "rad/s^2");
+  add_field(params, "tail_thrust_limit", &HelicopterParams::tail_thrust_limit, "|tail thrust command|, N");
+  add_field(params, "tail_thrust_rate_limit", &HelicopterParams::tail_thrust_rate_limit, "N/s");
+  add_field(params, "gravity", &HelicopterParams::gravity, "m/s^2");
+  add_field(params, "air_density", &HelicopterParams::air_density, "kg/m^3");
+  add_field(params, "aerodynamics", &HelicopterParams::aerodynamics,
+            "False: no rotor or tail forces and moments (pure rigid body)");
+  params.def("validate", &HelicopterParams::validate, "Raise ValueError naming the first bad field.");
+  params.def("to_dict", &params_to_dict);
+  params.def_static("fields", [] { return param_fields(); }, "The names of all fields.");
+  params.def("__repr__", [](const HelicopterParams& p) {
+    std::string s = "HelicopterParams(";
+    py::dict d = params_to_dict(p);
+    bool first = true;
+    for (const auto& item : d) {
+      s += (first ? "" : ", ") + std::string(py::str(item.first)) + "=" + std::string(py::repr(item.second));
+      first = false;
+    }
+    return s + ")";
+  });
+  params.def("__eq__", [](const HelicopterParams& a, const HelicopterParams& b) {
+    return params_to_dict(a).equal(params_to_dict(b));
+  });
+  params.def(py::pickle([](const HelicopterParams& p) { return params_to_dict(p); },
+                        [](const py::dict& d) { return params_from_kwargs(py::kwargs(d)); }));
+
+  py::class_<RotorConstants>(m, "RotorConstants", "Constants derived from HelicopterParams.")
+      .def_readonly("disc_area", &RotorConstants::disc_area)
+      .def_readonly("solidity", &RotorConstants::solidity)
+      .def_readonly("lock_number", &RotorConstants::lock_number)
+      .def_readonly("a_sigma", &RotorConstants::a_sigma)
+      .def_readonly("thrust_scale", &RotorConstants::thrust_scale);
+
+  // ---- controls and state -----------------------------------------------------------------
+  py::class_<Controls>(m, "Controls",
+                       "Commands at the servo input: d_lon, d_lat (rad at the rotor), rotor_speed (rad/s), "
+                       "tail_thrust (N).")
+      .def(py::init([](double d_lon, double d_lat, double rotor_speed, double tail_thrust) {
+             return Controls{d_lon, d_lat, rotor_speed, tail_thrust};
+           }),
+           py::arg("d_lon") = 0.0, py::arg("d_lat") = 0.0, py::arg("rotor_speed") = 0.0,
+           py::arg("tail_thrust") = 0.0)
+      .def_readwrite("d_lon", &Controls::d_lon)
+      .def_readwrite("d_lat", &Controls::d_lat)
+      .def_readwrite("rotor_speed", &Controls::rotor_speed)
+      .def_readwrite("tail_thrust", &Controls::tail_thrust)
+      .def("to_array", &Controls::vector, "[d_lon, d_lat, rotor_speed, tail_thrust]")
+      .def("__repr__", [](const Controls& c) {
+        return "Controls(d_lon=" + to_repr(c.d_lon) + ", d_lat=" + to_repr(c.d_lat) +
+               ", rotor_speed=" + to_repr(c.rotor_speed) + ", tail_thrust=" + to_repr(c.tail_thrust) + ")";
+      });
+
+  py::class_<HelicopterState>(m, "HelicopterState",
+                              "Full state: position (NED, m), velocity (body, m/s), euler (roll, pitch, yaw; "
+                              "rad), rates (body, rad/s), flap_a, flap_b (rad), rotor_speed (rad/s), "
+                              "tail_thrust (N), servo (Controls: servo outputs).")
+      .def(py::init<>())
+      .def_readwrite("position", &HelicopterState::position)
+      .def_readwrite("velocity", &HelicopterState::velocity)
+      .def_readwrite("euler", &HelicopterState::euler)
+      .def_readwrite("rates", &HelicopterState::rates)
+      .def_readwrite("flap_a", &HelicopterState::flap_a)
+      .def_readwrite("flap_b", &HelicopterState::flap_b)
+      .def_readwrite("rotor_speed", &HelicopterState::rotor_speed)
+      .def_readwrite("tail_thrust", &HelicopterState::tail_thrust)
+      .def_readwrite("servo", &HelicopterState::servo);
+
+  py::class_<RotorOutputs>(m, "RotorOutputs", "Forces (N) and moments (N m) in body axes and rotor quantities.")
+      .def_readonly("force", &RotorOutputs::force)
+      .def_readonly("moment", &RotorOutputs::moment)
+      .def_readonly("thrust", &RotorOutputs::thrust)
+      .def_readonly("torque", &RotorOutputs::torque)
+      .def_readonly("inflow", &RotorOutputs::inflow)
+      .def_readonly("thrust_coefficient", &RotorOutputs::thrust_coefficient)
+      .def_readonly("flap_tau", &RotorOutputs::flap_tau)
+      .def_readonly("blowback", &RotorOutputs::blowback);
+
+  py::class_<Trim>(m, "Trim", "A hover trim: state, steady controls, wind and the residual max|xdot|.")
+      .def_readonly("state", &Trim::state)
+      .def_readonly("controls", &Trim::controls)
+      .def_readonly("wind_ned", &Trim::wind_ned)
+      .def_readonly("residual", &Trim::residual)
+      .def_readonly("iterations", &Trim::iterations)
+      .def_property_readonly("rotor_speed", [](const Trim& t) { return t.state.rotor_speed; }, "rad/s")
+      .def_property_readonly("tail_thrust", [](const Trim& t) { return t.state.tail_thrust; }, "N")
+      .def_property_readonly("euler", [](const Trim& t) { return t.state.euler; }, "(roll, pitch, yaw), rad")
+      .def_property_readonly("roll", [](const Trim& t) { return t.state.euler[0]; }, "rad")
+      .def_property_readonly("pitch", [](const Trim& t) { return t.state.euler[1]; }, "rad")
+      .def_property_readonly("flap_a", [](const Trim& t) { return t.state.flap_a; }, "rad")
+      .def_property_readonly("flap_b", [](const Trim& t) { return t.state.flap_b; }, "rad")
+      .def("__repr__", [](const Trim& t) {
+        return "Trim(rotor_speed=" + to_repr(t.state.rotor_speed) + " rad/s, roll=" + to_repr(t.state.euler[0]) +
+               " rad, pitch=" + to_repr(t.state.euler[1]) + " rad, tail_thrust=" + to_repr(t.state.tail_thrust) +
+               " N, residual=" + to_repr(t.residual) + ")";
+      });
+
+  py::class_<Linearization>(m, "Linearization", "Central-difference Jacobians: xdot = A dx + B du.")
+      .def_readonly("A", &Linearization::A)
+      .def_readonly("B", &Linearization::B);
+
+  m.attr("STATE_NAMES") = py::cast(std::vector<std::string>(kStateNames.begin(), kStateNames.end()));
+  m.attr("CONTINUOUS_STATE_NAMES") =
+      py::cast(std::vector<std::string>(kStateNames.begin(), kStateNames.begin() + kNumContinuous));
+  m.attr("INPUT_NAMES") = py::cast(std::vector<std::string>(kInputNames.begin(), kInputNames.end()));
+
+  // ---- the helicopter -------------------------------------------------------------------
+  py::class_<Helicopter>(m, "Helicopter", py::dynamic_attr(),
+                         "The nonlinear H-610: fixed-step RK4 with servo delay and lag on every channel.")
+      .def(py::init<const HelicopterParams&, double>(), py::arg("params") = HelicopterParams(),
+           py::arg("dt") = 1e-3)
+      .def("reset", py::overload_cast<const HelicopterState&, const Controls&>(&Helicopter::reset),
+           py::arg("state"), py::arg("delay_fill"))
+      .def("reset", py::overload_cast<const Trim&>(&Helicopter::reset), py::arg("trim"))
+      .def("step", &Helicopter::step, py::arg("command"), py::arg("wind_ned") = Eigen::Vector3d::Zero(),
+           "One RK4 step of dt; returns whether the state is still finite.")
+      .def(
+          "_run",
+          [](Helicopter& h, int n, py::array_t<double, py::array::c_style | py::array::forcecast> commands,
+             py::object winds_obj) {
+            if (n < 0) throw py::value_error("n must be non-negative, got " + std::to_string(n));
+            std::ptrdiff_t command_stride = 0;
+            if (commands.ndim() == 1 && commands.shape(0) == kNumInputs) {
+              command_stride = 0;
+            } else if (commands.ndim() == 2 && commands.shape(0) == n && commands.shape(1) == kNumInputs) {
+              command_stride = 1;
+            } else {
+              throw py::value_error("controls must have shape (4,) or (n, 4) = (" + std::to_string(n) +
+                                    ", 4); got " + std::string(py::str(py::tuple(commands.attr("shape")))));
+            }
+            py::array_t<double, py::array::c_style | py::array::forcecast> winds;
+            const double* wind_ptr = nullptr;
+            std::ptrdiff_t wind_stride = 0;
+            if (!winds_obj.is_none()) {
+              winds = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(winds_obj);
+              if (!winds) throw py::value_error("wind_ned must be a float array of shape (3,) or (n, 3)");
+              if (winds.ndim() == 1 && winds.shape(0) == 3) {
+                wind_stride = 0;
+              } else if (winds.ndim() == 2 && winds.shape(0) == n && winds.shape(1) == 3) {
+                wind_stride = 1;
+              } else {
+                throw py::value_error("wind_ned must have shape (3,) or (n, 3) = (" + std::to_string(n) +
+                                      ", 3); got " + std::string(py::str(py::tuple(winds.attr("shape")))));
+              }
+              wind_ptr = winds.data();
+            }
+            py::array_t<double> history({static_cast<py::ssize_t>(n) + 1, static_cast<py::ssize_t>(kNumRecorded)});
+            const double* cmd_ptr = commands.data();
+            double* out = history.mutable_data();
+            int done;
+            {
+              py::gil_scoped_release release;
+              done = h.run(n, cmd_ptr, command_stride, wind_ptr, wind_stride, out);
+            }
+            if (done < n) history = py::array_t<double>(history[py::slice(0, done + 1, 1)]);
+            return py::make_tuple(done, history);
+          },
+          py::arg("n"), py::arg("controls"), py::arg("wind_ned") = py::none(),
+          "n steps in one call (GIL released); returns (steps_done, history (steps_done + 1, 20)).")
+      .def_property_readonly("state", &Helicopter::state)
+      .def_property_readonly("state_vector", &Helicopter::state_vector, "the 16 continuous states")
+      .def("record", [](const Helicopter& h) {
+        Eigen::Matrix<double, kNumRecorded, 1> row;
+        h.record(row.data());
+        return row;
+      }, "the 16 continuous states and the 4 servo outputs (STATE_NAMES order)")
+      .def("state_is_finite", &Helicopter::state_is_finite)
+      .def_property_readonly("time", &Helicopter::time, "s")
+      .def_property_readonly("steps", &Helicopter::steps)
+      .def_property_readonly("dt", &Helicopter::dt, "s")
+      .def_property_readonly("delay_steps", &Helicopter::delay_steps)
+      .def_property_readonly("params", &Helicopter::params)
+      .def_property_readonly("constants", &Helicopter::constants)
+      .def("specific_force_body", &Helicopter::specific_force_body,
+           "ideal accelerometer at the CG, body axes, m/s^2 (about (0, 0, -g) in hover)")
+      .def("rotor_outputs", &Helicopter::rotor_outputs)
+      .def("trim_hover", &Helicopter::trim_hover, py::arg("height") = 1.0, py::arg("yaw") = 0.0,
+           py::arg("wind_ned") = Eigen::Vector3d::Zero())
+      .def("_linearize", &Helicopter::linearize, py::arg("trim"))
+      .def(
+          "derivatives",
+          [](const Helicopter& h, const ContinuousState& x, const Eigen::Vector4d& u, const Eigen::Vector3d& wind) {
+            ContinuousState xdot;
+            double inflow = 0.05;
+            h.derivatives(x, u, wind, inflow, xdot);
+            return xdot;
+          },
+          py::arg("x"), py::arg("u"), py::arg("wind_ned") = Eigen::Vector3d::Zero(),
+          "f(x, u, wind): the continuous dynamics, u = servo outputs");
+}
+
 }  // namespace snaphover::bindings

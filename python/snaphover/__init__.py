@@ -15,7 +15,14 @@ from .results import SimResult  # closed loop (issue 7)
 from .wind import Dryden, Rng, Vibration  # disturbances (issue 5)
 from .render import Camera, Ground, Renderer  # renderer (issue 3)
 
+from .model import (  # flight dynamics (issue 2)
+    CONTINUOUS_STATE_NAMES, INPUT_NAMES, STATE_NAMES, Controls, Helicopter, HelicopterParams, HelicopterState,
+    LinearModel, Linearization, StateHistory, Trim,
+)
+
 __all__ = ["__version__"]
+__all__ += ["CONTINUOUS_STATE_NAMES", "INPUT_NAMES", "STATE_NAMES", "Controls", "Helicopter", "HelicopterParams",
+            "HelicopterState", "LinearModel", "Linearization", "StateHistory", "Trim"]  # flight dynamics (issue 2)
 __all__ += ["SimResult"]  # closed loop (issue 7)
 __all__ += ["control", "AttitudeCommand", "CascadedController", "ControllerConfig", "ControllerTrim", "Pid", "PidGains"]
 __all__ += ["Dryden", "Rng", "Vibration"]  # disturbances (issue 5)

@@ -1,0 +1,413 @@
+#include "model/helicopter.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "common/check.hpp"
+
+namespace snaphover {
+
+const std::array<const char*, kNumRecorded> kStateNames = {
+    "x", "y", "z", "u", "v", "w", "phi", "theta", "psi", "p", "q", "r", "a", "b",
+    "rotor_speed", "tail_thrust", "servo_d_lon", "servo_d_lat", "servo_rotor_speed",
+    "servo_tail_thrust"};
+const std::array<const char*, kNumInputs> kInputNames = {"d_lon", "d_lat", "rotor_speed", "tail_thrust"};
+
+// ---------------------------------------------------------------------------------------------
+// Inflow. The momentum/blade-element balance is written without divisions,
+//   g(l) = 2 l sqrt(mu^2 + (l - mu_z)^2) - c0 - c1 (mu_z - l) = 0,
+// so it stays smooth through hover. g(0) < 0 whenever the blades produce positive thrust at
+// zero inflow and g grows without bound, so a root l > 0 is bracketed; if g(0) >= 0 (strong
+// climb, windmill) there is no induced inflow and l = 0.
+double solve_inflow(double mu, double mu_z, double c0, double c1, double guess) {
+  auto g = [&](double l, double& slope) {
+    const double d = l - mu_z;
+    const double s = std::sqrt(mu * mu + d * d);
+    slope = 2.0 * s + (s > 0.0 ? 2.0 * l * d / s : 0.0) + c1;
+    return 2.0 * l * s - c0 - c1 * (mu_z - l);
+  };
+  const double g0 = -c0 - c1 * mu_z;
+  if (!(g0 < 0.0)) return 0.0;
+  // Fast path: Newton from the warm start. Quadratic convergence: once the step is below
+  // 1e-9 relative, the remaining error is ~1e-18 relative.
+  double l = (std::isfinite(guess) && guess > 0.0) ? guess : std::sqrt(std::max(c0, 1e-12) / 2.0);
+  for (int i = 0; i < 6; ++i) {
+    double slope;
+    const double value = g(l, slope);
+    if (!(slope > 0.0)) break;
+    const double step = value / slope;
+    const double next = l - step;
+    if (!(next > 0.0)) break;
+    l = next;
+    if (std::abs(step) <= 1e-9 * l + 1e-15) return l;
+  }
+  // Safe path: bracket [0, hi] and Newton steps that stay inside it, else bisection.
+  double lo = 0.0, hi = std::max(0.01, std::isfinite(l) ? std::abs(l) : 0.01);
+  double slope;
+  for (int i = 0; i < 80 && !(g(hi, slope) > 0.0); ++i) hi *= 2.0;
+  l = 0.5 * (lo + hi);
+  for (int i = 0; i < 200; ++i) {
+    const double value = g(l, slope);
+    if (value < 0.0) lo = l; else hi = l;
+    double next = l - value / slope;
+    if (!(slope > 0.0) || !(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - l) <= 1e-12 * next + 1e-16 || hi - lo <= 1e-15 * hi) return next;
+    l = next;
+  }
+  return l;
+}
+
+// ---------------------------------------------------------------------------------------------
+Helicopter::Helicopter(const HelicopterParams& params, double dt)
+    : params_((params.validate(), params)), constants_(params), dt_(dt) {
+  require_positive(dt, "dt");
+  if (dt > 0.05) fail("dt must be at most 0.05 s, got ", dt);
+  const double delay = params_.servo_delay / dt_;
+  delay_steps_ = static_cast<int>(std::lround(delay));
+  servo_decay_ = std::exp(-dt_ / params_.servo_tau);
+  lower_ << -params_.cyclic_limit, -params_.cyclic_limit, params_.rotor_speed_min, -params_.tail_thrust_limit;
+  upper_ << params_.cyclic_limit, params_.cyclic_limit, params_.rotor_speed_max, params_.tail_thrust_limit;
+  rate_step_ << params_.cyclic_rate_limit * dt_, params_.cyclic_rate_limit * dt_,
+      params_.rotor_speed_rate_limit * dt_, params_.tail_thrust_rate_limit * dt_;
+  delay_line_.assign(static_cast<std::size_t>(delay_steps_), Eigen::Vector4d::Zero());
+  reset(HelicopterState(), Controls());
+}
+
+void Helicopter::reset(const HelicopterState& s, const Controls& fill) {
+  auto finite3 = [](const Eigen::Vector3d& v, const char* name) {
+    for (int i = 0; i < 3; ++i) require_finite(v[i], name);
+  };
+  finite3(s.position, "state.position");
+  finite3(s.velocity, "state.velocity");
+  finite3(s.euler, "state.euler");
+  finite3(s.rates, "state.rates");
+  require_finite(s.flap_a, "state.flap_a");
+  require_finite(s.flap_b, "state.flap_b");
+  require_non_negative(s.rotor_speed, "state.rotor_speed");
+  require_finite(s.tail_thrust, "state.tail_thrust");
+  const Eigen::Vector4d servo = s.servo.vector(), f = fill.vector();
+  for (int i = 0; i < kNumInputs; ++i) {
+    const std::string servo_name = std::string("state.servo.") + kInputNames[i];
+    const std::string fill_name = std::string("delay_fill.") + kInputNames[i];
+    require_finite(servo[i], servo_name.c_str());
+    require_finite(f[i], fill_name.c_str());
+    if (servo[i] < lower_[i] || servo[i] > upper_[i])
+      fail(servo_name, " must lie within the servo limits [", lower_[i], ", ", upper_[i], "], got ", servo[i]);
+  }
+  x_ << s.position, s.velocity, s.euler, s.rates, s.flap_a, s.flap_b, s.rotor_speed, s.tail_thrust;
+  servo_ = servo;
+  std::fill(delay_line_.begin(), delay_line_.end(), f);
+  delay_head_ = 0;
+  steps_ = 0;
+  wind_.setZero();
+  inflow_ = 0.05;
+  ContinuousState scratch;
+  derivatives(x_, servo_, wind_, inflow_, scratch);  // converge the warm start once
+}
+
+void Helicopter::derivatives(const ContinuousState& x, const Eigen::Vector4d& u,
+                             const Eigen::Vector3d& wind_ned, double& inflow, ContinuousState& xdot,
+                             RotorOutputs* out) const {
+  const HelicopterParams& P = params_;
+  const double sphi = std::sin(x[kPhi]), cphi = std::cos(x[kPhi]);
+  const double sth = std::sin(x[kTheta]), cth = std::cos(x[kTheta]);
+  const double spsi = std::sin(x[kPsi]), cpsi = std::cos(x[kPsi]);
+  // Body -> NED, R = Rz(psi) Ry(theta) Rx(phi).
+  Eigen::Matrix3d R;
+  R << cth * cpsi, sphi * sth * cpsi - cphi * spsi, cphi * sth * cpsi + sphi * spsi,
+      cth * spsi, sphi * sth * spsi + cphi * cpsi, cphi * sth * spsi - sphi * cpsi,
+      -sth, sphi * cth, cphi * cth;
+  const Eigen::Vector3d vel(x[kU], x[kV], x[kW]);
+  const Eigen::Vector3d air = vel - R.transpose() * wind_ned;  // air-relative, body axes
+  const double p = x[kP], q = x[kQ], r = x[kR];
+  const double a = x[kFlapA], b = x[kFlapB], omega = x[kOmega], tail = x[kTail];
+
+  Eigen::Vector3d F = Eigen::Vector3d::Zero(), Mom = Eigen::Vector3d::Zero();
+  double a_dot = 0.0, b_dot = 0.0;
+  if (P.aerodynamics) {
+    const double Rr = P.rotor_radius;
+    double thrust = 0.0, torque = 0.0, ct = 0.0, lambda = 0.0;
+    const double tip_speed = omega * Rr;
+    if (tip_speed > 1e-6) {
+      const double mu = std::hypot(air[0], air[1]) / tip_speed;
+      const double mu_z = air[2] / tip_speed;  // positive descending
+      const double c0 = 0.5 * constants_.a_sigma * P.blade_pitch * (1.0 / 3.0 + 0.5 * mu * mu);
+      const double c1 = 0.25 * constants_.a_sigma;
+      lambda = solve_inflow(mu, mu_z, c0, c1, inflow);
+      inflow = lambda;
+      ct = c0 + c1 * (mu_z - lambda);
+      const double dynamic = constants_.thrust_scale * omega * omega;  // rho pi R^2 (Omega R)^2
+      thrust = ct * dynamic;
+      const double cq = ct * (lambda - mu_z) +
+                        constants_.solidity * P.profile_drag / 8.0 * (1.0 + 7.0 / 3.0 * mu * mu);
+      torque = cq * dynamic * Rr;
+    }
+    // Flapping (paper eq 1): 1/tau_mr = gamma Omega / 16 and Au / tau_mr, written so that both
+    // stay finite as Omega -> 0.
+    const double inv_tau = constants_.lock_number * omega / 16.0;
+    const double au_over_tau = constants_.lock_number / (8.0 * Rr) *
+                               (8.0 * ct / constants_.a_sigma + std::sqrt(std::max(ct, 0.0) / 2.0));
+    a_dot = -q - a * inv_tau + au_over_tau * air[0] + P.flap_lon_gain * inv_tau * u[0];
+    b_dot = -p - b * inv_tau - au_over_tau * air[1] + P.flap_lat_gain * inv_tau * u[1];
+    // Thrust along the TPP normal, applied at the hub h_mr above the CG; the moment is that
+    // force's lever arm (h T sin, equal to SPEC's T h b to first order) plus the hub spring.
+    const double sa = std::sin(a), ca = std::cos(a), sb = std::sin(b), cb = std::cos(b);
+    F << -thrust * sa, thrust * sb + tail, -thrust * ca * cb;
+    Mom << P.hub_height * thrust * sb + P.hub_stiffness * b + P.tail_height * tail,
+        P.hub_height * thrust * sa + P.hub_stiffness * a,
+        torque - P.tail_arm * tail;
+    if (out) {
+      out->thrust = thrust;
+      out->torque = torque;
+      out->inflow = lambda;
+      out->thrust_coefficient = ct;
+      out->flap_tau = inv_tau > 0.0 ? 1.0 / inv_tau : std::numeric_limits<double>::infinity();
+      out->blowback = inv_tau > 0.0 ? au_over_tau / inv_tau : 0.0;
+    }
+  }
+  if (out) {
+    out->force = F;
+    out->moment = Mom;
+  }
+
+  const double g = P.gravity, m = P.mass;
+  xdot.segment<3>(kX) = R * vel;
+  xdot[kU] = r * vel[1] - q * vel[2] - g * sth + F[0] / m;
+  xdot[kV] = p * vel[2] - r * vel[0] + g * cth * sphi + F[1] / m;
+  xdot[kW] = q * vel[0] - p * vel[1] + g * cth * cphi + F[2] / m;
+  const double tth = sth / cth;
+  xdot[kPhi] = p + (q * sphi + r * cphi) * tth;
+  xdot[kTheta] = q * cphi - r * sphi;
+  xdot[kPsi] = (q * sphi + r * cphi) / cth;
+  xdot[kP] = ((P.iyy - P.izz) * q * r + Mom[0]) / P.ixx;
+  xdot[kQ] = ((P.izz - P.ixx) * p * r + Mom[1]) / P.iyy;
+  xdot[kR] = ((P.ixx - P.iyy) * p * q + Mom[2]) / P.izz;
+  xdot[kFlapA] = a_dot;
+  xdot[kFlapB] = b_dot;
+  xdot[kOmega] = (u[2] - omega) / P.rotor_speed_tau;
+  xdot[kTail] = (u[3] - tail) / P.tail_rotor_tau;
+}
+
+Eigen::Vector4d Helicopter::servo_update(const Eigen::Vector4d& delayed) const {
+  // Exact discretisation of 1/(tau_a s + 1) for a command held over the step, towards the
+  // command clamped to the position limits; then the rate limit.
+  const Eigen::Vector4d target = delayed.cwiseMax(lower_).cwiseMin(upper_);
+  const Eigen::Vector4d lagged = target + (servo_ - target) * servo_decay_;
+  const Eigen::Vector4d change = (lagged - servo_).cwiseMax(-rate_step_).cwiseMin(rate_step_);
+  return (servo_ + change).cwiseMax(lower_).cwiseMin(upper_);
+}
+
+bool Helicopter::step(const Controls& command, const Eigen::Vector3d& wind_ned) {
+  if (!std::isfinite(command.d_lon)) fail("command.d_lon must be finite, got ", command.d_lon);
+  if (!std::isfinite(command.d_lat)) fail("command.d_lat must be finite, got ", command.d_lat);
+  if (!std::isfinite(command.rotor_speed)) fail("command.rotor_speed must be finite, got ", command.rotor_speed);
+  if (!std::isfinite(command.tail_thrust)) fail("command.tail_thrust must be finite, got ", command.tail_thrust);
+  if (!wind_ned.allFinite()) fail("wind_ned must be finite, got (", wind_ned[0], ", ", wind_ned[1], ", ", wind_ned[2], ")");
+
+  const Eigen::Vector4d cmd = command.vector();
+  Eigen::Vector4d delayed = cmd;
+  if (delay_steps_ > 0) {
+    delayed = delay_line_[delay_head_];
+    delay_line_[delay_head_] = cmd;
+    if (++delay_head_ == delay_line_.size()) delay_head_ = 0;
+  }
+  const Eigen::Vector4d servo_next = servo_update(delayed);
+  const Eigen::Vector4d servo_mid = 0.5 * (servo_ + servo_next);
+
+  const double h = dt_;
+  ContinuousState k1, k2, k3, k4;
+  derivatives(x_, servo_, wind_ned, inflow_, k1);
+  derivatives(x_ + 0.5 * h * k1, servo_mid, wind_ned, inflow_, k2);
+  derivatives(x_ + 0.5 * h * k2, servo_mid, wind_ned, inflow_, k3);
+  derivatives(x_ + h * k3, servo_next, wind_ned, inflow_, k4);
+  x_ += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  servo_ = servo_next;
+  wind_ = wind_ned;
+  ++steps_;
+  return state_is_finite();
+}
+
+int Helicopter::run(int n, const double* commands, std::ptrdiff_t command_stride, const double* winds,
+                    std::ptrdiff_t wind_stride, double* history) {
+  if (n < 0) fail("n must be non-negative, got ", n);
+  if (history) record(history);
+  for (int k = 0; k < n; ++k) {
+    const double* c = commands + k * command_stride * kNumInputs;
+    const Controls command{c[0], c[1], c[2], c[3]};
+    const Eigen::Vector3d wind = winds ? Eigen::Vector3d(winds[k * wind_stride * 3], winds[k * wind_stride * 3 + 1],
+                                                         winds[k * wind_stride * 3 + 2])
+                                       : Eigen::Vector3d::Zero();
+    const bool finite = step(command, wind);
+    if (history) record(history + static_cast<std::ptrdiff_t>(k + 1) * kNumRecorded);
+    if (!finite) return k + 1;
+  }
+  return n;
+}
+
+HelicopterState Helicopter::state() const {
+  HelicopterState s;
+  s.position = x_.segment<3>(kX);
+  s.velocity = x_.segment<3>(kU);
+  s.euler = x_.segment<3>(kPhi);
+  s.rates = x_.segment<3>(kP);
+  s.flap_a = x_[kFlapA];
+  s.flap_b = x_[kFlapB];
+  s.rotor_speed = x_[kOmega];
+  s.tail_thrust = x_[kTail];
+  s.servo = Controls::from_vector(servo_);
+  return s;
+}
+
+void Helicopter::record(double* row) const {
+  for (int i = 0; i < kNumContinuous; ++i) row[i] = x_[i];
+  for (int i = 0; i < kNumInputs; ++i) row[kNumContinuous + i] = servo_[i];
+}
+
+bool Helicopter::state_is_finite() const { return x_.allFinite() && servo_.allFinite(); }
+
+RotorOutputs Helicopter::rotor_outputs() const {
+  RotorOutputs out;
+  ContinuousState xdot;
+  double inflow = inflow_;
+  derivatives(x_, servo_, wind_, inflow, xdot, &out);
+  return out;
+}
+
+Eigen::Vector3d Helicopter::specific_force_body() const { return rotor_outputs().force / params_.mass; }
+
+// ---------------------------------------------------------------------------------------------
+namespace {
+constexpr int kTrimUnknowns = 8;  // Omega, Y_tr, phi, theta, a, b, d_lon, d_lat
+using TrimVector = Eigen::Matrix<double, kTrimUnknowns, 1>;
+}  // namespace
+
+Trim Helicopter::trim_hover(double height, double yaw, const Eigen::Vector3d& wind_ned) const {
+  require_finite(height, "height");
+  require_finite(yaw, "yaw");
+  if (!wind_ned.allFinite()) fail("wind_ned must be finite");
+  if (!params_.aerodynamics) fail("trim_hover needs aerodynamics = true");
+  if (!(params_.gravity > 0.0)) fail("trim_hover needs gravity > 0, got ", params_.gravity);
+
+  // Initial rotor speed from the hover thrust coefficient at zero advance ratio.
+  const double c0 = constants_.a_sigma * params_.blade_pitch / 6.0, c1 = 0.25 * constants_.a_sigma;
+  const double lambda_hover = solve_inflow(0.0, 0.0, c0, c1, 0.05);
+  const double ct_hover = c0 - c1 * lambda_hover;
+  if (!(ct_hover > 0.0)) fail("blade_pitch gives no hover thrust (C_T = ", ct_hover, ")");
+
+  double inflow = lambda_hover;
+  auto assemble = [&](const TrimVector& z, ContinuousState& x, Eigen::Vector4d& u) {
+    x.setZero();
+    x[kZ] = -height;
+    x[kPhi] = z[2];
+    x[kTheta] = z[3];
+    x[kPsi] = yaw;
+    x[kFlapA] = z[4];
+    x[kFlapB] = z[5];
+    x[kOmega] = z[0];
+    x[kTail] = z[1];
+    u << z[6], z[7], z[0], z[1];
+  };
+  auto residual = [&](const TrimVector& z) {
+    ContinuousState x, xdot;
+    Eigen::Vector4d u;
+    assemble(z, x, u);
+    double warm = inflow;
+    derivatives(x, u, wind_ned, warm, xdot);
+    TrimVector r;
+    r << xdot[kU], xdot[kV], xdot[kW], xdot[kP], xdot[kQ], xdot[kR], xdot[kFlapA], xdot[kFlapB];
+    return r;
+  };
+
+  TrimVector z = TrimVector::Zero();
+  z[0] = std::sqrt(params_.mass * params_.gravity / (ct_hover * constants_.thrust_scale));
+  TrimVector r = residual(z);
+  int iterations = 0;
+  for (; iterations < 60 && r.cwiseAbs().maxCoeff() > 1e-13; ++iterations) {
+    Eigen::Matrix<double, kTrimUnknowns, kTrimUnknowns> J;
+    for (int j = 0; j < kTrimUnknowns; ++j) {
+      const double h = 1e-7 * std::max(1.0, std::abs(z[j]));
+      TrimVector zp = z, zm = z;
+      zp[j] += h;
+      zm[j] -= h;
+      J.col(j) = (residual(zp) - residual(zm)) / (2.0 * h);
+    }
+    TrimVector dz = J.colPivHouseholderQr().solve(-r);
+    // Damp wild first steps (the angles must stay well inside +-90 deg).
+    const double biggest_angle_step = dz.segment<6>(2).cwiseAbs().maxCoeff();
+    if (biggest_angle_step > 0.3) dz *= 0.3 / biggest_angle_step;
+    const TrimVector z_next = z + dz;
+    if (!z_next.allFinite()) break;
+    z = z_next;
+    r = residual(z);
+    // Keep the warm start of the inflow at the current iterate.
+    ContinuousState x, xdot;
+    Eigen::Vector4d u;
+    assemble(z, x, u);
+    derivatives(x, u, wind_ned, inflow, xdot);
+  }
+
+  Trim trim;
+  trim.wind_ned = wind_ned;
+  trim.iterations = iterations;
+  ContinuousState x, xdot;
+  Eigen::Vector4d u;
+  assemble(z, x, u);
+  derivatives(x, u, wind_ned, inflow, xdot);
+  trim.residual = xdot.cwiseAbs().maxCoeff();
+  if (!(trim.residual < 1e-8))
+    throw std::runtime_error("trim_hover did not converge: residual " + std::to_string(trim.residual));
+  trim.state.position = x.segment<3>(kX);
+  trim.state.euler = x.segment<3>(kPhi);
+  trim.state.flap_a = x[kFlapA];
+  trim.state.flap_b = x[kFlapB];
+  trim.state.rotor_speed = x[kOmega];
+  trim.state.tail_thrust = x[kTail];
+  trim.controls = Controls::from_vector(u);
+  trim.state.servo = trim.controls;
+  for (int i = 0; i < kNumInputs; ++i)
+    if (u[i] < lower_[i] || u[i] > upper_[i])
+      fail("trim_hover: the trim ", kInputNames[i], " = ", u[i], " lies outside the servo limits [",
+           lower_[i], ", ", upper_[i], "]");
+  return trim;
+}
+
+Linearization Helicopter::linearize(const Trim& trim) const {
+  ContinuousState x0;
+  const HelicopterState& s = trim.state;
+  x0 << s.position, s.velocity, s.euler, s.rates, s.flap_a, s.flap_b, s.rotor_speed, s.tail_thrust;
+  if (!x0.allFinite()) fail("linearize: the trim state must be finite");
+  const Eigen::Vector4d u0 = s.servo.vector();
+  double inflow0 = 0.05;
+  ContinuousState f0;
+  derivatives(x0, u0, trim.wind_ned, inflow0, f0);
+
+  Linearization lin;
+  ContinuousState fp, fm;
+  for (int j = 0; j < kNumContinuous; ++j) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x0[j]));
+    ContinuousState xp = x0, xm = x0;
+    xp[j] += h;
+    xm[j] -= h;
+    double ip = inflow0, im = inflow0;
+    derivatives(xp, u0, trim.wind_ned, ip, fp);
+    derivatives(xm, u0, trim.wind_ned, im, fm);
+    lin.A.col(j) = (fp - fm) / (2.0 * h);
+  }
+  for (int j = 0; j < kNumInputs; ++j) {
+    const double h = 1e-6 * std::max(1.0, std::abs(u0[j]));
+    Eigen::Vector4d up = u0, um = u0;
+    up[j] += h;
+    um[j] -= h;
+    double ip = inflow0, im = inflow0;
+    derivatives(x0, up, trim.wind_ned, ip, fp);
+    derivatives(x0, um, trim.wind_ned, im, fm);
+    lin.B.col(j) = (fp - fm) / (2.0 * h);
+  }
+  return lin;
+}
+
+}  // namespace snaphover

@@ -1,0 +1,157 @@
+// The nonlinear Revolutor H-610 flight-dynamics model (SPEC section 3).
+//
+// Continuous states (integrated by fixed-step RK4): NED position, body velocity, Euler angles
+// (roll, pitch, yaw; 3-2-1), body rates, tip-path-plane flapping a (aft) and b (right), main
+// rotor speed Omega and tail-rotor thrust Y_tr. Discrete states: the transport delay line
+// (a ring buffer of commands per channel) and the servo outputs (first-order lag, exactly
+// discretised, then rate and position limits). The servo outputs are the controls "at the
+// rotor": cyclic d_lon and d_lat in rad (Alon = Blat = 1), the rotor-speed setpoint the motor
+// follows with tau_Omega, and the tail-thrust setpoint the tail motor follows with tau_tr.
+//
+// Within one step the servo output moves linearly from its value at the start of the step to
+// its value at the end (second-order accurate, and exact for a rate-limited segment); the RK4
+// stages sample that ramp. Wind is held over the step.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "model/params.hpp"
+
+namespace snaphover {
+
+// Commands at the servo input (or, as HelicopterState::servo, the servo outputs).
+struct Controls {
+  double d_lon = 0.0;        // longitudinal cyclic, rad at the rotor (+ tilts the TPP aft)
+  double d_lat = 0.0;        // lateral cyclic, rad at the rotor (+ tilts the TPP right)
+  double rotor_speed = 0.0;  // main-rotor speed setpoint, rad/s
+  double tail_thrust = 0.0;  // tail-rotor thrust setpoint, N along body +y
+  Eigen::Vector4d vector() const { return {d_lon, d_lat, rotor_speed, tail_thrust}; }
+  static Controls from_vector(const Eigen::Vector4d& v) { return {v[0], v[1], v[2], v[3]}; }
+};
+
+struct HelicopterState {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // NED, m
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // body (u, v, w), m/s, ground-relative
+  Eigen::Vector3d euler = Eigen::Vector3d::Zero();     // (roll phi, pitch theta, yaw psi), rad
+  Eigen::Vector3d rates = Eigen::Vector3d::Zero();     // body (p, q, r), rad/s
+  double flap_a = 0.0;       // TPP tilt aft, rad
+  double flap_b = 0.0;       // TPP tilt right, rad
+  double rotor_speed = 0.0;  // Omega, rad/s
+  double tail_thrust = 0.0;  // Y_tr, N along body +y
+  Controls servo;            // servo outputs (the controls at the rotor)
+};
+
+// Forces and moments of one evaluation (body axes), for telemetry and the accelerometer.
+struct RotorOutputs {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();   // aerodynamic + tail force, N
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();  // about the CG, N m
+  double thrust = 0.0;        // main-rotor thrust T, N
+  double torque = 0.0;        // main-rotor torque Q_mr, N m
+  double inflow = 0.0;        // lambda0 (induced inflow ratio)
+  double thrust_coefficient = 0.0;  // C_T
+  double flap_tau = 0.0;      // tau_mr = 16/(gamma Omega), s (inf when Omega = 0)
+  double blowback = 0.0;      // Au = da/du, rad/(m/s)
+};
+
+struct Trim {
+  HelicopterState state;
+  Controls controls;          // the (steady) commands, equal to the servo outputs
+  Eigen::Vector3d wind_ned = Eigen::Vector3d::Zero();
+  double residual = 0.0;      // max |derivative| of the continuous states at the trim
+  int iterations = 0;
+};
+
+// Continuous-state layout of the Jacobians (and of Helicopter::state_vector()).
+enum StateIndex : int {
+  kX = 0, kY, kZ, kU, kV, kW, kPhi, kTheta, kPsi, kP, kQ, kR, kFlapA, kFlapB, kOmega, kTail,
+  kNumContinuous
+};
+constexpr int kNumInputs = 4;
+// The continuous states followed by the four servo outputs: one row of a state history.
+constexpr int kNumRecorded = kNumContinuous + kNumInputs;
+extern const std::array<const char*, kNumRecorded> kStateNames;
+extern const std::array<const char*, kNumInputs> kInputNames;
+
+using ContinuousState = Eigen::Matrix<double, kNumContinuous, 1>;
+
+// Jacobians of the continuous dynamics at a trim, inputs = servo outputs (controls at the rotor).
+struct Linearization {
+  Eigen::Matrix<double, kNumContinuous, kNumContinuous> A;
+  Eigen::Matrix<double, kNumContinuous, kNumInputs> B;
+};
+
+class Helicopter {
+ public:
+  explicit Helicopter(const HelicopterParams& params = HelicopterParams(), double dt = 1e-3);
+
+  // Sets the state (servo outputs included) and fills every delay line with `delay_fill`.
+  void reset(const HelicopterState& state, const Controls& delay_fill);
+  void reset(const Trim& trim) { reset(trim.state, trim.controls); }
+
+  // One RK4 step of dt with `command` entering the delay line and the wind held.
+  // Returns state_is_finite(); throws std::invalid_argument on a non-finite command or wind.
+  bool step(const Controls& command, const Eigen::Vector3d& wind_ned = Eigen::Vector3d::Zero());
+
+  // n steps; commands and winds are row-major (rows of 4 / 3 doubles) with a stride in rows
+  // (0 = the same row every step). Writes up to n + 1 rows of kNumRecorded doubles (the
+  // initial state, then after every step) to `history` if not null. Stops early at a
+  // non-finite state; returns the number of steps taken.
+  int run(int n, const double* commands, std::ptrdiff_t command_stride, const double* winds,
+          std::ptrdiff_t wind_stride, double* history);
+
+  HelicopterState state() const;
+  ContinuousState state_vector() const { return x_; }
+  void record(double* row) const;  // kNumRecorded doubles
+  bool state_is_finite() const;
+  double time() const { return static_cast<double>(steps_) * dt_; }
+  long long steps() const { return steps_; }
+  double dt() const { return dt_; }
+  int delay_steps() const { return delay_steps_; }
+  const HelicopterParams& params() const { return params_; }
+  const RotorConstants& constants() const { return constants_; }
+
+  // What an ideal accelerometer at the CG reads, body axes, m/s^2: aerodynamic force / m
+  // (about (0, 0, -g) in hover), at the current state, servo outputs and last wind.
+  Eigen::Vector3d specific_force_body() const;
+  RotorOutputs rotor_outputs() const;
+
+  // Hover trim: zero ground velocity and rates at the given height and yaw, in a steady wind.
+  // Solves for rotor speed, tail thrust, roll, pitch, flapping and cyclic (Newton).
+  Trim trim_hover(double height = 1.0, double yaw = 0.0,
+                  const Eigen::Vector3d& wind_ned = Eigen::Vector3d::Zero()) const;
+  // Central-difference Jacobians of the continuous dynamics at the trim.
+  Linearization linearize(const Trim& trim) const;
+
+  // The continuous dynamics xdot = f(x, u, wind) with u the servo outputs. `inflow` is the
+  // warm start of the inflow solve and receives the solution. Allocation-free.
+  void derivatives(const ContinuousState& x, const Eigen::Vector4d& u, const Eigen::Vector3d& wind_ned,
+                   double& inflow, ContinuousState& xdot, RotorOutputs* outputs = nullptr) const;
+
+ private:
+  Eigen::Vector4d servo_update(const Eigen::Vector4d& delayed) const;
+
+  HelicopterParams params_;
+  RotorConstants constants_;
+  double dt_;
+  int delay_steps_;
+  double servo_decay_;  // exp(-dt / tau_a)
+  Eigen::Vector4d lower_, upper_, rate_step_;  // position limits and max change per step
+
+  ContinuousState x_;
+  Eigen::Vector4d servo_;  // servo outputs
+  Eigen::Vector3d wind_ = Eigen::Vector3d::Zero();  // last wind, for specific_force_body()
+  double inflow_;          // inflow warm start
+  long long steps_ = 0;
+  std::vector<Eigen::Vector4d> delay_line_;  // ring buffer of commands, delay_steps_ long
+  std::size_t delay_head_ = 0;
+};
+
+// Solves the uniform momentum inflow lambda0 (SPEC section 3) for the given advance ratio,
+// axial ratio mu_z (positive descending) and the blade-element thrust law
+// C_T = c0 + c1 (mu_z - lambda0). Newton from `guess`, safeguarded by bisection.
+double solve_inflow(double mu, double mu_z, double c0, double c1, double guess);
+
+}  // namespace snaphover

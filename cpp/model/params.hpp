@@ -1,0 +1,67 @@
+// Parameters of the Revolutor H-610 (SPEC section 2) and the constants derived from them.
+//
+// Model/data split: HelicopterParams is the user-facing, validated description of the vehicle;
+// RotorConstants holds what the hot loop needs, computed once from it. The mutable state and
+// the delay buffers live in Helicopter (helicopter.hpp).
+#pragma once
+
+namespace snaphover {
+
+struct HelicopterParams {
+  // Rigid body (paper Table 1; Izz assumed).
+  double mass = 0.1;       // kg
+  double ixx = 1.62e-5;    // kg m^2
+  double iyy = 8e-5;       // kg m^2
+  double izz = 7e-5;       // kg m^2, assumed
+  // Main rotor (paper Table 1; blade pitch derived from the hover of eq 7/8, Cd0 assumed).
+  double blade_flap_inertia = 1.86e-5;  // Ib, kg m^2
+  int blades = 2;
+  double rotor_radius = 0.175;          // R, m
+  double blade_chord = 0.021;           // c, m
+  double lift_slope = 5.0;              // a, 1/rad
+  double blade_pitch = 0.10471975511965977;  // theta0 = 6 deg, rad (fixed pitch)
+  double profile_drag = 0.01;           // Cd0
+  double hub_height = 0.068;            // h_mr, hub above CG, m
+  double hub_stiffness = 0.0;           // K_beta, N m/rad (0: eq 7/8 contain only T h_mr)
+  double flap_lon_gain = 1.0;           // Alon, rad of TPP per rad of cyclic
+  double flap_lat_gain = 1.0;           // Blat
+  // Rotor speed: first-order response to the (servoed) rotor-speed command. Assumed.
+  double rotor_speed_tau = 0.1;         // s
+  // Tail rotor: thrust along body +y at l_tr behind and h_tr above the CG, first-order motor
+  // lag on its (servoed) thrust command. tau_tr is our assumption (a small fixed-pitch tail
+  // motor of a 100 g helicopter spins up in tens of milliseconds).
+  double tail_arm = 0.17;               // l_tr, m
+  double tail_height = 0.0;             // h_tr, m
+  double tail_rotor_tau = 0.05;         // s
+  // Servo on every channel: exp(-Td s)/(tau_a s + 1) (paper), then rate and position limits.
+  double servo_tau = 0.029;             // tau_a, s
+  double servo_delay = 0.040;           // Td, s (rounded to a whole number of steps)
+  // Limits on the servo outputs (our defaults; +inf switches a limit off).
+  double cyclic_limit = 0.2;            // |d_lon|, |d_lat| <= this, rad at the rotor (11.5 deg)
+  double cyclic_rate_limit = 10.0;      // rad/s
+  double rotor_speed_min = 0.0;         // rad/s
+  double rotor_speed_max = 600.0;       // rad/s (about twice hover)
+  double rotor_speed_rate_limit = 5000.0;  // rad/s^2 on the command (the motor lag follows)
+  double tail_thrust_limit = 0.5;       // |Y_tr command| <= this, N
+  double tail_thrust_rate_limit = 50.0; // N/s
+  // Environment.
+  double gravity = 9.81;                // m/s^2 (0 allowed: free-body tests)
+  double air_density = 1.225;           // kg/m^3
+  // false: no rotor forces or moments at all (pure rigid body; for tests of the integrator).
+  bool aerodynamics = true;
+
+  // Throws std::invalid_argument naming the first bad field and its value.
+  void validate() const;
+};
+
+// Constants derived from HelicopterParams, used by the dynamics.
+struct RotorConstants {
+  double disc_area;        // pi R^2
+  double solidity;         // sigma = b c / (pi R)
+  double lock_number;      // gamma = rho a c R^4 / Ib
+  double a_sigma;          // a sigma
+  double thrust_scale;     // rho pi R^2 R^2: T = C_T * thrust_scale * Omega^2
+  explicit RotorConstants(const HelicopterParams& p);
+};
+
+}  // namespace snaphover

@@ -1,0 +1,270 @@
+"""The Revolutor H-610 flight-dynamics model: parameters, trim, linearisation, stepping.
+
+The physics lives in C++ (``cpp/model/``); this module gives it Python result objects.
+
+>>> import snaphover as sh
+>>> heli = sh.Helicopter()
+>>> trim = heli.trim_hover()          # hover at 1 m: trim.rotor_speed ~ 302 rad/s
+>>> lin = heli.linearize(trim)
+>>> lin.longitudinal.states
+['u', 'q', 'theta', 'a']
+>>> heli.reset(trim)
+>>> hist = heli.run(1000)             # 1 s at 1 kHz, trim controls held
+>>> hist["theta"].shape
+(1001,)
+
+State order (``STATE_NAMES``): x, y, z (NED, m), u, v, w (body velocity, m/s), phi, theta, psi
+(rad), p, q, r (body rates, rad/s), a, b (flapping, rad), rotor_speed (rad/s), tail_thrust (N),
+then the four servo outputs servo_d_lon, servo_d_lat (rad), servo_rotor_speed (rad/s),
+servo_tail_thrust (N). The first 16 are the continuous states of the Jacobians.
+
+Modelling choices beyond SPEC section 3 (all settable in HelicopterParams):
+- Tail-rotor thrust follows its servoed command with a first-order lag tail_rotor_tau = 0.05 s.
+- Servo limits (after the 40 ms delay and the 29 ms lag): cyclic +-0.2 rad at 10 rad/s, rotor
+  speed 0..600 rad/s at 5000 rad/s^2, tail thrust +-0.5 N at 50 N/s. Use math.inf to switch a
+  limit off.
+- The thrust moment is the exact lever arm h_mr T sin(a) (SPEC: T h_mr a, equal to first order).
+- The tail thrust also acts as a side force, so hover trims at about -4.2 deg roll with b = 0.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _core
+from ._core import Controls, HelicopterParams, HelicopterState, RotorOutputs, Trim
+
+STATE_NAMES: List[str] = list(_core.STATE_NAMES)
+CONTINUOUS_STATE_NAMES: List[str] = list(_core.CONTINUOUS_STATE_NAMES)
+INPUT_NAMES: List[str] = list(_core.INPUT_NAMES)
+
+LONGITUDINAL_STATES = ["u", "q", "theta", "a"]
+LATERAL_STATES = ["v", "p", "phi", "b"]
+
+__all__ = [
+    "Controls",
+    "HelicopterParams",
+    "HelicopterState",
+    "RotorOutputs",
+    "Trim",
+    "Helicopter",
+    "LinearModel",
+    "Linearization",
+    "StateHistory",
+    "STATE_NAMES",
+    "CONTINUOUS_STATE_NAMES",
+    "INPUT_NAMES",
+    "paper_models",
+]
+
+
+@dataclass
+class LinearModel:
+    """A continuous-time linear model xdot = A x + B u (deviations from trim)."""
+
+    A: np.ndarray
+    B: np.ndarray
+    states: List[str]
+    inputs: List[str]
+
+    def eigenvalues(self) -> np.ndarray:
+        """Eigenvalues of A (1/s), sorted by descending real part."""
+        ev = np.linalg.eigvals(self.A)
+        return ev[np.lexsort((ev.imag, -ev.real))]
+
+    def to_dict(self) -> Dict[str, object]:
+        ev = self.eigenvalues()
+        return {
+            "states": list(self.states),
+            "inputs": list(self.inputs),
+            "A": self.A.tolist(),
+            "B": self.B.tolist(),
+            "eigenvalues": [[float(e.real), float(e.imag)] for e in ev],
+        }
+
+    def __repr__(self) -> str:
+        with np.printoptions(precision=4, suppress=True):
+            return f"LinearModel(states={self.states}, inputs={self.inputs},\nA=\n{self.A},\nB=\n{self.B})"
+
+
+@dataclass
+class Linearization:
+    """Jacobians of the nonlinear model about a trim.
+
+    ``full`` has the 16 continuous states and the four controls at the rotor (servo outputs);
+    ``longitudinal`` ([u, q, theta, a], input d_lon) and ``lateral`` ([v, p, phi, b], input
+    d_lat) are its decoupled blocks, the models of paper eq 7 and 8. The servo dynamics
+    (delay ``servo_delay``, lag ``servo_tau``) sit in front of every input.
+    """
+
+    full: LinearModel
+    longitudinal: LinearModel
+    lateral: LinearModel
+    trim: Trim
+    servo_tau: float
+    servo_delay: float
+
+    @property
+    def A(self) -> np.ndarray:
+        return self.full.A
+
+    @property
+    def B(self) -> np.ndarray:
+        return self.full.B
+
+    @property
+    def states(self) -> List[str]:
+        return self.full.states
+
+    @property
+    def inputs(self) -> List[str]:
+        return self.full.inputs
+
+
+def _block(A: np.ndarray, B: np.ndarray, states: Sequence[str], inp: str) -> LinearModel:
+    idx = [CONTINUOUS_STATE_NAMES.index(s) for s in states]
+    j = INPUT_NAMES.index(inp)
+    return LinearModel(A[np.ix_(idx, idx)].copy(), B[idx, j : j + 1].copy(), list(states), [inp])
+
+
+def paper_models() -> Dict[str, LinearModel]:
+    """The decoupled hover models as printed in the paper (eq 7 and 8), for comparison."""
+    lon_A = np.array([[0, 0, -9.81, -9.81], [0, 0, 0, 834.0], [0, 1, 0, 0], [0.468, -1, 0, -122.4]])
+    lat_A = np.array([[0, 0, 9.81, 9.81], [0, 0, 0, 4117.0], [0, 1, 0, 0], [-0.468, -1, 0, -122.4]])
+    B = np.array([[0.0], [0.0], [0.0], [122.4]])
+    return {
+        "longitudinal": LinearModel(lon_A, B.copy(), list(LONGITUDINAL_STATES), ["d_lon"]),
+        "lateral": LinearModel(lat_A, B.copy(), list(LATERAL_STATES), ["d_lat"]),
+    }
+
+
+class StateHistory:
+    """States recorded by :meth:`Helicopter.run`: row 0 is the state before the first step.
+
+    ``hist["theta"]`` or ``hist.theta`` is one column; ``hist.t`` the times (s); ``hist.data``
+    the (rows, 20) array in ``STATE_NAMES`` order. ``hist.finite`` is False when the run
+    stopped early at a non-finite state (then ``steps_done < steps_requested``).
+    """
+
+    def __init__(self, t: np.ndarray, data: np.ndarray, steps_requested: int):
+        self.t = t
+        self.data = data
+        self.names = STATE_NAMES
+        self.steps_requested = steps_requested
+        self.steps_done = data.shape[0] - 1
+        self.finite = bool(np.isfinite(data[-1]).all())
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.data[:, STATE_NAMES.index(name)]
+        except ValueError:
+            raise KeyError(f"no state named {name!r}; states are {STATE_NAMES}") from None
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        if name in STATE_NAMES:
+            return self[name]
+        raise AttributeError(name)
+
+    def __len__(self) -> int:
+        return self.data.shape[0]
+
+    def to_dict(self) -> Dict[str, np.ndarray]:
+        out = {"t": self.t}
+        out.update({n: self.data[:, i] for i, n in enumerate(STATE_NAMES)})
+        return out
+
+    def __repr__(self) -> str:
+        return f"StateHistory({len(self)} rows, t = {self.t[0]:.4g} .. {self.t[-1]:.4g} s, finite={self.finite})"
+
+
+ControlsLike = Union[Controls, Sequence[float], np.ndarray]
+
+
+def _controls_array(controls: ControlsLike) -> np.ndarray:
+    if isinstance(controls, Controls):
+        return np.asarray(controls.to_array(), dtype=float)
+    arr = np.asarray(controls, dtype=float)
+    if not np.isfinite(arr).all():
+        raise ValueError("controls must be finite")
+    return arr
+
+
+class Helicopter(_core.Helicopter):
+    """The nonlinear H-610 with its state: ``Helicopter(params=None, dt=1e-3)``.
+
+    It starts at rest on the ground with the rotor stopped; ``reset(trim)`` puts it in a trim.
+    ``step(controls, wind_ned)`` advances one RK4 step; ``run(n, controls, wind_ned)`` advances
+    n steps in one C++ call (GIL released) and returns a :class:`StateHistory`.
+    """
+
+    def __init__(self, params: Optional[HelicopterParams] = None, dt: float = 1e-3):
+        super().__init__(params if params is not None else HelicopterParams(), dt)
+
+    def reset(self, state: Union[Trim, HelicopterState, None] = None, delay_fill: Optional[ControlsLike] = None) -> None:
+        """Reset to a trim (controls fill the delay line), or to a state with `delay_fill`
+        (default: the state's servo outputs), or with no argument to the ground at rest."""
+        if isinstance(state, Trim):
+            super().reset(state)
+            return
+        if state is None:
+            state = HelicopterState()
+        if delay_fill is None:
+            delay_fill = state.servo
+        if not isinstance(delay_fill, Controls):
+            delay_fill = Controls(*_controls_array(delay_fill))
+        super().reset(state, delay_fill)
+
+    def step(self, controls: ControlsLike, wind_ned: Sequence[float] = (0.0, 0.0, 0.0)) -> bool:  # type: ignore[override]
+        """One step; returns False once the state is no longer finite."""
+        if not isinstance(controls, Controls):
+            controls = Controls(*_controls_array(controls))
+        return super().step(controls, np.asarray(wind_ned, dtype=float))
+
+    def run(
+        self,
+        n: int,
+        controls: Optional[ControlsLike] = None,
+        wind_ned: Optional[Union[Sequence[float], np.ndarray]] = None,
+    ) -> StateHistory:
+        """Advance n steps. `controls`: one command held (Controls or 4 values) or an (n, 4)
+        array, one row per step; default: hold the current servo outputs. `wind_ned`: (3,) or
+        (n, 3), m/s. Stops early (``finite`` False) if the state diverges."""
+        n = int(n)
+        if n < 0:
+            raise ValueError(f"n must be non-negative, got {n}")
+        cmd = np.asarray(self.state.servo.to_array()) if controls is None else _controls_array(controls)
+        wind = None if wind_ned is None else np.asarray(wind_ned, dtype=float)
+        if wind is not None and not np.isfinite(wind).all():
+            raise ValueError("wind_ned must be finite")
+        t0 = self.time
+        done, data = self._run(n, cmd, wind)
+        t = t0 + self.dt * np.arange(data.shape[0])
+        return StateHistory(t, data, n)
+
+    def __getitem__(self, name: str) -> float:
+        """The current value of one state by name (STATE_NAMES)."""
+        try:
+            return float(self.record()[STATE_NAMES.index(name)])
+        except ValueError:
+            raise KeyError(f"no state named {name!r}; states are {STATE_NAMES}") from None
+
+    def state_dict(self) -> Dict[str, float]:
+        return dict(zip(STATE_NAMES, map(float, self.record())))
+
+    def linearize(self, trim: Optional[Trim] = None) -> Linearization:
+        """Central-difference Jacobians about `trim` (default: hover trim at 1 m)."""
+        if trim is None:
+            trim = self.trim_hover()
+        jac = self._linearize(trim)
+        A, B = np.array(jac.A), np.array(jac.B)
+        full = LinearModel(A, B, list(CONTINUOUS_STATE_NAMES), list(INPUT_NAMES))
+        return Linearization(
+            full=full,
+            longitudinal=_block(A, B, LONGITUDINAL_STATES, "d_lon"),
+            lateral=_block(A, B, LATERAL_STATES, "d_lat"),
+            trim=trim,
+            servo_tau=self.params.servo_tau,
+            servo_delay=self.delay_steps * self.dt,
+        )
