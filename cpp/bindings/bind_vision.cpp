@@ -1,5 +1,146 @@
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <sstream>
+
 #include "bindings/bindings.hpp"
+#include "vision/i2a.hpp"
+
+namespace py = pybind11;
 
 namespace snaphover::bindings {
-void bind_vision(pybind11::module_& /*m*/) {}
+namespace {
+
+// A 2-D uint8 or floating-point array -> PreparedImage (float64 is converted to float32).
+PreparedImage prepare_array(const I2A& i2a, const py::array& image) {
+  if (image.ndim() != 2) {
+    std::ostringstream m;
+    m << "image must be a 2-D array (rows, cols), got " << image.ndim() << " dimensions";
+    throw py::value_error(m.str());
+  }
+  const py::dtype dt = image.dtype();
+  if (dt.is(py::dtype::of<std::uint8_t>())) {
+    auto a = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(image);
+    const int rows = static_cast<int>(a.shape(0)), cols = static_cast<int>(a.shape(1));
+    py::gil_scoped_release release;
+    return i2a.prepare(a.data(), rows, cols);
+  }
+  if (dt.kind() == 'f') {
+    auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(image);
+    const int rows = static_cast<int>(a.shape(0)), cols = static_cast<int>(a.shape(1));
+    py::gil_scoped_release release;
+    return i2a.prepare(a.data(), rows, cols);
+  }
+  throw py::value_error("image dtype must be uint8 or floating point, got " +
+                        py::str(static_cast<py::object>(dt)).cast<std::string>());
+}
+
+py::array_t<double> grid_array(const std::vector<double>& v, int rows, int cols) {
+  py::array_t<double> out({rows, cols});
+  std::copy(v.begin(), v.end(), out.mutable_data());
+  return out;
+}
+
+}  // namespace
+
+void bind_vision(py::module_& m) {
+  py::class_<I2AParams>(m, "I2AParams",
+                        "I2A settings (SPEC section 6). Defaults are the paper's snapshot settings.")
+      .def(py::init<>())
+      .def_readwrite("prefilter", &I2AParams::prefilter, "boxcar prefilter width N (px)")
+      .def_readwrite("patch", &I2AParams::patch, "box window width P of the per-pixel solve (px)")
+      .def_readwrite("shift", &I2AParams::shift, "reference shift D (px)")
+      .def_readwrite("grid", &I2AParams::grid, "flow field sampled on a grid x grid of patches")
+      .def_readwrite("min_gradient", &I2AParams::min_gradient,
+                     "validity: rms gradient of the smaller eigen-direction (intensity/px)")
+      .def_readwrite("min_eigen_ratio", &I2AParams::min_eigen_ratio,
+                     "validity: smaller / larger eigenvalue of the gradient matrix")
+      .def_readwrite("iterate", &I2AParams::iterate, "accurate mode: coarse-to-fine iterations")
+      .def_readwrite("levels", &I2AParams::levels, "pyramid levels above the prefiltered image")
+      .def_readwrite("search_radius", &I2AParams::search_radius,
+                     "integer search radius at the coarsest level (its px)")
+      .def_readwrite("finest_level", &I2AParams::finest_level, "level the iterations stop at")
+      .def_readwrite("max_iterations", &I2AParams::max_iterations, "iterations per level")
+      .def_readwrite("tolerance", &I2AParams::tolerance, "stop a level below this update (px)")
+      .def_readwrite("refine_shift", &I2AParams::refine_shift,
+                     "reference shift of the accurate flow field's residual solve (px)")
+      .def_static("paper", &I2AParams::paper)
+      .def_static("accurate", &I2AParams::accurate)
+      .def("validate", &I2AParams::validate)
+      .def("min_image_size", &I2AParams::min_image_size)
+      .def("__repr__", [](const I2AParams& p) {
+        std::ostringstream s;
+        s << "I2AParams(prefilter=" << p.prefilter << ", patch=" << p.patch << ", shift=" << p.shift
+          << ", grid=" << p.grid << ", iterate=" << (p.iterate ? "True" : "False") << ")";
+        return s.str();
+      });
+
+  py::class_<PreparedImage>(m, "PreparedImage",
+                            "An image prefiltered once by an I2A (reusable as reference).")
+      .def_property_readonly("shape",
+                             [](const PreparedImage& p) {
+                               return py::make_tuple(p.source_rows, p.source_cols);
+                             })
+      .def_readonly("prefilter", &PreparedImage::prefilter)
+      .def_property_readonly("n_levels", [](const PreparedImage& p) { return p.levels.size(); })
+      .def(
+          "level",
+          [](const PreparedImage& p, int k) {
+            if (k < 0 || k >= static_cast<int>(p.levels.size()))
+              throw py::value_error("level must be in [0, " + std::to_string(p.levels.size()) +
+                                    "), got " + std::to_string(k));
+            const ImageF& im = p.levels[k];
+            py::array_t<float> out({im.rows, im.cols});
+            std::copy(im.data.begin(), im.data.end(), out.mutable_data());
+            return out;
+          },
+          py::arg("k") = 0, "copy of pyramid level k (0 = the boxcar-filtered image)");
+
+  py::class_<Translation>(m, "Translation")
+      .def_readonly("dx", &Translation::dx)
+      .def_readonly("dy", &Translation::dy)
+      .def_readonly("valid", &Translation::valid)
+      .def_readonly("iterations", &Translation::iterations)
+      .def("__repr__", [](const Translation& t) {
+        std::ostringstream s;
+        s << "Translation(dx=" << t.dx << ", dy=" << t.dy << ", valid=" << (t.valid ? "True" : "False")
+          << ")";
+        return s.str();
+      });
+
+  py::class_<FlowField>(m, "FlowField",
+                        "Flow on a grid of patch centres: u (+columns), v (+rows) in px.")
+      .def_property_readonly("x", [](const FlowField& f) { return grid_array(f.x, f.grid_rows, f.grid_cols); })
+      .def_property_readonly("y", [](const FlowField& f) { return grid_array(f.y, f.grid_rows, f.grid_cols); })
+      .def_property_readonly("u", [](const FlowField& f) { return grid_array(f.u, f.grid_rows, f.grid_cols); })
+      .def_property_readonly("v", [](const FlowField& f) { return grid_array(f.v, f.grid_rows, f.grid_cols); })
+      .def_property_readonly("valid",
+                             [](const FlowField& f) {
+                               py::array_t<bool> out({f.grid_rows, f.grid_cols});
+                               std::copy(f.valid.begin(), f.valid.end(), out.mutable_data());
+                               return out;
+                             })
+      .def_readonly("centre_x", &FlowField::centre_x)
+      .def_readonly("centre_y", &FlowField::centre_y)
+      .def("count_valid", &FlowField::count_valid);
+
+  py::class_<I2A>(m, "I2ACore")
+      .def(py::init<const I2AParams&>(), py::arg("params") = I2AParams::paper())
+      .def_property_readonly("params", &I2A::params)
+      .def(
+          "prepare", [](const I2A& i2a, const py::array& image) { return prepare_array(i2a, image); },
+          py::arg("image"))
+      .def("translation", &I2A::translation, py::arg("ref"), py::arg("cur"),
+           py::arg("guess") = Eigen::Vector2d::Zero(), py::call_guard<py::gil_scoped_release>())
+      .def("flow_field", &I2A::flow_field, py::arg("ref"), py::arg("cur"),
+           py::call_guard<py::gil_scoped_release>());
+
+  m.def("loom", &loom, py::arg("field"), "L = Zdot/Z per frame interval (SPEC eq 9)");
+  m.def("scale_change", &scale_change, py::arg("field"),
+        "image scale change s = (u_R - u_L) / (2 d) of a snapshot-to-current field");
+  m.def("height_ratio", &height_ratio, py::arg("scale_change"),
+        "h / h_snap = 1 / (1 + s) for a level pinhole camera");
+}
+
 }  // namespace snaphover::bindings

@@ -14,6 +14,9 @@ from .control import AttitudeCommand, CascadedController, ControllerConfig, Cont
 from .results import SimResult  # closed loop (issue 7)
 from .wind import Dryden, Rng, Vibration  # disturbances (issue 5)
 from .render import Camera, Ground, Renderer  # renderer (issue 3)
+from .vision import (I2A, FlowField, PreparedImage, Shift, Snapshot, flow_px_to_rad_s,  # vision (issue 4)
+                     height_ratio, image_to_body, loom, px_to_m, px_to_rad, rad_to_m,
+                     scale_change)
 
 from .model import (  # flight dynamics (issue 2)
     CONTINUOUS_STATE_NAMES, INPUT_NAMES, STATE_NAMES, Controls, Helicopter, HelicopterParams, HelicopterState,
@@ -27,3 +30,6 @@ __all__ += ["SimResult"]  # closed loop (issue 7)
 __all__ += ["control", "AttitudeCommand", "CascadedController", "ControllerConfig", "ControllerTrim", "Pid", "PidGains"]
 __all__ += ["Dryden", "Rng", "Vibration"]  # disturbances (issue 5)
 __all__ += ["Camera", "Ground", "Renderer"]  # renderer (issue 3)
+__all__ += ["I2A", "FlowField", "PreparedImage", "Shift", "Snapshot", "flow_px_to_rad_s",  # vision (issue 4)
+            "height_ratio", "image_to_body", "loom", "px_to_m", "px_to_rad", "rad_to_m",
+            "scale_change"]

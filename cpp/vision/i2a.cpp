@@ -1,0 +1,624 @@
+#include "vision/i2a.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+
+#include "common/check.hpp"
+
+namespace snaphover {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// ---------------------------------------------------------------------------------------------
+// Prefilter and pyramid
+
+// N x N boxcar, 'valid' part only, by separable running sums: O(1) per pixel. Acc is int32 for
+// uint8 input (exact, so the result does not depend on summation order) and double for float.
+template <typename In, typename Acc>
+ImageF boxcar(const In* pixels, int rows, int cols, int n) {
+  ImageF out;
+  out.rows = rows - n + 1;
+  out.cols = cols - n + 1;
+  out.data.resize(static_cast<std::size_t>(out.rows) * out.cols);
+  const int oc = out.cols;
+  std::vector<Acc> horizontal(static_cast<std::size_t>(rows) * oc);
+  for (int r = 0; r < rows; ++r) {
+    const In* p = pixels + static_cast<std::size_t>(r) * cols;
+    Acc* h = horizontal.data() + static_cast<std::size_t>(r) * oc;
+    Acc s = 0;
+    for (int c = 0; c < n; ++c) s += static_cast<Acc>(p[c]);
+    h[0] = s;
+    for (int c = 1; c < oc; ++c) {
+      s += static_cast<Acc>(p[c + n - 1]) - static_cast<Acc>(p[c - 1]);
+      h[c] = s;
+    }
+  }
+  std::vector<Acc> column(oc, Acc(0));
+  for (int r = 0; r < n; ++r) {
+    const Acc* h = horizontal.data() + static_cast<std::size_t>(r) * oc;
+    for (int c = 0; c < oc; ++c) column[c] += h[c];
+  }
+  const double scale = 1.0 / (static_cast<double>(n) * n);
+  for (int r = 0; r < out.rows; ++r) {
+    if (r > 0) {
+      const Acc* add = horizontal.data() + static_cast<std::size_t>(r + n - 1) * oc;
+      const Acc* sub = horizontal.data() + static_cast<std::size_t>(r - 1) * oc;
+      for (int c = 0; c < oc; ++c) column[c] += add[c] - sub[c];
+    }
+    float* o = out.row(r);
+    for (int c = 0; c < oc; ++c) o[c] = static_cast<float>(static_cast<double>(column[c]) * scale);
+  }
+  return out;
+}
+
+ImageF half(const ImageF& in) {
+  ImageF out;
+  out.rows = in.rows / 2;
+  out.cols = in.cols / 2;
+  out.data.resize(static_cast<std::size_t>(out.rows) * out.cols);
+  for (int r = 0; r < out.rows; ++r) {
+    const float* a = in.row(2 * r);
+    const float* b = in.row(2 * r + 1);
+    float* o = out.row(r);
+    for (int c = 0; c < out.cols; ++c)
+      o[c] = 0.25f * ((a[2 * c] + a[2 * c + 1]) + (b[2 * c] + b[2 * c + 1]));
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Per-pixel I2A on a grid (SPEC section 6)
+
+struct GridSolve {
+  int g = 0;
+  std::vector<double> x, y, u, v;  // filtered-image coordinates of the patch centres
+  std::vector<std::uint8_t> valid;
+};
+
+// 2x2 solve of the I2A normal equations; returns false where the gradient matrix is too weak or
+// too one-dimensional. grad_scale converts the g images to gradients (g ~ grad_scale * df/dx).
+bool solve2(double A, double B, double E, double C, double F, double npix, double grad_scale,
+            const I2AParams& p, double shift, double* xh, double* yh) {
+  const double det = A * E - B * B;
+  const double mean = 0.5 * (A + E);
+  const double radius = std::sqrt(0.25 * (A - E) * (A - E) + B * B);
+  const double lmin = mean - radius;
+  const double lmax = mean + radius;
+  const double floor = npix * grad_scale * grad_scale * p.min_gradient * p.min_gradient;
+  if (!(det > 0.0) || !(lmin >= floor) || !(lmin > 0.0) || !(lmin >= p.min_eigen_ratio * lmax))
+    return false;
+  *xh = 2.0 * shift * (C * E - F * B) / det;
+  *yh = 2.0 * shift * (A * F - B * C) / det;
+  return true;
+}
+
+// f0 = reference, f = current (same size). mask (optional, 1 = usable pixel of f) excludes
+// patches that touch unusable pixels. Integral images in double: O(1) per pixel.
+GridSolve per_pixel_grid(const ImageF& f0, const ImageF& f, const std::vector<std::uint8_t>* mask,
+                         int D, int P, int G, const I2AParams& p) {
+  const int W = f0.cols, H = f0.rows;
+  const int wd = W - 2 * D, hd = H - 2 * D;  // domain where the shifted references exist
+  const int stride = wd + 1;
+  const int nimg = mask ? 6 : 5;
+  std::vector<double> integral(static_cast<std::size_t>(nimg) * (hd + 1) * stride, 0.0);
+  auto at = [&](int k, int r, int c) -> double& {
+    return integral[(static_cast<std::size_t>(k) * (hd + 1) + r) * stride + c];
+  };
+  std::vector<double> run(nimg);
+  for (int i = 0; i < hd; ++i) {
+    const int y = i + D;
+    const float* r0 = f0.row(y);
+    const float* ru = f0.row(y - D);
+    const float* rd = f0.row(y + D);
+    const float* r = f.row(y);
+    const std::uint8_t* m = mask ? mask->data() + static_cast<std::size_t>(y) * W : nullptr;
+    std::fill(run.begin(), run.end(), 0.0);
+    for (int j = 0; j < wd; ++j) {
+      const int x = j + D;
+      const double g1 = static_cast<double>(r0[x - D]) - r0[x + D];
+      const double g2 = static_cast<double>(ru[x]) - rd[x];
+      double e = static_cast<double>(r[x]) - r0[x];
+      if (m && !m[x]) e = 0.0;
+      run[0] += g1 * g1;
+      run[1] += g1 * g2;
+      run[2] += g2 * g2;
+      run[3] += e * g1;
+      run[4] += e * g2;
+      if (m) run[5] += m[x] ? 1.0 : 0.0;
+      for (int k = 0; k < nimg; ++k) at(k, i + 1, j + 1) = at(k, i, j + 1) + run[k];
+    }
+  }
+  GridSolve out;
+  out.g = G;
+  out.x.resize(G * G);
+  out.y.resize(G * G);
+  out.u.assign(G * G, kNaN);
+  out.v.assign(G * G, kNaN);
+  out.valid.assign(G * G, 0);
+  auto start = [&](int k, int span) {
+    return G == 1 ? span / 2 : static_cast<int>(std::lround(static_cast<double>(k) * span / (G - 1)));
+  };
+  const double npix = static_cast<double>(P) * P;
+  for (int gr = 0; gr < G; ++gr) {
+    const int a = start(gr, hd - P);
+    for (int gc = 0; gc < G; ++gc) {
+      const int b = start(gc, wd - P);
+      const int k = gr * G + gc;
+      out.x[k] = D + b + 0.5 * (P - 1);
+      out.y[k] = D + a + 0.5 * (P - 1);
+      double s[6];
+      for (int q = 0; q < nimg; ++q)
+        s[q] = at(q, a + P, b + P) - at(q, a, b + P) - at(q, a + P, b) + at(q, a, b);
+      if (mask && s[5] < npix - 0.5) continue;
+      double xh, yh;
+      if (solve2(s[0], s[1], s[2], s[3], s[4], npix, 2.0 * D, p, D, &xh, &yh)) {
+        out.u[k] = xh;
+        out.v[k] = yh;
+        out.valid[k] = 1;
+      }
+    }
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Iterative registration (accurate mode)
+
+// Sums over one row, kept in 8 independent lanes so the compiler can vectorise without
+// reassociating anything: the result is the same on every run and machine.
+constexpr int kLanes = 8;
+
+struct StepResult {
+  double dx = kNaN, dy = kNaN;
+  bool valid = false;
+};
+
+// One Gauss-Newton step of a global translation t at one level: warp cur by t (bilinear, the
+// weights are constant for a translation), residual e = cur(x + t) - ref(x), gradients of ref
+// by +-1 px central differences, sums over the whole overlap.
+StepResult translation_step(const ImageF& ref, const ImageF& cur, double tx, double ty,
+                            const I2AParams& p) {
+  StepResult out;
+  const int W = ref.cols, H = ref.rows;
+  const double fx = std::floor(tx), fy = std::floor(ty);
+  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+  const float ax = static_cast<float>(tx - fx), ay = static_cast<float>(ty - fy);
+  const float w00 = (1 - ax) * (1 - ay), w01 = ax * (1 - ay), w10 = (1 - ax) * ay, w11 = ax * ay;
+  const int x0 = std::max(1, -ix), x1 = std::min(W - 2, W - 2 - ix);  // inclusive
+  const int y0 = std::max(1, -iy), y1 = std::min(H - 2, H - 2 - iy);
+  const int nx = x1 - x0 + 1, ny = y1 - y0 + 1;
+  if (nx < 8 || ny < 8) return out;
+  double S[5] = {0, 0, 0, 0, 0};
+  for (int y = y0; y <= y1; ++y) {
+    const float* r = ref.row(y) + x0;
+    const float* ru = ref.row(y - 1) + x0;
+    const float* rd = ref.row(y + 1) + x0;
+    const float* c0 = cur.row(y + iy) + x0 + ix;
+    const float* c1 = cur.row(y + iy + 1) + x0 + ix;
+    float acc[5][kLanes] = {};
+    int j = 0;
+    for (; j + kLanes <= nx; j += kLanes) {
+      for (int l = 0; l < kLanes; ++l) {
+        const int q = j + l;
+        const float w = w00 * c0[q] + w01 * c0[q + 1] + w10 * c1[q] + w11 * c1[q + 1];
+        const float e = w - r[q];
+        const float g1 = r[q - 1] - r[q + 1];
+        const float g2 = ru[q] - rd[q];
+        acc[0][l] += g1 * g1;
+        acc[1][l] += g1 * g2;
+        acc[2][l] += g2 * g2;
+        acc[3][l] += e * g1;
+        acc[4][l] += e * g2;
+      }
+    }
+    for (; j < nx; ++j) {
+      const float w = w00 * c0[j] + w01 * c0[j + 1] + w10 * c1[j] + w11 * c1[j + 1];
+      const float e = w - r[j];
+      const float g1 = r[j - 1] - r[j + 1];
+      const float g2 = ru[j] - rd[j];
+      acc[0][0] += g1 * g1;
+      acc[1][0] += g1 * g2;
+      acc[2][0] += g2 * g2;
+      acc[3][0] += e * g1;
+      acc[4][0] += e * g2;
+    }
+    for (int k = 0; k < 5; ++k) {
+      double row = 0.0;
+      for (int l = 0; l < kLanes; ++l) row += acc[k][l];
+      S[k] += row;
+    }
+  }
+  double xh, yh;
+  if (solve2(S[0], S[1], S[2], S[3], S[4], static_cast<double>(nx) * ny, 2.0, p, 1.0, &xh, &yh)) {
+    out.dx = xh;
+    out.dy = yh;
+    out.valid = true;
+  }
+  return out;
+}
+
+// Integer translation minimising the mean squared difference over the overlap (at least half
+// the image in each direction), searched within +-radius of (cx, cy).
+bool coarse_search(const ImageF& ref, const ImageF& cur, int cx, int cy, int radius, int* bx,
+                   int* by) {
+  const int W = ref.cols, H = ref.rows;
+  double best = std::numeric_limits<double>::infinity();
+  bool found = false;
+  for (int ty = cy - radius; ty <= cy + radius; ++ty) {
+    const int y0 = std::max(0, -ty), y1 = std::min(H, H - ty);
+    if (2 * (y1 - y0) < H) continue;
+    for (int tx = cx - radius; tx <= cx + radius; ++tx) {
+      const int x0 = std::max(0, -tx), x1 = std::min(W, W - tx);
+      if (2 * (x1 - x0) < W) continue;
+      double ssd = 0.0;
+      for (int y = y0; y < y1; ++y) {
+        const float* r = ref.row(y);
+        const float* c = cur.row(y + ty) + tx;
+        float row = 0.0f;
+        for (int x = x0; x < x1; ++x) {
+          const float d = c[x] - r[x];
+          row += d * d;
+        }
+        ssd += row;
+      }
+      ssd /= static_cast<double>(y1 - y0) * (x1 - x0);
+      if (ssd < best) {
+        best = ssd;
+        *bx = tx;
+        *by = ty;
+        found = true;
+      }
+    }
+  }
+  return found;
+}
+
+// Global similarity warp x -> x + t + a (x - c) + b R90 (x - c) (level coordinates), fitted by
+// Gauss-Newton on the whole overlap. p = (tx, ty, a, b).
+bool similarity_step(const ImageF& ref, const ImageF& cur, double cx, double cy, const double* p,
+                     double* delta, const I2AParams& prm) {
+  const int W = ref.cols, H = ref.rows;
+  const double norm = 0.5 * std::max(W, H);  // keeps the 4x4 system well scaled
+  Eigen::Matrix4d Hm = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d g = Eigen::Vector4d::Zero();
+  double n = 0.0;
+  for (int y = 1; y < H - 1; ++y) {
+    const float* r = ref.row(y);
+    const float* ru = ref.row(y - 1);
+    const float* rd = ref.row(y + 1);
+    const double Y = y - cy;
+    Eigen::Matrix4d Hr = Eigen::Matrix4d::Zero();
+    Eigen::Vector4d gr = Eigen::Vector4d::Zero();
+    for (int x = 1; x < W - 1; ++x) {
+      const double X = x - cx;
+      const double xs = x + p[0] + p[2] * X - p[3] * Y;
+      const double ys = y + p[1] + p[2] * Y + p[3] * X;
+      if (!(xs >= 0.0 && ys >= 0.0 && xs < W - 1 && ys < H - 1)) continue;
+      const int xi = static_cast<int>(xs), yi = static_cast<int>(ys);
+      const double ax = xs - xi, ay = ys - yi;
+      const float* c0 = cur.row(yi) + xi;
+      const float* c1 = cur.row(yi + 1) + xi;
+      const double w = (1 - ay) * ((1 - ax) * c0[0] + ax * c0[1]) + ay * ((1 - ax) * c1[0] + ax * c1[1]);
+      const double e = w - r[x];
+      const double gx = 0.5 * (static_cast<double>(r[x + 1]) - r[x - 1]);
+      const double gy = 0.5 * (static_cast<double>(rd[x]) - ru[x]);
+      Eigen::Vector4d sd(gx, gy, (gx * X + gy * Y) / norm, (-gx * Y + gy * X) / norm);
+      Hr.noalias() += sd * sd.transpose();
+      gr.noalias() += sd * e;
+      n += 1.0;
+    }
+    Hm += Hr;
+    g += gr;
+  }
+  if (n < 64.0) return false;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(Hm, Eigen::EigenvaluesOnly);
+  const double lmin = eig.eigenvalues()(0), lmax = eig.eigenvalues()(3);
+  if (!(lmin >= n * prm.min_gradient * prm.min_gradient) || !(lmin >= 1e-2 * prm.min_eigen_ratio * lmax))
+    return false;
+  const Eigen::Vector4d d = -Hm.ldlt().solve(g);
+  delta[0] = d(0);
+  delta[1] = d(1);
+  delta[2] = d(2) / norm;
+  delta[3] = d(3) / norm;
+  return std::isfinite(d.sum());
+}
+
+// Level-k coordinate of a level-0 coordinate.
+double to_level(double x0, int k) {
+  const double s = std::ldexp(1.0, k);
+  return (x0 - 0.5 * (s - 1.0)) / s;
+}
+
+}  // namespace
+
+// -------------------------------------------------------------------------------------------
+// Parameters
+
+I2AParams I2AParams::paper() { return I2AParams{}; }
+
+I2AParams I2AParams::accurate() {
+  I2AParams p;
+  p.iterate = true;
+  return p;
+}
+
+void I2AParams::validate() const {
+  if (prefilter < 1) fail("prefilter must be >= 1 px, got ", prefilter);
+  if (patch < 1) fail("patch must be >= 1 px, got ", patch);
+  if (shift < 1) fail("shift must be >= 1 px, got ", shift);
+  if (grid < 1) fail("grid must be >= 1, got ", grid);
+  require_non_negative(min_gradient, "min_gradient");
+  if (!(min_eigen_ratio >= 0.0 && min_eigen_ratio < 1.0))
+    fail("min_eigen_ratio must be in [0, 1), got ", min_eigen_ratio);
+  if (levels < 0 || levels > 10) fail("levels must be in [0, 10], got ", levels);
+  if (search_radius < 0) fail("search_radius must be >= 0, got ", search_radius);
+  if (finest_level < 0 || finest_level > levels)
+    fail("finest_level must be in [0, levels=", levels, "], got ", finest_level);
+  if (max_iterations < 1) fail("max_iterations must be >= 1, got ", max_iterations);
+  require_positive(tolerance, "tolerance");
+  if (refine_shift < 1) fail("refine_shift must be >= 1 px, got ", refine_shift);
+}
+
+int I2AParams::min_image_size() const {
+  const int d = iterate ? refine_shift : shift;
+  return prefilter - 1 + 2 * d + patch;
+}
+
+int FlowField::count_valid() const {
+  int n = 0;
+  for (auto v : valid) n += v ? 1 : 0;
+  return n;
+}
+
+// -------------------------------------------------------------------------------------------
+// I2A
+
+I2A::I2A(const I2AParams& params) : params_(params) { params_.validate(); }
+
+namespace {
+void check_image(int rows, int cols, const I2AParams& p) {
+  if (rows <= 0 || cols <= 0) fail("image is empty (", rows, " x ", cols, ")");
+  const int need = p.min_image_size();
+  if (rows < need || cols < need)
+    fail("image of ", rows, " x ", cols, " px is too small for prefilter=", p.prefilter,
+         ", patch=", p.patch, ", ", (p.iterate ? "refine_shift=" : "shift="),
+         (p.iterate ? p.refine_shift : p.shift), ": needs at least ", need, " x ", need);
+}
+
+void add_levels(PreparedImage& out, const I2AParams& p) {
+  if (!p.iterate) return;
+  for (int k = 0; k < p.levels; ++k) {
+    const ImageF& last = out.levels.back();
+    if (last.rows / 2 < 16 || last.cols / 2 < 16) break;
+    out.levels.push_back(half(last));
+  }
+}
+}  // namespace
+
+PreparedImage I2A::prepare(const std::uint8_t* pixels, int rows, int cols) const {
+  check_image(rows, cols, params_);
+  if (!pixels) fail("image pointer is null");
+  PreparedImage out;
+  out.source_rows = rows;
+  out.source_cols = cols;
+  out.prefilter = params_.prefilter;
+  out.pyramid = params_.iterate ? params_.levels : 0;
+  out.levels.push_back(boxcar<std::uint8_t, std::int32_t>(pixels, rows, cols, params_.prefilter));
+  add_levels(out, params_);
+  return out;
+}
+
+PreparedImage I2A::prepare(const float* pixels, int rows, int cols) const {
+  check_image(rows, cols, params_);
+  if (!pixels) fail("image pointer is null");
+  const std::size_t n = static_cast<std::size_t>(rows) * cols;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(pixels[i]))
+      fail("image pixel (", i / cols, ", ", i % cols, ") is not finite: ", pixels[i]);
+  PreparedImage out;
+  out.source_rows = rows;
+  out.source_cols = cols;
+  out.prefilter = params_.prefilter;
+  out.pyramid = params_.iterate ? params_.levels : 0;
+  out.levels.push_back(boxcar<float, double>(pixels, rows, cols, params_.prefilter));
+  add_levels(out, params_);
+  return out;
+}
+
+void I2A::check_pair(const PreparedImage& ref, const PreparedImage& cur) const {
+  if (ref.empty()) fail("reference image is not prepared");
+  if (cur.empty()) fail("current image is not prepared");
+  if (ref.source_rows != cur.source_rows || ref.source_cols != cur.source_cols)
+    fail("reference and current images differ in shape: ", ref.source_rows, " x ",
+         ref.source_cols, " vs ", cur.source_rows, " x ", cur.source_cols);
+  const int pyramid = params_.iterate ? params_.levels : 0;
+  if (ref.prefilter != params_.prefilter || cur.prefilter != params_.prefilter ||
+      ref.pyramid != pyramid || cur.pyramid != pyramid)
+    fail("images were prepared with other settings (prefilter ", ref.prefilter, " / ",
+         cur.prefilter, ", pyramid levels ", ref.pyramid, " / ", cur.pyramid,
+         "; this I2A uses prefilter ", params_.prefilter, ", pyramid levels ", pyramid,
+         "): prepare them with this I2A");
+  check_image(ref.source_rows, ref.source_cols, params_);
+}
+
+Translation I2A::translation(const PreparedImage& ref, const PreparedImage& cur,
+                             const Eigen::Vector2d& guess) const {
+  check_pair(ref, cur);
+  require_finite(guess.x(), "guess dx");
+  require_finite(guess.y(), "guess dy");
+  Translation out;
+  out.dx = out.dy = kNaN;
+  const I2AParams& p = params_;
+  if (!p.iterate) {
+    const GridSolve g = per_pixel_grid(ref.levels[0], cur.levels[0], nullptr, p.shift, p.patch,
+                                       p.grid, p);
+    double su = 0.0, sv = 0.0;
+    int n = 0;
+    for (std::size_t k = 0; k < g.valid.size(); ++k)
+      if (g.valid[k]) {
+        su += g.u[k];
+        sv += g.v[k];
+        ++n;
+      }
+    if (n > 0) {
+      out.dx = su / n;
+      out.dy = sv / n;
+      out.valid = true;
+    }
+    return out;
+  }
+  const int coarsest = static_cast<int>(ref.levels.size()) - 1;
+  const int finest = std::min(p.finest_level, coarsest);
+  double tx = std::ldexp(guess.x(), -coarsest), ty = std::ldexp(guess.y(), -coarsest);
+  int bx = 0, by = 0;
+  if (!coarse_search(ref.levels[coarsest], cur.levels[coarsest], static_cast<int>(std::lround(tx)),
+                     static_cast<int>(std::lround(ty)), p.search_radius, &bx, &by))
+    return out;
+  tx = bx;
+  ty = by;
+  for (int level = coarsest; level >= finest; --level) {
+    if (level != coarsest) {
+      tx *= 2.0;
+      ty *= 2.0;
+    }
+    const ImageF& r = ref.levels[level];
+    const ImageF& c = cur.levels[level];
+    for (int it = 0; it < p.max_iterations; ++it) {
+      const StepResult s = translation_step(r, c, tx, ty, p);
+      ++out.iterations;
+      if (!s.valid) return out;
+      tx += s.dx;
+      ty += s.dy;
+      if (!(std::abs(tx) < r.cols && std::abs(ty) < r.rows)) return out;  // diverged
+      if (std::hypot(s.dx, s.dy) < p.tolerance) break;
+    }
+  }
+  out.dx = std::ldexp(tx, finest);
+  out.dy = std::ldexp(ty, finest);
+  out.valid = true;
+  return out;
+}
+
+FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur) const {
+  check_pair(ref, cur);
+  const I2AParams& p = params_;
+  const double offset = ref.offset();
+  FlowField field;
+  field.centre_x = 0.5 * ref.source_cols;
+  field.centre_y = 0.5 * ref.source_rows;
+  auto fill = [&](const GridSolve& g, const double* model, double cx0, double cy0) {
+    field.grid_rows = field.grid_cols = g.g;
+    const std::size_t n = g.valid.size();
+    field.x.resize(n);
+    field.y.resize(n);
+    field.u.resize(n);
+    field.v.resize(n);
+    field.valid = g.valid;
+    for (std::size_t k = 0; k < n; ++k) {
+      field.x[k] = g.x[k] + offset;
+      field.y[k] = g.y[k] + offset;
+      double mu = 0.0, mv = 0.0;
+      if (model) {
+        const double X = g.x[k] - cx0, Y = g.y[k] - cy0;
+        mu = model[0] + model[2] * X - model[3] * Y;
+        mv = model[1] + model[2] * Y + model[3] * X;
+      }
+      field.u[k] = g.valid[k] ? g.u[k] + mu : kNaN;
+      field.v[k] = g.valid[k] ? g.v[k] + mv : kNaN;
+    }
+  };
+  if (!p.iterate) {
+    fill(per_pixel_grid(ref.levels[0], cur.levels[0], nullptr, p.shift, p.patch, p.grid, p),
+         nullptr, 0.0, 0.0);
+    return field;
+  }
+  // Accurate: global similarity, coarse to fine from the translation, then the residual.
+  const double cx0 = field.centre_x - offset, cy0 = field.centre_y - offset;
+  const Translation t = translation(ref, cur);
+  const ImageF& r0 = ref.levels[0];
+  const ImageF& c0 = cur.levels[0];
+  double model[4] = {t.dx, t.dy, 0.0, 0.0};
+  bool ok = t.valid;
+  const int start = std::min(2, static_cast<int>(ref.levels.size()) - 1);
+  if (ok) {
+    model[0] = std::ldexp(t.dx, -start);
+    model[1] = std::ldexp(t.dy, -start);
+  }
+  for (int level = start; ok && level >= 0; --level) {
+    if (level != start) {
+      model[0] *= 2.0;
+      model[1] *= 2.0;
+    }
+    const double cx = to_level(cx0, level), cy = to_level(cy0, level);
+    const double norm = 0.5 * std::max(ref.levels[level].cols, ref.levels[level].rows);
+    for (int it = 0; it < p.max_iterations; ++it) {
+      double d[4];
+      if (!similarity_step(ref.levels[level], cur.levels[level], cx, cy, model, d, p)) {
+        ok = false;
+        break;
+      }
+      for (int k = 0; k < 4; ++k) model[k] += d[k];
+      if (std::hypot(d[0], d[1]) + norm * std::hypot(d[2], d[3]) < p.tolerance) break;
+    }
+  }
+  // Warp the current image by the model; the residual is solved with the small shift.
+  ImageF warped;
+  warped.rows = r0.rows;
+  warped.cols = r0.cols;
+  warped.data.assign(r0.data.size(), 0.0f);
+  std::vector<std::uint8_t> mask(r0.data.size(), 0);
+  if (ok) {
+    for (int y = 0; y < r0.rows; ++y)
+      for (int x = 0; x < r0.cols; ++x) {
+        const double X = x - cx0, Y = y - cy0;
+        const double xs = x + model[0] + model[2] * X - model[3] * Y;
+        const double ys = y + model[1] + model[2] * Y + model[3] * X;
+        if (!(xs >= 0.0 && ys >= 0.0 && xs < c0.cols - 1 && ys < c0.rows - 1)) continue;
+        const int xi = static_cast<int>(xs), yi = static_cast<int>(ys);
+        const double ax = xs - xi, ay = ys - yi;
+        const float* a = c0.row(yi) + xi;
+        const float* b = c0.row(yi + 1) + xi;
+        const std::size_t k = static_cast<std::size_t>(y) * r0.cols + x;
+        warped.data[k] = static_cast<float>((1 - ay) * ((1 - ax) * a[0] + ax * a[1]) +
+                                            ay * ((1 - ax) * b[0] + ax * b[1]));
+        mask[k] = 1;
+      }
+  }
+  GridSolve g = per_pixel_grid(r0, warped, &mask, p.refine_shift, p.patch, p.grid, p);
+  if (!ok) std::fill(g.valid.begin(), g.valid.end(), 0);
+  fill(g, model, cx0, cy0);
+  return field;
+}
+
+// -------------------------------------------------------------------------------------------
+// Loom and scale change (SPEC eq 9, 10)
+
+double scale_change(const FlowField& field) {
+  double ur = 0, ul = 0, xr = 0, xl = 0;
+  int nr = 0, nl = 0;
+  for (std::size_t k = 0; k < field.valid.size(); ++k) {
+    if (!field.valid[k]) continue;
+    if (field.x[k] > field.centre_x) {
+      ur += field.u[k];
+      xr += field.x[k];
+      ++nr;
+    } else if (field.x[k] < field.centre_x) {
+      ul += field.u[k];
+      xl += field.x[k];
+      ++nl;
+    }
+  }
+  if (nr == 0 || nl == 0) return kNaN;
+  const double two_d = xr / nr - xl / nl;
+  return (ur / nr - ul / nl) / two_d;
+}
+
+double loom(const FlowField& field) { return -scale_change(field); }
+
+double height_ratio(double s) { return 1.0 / (1.0 + s); }
+
+}  // namespace snaphover

@@ -1,0 +1,134 @@
+// Srinivasan's Image Interpolation Algorithm (I2A) for optic flow, snapshot displacement and
+// loom (SPEC section 6), in two modes:
+//  - paper: boxcar prefilter, per-pixel 2x2 solve with reference shift D over a P x P box
+//    window (integral images, O(1) per pixel), G x G grid, mean translation. Single step,
+//    so biased: on a sinusoid of wavenumber k it returns D sin(k s) / sin(k D) for a shift s.
+//  - accurate: the same prefiltered images, registered coarse to fine on a 2x2-block pyramid
+//    (an exhaustive integer search at the coarsest level, then Gauss-Newton iterations that
+//    warp the current image bilinearly by the estimate and re-solve the residual with a
+//    +-1 px reference shift over the whole overlap). The fixed point is where the warped
+//    image matches the reference, so the finite-difference bias of the single step is gone.
+//
+// Conventions: images are row-major, origin top-left; a displacement (dx, dy) is the motion of
+// image content from the reference to the current image, +dx = columns right, +dy = rows down,
+// in pixels of the source image. Pixel (r, c) is centred at image coordinates (c + 0.5, r + 0.5).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace snaphover {
+
+struct I2AParams {
+  int prefilter = 32;  // N: width of the N x N boxcar prefilter (px); 1 = none
+  int patch = 128;     // P: width of the P x P box window of the per-pixel solve (px)
+  int shift = 32;      // D: reference shift of the per-pixel solve (px)
+  int grid = 16;       // G: the flow field is sampled on a G x G grid of patch centres
+  // Validity of a 2x2 solve: the smaller eigenvalue of the gradient matrix, expressed as an rms
+  // gradient of the prefiltered image (intensity units per px), must reach min_gradient, and
+  // the eigenvalue ratio (smaller / larger) must reach min_eigen_ratio (aperture problem).
+  double min_gradient = 1e-4;
+  double min_eigen_ratio = 1e-3;
+
+  // Accurate mode (iterate = true). translation() registers coarse to fine; flow_field() fits a
+  // global similarity (translation, scale, rotation) the same way and adds the per-pixel
+  // residual solved with refine_shift as the reference shift.
+  bool iterate = false;
+  int levels = 4;           // pyramid levels above the prefiltered image (each halves the size)
+  int search_radius = 5;    // exhaustive integer search radius at the coarsest level (its px)
+  int finest_level = 0;     // level the iterations stop at (0 = full resolution)
+  int max_iterations = 8;   // Gauss-Newton iterations per level
+  double tolerance = 2e-3;  // stop a level when the update is below this (px of that level)
+  int refine_shift = 2;     // reference shift of the residual per-pixel solve (px)
+
+  // Exactly the paper's snapshot settings: 32 prefilter, 128 patch, D = 32, 16 x 16 grid,
+  // single step.
+  static I2AParams paper();
+  // Paper prefilter and grid, iterative coarse-to-fine registration.
+  static I2AParams accurate();
+  // Throws std::invalid_argument naming the bad field.
+  void validate() const;
+  // Smallest image (rows = cols) these settings accept.
+  int min_image_size() const;
+};
+
+// A single-channel float image, row-major.
+struct ImageF {
+  int rows = 0;
+  int cols = 0;
+  std::vector<float> data;
+  const float* row(int r) const { return data.data() + static_cast<std::size_t>(r) * cols; }
+  float* row(int r) { return data.data() + static_cast<std::size_t>(r) * cols; }
+};
+
+// An image prefiltered once; reusable as the reference of the next frame's flow and against
+// the snapshot. levels[0] is the boxcar-filtered image: (rows - N + 1) x (cols - N + 1), its
+// pixel (i, j) is the mean of source rows i..i+N-1, columns j..j+N-1, centred at source image
+// coordinates (j + N/2, i + N/2). levels[k] averages 2x2 blocks of levels[k-1].
+struct PreparedImage {
+  int source_rows = 0;
+  int source_cols = 0;
+  int prefilter = 0;
+  int pyramid = 0;  // pyramid levels requested by the I2A that prepared it (0 in paper mode)
+  std::vector<ImageF> levels;
+  bool empty() const { return levels.empty(); }
+  double offset() const { return 0.5 * prefilter; }  // source coordinate of filtered index 0
+};
+
+struct Translation {
+  double dx = 0.0;  // content displacement, +columns (px)
+  double dy = 0.0;  // content displacement, +rows (px)
+  bool valid = false;
+  int iterations = 0;  // Gauss-Newton iterations summed over levels (0 in paper mode)
+};
+
+// Flow sampled on a grid of patch centres; arrays are grid_rows x grid_cols, row-major.
+struct FlowField {
+  int grid_rows = 0;
+  int grid_cols = 0;
+  std::vector<double> x;  // patch centre, source image coordinates (px)
+  std::vector<double> y;
+  std::vector<double> u;  // content displacement, +columns (px); NaN where invalid
+  std::vector<double> v;  // content displacement, +rows (px); NaN where invalid
+  std::vector<std::uint8_t> valid;
+  double centre_x = 0.0;  // image centre, source image coordinates
+  double centre_y = 0.0;
+  int count_valid() const;
+};
+
+class I2A {
+ public:
+  explicit I2A(const I2AParams& params = I2AParams::paper());
+  const I2AParams& params() const { return params_; }
+
+  PreparedImage prepare(const std::uint8_t* pixels, int rows, int cols) const;
+  PreparedImage prepare(const float* pixels, int rows, int cols) const;
+
+  // Mean content displacement from ref to cur. guess: a prior estimate (px), used to centre
+  // the coarse search and as the starting point (accurate mode); ignored in paper mode.
+  // A textureless pair gives NaN with valid = false (not an error).
+  Translation translation(const PreparedImage& ref, const PreparedImage& cur,
+                          const Eigen::Vector2d& guess = Eigen::Vector2d::Zero()) const;
+
+  // Per-pixel solve sampled on the G x G grid (paper mode: single step with D; accurate mode:
+  // global similarity plus the residual solved with refine_shift).
+  FlowField flow_field(const PreparedImage& ref, const PreparedImage& cur) const;
+
+ private:
+  void check_pair(const PreparedImage& ref, const PreparedImage& cur) const;
+  I2AParams params_;
+};
+
+// Loom L = Zdot/Z per frame interval from a frame-to-frame flow field (SPEC eq 9):
+// L = -(mean u of the right half - mean u of the left half) / (2 d), with 2 d the distance
+// between the x centroids of the two halves' valid grid points. NaN if a half has none.
+double loom(const FlowField& field);
+// Image scale change s = (u_R - u_L) / (2 d) of a snapshot-to-current field (= -loom).
+double scale_change(const FlowField& field);
+// Height from the scale change: exactly h / h_snap = 1 / (1 + s) for a level pinhole camera
+// (an image magnified by 1 + s was taken from h_snap / (1 + s)); first order 1 - s.
+double height_ratio(double scale_change);
+
+}  // namespace snaphover

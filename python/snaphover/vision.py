@@ -1,0 +1,394 @@
+"""Srinivasan's Image Interpolation Algorithm (I2A): optic flow, snapshot displacement, loom.
+
+Sign convention (SPEC section 1 and 6): a displacement ``(dx, dy)`` is the motion of image
+content from the reference image to the current image, ``+dx`` = columns to the right,
+``+dy`` = rows down, in pixels. Images are 2-D ``uint8`` or floating-point arrays (row-major,
+origin top-left).
+
+Two modes share one engine (``cpp/vision/``):
+
+* :meth:`I2A.paper` - the paper's snapshot settings (32 x 32 boxcar prefilter, 128 x 128
+  patch, reference shift D = 32 px, 16 x 16 grid of vectors averaged), a single step. It is
+  biased: on a sinusoid of wavenumber k a shift s reads ``D sin(k s) / sin(k D)``.
+* :meth:`I2A.accurate` - the same prefilter, registered coarse to fine (integer search on a
+  2x2-block pyramid, then Gauss-Newton iterations that warp the current image by the estimate
+  and re-solve the residual with a +-1 px reference shift over the whole overlap).
+
+Example::
+
+    import snaphover as sh
+    i2a = sh.I2A.accurate()
+    dx, dy = i2a.translation(reference, current)
+    snap = sh.Snapshot(i2a)
+    snap.capture(frame0)
+    dx, dy = snap.displacement(frame)
+"""
+from __future__ import annotations
+
+import math
+from typing import Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _core
+
+PreparedImage = _core.PreparedImage
+FlowField = _core.FlowField
+I2AParams = _core.I2AParams
+
+ImageLike = Union[np.ndarray, "_core.PreparedImage"]
+
+__all__ = [
+    "I2A",
+    "I2AParams",
+    "Shift",
+    "Snapshot",
+    "FlowField",
+    "PreparedImage",
+    "loom",
+    "scale_change",
+    "height_ratio",
+    "px_to_rad",
+    "rad_to_m",
+    "px_to_m",
+    "flow_px_to_rad_s",
+    "image_to_body",
+    "procedural_texture",
+    "warp_bilinear",
+]
+
+
+class Shift(tuple):
+    """``(dx, dy)`` in pixels that also carries ``valid`` and ``iterations``.
+
+    Unpacks like a plain pair: ``dx, dy = i2a.translation(a, b)``. An invalid estimate
+    (a textureless image, no overlap) is ``(nan, nan)`` with ``valid = False``.
+    """
+
+    valid: bool
+    iterations: int
+
+    def __new__(cls, dx: float, dy: float, valid: bool = True, iterations: int = 0) -> "Shift":
+        obj = super().__new__(cls, (float(dx), float(dy)))
+        obj.valid = bool(valid)
+        obj.iterations = int(iterations)
+        return obj
+
+    @property
+    def dx(self) -> float:
+        return self[0]
+
+    @property
+    def dy(self) -> float:
+        return self[1]
+
+    def __repr__(self) -> str:
+        return f"Shift(dx={self[0]:.4f}, dy={self[1]:.4f}, valid={self.valid})"
+
+
+def _check_image(image: np.ndarray, name: str) -> np.ndarray:
+    array = np.asarray(image)
+    if array.ndim != 2:
+        raise ValueError(f"{name} must be a 2-D array (rows, cols), got shape {array.shape}")
+    if array.dtype != np.uint8 and array.dtype.kind != "f":
+        raise ValueError(f"{name} dtype must be uint8 or floating point, got {array.dtype}")
+    if array.size == 0:
+        raise ValueError(f"{name} is empty (shape {array.shape})")
+    return array
+
+
+class I2A:
+    """Image Interpolation Algorithm with its settings.
+
+    Parameters
+    ----------
+    prefilter : boxcar prefilter width N (px); the paper uses 32.
+    patch : box window width P of the per-pixel solve (px); paper 128.
+    shift : reference shift D of the per-pixel solve (px); paper 32.
+    grid : the flow field is sampled on a grid x grid of patch centres; paper 16.
+    iterate : accurate mode (coarse-to-fine iterative registration) instead of a single step.
+    levels, search_radius, finest_level, max_iterations, tolerance, refine_shift :
+        accurate-mode settings (see :class:`I2AParams`).
+    min_gradient, min_eigen_ratio : validity thresholds of each 2x2 solve.
+    """
+
+    def __init__(
+        self,
+        prefilter: int = 32,
+        patch: int = 128,
+        shift: int = 32,
+        grid: int = 16,
+        *,
+        iterate: bool = False,
+        levels: int = 4,
+        search_radius: int = 5,
+        finest_level: int = 0,
+        max_iterations: int = 8,
+        tolerance: float = 2e-3,
+        refine_shift: int = 2,
+        min_gradient: float = 1e-4,
+        min_eigen_ratio: float = 1e-3,
+    ) -> None:
+        p = _core.I2AParams()
+        for name, value in [
+            ("prefilter", prefilter),
+            ("patch", patch),
+            ("shift", shift),
+            ("grid", grid),
+            ("levels", levels),
+            ("search_radius", search_radius),
+            ("finest_level", finest_level),
+            ("max_iterations", max_iterations),
+            ("refine_shift", refine_shift),
+        ]:
+            if isinstance(value, bool) or int(value) != value:
+                raise ValueError(f"{name} must be an integer, got {value!r}")
+            setattr(p, name, int(value))
+        p.iterate = bool(iterate)
+        p.tolerance = float(tolerance)
+        p.min_gradient = float(min_gradient)
+        p.min_eigen_ratio = float(min_eigen_ratio)
+        self._core = _core.I2ACore(p)  # validates: ValueError names the bad setting
+
+    @classmethod
+    def paper(cls, **overrides) -> "I2A":
+        """Exactly the paper's snapshot settings, single step."""
+        return cls(**overrides)
+
+    @classmethod
+    def accurate(cls, **overrides) -> "I2A":
+        """Paper prefilter and grid with coarse-to-fine iterative registration."""
+        overrides.setdefault("iterate", True)
+        return cls(**overrides)
+
+    @property
+    def params(self) -> "_core.I2AParams":
+        return self._core.params
+
+    @property
+    def core(self) -> "_core.I2ACore":
+        """The C++ engine (for the closed loop and benchmarks)."""
+        return self._core
+
+    def __repr__(self) -> str:
+        p = self.params
+        mode = "accurate" if p.iterate else "single step"
+        return (f"I2A(prefilter={p.prefilter}, patch={p.patch}, shift={p.shift}, grid={p.grid}, "
+                f"{mode})")
+
+    def prepare(self, image: ImageLike, name: str = "image") -> PreparedImage:
+        """Prefilter an image once; the result can be reused as reference and current."""
+        if isinstance(image, _core.PreparedImage):
+            return image
+        return self._core.prepare(_check_image(image, name))
+
+    def _pair(self, reference: ImageLike, current: ImageLike):
+        ref = self.prepare(reference, "reference")
+        cur = self.prepare(current, "current")
+        if ref.shape != cur.shape:
+            raise ValueError(
+                f"reference and current images differ in shape: {ref.shape} vs {cur.shape}")
+        return ref, cur
+
+    def translation(self, reference: ImageLike, current: ImageLike,
+                    guess: Optional[Sequence[float]] = None) -> Shift:
+        """Mean content displacement ``(dx, dy)`` in px from ``reference`` to ``current``.
+
+        ``guess`` (accurate mode) centres the coarse search and starts the iterations, e.g. the
+        previous frame's estimate when tracking. Returns a :class:`Shift`.
+        """
+        ref, cur = self._pair(reference, current)
+        g = np.zeros(2) if guess is None else np.asarray(guess, dtype=float).reshape(2)
+        t = self._core.translation(ref, cur, g)
+        return Shift(t.dx, t.dy, t.valid, t.iterations)
+
+    def flow_field(self, reference: ImageLike, current: ImageLike) -> FlowField:
+        """Flow on the grid x grid patch centres: ``field.u``, ``field.v`` (px, NaN where
+        invalid), ``field.valid``, ``field.x``, ``field.y`` (patch centres, image coordinates
+        with pixel (r, c) centred at (c + 0.5, r + 0.5))."""
+        ref, cur = self._pair(reference, current)
+        return self._core.flow_field(ref, cur)
+
+
+class Snapshot:
+    """A stored reference frame; every later frame is compared with it (absolute displacement).
+
+    >>> snap = Snapshot(I2A.accurate())
+    >>> snap.capture(frame0)            # doctest: +SKIP
+    >>> dx, dy = snap.displacement(frame)  # doctest: +SKIP
+    """
+
+    def __init__(self, i2a: Optional[I2A] = None) -> None:
+        self.i2a = i2a if i2a is not None else I2A.accurate()
+        self._reference: Optional[PreparedImage] = None
+        self._last: Optional[Tuple[float, float]] = None
+
+    @property
+    def captured(self) -> bool:
+        return self._reference is not None
+
+    @property
+    def reference(self) -> PreparedImage:
+        self._require()
+        return self._reference
+
+    def _require(self) -> None:
+        if self._reference is None:
+            raise ValueError("no snapshot captured yet: call capture(image) first")
+
+    def capture(self, image: ImageLike) -> None:
+        """Store ``image`` (prefiltered once) as the snapshot."""
+        self._reference = self.i2a.prepare(image)
+        self._last = None
+
+    def displacement(self, image: ImageLike, guess: Optional[Sequence[float]] = None,
+                     warm_start: bool = True) -> Shift:
+        """Content displacement (px) of ``image`` relative to the snapshot. With
+        ``warm_start`` the previous valid result is the guess (tracking a sequence)."""
+        self._require()
+        if guess is None and warm_start and self._last is not None:
+            guess = self._last
+        shift = self.i2a.translation(self._reference, image, guess)
+        self._last = (shift.dx, shift.dy) if shift.valid else None
+        return shift
+
+    def flow_field(self, image: ImageLike) -> FlowField:
+        """Snapshot-to-current flow field."""
+        self._require()
+        return self.i2a.flow_field(self._reference, image)
+
+    def scale_change(self, image: ImageLike) -> float:
+        """Image scale change s of ``image`` relative to the snapshot (SPEC section 6)."""
+        return scale_change(self.flow_field(image))
+
+    def height_ratio(self, image: ImageLike) -> float:
+        """h / h_snap = 1 / (1 + s) (level camera)."""
+        return height_ratio(self.scale_change(image))
+
+
+def loom(field: FlowField) -> float:
+    """Loom L = Zdot / Z per frame interval from a frame-to-frame flow field (SPEC eq 9):
+    ``L = -(mean u right half - mean u left half) / (2 d)``, 2 d = distance between the halves'
+    centroids (px). Divide by the frame interval for 1/s. NaN if a half has no valid vector."""
+    return _core.loom(field)
+
+
+def scale_change(field: FlowField) -> float:
+    """Image scale change ``s = (u_R - u_L) / (2 d)`` of a snapshot-to-current field
+    (an image magnified by 1 + s); equals ``-loom(field)``."""
+    return _core.scale_change(field)
+
+
+def height_ratio(s: float) -> float:
+    """Height relative to the snapshot height from the scale change: ``1 / (1 + s)``
+    (exact for a level pinhole camera over flat ground; first order ``1 - s``)."""
+    return _core.height_ratio(float(s))
+
+
+def _positive(value: float, name: str) -> float:
+    value = float(value)
+    if not math.isfinite(value) or value <= 0.0:
+        raise ValueError(f"{name} must be positive and finite, got {value}")
+    return value
+
+
+def px_to_rad(px, focal_px: float):
+    """Image displacement (px) -> angle (rad) for a camera of focal length ``focal_px``
+    (small-angle, at the image centre)."""
+    return np.asarray(px, dtype=float) / _positive(focal_px, "focal_px")
+
+
+def rad_to_m(rad, height: float):
+    """Angle (rad) -> ground distance (m) at ``height`` (m)."""
+    return np.asarray(rad, dtype=float) * _positive(height, "height")
+
+
+def px_to_m(px, focal_px: float, height: float):
+    """Image displacement (px) -> ground distance (m) at ``height``: px * h / f."""
+    return rad_to_m(px_to_rad(px, focal_px), height)
+
+
+def flow_px_to_rad_s(px_per_frame, focal_px: float, frame_rate: float):
+    """Optic flow px/frame -> rad/s."""
+    return px_to_rad(px_per_frame, focal_px) * _positive(frame_rate, "frame_rate")
+
+
+def image_to_body(dx_px, dy_px, focal_px: float, height: float):
+    """Content displacement (columns, rows) in px -> camera translation (m) in body axes
+    (x forward, y right) for a level downward camera: the ground content moves by
+    ``(-f dy_b / h, +f dx_b / h)``, so ``dx_b = +rows h / f`` and ``dy_b = -cols h / f``."""
+    scale = _positive(height, "height") / _positive(focal_px, "focal_px")
+    return np.asarray(dy_px, dtype=float) * scale, -np.asarray(dx_px, dtype=float) * scale
+
+
+# ---------------------------------------------------------------------------------------------
+# Test imagery (pure NumPy): procedural textures and exact bilinear warps, for tests,
+# benchmarks and notebooks that need images with a known displacement.
+
+def procedural_texture(kind: str = "pink", size: int = 640, seed: int = 0) -> np.ndarray:
+    """A float64 texture in [0, 255] of shape (size, size).
+
+    kind: ``"pink"`` (power spectrum 1/f, fine detail), ``"brown"`` (1/f^2, smooth),
+    ``"band"`` (band-pass noise around 1/40 cycles/px), ``"blobs"`` (sum of random Gaussian
+    blobs of radii 3-30 px).
+    """
+    size = int(size)
+    if size < 8:
+        raise ValueError(f"size must be >= 8, got {size}")
+    rng = np.random.default_rng(seed)
+    if kind == "blobs":
+        image = np.zeros((size, size))
+        n = max(1, size * size // 400)
+        rows = rng.uniform(0, size, n)
+        cols = rng.uniform(0, size, n)
+        radii = np.exp(rng.uniform(np.log(3.0), np.log(30.0), n))
+        amps = rng.normal(0.0, 1.0, n)
+        r = np.arange(size)
+        for rc, cc, rad, a in zip(rows, cols, radii, amps):
+            lo_r, hi_r = int(max(0, rc - 3 * rad)), int(min(size, rc + 3 * rad + 1))
+            lo_c, hi_c = int(max(0, cc - 3 * rad)), int(min(size, cc + 3 * rad + 1))
+            gr = np.exp(-0.5 * ((r[lo_r:hi_r] - rc) / rad) ** 2)
+            gc = np.exp(-0.5 * ((r[lo_c:hi_c] - cc) / rad) ** 2)
+            image[lo_r:hi_r, lo_c:hi_c] += a * np.outer(gr, gc)
+    else:
+        fy = np.fft.fftfreq(size)[:, None]
+        fx = np.fft.fftfreq(size)[None, :]
+        f = np.hypot(fx, fy)
+        f[0, 0] = 1.0
+        if kind == "pink":
+            amplitude = 1.0 / f ** 0.5
+        elif kind == "brown":
+            amplitude = 1.0 / f
+        elif kind == "band":
+            amplitude = np.exp(-0.5 * (np.log(f / 0.025) / 0.5) ** 2)
+        else:
+            raise ValueError(f"kind must be 'pink', 'brown', 'band' or 'blobs', got {kind!r}")
+        amplitude[0, 0] = 0.0
+        spectrum = amplitude * (rng.normal(size=(size, size)) + 1j * rng.normal(size=(size, size)))
+        image = np.fft.ifft2(spectrum).real
+    image = image - image.min()
+    return 255.0 * image / max(image.max(), 1e-300)
+
+
+def warp_bilinear(texture: np.ndarray, dx: float, dy: float, shape: Tuple[int, int] = (400, 400),
+                  origin: Tuple[int, int] = (0, 0), scale: float = 1.0) -> np.ndarray:
+    """Window of ``texture`` whose content is displaced by (dx, dy) px and magnified by
+    ``scale`` about the window centre, by bilinear interpolation (float64).
+
+    Output pixel (r, c) samples the texture at row ``origin[0] + cr + (r - cr - dy) / scale``,
+    column ``origin[1] + cc + (c - cc - dx) / scale`` with (cr, cc) the window centre.
+    """
+    texture = np.asarray(texture, dtype=float)
+    rows, cols = shape
+    cr, cc = 0.5 * (rows - 1), 0.5 * (cols - 1)
+    rr = origin[0] + cr + (np.arange(rows)[:, None] - cr - dy) / scale
+    cs = origin[1] + cc + (np.arange(cols)[None, :] - cc - dx) / scale
+    ri = np.floor(rr).astype(int)
+    ci = np.floor(cs).astype(int)
+    if ri.min() < 0 or ci.min() < 0 or ri.max() + 1 >= texture.shape[0] or ci.max() + 1 >= texture.shape[1]:
+        raise ValueError("the displaced window leaves the texture: use a larger texture or origin")
+    ar = rr - ri
+    ac = cs - ci
+    t = texture
+    return ((1 - ar) * ((1 - ac) * t[ri, ci] + ac * t[ri, ci + 1])
+            + ar * ((1 - ac) * t[ri + 1, ci] + ac * t[ri + 1, ci + 1]))

@@ -1,0 +1,323 @@
+"""I2A engine: sub-pixel shifts of real and procedural textures, the paper mode's theoretical
+bias on a sinusoid, loom of a known scaling, bad input, determinism.
+
+Every expected value comes from an independent construction: images are displaced by the
+bilinear warp written below in NumPy (not the C++ warp), sinusoids are evaluated analytically,
+and the paper-mode bias is Srinivasan's closed form x_hat = D sin(k s) / sin(k D).
+"""
+from __future__ import annotations
+
+import importlib.resources
+
+import numpy as np
+import pytest
+
+import snaphover as sh
+from snaphover.vision import procedural_texture
+
+N = 400  # image size used throughout (the paper's camera)
+
+
+def shifted(texture: np.ndarray, dx: float, dy: float, scale: float = 1.0, n: int = N) -> np.ndarray:
+    """Window of `texture` (centred) with content displaced by (dx, dy) px, magnified by
+    `scale` about the window centre: out(r, c) = texture(c0 + (c - c0 - dx) / scale, ...)."""
+    rows, cols = texture.shape
+    top, left = (rows - n) // 2, (cols - n) // 2
+    c0 = 0.5 * (n - 1)
+    y = top + c0 + (np.arange(n)[:, None] - c0 - dy) / scale
+    x = left + c0 + (np.arange(n)[None, :] - c0 - dx) / scale
+    yi, xi = np.floor(y).astype(int), np.floor(x).astype(int)
+    fy, fx = y - yi, x - xi
+    t = texture
+    top_row = (1 - fx) * t[yi, xi] + fx * t[yi, xi + 1]
+    bottom_row = (1 - fx) * t[yi + 1, xi] + fx * t[yi + 1, xi + 1]
+    return (1 - fy) * top_row + fy * bottom_row
+
+
+def as_uint8(image: np.ndarray) -> np.ndarray:
+    return np.clip(np.round(image), 0, 255).astype(np.uint8)
+
+
+def grass() -> np.ndarray:
+    from PIL import Image  # matplotlib's dependency
+
+    path = importlib.resources.files("snaphover") / "data" / "grass.png"
+    with importlib.resources.as_file(path) as p:
+        image = np.asarray(Image.open(p).convert("L"), dtype=float)
+    return np.pad(image, 200, mode="symmetric")  # room for 70 px shifts of a 400 px window
+
+
+TEXTURES = {
+    "grass": grass,
+    "pink": lambda: procedural_texture("pink", 720, seed=11),
+    "brown": lambda: procedural_texture("brown", 720, seed=12),
+    "band": lambda: procedural_texture("band", 720, seed=13),
+    "blobs": lambda: procedural_texture("blobs", 720, seed=14),
+}
+
+
+@pytest.fixture(scope="module", params=sorted(TEXTURES))
+def texture(request) -> np.ndarray:
+    return TEXTURES[request.param]()
+
+
+@pytest.fixture(scope="module")
+def accurate() -> sh.I2A:
+    return sh.I2A.accurate()
+
+
+@pytest.fixture(scope="module")
+def paper() -> sh.I2A:
+    return sh.I2A.paper()
+
+
+def random_shifts(limit: float, n: int, seed: int):
+    rng = np.random.default_rng(seed)
+    angle = rng.uniform(0, 2 * np.pi, n)
+    radius = limit * np.sqrt(rng.uniform(0.01, 1.0, n))
+    return np.c_[radius * np.cos(angle), radius * np.sin(angle)]
+
+
+# ------------------------------------------------------------------------------------------------
+# Accuracy
+
+
+@pytest.mark.parametrize("limit, tolerance", [(16.0, 0.05), (70.0, 0.1)])
+def test_accurate_mode_recovers_subpixel_shifts(texture, accurate, limit, tolerance):
+    reference = accurate.prepare(as_uint8(shifted(texture, 0.0, 0.0)))
+    errors = []
+    for dx, dy in random_shifts(limit, 8, seed=int(limit)):
+        shift = accurate.translation(reference, as_uint8(shifted(texture, dx, dy)))
+        assert shift.valid
+        errors.append(np.hypot(shift.dx - dx, shift.dy - dy))
+    assert max(errors) <= tolerance, errors
+
+
+def test_accurate_mode_on_float_images_and_axis_signs(accurate):
+    texture = TEXTURES["pink"]()
+    reference = shifted(texture, 0.0, 0.0)
+    for dx, dy in [(0.25, 0.0), (0.0, 0.25), (-3.6, 0.0), (0.0, -3.6), (12.3, -7.7)]:
+        shift = accurate.translation(reference, shifted(texture, dx, dy))
+        assert shift.dx == pytest.approx(dx, abs=0.02)
+        assert shift.dy == pytest.approx(dy, abs=0.02)
+
+
+def test_content_moving_right_and_down_is_positive(accurate, paper):
+    texture = TEXTURES["blobs"]()
+    ref = as_uint8(shifted(texture, 0, 0))
+    # Integer shift by slicing: content at column c appears at column c + 5, row r at r + 3.
+    big = as_uint8(shifted(texture, 0, 0, n=N + 20))
+    cur = big[10 - 3:10 - 3 + N, 10 - 5:10 - 5 + N]
+    ref = big[10:10 + N, 10:10 + N]
+    for i2a in (accurate, paper):
+        dx, dy = i2a.translation(ref, cur)
+        assert dx > 4 and dy > 2
+    dx, dy = accurate.translation(ref, cur)
+    assert (dx, dy) == pytest.approx((5.0, 3.0), abs=0.02)
+
+
+def test_zero_shift_gives_exactly_zero(texture, accurate, paper):
+    image = as_uint8(shifted(texture, 0.0, 0.0))
+    for i2a in (accurate, paper):
+        shift = i2a.translation(image, image.copy())
+        assert shift.valid and shift.dx == 0.0 and shift.dy == 0.0
+        field = i2a.flow_field(image, image)
+        assert field.count_valid() > 0
+        assert np.all(field.u[field.valid] == 0.0) and np.all(field.v[field.valid] == 0.0)
+
+
+def test_guess_does_not_change_the_answer_only_the_work(accurate):
+    texture = TEXTURES["grass"]()
+    ref = accurate.prepare(as_uint8(shifted(texture, 0, 0)))
+    cur = accurate.prepare(as_uint8(shifted(texture, 31.4, -8.2)))
+    cold = accurate.translation(ref, cur)
+    warm = accurate.translation(ref, cur, guess=(31.0, -8.0))
+    assert warm.dx == pytest.approx(cold.dx, abs=0.01) and warm.dy == pytest.approx(cold.dy, abs=0.01)
+    # A guess far from the truth is recovered by the coarse search around it.
+    assert accurate.translation(ref, cur, guess=(60.0, 10.0)).dx == pytest.approx(31.4, abs=0.05)
+
+
+# ------------------------------------------------------------------------------------------------
+# Paper mode: the single step's bias is the theory's
+
+
+@pytest.mark.parametrize("wavelength", [128.0, 128.0 / 3.0, 256.0 / 3.0])
+@pytest.mark.parametrize("s", [0.5, 2.0, 5.0])
+def test_paper_mode_bias_matches_sinusoid_theory(paper, wavelength, s):
+    # f = sin(k x) + sin(k y). Every 128-px patch spans whole periods for the first two
+    # wavelengths, so the cross terms vanish and each patch returns D sin(k s)/sin(k D).
+    k = 2 * np.pi / wavelength
+    r, c = np.mgrid[0:N, 0:N].astype(float)
+    reference = np.sin(k * c) + np.sin(k * r)
+    current = np.sin(k * (c - s)) + np.sin(k * (r - 0.5 * s))
+    D = paper.params.shift
+    expected_x = D * np.sin(k * s) / np.sin(k * D)
+    expected_y = D * np.sin(k * 0.5 * s) / np.sin(k * D)
+    dx, dy = paper.translation(reference, current)
+    if wavelength == 256.0 / 3.0:  # 1.5 periods per patch: theory holds only on average
+        assert np.sign(dx) == np.sign(expected_x)
+        assert dx == pytest.approx(expected_x, rel=0.1)
+    else:
+        assert dx == pytest.approx(expected_x, rel=2e-3, abs=1e-4)
+        assert dy == pytest.approx(expected_y, rel=2e-3, abs=1e-4)
+
+
+def test_paper_mode_is_biased_on_grass_and_accurate_mode_is_not(paper, accurate):
+    # the issue's measurement: the single step errs by 15-40 % on broadband ground textures
+    texture = TEXTURES["grass"]()
+    image = as_uint8(shifted(texture, 0, 0))
+    refs = {i2a: i2a.prepare(image) for i2a in (paper, accurate)}
+    errors = {paper: [], accurate: []}
+    for dx, dy in random_shifts(6.0, 8, seed=5):
+        cur = as_uint8(shifted(texture, dx, dy))
+        for i2a in (paper, accurate):
+            est = i2a.translation(refs[i2a], cur)
+            errors[i2a].append(np.hypot(est.dx - dx, est.dy - dy) / np.hypot(dx, dy))
+    assert 0.1 < np.median(errors[paper]) < 0.6, errors[paper]
+    assert max(errors[accurate]) < 0.01, errors[accurate]
+
+
+# ------------------------------------------------------------------------------------------------
+# Flow field and loom
+
+
+def test_flow_field_of_a_translation(accurate, paper):
+    texture = TEXTURES["band"]()
+    ref = shifted(texture, 0, 0)
+    cur = shifted(texture, 2.5, -1.25)
+    for i2a in (accurate, paper):
+        field = i2a.flow_field(ref, cur)
+        G = i2a.params.grid
+        assert field.u.shape == field.v.shape == field.x.shape == field.valid.shape == (G, G)
+        assert field.count_valid() >= 0.8 * G * G
+        # grid symmetric about the image centre, x along columns, y along rows
+        assert np.mean(field.x) == pytest.approx(N / 2, abs=1.0)
+        assert np.mean(field.y) == pytest.approx(N / 2, abs=1.0)
+        assert np.all(np.diff(field.x, axis=1) > 0) and np.all(np.diff(field.y, axis=0) > 0)
+        assert np.all(np.isnan(field.u[~field.valid]))
+    field = accurate.flow_field(ref, cur)
+    assert np.nanmax(np.abs(field.u - 2.5)) < 0.05
+    assert np.nanmax(np.abs(field.v + 1.25)) < 0.05
+
+
+@pytest.mark.parametrize("scale", [1.01, 1.02, 1.03, 1 / 1.02])
+@pytest.mark.parametrize("name", ["grass", "pink", "blobs"])
+def test_loom_and_scale_change_of_a_known_magnification(accurate, name, scale):
+    texture = TEXTURES[name]()
+    ref = as_uint8(shifted(texture, 0, 0))
+    cur = as_uint8(shifted(texture, 0.7, -0.4, scale=scale))
+    field = accurate.flow_field(ref, cur)
+    s = scale - 1.0  # the content moves by (scale - 1) (x - centre)
+    assert sh.scale_change(field) == pytest.approx(s, rel=0.05)
+    assert sh.loom(field) == pytest.approx(-s, rel=0.05)
+    # moving closer magnifies: h / h_snap = 1 / scale
+    assert sh.height_ratio(sh.scale_change(field)) == pytest.approx(1 / scale, abs=0.05 * abs(s))
+
+
+def test_loom_formula_on_a_synthetic_field():
+    # eq 9 on the field a magnification produces: u = s (x - c); L = -s exactly
+    texture = TEXTURES["pink"]()
+    i2a = sh.I2A.accurate()
+    field = i2a.flow_field(shifted(texture, 0, 0), shifted(texture, 0, 0, scale=1.015))
+    x = field.x[field.valid]
+    right, left = x > field.centre_x, x < field.centre_x
+    u = field.u[field.valid]
+    two_d = x[right].mean() - x[left].mean()
+    assert sh.loom(field) == pytest.approx(-(u[right].mean() - u[left].mean()) / two_d, rel=1e-12)
+
+
+# ------------------------------------------------------------------------------------------------
+# Snapshot and conversions
+
+
+def test_snapshot_tracks_a_drifting_sequence():
+    texture = TEXTURES["grass"]()
+    snap = sh.Snapshot(sh.I2A.accurate())
+    assert not snap.captured
+    snap.capture(as_uint8(shifted(texture, 0, 0)))
+    for k in range(1, 15):
+        truth = (0.9 * k, -0.35 * k)
+        dx, dy = snap.displacement(as_uint8(shifted(texture, *truth)))
+        assert (dx, dy) == pytest.approx(truth, abs=0.05)
+
+
+def test_conversions_px_rad_m_and_body_axes():
+    f, h = 346.4, 1.0
+    assert sh.px_to_rad(34.64, f) == pytest.approx(0.1)
+    assert sh.rad_to_m(0.1, 2.0) == pytest.approx(0.2)
+    assert sh.px_to_m(34.64, f, h) == pytest.approx(0.1)
+    assert sh.flow_px_to_rad_s(3.464, f, 50.0) == pytest.approx(0.5)
+    # camera moves forward (+x body) -> ground content moves down the image (+rows)
+    dxb, dyb = sh.image_to_body(0.0, 34.64, f, h)
+    assert dxb == pytest.approx(0.1) and dyb == pytest.approx(0.0)
+    # camera moves right (+y body) -> content moves left (-columns)
+    dxb, dyb = sh.image_to_body(-34.64, 0.0, f, h)
+    assert dxb == pytest.approx(0.0) and dyb == pytest.approx(0.1)
+    with pytest.raises(ValueError, match="focal_px"):
+        sh.px_to_rad(1.0, 0.0)
+    with pytest.raises(ValueError, match="height"):
+        sh.px_to_m(1.0, f, -1.0)
+
+
+# ------------------------------------------------------------------------------------------------
+# Bad input and degenerate images
+
+
+def test_textureless_image_is_invalid_not_an_error(accurate, paper):
+    flat = np.full((N, N), 128, np.uint8)
+    textured = as_uint8(shifted(TEXTURES["pink"](), 0, 0))
+    for i2a in (accurate, paper):
+        for a, b in [(flat, flat), (flat, textured)]:
+            shift = i2a.translation(a, b)
+            assert not shift.valid and np.isnan(shift.dx) and np.isnan(shift.dy)
+        field = i2a.flow_field(flat, flat)
+        assert field.count_valid() == 0 and np.all(np.isnan(field.u))
+        assert np.isnan(sh.loom(field))
+
+
+def test_bad_input_raises_value_error_naming_the_problem(accurate):
+    image = np.zeros((N, N), np.uint8)
+    with pytest.raises(ValueError, match="differ in shape"):
+        accurate.translation(image, np.zeros((N, N + 1), np.uint8))
+    with pytest.raises(ValueError, match="too small"):
+        accurate.translation(np.zeros((100, 100), np.uint8), np.zeros((100, 100), np.uint8))
+    with pytest.raises(ValueError, match="too small"):
+        sh.I2A.paper().prepare(np.zeros((222, 400), np.uint8))
+    sh.I2A.paper().prepare(np.zeros((223, 223), np.uint8))  # exactly the minimum
+    with pytest.raises(ValueError, match="2-D"):
+        accurate.prepare(np.zeros((N, N, 3), np.uint8))
+    with pytest.raises(ValueError, match="2-D"):
+        accurate.prepare(np.zeros(N, np.uint8))
+    with pytest.raises(ValueError, match="dtype"):
+        accurate.prepare(np.zeros((N, N), np.int32))
+    with pytest.raises(ValueError, match="dtype"):
+        accurate.prepare(np.zeros((N, N), bool))
+    with pytest.raises(ValueError, match="not finite"):
+        bad = np.zeros((N, N), np.float32)
+        bad[3, 4] = np.nan
+        accurate.prepare(bad)
+    for name in ["prefilter", "patch", "shift", "grid", "refine_shift", "max_iterations"]:
+        for value in (0, -3):
+            with pytest.raises(ValueError, match=name):
+                sh.I2A(**{name: value})
+    with pytest.raises(ValueError, match="tolerance"):
+        sh.I2A.accurate(tolerance=0.0)
+    with pytest.raises(ValueError, match="patch"):
+        sh.I2A(patch=2.5)
+    with pytest.raises(ValueError, match="capture"):
+        sh.Snapshot(accurate).displacement(image)
+    with pytest.raises(ValueError, match="guess"):
+        accurate.translation(image, image, guess=(np.nan, 0.0))
+    # prepared by one I2A, measured by another with other settings
+    with pytest.raises(ValueError, match="prepare them with this I2A"):
+        accurate.translation(sh.I2A.paper().prepare(image), accurate.prepare(image))
+
+
+def test_same_input_same_bits(accurate, paper):
+    texture = TEXTURES["brown"]()
+    ref, cur = as_uint8(shifted(texture, 0, 0)), as_uint8(shifted(texture, 7.3, 2.2, scale=1.01))
+    for i2a in (accurate, paper):
+        a, b = i2a.translation(ref, cur), i2a.translation(ref, cur)
+        assert a.dx == b.dx and a.dy == b.dy
+        fa, fb = i2a.flow_field(ref, cur), i2a.flow_field(ref, cur)
+        assert np.array_equal(fa.u, fb.u, equal_nan=True)
