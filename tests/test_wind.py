@@ -218,3 +218,57 @@ def test_bad_vibration_parameters_raise(kwargs, name):
         sh.Vibration().offset(0.0, rotor_speed=-3.0)
     with pytest.raises(ValueError, match="t must be finite"):
         sh.Vibration().offset([0.0, float("nan")])
+
+
+# -- rotational gusts ------------------------------------------------------------------------
+
+
+def mil_rate_psd_per_hz(d, f):
+    """MIL-F-8785C rotational spectra written out independently (one-sided, per Hz)."""
+    sigma, length = mil_f_8785c(d.w20, d.height)
+    v, b = d.convection_speed, d.span
+    w = 2 * np.pi * f
+    phi_p = sigma[2] ** 2 / (v * length[2]) * 0.8 * (np.pi * length[2] / (4 * b)) ** (1 / 3) / (
+        1 + (4 * b * w / (np.pi * v)) ** 2
+    )
+    velocity = d.psd(f)
+    phi_q = (w / v) ** 2 / (1 + (4 * b * w / (np.pi * v)) ** 2) * velocity[..., 2]
+    phi_r = (w / v) ** 2 / (1 + (3 * b * w / (np.pi * v)) ** 2) * velocity[..., 1]
+    return np.stack([2 * np.pi * phi_p, phi_q, phi_r], axis=-1)
+
+
+def test_rate_spectra_follow_the_standard_and_integrate_to_sigma():
+    d = sh.Dryden(w20=5.0, height=2.0, airspeed=4.0, span=0.35)
+    f = np.logspace(-3, 2, 200)
+    np.testing.assert_allclose(d.psd_rates(f), mil_rate_psd_per_hz(d, f), rtol=1e-12)
+    for axis in range(3):
+        total, _ = integrate.quad(lambda x: d.psd_rates(x)[axis], 0, np.inf, limit=500)
+        assert math.sqrt(total) == pytest.approx(d.sigma_rates[axis], rel=1e-6)
+
+
+def test_rate_samples_match_sigma_and_welch_psd():
+    d = sh.Dryden(w20=5.0, height=1.0, airspeed=5.0, seed=6)
+    dt = 0.02
+    x = d.sample(2**21, dt, rates=True)
+    assert x.shape == (2**21, 6)
+    np.testing.assert_array_equal(x[:1000, :3], d.sample(1000, dt))  # rates do not disturb u, v, w
+    np.testing.assert_allclose(x[:, 3:].std(axis=0), d.sigma_rates, rtol=0.05)
+    f, pxx = signal.welch(x[:, 3:], fs=1 / dt, nperseg=8192, axis=0)
+    band = (f >= 0.02) & (f <= 2.0)
+    # q_g rises as f^2 below its corner, so at 0.02 Hz the power folded down from around the
+    # 50 Hz sampling rate matters: compare with the spectrum of the exact samples,
+    # sum_k S(|f + k fs|), which is what a correct generator must produce.
+    fb, fs = f[band], 1 / dt
+    aliased = sum(d.psd_rates(np.abs(fb + k * fs)) for k in range(-400, 401))
+    error_db = 10 * np.log10(pxx[band] / aliased)
+    assert np.abs(error_db).max() < 1.5
+    # Signs: q_g = +(s/V)/(1 + T s) w_g and r_g = -(s/V)/(1 + T s) v_g: q follows dw/dt, r -dv/dt.
+    assert np.corrcoef(x[:, 4], np.gradient(x[:, 2], dt))[0, 1] > 0.2
+    assert np.corrcoef(x[:, 5], np.gradient(x[:, 1], dt))[0, 1] < -0.2
+    assert abs(np.corrcoef(x[:, 3], x[:, 2])[0, 1]) < 0.05  # p_g has its own noise
+
+
+def test_bad_span_raises():
+    for span in (0.0, -1.0, float("nan")):
+        with pytest.raises(ValueError, match="span"):
+            sh.Dryden(span=span)

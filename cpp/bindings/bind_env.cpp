@@ -61,12 +61,13 @@ void bind_env(py::module_& m) {
       .def_readwrite("airspeed", &DrydenParams::airspeed, "Air speed, m/s (convection speed with |mean wind|).")
       .def_readwrite("seed", &DrydenParams::seed)
       .def_readwrite("mean_wind_ned", &DrydenParams::mean_wind_ned, "Steady wind (N, E, D), m/s.")
+      .def_readwrite("span", &DrydenParams::span, "Span b of the rotational gusts, m (rotor diameter).")
       .def("validate", &DrydenParams::validate)
       .def("__repr__", [](const DrydenParams& p) {
         std::ostringstream s;
         s << "DrydenParams(w20=" << p.w20 << ", height=" << p.height << ", airspeed=" << p.airspeed
           << ", seed=" << p.seed << ", mean_wind_ned=(" << p.mean_wind_ned.x() << ", " << p.mean_wind_ned.y()
-          << ", " << p.mean_wind_ned.z() << "))";
+          << ", " << p.mean_wind_ned.z() << "), span=" << p.span << ")";
         return s.str();
       });
 
@@ -76,7 +77,9 @@ void bind_env(py::module_& m) {
       .def_readonly("sigma", &DrydenScales::sigma)
       .def_readonly("scale_length", &DrydenScales::scale_length)
       .def_readonly("time_constant", &DrydenScales::time_constant)
-      .def_readonly("u_axis_ne", &DrydenScales::u_axis_ne);
+      .def_readonly("u_axis_ne", &DrydenScales::u_axis_ne)
+      .def_readonly("rate_time_constant", &DrydenScales::rate_time_constant)
+      .def_readonly("sigma_rates", &DrydenScales::sigma_rates);
   m.def("dryden_scales", &dryden_scales, py::arg("params"));
   m.def(
       "dryden_psd",
@@ -87,6 +90,15 @@ void bind_env(py::module_& m) {
       },
       py::arg("scales"), py::arg("frequency_hz"),
       "One-sided PSD of (u, v, w) per Hz, (m/s)^2/Hz, one row per frequency.");
+  m.def(
+      "dryden_rate_psd",
+      [](const DrydenScales& scales, const Eigen::Ref<const Eigen::VectorXd>& f) {
+        RowMatrix3 out(f.size(), 3);
+        for (Eigen::Index i = 0; i < f.size(); ++i) out.row(i) = dryden_rate_psd(scales, f[i]).transpose();
+        return out;
+      },
+      py::arg("scales"), py::arg("frequency_hz"),
+      "One-sided PSD of the rotational gusts (p, q, r) per Hz, (rad/s)^2/Hz, one row per frequency.");
 
   py::class_<Dryden>(m, "DrydenGenerator", "Exactly discretised Dryden gust generator with a fixed step dt.")
       .def(py::init<const DrydenParams&, double>(), py::arg("params"), py::arg("dt"))
@@ -95,8 +107,11 @@ void bind_env(py::module_& m) {
       .def("step_wind_axes", &Dryden::step_wind_axes, "Advance dt; the gust (u, v, w) in wind axes, m/s.")
       .def("gust_ned", &Dryden::gust_ned)
       .def("gust_wind_axes", &Dryden::gust_wind_axes)
-      .def("sample", &Dryden::sample, py::arg("n"), py::arg("ned") = false,
-           py::call_guard<py::gil_scoped_release>(), "n consecutive steps as an (n, 3) array, m/s.")
+      .def("rates_ned", &Dryden::rates_ned, "The current rotational gust about NED axes, rad/s.")
+      .def("rates_wind_axes", &Dryden::rates_wind_axes, "The current rotational gust (p, q, r), rad/s.")
+      .def("sample", &Dryden::sample, py::arg("n"), py::arg("ned") = false, py::arg("rates") = false,
+           py::call_guard<py::gil_scoped_release>(),
+           "n consecutive steps as an (n, 3) array (u, v, w), m/s, or (n, 6) with (p, q, r), rad/s.")
       .def_property_readonly("params", &Dryden::params)
       .def_property_readonly("scales", &Dryden::scales)
       .def_property_readonly("dt", &Dryden::dt)

@@ -16,16 +16,66 @@ constexpr double kMaxHeightFt = 1000.0;    // the low-altitude form holds up to 
 constexpr double kNoiseIntensity = kPi;    // unit one-sided PSD per rad/s
 const double kSqrt3 = std::sqrt(3.0);      // sqrt is correctly rounded: the same everywhere
 
-// x^(1/5) for x > 0 by Newton's method from basic operations only (std::pow is not required
-// to round identically across C libraries; the Dryden exponents 0.4 and 1.2 are 2/5 and 6/5).
-double fifth_root(double x) {
-  double r = 1.0;
-  for (int i = 0; i < 60; ++i) {
-    const double r2 = r * r;
-    const double r4 = r2 * r2;
-    r -= (r4 * r - x) / (5.0 * r4);
+// x^(1/n) for x > 0 by Newton's method from basic operations only (std::pow and std::cbrt are
+// not required to round identically across C libraries). Starts within a factor 2 of the root.
+double nth_root(double x, int n) {
+  int exponent = 0;
+  std::frexp(x, &exponent);
+  double r = std::ldexp(1.0, exponent / n);
+  for (int i = 0; i < 100; ++i) {
+    double rn1 = 1.0;  // r^(n-1)
+    for (int k = 1; k < n; ++k) rn1 *= r;
+    r -= (rn1 * r - x) / (n * rn1);
   }
   return r;
+}
+
+// The continuous-time realisations (SPEC section 4), states scaled so that the noise input has
+// unit gain: u and p one lag each; v and w the two-lag Dryden filter plus a third lag z of the
+// unit-gain output y1, from which r_g and q_g are (y1 - z)/T = s/(1 + T s) y1.
+struct ContinuousModel {
+  Eigen::Matrix<double, 1, 1> a_u, b_u, a_p, b_p;
+  Eigen::Matrix3d a_v, a_w;
+  Eigen::Vector3d b_v, b_w;
+  double c_u = 0.0, c_p = 0.0;
+  Eigen::RowVector3d c_v, c_w, c_r, c_q;
+};
+
+Eigen::Matrix<double, 1, 1> scalar(double x) {
+  Eigen::Matrix<double, 1, 1> m;
+  m(0, 0) = x;
+  return m;
+}
+
+void dryden_filter(double t, double t_rate, Eigen::Matrix3d& a, Eigen::Vector3d& b) {
+  a << -1.0 / t, 0.0, 0.0,  //
+      1.0 / t, -1.0 / t, 0.0,  //
+      kSqrt3 / t_rate, (1.0 - kSqrt3) / t_rate, -1.0 / t_rate;
+  b = Eigen::Vector3d(1.0 / t, 0.0, 0.0);
+}
+
+ContinuousModel continuous_model(const DrydenScales& s, double span) {
+  ContinuousModel m;
+  const double v = s.convection_speed;
+  const Eigen::Vector3d& t = s.time_constant;
+  const Eigen::Vector3d& tr = s.rate_time_constant;
+  m.a_u = scalar(-1.0 / t[0]);
+  m.b_u = scalar(1.0 / t[0]);
+  m.c_u = s.sigma[0] * std::sqrt(2.0 * s.scale_length[0] / (kPi * v));
+  dryden_filter(t[1], tr[2], m.a_v, m.b_v);
+  dryden_filter(t[2], tr[1], m.a_w, m.b_w);
+  const double k_v = s.sigma[1] * std::sqrt(s.scale_length[1] / (kPi * v));
+  const double k_w = s.sigma[2] * std::sqrt(s.scale_length[2] / (kPi * v));
+  const Eigen::RowVector3d y1(kSqrt3, 1.0 - kSqrt3, 0.0), derivative(kSqrt3, 1.0 - kSqrt3, -1.0);
+  m.c_v = k_v * y1;
+  m.c_w = k_w * y1;
+  m.c_r = (-k_v / (v * tr[2])) * derivative;  // r_g = -(s/V)/(1 + 3b/(pi V) s) v_g
+  m.c_q = (+k_w / (v * tr[1])) * derivative;  // q_g = +(s/V)/(1 + 4b/(pi V) s) w_g
+  // H_p = sigma_w sqrt(0.8/V) (pi/(4b))^(1/6) / (L_w^(1/3) (1 + 4b/(pi V) s))
+  m.a_p = scalar(-1.0 / tr[0]);
+  m.b_p = scalar(1.0 / tr[0]);
+  m.c_p = s.sigma[2] * std::sqrt(0.8 / v) * nth_root(kPi / (4.0 * span), 6) / nth_root(s.scale_length[2], 3);
+  return m;
 }
 
 }  // namespace
@@ -35,6 +85,7 @@ void DrydenParams::validate() const {
   require_non_negative(height, "DrydenParams.height");
   require_non_negative(airspeed, "DrydenParams.airspeed");
   for (int i = 0; i < 3; ++i) require_finite(mean_wind_ned[i], "DrydenParams.mean_wind_ned");
+  require_positive(span, "DrydenParams.span");
   if (height > kMaxHeightFt * kFoot)
     fail("DrydenParams.height must be at most ", kMaxHeightFt * kFoot,
          " m (the MIL-F-8785C low-altitude model holds up to 1000 ft), got ", height);
@@ -50,7 +101,7 @@ DrydenScales dryden_scales(const DrydenParams& params) {
   s.model_height = h_ft * kFoot;
   s.convection_speed = std::max(params.airspeed, params.mean_wind_ned.norm());
   const double base = 0.177 + 0.000823 * h_ft;
-  const double root = fifth_root(base);
+  const double root = nth_root(base, 5);
   const double base_pow_04 = root * root;  // base^0.4
   const double base_pow_12 = base * root;  // base^1.2
   const double l_w = h_ft * kFoot;
@@ -60,9 +111,19 @@ DrydenScales dryden_scales(const DrydenParams& params) {
   s.sigma = Eigen::Vector3d(sigma_uv, sigma_uv, sigma_w);
   s.scale_length = Eigen::Vector3d(l_uv, l_uv, l_w);
   s.time_constant = s.scale_length / s.convection_speed;
+  const double b = params.span;
+  s.rate_time_constant = Eigen::Vector3d(4.0 * b, 4.0 * b, 3.0 * b) / (kPi * s.convection_speed);
   const double north = params.mean_wind_ned.x(), east = params.mean_wind_ned.y();
   const double horizontal = std::sqrt(north * north + east * east);
   if (horizontal > 0.0) s.u_axis_ne = Eigen::Vector2d(north / horizontal, east / horizontal);
+
+  // Stationary standard deviations of the rotational gusts from the Lyapunov solution.
+  const ContinuousModel m = continuous_model(s, b);
+  const double var_p = m.c_p * m.c_p * lti::stationary_covariance<1>(m.a_p, m.b_p, kNoiseIntensity)(0, 0);
+  const Eigen::Matrix3d p_v = lti::stationary_covariance<3>(m.a_v, m.b_v, kNoiseIntensity);
+  const Eigen::Matrix3d p_w = lti::stationary_covariance<3>(m.a_w, m.b_w, kNoiseIntensity);
+  s.sigma_rates = Eigen::Vector3d(std::sqrt(var_p), std::sqrt(std::max(0.0, (m.c_q * p_w * m.c_q.transpose())(0, 0))),
+                                  std::sqrt(std::max(0.0, (m.c_r * p_v * m.c_r.transpose())(0, 0))));
   return s;
 }
 
@@ -82,52 +143,70 @@ Eigen::Vector3d dryden_psd(const DrydenScales& scales, double frequency_hz) {
   return out;
 }
 
+Eigen::Vector3d dryden_rate_psd(const DrydenScales& scales, double frequency_hz) {
+  const Eigen::Vector3d velocity = dryden_psd(scales, frequency_hz);  // per Hz
+  const double omega = 2.0 * kPi * frequency_hz;
+  const double v = scales.convection_speed;
+  const double l_w = scales.scale_length[2];
+  const Eigen::Vector3d& tr = scales.rate_time_constant;
+  // 4 b = pi V tr[0]: (pi L_w/(4b))^(1/3) = (L_w/(V tr[0]))^(1/3)
+  const double phi_p = scales.sigma[2] * scales.sigma[2] / (v * l_w) * 0.8 *
+                       nth_root(l_w / (v * tr[0]), 3) / (1.0 + (tr[0] * omega) * (tr[0] * omega));
+  const double gain = (omega / v) * (omega / v);
+  return Eigen::Vector3d(2.0 * kPi * phi_p, gain / (1.0 + (tr[1] * omega) * (tr[1] * omega)) * velocity[2],
+                         gain / (1.0 + (tr[2] * omega) * (tr[2] * omega)) * velocity[1]);
+}
+
+template <int N>
+void Dryden::Filter<N>::start(Rng& rng) {
+  Eigen::Matrix<double, N, 1> n;
+  for (int i = 0; i < N; ++i) n(i) = rng.normal();
+  x = stationary * n;
+}
+
+template <int N>
+void Dryden::Filter<N>::advance(Rng& rng) {
+  Eigen::Matrix<double, N, 1> n;
+  for (int i = 0; i < N; ++i) n(i) = rng.normal();
+  x = (phi * x + noise * n).eval();
+}
+
+namespace {
+template <typename Filter, int N>
+void discretize_into(Filter& f, const Eigen::Matrix<double, N, N>& a, const Eigen::Matrix<double, N, 1>& b,
+                     double dt) {
+  const auto d = lti::discretize_van_loan<N>(a, b, kNoiseIntensity, dt);
+  f.phi = d.phi;
+  f.noise = lti::noise_factor<N>(d.qd);
+  f.stationary = lti::noise_factor<N>(lti::stationary_covariance<N>(a, b, kNoiseIntensity));
+  if (!f.phi.allFinite() || !f.noise.allFinite() || !f.stationary.allFinite())
+    fail("Dryden: discretisation failed for dt = ", dt);
+}
+}  // namespace
+
 Dryden::Dryden(const DrydenParams& params, double dt)
     : params_(params), scales_(dryden_scales(params)), dt_(dt), rng_(params.seed) {
   require_positive(dt, "dt");
-  const double v = scales_.convection_speed;
-
-  // u: x' = (-x + n)/T, y = K x.
-  {
-    const double t = scales_.time_constant[0];
-    Eigen::Matrix<double, 1, 1> a, b;
-    a(0, 0) = -1.0 / t;
-    b(0, 0) = 1.0 / t;
-    const auto d = lti::discretize_van_loan<1>(a, b, kNoiseIntensity, dt);
-    phi_u_ = d.phi(0, 0);
-    noise_u_ = lti::noise_factor<1>(d.qd)(0, 0);
-    stationary_u_ = std::sqrt(lti::stationary_covariance<1>(a, b, kNoiseIntensity)(0, 0));
-    out_u_ = scales_.sigma[0] * std::sqrt(2.0 * scales_.scale_length[0] / (kPi * v));
-  }
-  // v, w: two equal lags in cascade.
-  auto second_order = [&](int axis, Eigen::Matrix2d& phi, Eigen::Matrix2d& noise,
-                          Eigen::Matrix2d& stationary, Eigen::RowVector2d& out) {
-    const double t = scales_.time_constant[axis];
-    Eigen::Matrix2d a;
-    a << -1.0 / t, 0.0, 1.0 / t, -1.0 / t;
-    const Eigen::Vector2d b(1.0 / t, 0.0);
-    const auto d = lti::discretize_van_loan<2>(a, b, kNoiseIntensity, dt);
-    phi = d.phi;
-    noise = lti::noise_factor<2>(d.qd);
-    stationary = lti::noise_factor<2>(lti::stationary_covariance<2>(a, b, kNoiseIntensity));
-    const double k = scales_.sigma[axis] * std::sqrt(scales_.scale_length[axis] / (kPi * v));
-    out = Eigen::RowVector2d(kSqrt3 * k, (1.0 - kSqrt3) * k);
-  };
-  second_order(1, phi_v_, noise_v_, stationary_v_, out_v_);
-  second_order(2, phi_w_, noise_w_, stationary_w_, out_w_);
-  for (const double c : {phi_u_, noise_u_, phi_v_.sum(), noise_v_.sum(), phi_w_.sum(), noise_w_.sum()})
-    if (!std::isfinite(c)) fail("Dryden: discretisation failed for dt = ", dt, " (time constants ",
-                                scales_.time_constant.transpose(), " s)");
+  const ContinuousModel m = continuous_model(scales_, params_.span);
+  discretize_into<Filter<1>, 1>(u_, m.a_u, m.b_u, dt);
+  discretize_into<Filter<3>, 3>(v_, m.a_v, m.b_v, dt);
+  discretize_into<Filter<3>, 3>(w_, m.a_w, m.b_w, dt);
+  discretize_into<Filter<1>, 1>(p_, m.a_p, m.b_p, dt);
+  out_u_ = m.c_u;
+  out_p_ = m.c_p;
+  out_v_ = m.c_v;
+  out_w_ = m.c_w;
+  out_r_ = m.c_r;
+  out_q_ = m.c_q;
   draw_initial_state();
 }
 
+// The draw order is part of the stream: u (1 normal), v (3), w (3), p (1).
 void Dryden::draw_initial_state() {
-  // Draw order (fixed, part of the stream): u, v1, v2, w1, w2.
-  x_u_ = stationary_u_ * rng_.normal();
-  const double v1 = rng_.normal(), v2 = rng_.normal();
-  x_v_ = stationary_v_ * Eigen::Vector2d(v1, v2);
-  const double w1 = rng_.normal(), w2 = rng_.normal();
-  x_w_ = stationary_w_ * Eigen::Vector2d(w1, w2);
+  u_.start(rng_);
+  v_.start(rng_);
+  w_.start(rng_);
+  p_.start(rng_);
 }
 
 void Dryden::reset() {
@@ -137,12 +216,10 @@ void Dryden::reset() {
 }
 
 Eigen::Vector3d Dryden::step_wind_axes() {
-  const double nu = rng_.normal();
-  x_u_ = phi_u_ * x_u_ + noise_u_ * nu;
-  const double v1 = rng_.normal(), v2 = rng_.normal();
-  x_v_ = (phi_v_ * x_v_ + noise_v_ * Eigen::Vector2d(v1, v2)).eval();
-  const double w1 = rng_.normal(), w2 = rng_.normal();
-  x_w_ = (phi_w_ * x_w_ + noise_w_ * Eigen::Vector2d(w1, w2)).eval();
+  u_.advance(rng_);
+  v_.advance(rng_);
+  w_.advance(rng_);
+  p_.advance(rng_);
   ++steps_;
   return gust_wind_axes();
 }
@@ -150,20 +227,31 @@ Eigen::Vector3d Dryden::step_wind_axes() {
 Eigen::Vector3d Dryden::step() { return to_ned(step_wind_axes()); }
 
 Eigen::Vector3d Dryden::gust_wind_axes() const {
-  return Eigen::Vector3d(out_u_ * x_u_, out_v_.dot(x_v_), out_w_.dot(x_w_));
+  return Eigen::Vector3d(out_u_ * u_.x(0), out_v_.dot(v_.x), out_w_.dot(w_.x));
 }
 
 Eigen::Vector3d Dryden::gust_ned() const { return to_ned(gust_wind_axes()); }
+
+Eigen::Vector3d Dryden::rates_wind_axes() const {
+  return Eigen::Vector3d(out_p_ * p_.x(0), out_q_.dot(w_.x), out_r_.dot(v_.x));
+}
+
+Eigen::Vector3d Dryden::rates_ned() const { return to_ned(rates_wind_axes()); }
 
 Eigen::Vector3d Dryden::to_ned(const Eigen::Vector3d& g) const {
   const double c = scales_.u_axis_ne.x(), s = scales_.u_axis_ne.y();
   return Eigen::Vector3d(c * g.x() - s * g.y(), s * g.x() + c * g.y(), g.z());
 }
 
-Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> Dryden::sample(Eigen::Index n, bool ned) {
+Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Dryden::sample(Eigen::Index n, bool ned,
+                                                                                      bool rates) {
   if (n < 0) fail("n must be non-negative, got ", n);
-  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> out(n, 3);
-  for (Eigen::Index i = 0; i < n; ++i) out.row(i) = (ned ? step() : step_wind_axes()).transpose();
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> out(n, rates ? 6 : 3);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d velocity = step_wind_axes();
+    out.row(i).head<3>() = (ned ? to_ned(velocity) : velocity).transpose();
+    if (rates) out.row(i).tail<3>() = (ned ? rates_ned() : rates_wind_axes()).transpose();
+  }
   return out;
 }
 

@@ -25,6 +25,16 @@
 // the horizontal mean wind, or along north when there is none; v 90 deg to the right of u
 // (east for u north); w down. step() returns the gust in NED; the mean wind is not included
 // (the closed loop adds params.mean_wind_ned).
+//
+// Rotational gusts (MIL-F-8785C, span b = params.span, default the rotor diameter 2R):
+//   Phi_p = sigma_w^2/(V L_w) 0.8 (pi L_w/(4 b))^(1/3) / (1 + (4 b omega/(pi V))^2),
+//   H_q = +(s/V)/(1 + (4 b/(pi V)) s) H_w,   H_r = -(s/V)/(1 + (3 b/(pi V)) s) H_v.
+// They are the rotation rates of the air about the wind axes (aerodynamic rates = body rates
+// minus these), with p_g = dw_g/dy, q_g = -dw_g/dx, r_g = dv_g/dx (Etkin) and the frozen field
+// convected past the vehicle along +u, as by the mean wind (d/dx = -(1/V) d/dt): hence the
+// signs. p_g is driven by its own noise, q_g and r_g are filtered w_g and v_g (same noise), so
+// they are correlated with them as they must be. They are always generated (the velocity
+// stream does not depend on whether a user reads them); the closed loop may ignore them.
 #pragma once
 
 #include <Eigen/Core>
@@ -40,6 +50,7 @@ struct DrydenParams {
   double airspeed = 5.0;  // vehicle air speed used as convection speed, m/s
   std::uint64_t seed = 0;
   Eigen::Vector3d mean_wind_ned = Eigen::Vector3d::Zero();  // steady wind, m/s (added by the loop)
+  double span = 0.35;     // b of the rotational gusts, m (the H-610 rotor diameter 2R)
 
   void validate() const;  // throws std::invalid_argument naming the field
 };
@@ -52,6 +63,8 @@ struct DrydenScales {
   Eigen::Vector3d scale_length = Eigen::Vector3d::Zero();   // (L_u, L_v, L_w), m
   Eigen::Vector3d time_constant = Eigen::Vector3d::Zero();  // L / V, s
   Eigen::Vector2d u_axis_ne = Eigen::Vector2d(1.0, 0.0);    // unit (north, east) direction of u
+  Eigen::Vector3d rate_time_constant = Eigen::Vector3d::Zero();  // 4b/(pi V), 4b/(pi V), 3b/(pi V), s
+  Eigen::Vector3d sigma_rates = Eigen::Vector3d::Zero();  // stationary std of (p_g, q_g, r_g), rad/s
 };
 
 DrydenScales dryden_scales(const DrydenParams& params);
@@ -59,6 +72,8 @@ DrydenScales dryden_scales(const DrydenParams& params);
 // Analytic one-sided PSD of (u, v, w) per Hz at frequency f >= 0 (Hz): 2 pi Phi(2 pi f), so
 // that its integral over f in [0, inf) is sigma^2.
 Eigen::Vector3d dryden_psd(const DrydenScales& scales, double frequency_hz);
+// The same for the rotational gusts (p_g, q_g, r_g), (rad/s)^2/Hz.
+Eigen::Vector3d dryden_rate_psd(const DrydenScales& scales, double frequency_hz);
 
 class Dryden {
  public:
@@ -73,8 +88,13 @@ class Dryden {
   // The current gust without advancing (wind axes / NED).
   Eigen::Vector3d gust_wind_axes() const;
   Eigen::Vector3d gust_ned() const;
-  // n consecutive steps, one row each (wind axes, or NED if ned is true).
-  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> sample(Eigen::Index n, bool ned = false);
+  // The current rotational gust (p_g, q_g, r_g), rad/s, about the wind axes / about NED axes.
+  Eigen::Vector3d rates_wind_axes() const;
+  Eigen::Vector3d rates_ned() const;
+  // n consecutive steps, one row each (wind axes, or NED if ned is true): (u, v, w), m/s, or
+  // with rates (u, v, w, p, q, r), m/s and rad/s.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> sample(Eigen::Index n, bool ned = false,
+                                                                                bool rates = false);
 
   const DrydenParams& params() const { return params_; }
   const DrydenScales& scales() const { return scales_; }
@@ -82,6 +102,15 @@ class Dryden {
   double time() const { return static_cast<double>(steps_) * dt_; }
 
  private:
+  // x[k+1] = phi x[k] + noise n[k], n[k] ~ N(0, I); the initial x ~ stationary * N(0, I).
+  template <int N>
+  struct Filter {
+    Eigen::Matrix<double, N, N> phi, noise, stationary;
+    Eigen::Matrix<double, N, 1> x;
+    void start(Rng& rng);
+    void advance(Rng& rng);
+  };
+
   Eigen::Vector3d to_ned(const Eigen::Vector3d& wind_axes) const;
   void draw_initial_state();
 
@@ -90,11 +119,12 @@ class Dryden {
   double dt_;
   std::int64_t steps_ = 0;
   Rng rng_;
-  // u: one state; v, w: two states each.
-  double phi_u_ = 0.0, noise_u_ = 0.0, out_u_ = 0.0, x_u_ = 0.0, stationary_u_ = 0.0;
-  Eigen::Matrix2d phi_v_, noise_v_, phi_w_, noise_w_, stationary_v_, stationary_w_;
-  Eigen::RowVector2d out_v_, out_w_;
-  Eigen::Vector2d x_v_, x_w_;
+  // u and p: one lag each; v and w: two lags (the Dryden filter) plus the lag that turns them
+  // into r_g and q_g. Outputs are linear in the states.
+  Filter<1> u_, p_;
+  Filter<3> v_, w_;
+  Eigen::RowVector3d out_v_, out_w_, out_r_, out_q_;
+  double out_u_ = 0.0, out_p_ = 0.0;
 };
 
 }  // namespace snaphover

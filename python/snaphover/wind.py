@@ -57,9 +57,13 @@ class Dryden:
     seed : seed of the core's generator; the same seed gives the same series, bit for bit.
     mean_wind : steady wind (north, east, down), m/s. Not part of the gust: the closed loop adds
         it. Its horizontal direction sets the u axis (north when it is zero).
+    span : the span b of the rotational gusts, m (default the H-610 rotor diameter, 0.35 m).
 
     Gusts are (u, v, w): longitudinal (along the mean wind, or north), lateral (90 deg to the
-    right, i.e. east for u north) and vertical (down), in m/s.
+    right, i.e. east for u north) and vertical (down), in m/s. The rotational gusts (p, q, r)
+    (``rates=True``) are the rotation rates of the air about those axes, MIL-F-8785C:
+    ``H_q = +(s/V)/(1 + 4b/(pi V) s) H_w``, ``H_r = -(s/V)/(1 + 3b/(pi V) s) H_v`` (the field
+    convected past the vehicle along +u, as by the mean wind) and ``p`` from its own spectrum.
     """
 
     w20: float = 5.0
@@ -67,13 +71,14 @@ class Dryden:
     airspeed: float = 5.0
     seed: int = 0
     mean_wind: Tuple[float, float, float] = (0.0, 0.0, 0.0)
+    span: float = 0.35
 
     def __post_init__(self) -> None:
         mean = np.asarray(self.mean_wind, dtype=float)
         if mean.shape != (3,):
             raise ValueError(f"mean_wind must have 3 components (north, east, down), got shape {mean.shape}")
         object.__setattr__(self, "mean_wind", tuple(float(x) for x in mean))
-        for name in ("w20", "height", "airspeed"):
+        for name in ("w20", "height", "airspeed", "span"):
             object.__setattr__(self, name, float(getattr(self, name)))
         object.__setattr__(self, "seed", _seed(self.seed))
         self.params.validate()  # ValueError naming the field
@@ -85,6 +90,7 @@ class Dryden:
         p = _core.DrydenParams()
         p.w20, p.height, p.airspeed, p.seed = self.w20, self.height, self.airspeed, self.seed
         p.mean_wind_ned = np.asarray(self.mean_wind, dtype=float)
+        p.span = self.span
         return p
 
     def replace(self, **changes) -> "Dryden":
@@ -112,6 +118,11 @@ class Dryden:
         return np.array(self.scales.time_constant)
 
     @property
+    def sigma_rates(self) -> np.ndarray:
+        """Standard deviations of the rotational gusts (p, q, r), rad/s."""
+        return np.array(self.scales.sigma_rates)
+
+    @property
     def convection_speed(self) -> float:
         """V = max(airspeed, |mean_wind|), m/s."""
         return float(self.scales.convection_speed)
@@ -131,13 +142,22 @@ class Dryden:
         out = _core.dryden_psd(self.scales, f.ravel())
         return out.reshape(f.shape + (3,))
 
+    def psd_rates(self, f: ArrayLike) -> np.ndarray:
+        """Analytic one-sided PSDs of the rotational gusts (p, q, r) per Hz, (rad/s)^2/Hz."""
+        f = np.asarray(f, dtype=float)
+        out = _core.dryden_rate_psd(self.scales, f.ravel())
+        return out.reshape(f.shape + (3,))
+
     # -- sampling ------------------------------------------------------------------------
     def generator(self, dt: float) -> _core.DrydenGenerator:
         """A C++ generator stepping by ``dt`` seconds (``step()`` returns the NED gust)."""
         return _core.DrydenGenerator(self.params, float(dt))
 
-    def sample(self, n: int, dt: float, frame: str = "wind") -> np.ndarray:
+    def sample(self, n: int, dt: float, frame: str = "wind", rates: bool = False) -> np.ndarray:
         """``n`` consecutive gust samples every ``dt`` seconds, shape (n, 3), m/s.
+
+        With ``rates=True``, shape (n, 6): (u, v, w) in m/s then the rotational gusts (p, q, r)
+        in rad/s; the velocity columns are the same as without rates.
 
         ``frame="wind"`` gives (u, v, w) in wind axes (those of :attr:`sigma` and :meth:`psd`),
         ``frame="ned"`` the same gusts in (north, east, down). Every call restarts from the
@@ -149,7 +169,7 @@ class Dryden:
         n = operator.index(n)
         if n < 0:
             raise ValueError(f"n must be non-negative, got {n}")
-        return self.generator(dt).sample(n, frame == "ned")
+        return self.generator(dt).sample(n, frame == "ned", bool(rates))
 
 
 @dataclasses.dataclass(frozen=True)
