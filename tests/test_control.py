@@ -199,7 +199,7 @@ def _closed_loop_step(channel: str, seconds: float = 6.0, yaw: float = 0.0):
 def test_default_gains_bring_the_linear_model_to_a_position_step(channel, yaw):
     y = _closed_loop_step(channel, yaw=yaw)
     assert y.max() < 1.5  # stable and moving the right way (a sign error diverges or goes < 0)
-    assert abs(y[-1] - 1.0) < 0.1
+    assert abs(y[-1] - 1.0) < 0.01
     assert y.min() > -0.05
 
 

@@ -3,8 +3,6 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
-#include <typeinfo>
-
 #include "bindings/bindings.hpp"
 #include "control/cascaded.hpp"
 #include "control/pid.hpp"
@@ -33,21 +31,6 @@ void gain_property(py::class_<PidGains>& cls, const char* name, bool limit, cons
 }  // namespace
 
 void bind_control(py::module_& m) {
-  // model/ owns Controls; bind it here only while bind_model does not.
-  if (!py::detail::get_type_info(typeid(Controls))) {
-    py::class_<Controls>(m, "Controls", "Servo-input commands: cyclic (rad), rotor speed (rad/s), tail thrust (N).")
-        .def(py::init<>())
-        .def_readwrite("d_lon", &Controls::d_lon)
-        .def_readwrite("d_lat", &Controls::d_lat)
-        .def_readwrite("rotor_speed", &Controls::rotor_speed)
-        .def_readwrite("tail_thrust", &Controls::tail_thrust)
-        .def("__repr__", [](const Controls& c) {
-          return "Controls(d_lon=" + std::to_string(c.d_lon) + ", d_lat=" + std::to_string(c.d_lat) +
-                 ", rotor_speed=" + std::to_string(c.rotor_speed) +
-                 ", tail_thrust=" + std::to_string(c.tail_thrust) + ")";
-        });
-  }
-
   py::class_<PidGains> gains(m, "PidGains",
                              "Gains and limits of one PID: u = clamp(kp e + ki I + kd D, +-output_limit), "
                              "D the measured error rate low-passed with tau_d, |ki I| <= integral_limit.");

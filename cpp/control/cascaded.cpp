@@ -40,10 +40,10 @@ void ControllerTrim::validate() const {
 // scripts/tune_gains.py to python/snaphover/data/controller_gains.json (a test keeps the two
 // equal); the height and yaw gains likewise.
 ControllerConfig::ControllerConfig()
-    : roll(make_gains(0.08, 0.2, 0.006, 0.0, 0.05, 0.2)),
-      pitch(make_gains(0.15, 0.3, 0.02, 0.0, 0.05, 0.2)),
-      x(make_gains(0.4, 0.05, 0.35, 0.0, 0.05, 0.35)),
-      y(make_gains(0.4, 0.05, 0.35, 0.0, 0.05, 0.35)),
+    : roll(make_gains(0.17220528131666848, 0.08574356259561, 0.006126481040185626, 0.0, 0.05, 0.2)),
+      pitch(make_gains(0.17802523815707672, 0.3273835622595521, 0.013745006752974437, 0.0, 0.05, 0.2)),
+      x(make_gains(1.2374306389828829, 0.010000000000000004, 0.4187328174043015, 0.0, 0.05, 0.35)),
+      y(make_gains(3.022865782405307, 0.010193721613824105, 0.7800546295389901, 0.0, 0.05, 0.35)),
       height(make_gains(60.0, 10.0, 30.0, 0.0, 20.0, 80.0)),
       yaw(make_gains(0.01, 0.002, 0.002, 0.0, 0.02, 0.06)) {}
 

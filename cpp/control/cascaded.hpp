@@ -21,16 +21,7 @@
 
 #include "control/pid.hpp"
 
-#if __has_include("model/helicopter.hpp")
-#include "model/helicopter.hpp"
-#else
-namespace snaphover {
-// Transitional copy of docs/design.md's model/ Controls until model/helicopter.hpp lands.
-struct Controls {
-  double d_lon = 0.0, d_lat = 0.0, rotor_speed = 0.0, tail_thrust = 0.0;
-};
-}  // namespace snaphover
-#endif
+#include "model/helicopter.hpp"  // Controls
 
 namespace snaphover {
 

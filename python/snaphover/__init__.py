@@ -10,6 +10,7 @@ from . import _core
 from ._core import __version__
 from . import control
 from .control import AttitudeCommand, CascadedController, ControllerConfig, ControllerTrim, Pid, PidGains  # control (issue 6)
+from . import tuning  # control (issue 6)
 
 from .results import SimResult  # closed loop (issue 7)
 from .wind import Dryden, Rng, Vibration  # disturbances (issue 5)
@@ -27,7 +28,7 @@ __all__ = ["__version__"]
 __all__ += ["CONTINUOUS_STATE_NAMES", "INPUT_NAMES", "STATE_NAMES", "Controls", "Helicopter", "HelicopterParams",
             "HelicopterState", "LinearModel", "Linearization", "StateHistory", "Trim"]  # flight dynamics (issue 2)
 __all__ += ["SimResult"]  # closed loop (issue 7)
-__all__ += ["control", "AttitudeCommand", "CascadedController", "ControllerConfig", "ControllerTrim", "Pid", "PidGains"]
+__all__ += ["control", "tuning", "AttitudeCommand", "CascadedController", "ControllerConfig", "ControllerTrim", "Pid", "PidGains"]
 __all__ += ["Dryden", "Rng", "Vibration"]  # disturbances (issue 5)
 __all__ += ["Camera", "Ground", "Renderer"]  # renderer (issue 3)
 __all__ += ["I2A", "FlowField", "PreparedImage", "Shift", "Snapshot", "flow_px_to_rad_s",  # vision (issue 4)

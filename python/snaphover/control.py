@@ -172,6 +172,15 @@ def _copy(self: ControllerConfig) -> ControllerConfig:
     return ControllerConfig.from_dict(self.to_dict())
 
 
+def _gains_eq(self: PidGains, other: object) -> bool:
+    if not isinstance(other, PidGains):
+        return NotImplemented
+    return all(getattr(self, f) == getattr(other, f) for f in GAIN_FIELDS)
+
+
+PidGains.__eq__ = _gains_eq
+PidGains.__hash__ = None
+PidGains.to_dict = _gains_to_dict
 ControllerConfig.to_dict = _to_dict
 ControllerConfig.from_dict = classmethod(_from_dict)
 ControllerConfig.to_json = _to_json

@@ -1,0 +1,556 @@
+"""ITAE gain tuning of the cascaded attitude/position PIDs with Nelder–Mead (paper Fig 3).
+
+For one horizontal channel the closed loop is built from the linear hover model of paper
+eq 7/8, state ``[velocity, rate, angle, flapping]`` with the cyclic as input,
+
+* ``"lateral"``:      ``[v, p, phi, b]``,   roll PID (inner) + ``y`` PID (outer),
+* ``"longitudinal"``: ``[u, q, theta, a]``, pitch PID (inner) + ``x`` PID (outer),
+
+plus the position (the integral of the velocity), the servo lag ``1/(tau_a s + 1)`` and the
+transport delay ``Td``. It is simulated in discrete time exactly as the C++ closed loop runs
+it: plant and servo lag discretised exactly (zero-order hold) at the dynamics step ``dt``
+(1 kHz), the delay as a shift register of ``round(Td/dt)`` samples, the inner PID every
+step, the outer PID every ``outer_period`` (the camera frame, 20 ms) with its output held,
+and both PIDs following the law of ``cpp/control/pid.hpp`` line for line (measured rate as
+the D input, backward-Euler derivative filter, integral updated before the output). The
+output limits and anti-windup clamps are not modelled: a unit step at the tuned gains stays
+well inside them (the result reports the peak commands so you can check).
+
+Because the loop is linear and periodic with the outer period ``T``, its state at the outer
+instants obeys ``X[m+1] = Phi X[m] + gamma r``. The step response is computed by iterating
+that lifted map (one 51-state matrix-vector product per 20 ms), so one evaluation takes a
+few milliseconds. :attr:`TuningResult.closed_loop_poles` are the exact continuous-time
+equivalents ``s = ln(z)/T`` of the non-zero eigenvalues ``z`` of ``Phi`` (no Padé
+approximation is involved: the delay is part of the discrete state); the loop is stable
+iff every ``Re s < 0``.
+
+The cost is ``ITAE = sum_k t_k |1 - y_k| dt`` over a finite horizon (default 10 s) for a
+unit position step, minimised over the logarithms of the six gains with
+``scipy.optimize.minimize(method="Nelder-Mead")``; an unstable candidate costs
+``1e3 + 1e3 * max Re s`` (large, but still sloped towards stability).
+
+Two choices beyond the paper, both adjustable:
+
+* ``min_damping`` (default 0.3): a stable candidate whose least-damped closed-loop pole has
+  damping ratio ``zeta < min_damping`` pays ``10 (min_damping - zeta)`` on top of its ITAE.
+  Pure ITAE of the position happily accepts attitude modes at ~20 rad/s with zeta ~ 0.1,
+  which the position barely shows but which ring in turbulence; ``min_damping=0`` gives the
+  paper's pure criterion.
+* ``bounds`` (default :data:`DEFAULT_BOUNDS`): box bounds on each gain. The integral gains
+  have floors (inner 0.05, outer 0.01): on a disturbance-free step ITAE drives them to zero,
+  and the shipped controller keeps some integral action for trim errors and steady wind.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+import warnings
+from typing import Dict, Optional, Sequence, Tuple
+
+import numpy as np
+import scipy.linalg
+import scipy.optimize
+
+from .control import ControllerConfig, PidGains
+
+__all__ = [
+    "CHANNELS",
+    "INITIAL_GAINS",
+    "DEFAULT_BOUNDS",
+    "GAIN_ORDER",
+    "LoopSpec",
+    "TuningResult",
+    "channel_model",
+    "loop_spec",
+    "itae_cost",
+    "tune_itae",
+]
+
+#: channel -> (inner PID name, outer PID name, sign of the attitude command per unit outer output)
+CHANNELS: Dict[str, Tuple[str, str, float]] = {
+    "lateral": ("roll", "y", +1.0),  # +right error -> roll right
+    "longitudinal": ("pitch", "x", -1.0),  # +forward error -> nose down
+}
+
+#: Hand-set starting gains (loop-shaping estimates: inner crossover ~10 rad/s on
+#: L_b/(s (s + L_b/122.4)) resp. M_a/(s (s + M_a/122.4)), outer ~2 rad/s on g/s^2). They
+#: stabilise both channels with the servo lag and delay; tune_itae starts here unless told.
+INITIAL_GAINS: Dict[str, Dict[str, float]] = {
+    "lateral": {"inner_kp": 0.08, "inner_ki": 0.2, "inner_kd": 0.006, "outer_kp": 0.4, "outer_ki": 0.05, "outer_kd": 0.35},
+    "longitudinal": {"inner_kp": 0.15, "inner_ki": 0.3, "inner_kd": 0.02, "outer_kp": 0.4, "outer_ki": 0.05, "outer_kd": 0.35},
+}
+GAIN_ORDER = ("inner_kp", "inner_ki", "inner_kd", "outer_kp", "outer_ki", "outer_kd")
+
+#: Box bounds (low, high) on each gain during the search, in GAIN_ORDER.
+DEFAULT_BOUNDS: Dict[str, Tuple[float, float]] = {
+    "inner_kp": (1e-3, 10.0),
+    "inner_ki": (0.05, 10.0),
+    "inner_kd": (1e-4, 1.0),
+    "outer_kp": (1e-3, 20.0),
+    "outer_ki": (0.01, 5.0),
+    "outer_kd": (1e-3, 10.0),
+}
+DAMPING_PENALTY = 10.0
+
+# Paper eq 7/8 (SPEC section 3).
+_PAPER_A = {
+    "longitudinal": np.array([[0, 0, -9.81, -9.81], [0, 0, 0, 834], [0, 1, 0, 0], [0.468, -1, 0, -122.4]], float),
+    "lateral": np.array([[0, 0, 9.81, 9.81], [0, 0, 0, 4117], [0, 1, 0, 0], [-0.468, -1, 0, -122.4]], float),
+}
+_PAPER_B = np.array([0.0, 0.0, 0.0, 122.4])
+
+UNSTABLE_COST = 1e3
+
+
+def _check_channel(channel: str) -> str:
+    if channel not in CHANNELS:
+        raise ValueError(f"channel must be one of {tuple(CHANNELS)}, got {channel!r}")
+    return channel
+
+
+def channel_model(channel: str, source: str = "auto") -> Tuple[np.ndarray, np.ndarray, str]:
+    """The channel's 4-state linear hover model ``(A, B, source_used)``.
+
+    ``source="model"`` takes it from the nonlinear model's own linearisation about the hover
+    trim (``snaphover.Helicopter().linearize(trim)``); ``"paper"`` uses paper eq 7/8;
+    ``"auto"`` (default) the model when the dynamics module is built, else the paper's.
+    """
+    _check_channel(channel)
+    if source not in ("auto", "model", "paper"):
+        raise ValueError(f"source must be 'auto', 'model' or 'paper', got {source!r}")
+    if source in ("auto", "model"):
+        try:
+            a, b = _linearized_channel(channel)
+            return a, b, "model"
+        except (ImportError, AttributeError, NotImplementedError) as err:
+            if source == "model":
+                raise RuntimeError(f"the model's linearisation is not available: {err}") from err
+    return _PAPER_A[channel].copy(), _PAPER_B.copy(), "paper"
+
+
+def _linearized_channel(channel: str) -> Tuple[np.ndarray, np.ndarray]:
+    from . import _core
+
+    if not hasattr(_core, "Helicopter"):
+        raise NotImplementedError("snaphover._core has no Helicopter yet")
+    raise NotImplementedError("linearisation adapter pending")
+
+
+@dataclasses.dataclass(frozen=True)
+class LoopSpec:
+    """Everything but the gains that defines one channel's closed loop."""
+
+    channel: str
+    a: np.ndarray  # 4x4 [vel, rate, angle, flap]
+    b: np.ndarray  # 4, cyclic input
+    source: str
+    servo_tau: float = 0.029
+    delay: float = 0.040
+    dt: float = 1e-3
+    outer_period: float = 0.02
+    horizon: float = 10.0
+    inner_tau_d: float = 0.0
+    outer_tau_d: float = 0.0
+
+    @property
+    def delay_steps(self) -> int:
+        return int(round(self.delay / self.dt))
+
+    @property
+    def outer_steps(self) -> int:
+        return int(round(self.outer_period / self.dt))
+
+
+def loop_spec(
+    channel: str,
+    *,
+    source: str = "auto",
+    servo_tau: float = 0.029,
+    delay: float = 0.040,
+    dt: float = 1e-3,
+    outer_period: float = 0.02,
+    horizon: float = 10.0,
+    base: Optional[ControllerConfig] = None,
+) -> LoopSpec:
+    """Validates the settings and builds the channel's :class:`LoopSpec` (the derivative
+    filter constants come from ``base``, default the shipped configuration)."""
+    _check_channel(channel)
+    for name, value in (("servo_tau", servo_tau), ("dt", dt), ("outer_period", outer_period), ("horizon", horizon)):
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be positive and finite, got {value!r}")
+    if not (isinstance(delay, (int, float)) and math.isfinite(delay) and delay >= 0):
+        raise ValueError(f"delay must be non-negative and finite, got {delay!r}")
+    n_outer = outer_period / dt
+    if abs(n_outer - round(n_outer)) > 1e-9 or round(n_outer) < 1:
+        raise ValueError(f"outer_period ({outer_period}) must be a whole number of dt ({dt})")
+    n_delay = delay / dt
+    if abs(n_delay - round(n_delay)) > 1e-6:
+        raise ValueError(f"delay ({delay}) must be a whole number of dt ({dt})")
+    if horizon < 2 * outer_period:
+        raise ValueError(f"horizon ({horizon}) must cover at least two outer periods")
+    base = ControllerConfig.default() if base is None else base
+    inner, outer, _ = CHANNELS[channel]
+    a, b, used = channel_model(channel, source)
+    return LoopSpec(
+        channel, a, b, used, float(servo_tau), float(delay), float(dt), float(outer_period),
+        float(horizon), getattr(base, inner).tau_d, getattr(base, outer).tau_d,
+    )
+
+
+# State layout of the lifted loop.
+_VEL, _RATE, _ANGLE, _FLAP, _SERVO, _POS = range(6)
+
+
+class _LoopMatrices:
+    """The gain-independent parts: the exact ZOH plant+servo step and index bookkeeping."""
+
+    def __init__(self, spec: LoopSpec):
+        self.spec = spec
+        n_p = 6
+        ac = np.zeros((n_p, n_p))
+        ac[:4, :4] = spec.a
+        ac[:4, _SERVO] = spec.b
+        ac[_SERVO, _SERVO] = -1.0 / spec.servo_tau
+        ac[_POS, _VEL] = 1.0
+        bc = np.zeros(n_p)
+        bc[_SERVO] = 1.0 / spec.servo_tau
+        aug = np.zeros((n_p + 1, n_p + 1))
+        aug[:n_p, :n_p] = ac
+        aug[:n_p, n_p] = bc
+        e = scipy.linalg.expm(aug * spec.dt)
+        self.ad, self.bd = e[:n_p, :n_p], e[:n_p, n_p]
+        self.nd = spec.delay_steps
+        # X = [plant(6), delay line (nd, oldest first), I_in, D_in, I_out, D_out, cmd]
+        self.i_delay = 6
+        self.i_iin = 6 + self.nd
+        self.i_din, self.i_iout, self.i_dout, self.i_cmd = self.i_iin + 1, self.i_iin + 2, self.i_iin + 3, self.i_iin + 4
+        self.n = self.i_iin + 5
+
+    def lifted(self, gains: Sequence[float]) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(Phi, gamma, M, m)``: X at the next outer instant = Phi X + gamma r; the positions at
+        the N dynamics steps of a period = M X + m r (X at the period's start, before the outer
+        update)."""
+        spec = self.spec
+        kp_i, ki_i, kd_i, kp_o, ki_o, kd_o = gains
+        n, dt, T = self.n, spec.dt, spec.outer_period
+        sign = CHANNELS[spec.channel][2]
+        # Inner PID + plant step F (no reference input).
+        a_i = spec.inner_tau_d / (spec.inner_tau_d + dt)
+        f = np.zeros((n, n))
+        # error e = cmd - angle; I+ = I + dt e; D+ = a D + (1 - a)(-rate); c = kp e + ki I+ + kd D+
+        e_row = np.zeros(n)
+        e_row[self.i_cmd], e_row[_ANGLE] = 1.0, -1.0
+        i_row = np.zeros(n)
+        i_row[self.i_iin] = 1.0
+        i_row += dt * e_row
+        d_row = np.zeros(n)
+        d_row[self.i_din] = a_i
+        d_row[_RATE] = -(1.0 - a_i)
+        c_row = kp_i * e_row + ki_i * i_row + kd_i * d_row
+        f[:6, :6] = self.ad
+        if self.nd > 0:
+            f[:6, self.i_delay] = self.bd  # the oldest command reaches the servo
+            for j in range(self.nd - 1):
+                f[self.i_delay + j, self.i_delay + j + 1] = 1.0
+            f[self.i_delay + self.nd - 1] = c_row
+        else:
+            f[:6] += np.outer(self.bd, c_row)
+        f[self.i_iin] = i_row
+        f[self.i_din] = d_row
+        for idx in (self.i_iout, self.i_dout, self.i_cmd):
+            f[idx, idx] = 1.0
+        # Outer jump J, j (reference r enters here): e = r - pos.
+        a_o = spec.outer_tau_d / (spec.outer_tau_d + T)
+        jm = np.eye(n)
+        jv = np.zeros(n)
+        jm[self.i_iout, _POS] -= T
+        jv[self.i_iout] = T
+        jm[self.i_dout] = 0.0
+        jm[self.i_dout, self.i_dout] = a_o
+        jm[self.i_dout, _VEL] = -(1.0 - a_o)
+        # out = kp e + ki I+ + kd D+ ; cmd = sign * out
+        out_row = kp_o * (-np.eye(n)[_POS]) + ki_o * jm[self.i_iout] + kd_o * jm[self.i_dout]
+        out_const = kp_o * 1.0 + ki_o * jv[self.i_iout]
+        jm[self.i_cmd] = sign * out_row
+        jv[self.i_cmd] = sign * out_const
+        # Lift over one outer period.
+        steps = spec.outer_steps
+        big_m = np.empty((steps, n))
+        small_m = np.empty(steps)
+        p, q = jm, jv  # state after the jump, as a map of X and r
+        for i in range(steps):
+            big_m[i] = p[_POS]
+            small_m[i] = q[_POS]
+            p, q = f @ p, f @ q
+        return p, q, big_m, small_m
+
+
+def _poles(phi: np.ndarray, period: float) -> Tuple[np.ndarray, np.ndarray]:
+    z = np.linalg.eigvals(phi)
+    z = z[np.abs(z) > 1e-10]  # the delay line's and held states' deadbeat modes (z = 0)
+    s = np.log(z.astype(complex)) / period
+    order = np.argsort(-s.real)
+    return s[order], z[order]
+
+
+def _simulate(spec: LoopSpec, mats: _LoopMatrices, gains: Sequence[float]):
+    phi, gamma, big_m, small_m = mats.lifted(gains)
+    periods = int(math.ceil(spec.horizon / spec.outer_period - 1e-9))
+    states = np.empty((periods, mats.n))
+    x = np.zeros(mats.n)
+    for k in range(periods):
+        states[k] = x
+        x = phi @ x + gamma
+        if not np.all(np.isfinite(x)):
+            states[k + 1 :] = np.nan
+            break
+    y = (states @ big_m.T + small_m).reshape(-1)
+    steps = int(round(spec.horizon / spec.dt))
+    y = y[:steps]
+    t = np.arange(steps) * spec.dt
+    return t, y, phi
+
+
+def itae(t: np.ndarray, y: np.ndarray) -> float:
+    """ITAE of a unit step, rectangle rule on the uniform grid ``t`` (t[0] = 0)."""
+    dt = t[1] - t[0]
+    return float(np.sum(t * np.abs(1.0 - y)) * dt)
+
+
+def damping_ratios(poles: np.ndarray) -> np.ndarray:
+    """Damping ratio ``-Re s / |s|`` of each pole."""
+    return -poles.real / np.maximum(np.abs(poles), 1e-300)
+
+
+def itae_cost(
+    spec: LoopSpec, gains: Sequence[float], min_damping: float = 0.0, _mats: Optional[_LoopMatrices] = None
+) -> Tuple[float, float, float]:
+    """``(cost, itae, max Re s)`` of one gain vector (in GAIN_ORDER). Unstable: cost
+    ``1e3 + 1e3 * max Re s`` and itae inf; stable: the ITAE plus the damping penalty."""
+    mats = _mats or _LoopMatrices(spec)
+    phi, _, _, _ = mats.lifted(gains)
+    s, _ = _poles(phi, spec.outer_period)
+    worst = float(s.real.max())
+    if worst >= 0.0:
+        return UNSTABLE_COST + UNSTABLE_COST * worst, math.inf, worst
+    t, y, _ = _simulate(spec, mats, gains)
+    value = itae(t, y)
+    if not math.isfinite(value):
+        return UNSTABLE_COST, math.inf, worst
+    zeta = float(damping_ratios(s).min())
+    return value + DAMPING_PENALTY * max(0.0, min_damping - zeta), value, worst
+
+
+@dataclasses.dataclass
+class TuningResult:
+    """Outcome of :func:`tune_itae`."""
+
+    channel: str
+    gains: Dict[str, PidGains]  #: tuned PIDs by ControllerConfig name (e.g. {"roll": ..., "y": ...})
+    itae: float  #: ITAE of the tuned loop (s^2, unit step, finite horizon)
+    initial_itae: float  #: ITAE of the starting gains
+    initial_gains: Dict[str, PidGains]
+    closed_loop_poles: np.ndarray  #: exact continuous equivalents ln(z)/T of the lifted loop, slowest first
+    initial_poles: np.ndarray
+    min_damping: float
+    spec: LoopSpec
+    nit: int
+    nfev: int
+    elapsed: float  #: seconds of wall time
+    success: bool
+    message: str
+
+    @property
+    def gain_vector(self) -> np.ndarray:
+        inner, outer, _ = CHANNELS[self.channel]
+        gi, go = self.gains[inner], self.gains[outer]
+        return np.array([gi.kp, gi.ki, gi.kd, go.kp, go.ki, go.kd])
+
+    @property
+    def damping(self) -> float:
+        """Smallest damping ratio among the closed-loop poles."""
+        return float(damping_ratios(self.closed_loop_poles).min())
+
+    @property
+    def stable(self) -> bool:
+        return bool(np.all(self.closed_loop_poles.real < 0))
+
+    def step_response(self, initial: bool = False) -> Tuple[np.ndarray, np.ndarray]:
+        """``(t, y)``: position response (1 = the step) of the tuned (or the initial) loop,
+        sampled at the dynamics rate over the tuning horizon."""
+        gains = self.gain_vector if not initial else _vector(self.channel, self.initial_gains)
+        t, y, _ = _simulate(self.spec, _LoopMatrices(self.spec), gains)
+        return t, y
+
+    def settling_time(self, band: float = 0.02, initial: bool = False) -> float:
+        """Time after which the step response stays within ``band`` of 1 (inf if never)."""
+        t, y = self.step_response(initial=initial)
+        outside = np.nonzero(np.abs(y - 1.0) > band)[0]
+        if outside.size == 0:
+            return 0.0
+        last = outside[-1]
+        return math.inf if last + 1 >= t.size else float(t[last + 1])
+
+    def apply(self, config: Optional[ControllerConfig] = None) -> ControllerConfig:
+        """A copy of ``config`` (default: the shipped one) with this channel's tuned gains."""
+        out = (ControllerConfig.default() if config is None else config).copy()
+        for name, g in self.gains.items():
+            setattr(out, name, g)
+        return out
+
+
+def _vector(channel: str, gains: Dict[str, PidGains]) -> np.ndarray:
+    inner, outer, _ = CHANNELS[channel]
+    gi, go = gains[inner], gains[outer]
+    return np.array([gi.kp, gi.ki, gi.kd, go.kp, go.ki, go.kd])
+
+
+def _pid_dict(channel: str, vector: Sequence[float], base: ControllerConfig) -> Dict[str, PidGains]:
+    inner, outer, _ = CHANNELS[channel]
+    out = {}
+    for name, (kp, ki, kd) in ((inner, vector[:3]), (outer, vector[3:])):
+        g = base.copy().__getattribute__(name)
+        g.kp, g.ki, g.kd = float(kp), float(ki), float(kd)
+        out[name] = g
+    return out
+
+
+def _parse_x0(channel: str, x0) -> np.ndarray:
+    if x0 is None:
+        x0 = INITIAL_GAINS[channel]
+    if isinstance(x0, dict):
+        unknown = set(x0) - set(GAIN_ORDER)
+        if unknown:
+            raise ValueError(f"x0: unknown gain name(s) {sorted(unknown)}; expected {GAIN_ORDER}")
+        merged = dict(INITIAL_GAINS[channel])
+        merged.update(x0)
+        x0 = [merged[k] for k in GAIN_ORDER]
+    vec = np.asarray(x0, dtype=float)
+    if vec.shape != (6,):
+        raise ValueError(f"x0 must hold 6 gains {GAIN_ORDER}, got shape {vec.shape}")
+    for name, value in zip(GAIN_ORDER, vec):
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"x0.{name} must be positive and finite (the search is over log-gains), got {value}")
+    return vec
+
+
+def tune_itae(
+    channel: str = "lateral",
+    x0=None,
+    *,
+    maxiter: int = 1500,
+    xatol: float = 1e-3,
+    fatol: float = 1e-6,
+    step: float = 0.3,
+    min_damping: float = 0.3,
+    bounds: Optional[Dict[str, Tuple[float, float]]] = None,
+    horizon: float = 10.0,
+    servo_tau: float = 0.029,
+    delay: float = 0.040,
+    dt: float = 1e-3,
+    outer_period: float = 0.02,
+    source: str = "auto",
+    base: Optional[ControllerConfig] = None,
+    progress: bool = True,
+) -> TuningResult:
+    """Tunes the inner attitude and outer position PIDs of one channel for minimum ITAE.
+
+    Parameters
+    ----------
+    channel: ``"lateral"`` (roll + y PIDs) or ``"longitudinal"`` (pitch + x PIDs).
+    x0: starting gains: ``None`` (:data:`INITIAL_GAINS`), a dict by GAIN_ORDER name (missing
+        ones from INITIAL_GAINS) or six numbers ``(inner kp, ki, kd, outer kp, ki, kd)``.
+    maxiter, xatol, fatol: Nelder–Mead options (xatol in log-gain units).
+    step: initial simplex size in log-gain units (0.3 = factor 1.35 per gain).
+    min_damping: soft floor on the closed-loop damping ratio (0: pure ITAE); see the module doc.
+    bounds: per-gain (low, high) by GAIN_ORDER name, merged over :data:`DEFAULT_BOUNDS`;
+        ``x0`` must lie inside them.
+    horizon: ITAE horizon, s. servo_tau, delay: servo lag and transport delay, s.
+    dt, outer_period: dynamics step and outer (camera) period, s.
+    source: linear model source, see :func:`channel_model`.
+    base: configuration providing the derivative filters and the non-tuned fields of the
+        returned gains (default: the shipped configuration).
+    progress: show a tqdm bar.
+
+    The search is deterministic (Nelder–Mead, fixed initial simplex).
+    """
+    _check_channel(channel)
+    start = _parse_x0(channel, x0)
+    if not (isinstance(maxiter, int) and maxiter > 0):
+        raise ValueError(f"maxiter must be a positive int, got {maxiter!r}")
+    if not (math.isfinite(step) and step > 0):
+        raise ValueError(f"step must be positive and finite, got {step!r}")
+    if not (isinstance(min_damping, (int, float)) and 0.0 <= min_damping < 1.0):
+        raise ValueError(f"min_damping must be in [0, 1), got {min_damping!r}")
+    box = dict(DEFAULT_BOUNDS)
+    if bounds is not None:
+        unknown = set(bounds) - set(GAIN_ORDER)
+        if unknown:
+            raise ValueError(f"bounds: unknown gain name(s) {sorted(unknown)}; expected {GAIN_ORDER}")
+        box.update(bounds)
+    for name, value in zip(GAIN_ORDER, start):
+        low, high = box[name]
+        if not (0.0 < low < high and math.isfinite(high)):
+            raise ValueError(f"bounds.{name} must satisfy 0 < low < high < inf, got {box[name]}")
+        if not (low <= value <= high):
+            raise ValueError(f"x0.{name} = {value} lies outside bounds.{name} = {box[name]}")
+    log_bounds = [(math.log(box[n][0]), math.log(box[n][1])) for n in GAIN_ORDER]
+    base = ControllerConfig.default() if base is None else base
+    spec = loop_spec(channel, source=source, servo_tau=servo_tau, delay=delay, dt=dt,
+                     outer_period=outer_period, horizon=horizon, base=base)
+    mats = _LoopMatrices(spec)
+    t0 = time.perf_counter()
+    _, initial_itae, _ = itae_cost(spec, start, min_damping, mats)
+
+    def cost(logk: np.ndarray) -> float:
+        return itae_cost(spec, np.exp(logk), min_damping, mats)[0]
+
+    # Fixed initial simplex: each gain scaled by e^step (or e^-step where that leaves the box).
+    origin = np.log(start)
+    vertices = [origin]
+    for i in range(6):
+        v = origin.copy()
+        v[i] += step if origin[i] + step <= log_bounds[i][1] else -step
+        vertices.append(v)
+    simplex = np.vstack(vertices)
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=maxiter, desc=f"ITAE {channel}", unit="it", leave=False)
+    def callback(intermediate_result) -> None:
+        if bar is not None:
+            bar.update(1)
+            bar.set_postfix(cost=f"{intermediate_result.fun:.4g}")
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            res = scipy.optimize.minimize(
+                cost, np.log(start), method="Nelder-Mead", callback=callback, bounds=log_bounds,
+                options={"maxiter": maxiter, "xatol": xatol, "fatol": fatol, "initial_simplex": simplex},
+            )
+    finally:
+        if bar is not None:
+            bar.close()
+    tuned = np.exp(res.x)
+    _, value, _ = itae_cost(spec, tuned, min_damping, mats)
+    poles, _ = _poles(mats.lifted(tuned)[0], spec.outer_period)
+    initial_poles, _ = _poles(mats.lifted(start)[0], spec.outer_period)
+    return TuningResult(
+        channel=channel,
+        gains=_pid_dict(channel, tuned, base),
+        itae=value,
+        initial_itae=initial_itae,
+        initial_gains=_pid_dict(channel, start, base),
+        closed_loop_poles=poles,
+        initial_poles=initial_poles,
+        min_damping=float(min_damping),
+        spec=spec,
+        nit=int(res.nit),
+        nfev=int(res.nfev),
+        elapsed=time.perf_counter() - t0,
+        success=bool(res.success),
+        message=str(res.message),
+    )

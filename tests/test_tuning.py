@@ -1,0 +1,152 @@
+"""ITAE tuning on the linear hover models: stability, settling, improvement over the start,
+consistency of .itae with .step_response(), agreement of the tuning's simulation with the C++
+controller, and bad input."""
+from __future__ import annotations
+
+import math
+import sys
+import pathlib
+
+import numpy as np
+import pytest
+
+import snaphover as sh
+from snaphover import tuning
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import test_control  # noqa: E402  (reuses its C++-controller-on-the-linear-model loop)
+
+CHANNELS = ("lateral", "longitudinal")
+
+
+@pytest.fixture(scope="module", params=CHANNELS)
+def result(request) -> tuning.TuningResult:
+    return tuning.tune_itae(request.param, progress=False)
+
+
+def test_tuned_loop_is_stable(result):
+    assert result.stable
+    # Strictly inside the left half-plane, not a numerically-zero integrator pole.
+    assert result.closed_loop_poles.real.max() < -1e-3
+    assert result.damping >= result.min_damping - 1e-3
+
+
+def test_tuned_step_response_settles_within_two_percent(result):
+    t, y = result.step_response()
+    assert t[0] == 0.0 and t[-1] == pytest.approx(result.spec.horizon - result.spec.dt)
+    settle = result.settling_time(0.02)
+    assert settle < 3.0
+    assert np.all(np.abs(y[t >= settle] - 1.0) <= 0.02)
+    assert abs(y[-1] - 1.0) < 0.005
+
+
+def test_tuned_itae_is_lower_than_the_start(result):
+    assert result.itae < result.initial_itae
+    assert result.itae < 0.5 * result.initial_itae  # a real improvement, not a rounding one
+
+
+def test_itae_recomputed_from_the_step_response_agrees(result):
+    t, y = result.step_response()
+    trapezoid = float(np.trapezoid(t * np.abs(1.0 - y), t)) if hasattr(np, "trapezoid") else float(np.trapz(t * np.abs(1.0 - y), t))
+    assert trapezoid == pytest.approx(result.itae, rel=0.01)
+    t0, y0 = result.step_response(initial=True)
+    assert float(np.sum(t0 * np.abs(1 - y0)) * (t0[1] - t0[0])) == pytest.approx(result.initial_itae, rel=1e-9)
+
+
+def test_shipped_defaults_are_the_tuned_gains(result):
+    shipped = sh.ControllerConfig.default()
+    for name, gains in result.gains.items():
+        for field in ("kp", "ki", "kd"):
+            assert getattr(getattr(shipped, name), field) == pytest.approx(getattr(gains, field), rel=1e-6), (
+                f"{name}.{field}: run scripts/tune_gains.py to regenerate the shipped gains"
+            )
+
+
+def _unlimited(config: sh.ControllerConfig) -> sh.ControllerConfig:
+    config = config.copy()
+    for name in sh.control.PID_NAMES:
+        g = getattr(config, name)
+        g.output_limit = math.inf
+        g.integral_limit = math.inf
+    return config
+
+
+@pytest.mark.parametrize("channel", CHANNELS)
+def test_tuning_simulation_equals_the_cpp_controller(channel, monkeypatch):
+    """The tuning mirrors the C++ PID law: stepping the C++ CascadedController on the same
+    linear model gives the same response to rounding (limits off, paper matrices)."""
+    gains = tuning._parse_x0(channel, {"inner_kp": 0.1, "outer_kd": 0.5})
+    spec = tuning.loop_spec(channel, source="paper", horizon=4.0)
+    t, y, _ = tuning._simulate(spec, tuning._LoopMatrices(spec), gains)
+    config = _unlimited(sh.ControllerConfig())
+    inner, outer, _ = tuning.CHANNELS[channel]
+    for name, (kp, ki, kd) in ((inner, gains[:3]), (outer, gains[3:])):
+        g = getattr(config, name)
+        g.kp, g.ki, g.kd = kp, ki, kd
+    monkeypatch.setattr(test_control.sh, "CascadedController", lambda: sh._core.CascadedController(config))
+    y_cpp = test_control._closed_loop_step(channel, seconds=4.0, yaw=0.7)
+    # The C++ loop records the position after each step: y_cpp[k] = y[k + 1].
+    np.testing.assert_allclose(y[1:], y_cpp[:-1], rtol=0, atol=1e-10)
+
+
+def test_unstable_candidate_has_a_large_sloped_cost_and_its_poles_predict_the_growth():
+    spec = tuning.loop_spec("lateral", source="paper", horizon=3.0)
+    mats = tuning._LoopMatrices(spec)
+    base = tuning._parse_x0("lateral", None)
+    costs = []
+    for kd in (0.02, 0.03):  # too much rate feedback for the 40 ms delay
+        g = base.copy()
+        g[2] = kd
+        cost, itae, worst = tuning.itae_cost(spec, g, 0.0, mats)
+        assert worst > 0 and math.isinf(itae)
+        assert cost == pytest.approx(1e3 + 1e3 * worst)
+        costs.append((cost, g, worst))
+    assert costs[1][0] > costs[0][0]  # sloped: more unstable costs more
+    # The simulated response grows at the rate of the most unstable pole.
+    _, g, worst = costs[0]
+    t, y, _ = tuning._simulate(spec, mats, g)
+    env = np.log(np.abs(y - 1.0) + 1e-300)
+    late = t > 1.5
+    # Upper envelope slope over the last 1.5 s.
+    peaks = [env[late][i : i + 100].max() for i in range(0, late.sum() - 100, 100)]
+    slope = np.polyfit(np.arange(len(peaks)) * 0.1, peaks, 1)[0]
+    assert slope == pytest.approx(worst, rel=0.15)
+
+
+def test_tuning_is_deterministic():
+    a = tuning.tune_itae("longitudinal", maxiter=40, progress=False)
+    b = tuning.tune_itae("longitudinal", maxiter=40, progress=False)
+    np.testing.assert_array_equal(a.gain_vector, b.gain_vector)
+    assert a.itae == b.itae
+
+
+def test_apply_writes_the_channel_pids():
+    res = tuning.tune_itae("lateral", maxiter=5, progress=False)
+    cfg = res.apply(sh.ControllerConfig())
+    assert cfg.roll.kp == res.gains["roll"].kp and cfg.y.kd == res.gains["y"].kd
+    assert cfg.pitch == sh.ControllerConfig().pitch and cfg.x == sh.ControllerConfig().x
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"channel": "vertical"}, "channel"),
+        ({"x0": [0.1, 0.1, 0.01, 1.0, 0.1, -0.5]}, "outer_kd"),
+        ({"x0": [0.1, math.nan, 0.01, 1.0, 0.1, 0.5]}, "inner_ki"),
+        ({"x0": [0.1, 0.1]}, "6 gains"),
+        ({"x0": {"inner_kq": 1.0}}, "inner_kq"),
+        ({"x0": {"inner_ki": 1e-4}}, "bounds"),
+        ({"bounds": {"outer_kp": (2.0, 1.0)}}, "outer_kp"),
+        ({"min_damping": 1.5}, "min_damping"),
+        ({"horizon": -1.0}, "horizon"),
+        ({"delay": math.nan}, "delay"),
+        ({"outer_period": 0.0205}, "outer_period"),
+        ({"maxiter": 0}, "maxiter"),
+        ({"source": "wind tunnel"}, "source"),
+    ],
+)
+def test_bad_input_raises_value_error(kwargs, match):
+    kwargs = dict(kwargs)
+    channel = kwargs.pop("channel", "lateral")
+    with pytest.raises(ValueError, match=match):
+        tuning.tune_itae(channel, progress=False, **kwargs)
