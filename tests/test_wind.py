@@ -87,6 +87,19 @@ def test_autocovariance_of_u_is_exponential():
         assert r == pytest.approx(math.exp(-lag * dt / t_u), abs=0.02)
 
 
+def test_autocovariance_of_v_and_w_is_the_dryden_lateral_form():
+    # Dryden lateral/vertical correlation: R(tau) = sigma^2 exp(-tau/T) (1 - tau/(2 T)), T = L/V.
+    d = sh.Dryden(seed=8, height=1.0, airspeed=5.0)
+    dt = 0.25
+    x = d.sample(400_000, dt)
+    for axis, lags in ((1, (2, 8, 20, 40)), (2, (1, 2, 4))):
+        series, t = x[:, axis], d.time_constants[axis]
+        for lag in lags:
+            tau = lag * dt
+            r = np.mean(series[:-lag] * series[lag:]) / np.mean(series * series)
+            assert r == pytest.approx(math.exp(-tau / t) * (1 - tau / (2 * t)), abs=0.03)
+
+
 def test_same_seed_identical_different_seeds_uncorrelated():
     a = sh.Dryden(seed=1).sample(200_000, 0.05)
     b = sh.Dryden(seed=1).sample(200_000, 0.05)
