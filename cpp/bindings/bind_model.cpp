@@ -217,7 +217,7 @@ void bind_model(py::module_& m) {
       .def(
           "_run",
           [](Helicopter& h, int n, py::array_t<double, py::array::c_style | py::array::forcecast> commands,
-             py::object winds_obj) {
+             py::object winds_obj, bool record) {
             if (n < 0) throw py::value_error("n must be non-negative, got " + std::to_string(n));
             std::ptrdiff_t command_stride = 0;
             if (commands.ndim() == 1 && commands.shape(0) == kNumInputs) {
@@ -244,18 +244,20 @@ void bind_model(py::module_& m) {
               }
               wind_ptr = winds.data();
             }
-            py::array_t<double> history({static_cast<py::ssize_t>(n) + 1, static_cast<py::ssize_t>(kNumRecorded)});
+            py::array_t<double> history;
+            if (record) history = py::array_t<double>({static_cast<py::ssize_t>(n) + 1, static_cast<py::ssize_t>(kNumRecorded)});
             const double* cmd_ptr = commands.data();
-            double* out = history.mutable_data();
+            double* out = record ? history.mutable_data() : nullptr;
             int done;
             {
               py::gil_scoped_release release;
               done = h.run(n, cmd_ptr, command_stride, wind_ptr, wind_stride, out);
             }
+            if (!record) return py::make_tuple(done, py::object(py::none()));
             if (done < n) history = py::array_t<double>(history[py::slice(0, done + 1, 1)]);
-            return py::make_tuple(done, history);
+            return py::make_tuple(done, py::object(history));
           },
-          py::arg("n"), py::arg("controls"), py::arg("wind_ned") = py::none(),
+          py::arg("n"), py::arg("controls"), py::arg("wind_ned") = py::none(), py::arg("record") = true,
           "n steps in one call (GIL released); returns (steps_done, history (steps_done + 1, 20)).")
       .def_property_readonly("state", &Helicopter::state)
       .def_property_readonly("state_vector", &Helicopter::state_vector, "the 16 continuous states")

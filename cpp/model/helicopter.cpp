@@ -36,10 +36,13 @@ double solve_inflow(double mu, double mu_z, double c0, double c1, double guess) 
   // 1e-9 relative, the remaining error is ~1e-18 relative.
   double l = (std::isfinite(guess) && guess > 0.0) ? guess : std::sqrt(std::max(c0, 1e-12) / 2.0);
   for (int i = 0; i < 6; ++i) {
-    double slope;
-    const double value = g(l, slope);
-    if (!(slope > 0.0)) break;
-    const double step = value / slope;
+    // g and g' with a single division: step = g / g' = g s / (s g').
+    const double d = l - mu_z;
+    const double s = std::sqrt(mu * mu + d * d);
+    const double value = 2.0 * l * s - c0 - c1 * (mu_z - l);
+    const double s_slope = 2.0 * s * s + 2.0 * l * d + c1 * s;
+    if (!(s > 0.0) || !(s_slope > 0.0)) break;
+    const double step = value * s / s_slope;
     const double next = l - step;
     if (!(next > 0.0)) break;
     l = next;
@@ -133,7 +136,7 @@ void Helicopter::derivatives(const ContinuousState& x, const Eigen::Vector4d& u,
     double thrust = 0.0, torque = 0.0, ct = 0.0, lambda = 0.0;
     const double tip_speed = omega * Rr;
     if (tip_speed > 1e-6) {
-      const double mu = std::hypot(air[0], air[1]) / tip_speed;
+      const double mu = std::sqrt(air[0] * air[0] + air[1] * air[1]) / tip_speed;  // (hypot is slow)
       const double mu_z = air[2] / tip_speed;  // positive descending
       const double c0 = 0.5 * constants_.a_sigma * P.blade_pitch * (1.0 / 3.0 + 0.5 * mu * mu);
       const double c1 = 0.25 * constants_.a_sigma;
@@ -234,6 +237,16 @@ bool Helicopter::step(const Controls& command, const Eigen::Vector3d& wind_ned) 
 int Helicopter::run(int n, const double* commands, std::ptrdiff_t command_stride, const double* winds,
                     std::ptrdiff_t wind_stride, double* history) {
   if (n < 0) fail("n must be non-negative, got ", n);
+  // Check every input before moving, so bad input never leaves a half-advanced state.
+  for (int k = 0; k < (command_stride ? n : std::min(n, 1)); ++k)
+    for (int i = 0; i < kNumInputs; ++i)
+      if (!std::isfinite(commands[k * command_stride * kNumInputs + i]))
+        fail("controls[", k, "].", kInputNames[i], " must be finite, got ", commands[k * command_stride * kNumInputs + i]);
+  if (winds)
+    for (int k = 0; k < (wind_stride ? n : std::min(n, 1)); ++k)
+      for (int i = 0; i < 3; ++i)
+        if (!std::isfinite(winds[k * wind_stride * 3 + i]))
+          fail("wind_ned[", k, "][", i, "] must be finite, got ", winds[k * wind_stride * 3 + i]);
   if (history) record(history);
   for (int k = 0; k < n; ++k) {
     const double* c = commands + k * command_stride * kNumInputs;

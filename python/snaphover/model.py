@@ -231,6 +231,23 @@ class Helicopter(_core.Helicopter):
         """Advance n steps. `controls`: one command held (Controls or 4 values) or an (n, 4)
         array, one row per step; default: hold the current servo outputs. `wind_ned`: (3,) or
         (n, 3), m/s. Stops early (``finite`` False) if the state diverges."""
+        t0 = self.time
+        done, data = self._run(*self._run_args(n, controls, wind_ned), True)
+        t = t0 + self.dt * np.arange(data.shape[0])
+        return StateHistory(t, data, n)
+
+    def advance(
+        self,
+        n: int,
+        controls: Optional[ControlsLike] = None,
+        wind_ned: Optional[Union[Sequence[float], np.ndarray]] = None,
+    ) -> int:
+        """Like :meth:`run` but records nothing; returns the number of steps taken (fewer than
+        n only if the state diverged)."""
+        done, _ = self._run(*self._run_args(n, controls, wind_ned), False)
+        return int(done)
+
+    def _run_args(self, n, controls, wind_ned):
         n = int(n)
         if n < 0:
             raise ValueError(f"n must be non-negative, got {n}")
@@ -238,10 +255,7 @@ class Helicopter(_core.Helicopter):
         wind = None if wind_ned is None else np.asarray(wind_ned, dtype=float)
         if wind is not None and not np.isfinite(wind).all():
             raise ValueError("wind_ned must be finite")
-        t0 = self.time
-        done, data = self._run(n, cmd, wind)
-        t = t0 + self.dt * np.arange(data.shape[0])
-        return StateHistory(t, data, n)
+        return n, cmd, wind
 
     def __getitem__(self, name: str) -> float:
         """The current value of one state by name (STATE_NAMES)."""
@@ -268,3 +282,80 @@ class Helicopter(_core.Helicopter):
             servo_tau=self.params.servo_tau,
             servo_delay=self.delay_steps * self.dt,
         )
+
+
+# ---- the `snaphover linearize` report ----------------------------------------------------
+def hover_report(params: Optional[HelicopterParams] = None, height: float = 1.0) -> Dict[str, object]:
+    """Trim in hover, linearise, and compare the decoupled models with paper eq 7/8.
+
+    Returns a JSON-ready dict: the trim, each decoupled model (states, input, A, B,
+    eigenvalues) and the largest deviation from the paper as a fraction of the tolerance
+    1 % + 0.01 (<= 1 means every entry is within tolerance)."""
+    heli = Helicopter(params)
+    trim = heli.trim_hover(height=height)
+    lin = heli.linearize(trim)
+    paper = paper_models()
+    report: Dict[str, object] = {
+        "trim": {
+            "height_m": height,
+            "rotor_speed_rad_s": trim.rotor_speed,
+            "rotor_speed_rpm": trim.rotor_speed * 60 / (2 * np.pi),
+            "roll_rad": trim.roll,
+            "pitch_rad": trim.pitch,
+            "flap_a_rad": trim.flap_a,
+            "flap_b_rad": trim.flap_b,
+            "tail_thrust_N": trim.tail_thrust,
+            "controls": dict(zip(INPUT_NAMES, map(float, trim.controls.to_array()))),
+            "residual": trim.residual,
+        },
+        "servo": {"tau_s": lin.servo_tau, "delay_s": lin.servo_delay},
+    }
+    for name in ("longitudinal", "lateral"):
+        model: LinearModel = getattr(lin, name)
+        ref = paper[name]
+        tol = 0.01 * np.abs(ref.A) + 0.01
+        tol_b = 0.01 * np.abs(ref.B) + 0.01
+        worst = max(float(np.max(np.abs(model.A - ref.A) / tol)), float(np.max(np.abs(model.B - ref.B) / tol_b)))
+        entry = model.to_dict()
+        entry["paper_eigenvalues"] = [[float(e.real), float(e.imag)] for e in ref.eigenvalues()]
+        entry["paper_deviation_over_tolerance"] = worst
+        report[name] = entry
+    return report
+
+
+def format_hover_report(report: Dict[str, object]) -> str:
+    """Human-readable text of :func:`hover_report`."""
+    t = report["trim"]
+    lines = [
+        "snaphover: Revolutor H-610 linearised about hover (SPEC section 3, paper eq 7 and 8)",
+        f"trim at {t['height_m']:.2f} m: rotor speed {t['rotor_speed_rad_s']:.2f} rad/s ({t['rotor_speed_rpm']:.0f} RPM), "
+        f"roll {np.degrees(t['roll_rad']):.2f} deg (tail-rotor side force {t['tail_thrust_N']:.4f} N), "
+        f"residual {t['residual']:.1e}",
+        f"controls at the rotor; every channel has a {report['servo']['delay_s'] * 1e3:.0f} ms delay and a "
+        f"{report['servo']['tau_s'] * 1e3:.0f} ms servo lag in front of it",
+    ]
+    for name, eq in (("longitudinal", 7), ("lateral", 8)):
+        m = report[name]
+        A, B = np.array(m["A"]), np.array(m["B"])
+        states = m["states"]
+        lines.append("")
+        lines.append(f"{name} model (paper eq {eq}): x = [{', '.join(states)}], input {m['inputs'][0]}")
+        lines.append("          " + "".join(f"{s:>11}" for s in states) + f"{'B':>11}")
+        for i, s in enumerate(states):
+            lines.append(f"  d{s:<6}/dt" + "".join(f"{v:11.4g}" for v in A[i]) + f"{B[i, 0]:11.4g}")
+        ev = "  ".join(_format_eig(re, im) for re, im in m["eigenvalues"])
+        lines.append(f"  eigenvalues (1/s): {ev}")
+        unstable = [(re, im) for re, im in m["eigenvalues"] if re > 0]
+        if unstable:
+            re, im = max(unstable, key=lambda e: e[1])
+            lines.append(f"  unstable oscillation: {im / (2 * np.pi):.3f} Hz, doubling time {np.log(2) / re:.2f} s")
+        dev = m["paper_deviation_over_tolerance"]
+        verdict = "every entry within" if dev <= 1 else "OUTSIDE"
+        lines.append(f"  vs paper: {verdict} 1 % + 0.01 (largest deviation {dev:.2f} of the tolerance)")
+    return "\n".join(lines)
+
+
+def _format_eig(re: float, im: float) -> str:
+    if abs(im) < 1e-9:
+        return f"{re:.4g}"
+    return f"{re:.4g}{'+' if im >= 0 else '-'}{abs(im):.4g}j"

@@ -1,0 +1,86 @@
+"""Nonlinear H-610 model: RK4 steps per second at 1 kHz with the controls held, one core.
+
+Target (issue 2): >= 1,000,000 steps/s. For orientation, on the same kind of machine JSBSim's
+ah1s helicopter at a 1 ms step runs about 80,000 steps/s and RotorPy about 700.
+
+Baselines run in this process: the same C++ model stepped one call per step from Python
+(what a Python-driven loop costs), and a pure-Python RK4 driving the C++ derivative function.
+
+    python benchmarks/dynamics.py [--steps 2000000] [--repeats 5]
+"""
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+import snaphover as sh
+
+
+def best_rate(fn, steps: int, repeats: int) -> float:
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return steps / best
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--steps", type=int, default=2_000_000)
+    parser.add_argument("--repeats", type=int, default=5)
+    args = parser.parse_args()
+
+    heli = sh.Helicopter()
+    trim = heli.trim_hover()
+    controls = trim.controls.to_array()
+
+    def cpp_loop():
+        heli.reset(trim)
+        done = heli.advance(args.steps, controls)
+        assert done == args.steps
+
+    def cpp_loop_recorded():
+        heli.reset(trim)
+        heli.run(args.steps // 4, controls)
+
+    py_steps = max(args.steps // 200, 1000)
+    ctrl = trim.controls
+
+    def python_stepping():
+        heli.reset(trim)
+        step = heli.step
+        for _ in range(py_steps):
+            step(ctrl)
+
+    x_trim = heli.state_vector
+    u_trim = controls
+    rk_steps = max(args.steps // 1000, 200)
+
+    def python_rk4():
+        x = x_trim.copy()
+        f = heli.derivatives
+        dt = 1e-3
+        for _ in range(rk_steps):
+            k1 = f(x, u_trim)
+            k2 = f(x + 0.5 * dt * k1, u_trim)
+            k3 = f(x + 0.5 * dt * k2, u_trim)
+            k4 = f(x + dt * k3, u_trim)
+            x = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+    rate = best_rate(cpp_loop, args.steps, args.repeats)
+    rate_rec = best_rate(cpp_loop_recorded, args.steps // 4, args.repeats)
+    rate_py = best_rate(python_stepping, py_steps, max(args.repeats // 2, 1))
+    rate_rk = best_rate(python_rk4, rk_steps, max(args.repeats // 2, 1))
+    print(f"H-610 nonlinear model, RK4, dt = 1 ms, controls held ({args.steps} steps, best of {args.repeats})")
+    print(f"  C++ advance(n), one call          {rate:14,.0f} steps/s   (target 1,000,000: {'met' if rate >= 1e6 else 'NOT met'})")
+    print(f"  C++ run(n) recording 20 states    {rate_rec:14,.0f} steps/s   ({rate_rec / rate:.2f} x advance)")
+    print(f"  Python loop of step() calls       {rate_py:14,.0f} steps/s   (advance is {rate / rate_py:.0f} x faster)")
+    print(f"  Python RK4 on C++ derivatives()   {rate_rk:14,.0f} steps/s   (advance is {rate / rate_rk:.0f} x faster)")
+    print(f"  real time factor of advance(n): {rate / 1000:,.0f} x")
+
+
+if __name__ == "__main__":
+    main()
