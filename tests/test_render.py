@@ -335,3 +335,49 @@ def test_bad_out(grass_renderer, out, rgb, words):
 def test_bad_project_points(camera):
     with pytest.raises(ValueError, match=r"\(4, 2\)"):
         camera.project(np.zeros((4, 2)), (0, 0, -1), (0, 0, 0))
+
+
+def test_render_releases_the_gil():
+    """While one thread is inside a long render, Python code in another thread keeps running.
+
+    The switch interval is raised to 1 s so that the interpreter never preempts the rendering
+    thread during the ~0.1 s call: the main thread can only run meanwhile if render() itself
+    released the GIL."""
+    import sys
+
+    big = sh.Renderer(sh.Camera(2000, 2000), sh.Ground.default())
+    big.render((0, 0, -1), (0, 0, 0))  # compile the shaders outside the measurement
+    started = threading.Event()
+
+    def work():
+        started.set()
+        big.render((0, 0, -1), (0, 0, 0.1))
+
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1.0)
+    try:
+        thread = threading.Thread(target=work)
+        thread.start()
+        started.wait()
+        spins = 0
+        while thread.is_alive():
+            spins += 1
+        thread.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert spins > 1000
+
+
+def test_context_failure_names_library_and_package(tmp_path):
+    """Mesa crashes on an unknown GALLIUM_DRIVER; the renderer refuses it with an install hint."""
+    import os
+    import subprocess
+    import sys
+
+    code = "import snaphover as sh\nsh.Renderer(sh.Camera(8, 8), sh.Ground.from_image(__import__('numpy').zeros((4, 4), 'uint8')))"
+    result = subprocess.run([sys.executable, "-c", code], env=dict(os.environ, GALLIUM_DRIVER="no_such_driver"),
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode == 1, result.stderr  # an exception, not a segfault
+    assert "RuntimeError" in result.stderr
+    for words in ("no_such_driver", "libOSMesa", "libosmesa6"):
+        assert words in result.stderr

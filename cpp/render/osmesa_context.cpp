@@ -2,6 +2,8 @@
 // frame needs no glReadPixels (OSMesa fills the buffer bottom row first during glFinish).
 #include <GL/osmesa.h>
 
+#include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
@@ -19,15 +21,27 @@ std::mutex& osmesa_global_mutex() {
 }
 
 const char* kInstallHint =
-    " (libOSMesa, Mesa's off-screen renderer). Install it with `apt-get install libosmesa6` on "
-    "Debian/Ubuntu (Mesa <= 25.0; Mesa 25.1 removed OSMesa), and check that LIBGL_ALWAYS_SOFTWARE / "
-    "GALLIUM_DRIVER, if set, name an available driver such as llvmpipe";
+    " (libOSMesa, Mesa's off-screen renderer: install it with `apt-get install libosmesa6` on "
+    "Debian/Ubuntu; Mesa 25.1 and later no longer ship OSMesa)";
+
+// Debian's libOSMesa carries these gallium software drivers. Mesa 22.3 dereferences a null
+// screen (a segfault) when GALLIUM_DRIVER names anything else, so refuse it first.
+void check_gallium_driver() {
+  const char* driver = std::getenv("GALLIUM_DRIVER");
+  if (driver == nullptr || *driver == '\0') return;
+  for (const char* known : {"llvmpipe", "softpipe"})
+    if (std::strcmp(driver, known) == 0) return;
+  throw std::runtime_error(std::string("could not create an OSMesa context: GALLIUM_DRIVER='") + driver +
+                           "' is not a software driver OSMesa provides (use llvmpipe or softpipe, or unset it)" +
+                           kInstallHint);
+}
 
 class OsmesaContext final : public GlContext {
  public:
   OsmesaContext(int width, int height)
       : width_(width), height_(height), pixels_(std::size_t(width) * height * 4) {
     std::lock_guard<std::mutex> lock(osmesa_global_mutex());
+    check_gallium_driver();
     context_ = OSMesaCreateContextExt(OSMESA_RGBA, /*depthBits=*/0, /*stencilBits=*/0,
                                       /*accumBits=*/0, /*sharelist=*/nullptr);
     if (context_ == nullptr)

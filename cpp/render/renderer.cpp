@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "common/check.hpp"
 
@@ -73,9 +74,13 @@ Renderer::Renderer(const Camera& camera, const Ground& ground)
   glGenTextures(1, &texture_id_);
   glBindTexture(GL_TEXTURE_2D, texture_id_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  const bool gray = texture.channels == 1;
-  glTexImage2D(GL_TEXTURE_2D, 0, gray ? GL_LUMINANCE8 : GL_RGB8, texture.width, texture.height, 0,
-               gray ? GL_LUMINANCE : GL_RGB, GL_UNSIGNED_BYTE, texture.texels.data());
+  // Stored as RGBA8 whatever the source: llvmpipe samples 8-bit RGBA textures on its fast
+  // fixed-point (AoS) path; L8 and RGB8 go through the slower float path.
+  std::vector<std::uint8_t> rgba(std::size_t(texture.width) * texture.height * 4, 255);
+  for (std::size_t i = 0, n = std::size_t(texture.width) * texture.height; i < n; ++i)
+    for (int k = 0; k < 3; ++k) rgba[4 * i + k] = texture.texels[i * texture.channels + (texture.channels == 1 ? 0 : k)];
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, texture.width, texture.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+               rgba.data());
   glGenerateMipmap(GL_TEXTURE_2D);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
