@@ -65,6 +65,15 @@ def test_sample_std_matches_sigma_at_any_dt(dt):
     np.testing.assert_allclose(x.mean(axis=0), 0.0, atol=0.1 * d.sigma.max())
 
 
+@pytest.mark.parametrize("airspeed, dt", [(50.0, 5.0), (500.0, 1.0)])
+def test_steps_far_longer_than_the_time_constants_stay_exact(airspeed, dt):
+    # dt / T up to ~1e4 (rates) and ~160 (w): samples become independent but keep sigma.
+    d = sh.Dryden(airspeed=airspeed, seed=12)
+    x = d.sample(100_000, dt, rates=True)
+    assert np.all(np.isfinite(x))
+    np.testing.assert_allclose(x.std(axis=0), np.concatenate([d.sigma, d.sigma_rates]), rtol=0.05)
+
+
 def test_welch_psd_matches_dryden_spectra_within_1p5_db():
     d = sh.Dryden(w20=5.0, height=1.0, airspeed=5.0, seed=0)
     dt = 0.02  # 50 Hz: aliasing at 2 Hz is below 0.02 dB

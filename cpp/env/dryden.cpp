@@ -175,7 +175,7 @@ namespace {
 template <typename Filter, int N>
 void discretize_into(Filter& f, const Eigen::Matrix<double, N, N>& a, const Eigen::Matrix<double, N, 1>& b,
                      double dt) {
-  const auto d = lti::discretize_van_loan<N>(a, b, kNoiseIntensity, dt);
+  const auto d = lti::discretize<N>(a, b, kNoiseIntensity, dt);
   f.phi = d.phi;
   f.noise = lti::noise_factor<N>(d.qd);
   f.stationary = lti::noise_factor<N>(lti::stationary_covariance<N>(a, b, kNoiseIntensity));

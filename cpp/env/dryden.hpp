@@ -18,7 +18,8 @@
 // x1 = n/(1 + T s), x2 = x1/(1 + T s), y = K (sqrt(3) x1 + (1 - sqrt(3)) x2), which is exactly
 // K (1 + sqrt(3) T s)/(1 + T s)^2 and keeps the states in the units of the output. Each axis is
 // discretised exactly once at construction (matrix exponential and Van Loan's discrete noise
-// covariance), so the sampled series has the Dryden autocovariance at the sample instants for
+// covariance, or P - phi P phi^T for steps longer than the filter's time constants; env/lti.hpp),
+// so the sampled series has the Dryden autocovariance at the sample instants for
 // any dt; the initial state is drawn from the stationary distribution (no start-up transient).
 //
 // Axes: (u, v, w) are the longitudinal, lateral and vertical gusts of the wind axes: u along

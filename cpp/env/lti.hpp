@@ -36,23 +36,6 @@ struct DiscreteNoiseModel {
   Eigen::Matrix<double, N, N> qd;   // integral_0^dt e^{A t} B q B^T e^{A^T t} dt
 };
 
-// Van Loan (1978): exp([[-A, B q B^T], [0, A^T]] dt) = [[., phi^-1 qd], [0, phi^T]].
-template <int N>
-DiscreteNoiseModel<N> discretize_van_loan(const Eigen::Matrix<double, N, N>& a,
-                                          const Eigen::Matrix<double, N, 1>& b, double q,
-                                          double dt) {
-  Eigen::Matrix<double, 2 * N, 2 * N> m = Eigen::Matrix<double, 2 * N, 2 * N>::Zero();
-  m.template topLeftCorner<N, N>() = -a * dt;
-  m.template topRightCorner<N, N>() = b * q * b.transpose() * dt;
-  m.template bottomRightCorner<N, N>() = a.transpose() * dt;
-  const Eigen::Matrix<double, 2 * N, 2 * N> e = expm(m);
-  DiscreteNoiseModel<N> out;
-  out.phi = e.template bottomRightCorner<N, N>().transpose();
-  out.qd = out.phi * e.template topRightCorner<N, N>();
-  out.qd = 0.5 * (out.qd + out.qd.transpose()).eval();  // exact symmetry for the Cholesky factor
-  return out;
-}
-
 // Stationary covariance P of x' = A x + B w (A Hurwitz): A P + P A^T + B q B^T = 0, solved as
 // the N^2 x N^2 linear system (I kron A + A kron I) vec P = -vec(B q B^T).
 template <int N>
@@ -78,6 +61,40 @@ Eigen::Matrix<double, N, N> stationary_covariance(const Eigen::Matrix<double, N,
   for (int j = 0; j < N; ++j)
     for (int i = 0; i < N; ++i) p(i, j) = vec_p(i + N * j);
   return 0.5 * (p + p.transpose());
+}
+
+// Van Loan (1978): exp([[-A, B q B^T], [0, A^T]] dt) = [[., phi^-1 qd], [0, phi^T]]. Accurate
+// while ||A dt|| is moderate; its e^{-A dt} block grows without bound for long steps.
+template <int N>
+DiscreteNoiseModel<N> discretize_van_loan(const Eigen::Matrix<double, N, N>& a,
+                                          const Eigen::Matrix<double, N, 1>& b, double q,
+                                          double dt) {
+  Eigen::Matrix<double, 2 * N, 2 * N> m = Eigen::Matrix<double, 2 * N, 2 * N>::Zero();
+  m.template topLeftCorner<N, N>() = -a * dt;
+  m.template topRightCorner<N, N>() = b * q * b.transpose() * dt;
+  m.template bottomRightCorner<N, N>() = a.transpose() * dt;
+  const Eigen::Matrix<double, 2 * N, 2 * N> e = expm(m);
+  DiscreteNoiseModel<N> out;
+  out.phi = e.template bottomRightCorner<N, N>().transpose();
+  out.qd = out.phi * e.template topRightCorner<N, N>();
+  out.qd = 0.5 * (out.qd + out.qd.transpose()).eval();  // exact symmetry for the Cholesky factor
+  return out;
+}
+
+// The exact discretisation for any step of a stable (Hurwitz) A: Van Loan for steps up to
+// ||A dt|| = 1; beyond, phi = e^{A dt} alone (which only decays) and the equally exact
+// qd = P - phi P phi^T from the stationary covariance P, which has no cancellation there.
+template <int N>
+DiscreteNoiseModel<N> discretize(const Eigen::Matrix<double, N, N>& a,
+                                 const Eigen::Matrix<double, N, 1>& b, double q, double dt) {
+  const double norm = (a * dt).cwiseAbs().rowwise().sum().maxCoeff();
+  if (norm <= 1.0) return discretize_van_loan<N>(a, b, q, dt);
+  DiscreteNoiseModel<N> out;
+  out.phi = expm(Eigen::Matrix<double, N, N>(a * dt));
+  const Eigen::Matrix<double, N, N> p = stationary_covariance<N>(a, b, q);
+  out.qd = p - out.phi * p * out.phi.transpose();
+  out.qd = 0.5 * (out.qd + out.qd.transpose()).eval();
+  return out;
 }
 
 // Lower Cholesky factor of a symmetric positive semi-definite matrix (LDL^T with pivoting so a
