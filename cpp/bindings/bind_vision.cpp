@@ -65,6 +65,8 @@ void bind_vision(py::module_& m) {
       .def_readwrite("tolerance", &I2AParams::tolerance, "stop a level below this update (px)")
       .def_readwrite("refine_shift", &I2AParams::refine_shift,
                      "reference shift of the accurate flow field's residual solve (px)")
+      .def_readwrite("row_stride", &I2AParams::row_stride,
+                     "full-resolution iterations sum every row_stride-th row")
       .def_static("paper", &I2AParams::paper)
       .def_static("accurate", &I2AParams::accurate)
       .def("validate", &I2AParams::validate)

@@ -18,6 +18,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // N x N boxcar, 'valid' part only, by separable running sums: O(1) per pixel. Acc is int32 for
 // uint8 input (exact, so the result does not depend on summation order) and double for float.
+// The horizontal sums of the last N rows live in a ring, so the working set stays in cache.
 template <typename In, typename Acc>
 ImageF boxcar(const In* pixels, int rows, int cols, int n) {
   ImageF out;
@@ -25,10 +26,14 @@ ImageF boxcar(const In* pixels, int rows, int cols, int n) {
   out.cols = cols - n + 1;
   out.data.resize(static_cast<std::size_t>(out.rows) * out.cols);
   const int oc = out.cols;
-  std::vector<Acc> horizontal(static_cast<std::size_t>(rows) * oc);
+  std::vector<Acc> ring(static_cast<std::size_t>(n) * oc);
+  std::vector<Acc> column(oc, Acc(0));
+  const float scale = static_cast<float>(1.0 / (static_cast<double>(n) * n));
   for (int r = 0; r < rows; ++r) {
+    Acc* h = ring.data() + static_cast<std::size_t>(r % n) * oc;
+    if (r >= n)
+      for (int c = 0; c < oc; ++c) column[c] -= h[c];  // the row leaving the window
     const In* p = pixels + static_cast<std::size_t>(r) * cols;
-    Acc* h = horizontal.data() + static_cast<std::size_t>(r) * oc;
     Acc s = 0;
     for (int c = 0; c < n; ++c) s += static_cast<Acc>(p[c]);
     h[0] = s;
@@ -36,21 +41,11 @@ ImageF boxcar(const In* pixels, int rows, int cols, int n) {
       s += static_cast<Acc>(p[c + n - 1]) - static_cast<Acc>(p[c - 1]);
       h[c] = s;
     }
-  }
-  std::vector<Acc> column(oc, Acc(0));
-  for (int r = 0; r < n; ++r) {
-    const Acc* h = horizontal.data() + static_cast<std::size_t>(r) * oc;
     for (int c = 0; c < oc; ++c) column[c] += h[c];
-  }
-  const double scale = 1.0 / (static_cast<double>(n) * n);
-  for (int r = 0; r < out.rows; ++r) {
-    if (r > 0) {
-      const Acc* add = horizontal.data() + static_cast<std::size_t>(r + n - 1) * oc;
-      const Acc* sub = horizontal.data() + static_cast<std::size_t>(r - 1) * oc;
-      for (int c = 0; c < oc; ++c) column[c] += add[c] - sub[c];
+    if (r >= n - 1) {
+      float* o = out.row(r - n + 1);
+      for (int c = 0; c < oc; ++c) o[c] = static_cast<float>(column[c]) * scale;
     }
-    float* o = out.row(r);
-    for (int c = 0; c < oc; ++c) o[c] = static_cast<float>(static_cast<double>(column[c]) * scale);
   }
   return out;
 }
@@ -181,7 +176,7 @@ struct StepResult {
 // weights are constant for a translation), residual e = cur(x + t) - ref(x), gradients of ref
 // by +-1 px central differences, sums over the whole overlap.
 StepResult translation_step(const ImageF& ref, const ImageF& cur, double tx, double ty,
-                            const I2AParams& p) {
+                            const I2AParams& p, int row_stride) {
   StepResult out;
   const int W = ref.cols, H = ref.rows;
   const double fx = std::floor(tx), fy = std::floor(ty);
@@ -193,7 +188,7 @@ StepResult translation_step(const ImageF& ref, const ImageF& cur, double tx, dou
   const int nx = x1 - x0 + 1, ny = y1 - y0 + 1;
   if (nx < 8 || ny < 8) return out;
   double S[5] = {0, 0, 0, 0, 0};
-  for (int y = y0; y <= y1; ++y) {
+  for (int y = y0; y <= y1; y += row_stride) {
     const float* r = ref.row(y) + x0;
     const float* ru = ref.row(y - 1) + x0;
     const float* rd = ref.row(y + 1) + x0;
@@ -233,7 +228,8 @@ StepResult translation_step(const ImageF& ref, const ImageF& cur, double tx, dou
     }
   }
   double xh, yh;
-  if (solve2(S[0], S[1], S[2], S[3], S[4], static_cast<double>(nx) * ny, 2.0, p, 1.0, &xh, &yh)) {
+  const double npix = static_cast<double>(nx) * ((ny + row_stride - 1) / row_stride);
+  if (solve2(S[0], S[1], S[2], S[3], S[4], npix, 2.0, p, 1.0, &xh, &yh)) {
     out.dx = xh;
     out.dy = yh;
     out.valid = true;
@@ -361,6 +357,7 @@ void I2AParams::validate() const {
   if (max_iterations < 1) fail("max_iterations must be >= 1, got ", max_iterations);
   require_positive(tolerance, "tolerance");
   if (refine_shift < 1) fail("refine_shift must be >= 1 px, got ", refine_shift);
+  if (row_stride < 1) fail("row_stride must be >= 1, got ", row_stride);
 }
 
 int I2AParams::min_image_size() const {
@@ -488,13 +485,13 @@ Translation I2A::translation(const PreparedImage& ref, const PreparedImage& cur,
     const ImageF& r = ref.levels[level];
     const ImageF& c = cur.levels[level];
     for (int it = 0; it < p.max_iterations; ++it) {
-      const StepResult s = translation_step(r, c, tx, ty, p);
+      const StepResult s = translation_step(r, c, tx, ty, p, level == 0 ? p.row_stride : 1);
       ++out.iterations;
       if (!s.valid) return out;
       tx += s.dx;
       ty += s.dy;
       if (!(std::abs(tx) < r.cols && std::abs(ty) < r.rows)) return out;  // diverged
-      if (std::hypot(s.dx, s.dy) < p.tolerance) break;
+      if (std::hypot(s.dx, s.dy) < std::ldexp(p.tolerance, -level)) break;
     }
   }
   out.dx = std::ldexp(tx, finest);
@@ -562,7 +559,8 @@ FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur) co
         break;
       }
       for (int k = 0; k < 4; ++k) model[k] += d[k];
-      if (std::hypot(d[0], d[1]) + norm * std::hypot(d[2], d[3]) < p.tolerance) break;
+      if (std::hypot(d[0], d[1]) + norm * std::hypot(d[2], d[3]) < std::ldexp(p.tolerance, -level))
+        break;
     }
   }
   // Warp the current image by the model; the residual is solved with the small shift.

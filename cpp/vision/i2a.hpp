@@ -40,8 +40,11 @@ struct I2AParams {
   int search_radius = 5;    // exhaustive integer search radius at the coarsest level (its px)
   int finest_level = 0;     // level the iterations stop at (0 = full resolution)
   int max_iterations = 8;   // Gauss-Newton iterations per level
-  double tolerance = 2e-3;  // stop a level when the update is below this (px of that level)
+  // A level stops when the update is below tolerance, in source px (tolerance / 2^k in px of
+  // level k). The last update is applied, so the error left is far below the tolerance.
+  double tolerance = 0.02;
   int refine_shift = 2;     // reference shift of the residual per-pixel solve (px)
+  int row_stride = 1;       // full-resolution iterations use every row_stride-th row
 
   // Exactly the paper's snapshot settings: 32 prefilter, 128 patch, D = 32, 16 x 16 grid,
   // single step.

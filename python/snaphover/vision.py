@@ -124,8 +124,9 @@ class I2A:
         search_radius: int = 5,
         finest_level: int = 0,
         max_iterations: int = 8,
-        tolerance: float = 2e-3,
+        tolerance: float = 0.02,
         refine_shift: int = 2,
+        row_stride: int = 1,
         min_gradient: float = 1e-4,
         min_eigen_ratio: float = 1e-3,
     ) -> None:
@@ -140,6 +141,7 @@ class I2A:
             ("finest_level", finest_level),
             ("max_iterations", max_iterations),
             ("refine_shift", refine_shift),
+            ("row_stride", row_stride),
         ]:
             if isinstance(value, bool) or int(value) != value:
                 raise ValueError(f"{name} must be an integer, got {value!r}")

@@ -1,0 +1,223 @@
+"""I2A speed and accuracy against OpenCV on the same frame pairs, in one run.
+
+    python benchmarks/vision.py [--pairs 40] [--repeat 5]
+
+Frame pairs: 400 x 400 views of the shipped grass rendered by sh.Renderer from 1 m at random
+camera displacements (truth from Camera.project), and NumPy-warped procedural textures
+(pink 1/f and blob noise) at random sub-pixel shifts. Shifts are split into |s| <= 16 px and
+16 < |s| <= 70 px. Every method sees the same uint8 images and is timed on one core for the
+whole isolated job (prefilter/convert both images + estimate):
+
+- I2A paper: the paper's settings, single step.
+- I2A accurate: coarse-to-fine iterative (isolated pairs), and "tracking": a drifting rendered
+  sequence against a snapshot, warm-started from the previous frame, one prepare per frame.
+- OpenCV phaseCorrelate on float32 images with a Hanning window (createHanningWindow).
+  phaseCorrelate's inverse DFT produces denormal floats that make it several times slower;
+  this script sets flush-to-zero and denormals-are-zero (MXCSR bits 15 and 6) in the calling
+  thread before timing, by running `stmxcsr; or 0x8040; ldmxcsr` from an executable page via
+  ctypes (x86-64 only; `np.seterr` and `cv2.setUseOptimized` do not touch MXCSR).
+  cv2.setNumThreads(1) keeps OpenCV on this thread, so the flag applies and it uses one core.
+- OpenCV DISOpticalFlow FAST and MEDIUM presets; translation = median of the dense flow.
+
+Speed ratios are against phaseCorrelate. Numbers measured while other builds run are noisy.
+"""
+from __future__ import annotations
+
+import argparse
+import ctypes
+import mmap
+import platform
+import time
+
+import numpy as np
+
+import snaphover as sh
+from snaphover.vision import procedural_texture, warp_bilinear
+
+N = 400
+
+
+def flush_denormals() -> int:
+    """Set FTZ and DAZ in this thread's MXCSR; returns the new MXCSR."""
+    if platform.machine() not in ("x86_64", "AMD64"):
+        raise RuntimeError("flush_denormals: x86-64 only")
+    code = bytes([
+        0x48, 0x83, 0xEC, 0x08,              # sub rsp, 8
+        0x0F, 0xAE, 0x1C, 0x24,              # stmxcsr [rsp]
+        0x81, 0x0C, 0x24, 0x40, 0x80, 0, 0,  # or dword [rsp], 0x8040 (FTZ | DAZ)
+        0x0F, 0xAE, 0x14, 0x24,              # ldmxcsr [rsp]
+        0x8B, 0x04, 0x24,                    # mov eax, [rsp]
+        0x48, 0x83, 0xC4, 0x08,              # add rsp, 8
+        0xC3,                                # ret
+    ])
+    page = mmap.mmap(-1, mmap.PAGESIZE, prot=mmap.PROT_READ | mmap.PROT_WRITE | mmap.PROT_EXEC)
+    page.write(code)
+    function = ctypes.CFUNCTYPE(ctypes.c_uint32)(ctypes.addressof(ctypes.c_char.from_buffer(page)))
+    mxcsr = function()
+    flush_denormals._keep = (page, function)  # the page must outlive the call
+    tiny = np.array([1e-30], np.float32) * np.float32(1e-10)
+    if tiny[0] != 0.0:
+        raise RuntimeError("flush-to-zero did not take effect")
+    return mxcsr
+
+
+def rendered_pairs(n: int, limit_lo: float, limit_hi: float, rng):
+    camera = sh.Camera(N, N)
+    renderer = sh.Renderer(camera, sh.Ground.default())
+    level = np.zeros(3)
+    pairs = []
+    while len(pairs) < n:
+        p0 = np.array([rng.uniform(-1, 1), rng.uniform(-1, 1), -1.0])
+        radius = rng.uniform(limit_lo, limit_hi) / camera.focal_px  # metres at 1 m
+        angle = rng.uniform(0, 2 * np.pi)
+        p1 = p0 + np.array([radius * np.cos(angle), radius * np.sin(angle), 0.0])
+        g = np.array([[p0[0], p0[1], 0.0]])
+        truth = camera.project(g, p1, level)[0] - camera.project(g, p0, level)[0]
+        pairs.append((renderer.render(p0, level).copy(), renderer.render(p1, level).copy(), truth))
+    return pairs, camera, renderer
+
+
+def warped_pairs(kind: str, n: int, limit_lo: float, limit_hi: float, rng):
+    texture = procedural_texture(kind, 640, seed=int(rng.integers(1 << 30)))
+    origin = (120, 120)
+    ref = np.round(warp_bilinear(texture, 0, 0, origin=origin)).astype(np.uint8)
+    pairs = []
+    for _ in range(n):
+        r = rng.uniform(limit_lo, limit_hi)
+        a = rng.uniform(0, 2 * np.pi)
+        s = np.array([r * np.cos(a), r * np.sin(a)])
+        cur = np.round(warp_bilinear(texture, s[0], s[1], origin=origin)).astype(np.uint8)
+        pairs.append((ref, cur, s))
+    return pairs
+
+
+def methods():
+    import cv2
+
+    paper = sh.I2A.paper().core
+    accurate = sh.I2A.accurate().core
+    window = cv2.createHanningWindow((N, N), cv2.CV_32F)
+    dis_fast = cv2.DISOpticalFlow_create(cv2.DISOPTICAL_FLOW_PRESET_FAST)
+    dis_medium = cv2.DISOpticalFlow_create(cv2.DISOPTICAL_FLOW_PRESET_MEDIUM)
+
+    def i2a(core):
+        def run(a, b):
+            t = core.translation(core.prepare(a), core.prepare(b))
+            return t.dx, t.dy
+        return run
+
+    def phase(a, b):
+        (dx, dy), _ = cv2.phaseCorrelate(a.astype(np.float32), b.astype(np.float32), window)
+        return dx, dy
+
+    def dis(engine):
+        def run(a, b):
+            flow = engine.calc(a, b, None)
+            return float(np.median(flow[..., 0])), float(np.median(flow[..., 1]))
+        return run
+
+    return {
+        "I2A paper": i2a(paper),
+        "I2A accurate": i2a(accurate),
+        "cv2.phaseCorrelate": phase,
+        "cv2.DIS FAST": dis(dis_fast),
+        "cv2.DIS MEDIUM": dis(dis_medium),
+    }
+
+
+def measure_all(runs, pairs, repeat):
+    """Per method: median over pairs of the per-pair time (ms) and the errors (px). The
+    methods take turns on each pair so that they share the machine's load; a pair's time is
+    the minimum over repeats of the calling thread's CPU time (time.thread_time)."""
+    times = {name: [] for name in runs}
+    errors = {name: [] for name in runs}
+    for a, b, truth in pairs:
+        best = {name: np.inf for name in runs}
+        for _ in range(repeat):
+            for name, run in runs.items():
+                t0 = time.thread_time()
+                est = run(a, b)
+                best[name] = min(best[name], time.thread_time() - t0)
+                if _ == 0:
+                    errors[name].append(np.hypot(est[0] - truth[0], est[1] - truth[1]))
+        for name in runs:
+            times[name].append(best[name])
+    return {name: (1e3 * float(np.median(times[name])), np.asarray(errors[name])) for name in runs}
+
+
+def tracking(renderer, camera, frames: int, repeat: int):
+    """A drifting sequence against a snapshot, warm-started; ms per frame incl. prepare."""
+    core = sh.I2A.accurate().core
+    level = np.zeros(3)
+    p0 = np.array([0.2, -0.3, -1.0])
+    t = np.arange(frames) / 50.0
+    path = np.c_[0.08 * np.sin(2.1 * t), 0.06 * np.sin(1.3 * t + 0.5) + 0.05 * t]  # m
+    images = [renderer.render(p0 + np.r_[p, 0.0], level).copy() for p in path]
+    s0 = p0 + np.r_[path[0], 0.0]  # the snapshot's pose
+    g = np.array([[s0[0], s0[1], 0.0]])
+    truths = [camera.project(g, p0 + np.r_[p, 0.0], level)[0] - camera.project(g, s0, level)[0]
+              for p in path]
+    best = np.inf
+    for _ in range(repeat):
+        snap = core.prepare(images[0])
+        guess = np.zeros(2)
+        errs = []
+        t0 = time.thread_time()
+        for image, truth in zip(images, truths):
+            est = core.translation(snap, core.prepare(image), guess)
+            guess = np.array([est.dx, est.dy])
+            errs.append(np.hypot(est.dx - truth[0], est.dy - truth[1]))
+        best = min(best, time.thread_time() - t0)
+    return 1e3 * best / frames, np.asarray(errs), float(np.max(np.hypot(*np.asarray(truths).T)))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--pairs", type=int, default=30, help="pairs per set")
+    parser.add_argument("--repeat", type=int, default=5, help="timing repeats per pair (min)")
+    parser.add_argument("--frames", type=int, default=150, help="tracking sequence length")
+    args = parser.parse_args()
+
+    import cv2
+
+    cv2.setNumThreads(1)
+    mxcsr = flush_denormals()
+    rng = np.random.default_rng(2024)
+    small, camera, renderer = rendered_pairs(args.pairs, 0.2, 16.0, rng)
+    large, _, _ = rendered_pairs(args.pairs, 16.0, 70.0, rng)
+    sets = {
+        "grass render <=16": small,
+        "grass render 16-70": large,
+        "pink <=16": warped_pairs("pink", args.pairs, 0.2, 16.0, rng),
+        "blobs <=16": warped_pairs("blobs", args.pairs, 0.2, 16.0, rng),
+        "blobs 16-70": warped_pairs("blobs", args.pairs, 16.0, 70.0, rng),
+    }
+    print(f"OpenCV {cv2.__version__}, 1 thread, MXCSR = {mxcsr:#06x} (FTZ+DAZ); "
+          f"{args.pairs} pairs per set, {N}x{N}, min of {args.repeat} runs per pair")
+    runs = methods()
+    for run in runs.values():
+        run(*small[0][:2])  # warm-up (allocations, DIS buffers)
+    per_set = {s: measure_all(runs, pairs, args.repeat) for s, pairs in sets.items()}
+    results = {name: {s: per_set[s][name] for s in sets} for name in runs}
+
+    base = np.median([results["cv2.phaseCorrelate"][s][0] for s in sets])
+    header = f"{'method':20s} {'ms/pair':>8s} {'vs phaseCorr':>12s}"
+    for s in sets:
+        header += f" | {s + ' rms/max px':>30s}"
+    print(header)
+    print("-" * len(header))
+    for name, per_set in results.items():
+        ms = float(np.median([per_set[s][0] for s in sets]))
+        line = f"{name:20s} {ms:8.3f} {base / ms:11.1f}x"
+        for s in sets:
+            e = per_set[s][1]
+            line += f" | {np.sqrt(np.mean(e ** 2)):14.4f} / {np.max(e):13.4f}"
+        print(line)
+    ms, errs, span = tracking(renderer, camera, args.frames, max(1, args.repeat // 2))
+    print(f"{'I2A accurate, tracking':20s} {ms:8.3f} {base / ms:11.1f}x | {args.frames} rendered "
+          f"frames drifting up to {span:.1f} px from the snapshot, warm-started: rms "
+          f"{np.sqrt(np.mean(errs ** 2)):.4f} px, max {np.max(errs):.4f} px (ms per frame incl. prepare)")
+
+
+if __name__ == "__main__":
+    main()
