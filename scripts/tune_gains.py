@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """Reproduces the controller gains the package ships.
 
-Runs snaphover.tuning.tune_itae for the lateral (roll + y) and longitudinal (pitch + x)
-channels, prints each result and the tuning time, and writes the shipped configuration
-python/snaphover/data/controller_gains.json (height, yaw, limits and trim are kept from the
-current file). The C++ built-in defaults (cpp/control/cascaded.cpp) must hold the same numbers:
+Runs snaphover.tuning.tune_itae for the lateral (roll + y PIDs), longitudinal (pitch + x),
+height and yaw channels, prints each result and the tuning time, and writes the shipped configuration
+python/snaphover/data/controller_gains.json (limits and derivative filters are kept from the
+current file; the trim is the default model's hover trim). The C++ built-in defaults (cpp/control/cascaded.cpp) must hold the same numbers:
 the script prints the initialiser lines, and tests/test_control.py checks that they agree.
 
     python3 scripts/tune_gains.py            # tune, print, write the JSON
+    python3 scripts/tune_gains.py --write-cpp  # ... and the C++ built-in defaults
     python3 scripts/tune_gains.py --check    # tune and compare with the shipped file only
 """
 from __future__ import annotations
@@ -38,19 +39,22 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--check", action="store_true", help="compare with the shipped file instead of writing it")
     parser.add_argument("--output", type=pathlib.Path, default=SHIPPED)
+    parser.add_argument("--write-cpp", action="store_true",
+                        help="also rewrite the C++ built-in defaults in cpp/control/cascaded.cpp")
     parser.add_argument("--source", default="auto", choices=("auto", "model", "paper"))
     args = parser.parse_args(argv)
 
     base = sh.ControllerConfig.load(SHIPPED) if SHIPPED.exists() else sh.ControllerConfig()
-    config = base.copy()
+    heli = sh.Helicopter()
+    trim = heli.trim_hover()
+    config = base.with_trim(trim, heli.linearize(trim))  # the default model's hover at 1 m
     t_all = time.perf_counter()
-    for channel in ("lateral", "longitudinal"):
+    for channel in tuning.ALL_CHANNELS:
         res = tuning.tune_itae(channel, source=args.source, base=base, progress=sys.stderr.isatty())
         config = res.apply(config)
-        inner, outer, _ = tuning.CHANNELS[channel]
         print(f"{channel}: linear model from {res.spec.source}; ITAE {res.initial_itae:.4f} -> {res.itae:.4f} s^2 "
               f"({res.nit} iterations, {res.nfev} evaluations, {res.elapsed:.1f} s)")
-        for name in (inner, outer):
+        for name in tuning.pid_names(channel):
             g = res.gains[name]
             print(f"  {name:6s} kp={g.kp:.6g} ki={g.ki:.6g} kd={g.kd:.6g}")
         print(f"  slowest poles {np.round(res.closed_loop_poles[:3], 3)}, min damping {res.damping:.3f}, "
@@ -59,12 +63,18 @@ def main(argv=None) -> int:
     print("C++ defaults (cpp/control/cascaded.cpp, ControllerConfig::ControllerConfig):")
     for name in sh.control.PID_NAMES:
         print(_cpp_line(name, getattr(config, name)))
+    for field in sh.control.TRIM_FIELDS:  # drop round-off (e.g. 1e-30 rad of cyclic)
+        if abs(getattr(config.trim, field)) < 1e-12:
+            setattr(config.trim, field, 0.0)
+    print("C++ ControllerTrim defaults (cpp/control/cascaded.hpp):")
+    for field in sh.control.TRIM_FIELDS:
+        print(f"  {field} = {getattr(config.trim, field)!r}")
 
     if args.check:
         shipped = sh.ControllerConfig.load(SHIPPED)
         ok = True
         for name in sh.control.PID_NAMES:
-            a, b = getattr(shipped, name), getattr(config, name)
+            a, b = getattr(shipped, name), getattr(config, name)  # noqa: E501
             for field in ("kp", "ki", "kd"):
                 if not np.isclose(getattr(a, field), getattr(b, field), rtol=1e-6, atol=0):
                     print(f"differs: {name}.{field} shipped {getattr(a, field)!r} tuned {getattr(b, field)!r}")
@@ -72,10 +82,23 @@ def main(argv=None) -> int:
         print("shipped gains reproduced" if ok else "shipped gains NOT reproduced")
         return 0 if ok else 1
     data = config.to_dict()
-    data["provenance"] = ("lateral/longitudinal PIDs: scripts/tune_gains.py (ITAE, Nelder-Mead, "
-                          f"linear model: {res.spec.source}); height/yaw: hand-set")
+    data["provenance"] = ("all PID gains: scripts/tune_gains.py (ITAE, Nelder-Mead, linear model: "
+                          f"{res.spec.source}); limits and filters hand-set; trim: default model hover at 1 m")
     args.output.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
     print(f"wrote {args.output}")
+    if args.write_cpp:
+        path = ROOT / "cpp" / "control" / "cascaded.cpp"
+        text = path.read_text(encoding="utf-8")
+        begin = text.index("    // BEGIN TUNED DEFAULTS")
+        end = text.index("  // END TUNED DEFAULTS")
+        lines = ["    // BEGIN TUNED DEFAULTS (scripts/tune_gains.py)"]
+        pids = [_cpp_line(name, getattr(config, name)) for name in sh.control.PID_NAMES]
+        pids[0] = "    :" + pids[0].lstrip()[0:0] + " " + pids[0].lstrip()
+        pids[-1] = pids[-1][:-1] + " {"
+        lines += pids
+        lines += [f"  trim.{field} = {getattr(config.trim, field)!r};" for field in sh.control.TRIM_FIELDS]
+        path.write_text(text[:begin] + "\n".join(lines) + "\n" + text[end:], encoding="utf-8")
+        print(f"wrote {path} (rebuild: bash scripts/dev-install.sh)")
     return 0
 
 

@@ -140,7 +140,10 @@ def test_height_and_yaw_signs():
     trim = ctl.config.trim
     out = ctl.update_inner([0, 0, 0], [0, 0, 0], 0.1, 0.0, 0.0, DT)  # target above
     assert out.rotor_speed > trim.rotor_speed
-    assert out.tail_thrust == pytest.approx(trim.tail_thrust)
+    # The yaw-torque feedforward adds tail thrust in proportion to the rotor-speed offset.
+    assert out.tail_thrust == pytest.approx(
+        trim.tail_thrust + trim.tail_per_rotor_speed * (out.rotor_speed - trim.rotor_speed), rel=1e-12)
+    assert trim.tail_per_rotor_speed > 0
     ctl.reset()
     out = ctl.update_inner([0, 0, 0], [0, 0, 0], 0.0, 0.5, 0.0, DT)  # climbing: damp it
     assert out.rotor_speed < trim.rotor_speed
@@ -179,16 +182,18 @@ def _closed_loop_step(channel: str, seconds: float = 6.0, yaw: float = 0.0):
     ad, bd = phi[:n, :n], phi[:n, n]
     delay = collections.deque([0.0] * 40)
     ctl = sh.CascadedController()
+    trim = ctl.config.trim
     x = np.zeros(n)
     direction = np.array([-math.sin(yaw), math.cos(yaw)]) if lateral else np.array([math.cos(yaw), math.sin(yaw)])
     out = []
     for k in range(int(round(seconds / DT))):
         if k % 20 == 0:
             ctl.update_outer(direction * (1.0 - x[5]), direction * x[0], yaw, 0.02)
-        euler = [x[2], 0.0, yaw] if lateral else [0.0, x[2], yaw]
+        # The linear model is in deviations from the trim the controller works about.
+        euler = [trim.roll + x[2], trim.pitch, yaw] if lateral else [trim.roll, trim.pitch + x[2], yaw]
         rates = [x[1], 0.0, 0.0] if lateral else [0.0, x[1], 0.0]
         c = ctl.update_inner(euler, rates, 0.0, 0.0, 0.0, DT)
-        delay.append(c.d_lat if lateral else c.d_lon)
+        delay.append(c.d_lat - trim.d_lat if lateral else c.d_lon - trim.d_lon)
         x = ad @ x + bd * delay.popleft()
         out.append(x[5])
     return np.array(out)

@@ -19,7 +19,7 @@ import test_control  # noqa: E402  (reuses its C++-controller-on-the-linear-mode
 CHANNELS = ("lateral", "longitudinal")
 
 
-@pytest.fixture(scope="module", params=CHANNELS)
+@pytest.fixture(scope="module", params=tuning.ALL_CHANNELS)
 def result(request) -> tuning.TuningResult:
     return tuning.tune_itae(request.param, progress=False)
 
@@ -89,6 +89,55 @@ def test_tuning_simulation_equals_the_cpp_controller(channel, monkeypatch):
     np.testing.assert_allclose(y[1:], y_cpp[:-1], rtol=0, atol=1e-10)
 
 
+def _single_loop_cpp(channel: str, gains, seconds: float) -> np.ndarray:
+    """Unit step of the height or heading loop: the C++ controller on the model's linear
+    [w, Omega] resp. [r, Y_tr] block with servo lag and delay, 1 kHz."""
+    import collections
+
+    import scipy.linalg
+
+    spec = tuning.loop_spec(channel, horizon=seconds)
+    a, b = spec.a, spec.b
+    n = 4  # core(2), servo, output
+    ac = np.zeros((n, n))
+    ac[:2, :2] = a
+    ac[:2, 2] = b
+    ac[2, 2] = -1.0 / spec.servo_tau
+    ac[3, 0] = -1.0 if channel == "height" else 1.0  # dh/dt = -w ; dpsi/dt = r
+    bc = np.zeros(n)
+    bc[2] = 1.0 / spec.servo_tau
+    phi = scipy.linalg.expm(np.block([[ac, bc[:, None]], [np.zeros((1, n + 1))]]) * spec.dt)
+    ad, bd = phi[:n, :n], phi[:n, n]
+    config = _unlimited(sh.ControllerConfig())
+    g = getattr(config, channel)
+    g.kp, g.ki, g.kd = gains
+    ctl = sh._core.CascadedController(config)
+    trim = config.trim
+    delay = collections.deque([0.0] * spec.delay_steps)
+    x = np.zeros(n)
+    out = []
+    for _ in range(int(round(seconds / spec.dt))):
+        if channel == "height":
+            c = ctl.update_inner([0, 0, 0], [0, 0, 0], 1.0 - x[3], -x[0], 0.0, spec.dt)
+            delay.append(c.rotor_speed - trim.rotor_speed)
+        else:
+            c = ctl.update_inner([0, 0, x[3]], [0, 0, x[0]], 0.0, 0.0, 1.0 - x[3], spec.dt)
+            delay.append(c.tail_thrust - trim.tail_thrust)
+        x = ad @ x + bd * delay.popleft()
+        out.append(x[3])
+    return np.array(out)
+
+
+@pytest.mark.parametrize("channel", ["height", "yaw"])
+def test_single_loop_tuning_simulation_equals_the_cpp_controller(channel):
+    gains = tuning._parse_x0(channel, None)
+    spec = tuning.loop_spec(channel, horizon=4.0)
+    t, y, _ = tuning._simulate(spec, tuning._LoopMatrices(spec), gains)
+    y_cpp = _single_loop_cpp(channel, gains, 4.0)
+    np.testing.assert_allclose(y[1:], y_cpp[:-1], rtol=0, atol=1e-10)
+    assert 0.8 < y[-1] < 1.3  # and the signs close the loop the right way (start gains: slow)
+
+
 def test_unstable_candidate_has_a_large_sloped_cost_and_its_poles_predict_the_growth():
     spec = tuning.loop_spec("lateral", source="paper", horizon=3.0)
     mats = tuning._LoopMatrices(spec)
@@ -143,6 +192,8 @@ def test_apply_writes_the_channel_pids():
         ({"outer_period": 0.0205}, "outer_period"),
         ({"maxiter": 0}, "maxiter"),
         ({"source": "wind tunnel"}, "source"),
+        ({"channel": "height", "source": "paper"}, "no linear model"),
+        ({"channel": "yaw", "x0": [0.01, 0.01, 0.01, 1.0, 1.0, 1.0]}, "3 gains"),
     ],
 )
 def test_bad_input_raises_value_error(kwargs, match):

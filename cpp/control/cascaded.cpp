@@ -34,18 +34,29 @@ void ControllerTrim::validate() const {
   require_finite(d_lat, "ControllerConfig.trim.d_lat");
   require_positive(rotor_speed, "ControllerConfig.trim.rotor_speed");
   require_non_negative(tail_thrust, "ControllerConfig.trim.tail_thrust");
+  require_finite(tail_per_rotor_speed, "ControllerConfig.trim.tail_per_rotor_speed");
 }
 
-// Package defaults. The attitude and position gains are the ITAE-tuned values written by
-// scripts/tune_gains.py to python/snaphover/data/controller_gains.json (a test keeps the two
-// equal); the height and yaw gains likewise.
+// Package defaults: the ITAE-tuned gains and the default model's hover trim, written by
+// scripts/tune_gains.py (--write-cpp) together with python/snaphover/data/controller_gains.json;
+// tests/test_control.py keeps the two equal.
 ControllerConfig::ControllerConfig()
-    : roll(make_gains(0.17220528131666848, 0.08574356259561, 0.006126481040185626, 0.0, 0.05, 0.2)),
-      pitch(make_gains(0.17802523815707672, 0.3273835622595521, 0.013745006752974437, 0.0, 0.05, 0.2)),
-      x(make_gains(1.2374306389828829, 0.010000000000000004, 0.4187328174043015, 0.0, 0.05, 0.35)),
-      y(make_gains(3.022865782405307, 0.010193721613824105, 0.7800546295389901, 0.0, 0.05, 0.35)),
-      height(make_gains(60.0, 10.0, 30.0, 0.0, 20.0, 80.0)),
-      yaw(make_gains(0.01, 0.002, 0.002, 0.0, 0.02, 0.06)) {}
+    // BEGIN TUNED DEFAULTS (scripts/tune_gains.py)
+    : roll(make_gains(0.1702262512201109, 0.13859831662488264, 0.0060500789117287615, 0.0, 0.05, 0.2)),
+      pitch(make_gains(0.18000827034503186, 0.5064276174272831, 0.014175867893528893, 0.0, 0.05, 0.2)),
+      x(make_gains(1.1703560880437016, 0.010297465590928648, 0.3435115301022712, 0.0, 0.05, 0.35)),
+      y(make_gains(2.7267455279268287, 0.010000000000000004, 0.7415490301629228, 0.0, 0.05, 0.35)),
+      height(make_gains(263.09518870736565, 3.0000000000000004, 85.52720681645198, 0.0, 20.0, 80.0)),
+      yaw(make_gains(0.008827974646567913, 0.015500982597277143, 0.0027985375962412892, 0.0, 0.02, 0.06)) {
+  trim.roll = -0.07259354700352155;
+  trim.pitch = 0.0;
+  trim.d_lon = 0.0;
+  trim.d_lat = 0.0;
+  trim.rotor_speed = 301.58387882148685;
+  trim.tail_thrust = 0.07115173832239331;
+  trim.tail_per_rotor_speed = 0.0004718537250477032;
+  // END TUNED DEFAULTS
+}
 
 void ControllerConfig::validate() const {
   roll.validate("ControllerConfig.roll");
@@ -125,8 +136,10 @@ Controls CascadedController::update_inner(const Eigen::Vector3d& euler,
   Controls out;
   out.d_lat = config_.trim.d_lat + roll_.update(command_.roll - euler[0], -rates[0], dt);
   out.d_lon = config_.trim.d_lon + pitch_.update(command_.pitch - euler[1], -rates[1], dt);
-  out.rotor_speed = config_.trim.rotor_speed + height_.update(height_error, -climb_rate, dt);
-  out.tail_thrust = config_.trim.tail_thrust - yaw_.update(wrap_angle(yaw_error), -rates[2], dt);
+  const double rotor_offset = height_.update(height_error, -climb_rate, dt);
+  out.rotor_speed = config_.trim.rotor_speed + rotor_offset;
+  out.tail_thrust = config_.trim.tail_thrust + config_.trim.tail_per_rotor_speed * rotor_offset -
+                    yaw_.update(wrap_angle(yaw_error), -rates[2], dt);
   return out;
 }
 

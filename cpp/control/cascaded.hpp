@@ -15,6 +15,8 @@
 //   +roll error -> d_lat > 0 (b' ~ +Blat d_lat, p' = L_b b); +pitch error -> d_lon > 0
 //   +height error (target above)   -> rotor speed above trim (more thrust)
 //   +heading error (target to starboard) -> tail thrust below trim (N = Q_mr - l_tr Y_tr)
+//   tail thrust also gets tail_per_rotor_speed * (rotor-speed command - trim): more rotor speed,
+//   more main-rotor torque, more tail thrust to balance it
 #pragma once
 
 #include <Eigen/Core>
@@ -34,6 +36,10 @@ struct ControllerTrim {
   double d_lat = 0.0;           ///< hover lateral cyclic, rad
   double rotor_speed = 302.0;   ///< hover rotor speed, rad/s
   double tail_thrust = 0.0712;  ///< hover tail-rotor thrust, N
+  /// Yaw-torque feedforward ("revo mixing"): tail thrust added per rad/s of rotor-speed command
+  /// above trim, N/(rad/s), so that a height correction does not yaw the helicopter. From the
+  /// linearisation: -(dr'/dOmega)/(dr'/dY_tr) (default model: 1.146/2428.6).
+  double tail_per_rotor_speed = 4.72e-4;
   void validate() const;
 };
 

@@ -25,9 +25,12 @@ from __future__ import annotations
 import json
 import math
 import os
-from importlib import resources
-from typing import Any, Dict, Mapping, Union
 
+import numpy as np
+from importlib import resources
+from typing import Any, Dict, Mapping, Optional, Sequence, Union
+
+from . import _core
 from ._core import AttitudeCommand, CascadedController, ControllerConfig, ControllerTrim, Pid, PidGains
 
 __all__ = [
@@ -42,11 +45,12 @@ __all__ = [
     "TRIM_FIELDS",
     "DEFAULT_GAINS_FILE",
     "default_config",
+    "fly_truth",
 ]
 
 PID_NAMES = ("roll", "pitch", "x", "y", "height", "yaw")
 GAIN_FIELDS = ("kp", "ki", "kd", "tau_d", "integral_limit", "output_limit")
-TRIM_FIELDS = ("roll", "pitch", "d_lon", "d_lat", "rotor_speed", "tail_thrust")
+TRIM_FIELDS = ("roll", "pitch", "d_lon", "d_lat", "rotor_speed", "tail_thrust", "tail_per_rotor_speed")
 _LIMIT_FIELDS = ("integral_limit", "output_limit")
 DEFAULT_GAINS_FILE = "controller_gains.json"
 
@@ -194,6 +198,89 @@ ControllerConfig.__deepcopy__ = lambda self, memo: _copy(self)
 ControllerConfig.__eq__ = _eq
 ControllerConfig.__hash__ = None
 ControllerConfig.__repr__ = _repr
+
+
+def _trim_from_model(cls: type, trim, linearization=None) -> ControllerTrim:
+    """The controller's operating point from a model trim (``Helicopter.trim_hover()``); with
+    the model's ``linearization`` about it also the yaw-torque feedforward
+    ``tail_per_rotor_speed = -(dr'/dOmega)/(dr'/dY_tr)`` (else the default model's value)."""
+    out = cls()
+    if linearization is not None:
+        states, a = list(linearization.states), np.asarray(linearization.A)
+        r, omega, tail = states.index("r"), states.index("rotor_speed"), states.index("tail_thrust")
+        out.tail_per_rotor_speed = float(-a[r, omega] / a[r, tail])
+    out.roll, out.pitch = float(trim.roll), float(trim.pitch)
+    out.d_lon, out.d_lat = float(trim.controls.d_lon), float(trim.controls.d_lat)
+    out.rotor_speed, out.tail_thrust = float(trim.controls.rotor_speed), float(trim.controls.tail_thrust)
+    out.validate()
+    return out
+
+
+def _with_trim(self: ControllerConfig, trim, linearization=None) -> ControllerConfig:
+    """A copy whose outputs are offsets about ``trim`` (a model ``Trim`` or a ControllerTrim;
+    ``linearization`` as for :meth:`ControllerTrim.from_trim`)."""
+    out = self.copy()
+    out.trim = trim if isinstance(trim, ControllerTrim) else ControllerTrim.from_trim(trim, linearization)
+    return out
+
+
+ControllerTrim.from_trim = classmethod(_trim_from_model)
+ControllerTrim.__repr__ = lambda self: "ControllerTrim(" + ", ".join(f"{f}={getattr(self, f)!r}" for f in TRIM_FIELDS) + ")"
+ControllerConfig.with_trim = _with_trim
+
+
+def fly_truth(
+    config: Optional[ControllerConfig] = None,
+    duration: float = 5.0,
+    *,
+    offset_ned: Sequence[float] = (0.0, 0.0, 0.0),
+    height: float = 1.0,
+    yaw: float = 0.0,
+    wind=None,
+    w20: Optional[float] = None,
+    seed: int = 0,
+    outer_period: float = 0.02,
+    position_feedback: bool = True,
+    params=None,
+    dt: float = 1e-3,
+):
+    """Flies the nonlinear helicopter under the cascaded controller with truth feedback
+    (no camera): the whole run is one C++ call.
+
+    The helicopter starts in its hover trim at ``height`` and heading ``yaw``, displaced by
+    ``offset_ned`` (m) from the target (the trim point), with the delay line full of the trim
+    controls. ``config`` defaults to the shipped gains; its trim is replaced by the model's.
+    Wind: ``wind`` an (n, 3) NED array or a (3,) constant (m/s), or ``w20`` for Dryden
+    turbulence (``snaphover.Dryden(w20, height, seed=seed)``). Returns the model's
+    :class:`~snaphover.model.StateHistory` (n + 1 rows; ``finite`` False if it diverged).
+    """
+    from .model import Helicopter, StateHistory
+
+    if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
+        raise ValueError(f"duration must be positive and finite, got {duration!r}")
+    offset = np.asarray(offset_ned, dtype=float)
+    if offset.shape != (3,) or not np.all(np.isfinite(offset)):
+        raise ValueError(f"offset_ned must be 3 finite numbers, got {offset_ned!r}")
+    heli = Helicopter(params, dt)
+    trim = heli.trim_hover(float(height), float(yaw))
+    config = (ControllerConfig.default() if config is None else config).with_trim(trim, heli.linearize(trim))
+    controller = CascadedController(config)
+    controller.position_feedback = bool(position_feedback)
+    state = trim.state
+    target = np.array(state.position, dtype=float)
+    state.position = target + offset
+    heli.reset(state, trim.controls)
+    n = int(round(duration / heli.dt))
+    if wind is not None and w20 is not None:
+        raise ValueError("give either wind or w20, not both")
+    if w20 is not None:
+        from .wind import Dryden
+
+        wind = Dryden(w20=float(w20), height=float(height), seed=seed).sample(n, heli.dt, frame="ned")
+    done, data = _core._run_truth_feedback(heli, controller, n, target, float(yaw), float(outer_period),
+                                           None if wind is None else np.asarray(wind, dtype=float))
+    t = heli.dt * np.arange(data.shape[0])
+    return StateHistory(t, data, n)
 
 
 def default_config() -> ControllerConfig:

@@ -43,6 +43,7 @@ Two choices beyond the paper, both adjustable:
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import time
 import warnings
@@ -67,30 +68,55 @@ __all__ = [
     "tune_itae",
 ]
 
-#: channel -> (inner PID name, outer PID name, sign of the attitude command per unit outer output)
+#: cascaded channel -> (inner PID name, outer PID name, sign of the attitude command per unit
+#: outer output)
 CHANNELS: Dict[str, Tuple[str, str, float]] = {
     "lateral": ("roll", "y", +1.0),  # +right error -> roll right
     "longitudinal": ("pitch", "x", -1.0),  # +forward error -> nose down
 }
+_CASCADES = tuple(CHANNELS)
+#: single-loop channels -> their PID (the inner_* gains; no outer loop)
+SINGLE_CHANNELS: Dict[str, str] = {"height": "height", "yaw": "yaw"}
+ALL_CHANNELS = _CASCADES + tuple(SINGLE_CHANNELS)
+# Sign of the servo command per unit PID output (cascaded.hpp: tail = trim - PID_yaw).
+_INNER_SIGN = {"lateral": 1.0, "longitudinal": 1.0, "height": 1.0, "yaw": -1.0}
+
+GAIN_ORDER = ("inner_kp", "inner_ki", "inner_kd", "outer_kp", "outer_ki", "outer_kd")
 
 #: Hand-set starting gains (loop-shaping estimates: inner crossover ~10 rad/s on
-#: L_b/(s (s + L_b/122.4)) resp. M_a/(s (s + M_a/122.4)), outer ~2 rad/s on g/s^2). They
-#: stabilise both channels with the servo lag and delay; tune_itae starts here unless told.
+#: L_b/(s (s + L_b/122.4)) resp. M_a/(s (s + M_a/122.4)), outer ~2 rad/s on g/s^2; height
+#: ~2 rad/s on Z_Omega/(s (s - Z_w)); yaw ~5 rad/s on N_Y/s^2). They stabilise every channel
+#: with the servo lag and delay; tune_itae starts here unless told.
 INITIAL_GAINS: Dict[str, Dict[str, float]] = {
     "lateral": {"inner_kp": 0.08, "inner_ki": 0.2, "inner_kd": 0.006, "outer_kp": 0.4, "outer_ki": 0.05, "outer_kd": 0.35},
     "longitudinal": {"inner_kp": 0.15, "inner_ki": 0.3, "inner_kd": 0.02, "outer_kp": 0.4, "outer_ki": 0.05, "outer_kd": 0.35},
+    "height": {"inner_kp": 60.0, "inner_ki": 10.0, "inner_kd": 30.0},
+    "yaw": {"inner_kp": 0.01, "inner_ki": 0.002, "inner_kd": 0.002},
 }
-GAIN_ORDER = ("inner_kp", "inner_ki", "inner_kd", "outer_kp", "outer_ki", "outer_kd")
 
-#: Box bounds (low, high) on each gain during the search, in GAIN_ORDER.
-DEFAULT_BOUNDS: Dict[str, Tuple[float, float]] = {
-    "inner_kp": (1e-3, 10.0),
-    "inner_ki": (0.05, 10.0),
-    "inner_kd": (1e-4, 1.0),
-    "outer_kp": (1e-3, 20.0),
-    "outer_ki": (0.01, 5.0),
-    "outer_kd": (1e-3, 10.0),
+#: Box bounds (low, high) on each gain during the search, per channel. The integral gains
+#: have floors so that the tuned loops keep integral action (see the module doc).
+DEFAULT_BOUNDS: Dict[str, Dict[str, Tuple[float, float]]] = {
+    "lateral": {"inner_kp": (1e-3, 10.0), "inner_ki": (0.05, 10.0), "inner_kd": (1e-4, 1.0),
+                "outer_kp": (1e-3, 20.0), "outer_ki": (0.01, 5.0), "outer_kd": (1e-3, 10.0)},
+    "height": {"inner_kp": (0.1, 1e4), "inner_ki": (3.0, 1e4), "inner_kd": (0.01, 1e4)},
+    "yaw": {"inner_kp": (1e-5, 1.0), "inner_ki": (5e-4, 1.0), "inner_kd": (1e-6, 1.0)},
 }
+DEFAULT_BOUNDS["longitudinal"] = dict(DEFAULT_BOUNDS["lateral"])
+
+
+def gain_names(channel: str) -> Tuple[str, ...]:
+    """The tuned gains of a channel, in order (six for the cascades, three otherwise)."""
+    return GAIN_ORDER if _check_channel(channel) in _CASCADES else GAIN_ORDER[:3]
+
+
+def pid_names(channel: str) -> Tuple[str, ...]:
+    """The ControllerConfig PIDs a channel tunes: (inner, outer) or (single,)."""
+    if _check_channel(channel) in _CASCADES:
+        return CHANNELS[channel][:2]
+    return (SINGLE_CHANNELS[channel],)
+
+
 DAMPING_PENALTY = 10.0
 
 # Paper eq 7/8 (SPEC section 3).
@@ -104,8 +130,8 @@ UNSTABLE_COST = 1e3
 
 
 def _check_channel(channel: str) -> str:
-    if channel not in CHANNELS:
-        raise ValueError(f"channel must be one of {tuple(CHANNELS)}, got {channel!r}")
+    if channel not in ALL_CHANNELS:
+        raise ValueError(f"channel must be one of {ALL_CHANNELS}, got {channel!r}")
     return channel
 
 
@@ -119,7 +145,9 @@ def channel_model(channel: str, source: str = "auto") -> Tuple[np.ndarray, np.nd
     _check_channel(channel)
     if source not in ("auto", "model", "paper"):
         raise ValueError(f"source must be 'auto', 'model' or 'paper', got {source!r}")
-    if source in ("auto", "model"):
+    if channel in SINGLE_CHANNELS and source == "paper":
+        raise ValueError(f"the paper gives no linear model for the {channel} channel; use source='model'")
+    if source in ("auto", "model") or channel in SINGLE_CHANNELS:
         try:
             a, b = _linearized_channel(channel)
             return a, b, "model"
@@ -129,12 +157,27 @@ def channel_model(channel: str, source: str = "auto") -> Tuple[np.ndarray, np.nd
     return _PAPER_A[channel].copy(), _PAPER_B.copy(), "paper"
 
 
-def _linearized_channel(channel: str) -> Tuple[np.ndarray, np.ndarray]:
-    from . import _core
+@functools.lru_cache(maxsize=1)
+def _hover_linearization():
+    from .model import Helicopter
 
-    if not hasattr(_core, "Helicopter"):
-        raise NotImplementedError("snaphover._core has no Helicopter yet")
-    raise NotImplementedError("linearisation adapter pending")
+    heli = Helicopter()
+    return heli.linearize(heli.trim_hover())
+
+
+_SINGLE_BLOCKS = {"height": (("w", "rotor_speed"), "rotor_speed"), "yaw": (("r", "tail_thrust"), "tail_thrust")}
+
+
+def _linearized_channel(channel: str) -> Tuple[np.ndarray, np.ndarray]:
+    lin = _hover_linearization()
+    if channel in _CASCADES:
+        block = lin.lateral if channel == "lateral" else lin.longitudinal
+        return np.array(block.A, dtype=float), np.array(block.B, dtype=float).reshape(4)
+    states, inp = _SINGLE_BLOCKS[channel]
+    idx = [lin.states.index(x) for x in states]
+    a = np.array(lin.A)[np.ix_(idx, idx)]
+    b = np.array(lin.B)[idx, lin.inputs.index(inp)]
+    return a, b
 
 
 @dataclasses.dataclass(frozen=True)
@@ -190,98 +233,126 @@ def loop_spec(
     if horizon < 2 * outer_period:
         raise ValueError(f"horizon ({horizon}) must cover at least two outer periods")
     base = ControllerConfig.default() if base is None else base
-    inner, outer, _ = CHANNELS[channel]
+    names = pid_names(channel)
     a, b, used = channel_model(channel, source)
     return LoopSpec(
         channel, a, b, used, float(servo_tau), float(delay), float(dt), float(outer_period),
-        float(horizon), getattr(base, inner).tau_d, getattr(base, outer).tau_d,
+        float(horizon), getattr(base, names[0]).tau_d, getattr(base, names[-1]).tau_d if len(names) > 1 else 0.0,
     )
 
 
-# State layout of the lifted loop.
-_VEL, _RATE, _ANGLE, _FLAP, _SERVO, _POS = range(6)
-
-
 class _LoopMatrices:
-    """The gain-independent parts: the exact ZOH plant+servo step and index bookkeeping."""
+    """The gain-independent parts: the exact ZOH plant+servo step and index bookkeeping.
+
+    Plant states: the channel's core model (4 states for the cascades, 2 for height and yaw),
+    the servo lag output, and the tracked output (position, height or heading), which
+    integrates a combination of the core states.
+    """
 
     def __init__(self, spec: LoopSpec):
         self.spec = spec
-        n_p = 6
+        nc = spec.a.shape[0]
+        n_p = nc + 2
+        self.i_servo, self.i_out = nc, nc + 1
         ac = np.zeros((n_p, n_p))
-        ac[:4, :4] = spec.a
-        ac[:4, _SERVO] = spec.b
-        ac[_SERVO, _SERVO] = -1.0 / spec.servo_tau
-        ac[_POS, _VEL] = 1.0
+        ac[:nc, :nc] = spec.a
+        ac[:nc, self.i_servo] = spec.b
+        ac[self.i_servo, self.i_servo] = -1.0 / spec.servo_tau
+        cascade = spec.channel in _CASCADES
+        # Rows over the plant states: the inner loop's measured value and rate, the outer
+        # loop's velocity, and the tracked output's derivative.
+        self.c_angle, self.c_rate, self.c_vel = np.zeros(n_p), np.zeros(n_p), np.zeros(n_p)
+        if cascade:  # [vel, rate, angle, flap]; output = position, d/dt = vel
+            self.c_angle[2], self.c_rate[1], self.c_vel[0] = 1.0, 1.0, 1.0
+            ac[self.i_out, 0] = 1.0
+        elif spec.channel == "height":  # [w, rotor speed]; output h, dh/dt = -w
+            self.c_angle[self.i_out], self.c_rate[0] = 1.0, -1.0
+            ac[self.i_out, 0] = -1.0
+        else:  # yaw: [r, tail thrust]; output psi, dpsi/dt = r
+            self.c_angle[self.i_out], self.c_rate[0] = 1.0, 1.0
+            ac[self.i_out, 0] = 1.0
         bc = np.zeros(n_p)
-        bc[_SERVO] = 1.0 / spec.servo_tau
+        bc[self.i_servo] = 1.0 / spec.servo_tau
         aug = np.zeros((n_p + 1, n_p + 1))
         aug[:n_p, :n_p] = ac
         aug[:n_p, n_p] = bc
         e = scipy.linalg.expm(aug * spec.dt)
+        self.n_p = n_p
         self.ad, self.bd = e[:n_p, :n_p], e[:n_p, n_p]
         self.nd = spec.delay_steps
-        # X = [plant(6), delay line (nd, oldest first), I_in, D_in, I_out, D_out, cmd]
-        self.i_delay = 6
-        self.i_iin = 6 + self.nd
+        # X = [plant, delay line (nd, oldest first), I_in, D_in, I_out, D_out, cmd]
+        self.i_delay = n_p
+        self.i_iin = n_p + self.nd
         self.i_din, self.i_iout, self.i_dout, self.i_cmd = self.i_iin + 1, self.i_iin + 2, self.i_iin + 3, self.i_iin + 4
         self.n = self.i_iin + 5
 
+    def _embed(self, row: np.ndarray) -> np.ndarray:
+        out = np.zeros(self.n)
+        out[: self.n_p] = row
+        return out
+
     def lifted(self, gains: Sequence[float]) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """``(Phi, gamma, M, m)``: X at the next outer instant = Phi X + gamma r; the positions at
+        """``(Phi, gamma, M, m)``: X at the next outer instant = Phi X + gamma r; the outputs at
         the N dynamics steps of a period = M X + m r (X at the period's start, before the outer
         update)."""
         spec = self.spec
-        kp_i, ki_i, kd_i, kp_o, ki_o, kd_o = gains
+        cascade = spec.channel in _CASCADES
+        kp_i, ki_i, kd_i = gains[:3]
         n, dt, T = self.n, spec.dt, spec.outer_period
-        sign = CHANNELS[spec.channel][2]
         # Inner PID + plant step F (no reference input).
         a_i = spec.inner_tau_d / (spec.inner_tau_d + dt)
         f = np.zeros((n, n))
-        # error e = cmd - angle; I+ = I + dt e; D+ = a D + (1 - a)(-rate); c = kp e + ki I+ + kd D+
-        e_row = np.zeros(n)
-        e_row[self.i_cmd], e_row[_ANGLE] = 1.0, -1.0
+        # e = cmd - measured; I+ = I + dt e; D+ = a D + (1 - a)(-rate); c = s (kp e + ki I+ + kd D+)
+        e_row = -self._embed(self.c_angle)
+        e_row[self.i_cmd] = 1.0
         i_row = np.zeros(n)
         i_row[self.i_iin] = 1.0
         i_row += dt * e_row
-        d_row = np.zeros(n)
+        d_row = -(1.0 - a_i) * self._embed(self.c_rate)
         d_row[self.i_din] = a_i
-        d_row[_RATE] = -(1.0 - a_i)
-        c_row = kp_i * e_row + ki_i * i_row + kd_i * d_row
-        f[:6, :6] = self.ad
+        c_row = _INNER_SIGN[spec.channel] * (kp_i * e_row + ki_i * i_row + kd_i * d_row)
+        n_p = self.n_p
+        f[:n_p, :n_p] = self.ad
         if self.nd > 0:
-            f[:6, self.i_delay] = self.bd  # the oldest command reaches the servo
+            f[:n_p, self.i_delay] = self.bd  # the oldest command reaches the servo
             for j in range(self.nd - 1):
                 f[self.i_delay + j, self.i_delay + j + 1] = 1.0
             f[self.i_delay + self.nd - 1] = c_row
         else:
-            f[:6] += np.outer(self.bd, c_row)
+            f[:n_p] += np.outer(self.bd, c_row)
         f[self.i_iin] = i_row
         f[self.i_din] = d_row
         for idx in (self.i_iout, self.i_dout, self.i_cmd):
             f[idx, idx] = 1.0
-        # Outer jump J, j (reference r enters here): e = r - pos.
-        a_o = spec.outer_tau_d / (spec.outer_tau_d + T)
+        # Outer jump J, j (the reference r enters here).
         jm = np.eye(n)
         jv = np.zeros(n)
-        jm[self.i_iout, _POS] -= T
-        jv[self.i_iout] = T
-        jm[self.i_dout] = 0.0
-        jm[self.i_dout, self.i_dout] = a_o
-        jm[self.i_dout, _VEL] = -(1.0 - a_o)
-        # out = kp e + ki I+ + kd D+ ; cmd = sign * out
-        out_row = kp_o * (-np.eye(n)[_POS]) + ki_o * jm[self.i_iout] + kd_o * jm[self.i_dout]
-        out_const = kp_o * 1.0 + ki_o * jv[self.i_iout]
-        jm[self.i_cmd] = sign * out_row
-        jv[self.i_cmd] = sign * out_const
+        if cascade:
+            kp_o, ki_o, kd_o = gains[3:6]
+            a_o = spec.outer_tau_d / (spec.outer_tau_d + T)
+            # e = r - pos; I+ = I + T e; D+ = a D + (1 - a)(-vel); out = kp e + ki I+ + kd D+
+            jm[self.i_iout, self.i_out] -= T
+            jv[self.i_iout] = T
+            jm[self.i_dout] = -(1.0 - a_o) * self._embed(self.c_vel)
+            jm[self.i_dout, self.i_dout] = a_o
+            out_row = -kp_o * np.eye(n)[self.i_out] + ki_o * jm[self.i_iout] + kd_o * jm[self.i_dout]
+            out_const = kp_o + ki_o * jv[self.i_iout]
+            sign = CHANNELS[spec.channel][2]
+            jm[self.i_cmd] = sign * out_row
+            jv[self.i_cmd] = sign * out_const
+        else:  # single loop: the inner PID tracks the reference itself
+            jm[self.i_cmd] = 0.0
+            jv[self.i_cmd] = 1.0
+            jm[self.i_iout] = 0.0  # unused outer states: deadbeat, not spurious z = 1 poles
+            jm[self.i_dout] = 0.0
         # Lift over one outer period.
         steps = spec.outer_steps
         big_m = np.empty((steps, n))
         small_m = np.empty(steps)
         p, q = jm, jv  # state after the jump, as a map of X and r
         for i in range(steps):
-            big_m[i] = p[_POS]
-            small_m[i] = q[_POS]
+            big_m[i] = p[self.i_out]
+            small_m[i] = q[self.i_out]
             p, q = f @ p, f @ q
         return p, q, big_m, small_m
 
@@ -363,9 +434,8 @@ class TuningResult:
 
     @property
     def gain_vector(self) -> np.ndarray:
-        inner, outer, _ = CHANNELS[self.channel]
-        gi, go = self.gains[inner], self.gains[outer]
-        return np.array([gi.kp, gi.ki, gi.kd, go.kp, go.ki, go.kd])
+        """The tuned gains in :func:`gain_names` order."""
+        return _vector(self.channel, self.gains)
 
     @property
     def damping(self) -> float:
@@ -401,35 +471,33 @@ class TuningResult:
 
 
 def _vector(channel: str, gains: Dict[str, PidGains]) -> np.ndarray:
-    inner, outer, _ = CHANNELS[channel]
-    gi, go = gains[inner], gains[outer]
-    return np.array([gi.kp, gi.ki, gi.kd, go.kp, go.ki, go.kd])
+    return np.array([v for name in pid_names(channel) for v in (gains[name].kp, gains[name].ki, gains[name].kd)])
 
 
 def _pid_dict(channel: str, vector: Sequence[float], base: ControllerConfig) -> Dict[str, PidGains]:
-    inner, outer, _ = CHANNELS[channel]
     out = {}
-    for name, (kp, ki, kd) in ((inner, vector[:3]), (outer, vector[3:])):
-        g = base.copy().__getattribute__(name)
-        g.kp, g.ki, g.kd = float(kp), float(ki), float(kd)
+    for i, name in enumerate(pid_names(channel)):
+        g = getattr(base.copy(), name)
+        g.kp, g.ki, g.kd = (float(v) for v in vector[3 * i : 3 * i + 3])
         out[name] = g
     return out
 
 
 def _parse_x0(channel: str, x0) -> np.ndarray:
+    names = gain_names(channel)
     if x0 is None:
         x0 = INITIAL_GAINS[channel]
     if isinstance(x0, dict):
-        unknown = set(x0) - set(GAIN_ORDER)
+        unknown = set(x0) - set(names)
         if unknown:
-            raise ValueError(f"x0: unknown gain name(s) {sorted(unknown)}; expected {GAIN_ORDER}")
+            raise ValueError(f"x0: unknown gain name(s) {sorted(unknown)}; expected {names}")
         merged = dict(INITIAL_GAINS[channel])
         merged.update(x0)
-        x0 = [merged[k] for k in GAIN_ORDER]
+        x0 = [merged[k] for k in names]
     vec = np.asarray(x0, dtype=float)
-    if vec.shape != (6,):
-        raise ValueError(f"x0 must hold 6 gains {GAIN_ORDER}, got shape {vec.shape}")
-    for name, value in zip(GAIN_ORDER, vec):
+    if vec.shape != (len(names),):
+        raise ValueError(f"x0 must hold {len(names)} gains {names}, got shape {vec.shape}")
+    for name, value in zip(names, vec):
         if not (math.isfinite(value) and value > 0):
             raise ValueError(f"x0.{name} must be positive and finite (the search is over log-gains), got {value}")
     return vec
@@ -483,19 +551,20 @@ def tune_itae(
         raise ValueError(f"step must be positive and finite, got {step!r}")
     if not (isinstance(min_damping, (int, float)) and 0.0 <= min_damping < 1.0):
         raise ValueError(f"min_damping must be in [0, 1), got {min_damping!r}")
-    box = dict(DEFAULT_BOUNDS)
+    names = gain_names(channel)
+    box = dict(DEFAULT_BOUNDS[channel])
     if bounds is not None:
-        unknown = set(bounds) - set(GAIN_ORDER)
+        unknown = set(bounds) - set(names)
         if unknown:
-            raise ValueError(f"bounds: unknown gain name(s) {sorted(unknown)}; expected {GAIN_ORDER}")
+            raise ValueError(f"bounds: unknown gain name(s) {sorted(unknown)}; expected {names}")
         box.update(bounds)
-    for name, value in zip(GAIN_ORDER, start):
+    for name, value in zip(names, start):
         low, high = box[name]
         if not (0.0 < low < high and math.isfinite(high)):
             raise ValueError(f"bounds.{name} must satisfy 0 < low < high < inf, got {box[name]}")
         if not (low <= value <= high):
             raise ValueError(f"x0.{name} = {value} lies outside bounds.{name} = {box[name]}")
-    log_bounds = [(math.log(box[n][0]), math.log(box[n][1])) for n in GAIN_ORDER]
+    log_bounds = [(math.log(box[n][0]), math.log(box[n][1])) for n in names]
     base = ControllerConfig.default() if base is None else base
     spec = loop_spec(channel, source=source, servo_tau=servo_tau, delay=delay, dt=dt,
                      outer_period=outer_period, horizon=horizon, base=base)
@@ -509,7 +578,7 @@ def tune_itae(
     # Fixed initial simplex: each gain scaled by e^step (or e^-step where that leaves the box).
     origin = np.log(start)
     vertices = [origin]
-    for i in range(6):
+    for i in range(len(names)):
         v = origin.copy()
         v[i] += step if origin[i] + step <= log_bounds[i][1] else -step
         vertices.append(v)
