@@ -67,12 +67,13 @@ def worker(frames: int) -> dict:
     first_ms = 1e3 * (time.perf_counter() - t0)
     for p in poses[:20]:
         renderer.render(*p, out=out)
-    best = []
+    best, cpu = [], []
     for _ in range(3):  # best of three passes over the poses
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         for p in poses:
             renderer.render(*p, out=out)
         best.append(1e3 * (time.perf_counter() - t0) / frames)
+        cpu.append(1e3 * (time.process_time() - c0) / frames)
     texture = ground.texture
     matrices = [texel_to_image(sh, camera, ground, *p) for p in poses]
     dst = np.empty(camera.shape, np.uint8)
@@ -83,7 +84,7 @@ def worker(frames: int) -> dict:
             cv2.warpPerspective(texture, m, (400, 400), dst=dst, flags=cv2.INTER_LINEAR,
                                 borderMode=cv2.BORDER_REFLECT)
         warp_best.append(1e3 * (time.perf_counter() - t0) / frames)
-    return {"render_ms": min(best), "warp_ms": min(warp_best), "create_ms": create_ms,
+    return {"render_ms": min(best), "render_cpu_ms": min(cpu), "warp_ms": min(warp_best), "create_ms": create_ms,
             "first_frame_ms": first_ms, "opencv_threads": cv2.getNumThreads()}
 
 
@@ -129,16 +130,17 @@ def main() -> None:
         return
 
     print(f"400 x 400 gray frames, {args.frames} hover poses, best of 3 passes")
-    print(f"{'LP_NUM_THREADS':>15} {'OSMesa ms':>10} {'warpPersp ms':>13} {'ratio':>7} {'target ms':>10}"
+    print(f"{'LP_NUM_THREADS':>15} {'OSMesa ms':>10} {'(cpu ms)':>9} {'warpPersp ms':>13} {'ratio':>7} {'target ms':>10}"
           f" {'context+texture ms':>19} {'first frame ms':>15}")
     for threads, target in ((0, 2.0), (2, 1.5)):
         env = dict(os.environ, LP_NUM_THREADS=str(threads))
         result = subprocess.run([sys.executable, __file__, "--worker", "--frames", str(args.frames)],
                                 env=env, check=True, capture_output=True, text=True)
         r = json.loads(result.stdout.strip().splitlines()[-1])
-        print(f"{threads:>15} {r['render_ms']:>10.3f} {r['warp_ms']:>13.3f} {r['render_ms'] / r['warp_ms']:>7.2f}"
+        print(f"{threads:>15} {r['render_ms']:>10.3f} {r['render_cpu_ms']:>9.3f} {r['warp_ms']:>13.3f} {r['render_ms'] / r['warp_ms']:>7.2f}"
               f" {target:>10.1f} {r['create_ms']:>19.1f} {r['first_frame_ms']:>15.1f}")
-    print(f"(ratio = OSMesa / OpenCV warpPerspective; OpenCV uses {r['opencv_threads']} threads)")
+    print(f"(ratio = OSMesa / OpenCV warpPerspective; OpenCV uses {r['opencv_threads']} threads; cpu ms = process"
+          " CPU time per frame, all threads: on a loaded machine the one-thread figure is the better estimate)")
 
     a = aliasing()
     e, s = a["rms_vs_reference"], a["rms_third_px_step"]

@@ -227,6 +227,7 @@ def test_from_tiles_lays_a_row_major_grid(camera):
     expected = np.block([tiles[0:3], tiles[3:6]])
     np.testing.assert_array_equal(ground.texture, expected)
     assert ground.tile_size == pytest.approx((0.32, 0.72))
+    np.testing.assert_array_equal(sh.Ground.from_tiles(np.stack(tiles), grid=(2, 3)).texture, expected)
     a = sh.Renderer(camera, ground).render((0.1, 0.2, -1), (0, 0, 0))
     b = sh.Renderer(camera, sh.Ground.from_image(expected, 0.01)).render((0.1, 0.2, -1), (0, 0, 0))
     np.testing.assert_array_equal(a, b)
@@ -234,6 +235,8 @@ def test_from_tiles_lays_a_row_major_grid(camera):
 
 def test_default_ground_is_the_shipped_grass():
     ground = sh.Ground.default()
+    np.testing.assert_array_equal(sh.Ground.from_image(sh.render.default_texture_path()).texture, ground.texture)
+    np.testing.assert_array_equal(sh.Ground.from_image(str(sh.render.default_texture_path())).texture, ground.texture)
     assert ground.texture.shape == (512, 512) and ground.metres_per_texel == 0.002
     assert ground.texture.std() > 20
 

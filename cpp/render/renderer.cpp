@@ -96,6 +96,10 @@ Renderer::Renderer(const Camera& camera, const Ground& ground)
   glVertexPointer(3, GL_FLOAT, 0, positions_);
   glTexCoordPointer(2, GL_FLOAT, 0, texcoords_);
   check_gl("Renderer setup");
+  // One throw-away frame compiles llvmpipe's shaders now (~10 ms) rather than in the first
+  // frame of a run, so every frame costs the same.
+  draw(Eigen::Vector3d(0.0, 0.0, -1.0), Eigen::Vector3d::Zero());
+  check_gl("Renderer warm-up frame");
 }
 
 Renderer::~Renderer() {
