@@ -1,9 +1,15 @@
 // Bindings of cpp/sim/ (the closed loop) and of the vision height estimators in
 // cpp/control/estimators.hpp. Types only: no logic here.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <cstring>
+
 #include "bindings/bindings.hpp"
+#include "common/check.hpp"
 #include "control/estimators.hpp"
+#include "sim/closed_loop.hpp"
 
 namespace py = pybind11;
 
@@ -67,8 +73,190 @@ void bind_estimators(py::module_& m) {
       .def_property_readonly("frames", &LoomHeightIntegrator::frames);
 }
 
+py::dict table_to_dict(const TelemetryTable& table, py::dict out) {
+  const auto rows = static_cast<py::ssize_t>(table.rows());
+  for (const auto& c : table.channels()) {
+    py::array_t<double> a = c.cols == 1 ? py::array_t<double>({rows}) : py::array_t<double>({rows, static_cast<py::ssize_t>(c.cols)});
+    if (!c.data.empty()) std::memcpy(a.mutable_data(), c.data.data(), c.data.size() * sizeof(double));
+    out[py::str(c.name)] = a;
+  }
+  return out;
+}
+
+void set_texture(ClosedLoopConfig& config, const py::array& image) {
+  if (image.dtype().kind() != 'u' || image.itemsize() != 1)
+    fail("texture must be a uint8 array, got dtype ", std::string(py::str(image.dtype())));
+  if (image.ndim() != 2 && !(image.ndim() == 3 && image.shape(2) == 3))
+    fail("texture must have shape (rows, cols) or (rows, cols, 3), got ndim ", image.ndim());
+  auto c = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(image);
+  Texture t;
+  t.height = static_cast<int>(c.shape(0));
+  t.width = static_cast<int>(c.shape(1));
+  t.channels = c.ndim() == 3 ? 3 : 1;
+  t.texels.assign(c.data(), c.data() + c.size());
+  t.validate();
+  config.texture = std::move(t);
+}
+
+void bind_closed_loop(py::module_& m) {
+  py::enum_<HorizontalSource>(m, "HorizontalSource", "Source of the outer loop's position and velocity.")
+      .value("truth", HorizontalSource::Truth)
+      .value("vision", HorizontalSource::Vision);
+  py::enum_<HeightSource>(m, "HeightSource", "Source of the height loop's height and climb rate.")
+      .value("truth", HeightSource::Truth)
+      .value("snapshot", HeightSource::Snapshot)
+      .value("bootstrap", HeightSource::Bootstrap);
+  py::enum_<ScaleMode>(m, "ScaleMode", "Height converting image angles to metres.")
+      .value("fixed", ScaleMode::Fixed)
+      .value("estimate", ScaleMode::Estimate);
+  py::enum_<SnapshotTrigger>(m, "SnapshotTrigger", "When the snapshot is taken.")
+      .value("never", SnapshotTrigger::Never)
+      .value("time", SnapshotTrigger::Time)
+      .value("speed_below", SnapshotTrigger::SpeedBelow)
+      .value("takeoff_complete", SnapshotTrigger::TakeoffComplete);
+  py::enum_<EventKind>(m, "EventKind", "What an Event does.")
+      .value("take_snapshot", EventKind::TakeSnapshot)
+      .value("position_feedback", EventKind::PositionFeedback)
+      .value("velocity_feedback", EventKind::VelocityFeedback)
+      .value("horizontal_source", EventKind::HorizontalSource)
+      .value("height_reference", EventKind::HeightReference)
+      .value("yaw_reference", EventKind::YawReference);
+
+  py::class_<Event>(m, "Event", "A scheduled change, applied at the first frame with t >= time.")
+      .def(py::init([](double time, EventKind kind, double value) { return Event{time, kind, value}; }),
+           py::arg("time"), py::arg("kind"), py::arg("value") = 0.0)
+      .def_readwrite("time", &Event::time)
+      .def_readwrite("kind", &Event::kind)
+      .def_readwrite("value", &Event::value)
+      .def("__repr__", [](const Event& e) {
+        return "Event(time=" + std::to_string(e.time) + ", kind=" +
+               std::string(py::str(py::cast(e.kind))) + ", value=" + std::to_string(e.value) + ")";
+      });
+
+  py::class_<ImuParams>(m, "ImuParams", "Inertial sensors: truth + bias + white noise (std per sample).")
+      .def(py::init<>())
+      .def_readwrite("attitude_noise", &ImuParams::attitude_noise, "rad")
+      .def_readwrite("gyro_noise", &ImuParams::gyro_noise, "rad/s")
+      .def_readwrite("accel_noise", &ImuParams::accel_noise, "m/s^2")
+      .def_readwrite("attitude_bias", &ImuParams::attitude_bias, "rad (3,)")
+      .def_readwrite("gyro_bias", &ImuParams::gyro_bias, "rad/s (3,)")
+      .def_readwrite("accel_bias", &ImuParams::accel_bias, "m/s^2 (3,)")
+      .def_readwrite("seed", &ImuParams::seed)
+      .def("validate", &ImuParams::validate);
+
+  using C = ClosedLoopConfig;
+  py::class_<C>(m, "ClosedLoopConfig", "Everything one closed-loop run needs (see cpp/sim/closed_loop.hpp).")
+      .def(py::init<>())
+      .def_readwrite("duration", &C::duration, "s")
+      .def_readwrite("dt", &C::dt, "dynamics step, s")
+      .def_readwrite("frame_rate", &C::frame_rate, "camera frames per second")
+      .def_readwrite("helicopter", &C::helicopter)
+      .def_readwrite("initial_height", &C::initial_height, "m")
+      .def_readwrite("initial_yaw", &C::initial_yaw, "rad")
+      .def_readwrite("initial_velocity_ned", &C::initial_velocity_ned, "m/s (3,)")
+      .def_readwrite("initial_position_ne", &C::initial_position_ne, "m (2,)")
+      .def_readwrite("wind_enabled", &C::wind_enabled)
+      .def_readwrite("wind", &C::wind)
+      .def_readwrite("vibration_enabled", &C::vibration_enabled)
+      .def_readwrite("vibration", &C::vibration)
+      .def_readwrite("imu", &C::imu)
+      .def_readwrite("camera_enabled", &C::camera_enabled)
+      .def_readwrite("camera_width", &C::camera_width, "px")
+      .def_readwrite("camera_height", &C::camera_height, "px")
+      .def_readwrite("camera_fov", &C::camera_fov, "horizontal field of view, rad")
+      .def_property(
+          "texture",
+          [](const C& c) {
+            if (c.texture.texels.empty()) return py::array_t<std::uint8_t>(0);
+            std::vector<py::ssize_t> shape{c.texture.height, c.texture.width};
+            if (c.texture.channels == 3) shape.push_back(3);
+            py::array_t<std::uint8_t> a(shape);
+            std::memcpy(a.mutable_data(), c.texture.texels.data(), c.texture.texels.size());
+            return a;
+          },
+          &set_texture, "ground texture, uint8 (rows, cols) or (rows, cols, 3)")
+      .def_readwrite("metres_per_texel", &C::metres_per_texel, "m")
+      .def_readwrite("flow", &C::flow, "I2A settings of the frame-to-frame flow")
+      .def_readwrite("snapshot", &C::snapshot, "I2A settings of the snapshot")
+      .def_readwrite("derotate", &C::derotate)
+      .def_readwrite("horizontal_source", &C::horizontal_source)
+      .def_readwrite("height_source", &C::height_source)
+      .def_readwrite("scale_mode", &C::scale_mode)
+      .def_readwrite("assumed_height", &C::assumed_height, "m")
+      .def_readwrite("height_filter", &C::height_filter)
+      .def_readwrite("velocity_feedback_time", &C::velocity_feedback_time, "s")
+      .def_readwrite("snapshot_trigger", &C::snapshot_trigger)
+      .def_readwrite("snapshot_time", &C::snapshot_time, "s")
+      .def_readwrite("snapshot_threshold", &C::snapshot_threshold, "m/s")
+      .def_readwrite("snapshot_delay", &C::snapshot_delay, "s")
+      .def_readwrite("position_feedback_after_snapshot", &C::position_feedback_after_snapshot)
+      .def_readwrite("events", &C::events)
+      .def_readwrite("height_target", &C::height_target, "m")
+      .def_readwrite("climb_rate", &C::climb_rate, "m/s")
+      .def_readwrite("controller", &C::controller)
+      .def_readwrite("controller_trim_from_model", &C::controller_trim_from_model)
+      .def_readwrite("min_height", &C::min_height, "m")
+      .def_readwrite("max_attitude", &C::max_attitude, "rad")
+      .def_readwrite("max_distance", &C::max_distance, "m")
+      .def_readwrite("overlap_render", &C::overlap_render)
+      .def_readwrite("record_dynamics", &C::record_dynamics)
+      .def("validate", &C::validate)
+      .def_property_readonly("steps_per_frame", &C::steps_per_frame)
+      .def_property_readonly("total_frames", &C::total_frames);
+
+  py::class_<ClosedLoop>(m, "ClosedLoop", "The multi-rate vision-in-the-loop simulation.")
+      .def(py::init<const ClosedLoopConfig&>(), py::arg("config"), py::call_guard<py::gil_scoped_release>())
+      .def("run", &ClosedLoop::run, py::arg("n_frames") = -1, py::call_guard<py::gil_scoped_release>(),
+           "Advance up to n_frames camera frames (-1: to the end); returns the number run.")
+      .def_property_readonly("finished", &ClosedLoop::finished)
+      .def_property_readonly("status", &ClosedLoop::status)
+      .def_property_readonly("diverged", &ClosedLoop::diverged)
+      .def_property_readonly("time", &ClosedLoop::time)
+      .def_property_readonly("frame", &ClosedLoop::frame)
+      .def_property_readonly("snapshot_time", &ClosedLoop::snapshot_time)
+      .def_property_readonly("has_snapshot", &ClosedLoop::has_snapshot)
+      .def_property_readonly("focal_px", &ClosedLoop::focal_px)
+      .def_property_readonly("config", &ClosedLoop::config)
+      .def("take_snapshot", &ClosedLoop::take_snapshot)
+      .def("set_position_feedback", &ClosedLoop::set_position_feedback, py::arg("on"))
+      .def("set_velocity_feedback", &ClosedLoop::set_velocity_feedback, py::arg("on"))
+      .def("set_horizontal_source", &ClosedLoop::set_horizontal_source, py::arg("source"))
+      .def("set_height_target", &ClosedLoop::set_height_target, py::arg("height"))
+      .def("telemetry", [](const ClosedLoop& s) {
+        py::dict out;
+        table_to_dict(s.camera_telemetry(), out);
+        table_to_dict(s.dynamics_telemetry(), out);
+        return out;
+      }, "All telemetry channels as {name: ndarray}: camera rate, and dyn_* at the dynamics rate.")
+      .def_property_readonly("timing", [](const ClosedLoop& s) {
+        const ClosedLoopTiming& t = s.timing();
+        py::dict d;
+        d["render"] = t.render;
+        d["vision"] = t.vision;
+        d["dynamics"] = t.dynamics;
+        d["other"] = t.other;
+        d["render_wait"] = t.render_wait;
+        d["wall"] = t.wall;
+        d["frames"] = t.frames;
+        return d;
+      }, "Wall-clock split of the time spent in run() (s).")
+      .def_property_readonly("image", [](const ClosedLoop& s) {
+        const auto& img = s.image();
+        const auto& c = s.config();
+        if (img.empty()) return py::array_t<std::uint8_t>(0);
+        py::array_t<std::uint8_t> a({c.camera_height, c.camera_width});
+        std::memcpy(a.mutable_data(), img.data(), img.size());
+        return a;
+      }, "The frame to be processed next (rows, cols) uint8.")
+      .def_property_readonly("trim_controls", [](const ClosedLoop& s) { return s.trim().controls.vector(); })
+      .def_property_readonly("trim_euler", [](const ClosedLoop& s) { return s.trim().state.euler; });
+}
+
 }  // namespace
 
-void bind_sim(py::module_& m) { bind_estimators(m); }
+void bind_sim(py::module_& m) {
+  bind_estimators(m);
+  bind_closed_loop(m);
+}
 
 }  // namespace snaphover::bindings
