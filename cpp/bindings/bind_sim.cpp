@@ -201,6 +201,8 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("overlap_render", &C::overlap_render)
       .def_readwrite("record_dynamics", &C::record_dynamics)
       .def("validate", &C::validate)
+      .def("__copy__", [](const C& c) { return C(c); })
+      .def("__deepcopy__", [](const C& c, py::dict) { return C(c); }, py::arg("memo"))
       .def_property_readonly("steps_per_frame", &C::steps_per_frame)
       .def_property_readonly("total_frames", &C::total_frames);
 

@@ -6,10 +6,65 @@ import sys
 from typing import Optional, Sequence
 
 
+# --- snaphover run (closed-loop scenarios, issue 7) ------------------------------------------
+def _add_run(subparsers) -> None:
+    p = subparsers.add_parser(
+        "run",
+        help="run a closed-loop scenario of the paper and write telemetry, summary and figures",
+        description="Run snapshot-2d, snapshot-3d or takeoff; writes DIR/telemetry.npz, "
+        "DIR/summary.json and DIR/*.png.",
+    )
+    p.add_argument("scenario", choices=["snapshot-2d", "snapshot-3d", "takeoff"])
+    p.add_argument("--seed", type=int, default=0, help="random seed (wind, IMU noise); default 0")
+    p.add_argument("--out", default=None, help="output directory (default out/<scenario>)")
+    p.add_argument("--set", dest="settings", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a setting, e.g. --set duration=5 --set wind.w20=3 (repeatable)")
+    p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_run)
+
+
+def _cmd_run(args) -> int:
+    import json
+    import pathlib
+
+    from . import plotting, scenarios
+
+    overrides = {}
+    for item in args.settings:
+        if "=" not in item:
+            raise SystemExit(f"snaphover run: --set expects KEY=VALUE, got {item!r}")
+        key, value = item.split("=", 1)
+        overrides[key.strip()] = scenarios._parse_value(value.strip())
+    try:
+        scenario = scenarios.get(args.scenario, seed=args.seed, overrides=overrides)
+    except ValueError as exc:
+        raise SystemExit(f"snaphover run: {exc}")
+    out = pathlib.Path(args.out or pathlib.Path("out") / args.scenario)
+    out.mkdir(parents=True, exist_ok=True)
+    result = scenario.run(progress=not args.quiet)
+    result.save(out / "telemetry.npz")
+    summary = result.summary()
+    summary["timing"] = result.config.get("timing", {})
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
+    figures = {} if args.no_figures else plotting.save_figures(result, out)
+    print(f"{scenario.name}: {result.status}; {len(result.t)} frames")
+    for key in ("speed_at_1s", "height_range", "height_range_after_snapshot", "heading_range_deg",
+                "snapshot_position_rms_error", "max_distance_from_snapshot", "height_estimate_rms_error",
+                "height_estimate_error_at_snapshot_relative"):
+        value = summary.get(key)
+        if isinstance(value, float) and value == value:
+            print(f"  {key:45s} {value:.4f}")
+    print(f"wrote {out / 'telemetry.npz'}, {out / 'summary.json'}" + (f" and {len(figures)} figures" if figures else ""))
+    return 0 if result.ok else 1
+# --- end snaphover run ------------------------------------------------------------------------
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="snaphover", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
     _add_linearize(commands)
+    _add_run(commands)
     return parser
 
 
