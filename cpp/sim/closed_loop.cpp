@@ -231,7 +231,7 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
       height_target_(config_.height_target),
       target_reached_time_(TelemetryTable::kNaN),
       yaw_reference_(config_.initial_yaw),
-      position_reference_ne_(config_.initial_position_ne) {
+      position_reference_ne_(Eigen::Vector2d::Zero()) {
   const ClosedLoopConfig& c = config_;
   trim_ = heli_.trim_hover(c.initial_height, c.initial_yaw, c.wind.mean_wind_ned);
   HelicopterState state = trim_.state;
