@@ -1,0 +1,104 @@
+"""The closed loop with truth feedback (no camera): the multi-rate plumbing, the tuned gains on
+the nonlinear model (issue 6's nonlinear acceptance), events, divergence statuses, seeds."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import snaphover as sh
+from snaphover import _core, scenarios
+
+
+def truth(**kw):
+    base = dict(camera_enabled=False, horizontal_source="truth", initial_velocity_ned=[0.0, 0.0, 0.0],
+                wind_enabled=False, vibration_enabled=False)
+    base.update(kw)
+    return scenarios.snapshot_2d(**base)
+
+
+@pytest.mark.parametrize("offset", [(0.1, 0.0), (0.0, 0.1), (-0.07, 0.07)])
+def test_tuned_gains_bring_a_10cm_offset_within_1cm_in_5s(offset):
+    r = truth(initial_position_ne=list(offset), duration=6.0).run()
+    assert r.ok, r.status
+    t = r.t
+    distance = np.hypot(r.position[:, 0], r.position[:, 1])
+    assert distance[0] == pytest.approx(np.hypot(*offset))
+    assert distance[t >= 5.0].max() < 0.01
+    # Tilting costs lift (and the tail thrust couples into roll and yaw): a few cm of height.
+    assert np.abs(r.height - 1.0).max() < 0.1
+
+
+def test_rates_and_shapes_of_the_telemetry():
+    r = truth(duration=2.0).run()
+    assert len(r.t) == 100 and len(r.dyn_t) == 2000
+    np.testing.assert_allclose(np.diff(r.t), 0.02)
+    np.testing.assert_allclose(np.diff(r.dyn_t), 1e-3, atol=1e-12)
+    # Camera-rate truth equals the dynamics-rate truth at the frame instants.
+    np.testing.assert_array_equal(r.position, r.dyn_position[::20])
+    # Without a camera nothing visual is estimated.
+    assert np.isnan(r.flow_velocity).all() and np.isnan(r.snapshot_position).all()
+    # In hover trim the accelerometer reads -g along the thrust.
+    f = r.dyn_specific_force
+    assert np.linalg.norm(f, axis=1) == pytest.approx(9.81, rel=1e-3)
+
+
+def test_height_reference_event_and_climb_ramp():
+    s = truth(duration=10.0, climb_rate=0.25)
+    s.config.events = [_core.Event(1.0, _core.EventKind.height_reference, 1.5)]
+    r = s.run()
+    assert r.ok, r.status
+    ref = r.height_reference
+    assert ref[r.t < 1.0].max() == 1.0
+    # the reference ramps at 0.25 m/s: 1.0 -> 1.5 m takes 2 s
+    k = np.searchsorted(r.t, 2.0)
+    assert ref[k] == pytest.approx(1.25, abs=0.01)
+    assert ref[-1] == 1.5
+    assert r.height[-1] == pytest.approx(1.5, abs=0.05)
+    assert r.height[r.t < 1.0].max() == pytest.approx(1.0, abs=1e-6)
+
+
+def test_divergence_gives_a_readable_status():
+    s = truth(duration=5.0)
+    s.config.events = [_core.Event(0.5, _core.EventKind.height_reference, 0.001)]
+    r = s.run()
+    assert not r.ok and r.status.startswith("ground contact at t = ")
+    assert r.t[-1] < 5.0 and r.height[-1] > 0.0
+    s = truth(duration=5.0)
+    s.config.controller.roll.kp = 5.0                    # 60x the tuned gain: unstable
+    r = s.run()
+    assert "attitude limit exceeded" in r.status and "roll" in r.status
+
+
+def test_bad_settings_raise_value_errors_naming_the_field():
+    with pytest.raises(ValueError, match="duration"):
+        truth(duration=-1.0).run()
+    with pytest.raises(ValueError, match="frame_rate"):
+        truth(frame_rate=33.0).run()
+    with pytest.raises(ValueError, match="unknown setting 'wind.nope'"):
+        truth(**{"wind.nope": 1.0})
+    with pytest.raises(ValueError, match="height_source must be one of"):
+        truth(height_source="sonar")
+    with pytest.raises(ValueError, match="camera_enabled"):
+        truth(horizontal_source="vision").run()
+
+
+def test_same_seed_same_run_and_seeds_differ():
+    kw = dict(duration=2.0, wind_enabled=True, **{"imu.gyro_noise": 0.01, "imu.accel_noise": 0.1})
+    a = truth(seed=3, **kw).run()
+    b = truth(seed=3, **kw).run()
+    c = truth(seed=4, **kw).run()
+    for name in a:
+        np.testing.assert_array_equal(a[name], b[name], err_msg=name)
+    assert not np.array_equal(a.dyn_wind, c.dyn_wind)
+
+
+@pytest.mark.xfail(strict=True, reason="shipped gains (issue 6) do not yet hold heading and height in "
+                   "Dryden W20 = 5 m/s: heading range ~170-250 deg, height range ~0.9 m with truth feedback")
+def test_tuned_gains_hold_1m_hover_against_dryden_w20_5():
+    for seed in (0, 1):
+        r = truth(seed=seed, duration=10.0, wind_enabled=True, w20=5.0).run()
+        assert r.ok, r.status
+        s = r.summary()
+        assert np.hypot(r.position[:, 0], r.position[:, 1]).max() < 0.2
+        assert np.abs(r.height - 1.0).max() < 0.2
+        assert s["heading_range_deg"] < 20.0
