@@ -18,12 +18,12 @@ import numpy as np
 import snaphover as sh
 
 
-def best_rate(fn, steps: int, repeats: int) -> float:
+def best_rate(fn, steps: int, repeats: int, clock=time.perf_counter) -> float:
     best = float("inf")
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = clock()
         fn()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, clock() - t0)
     return steps / best
 
 
@@ -71,11 +71,13 @@ def main() -> None:
             x = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
 
     rate = best_rate(cpp_loop, args.steps, args.repeats)
+    rate_cpu = best_rate(cpp_loop, args.steps, args.repeats, clock=time.process_time)
     rate_rec = best_rate(cpp_loop_recorded, args.steps // 4, args.repeats)
     rate_py = best_rate(python_stepping, py_steps, max(args.repeats // 2, 1))
     rate_rk = best_rate(python_rk4, rk_steps, max(args.repeats // 2, 1))
     print(f"H-610 nonlinear model, RK4, dt = 1 ms, controls held ({args.steps} steps, best of {args.repeats})")
     print(f"  C++ advance(n), one call          {rate:14,.0f} steps/s   (target 1,000,000: {'met' if rate >= 1e6 else 'NOT met'})")
+    print(f"  C++ advance(n), per CPU second    {rate_cpu:14,.0f} steps/s   (process time: less sensitive to a busy machine)")
     print(f"  C++ run(n) recording 20 states    {rate_rec:14,.0f} steps/s   ({rate_rec / rate:.2f} x advance)")
     print(f"  Python loop of step() calls       {rate_py:14,.0f} steps/s   (advance is {rate / rate_py:.0f} x faster)")
     print(f"  Python RK4 on C++ derivatives()   {rate_rk:14,.0f} steps/s   (advance is {rate / rate_rk:.0f} x faster)")

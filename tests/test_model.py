@@ -189,7 +189,7 @@ def _body_to_ned(phi, theta, psi):
 
 # ---- rigid body -----------------------------------------------------------------------------
 def test_torque_free_rigid_body_conserves_momentum_and_energy():
-    params = sh.HelicopterParams(aerodynamics=False, gravity=0.0)
+    params = sh.HelicopterParams(aerodynamics=False, gravity=0.0, ground_contact=False)
     h = sh.Helicopter(params)
     s = sh.HelicopterState()
     s.rates = np.array([5.0, 0.2, 0.3])  # mostly about x (the stable minor axis): no gimbal lock
@@ -306,7 +306,7 @@ def test_run_with_control_array_equals_stepping(heli, trim):
 
 
 def test_divergence_stops_the_run_with_a_status():
-    h = sh.Helicopter()
+    h = sh.Helicopter(sh.HelicopterParams(ground_contact=False))
     s = sh.HelicopterState()
     s.velocity = np.array([1e300, 0.0, 0.0])
     s.rates = np.array([0.0, 1e300, 0.0])

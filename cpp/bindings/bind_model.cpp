@@ -106,6 +106,15 @@ void bind_model(py::module_& m) {
   add_field(params, "air_density", &HelicopterParams::air_density, "kg/m^3");
   add_field(params, "aerodynamics", &HelicopterParams::aerodynamics,
             "False: no rotor or tail forces and moments (pure rigid body)");
+  add_field(params, "ground_contact", &HelicopterParams::ground_contact, "False: no ground (free fall through z = 0)");
+  add_field(params, "skid_height", &HelicopterParams::skid_height, "CG above the skid contact points, m");
+  add_field(params, "skid_half_length", &HelicopterParams::skid_half_length, "m");
+  add_field(params, "skid_half_width", &HelicopterParams::skid_half_width, "m");
+  add_field(params, "ground_stiffness", &HelicopterParams::ground_stiffness, "N/m, four skid points together");
+  add_field(params, "ground_damping", &HelicopterParams::ground_damping, "N s/m, four skid points together");
+  add_field(params, "ground_friction", &HelicopterParams::ground_friction, "N s/m viscous, four points together");
+  add_field(params, "ground_friction_coefficient", &HelicopterParams::ground_friction_coefficient,
+            "Coulomb cap on the friction, mu");
   params.def("validate", &HelicopterParams::validate, "Raise ValueError naming the first bad field.");
   params.def("to_dict", &params_to_dict);
   params.def_static("fields", [] { return param_fields(); }, "The names of all fields.");
@@ -164,7 +173,14 @@ void bind_model(py::module_& m) {
       .def_readwrite("flap_b", &HelicopterState::flap_b)
       .def_readwrite("rotor_speed", &HelicopterState::rotor_speed)
       .def_readwrite("tail_thrust", &HelicopterState::tail_thrust)
-      .def_readwrite("servo", &HelicopterState::servo);
+      .def_readwrite("servo", &HelicopterState::servo)
+      .def("__repr__", [](const HelicopterState& s) {
+        auto v3 = [](const Eigen::Vector3d& v) { return "(" + to_repr(v[0]) + ", " + to_repr(v[1]) + ", " + to_repr(v[2]) + ")"; };
+        return "HelicopterState(position=" + v3(s.position) + ", velocity=" + v3(s.velocity) + ", euler=" +
+               v3(s.euler) + ", rates=" + v3(s.rates) + ", flap_a=" + to_repr(s.flap_a) + ", flap_b=" +
+               to_repr(s.flap_b) + ", rotor_speed=" + to_repr(s.rotor_speed) + ", tail_thrust=" +
+               to_repr(s.tail_thrust) + ")";
+      });
 
   py::class_<RotorOutputs>(m, "RotorOutputs", "Forces (N) and moments (N m) in body axes and rotor quantities.")
       .def_readonly("force", &RotorOutputs::force)
@@ -271,8 +287,10 @@ void bind_model(py::module_& m) {
       .def_property_readonly("steps", &Helicopter::steps)
       .def_property_readonly("dt", &Helicopter::dt, "s")
       .def_property_readonly("delay_steps", &Helicopter::delay_steps)
-      .def_property_readonly("params", &Helicopter::params)
-      .def_property_readonly("constants", &Helicopter::constants)
+      .def_property_readonly("params", [](const Helicopter& h) { return h.params(); }, "a copy of the parameters")
+      .def_property_readonly("constants", [](const Helicopter& h) { return h.constants(); })
+      .def("on_ground", &Helicopter::on_ground, "a skid point touches the ground")
+      .def("resting_on_ground", &Helicopter::resting_on_ground, "level at rest on the skids, rotor stopped")
       .def("specific_force_body", &Helicopter::specific_force_body,
            "ideal accelerometer at the CG, body axes, m/s^2 (about (0, 0, -g) in hover)")
       .def("rotor_outputs", &Helicopter::rotor_outputs)

@@ -76,8 +76,21 @@ Helicopter::Helicopter(const HelicopterParams& params, double dt)
   upper_ << params_.cyclic_limit, params_.cyclic_limit, params_.rotor_speed_max, params_.tail_thrust_limit;
   rate_step_ << params_.cyclic_rate_limit * dt_, params_.cyclic_rate_limit * dt_,
       params_.rotor_speed_rate_limit * dt_, params_.tail_thrust_rate_limit * dt_;
+  skid_reach_ = std::sqrt(params_.skid_half_length * params_.skid_half_length +
+                          params_.skid_half_width * params_.skid_half_width + params_.skid_height * params_.skid_height);
   delay_line_.assign(static_cast<std::size_t>(delay_steps_), Eigen::Vector4d::Zero());
-  reset(HelicopterState(), Controls());
+  reset(resting_on_ground(), Controls());
+}
+
+HelicopterState Helicopter::resting_on_ground() const {
+  HelicopterState s;
+  // Level on the skids, each spring compressed by its share of the weight (when in contact).
+  const double sink = (params_.ground_contact && params_.ground_stiffness > 0.0)
+                          ? params_.mass * params_.gravity / params_.ground_stiffness
+                          : 0.0;
+  s.position = Eigen::Vector3d(0.0, 0.0, -(params_.skid_height - sink));
+  s.servo.rotor_speed = std::max(0.0, params_.rotor_speed_min);
+  return s;
 }
 
 void Helicopter::reset(const HelicopterState& s, const Controls& fill) {
@@ -172,6 +185,7 @@ void Helicopter::derivatives(const ContinuousState& x, const Eigen::Vector4d& u,
       out->blowback = inv_tau > 0.0 ? au_over_tau / inv_tau : 0.0;
     }
   }
+  if (P.ground_contact) add_ground_contact(x, R, F, Mom);
   if (out) {
     out->force = F;
     out->moment = Mom;
@@ -193,6 +207,47 @@ void Helicopter::derivatives(const ContinuousState& x, const Eigen::Vector4d& u,
   xdot[kFlapB] = b_dot;
   xdot[kOmega] = (u[2] - omega) / P.rotor_speed_tau;
   xdot[kTail] = (u[3] - tail) / P.tail_rotor_tau;
+}
+
+void Helicopter::add_ground_contact(const ContinuousState& x, const Eigen::Matrix3d& R, Eigen::Vector3d& force,
+                                    Eigen::Vector3d& moment) const {
+  const HelicopterParams& P = params_;
+  // Cheap exit in flight: no skid point can reach below the CG by more than its distance.
+  if (x[kZ] + skid_reach_ < 0.0) return;
+  const Eigen::Vector3d vel(x[kU], x[kV], x[kW]), omega(x[kP], x[kQ], x[kR]);
+  const double k = 0.25 * P.ground_stiffness, c = 0.25 * P.ground_damping, cf = 0.25 * P.ground_friction;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d r((i & 1) ? P.skid_half_length : -P.skid_half_length,
+                            (i & 2) ? P.skid_half_width : -P.skid_half_width, P.skid_height);
+    const double depth = x[kZ] + R.row(2).dot(r);  // NED z of the point: > 0 below ground
+    if (depth <= 0.0) continue;
+    const Eigen::Vector3d v_ned = R * (vel + omega.cross(r));
+    const double normal = std::max(0.0, k * depth + c * v_ned[2]);
+    Eigen::Vector3d f_ned(-cf * v_ned[0], -cf * v_ned[1], -normal);
+    const double horizontal = std::sqrt(f_ned[0] * f_ned[0] + f_ned[1] * f_ned[1]);
+    const double cap = P.ground_friction_coefficient * normal;
+    if (horizontal > cap) {
+      f_ned[0] *= cap / horizontal;
+      f_ned[1] *= cap / horizontal;
+    }
+    const Eigen::Vector3d f_body = R.transpose() * f_ned;
+    force += f_body;
+    moment += r.cross(f_body);
+  }
+}
+
+bool Helicopter::on_ground() const {
+  if (!params_.ground_contact) return false;
+  // A skid point at or below the ground plane.
+  const double sphi = std::sin(x_[kPhi]), cphi = std::cos(x_[kPhi]);
+  const double sth = std::sin(x_[kTheta]), cth = std::cos(x_[kTheta]);
+  const Eigen::RowVector3d row2(-sth, sphi * cth, cphi * cth);  // last row of body -> NED
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d r((i & 1) ? params_.skid_half_length : -params_.skid_half_length,
+                            (i & 2) ? params_.skid_half_width : -params_.skid_half_width, params_.skid_height);
+    if (x_[kZ] + row2.dot(r) >= 0.0) return true;
+  }
+  return false;
 }
 
 Eigen::Vector4d Helicopter::servo_update(const Eigen::Vector4d& delayed) const {
@@ -304,6 +359,8 @@ Trim Helicopter::trim_hover(double height, double yaw, const Eigen::Vector3d& wi
   if (!wind_ned.allFinite()) fail("wind_ned must be finite");
   if (!params_.aerodynamics) fail("trim_hover needs aerodynamics = true");
   if (!(params_.gravity > 0.0)) fail("trim_hover needs gravity > 0, got ", params_.gravity);
+  if (params_.ground_contact && !(height > skid_reach_))
+    fail("height must keep the skids clear of the ground (> ", skid_reach_, " m), got ", height);
 
   // Initial rotor speed from the hover thrust coefficient at zero advance ratio.
   const double c0 = constants_.a_sigma * params_.blade_pitch / 6.0, c1 = 0.25 * constants_.a_sigma;

@@ -116,6 +116,10 @@ class Helicopter {
   // What an ideal accelerometer at the CG reads, body axes, m/s^2: aerodynamic force / m
   // (about (0, 0, -g) in hover), at the current state, servo outputs and last wind.
   Eigen::Vector3d specific_force_body() const;
+  // A skid point touches or penetrates the ground plane (false without ground_contact).
+  bool on_ground() const;
+  // Level, at rest on the skids at the origin, rotor stopped: the state after construction.
+  HelicopterState resting_on_ground() const;
   RotorOutputs rotor_outputs() const;
 
   // Hover trim: zero ground velocity and rates at the given height and yaw, in a steady wind.
@@ -132,11 +136,14 @@ class Helicopter {
 
  private:
   Eigen::Vector4d servo_update(const Eigen::Vector4d& delayed) const;
+  void add_ground_contact(const ContinuousState& x, const Eigen::Matrix3d& R, Eigen::Vector3d& force,
+                          Eigen::Vector3d& moment) const;
 
   HelicopterParams params_;
   RotorConstants constants_;
   double dt_;
   int delay_steps_;
+  double skid_reach_;   // largest distance of a skid point from the CG
   double servo_decay_;  // exp(-dt / tau_a)
   Eigen::Vector4d lower_, upper_, rate_step_;  // position limits and max change per step
 

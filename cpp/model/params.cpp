@@ -48,6 +48,13 @@ void HelicopterParams::validate() const {
   require_limit(tail_thrust_rate_limit, "tail_thrust_rate_limit");
   require_non_negative(gravity, "gravity");
   require_positive(air_density, "air_density");
+  require_non_negative(skid_height, "skid_height");
+  require_non_negative(skid_half_length, "skid_half_length");
+  require_non_negative(skid_half_width, "skid_half_width");
+  require_non_negative(ground_stiffness, "ground_stiffness");
+  require_non_negative(ground_damping, "ground_damping");
+  require_non_negative(ground_friction, "ground_friction");
+  require_non_negative(ground_friction_coefficient, "ground_friction_coefficient");
 }
 
 RotorConstants::RotorConstants(const HelicopterParams& p) {

@@ -49,6 +49,19 @@ struct HelicopterParams {
   double air_density = 1.225;           // kg/m^3
   // false: no rotor forces or moments at all (pure rigid body; for tests of the integrator).
   bool aerodynamics = true;
+  // Ground contact (our model; the paper has none): four skid points at (+-skid_half_length,
+  // +-skid_half_width, skid_height) in body axes, each a spring-damper normal force (a quarter
+  // of the totals below, pushing only) and viscous friction capped by Coulomb's mu N. Resting
+  // on level ground the CG (and camera) is skid_height above the ground. The stiffness and
+  // damping are chosen so that RK4 at 1 kHz stays well inside its stability region.
+  bool ground_contact = true;
+  double skid_height = 0.05;            // m, CG above the skid contact points
+  double skid_half_length = 0.05;       // m
+  double skid_half_width = 0.04;        // m
+  double ground_stiffness = 2000.0;     // N/m, all four points together (22 Hz bounce)
+  double ground_damping = 12.0;         // N s/m, all four points together
+  double ground_friction = 4.0;         // N s/m viscous friction, all four points together
+  double ground_friction_coefficient = 0.5;  // Coulomb cap mu
 
   // Throws std::invalid_argument naming the first bad field and its value.
   void validate() const;

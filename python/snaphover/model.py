@@ -25,6 +25,9 @@ Modelling choices beyond SPEC section 3 (all settable in HelicopterParams):
   limit off.
 - The thrust moment is the exact lever arm h_mr T sin(a) (SPEC: T h_mr a, equal to first order).
 - The tail thrust also acts as a side force, so hover trims at about -4.2 deg roll with b = 0.
+- Ground contact (not in the paper): four skid points 0.05 m below the CG, spring-damper normal
+  forces (2000 N/m, 12 N s/m in total) and viscous friction capped at mu = 0.5. Resting, the CG
+  is skid_height - m g / k = 49.5 mm up. ``ground_contact=False`` removes the ground.
 """
 from __future__ import annotations
 
@@ -194,7 +197,8 @@ def _controls_array(controls: ControlsLike) -> np.ndarray:
 class Helicopter(_core.Helicopter):
     """The nonlinear H-610 with its state: ``Helicopter(params=None, dt=1e-3)``.
 
-    It starts at rest on the ground with the rotor stopped; ``reset(trim)`` puts it in a trim.
+    It starts level at rest on its skids (ground contact on by default) with the rotor
+    stopped; ``reset(trim)`` puts it in a trim.
     ``step(controls, wind_ned)`` advances one RK4 step; ``run(n, controls, wind_ned)`` advances
     n steps in one C++ call (GIL released) and returns a :class:`StateHistory`.
     """
@@ -209,7 +213,7 @@ class Helicopter(_core.Helicopter):
             super().reset(state)
             return
         if state is None:
-            state = HelicopterState()
+            state = self.resting_on_ground()
         if delay_fill is None:
             delay_fill = state.servo
         if not isinstance(delay_fill, Controls):
