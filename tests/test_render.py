@@ -62,6 +62,12 @@ def test_project_yaw_roll_pitch_by_hand(camera):
     assert np.isnan(camera.project(np.array([[0.0, 0.0, -2.0]]), (0, 0, -h), (0, 0, 0))).all()
 
 
+def test_project_single_point(camera):
+    uv = camera.project([0.3, 0.0, 0.0], (0, 0, -1.5), (0, 0, 0))
+    assert uv.shape == (2,)
+    np.testing.assert_allclose(uv, [200, 200 - F60 * 0.3 / 1.5], atol=1e-9)
+
+
 def test_project_mounting_offset_and_rotation():
     # Camera 5 cm forward of the CG: the CG's nadir is 5 cm behind the optical axis.
     cam = sh.Camera(mount_offset=(0.05, 0.0, 0.0))
@@ -145,10 +151,12 @@ def test_doubling_height_halves_texture_scale(grass_renderer):
 def _ray_cast_mirrored_map(camera, texture: np.ndarray, mpt: float, position, euler) -> np.ndarray:
     """CPU reference: bilinear sample of an explicitly mirrored mosaic at each pixel centre."""
     hgt, wid = texture.shape
-    mosaic = np.pad(texture.astype(float), ((2 * hgt, 2 * hgt), (2 * wid, 2 * wid)), mode="symmetric")
+    # Texel indices -hgt .. 3 hgt - 1 (and likewise east): the mirror period 2 hgt plus a margin.
+    mosaic = np.pad(texture.astype(float), ((hgt, hgt), (wid, wid)), mode="symmetric")
     rows, cols = np.mgrid[0:camera.height, 0:camera.width] + 0.5
     f = camera.focal_px
-    rays_cam = np.stack([200 - rows, cols - 200, np.full_like(rows, f)], axis=-1)
+    col0, row0 = camera.principal_point
+    rays_cam = np.stack([row0 - rows, cols - col0, np.full_like(rows, f)], axis=-1)
     roll, pitch, yaw = euler
     cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch),
                               math.cos(yaw), math.sin(yaw))
@@ -159,8 +167,8 @@ def _ray_cast_mirrored_map(camera, texture: np.ndarray, mpt: float, position, eu
     t = -position[2] / rays[..., 2]
     x = position[0] + t * rays[..., 0]
     y = position[1] + t * rays[..., 1]
-    tex_row = -x / mpt - 0.5 + 2 * hgt  # texel centres at integer coordinates
-    tex_col = y / mpt - 0.5 + 2 * wid
+    tex_row = np.mod(-x / mpt - 0.5, 2 * hgt) + hgt  # texel centres at integer coordinates
+    tex_col = np.mod(y / mpt - 0.5, 2 * wid) + wid
     return ndimage.map_coordinates(mosaic, [tex_row, tex_col], order=1, mode="nearest")
 
 
@@ -176,6 +184,21 @@ def test_render_matches_ray_cast_of_mirrored_map(camera, grass_renderer, positio
     image = grass_renderer.render(position=position, euler=euler).astype(float)
     diff = np.abs(image - reference)
     assert np.percentile(diff, 99.9) <= 2.0 and diff.mean() < 0.5, (diff.max(), diff.mean())
+
+
+def test_mipmaps_reduce_aliasing_at_height(camera, grass_renderer):
+    """At 3 m a pixel spans 4.3 texels: the render must be close to a 4 x 4 supersampled ray
+    cast, and much closer than a single bilinear sample per pixel (which aliases)."""
+    position, euler = (0.31, -0.42, -3.0), (0.05, -0.08, 0.7)
+    texture = sh.Ground.default().texture
+    fine = sh.Camera(1600, 1600)
+    reference = _ray_cast_mirrored_map(fine, texture, 0.002, position, euler).reshape(400, 4, 400, 4).mean(axis=(1, 3))
+    point_sampled = _ray_cast_mirrored_map(camera, texture, 0.002, position, euler)
+    image = grass_renderer.render(position=position, euler=euler).astype(float)
+    rms_render = np.sqrt(np.mean((image - reference) ** 2))
+    rms_point = np.sqrt(np.mean((point_sampled - reference) ** 2))
+    assert rms_render < 0.65 * rms_point, (rms_render, rms_point)
+    print(f"rms vs supersampled: render {rms_render:.2f}, point-sampled {rms_point:.2f}")
 
 
 def test_no_seam_at_tile_borders(camera):

@@ -116,20 +116,26 @@ mount_euler : (3,) float
           [](const Camera& camera, const py::object& points_ned, const py::object& position,
              const py::object& euler) {
             auto points = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(points_ned);
-            if (!points || points.ndim() != 2 || points.shape(1) != 3)
-              fail("points_ned must have shape (N, 3), got ",
+            const bool single = points && points.ndim() == 1 && points.shape(0) == 3;
+            if (!points || (!single && (points.ndim() != 2 || points.shape(1) != 3)))
+              fail("points_ned must have shape (N, 3) or (3,), got ",
                    points ? shape_string(points) : py::repr(points_ned).cast<std::string>());
-            Eigen::Matrix<double, Eigen::Dynamic, 3> p(points.shape(0), 3);
-            for (py::ssize_t i = 0; i < points.shape(0); ++i)
-              for (int k = 0; k < 3; ++k) p(i, k) = points.at(i, k);
-            return camera.project(p, vector3(position, "position"), vector3(euler, "euler"));
+            const py::ssize_t n = single ? 1 : points.shape(0);
+            Eigen::Matrix<double, Eigen::Dynamic, 3> p(n, 3);
+            const double* data = points.data();
+            for (py::ssize_t i = 0; i < n; ++i)
+              for (int k = 0; k < 3; ++k) p(i, k) = data[3 * i + k];
+            Eigen::Matrix<double, Eigen::Dynamic, 2> uv =
+                camera.project(p, vector3(position, "position"), vector3(euler, "euler"));
+            if (single) return py::cast(Eigen::Vector2d(uv.row(0).transpose()));
+            return py::cast(uv);
           },
           py::arg("points_ned"), py::arg("position"), py::arg("euler"),
           R"doc(Continuous image coordinates of world points.
 
-points_ned (N, 3) in metres, camera body pose ``position`` (NED, m) and ``euler``
-(roll, pitch, yaw, rad). Returns (N, 2) as (col, row); NaN for points on or behind the
-camera plane.)doc")
+points_ned (N, 3) (or one point, (3,)) in metres, body pose ``position`` (NED, m) and
+``euler`` (roll, pitch, yaw, rad). Returns (N, 2) (or (2,)) as (col, row); NaN for points on
+or behind the camera plane.)doc")
       .def("__repr__", [](const Camera& c) {
         return "Camera(width=" + std::to_string(c.width()) + ", height=" + std::to_string(c.height()) +
                ", fov_deg=" + py::str("{:.10g}").format(c.fov() / kDeg).cast<std::string>() + ")";

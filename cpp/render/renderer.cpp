@@ -71,6 +71,11 @@ Renderer::Renderer(const Camera& camera, const Ground& ground)
   glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
   glViewport(0, 0, camera_.width(), camera_.height());
 
+  GLint max_texture_size = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture_size);
+  if (texture.width > max_texture_size || texture.height > max_texture_size)
+    fail("texture of ", texture.height, " x ", texture.width, " texels exceeds this GL's maximum side of ",
+         max_texture_size);
   glGenTextures(1, &texture_id_);
   glBindTexture(GL_TEXTURE_2D, texture_id_);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
