@@ -369,3 +369,40 @@ def test_bad_stepping_input_raises(heli, trim):
         h.reset(s)
     with pytest.raises(KeyError):
         h["speed"]
+
+
+def test_run_releases_the_gil_so_python_threads_progress():
+    """With a huge switch interval Python never preempts a thread, and the counting loop hands
+    the GIL over only at sleep(0): it can count while the worker is inside advance() only if
+    advance() releases the GIL itself."""
+    import sys
+    import threading
+    import time
+
+    h = sh.Helicopter(sh.HelicopterParams(ground_contact=False))
+    trim = h.trim_hover()
+    h.reset(trim)
+    worker = threading.Thread(target=h.advance, args=(1_000_000, trim.controls))
+    counted = 0
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(100.0)
+    try:
+        worker.start()
+        while worker.is_alive():
+            counted += 1
+            time.sleep(0)
+    finally:
+        sys.setswitchinterval(interval)
+    worker.join()
+    assert h.steps == 1_000_000
+    assert counted > 1000  # held GIL: a handful at most, around the thread's start and exit
+
+
+def test_params_pickle_and_dict_round_trip():
+    import pickle
+
+    p = sh.HelicopterParams(mass=0.11, servo_delay=0.03, aerodynamics=True)
+    q = pickle.loads(pickle.dumps(p))
+    assert q == p and q.mass == 0.11
+    assert sh.HelicopterParams(**p.to_dict()) == p
+    assert "mass=0.11" in repr(p)
