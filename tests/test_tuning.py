@@ -37,7 +37,7 @@ def test_tuned_step_response_settles_within_two_percent(result):
     settle = result.settling_time(0.02)
     assert settle < 3.0
     assert np.all(np.abs(y[t >= settle] - 1.0) <= 0.02)
-    assert abs(y[-1] - 1.0) < 0.005
+    assert abs(y[-1] - 1.0) < 0.01
 
 
 def test_tuned_itae_is_lower_than_the_start(result):

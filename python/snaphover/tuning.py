@@ -38,7 +38,12 @@ Two choices beyond the paper, both adjustable:
   paper's pure criterion.
 * ``bounds`` (default :data:`DEFAULT_BOUNDS`): box bounds on each gain. The integral gains
   have floors (inner 0.05, outer 0.01): on a disturbance-free step ITAE drives them to zero,
-  and the shipped controller keeps some integral action for trim errors and steady wind.
+  and the shipped controller keeps some integral action for trim errors and steady wind. The
+  height kp is capped at 150 (rad/s)/m (see DEFAULT_BOUNDS for why).
+
+The height and yaw loops (``channel="height"`` / ``"yaw"``) are single PIDs at the dynamics
+rate on the model's ``[w, Omega]`` resp. ``[r, Y_tr]`` blocks (the paper gives no model for
+them); their tuned gains are only their ``inner_*`` gains.
 """
 from __future__ import annotations
 
@@ -99,7 +104,13 @@ INITIAL_GAINS: Dict[str, Dict[str, float]] = {
 DEFAULT_BOUNDS: Dict[str, Dict[str, Tuple[float, float]]] = {
     "lateral": {"inner_kp": (1e-3, 10.0), "inner_ki": (0.05, 10.0), "inner_kd": (1e-4, 1.0),
                 "outer_kp": (1e-3, 20.0), "outer_ki": (0.01, 5.0), "outer_kd": (1e-3, 10.0)},
-    "height": {"inner_kp": (0.1, 1e4), "inner_ki": (3.0, 1e4), "inner_kd": (0.01, 1e4)},
+    # Height: kp <= 150 (rad/s)/m, i.e. a 10 cm error asks for at most 15 rad/s (5 % of the hover
+    # rotor speed). Unbounded, ITAE goes to ~260 and the rotor-speed activity in turbulence
+    # changes the main-rotor torque enough to swing the heading by ~55 deg (W20 = 5 m/s, truth
+    # feedback); at 150 the heading stays within ~40 deg and the height within ~0.36 m; at 100,
+    # 31 deg and 0.5 m. The tail channel's 40 ms delay + 29 ms servo + 50 ms motor lag is what
+    # limits the yaw loop.
+    "height": {"inner_kp": (0.1, 150.0), "inner_ki": (3.0, 1e4), "inner_kd": (0.01, 1e4)},
     "yaw": {"inner_kp": (1e-5, 1.0), "inner_ki": (5e-4, 1.0), "inner_kd": (1e-6, 1.0)},
 }
 DEFAULT_BOUNDS["longitudinal"] = dict(DEFAULT_BOUNDS["lateral"])
