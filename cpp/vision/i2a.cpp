@@ -18,7 +18,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // N x N boxcar, 'valid' part only, by separable running sums: O(1) per pixel. Acc is int32 for
 // uint8 input (exact, so the result does not depend on summation order) and double for float.
-// The horizontal sums of the last N rows live in a ring, so the working set stays in cache.
+// Vertical running sums first (vectorised across columns), then the horizontal running sums
+// of four output rows at a time, interleaved so that their dependency chains overlap.
 template <typename In, typename Acc>
 ImageF boxcar(const In* pixels, int rows, int cols, int n) {
   ImageF out;
@@ -26,25 +27,60 @@ ImageF boxcar(const In* pixels, int rows, int cols, int n) {
   out.cols = cols - n + 1;
   out.data.resize(static_cast<std::size_t>(out.rows) * out.cols);
   const int oc = out.cols;
-  std::vector<Acc> ring(static_cast<std::size_t>(n) * oc);
-  std::vector<Acc> column(oc, Acc(0));
+  constexpr int kBlock = 4;
+  std::vector<Acc> column(cols, Acc(0));
+  std::vector<Acc> block(static_cast<std::size_t>(kBlock) * cols);
+  auto input = [&](int r) { return pixels + static_cast<std::size_t>(r) * cols; };
+  for (int r = 0; r < n; ++r) {
+    const In* p = input(r);
+    for (int c = 0; c < cols; ++c) column[c] += static_cast<Acc>(p[c]);
+  }
   const float scale = static_cast<float>(1.0 / (static_cast<double>(n) * n));
-  for (int r = 0; r < rows; ++r) {
-    Acc* h = ring.data() + static_cast<std::size_t>(r % n) * oc;
-    if (r >= n)
-      for (int c = 0; c < oc; ++c) column[c] -= h[c];  // the row leaving the window
-    const In* p = pixels + static_cast<std::size_t>(r) * cols;
-    Acc s = 0;
-    for (int c = 0; c < n; ++c) s += static_cast<Acc>(p[c]);
-    h[0] = s;
-    for (int c = 1; c < oc; ++c) {
-      s += static_cast<Acc>(p[c + n - 1]) - static_cast<Acc>(p[c - 1]);
-      h[c] = s;
+  for (int i0 = 0; i0 < out.rows; i0 += kBlock) {
+    const int nb = std::min(kBlock, out.rows - i0);
+    for (int b = 0; b < nb; ++b) {
+      const int i = i0 + b;
+      if (i > 0) {
+        const In* add = input(i + n - 1);
+        const In* sub = input(i - 1);
+        for (int c = 0; c < cols; ++c) column[c] += static_cast<Acc>(add[c]) - static_cast<Acc>(sub[c]);
+      }
+      std::copy(column.begin(), column.end(), block.begin() + static_cast<std::ptrdiff_t>(b) * cols);
     }
-    for (int c = 0; c < oc; ++c) column[c] += h[c];
-    if (r >= n - 1) {
-      float* o = out.row(r - n + 1);
-      for (int c = 0; c < oc; ++c) o[c] = static_cast<float>(column[c]) * scale;
+    Acc sum[kBlock] = {};
+    for (int b = 0; b < nb; ++b) {
+      const Acc* v = block.data() + static_cast<std::size_t>(b) * cols;
+      for (int c = 0; c < n; ++c) sum[b] += v[c];
+      out.row(i0 + b)[0] = static_cast<float>(sum[b]) * scale;
+    }
+    if (nb == kBlock) {
+      const Acc* v0 = block.data();
+      const Acc* v1 = v0 + cols;
+      const Acc* v2 = v1 + cols;
+      const Acc* v3 = v2 + cols;
+      float* o0 = out.row(i0);
+      float* o1 = out.row(i0 + 1);
+      float* o2 = out.row(i0 + 2);
+      float* o3 = out.row(i0 + 3);
+      for (int c = 1; c < oc; ++c) {
+        sum[0] += v0[c + n - 1] - v0[c - 1];
+        sum[1] += v1[c + n - 1] - v1[c - 1];
+        sum[2] += v2[c + n - 1] - v2[c - 1];
+        sum[3] += v3[c + n - 1] - v3[c - 1];
+        o0[c] = static_cast<float>(sum[0]) * scale;
+        o1[c] = static_cast<float>(sum[1]) * scale;
+        o2[c] = static_cast<float>(sum[2]) * scale;
+        o3[c] = static_cast<float>(sum[3]) * scale;
+      }
+    } else {
+      for (int b = 0; b < nb; ++b) {
+        const Acc* v = block.data() + static_cast<std::size_t>(b) * cols;
+        float* o = out.row(i0 + b);
+        for (int c = 1; c < oc; ++c) {
+          sum[b] += v[c + n - 1] - v[c - 1];
+          o[c] = static_cast<float>(sum[b]) * scale;
+        }
+      }
     }
   }
   return out;
@@ -55,12 +91,13 @@ ImageF half(const ImageF& in) {
   out.rows = in.rows / 2;
   out.cols = in.cols / 2;
   out.data.resize(static_cast<std::size_t>(out.rows) * out.cols);
+  std::vector<float> pair(in.cols);
   for (int r = 0; r < out.rows; ++r) {
     const float* a = in.row(2 * r);
     const float* b = in.row(2 * r + 1);
+    for (int c = 0; c < in.cols; ++c) pair[c] = a[c] + b[c];  // vectorised
     float* o = out.row(r);
-    for (int c = 0; c < out.cols; ++c)
-      o[c] = 0.25f * ((a[2 * c] + a[2 * c + 1]) + (b[2 * c] + b[2 * c + 1]));
+    for (int c = 0; c < out.cols; ++c) o[c] = 0.25f * (pair[2 * c] + pair[2 * c + 1]);
   }
   return out;
 }
@@ -92,41 +129,58 @@ bool solve2(double A, double B, double E, double C, double F, double npix, doubl
 }
 
 // f0 = reference, f = current (same size). mask (optional, 1 = usable pixel of f) excludes
-// patches that touch unusable pixels. Integral images in double: O(1) per pixel.
+// patches that touch unusable pixels. The five product images are box-summed by running sums:
+// a band of P rows slides down the grid rows (each domain row is added once and subtracted
+// once, O(1) per pixel), and within a band the column sums' prefix gives every patch sum.
 GridSolve per_pixel_grid(const ImageF& f0, const ImageF& f, const std::vector<std::uint8_t>* mask,
                          int D, int P, int G, const I2AParams& p) {
-  const int W = f0.cols, H = f0.rows;
-  const int wd = W - 2 * D, hd = H - 2 * D;  // domain where the shifted references exist
-  const int stride = wd + 1;
-  const int nimg = mask ? 6 : 5;
-  std::vector<double> integral(static_cast<std::size_t>(nimg) * (hd + 1) * stride, 0.0);
-  auto at = [&](int k, int r, int c) -> double& {
-    return integral[(static_cast<std::size_t>(k) * (hd + 1) + r) * stride + c];
-  };
-  std::vector<double> run(nimg);
-  for (int i = 0; i < hd; ++i) {
+  const int W = f0.cols;
+  const int wd = W - 2 * D, hd = f0.rows - 2 * D;  // domain where the shifted references exist
+  const int nch = mask ? 6 : 5;
+  std::vector<float> prod(static_cast<std::size_t>(nch) * wd);
+  // Column sums in float: each holds at most P products and sees each row once in and once
+  // out, so its rounding stays near 1e-6 relative; the prefix along a row is in double.
+  std::vector<float> column(static_cast<std::size_t>(nch) * wd, 0.0f);
+  std::vector<double> prefix(static_cast<std::size_t>(nch) * (wd + 1));
+  auto products = [&](int i) {  // domain row i
     const int y = i + D;
-    const float* r0 = f0.row(y);
-    const float* ru = f0.row(y - D);
-    const float* rd = f0.row(y + D);
-    const float* r = f.row(y);
-    const std::uint8_t* m = mask ? mask->data() + static_cast<std::size_t>(y) * W : nullptr;
-    std::fill(run.begin(), run.end(), 0.0);
+    const float* r0 = f0.row(y) + D;
+    const float* ru = f0.row(y - D) + D;
+    const float* rd = f0.row(y + D) + D;
+    const float* r = f.row(y) + D;
+    float* p0 = prod.data();
+    float* p1 = p0 + wd;
+    float* p2 = p1 + wd;
+    float* p3 = p2 + wd;
+    float* p4 = p3 + wd;
     for (int j = 0; j < wd; ++j) {
-      const int x = j + D;
-      const double g1 = static_cast<double>(r0[x - D]) - r0[x + D];
-      const double g2 = static_cast<double>(ru[x]) - rd[x];
-      double e = static_cast<double>(r[x]) - r0[x];
-      if (m && !m[x]) e = 0.0;
-      run[0] += g1 * g1;
-      run[1] += g1 * g2;
-      run[2] += g2 * g2;
-      run[3] += e * g1;
-      run[4] += e * g2;
-      if (m) run[5] += m[x] ? 1.0 : 0.0;
-      for (int k = 0; k < nimg; ++k) at(k, i + 1, j + 1) = at(k, i, j + 1) + run[k];
+      const float g1 = r0[j - D] - r0[j + D];
+      const float g2 = ru[j] - rd[j];
+      const float e = r[j] - r0[j];
+      p0[j] = g1 * g1;
+      p1[j] = g1 * g2;
+      p2[j] = g2 * g2;
+      p3[j] = e * g1;
+      p4[j] = e * g2;
     }
-  }
+    if (mask) {
+      const std::uint8_t* m = mask->data() + static_cast<std::size_t>(y) * W + D;
+      float* p5 = p4 + wd;
+      for (int j = 0; j < wd; ++j) {
+        p5[j] = m[j] ? 1.0f : 0.0f;
+        if (!m[j]) p3[j] = p4[j] = 0.0f;
+      }
+    }
+  };
+  auto add = [&](int i) {
+    products(i);
+    for (std::size_t k = 0; k < column.size(); ++k) column[k] += prod[k];
+  };
+  auto subtract = [&](int i) {
+    products(i);
+    for (std::size_t k = 0; k < column.size(); ++k) column[k] -= prod[k];
+  };
+
   GridSolve out;
   out.g = G;
   out.x.resize(G * G);
@@ -138,19 +192,30 @@ GridSolve per_pixel_grid(const ImageF& f0, const ImageF& f, const std::vector<st
     return G == 1 ? span / 2 : static_cast<int>(std::lround(static_cast<double>(k) * span / (G - 1)));
   };
   const double npix = static_cast<double>(P) * P;
+  int lo = 0, hi = 0;  // the band holds domain rows [lo, hi)
   for (int gr = 0; gr < G; ++gr) {
     const int a = start(gr, hd - P);
+    while (hi < a + P) add(hi++);
+    while (lo < a) subtract(lo++);
+    for (int ch = 0; ch < nch; ++ch) {
+      const float* c = column.data() + static_cast<std::size_t>(ch) * wd;
+      double* q = prefix.data() + static_cast<std::size_t>(ch) * (wd + 1);
+      q[0] = 0.0;
+      for (int j = 0; j < wd; ++j) q[j + 1] = q[j] + c[j];
+    }
     for (int gc = 0; gc < G; ++gc) {
       const int b = start(gc, wd - P);
       const int k = gr * G + gc;
       out.x[k] = D + b + 0.5 * (P - 1);
       out.y[k] = D + a + 0.5 * (P - 1);
-      double s[6];
-      for (int q = 0; q < nimg; ++q)
-        s[q] = at(q, a + P, b + P) - at(q, a, b + P) - at(q, a + P, b) + at(q, a, b);
-      if (mask && s[5] < npix - 0.5) continue;
+      double sum[6];
+      for (int ch = 0; ch < nch; ++ch) {
+        const double* q = prefix.data() + static_cast<std::size_t>(ch) * (wd + 1);
+        sum[ch] = q[b + P] - q[b];
+      }
+      if (mask && sum[5] < npix - 0.5) continue;
       double xh, yh;
-      if (solve2(s[0], s[1], s[2], s[3], s[4], npix, 2.0 * D, p, D, &xh, &yh)) {
+      if (solve2(sum[0], sum[1], sum[2], sum[3], sum[4], npix, 2.0 * D, p, D, &xh, &yh)) {
         out.u[k] = xh;
         out.v[k] = yh;
         out.valid[k] = 1;
@@ -166,6 +231,8 @@ GridSolve per_pixel_grid(const ImageF& f0, const ImageF& f, const std::vector<st
 // Sums over one row, kept in 8 independent lanes so the compiler can vectorise without
 // reassociating anything: the result is the same on every run and machine.
 constexpr int kLanes = 8;
+// Update (px of a coarse level) below which a coarse level hands over to the next finer one.
+constexpr double kCoarseTolerance = 0.05;
 
 struct StepResult {
   double dx = kNaN, dy = kNaN;
@@ -273,27 +340,60 @@ bool coarse_search(const ImageF& ref, const ImageF& cur, int cx, int cy, int rad
   return found;
 }
 
+// Columns x in [lo, hi) of a row of n for which both sample coordinates a x + b lie in
+// [0, limit) (so that the bilinear 2x2 neighbourhood exists), with a 1e-9 safety margin.
+void sample_range(double ax, double bx, int limit_x, double ay, double by, int limit_y, int n,
+                  int* lo, int* hi) {
+  double l = 0.0, h = n;  // x in [l, h)
+  auto clip = [&](double a, double b, int limit) {
+    const double eps = 1e-9;
+    if (a > 0.0) {
+      l = std::max(l, (eps - b) / a);
+      h = std::min(h, (limit - eps - b) / a);
+    } else if (a < 0.0) {
+      l = std::max(l, (limit - eps - b) / a);
+      h = std::min(h, (eps - b) / a);
+    } else if (!(b >= 0.0 && b < limit)) {
+      h = l;
+    }
+  };
+  clip(ax, bx, limit_x);
+  clip(ay, by, limit_y);
+  *lo = static_cast<int>(std::ceil(l));
+  *hi = std::max(*lo, static_cast<int>(std::ceil(h)));
+  // guard the ends against rounding: drop a column whose sample falls outside
+  auto inside = [&](int x) {
+    const double xs = ax * x + bx, ys = ay * x + by;
+    return xs >= 0.0 && ys >= 0.0 && xs < limit_x && ys < limit_y;
+  };
+  while (*lo < *hi && !inside(*lo)) ++*lo;
+  while (*hi > *lo && !inside(*hi - 1)) --*hi;
+}
+
 // Global similarity warp x -> x + t + a (x - c) + b R90 (x - c) (level coordinates), fitted by
 // Gauss-Newton on the whole overlap. p = (tx, ty, a, b).
 bool similarity_step(const ImageF& ref, const ImageF& cur, double cx, double cy, const double* p,
                      double* delta, const I2AParams& prm) {
   const int W = ref.cols, H = ref.rows;
   const double norm = 0.5 * std::max(W, H);  // keeps the 4x4 system well scaled
-  Eigen::Matrix4d Hm = Eigen::Matrix4d::Zero();
-  Eigen::Vector4d g = Eigen::Vector4d::Zero();
+  double h[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};  // upper triangle, row-major
+  double g[4] = {0, 0, 0, 0};
   double n = 0.0;
   for (int y = 1; y < H - 1; ++y) {
     const float* r = ref.row(y);
     const float* ru = ref.row(y - 1);
     const float* rd = ref.row(y + 1);
     const double Y = y - cy;
-    Eigen::Matrix4d Hr = Eigen::Matrix4d::Zero();
-    Eigen::Vector4d gr = Eigen::Vector4d::Zero();
-    for (int x = 1; x < W - 1; ++x) {
+    double hr[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    double gr[4] = {0, 0, 0, 0};
+    const double axr = 1.0 + p[2], bxr = p[0] - p[2] * cx - p[3] * Y;
+    const double ayr = p[3], byr = y + p[1] + p[2] * Y - p[3] * cx;
+    int lo, hi;
+    sample_range(axr, bxr, W - 1, ayr, byr, H - 1, W - 1, &lo, &hi);
+    lo = std::max(lo, 1);
+    for (int x = lo; x < hi; ++x) {
       const double X = x - cx;
-      const double xs = x + p[0] + p[2] * X - p[3] * Y;
-      const double ys = y + p[1] + p[2] * Y + p[3] * X;
-      if (!(xs >= 0.0 && ys >= 0.0 && xs < W - 1 && ys < H - 1)) continue;
+      const double xs = axr * x + bxr, ys = ayr * x + byr;
       const int xi = static_cast<int>(xs), yi = static_cast<int>(ys);
       const double ax = xs - xi, ay = ys - yi;
       const float* c0 = cur.row(yi) + xi;
@@ -302,20 +402,26 @@ bool similarity_step(const ImageF& ref, const ImageF& cur, double cx, double cy,
       const double e = w - r[x];
       const double gx = 0.5 * (static_cast<double>(r[x + 1]) - r[x - 1]);
       const double gy = 0.5 * (static_cast<double>(rd[x]) - ru[x]);
-      Eigen::Vector4d sd(gx, gy, (gx * X + gy * Y) / norm, (-gx * Y + gy * X) / norm);
-      Hr.noalias() += sd * sd.transpose();
-      gr.noalias() += sd * e;
+      const double s0 = gx, s1 = gy, s2 = (gx * X + gy * Y) / norm, s3 = (gy * X - gx * Y) / norm;
+      hr[0] += s0 * s0; hr[1] += s0 * s1; hr[2] += s0 * s2; hr[3] += s0 * s3;
+      hr[4] += s1 * s1; hr[5] += s1 * s2; hr[6] += s1 * s3;
+      hr[7] += s2 * s2; hr[8] += s2 * s3;
+      hr[9] += s3 * s3;
+      gr[0] += s0 * e; gr[1] += s1 * e; gr[2] += s2 * e; gr[3] += s3 * e;
       n += 1.0;
     }
-    Hm += Hr;
-    g += gr;
+    for (int k = 0; k < 10; ++k) h[k] += hr[k];
+    for (int k = 0; k < 4; ++k) g[k] += gr[k];
   }
   if (n < 64.0) return false;
+  Eigen::Matrix4d Hm;
+  Hm << h[0], h[1], h[2], h[3], h[1], h[4], h[5], h[6], h[2], h[5], h[7], h[8], h[3], h[6], h[8], h[9];
+  const Eigen::Vector4d gv(g[0], g[1], g[2], g[3]);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(Hm, Eigen::EigenvaluesOnly);
   const double lmin = eig.eigenvalues()(0), lmax = eig.eigenvalues()(3);
   if (!(lmin >= n * prm.min_gradient * prm.min_gradient) || !(lmin >= 1e-2 * prm.min_eigen_ratio * lmax))
     return false;
-  const Eigen::Vector4d d = -Hm.ldlt().solve(g);
+  const Eigen::Vector4d d = -Hm.ldlt().solve(gv);
   delta[0] = d(0);
   delta[1] = d(1);
   delta[2] = d(2) / norm;
@@ -339,6 +445,7 @@ I2AParams I2AParams::paper() { return I2AParams{}; }
 I2AParams I2AParams::accurate() {
   I2AParams p;
   p.iterate = true;
+  p.row_stride = 2;
   return p;
 }
 
@@ -491,7 +598,9 @@ Translation I2A::translation(const PreparedImage& ref, const PreparedImage& cur,
       tx += s.dx;
       ty += s.dy;
       if (!(std::abs(tx) < r.cols && std::abs(ty) < r.rows)) return out;  // diverged
-      if (std::hypot(s.dx, s.dy) < std::ldexp(p.tolerance, -level)) break;
+      // Coarse levels only need to land within the next level's capture range.
+      const double tol = level > finest ? kCoarseTolerance : std::ldexp(p.tolerance, -level);
+      if (std::hypot(s.dx, s.dy) < tol) break;
     }
   }
   out.dx = std::ldexp(tx, finest);
@@ -540,12 +649,15 @@ FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur) co
   const ImageF& c0 = cur.levels[0];
   double model[4] = {t.dx, t.dy, 0.0, 0.0};
   bool ok = t.valid;
+  // The similarity is fitted down to level 1 (the per-patch residual at level 0 absorbs what is
+  // left), which costs a quarter of fitting it at full resolution.
   const int start = std::min(2, static_cast<int>(ref.levels.size()) - 1);
+  const int stop = std::min(1, start);
   if (ok) {
     model[0] = std::ldexp(t.dx, -start);
     model[1] = std::ldexp(t.dy, -start);
   }
-  for (int level = start; ok && level >= 0; --level) {
+  for (int level = start; ok && level >= stop; --level) {
     if (level != start) {
       model[0] *= 2.0;
       model[1] *= 2.0;
@@ -563,6 +675,8 @@ FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur) co
         break;
     }
   }
+  model[0] = std::ldexp(model[0], stop);
+  model[1] = std::ldexp(model[1], stop);
   // Warp the current image by the model; the residual is solved with the small shift.
   ImageF warped;
   warped.rows = r0.rows;
@@ -570,21 +684,25 @@ FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur) co
   warped.data.assign(r0.data.size(), 0.0f);
   std::vector<std::uint8_t> mask(r0.data.size(), 0);
   if (ok) {
-    for (int y = 0; y < r0.rows; ++y)
-      for (int x = 0; x < r0.cols; ++x) {
-        const double X = x - cx0, Y = y - cy0;
-        const double xs = x + model[0] + model[2] * X - model[3] * Y;
-        const double ys = y + model[1] + model[2] * Y + model[3] * X;
-        if (!(xs >= 0.0 && ys >= 0.0 && xs < c0.cols - 1 && ys < c0.rows - 1)) continue;
+    for (int y = 0; y < r0.rows; ++y) {
+      // Along a row the sample point is affine in x: xs = ax x + bx, ys = ay x + by.
+      const double Y = y - cy0;
+      const double ax = 1.0 + model[2], bx = model[0] - model[2] * cx0 - model[3] * Y;
+      const double ay = model[3], by = y + model[1] + model[2] * Y - model[3] * cx0;
+      int lo, hi;
+      sample_range(ax, bx, c0.cols - 1, ay, by, c0.rows - 1, r0.cols, &lo, &hi);
+      float* o = warped.row(y);
+      std::uint8_t* m = mask.data() + static_cast<std::size_t>(y) * r0.cols;
+      for (int x = lo; x < hi; ++x) {
+        const double xs = ax * x + bx, ys = ay * x + by;
         const int xi = static_cast<int>(xs), yi = static_cast<int>(ys);
-        const double ax = xs - xi, ay = ys - yi;
+        const float fx = static_cast<float>(xs - xi), fy = static_cast<float>(ys - yi);
         const float* a = c0.row(yi) + xi;
-        const float* b = c0.row(yi + 1) + xi;
-        const std::size_t k = static_cast<std::size_t>(y) * r0.cols + x;
-        warped.data[k] = static_cast<float>((1 - ay) * ((1 - ax) * a[0] + ax * a[1]) +
-                                            ay * ((1 - ax) * b[0] + ax * b[1]));
-        mask[k] = 1;
+        const float* b = a + c0.cols;
+        o[x] = (1 - fy) * ((1 - fx) * a[0] + fx * a[1]) + fy * ((1 - fx) * b[0] + fx * b[1]);
+        m[x] = 1;
       }
+    }
   }
   GridSolve g = per_pixel_grid(r0, warped, &mask, p.refine_shift, p.patch, p.grid, p);
   if (!ok) std::fill(g.valid.begin(), g.valid.end(), 0);

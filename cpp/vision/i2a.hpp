@@ -44,7 +44,7 @@ struct I2AParams {
   // level k). The last update is applied, so the error left is far below the tolerance.
   double tolerance = 0.02;
   int refine_shift = 2;     // reference shift of the residual per-pixel solve (px)
-  int row_stride = 1;       // full-resolution iterations use every row_stride-th row
+  int row_stride = 1;       // full-resolution iterations use every row_stride-th row (accurate: 2)
 
   // Exactly the paper's snapshot settings: 32 prefilter, 128 patch, D = 32, 16 x 16 grid,
   // single step.

@@ -161,6 +161,7 @@ class I2A:
     def accurate(cls, **overrides) -> "I2A":
         """Paper prefilter and grid with coarse-to-fine iterative registration."""
         overrides.setdefault("iterate", True)
+        overrides.setdefault("row_stride", 2)
         return cls(**overrides)
 
     @property
