@@ -6,9 +6,11 @@ import pytest
 
 import snaphover as sh
 
+GROUND = sh.HelicopterParams(ground_contact=True)
+
 
 def test_resting_on_the_skids_sinks_by_weight_over_stiffness():
-    p = sh.HelicopterParams()
+    p = GROUND
     h = sh.Helicopter(p)
     assert h.on_ground()
     hist = h.run(2000)  # 2 s, rotor stopped
@@ -20,7 +22,7 @@ def test_resting_on_the_skids_sinks_by_weight_over_stiffness():
 
 
 def test_drop_lands_and_settles_without_going_through_the_ground():
-    p = sh.HelicopterParams()
+    p = GROUND
     h = sh.Helicopter(p)
     s = h.resting_on_ground()
     s.position = np.array([0.0, 0.0, -0.3])
@@ -35,7 +37,7 @@ def test_drop_lands_and_settles_without_going_through_the_ground():
 
 
 def test_rotor_spin_up_lifts_off():
-    h = sh.Helicopter()
+    h = sh.Helicopter(GROUND)
     trim = sh.Helicopter().trim_hover()
     command = trim.controls.to_array()
     command[2] += 15.0  # a little above hover speed
@@ -47,5 +49,6 @@ def test_rotor_spin_up_lifts_off():
 
 def test_trim_height_must_clear_the_skids():
     with pytest.raises(ValueError, match="height"):
-        sh.Helicopter().trim_hover(height=0.02)
-    assert sh.Helicopter(sh.HelicopterParams(ground_contact=False)).trim_hover(height=0.0).residual < 1e-9
+        sh.Helicopter(GROUND).trim_hover(height=0.02)
+    assert sh.Helicopter().trim_hover(height=0.0).residual < 1e-9  # no ground by default
+    assert not sh.HelicopterParams().ground_contact

@@ -54,7 +54,8 @@ struct HelicopterParams {
   // of the totals below, pushing only) and viscous friction capped by Coulomb's mu N. Resting
   // on level ground the CG (and camera) is skid_height above the ground. The stiffness and
   // damping are chosen so that RK4 at 1 kHz stays well inside its stability region.
-  bool ground_contact = true;
+  // Off by default: the closed loop treats reaching the ground as a crash (a readable status).
+  bool ground_contact = false;
   double skid_height = 0.05;            // m, CG above the skid contact points
   double skid_half_length = 0.05;       // m
   double skid_half_width = 0.04;        // m

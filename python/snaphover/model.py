@@ -27,7 +27,8 @@ Modelling choices beyond SPEC section 3 (all settable in HelicopterParams):
 - The tail thrust also acts as a side force, so hover trims at about -4.2 deg roll with b = 0.
 - Ground contact (not in the paper): four skid points 0.05 m below the CG, spring-damper normal
   forces (2000 N/m, 12 N s/m in total) and viscous friction capped at mu = 0.5. Resting, the CG
-  is skid_height - m g / k = 49.5 mm up. ``ground_contact=False`` removes the ground.
+  is skid_height - m g / k = 49.5 mm up. Off by default (``ground_contact=True`` to enable):
+  the closed loop treats reaching the ground as a crash.
 """
 from __future__ import annotations
 
@@ -197,8 +198,8 @@ def _controls_array(controls: ControlsLike) -> np.ndarray:
 class Helicopter(_core.Helicopter):
     """The nonlinear H-610 with its state: ``Helicopter(params=None, dt=1e-3)``.
 
-    It starts level at rest on its skids (ground contact on by default) with the rotor
-    stopped; ``reset(trim)`` puts it in a trim.
+    It starts level at rest on its skids with the rotor stopped (with ``ground_contact`` off,
+    the default, it then falls through z = 0); ``reset(trim)`` puts it in a trim.
     ``step(controls, wind_ned)`` advances one RK4 step; ``run(n, controls, wind_ned)`` advances
     n steps in one C++ call (GIL released) and returns a :class:`StateHistory`.
     """
