@@ -137,6 +137,56 @@ def test_guess_does_not_change_the_answer_only_the_work(accurate):
     assert accurate.translation(ref, cur, guess=(60.0, 10.0)).dx == pytest.approx(31.4, abs=0.05)
 
 
+def numpy_i2a(ref: np.ndarray, cur: np.ndarray, N: int, D: int, P: int):
+    """SPEC section 6 written out in NumPy: boxcar prefilter, shifted references, patch sums,
+    2x2 solve at every pixel where the patch fits. Returns u, v and the patch centres x, y."""
+    def box(image, n):  # 'valid' n x n box sum
+        c = np.pad(np.cumsum(np.cumsum(image, 0), 1), ((1, 0), (1, 0)))
+        return c[n:, n:] - c[:-n, n:] - c[n:, :-n] + c[:-n, :-n]
+    f0 = box(ref.astype(float), N) / N ** 2
+    f = box(cur.astype(float), N) / N ** 2
+    H, W = f0.shape
+    g1 = f0[D:H - D, 0:W - 2 * D] - f0[D:H - D, 2 * D:W]  # f2 - f1 = f0(x - D) - f0(x + D)
+    g2 = f0[0:H - 2 * D, D:W - D] - f0[2 * D:H, D:W - D]  # f4 - f3
+    e = f[D:H - D, D:W - D] - f0[D:H - D, D:W - D]
+    A, B, E, C, F = (box(q, P) for q in (g1 * g1, g1 * g2, g2 * g2, e * g1, e * g2))
+    det = A * E - B * B
+    u = 2 * D * (C * E - F * B) / det
+    v = 2 * D * (A * F - B * C) / det
+    j = np.arange(u.shape[1])
+    i = np.arange(u.shape[0])
+    x = D + j + (P - 1) / 2 + N / 2  # filtered index k is centred at image coordinate k + N/2
+    y = D + i + (P - 1) / 2 + N / 2
+    return u, v, x, y
+
+
+@pytest.mark.parametrize("settings", [dict(prefilter=32, patch=128, shift=32),
+                                      dict(prefilter=8, patch=48, shift=6),
+                                      dict(prefilter=1, patch=30, shift=3)])
+def test_per_pixel_solve_matches_a_numpy_transcription_of_the_spec(settings):
+    texture = TEXTURES["pink"]()
+    ref = shifted(texture, 0, 0, n=300)
+    cur = shifted(texture, 1.7, -0.9, n=300)
+    i2a = sh.I2A(**settings, grid=7)
+    u, v, x, y = numpy_i2a(ref, cur, settings["prefilter"], settings["shift"], settings["patch"])
+    dense = i2a.flow_field(ref, cur, dense=True)
+    assert dense.u.shape == u.shape
+    assert np.array_equal(dense.x[0], x) and np.array_equal(dense.y[:, 0], y)
+    ok = dense.valid
+    assert ok.mean() > 0.95
+    assert np.allclose(dense.u[ok], u[ok], rtol=1e-4, atol=1e-4)
+    assert np.allclose(dense.v[ok], v[ok], rtol=1e-4, atol=1e-4)
+    # the grid is the dense field sampled at G x G patch positions; the translation their mean
+    grid = i2a.flow_field(ref, cur)
+    cols = np.searchsorted(x, grid.x[0])
+    rows = np.searchsorted(y, grid.y[:, 0])
+    assert np.array_equal(x[cols], grid.x[0]) and cols[0] == 0 and cols[-1] == len(x) - 1
+    assert np.allclose(grid.u, u[np.ix_(rows, cols)], rtol=1e-4, atol=1e-4)
+    dx, dy = i2a.translation(ref, cur)
+    assert dx == pytest.approx(np.mean(u[np.ix_(rows, cols)]), rel=1e-4)
+    assert dy == pytest.approx(np.mean(v[np.ix_(rows, cols)]), rel=1e-4)
+
+
 # ------------------------------------------------------------------------------------------------
 # Paper mode: the single step's bias is the theory's
 
@@ -321,3 +371,18 @@ def test_same_input_same_bits(accurate, paper):
         assert a.dx == b.dx and a.dy == b.dy
         fa, fb = i2a.flow_field(ref, cur), i2a.flow_field(ref, cur)
         assert np.array_equal(fa.u, fb.u, equal_nan=True)
+
+
+@pytest.mark.parametrize("shape", [(300, 420), (420, 300), (200, 200)])
+def test_non_square_and_small_images(accurate, shape):
+    texture = TEXTURES["blobs"]()
+    rows, cols = shape
+    def window(dx, dy):
+        full = shifted(texture, dx, dy, n=max(shape))
+        top, left = (max(shape) - rows) // 2, (max(shape) - cols) // 2
+        return full[top:top + rows, left:left + cols]
+    dx, dy = accurate.translation(window(0, 0), window(4.3, -2.2))
+    assert (dx, dy) == pytest.approx((4.3, -2.2), abs=0.02)
+    field = accurate.flow_field(window(0, 0), window(4.3, -2.2))
+    assert np.mean(field.x) == pytest.approx(cols / 2, abs=1) and np.mean(field.y) == pytest.approx(rows / 2, abs=1)
+    assert np.nanmax(np.abs(field.u - 4.3)) < 0.05

@@ -106,7 +106,7 @@ ImageF half(const ImageF& in) {
 // Per-pixel I2A on a grid (SPEC section 6)
 
 struct GridSolve {
-  int g = 0;
+  int rows = 0, cols = 0;
   std::vector<double> x, y, u, v;  // filtered-image coordinates of the patch centres
   std::vector<std::uint8_t> valid;
 };
@@ -128,6 +128,7 @@ bool solve2(double A, double B, double E, double C, double F, double npix, doubl
   return true;
 }
 
+// Patch positions: a G x G grid, or (G = 0, dense) every position where the patch fits.
 // f0 = reference, f = current (same size). mask (optional, 1 = usable pixel of f) excludes
 // patches that touch unusable pixels. The five product images are box-summed by running sums:
 // a band of P rows slides down the grid rows (each domain row is added once and subtracted
@@ -182,18 +183,22 @@ GridSolve per_pixel_grid(const ImageF& f0, const ImageF& f, const std::vector<st
   };
 
   GridSolve out;
-  out.g = G;
-  out.x.resize(G * G);
-  out.y.resize(G * G);
-  out.u.assign(G * G, kNaN);
-  out.v.assign(G * G, kNaN);
-  out.valid.assign(G * G, 0);
+  const bool dense = G <= 0;
+  out.rows = dense ? hd - P + 1 : G;
+  out.cols = dense ? wd - P + 1 : G;
+  const std::size_t count = static_cast<std::size_t>(out.rows) * out.cols;
+  out.x.resize(count);
+  out.y.resize(count);
+  out.u.assign(count, kNaN);
+  out.v.assign(count, kNaN);
+  out.valid.assign(count, 0);
   auto start = [&](int k, int span) {
+    if (dense) return k;
     return G == 1 ? span / 2 : static_cast<int>(std::lround(static_cast<double>(k) * span / (G - 1)));
   };
   const double npix = static_cast<double>(P) * P;
   int lo = 0, hi = 0;  // the band holds domain rows [lo, hi)
-  for (int gr = 0; gr < G; ++gr) {
+  for (int gr = 0; gr < out.rows; ++gr) {
     const int a = start(gr, hd - P);
     while (hi < a + P) add(hi++);
     while (lo < a) subtract(lo++);
@@ -203,9 +208,9 @@ GridSolve per_pixel_grid(const ImageF& f0, const ImageF& f, const std::vector<st
       q[0] = 0.0;
       for (int j = 0; j < wd; ++j) q[j + 1] = q[j] + c[j];
     }
-    for (int gc = 0; gc < G; ++gc) {
+    for (int gc = 0; gc < out.cols; ++gc) {
       const int b = start(gc, wd - P);
-      const int k = gr * G + gc;
+      const std::size_t k = static_cast<std::size_t>(gr) * out.cols + gc;
       out.x[k] = D + b + 0.5 * (P - 1);
       out.y[k] = D + a + 0.5 * (P - 1);
       double sum[6];
@@ -609,7 +614,7 @@ Translation I2A::translation(const PreparedImage& ref, const PreparedImage& cur,
   return out;
 }
 
-FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur) const {
+FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur, bool dense) const {
   check_pair(ref, cur);
   const I2AParams& p = params_;
   const double offset = ref.offset();
@@ -617,7 +622,8 @@ FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur) co
   field.centre_x = 0.5 * ref.source_cols;
   field.centre_y = 0.5 * ref.source_rows;
   auto fill = [&](const GridSolve& g, const double* model, double cx0, double cy0) {
-    field.grid_rows = field.grid_cols = g.g;
+    field.grid_rows = g.rows;
+    field.grid_cols = g.cols;
     const std::size_t n = g.valid.size();
     field.x.resize(n);
     field.y.resize(n);
@@ -638,7 +644,7 @@ FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur) co
     }
   };
   if (!p.iterate) {
-    fill(per_pixel_grid(ref.levels[0], cur.levels[0], nullptr, p.shift, p.patch, p.grid, p),
+    fill(per_pixel_grid(ref.levels[0], cur.levels[0], nullptr, p.shift, p.patch, dense ? 0 : p.grid, p),
          nullptr, 0.0, 0.0);
     return field;
   }
@@ -704,7 +710,7 @@ FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur) co
       }
     }
   }
-  GridSolve g = per_pixel_grid(r0, warped, &mask, p.refine_shift, p.patch, p.grid, p);
+  GridSolve g = per_pixel_grid(r0, warped, &mask, p.refine_shift, p.patch, dense ? 0 : p.grid, p);
   if (!ok) std::fill(g.valid.begin(), g.valid.end(), 0);
   fill(g, model, cx0, cy0);
   return field;

@@ -87,7 +87,8 @@ struct Translation {
   int iterations = 0;  // Gauss-Newton iterations summed over levels (0 in paper mode)
 };
 
-// Flow sampled on a grid of patch centres; arrays are grid_rows x grid_cols, row-major.
+// Flow sampled on a grid of patch centres (or dense: every patch position); arrays are
+// grid_rows x grid_cols, row-major.
 struct FlowField {
   int grid_rows = 0;
   int grid_cols = 0;
@@ -116,8 +117,9 @@ class I2A {
                           const Eigen::Vector2d& guess = Eigen::Vector2d::Zero()) const;
 
   // Per-pixel solve sampled on the G x G grid (paper mode: single step with D; accurate mode:
-  // global similarity plus the residual solved with refine_shift).
-  FlowField flow_field(const PreparedImage& ref, const PreparedImage& cur) const;
+  // global similarity plus the residual solved with refine_shift). dense = true returns every
+  // pixel whose patch fits instead of the grid (same O(1)-per-pixel running sums).
+  FlowField flow_field(const PreparedImage& ref, const PreparedImage& cur, bool dense = false) const;
 
  private:
   void check_pair(const PreparedImage& ref, const PreparedImage& cur) const;

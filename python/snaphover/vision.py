@@ -205,12 +205,13 @@ class I2A:
         t = self._core.translation(ref, cur, g)
         return Shift(t.dx, t.dy, t.valid, t.iterations)
 
-    def flow_field(self, reference: ImageLike, current: ImageLike) -> FlowField:
+    def flow_field(self, reference: ImageLike, current: ImageLike, dense: bool = False) -> FlowField:
         """Flow on the grid x grid patch centres: ``field.u``, ``field.v`` (px, NaN where
         invalid), ``field.valid``, ``field.x``, ``field.y`` (patch centres, image coordinates
-        with pixel (r, c) centred at (c + 0.5, r + 0.5))."""
+        with pixel (r, c) centred at (c + 0.5, r + 0.5)). ``dense=True``: the per-pixel solve
+        at every pixel whose patch fits (arrays of that size) instead of the grid."""
         ref, cur = self._pair(reference, current)
-        return self._core.flow_field(ref, cur)
+        return self._core.flow_field(ref, cur, bool(dense))
 
 
 class Snapshot:
