@@ -407,3 +407,50 @@ def test_context_failure_names_library_and_package(tmp_path):
     assert "RuntimeError" in result.stderr
     for words in ("no_such_driver", "libOSMesa", "libosmesa6"):
         assert words in result.stderr
+
+
+def test_colour_image_file_keeps_rgb_order(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rng = np.random.default_rng(2)
+    colour = rng.integers(0, 256, (12, 20, 3), dtype=np.uint8)
+    path = tmp_path / "colour.png"
+    plt.imsave(path, colour)  # an RGBA PNG with opaque alpha
+    np.testing.assert_array_equal(sh.Ground.from_image(path).texture, colour)
+
+
+FORK_SCRIPT = """
+import os, sys, numpy as np, snaphover as sh
+r = sh.Renderer(sh.Camera(64, 64), sh.Ground.default())
+a = r.render((0, 0, -1), (0, 0, 0))
+pid = os.fork()
+if pid == 0:
+    for make in (lambda: r.render((0, 0, -1), (0, 0, 0)),
+                 lambda: sh.Renderer(sh.Camera(64, 64), sh.Ground.default()).render((0, 0, -1), (0, 0, 0))):
+        try:
+            print("rendered", np.array_equal(a, make()), flush=True)
+        except RuntimeError as e:
+            print("refused", "worker process" in str(e), flush=True)
+    del r
+    os._exit(0)
+os.waitpid(pid, 0)
+print("parent", np.array_equal(a, r.render((0, 0, -1), (0, 0, 0))))
+"""
+
+
+@pytest.mark.skipif(not hasattr(__import__("os"), "fork"), reason="needs fork()")
+@pytest.mark.parametrize("threads, child", [("2", "refused True"), ("0", "rendered True")])
+def test_forked_child_gets_an_error_not_a_hang(threads, child):
+    """llvmpipe's rasteriser threads stay in the parent: a child must refuse to render (with
+    threads) instead of waiting forever; without threads it renders the same image."""
+    import os
+    import subprocess
+    import sys
+
+    result = subprocess.run([sys.executable, "-c", FORK_SCRIPT], env=dict(os.environ, LP_NUM_THREADS=threads),
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.split("\n")[:3] == [child, child, "parent True"], result.stdout

@@ -192,9 +192,11 @@ Offscreen OpenGL (OSMesa llvmpipe) view of a Ground through a Camera.
 
 Creates one GL context and uploads the mipmapped texture once (about 0.1 s): create it once
 and reuse it. Several renderers may live in one process; each can be used from any thread,
-one call at a time. Rendering releases the GIL.
+one call at a time. Rendering (and construction) release the GIL. With multiprocessing,
+create renderers inside the worker processes: llvmpipe's threads do not survive a fork.
 )doc")
-      .def(py::init<const Camera&, const Ground&>(), py::arg("camera"), py::arg("ground"))
+      .def(py::init<const Camera&, const Ground&>(), py::arg("camera"), py::arg("ground"),
+           py::call_guard<py::gil_scoped_release>())
       .def_property_readonly("camera", &Renderer::camera)
       .def_property_readonly("backend", &Renderer::backend)
       .def_property_readonly("shape", [](const Renderer& r) {

@@ -21,6 +21,9 @@ class GlContext {
   virtual const std::uint8_t* finish_frame() = 0;
   // Unbinds the context from the calling thread (so another thread may bind it next).
   virtual void release() = 0;
+  // False in a process forked after the GL driver started worker threads (llvmpipe's
+  // rasteriser threads stay in the parent; using the context would wait for them forever).
+  virtual bool usable_in_this_process() const = 0;
   virtual std::string backend() const = 0;
   virtual int width() const = 0;
   virtual int height() const = 0;

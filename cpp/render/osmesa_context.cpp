@@ -1,6 +1,7 @@
 // OSMesa backend of GlContext: Mesa's llvmpipe rasterises straight into a buffer we own, so a
 // frame needs no glReadPixels (OSMesa fills the buffer bottom row first during glFinish).
 #include <GL/osmesa.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <cstring>
@@ -36,12 +37,46 @@ void check_gallium_driver() {
                            kInstallHint);
 }
 
+// Mesa creates one llvmpipe screen per process, with its rasteriser threads, at the first
+// context; a child forked afterwards inherits the screen but not the threads.
+struct DriverProcess {
+  long pid = 0;           // the process that created the first context; 0 before that
+  bool threaded = false;  // llvmpipe with LP_NUM_THREADS != 0
+};
+
+DriverProcess& driver_process() {
+  static DriverProcess process;
+  return process;
+}
+
+bool driver_usable_here() {
+  const DriverProcess& p = driver_process();
+  return p.pid == 0 || p.pid == long(::getpid()) || !p.threaded;
+}
+
+void note_driver_process() {
+  DriverProcess& p = driver_process();
+  if (p.pid != 0) return;
+  const char* driver = std::getenv("GALLIUM_DRIVER");
+  const char* threads = std::getenv("LP_NUM_THREADS");
+  const bool llvmpipe = driver == nullptr || *driver == '\0' || std::strcmp(driver, "llvmpipe") == 0;
+  p.threaded = llvmpipe && !(threads != nullptr && std::strtol(threads, nullptr, 10) == 0);
+  p.pid = long(::getpid());
+}
+
+const char* kForkHint =
+    "OSMesa's llvmpipe was started with rasteriser threads in the parent process before this process "
+    "was forked, and they do not exist here: create renderers only in the worker processes (or use the "
+    "multiprocessing 'spawn' / 'forkserver' start method, or LP_NUM_THREADS=0)";
+
 class OsmesaContext final : public GlContext {
  public:
   OsmesaContext(int width, int height)
       : width_(width), height_(height), pixels_(std::size_t(width) * height * 4) {
     std::lock_guard<std::mutex> lock(osmesa_global_mutex());
     check_gallium_driver();
+    if (!driver_usable_here()) throw std::runtime_error(std::string("could not create an OSMesa context: ") + kForkHint);
+    note_driver_process();
     context_ = OSMesaCreateContextExt(OSMESA_RGBA, /*depthBits=*/0, /*stencilBits=*/0,
                                       /*accumBits=*/0, /*sharelist=*/nullptr);
     if (context_ == nullptr)
@@ -49,6 +84,8 @@ class OsmesaContext final : public GlContext {
   }
 
   ~OsmesaContext() override {
+    // In a forked child, tearing the context down would wait for the parent's threads: leak it.
+    if (!driver_usable_here()) return;
     std::lock_guard<std::mutex> lock(osmesa_global_mutex());
     if (OSMesaGetCurrentContext() == context_) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
     OSMesaDestroyContext(context_);
@@ -70,6 +107,7 @@ class OsmesaContext final : public GlContext {
 
   void release() override { OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0); }
 
+  bool usable_in_this_process() const override { return driver_usable_here(); }
   std::string backend() const override { return "osmesa"; }
   int width() const override { return width_; }
   int height() const override { return height_; }

@@ -4,6 +4,8 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <unistd.h>
+
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -54,12 +56,21 @@ int clip_polygon(const Eigen::Vector3d* in, int n, const Plane& plane, Eigen::Ve
 
 }  // namespace
 
+void Renderer::check_process() const {
+  if (!context_->usable_in_this_process())
+    throw std::runtime_error("this Renderer was created in process " + std::to_string(owner_pid_) +
+                             " and cannot render in this forked child (llvmpipe's rasteriser threads stayed "
+                             "in the parent): create renderers inside each worker process, or use the "
+                             "multiprocessing 'spawn' / 'forkserver' start method, or LP_NUM_THREADS=0");
+}
+
 Renderer::Renderer(const Camera& camera, const Ground& ground)
     : camera_(camera),
       metres_per_texel_(ground.metres_per_texel()),
       tile_north_(ground.tile_north()),
       tile_east_(ground.tile_east()),
-      context_(create_gl_context(camera.width(), camera.height())) {
+      context_(create_gl_context(camera.width(), camera.height())),
+      owner_pid_(long(::getpid())) {
   const Texture& texture = ground.texture();
   texture.validate();
   CurrentContext current(*context_);
@@ -108,6 +119,11 @@ Renderer::Renderer(const Camera& camera, const Ground& ground)
 }
 
 Renderer::~Renderer() {
+  if (!context_->usable_in_this_process()) {
+    // A forked child: deleting the texture would wait for the parent's threads. Leave it.
+    (void)context_.release();
+    return;
+  }
   try {
     CurrentContext current(*context_);
     glDeleteTextures(1, &texture_id_);
@@ -201,6 +217,7 @@ const std::uint8_t* Renderer::draw(const Eigen::Vector3d& position_ned, const Ei
 
 void Renderer::render(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler,
                       std::uint8_t* gray_out) {
+  check_process();
   std::lock_guard<std::mutex> lock(mutex_);
   CurrentContext current(*context_);
   const std::uint8_t* rgba = draw(position_ned, euler);
@@ -213,6 +230,7 @@ void Renderer::render(const Eigen::Vector3d& position_ned, const Eigen::Vector3d
 
 void Renderer::render_rgb(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler,
                           std::uint8_t* rgb_out) {
+  check_process();
   std::lock_guard<std::mutex> lock(mutex_);
   CurrentContext current(*context_);
   const std::uint8_t* rgba = draw(position_ned, euler);

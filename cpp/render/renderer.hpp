@@ -40,6 +40,8 @@ class Renderer {
   std::string backend() const { return context_->backend(); }
 
  private:
+  // Throws std::runtime_error in a forked child (its GL context lives in the parent).
+  void check_process() const;
   // Draws one frame and returns the context's RGBA buffer (row 0 = top image row). Caller
   // holds mutex_, and must release the context after reading the buffer.
   const std::uint8_t* draw(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler);
@@ -51,6 +53,7 @@ class Renderer {
   std::unique_ptr<GlContext> context_;
   unsigned texture_id_ = 0;
   std::mutex mutex_;
+  long owner_pid_;  // llvmpipe's threads do not survive fork(): only this process may render
   // Per-frame vertex arrays, reused (a clipped footprint has at most 4 + 5 vertices).
   float positions_[16 * 3] = {};
   float texcoords_[16 * 2] = {};
