@@ -141,14 +141,14 @@ void ClosedLoopConfig::validate() const {
 
 // Persistent helper thread running one job at a time (the overlapped render).
 struct ClosedLoop::Worker {
-  std::thread thread;
   std::mutex mutex;
   std::condition_variable cv;
   std::function<void()> job;
   bool has_job = false, busy = false, quit = false;
   std::exception_ptr error;
+  std::thread thread;  // last: started only after the members it uses are constructed
 
-  Worker() : thread([this] { loop(); }) {}
+  Worker() { thread = std::thread([this] { loop(); }); }
   ~Worker() {
     {
       std::lock_guard<std::mutex> lock(mutex);
@@ -404,10 +404,11 @@ void ClosedLoop::process_frame() {
   if (overlap) {
     predictor = std::make_unique<Helicopter>(heli_);
     const double t_next = static_cast<double>(frame_ + 1) / config_.frame_rate;
-    worker_->submit([this, &predictor, t_next, &worker_render_time] {
+    const Controls fill = command_;  // a copy: the main thread updates command_ meanwhile
+    worker_->submit([this, &predictor, t_next, fill, &worker_render_time] {
       // Commands pushed now leave the delay line only after delay_steps >= steps_per_frame
       // steps, so any finite command gives the real trajectory over this frame.
-      for (int s = 0; s < steps_per_frame_; ++s) predictor->step(command_, frame_winds_[static_cast<std::size_t>(s)]);
+      for (int s = 0; s < steps_per_frame_; ++s) predictor->step(fill, frame_winds_[static_cast<std::size_t>(s)]);
       const Clock::time_point r0 = Clock::now();
       if (predictor->state_is_finite() && -predictor->state().position[2] > 0.0)
         render_pose(*predictor, next_image_.data(), t_next);

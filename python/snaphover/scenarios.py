@@ -264,11 +264,42 @@ def _controller_config(value: Any) -> "_core.ControllerConfig":
     raise ValueError(f"gains must be a ControllerConfig, a JSON path or a dict, got {type(value).__name__}")
 
 
-def _base_config() -> "_core.ClosedLoopConfig":
+# Scenario gains on top of the shipped (ITAE, linear-model) gains. Those are tuned for small
+# steps; from 2 m/s with the camera in the loop their outer loop saturates the tilt, and the
+# rotation-induced flow and snapshot displacement (f * attitude change) then feed back into
+# the attitude loop. Gentler position/velocity gains with a 0.3 s velocity filter, a 0.15 rad
+# tilt limit, and height/yaw gains re-tuned on the nonlinear model in Dryden W20 = 5 m/s
+# (Nelder-Mead on truth-feedback hover, heading range + height range) keep it flying.
+SCENARIO_GAINS: Dict[str, float] = {
+    "x.kp": 0.3, "x.kd": 0.2, "x.tau_d": 0.3, "x.output_limit": 0.15,
+    "y.kp": 0.3, "y.kd": 0.2, "y.tau_d": 0.3, "y.output_limit": 0.15,
+    "yaw.kp": 0.00595, "yaw.kd": 0.00703, "yaw.ki": 0.00737, "yaw.output_limit": 0.15, "yaw.integral_limit": 0.05,
+    "height.kp": 169.0, "height.kd": 56.3, "height.ki": 3.2,
+}
+
+
+def scenario_controller() -> "_core.ControllerConfig":
+    """The shipped gains with :data:`SCENARIO_GAINS` applied (the scenarios' default)."""
     from . import control
 
+    c = control.ControllerConfig.default()
+    for key, value in SCENARIO_GAINS.items():
+        pid, field = key.split(".")
+        setattr(getattr(c, pid), field, value)
+    return c
+
+
+def _base_config() -> "_core.ClosedLoopConfig":
     c = _core.ClosedLoopConfig()
-    c.controller = control.ControllerConfig.default()
+    c.controller = scenario_controller()
+    # Beyond the paper (SPEC section 8 options), on by default here: derotation of flow and
+    # snapshot with the IMU attitude, and the accurate (coarse-to-fine) I2A for the snapshot.
+    # Without derotation f * (attitude change) enters the position and velocity feedback and
+    # the loop limit-cycles in pitch and roll (README, "Closed-loop scenarios"); the paper's
+    # single-step I2A underestimates shifts beyond ~D/2 and loses the snapshot past ~10 cm.
+    # set(derotate=False, **{"snapshot.mode": "paper"}) gives the paper's configuration.
+    c.derotate = True
+    c.snapshot = _core.I2AParams.accurate()
     return c
 
 
@@ -309,8 +340,9 @@ def snapshot_3d(seed: int = 0, overrides: Optional[Mapping[str, Any]] = None, **
     """Paper section 6: 3D snapshot hover at 1 m from rest.
 
     Snapshot at t = 0.04 s; X and Y as in 2D; height from the snapshot scale change and
-    climb rate from frame-to-frame loom blended with the accelerometer (eq 11-15,
-    alpha = beta = 0.1); the initial height Z0 = 1 m sets every scale. Dryden W20 = 5 m/s and
+    climb rate from frame-to-frame loom blended with the accelerometer (eq 11-15; the paper's
+    alpha = beta = 0.1 are re-tuned to 0.02 / 0.05 here); the initial height Z0 = 1 m sets
+    every scale. Dryden W20 = 5 m/s and
     vibration as in 2D."""
     c = _base_config()
     c.duration = 10.0
@@ -323,8 +355,10 @@ def snapshot_3d(seed: int = 0, overrides: Optional[Mapping[str, Any]] = None, **
     c.scale_mode = _core.ScaleMode.fixed
     c.assumed_height = 1.0
     c.height_target = 1.0
-    c.height_filter.alpha = 0.1
-    c.height_filter.beta = 0.1
+    # The paper's alpha = beta = 0.1 let frame-to-frame loom noise (paper I2A, gusts, tilt)
+    # into the height loop, which then diverges in W20 = 5 m/s; 0.02 / 0.05 hold 1.5 cm rms.
+    c.height_filter.alpha = 0.02
+    c.height_filter.beta = 0.05
     c.velocity_feedback_time = 0.0
     c.snapshot_trigger = _core.SnapshotTrigger.time
     c.snapshot_time = 0.04
@@ -356,6 +390,9 @@ def bootstrapped_takeoff(seed: int = 0, overrides: Optional[Mapping[str, Any]] =
     c.snapshot_trigger = _core.SnapshotTrigger.takeoff_complete
     c.snapshot_delay = 0.5
     c.min_height = 0.02
+    # Integrating loom needs it unbiased: the paper's single-step I2A overestimates the small
+    # frame-to-frame shifts (~1.2x), which compounds to +50 % in height over the climb.
+    c.flow = _core.I2AParams.accurate()
     return _make("takeoff", c, seed, bootstrapped_takeoff.__doc__ or "", overrides, kwargs)
 
 

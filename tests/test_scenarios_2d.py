@@ -1,0 +1,126 @@
+"""The 2D snapshot scenario (paper section 5) reproduced from telemetry with a fixed seed.
+
+One run of the paper set-up (Dryden W20 = 5 m/s, vibration) and one without wind, each once
+per module; many assertions on each. Where our numbers differ from the paper's, the bound
+here is what we reproduce and README says by how much (paper numbers in the comments)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import snaphover as sh
+from snaphover import scenarios
+
+
+@pytest.fixture(scope="module")
+def windy():
+    return scenarios.snapshot_2d(seed=0).run()
+
+
+@pytest.fixture(scope="module")
+def calm():
+    return scenarios.snapshot_2d(seed=0, wind_enabled=False).run()
+
+
+def test_run_completes_with_the_paper_timeline(windy):
+    r = windy
+    assert r.ok, r.status
+    assert len(r.t) == 500 and r.t[-1] == pytest.approx(9.98)
+    assert r.snapshot_time == pytest.approx(3.0)
+    k = r.snapshot_index()
+    assert np.isnan(r.snapshot_position[:k]).all() and np.isfinite(r.snapshot_position[k:]).all()
+    assert (r.position_feedback[:k] == 0).all() and (r.position_feedback[k:] == 1).all()
+    assert (r.velocity_feedback == 1).all()
+    np.testing.assert_allclose(r.velocity[0], [2.0, 0.0, 0.0], atol=1e-12)
+    assert r.height[0] == pytest.approx(1.0)
+
+
+def test_optic_flow_damping_arrests_2_m_s_within_1_s(windy):
+    s = windy.summary()
+    assert s["initial_speed"] == pytest.approx(2.0)
+    assert s["speed_at_1s"] < 1.0                      # paper: below 1 m/s in the first second
+    assert s["time_speed_below_1"] < 1.0
+
+
+def test_flow_velocity_estimate_follows_truth(windy):
+    r = windy
+    est = r.flow_velocity[1:]
+    true = r.velocity[1:, :2]
+    # North carries the 2 m/s braking (correlation ~0.95); east only gust-driven motion of a
+    # few cm/s against ~0.2 m/s estimate noise (~0.55).
+    assert np.corrcoef(est[:, 0], true[:, 0])[0, 1] > 0.9
+    assert np.corrcoef(est[:, 1], true[:, 1])[0, 1] > 0.45
+    assert np.sqrt(np.mean((est - true) ** 2)) < 0.25
+    # The first second (2 m/s -> 0.5 m/s): the estimate is within 40 % (single-step I2A bias).
+    early = (r.t[1:] < 1.0)
+    assert np.median(est[early, 0] / true[early, 0]) == pytest.approx(1.0, abs=0.4)
+
+
+def test_snapshot_estimate_tracks_truth_and_holds_position(windy):
+    s = windy.summary()
+    # paper: "within a few cm"; we reach ~5 cm rms in W20 = 5 m/s gusts
+    assert s["snapshot_position_rms_error"] < 0.08
+    assert s["max_distance_from_snapshot"] < 0.35
+    assert s["final_distance_from_snapshot"] < 0.3
+
+
+def test_height_and_heading_stay_bounded(windy):
+    s = windy.summary()
+    # paper: ~10 cm height and < 4 deg heading; the H-610 model in W20 = 5 m/s gusts moves
+    # more (README: ~26 cm, ~21 deg with the truth height and heading sensors).
+    assert s["height_range"] < 0.4
+    assert s["heading_range_deg"] < 35.0
+
+
+def test_calm_air_snapshot_hover_is_centimetre_accurate(calm):
+    r = calm
+    assert r.ok, r.status
+    s = r.summary()
+    assert s["speed_at_1s"] < 1.0
+    assert s["snapshot_position_rms_error"] < 0.01     # issue: aim for 1 cm rms
+    assert s["max_distance_from_snapshot"] < 0.03
+    assert s["height_range_after_snapshot"] < 0.02     # paper: ~2 cm during the snapshot phase
+    assert s["heading_range_deg"] < 15.0
+
+
+def test_snapshot_position_is_the_displacement_in_metres(calm):
+    # Independent geometry (SPEC section 6): content (+cols, +rows) = (-f dy_b/h, +f dx_b/h),
+    # rotated by the heading into NED, at the fixed 1 m scale; derotated by the attitude
+    # change since the snapshot (the scenario's default).
+    r = calm
+    k = r.snapshot_index()
+    f = (400 / 2) / math.tan(math.radians(60) / 2)
+    px = r.snapshot_displacement_px[k:]
+    xb = px[:, 1] / f
+    yb = -px[:, 0] / f
+    yaw = r.euler[k:, 2]
+    north = np.cos(yaw) * xb - np.sin(yaw) * yb
+    east = np.sin(yaw) * xb + np.cos(yaw) * yb
+    # yaw in telemetry is the truth at the frame; the estimate used the IMU yaw one step
+    # earlier: equal to ~1e-4 rad here.
+    np.testing.assert_allclose(r.snapshot_position[k:, 0], north, atol=2e-4)
+    np.testing.assert_allclose(r.snapshot_position[k:, 1], east, atol=2e-4)
+
+
+def test_save_load_and_figures(windy, tmp_path):
+    path = windy.save(tmp_path / "telemetry.npz")
+    back = sh.SimResult.load(path)
+    np.testing.assert_array_equal(back.snapshot_position, windy.snapshot_position)
+    assert back.config["scenario"] == "snapshot-2d" and back.config["derotate"] is True
+    from snaphover import plotting
+
+    figs = plotting.save_figures(windy, tmp_path)
+    assert {"flow_and_snapshot", "position_and_velocity", "snapshot_vs_truth", "velocity_vs_truth"} <= set(figs)
+
+
+def test_same_seed_bit_identical_and_overlap_matches_serial():
+    a = scenarios.snapshot_2d(seed=5, duration=1.0).run()
+    b = scenarios.snapshot_2d(seed=5, duration=1.0).run()
+    c = scenarios.snapshot_2d(seed=5, duration=1.0, overlap_render=False).run()
+    d = scenarios.snapshot_2d(seed=6, duration=1.0).run()
+    for name in a:
+        np.testing.assert_array_equal(a[name], b[name], err_msg=name)
+        np.testing.assert_array_equal(a[name], c[name], err_msg=name)
+    assert not np.array_equal(a.position, d.position)

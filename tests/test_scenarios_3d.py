@@ -1,0 +1,61 @@
+"""The 3D snapshot hover (paper section 6) reproduced from telemetry with a fixed seed: height
+from the snapshot scale change and climb rate from loom + accelerometer (eq 11-15)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from snaphover import scenarios
+
+
+@pytest.fixture(scope="module")
+def windy():
+    return scenarios.snapshot_3d(seed=0).run()
+
+
+@pytest.fixture(scope="module")
+def calm():
+    return scenarios.snapshot_3d(seed=0, wind_enabled=False, duration=4.0).run()
+
+
+def test_timeline_and_fields(windy):
+    r = windy
+    assert r.ok, r.status
+    assert r.snapshot_time == pytest.approx(0.04)
+    assert np.isfinite(r.height_estimate).all() and np.isfinite(r.vertical_velocity_estimate).all()
+    assert np.isfinite(r.scale_change[r.snapshot_index() + 1:]).all()
+    assert r.config["height_filter"]["alpha"] == 0.02 and r.config["height_source"] == "snapshot"
+
+
+def test_height_estimate_within_2cm_rms(windy):
+    s = windy.summary()
+    assert s["height_estimate_rms_error"] < 0.02            # issue: within 2 cm rms
+    assert s["vertical_velocity_estimate_rms_error"] < 0.1
+    # Correlated with the true height motion (the gusts move it by tens of cm).
+    assert np.corrcoef(windy.height_estimate, windy.height)[0, 1] > 0.9
+
+
+def test_horizontal_position_held(windy):
+    s = windy.summary()
+    # paper: "held within a few cm"; ~12 cm peak in W20 = 5 m/s here (README)
+    assert s["max_distance_from_snapshot"] < 0.2
+    assert s["snapshot_position_rms_error"] < 0.03
+
+
+def test_calm_air_estimates_are_millimetre_accurate(calm):
+    s = calm.summary()
+    assert calm.ok, calm.status
+    assert s["height_estimate_rms_error"] < 0.003
+    assert s["vertical_velocity_estimate_rms_error"] < 0.02
+    assert s["max_distance_from_snapshot"] < 0.01
+    assert s["height_range"] < 0.01
+
+
+def test_scale_change_sign_convention(windy):
+    # s > 0 when the camera is lower than at the snapshot (the image has expanded).
+    r = windy
+    k = r.snapshot_index() + 1
+    dh = r.height[k:] - r.height[r.snapshot_index()]
+    big = np.abs(dh) > 0.05
+    assert big.sum() > 20
+    assert np.mean(np.sign(r.scale_change[k:][big]) == -np.sign(dh[big])) > 0.95
