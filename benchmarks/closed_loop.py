@@ -1,0 +1,75 @@
+"""Closed-loop scenarios: real-time factor and where the time goes.
+
+For each scenario (the paper set-ups, 400 x 400 camera, flow and snapshot every frame) this
+times ``ClosedLoop.run()`` alone (start-up incl. the OSMesa context and texture upload,
+and plotting, reported separately), prints the real-time factor (simulated seconds per wall
+second) and the split between rendering, vision, dynamics (incl. IMU and inner loop), the
+rest of the C++ frame (estimators, outer loop, telemetry) and Python. Baselines in the same
+process: the same run with the render overlap off (serial order; results are bit-identical)
+and without the camera (truth feedback: the cost of everything but the camera).
+
+Target (issue 7): the 10 s 2D scenario at >= 10x real time on this 2-core machine.
+
+    python benchmarks/closed_loop.py [--repeats 3] [--scenarios snapshot-2d,snapshot-3d,takeoff]
+"""
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from snaphover import plotting, scenarios
+
+
+def timed_run(scenario):
+    t0 = time.perf_counter()
+    loop = scenario.build()
+    startup = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    loop.run()
+    wall = time.perf_counter() - t0
+    return loop, startup, wall
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--scenarios", default="snapshot-2d,snapshot-3d,takeoff")
+    args = parser.parse_args()
+
+    print(f"{'scenario':<13} {'mode':<9} {'sim s':>6} {'run s':>7} {'x real':>7} {'start s':>8} "
+          f"{'render':>7} {'vision':>7} {'dynamics':>8} {'other':>6} {'wait':>6} {'python':>7}  status")
+    for name in args.scenarios.split(","):
+        rows = {}
+        for mode, overrides in (("overlap", {}), ("serial", {"overlap_render": False}),
+                                ("no camera", {"camera_enabled": False, "horizontal_source": "truth",
+                                               "height_source": "truth"})):
+            best = None
+            for _ in range(args.repeats):
+                scenario = scenarios.get(name, seed=0, overrides=overrides)
+                loop, startup, wall = timed_run(scenario)
+                if best is None or wall < best[2]:
+                    best = (loop, startup, wall)
+            loop, startup, wall = best
+            t = loop.timing
+            duration = loop.time
+            python = max(wall - t["wall"], 0.0)
+            rows[mode] = wall
+            print(f"{name:<13} {mode:<9} {duration:6.2f} {wall:7.3f} {duration / wall:7.1f} {startup:8.3f} "
+                  f"{t['render']:7.3f} {t['vision']:7.3f} {t['dynamics']:8.3f} {t['other']:6.3f} "
+                  f"{t['render_wait']:6.3f} {python:7.4f}  {loop.status[:40]}")
+        result = scenarios.result_from_loop(best[0], name, 0, {})
+        t0 = time.perf_counter()
+        figs = plotting.figures(result)
+        for fig in figs.values():
+            fig.canvas.draw()
+        plot_time = time.perf_counter() - t0
+        print(f"{'':<13} overlap speed-up over serial: {rows['serial'] / rows['overlap']:.2f}x; "
+              f"plotting {len(figs)} figures: {plot_time:.2f} s")
+    print("(render time is on the worker thread when overlapped; 'wait' is the main thread "
+          "waiting for it. Per-frame costs: divide by the frame count, 50 per simulated second.)")
+
+
+if __name__ == "__main__":
+    main()
