@@ -406,3 +406,64 @@ def test_params_pickle_and_dict_round_trip():
     assert q == p and q.mass == 0.11
     assert sh.HelicopterParams(**p.to_dict()) == p
     assert "mass=0.11" in repr(p)
+
+
+@pytest.mark.parametrize("speed, climb", [(0.0, 0.0), (3.0, 0.0), (8.0, 0.0), (0.0, -2.0), (0.0, 1.0), (2.0, 0.5), (0.0, 4.0)])
+def test_rotor_loads_satisfy_blade_element_momentum_theory(heli, trim, speed, climb):
+    """Thrust, inflow and torque at the trim rotor speed in forward flight, climb (w < 0) and
+    descent (w > 0), checked against SPEC section 3's equations evaluated here."""
+    p = heli.params
+    s = sh.HelicopterState()
+    s.position = np.array([0.0, 0.0, -1.0])
+    s.velocity = np.array([speed, 0.0, climb])
+    s.rotor_speed = trim.rotor_speed
+    s.servo = trim.controls
+    h = sh.Helicopter(heli.params)
+    h.reset(s, trim.controls)
+    out = h.rotor_outputs()
+    tip = trim.rotor_speed * p.rotor_radius
+    mu, mu_z = speed / tip, climb / tip
+    sigma = p.blades * p.blade_chord / (math.pi * p.rotor_radius)
+    lam = out.inflow
+    ct = p.lift_slope * sigma / 2 * (p.blade_pitch * (1 / 3 + mu**2 / 2) + (mu_z - lam) / 2)
+    assert out.thrust_coefficient == pytest.approx(ct, rel=1e-12)
+    assert lam == pytest.approx(ct / (2 * math.sqrt(mu**2 + (lam - mu_z) ** 2)), rel=1e-10)
+    area = math.pi * p.rotor_radius**2
+    assert out.thrust == pytest.approx(ct * p.air_density * area * tip**2, rel=1e-12)
+    cq = ct * (lam - mu_z) + sigma * p.profile_drag / 8 * (1 + 7 / 3 * mu**2)
+    assert out.torque == pytest.approx(cq * p.air_density * area * tip**2 * p.rotor_radius, rel=1e-12)
+    # Level disc, no flapping: thrust straight up the body z axis.
+    np.testing.assert_allclose(out.force, [0.0, 0.0, -out.thrust], atol=1e-15)
+
+
+def test_trim_does_not_depend_on_heading(heli, trim):
+    turned = heli.trim_hover(yaw=1.0)
+    assert turned.euler[2] == 1.0
+    assert turned.rotor_speed == pytest.approx(trim.rotor_speed, rel=1e-12)
+    assert turned.roll == pytest.approx(trim.roll, rel=1e-10)
+    lin = heli.linearize(turned)
+    np.testing.assert_allclose(lin.longitudinal.A, heli.linearize(trim).longitudinal.A, rtol=1e-6, atol=1e-6)
+
+
+@pytest.mark.parametrize("block", ["longitudinal", "lateral"])
+def test_nonlinear_free_response_follows_the_decoupled_paper_models(heli, trim, lin, block):
+    """A 1e-4 perturbation of [u q theta a] (or [v p phi b]) alone: the nonlinear response over
+    0.05 s follows expm(A t) of the 4x4 decoupled model, i.e. the blocks really decouple."""
+    model = getattr(lin, block)
+    idx = [lin.states.index(n) for n in model.states]
+    s = trim.state
+    x_trim = np.concatenate([s.position, s.velocity, s.euler, s.rates, [s.flap_a, s.flap_b, s.rotor_speed, s.tail_thrust]])
+    dx0 = 1e-4 * np.array([1.0, -1.0, 1.0, -1.0])
+    x0 = x_trim.copy()
+    x0[idx] += dx0
+    start = sh.HelicopterState()
+    start.position, start.velocity, start.euler, start.rates = x0[0:3], x0[3:6], x0[6:9], x0[9:12]
+    start.flap_a, start.flap_b, start.rotor_speed, start.tail_thrust = x0[12:16]
+    start.servo = trim.controls
+    h = sh.Helicopter(heli.params)
+    h.reset(start, trim.controls)
+    hist = h.run(50)
+    nonlinear = hist.data[:, idx] - x_trim[idx]
+    linear = np.array([scipy.linalg.expm(model.A * t) @ dx0 for t in hist.t])
+    rel = np.max(np.abs(nonlinear - linear), axis=0) / np.max(np.abs(linear), axis=0)
+    assert np.all(rel < 1e-3), dict(zip(model.states, rel))
