@@ -198,6 +198,11 @@ create renderers inside the worker processes: llvmpipe's threads do not survive 
       .def(py::init<const Camera&, const Ground&>(), py::arg("camera"), py::arg("ground"),
            py::call_guard<py::gil_scoped_release>())
       .def_property_readonly("camera", &Renderer::camera)
+      .def_property_readonly("metres_per_texel", &Renderer::metres_per_texel)
+      .def("__repr__", [](const Renderer& r) {
+        return "Renderer(" + std::to_string(r.camera().width()) + " x " + std::to_string(r.camera().height()) +
+               ", backend='" + r.backend() + "')";
+      })
       .def_property_readonly("backend", &Renderer::backend)
       .def_property_readonly("shape", [](const Renderer& r) {
         return py::make_tuple(r.camera().height(), r.camera().width());
