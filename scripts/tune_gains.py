@@ -47,7 +47,7 @@ def main(argv=None) -> int:
     base = sh.ControllerConfig.load(SHIPPED) if SHIPPED.exists() else sh.ControllerConfig()
     heli = sh.Helicopter()
     trim = heli.trim_hover()
-    config = base.with_trim(trim, heli.linearize(trim))  # the default model's hover at 1 m
+    config = base.with_trim(trim, heli.linearize(trim), heli.params)  # the default model's hover at 1 m
     t_all = time.perf_counter()
     for channel in tuning.ALL_CHANNELS:
         res = tuning.tune_itae(channel, source=args.source, base=base, progress=sys.stderr.isatty())

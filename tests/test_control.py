@@ -140,10 +140,18 @@ def test_height_and_yaw_signs():
     trim = ctl.config.trim
     out = ctl.update_inner([0, 0, 0], [0, 0, 0], 0.1, 0.0, 0.0, DT)  # target above
     assert out.rotor_speed > trim.rotor_speed
-    # The yaw-torque feedforward adds tail thrust in proportion to the rotor-speed offset.
+    # The yaw-torque feedforward adds tail thrust in proportion to the rotor-speed offset,
+    # low-passed with tail_feedforward_tau (backward Euler: dt/(tau + dt) of it after one step).
+    lag = DT / (trim.tail_feedforward_tau + DT)
     assert out.tail_thrust == pytest.approx(
-        trim.tail_thrust + trim.tail_per_rotor_speed * (out.rotor_speed - trim.rotor_speed), rel=1e-12)
-    assert trim.tail_per_rotor_speed > 0
+        trim.tail_thrust + trim.tail_per_rotor_speed * lag * (out.rotor_speed - trim.rotor_speed), rel=1e-12)
+    assert trim.tail_per_rotor_speed > 0 and trim.tail_feedforward_tau > 0
+    ctl.reset()
+    for _ in range(2000):  # held offset: the feedforward converges to its full value
+        out = ctl.update_inner([0, 0, 0], [0, 0, 0], 0.01, 0.0, 0.0, DT)
+    pid_yaw = ctl.yaw_pid.last_output
+    assert out.tail_thrust == pytest.approx(
+        trim.tail_thrust + trim.tail_per_rotor_speed * (out.rotor_speed - trim.rotor_speed) - pid_yaw, rel=1e-3)
     ctl.reset()
     out = ctl.update_inner([0, 0, 0], [0, 0, 0], 0.0, 0.5, 0.0, DT)  # climbing: damp it
     assert out.rotor_speed < trim.rotor_speed

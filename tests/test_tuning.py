@@ -201,3 +201,31 @@ def test_bad_input_raises_value_error(kwargs, match):
     channel = kwargs.pop("channel", "lateral")
     with pytest.raises(ValueError, match=match):
         tuning.tune_itae(channel, progress=False, **kwargs)
+
+
+@pytest.mark.parametrize("channel", tuning.ALL_CHANNELS)
+def test_linear_loop_predicts_the_nonlinear_small_step(channel):
+    """The tuning's linear loop and the nonlinear helicopter under the C++ controller agree on
+    a small step with the shipped gains (the model is linearised about this hover)."""
+    config = sh.ControllerConfig.default()
+    gains = tuning._vector(channel, {n: getattr(config, n) for n in tuning.pid_names(channel)})
+    spec = tuning.loop_spec(channel, horizon=4.0)
+    t, y_lin, _ = tuning._simulate(spec, tuning._LoopMatrices(spec), gains)
+    t_nl, y_nl, finite = tuning.nonlinear_step_response(channel, config, 0.02, 4.0)
+    assert finite
+    assert np.abs(y_nl - y_lin).max() < 0.03  # measured 0.002-0.018
+
+
+def test_nonlinear_evaluation_tunes_and_is_consistent():
+    res = tuning.tune_itae("longitudinal", evaluate="nonlinear", maxiter=40, progress=False)
+    assert res.evaluate == "nonlinear" and res.step == tuning.NONLINEAR_STEP["longitudinal"]
+    assert res.itae < res.initial_itae
+    t, y = res.step_response()
+    assert y[0] == pytest.approx(0.0, abs=1e-9)
+    assert tuning.itae(t, y) == pytest.approx(res.itae, rel=1e-12)
+    with pytest.raises(ValueError, match="evaluate"):
+        tuning.tune_itae("lateral", evaluate="quantum", progress=False)
+    with pytest.raises(ValueError, match="step_size"):
+        tuning.tune_itae("lateral", step_size=0.1, progress=False)
+    with pytest.raises(ValueError, match="step_size"):
+        tuning.tune_itae("lateral", evaluate="nonlinear", step_size=-1.0, progress=False)

@@ -93,6 +93,8 @@ void bind_control(py::module_& m) {
       .def_readwrite("tail_thrust", &ControllerTrim::tail_thrust, "N")
       .def_readwrite("tail_per_rotor_speed", &ControllerTrim::tail_per_rotor_speed,
                      "yaw-torque feedforward, N of tail thrust per rad/s of rotor-speed command")
+      .def_readwrite("tail_feedforward_tau", &ControllerTrim::tail_feedforward_tau,
+                     "low-pass time constant of that feedforward, s (rotor-speed lag minus tail lag)")
       .def("validate", &ControllerTrim::validate);
 
   py::class_<ControllerConfig>(m, "ControllerConfig", "All gains and limits of the cascaded controller (JSON round trip in snaphover.control).")

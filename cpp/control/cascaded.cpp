@@ -35,6 +35,7 @@ void ControllerTrim::validate() const {
   require_positive(rotor_speed, "ControllerConfig.trim.rotor_speed");
   require_non_negative(tail_thrust, "ControllerConfig.trim.tail_thrust");
   require_finite(tail_per_rotor_speed, "ControllerConfig.trim.tail_per_rotor_speed");
+  require_non_negative(tail_feedforward_tau, "ControllerConfig.trim.tail_feedforward_tau");
 }
 
 // Package defaults: the ITAE-tuned gains and the default model's hover trim, written by
@@ -55,6 +56,7 @@ ControllerConfig::ControllerConfig()
   trim.rotor_speed = 301.58387882148685;
   trim.tail_thrust = 0.07115173832239331;
   trim.tail_per_rotor_speed = 0.0004718537250477032;
+  trim.tail_feedforward_tau = 0.05;
   // END TUNED DEFAULTS
 }
 
@@ -86,6 +88,7 @@ void CascadedController::reset() {
   y_.reset();
   height_.reset();
   yaw_.reset();
+  feedforward_ = 0.0;
   command_ = {config_.trim.roll, config_.trim.pitch};
 }
 
@@ -138,7 +141,8 @@ Controls CascadedController::update_inner(const Eigen::Vector3d& euler,
   out.d_lon = config_.trim.d_lon + pitch_.update(command_.pitch - euler[1], -rates[1], dt);
   const double rotor_offset = height_.update(height_error, -climb_rate, dt);
   out.rotor_speed = config_.trim.rotor_speed + rotor_offset;
-  out.tail_thrust = config_.trim.tail_thrust + config_.trim.tail_per_rotor_speed * rotor_offset -
+  feedforward_ += dt / (config_.trim.tail_feedforward_tau + dt) * (rotor_offset - feedforward_);
+  out.tail_thrust = config_.trim.tail_thrust + config_.trim.tail_per_rotor_speed * feedforward_ -
                     yaw_.update(wrap_angle(yaw_error), -rates[2], dt);
   return out;
 }

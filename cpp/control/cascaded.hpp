@@ -15,8 +15,8 @@
 //   +roll error -> d_lat > 0 (b' ~ +Blat d_lat, p' = L_b b); +pitch error -> d_lon > 0
 //   +height error (target above)   -> rotor speed above trim (more thrust)
 //   +heading error (target to starboard) -> tail thrust below trim (N = Q_mr - l_tr Y_tr)
-//   tail thrust also gets tail_per_rotor_speed * (rotor-speed command - trim): more rotor speed,
-//   more main-rotor torque, more tail thrust to balance it
+//   tail thrust also gets tail_per_rotor_speed * (rotor-speed command - trim), low-passed with
+//   tail_feedforward_tau: more rotor speed, more main-rotor torque, more tail thrust to balance it
 #pragma once
 
 #include <Eigen/Core>
@@ -40,6 +40,10 @@ struct ControllerTrim {
   /// above trim, N/(rad/s), so that a height correction does not yaw the helicopter. From the
   /// linearisation: -(dr'/dOmega)/(dr'/dY_tr) (default model: 1.146/2428.6).
   double tail_per_rotor_speed = 4.72e-4;
+  /// Lag of that feedforward, s: the rotor speed follows its command more slowly than the
+  /// tail thrust (rotor_speed_tau - tail_rotor_tau = 0.1 - 0.05 s in the default model), so
+  /// the feedforward is low-passed to arrive with the torque it balances. 0: no lag.
+  double tail_feedforward_tau = 0.05;
   void validate() const;
 };
 
@@ -104,6 +108,7 @@ class CascadedController {
   ControllerConfig config_;
   Pid roll_, pitch_, x_, y_, height_, yaw_;
   AttitudeCommand command_;
+  double feedforward_ = 0.0;  // low-passed rotor-speed offset for the yaw-torque feedforward
   bool position_feedback_ = true;
 };
 

@@ -50,7 +50,8 @@ __all__ = [
 
 PID_NAMES = ("roll", "pitch", "x", "y", "height", "yaw")
 GAIN_FIELDS = ("kp", "ki", "kd", "tau_d", "integral_limit", "output_limit")
-TRIM_FIELDS = ("roll", "pitch", "d_lon", "d_lat", "rotor_speed", "tail_thrust", "tail_per_rotor_speed")
+TRIM_FIELDS = ("roll", "pitch", "d_lon", "d_lat", "rotor_speed", "tail_thrust", "tail_per_rotor_speed",
+               "tail_feedforward_tau")
 _LIMIT_FIELDS = ("integral_limit", "output_limit")
 DEFAULT_GAINS_FILE = "controller_gains.json"
 
@@ -200,11 +201,14 @@ ControllerConfig.__hash__ = None
 ControllerConfig.__repr__ = _repr
 
 
-def _trim_from_model(cls: type, trim, linearization=None) -> ControllerTrim:
+def _trim_from_model(cls: type, trim, linearization=None, params=None) -> ControllerTrim:
     """The controller's operating point from a model trim (``Helicopter.trim_hover()``); with
     the model's ``linearization`` about it also the yaw-torque feedforward
-    ``tail_per_rotor_speed = -(dr'/dOmega)/(dr'/dY_tr)`` (else the default model's value)."""
+    ``tail_per_rotor_speed = -(dr'/dOmega)/(dr'/dY_tr)``, and with its ``params`` the
+    feedforward lag ``max(0, rotor_speed_tau - tail_rotor_tau)`` (else the default model's)."""
     out = cls()
+    if params is not None:
+        out.tail_feedforward_tau = max(0.0, float(params.rotor_speed_tau) - float(params.tail_rotor_tau))
     if linearization is not None:
         states, a = list(linearization.states), np.asarray(linearization.A)
         r, omega, tail = states.index("r"), states.index("rotor_speed"), states.index("tail_thrust")
@@ -216,11 +220,11 @@ def _trim_from_model(cls: type, trim, linearization=None) -> ControllerTrim:
     return out
 
 
-def _with_trim(self: ControllerConfig, trim, linearization=None) -> ControllerConfig:
+def _with_trim(self: ControllerConfig, trim, linearization=None, params=None) -> ControllerConfig:
     """A copy whose outputs are offsets about ``trim`` (a model ``Trim`` or a ControllerTrim;
-    ``linearization`` as for :meth:`ControllerTrim.from_trim`)."""
+    ``linearization`` and ``params`` as for :meth:`ControllerTrim.from_trim`)."""
     out = self.copy()
-    out.trim = trim if isinstance(trim, ControllerTrim) else ControllerTrim.from_trim(trim, linearization)
+    out.trim = trim if isinstance(trim, ControllerTrim) else ControllerTrim.from_trim(trim, linearization, params)
     return out
 
 
@@ -236,6 +240,7 @@ def fly_truth(
     offset_ned: Sequence[float] = (0.0, 0.0, 0.0),
     height: float = 1.0,
     yaw: float = 0.0,
+    yaw_offset: float = 0.0,
     wind=None,
     w20: Optional[float] = None,
     seed: int = 0,
@@ -248,7 +253,8 @@ def fly_truth(
     (no camera): the whole run is one C++ call.
 
     The helicopter starts in its hover trim at ``height`` and heading ``yaw``, displaced by
-    ``offset_ned`` (m) from the target (the trim point), with the delay line full of the trim
+    ``offset_ned`` (m) and ``yaw_offset`` (rad) from the target (the trim point and heading
+    ``yaw``), with the delay line full of the trim
     controls. ``config`` defaults to the shipped gains; its trim is replaced by the model's.
     Wind: ``wind`` an (n, 3) NED array or a (3,) constant (m/s), or ``w20`` for Dryden
     turbulence (``snaphover.Dryden(w20, height, seed=seed)``). Returns the model's
@@ -263,12 +269,17 @@ def fly_truth(
         raise ValueError(f"offset_ned must be 3 finite numbers, got {offset_ned!r}")
     heli = Helicopter(params, dt)
     trim = heli.trim_hover(float(height), float(yaw))
-    config = (ControllerConfig.default() if config is None else config).with_trim(trim, heli.linearize(trim))
+    config = (ControllerConfig.default() if config is None else config).with_trim(trim, heli.linearize(trim), heli.params)
     controller = CascadedController(config)
     controller.position_feedback = bool(position_feedback)
     state = trim.state
     target = np.array(state.position, dtype=float)
     state.position = target + offset
+    if not math.isfinite(yaw_offset):
+        raise ValueError(f"yaw_offset must be finite, got {yaw_offset!r}")
+    euler = np.array(state.euler, dtype=float)
+    euler[2] += yaw_offset
+    state.euler = euler
     heli.reset(state, trim.controls)
     n = int(round(duration / heli.dt))
     if wind is not None and w20 is not None:

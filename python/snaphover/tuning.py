@@ -71,6 +71,8 @@ __all__ = [
     "loop_spec",
     "itae_cost",
     "tune_itae",
+    "nonlinear_step_response",
+    "NONLINEAR_STEP",
 ]
 
 #: cascaded channel -> (inner PID name, outer PID name, sign of the attitude command per unit
@@ -424,6 +426,33 @@ def itae_cost(
     return value + DAMPING_PENALTY * max(0.0, min_damping - zeta), value, worst
 
 
+#: default step of the nonlinear evaluation per channel (m, m, m, rad): small enough to stay
+#: near the linear regime and inside the tilt and authority limits.
+NONLINEAR_STEP = {"lateral": 0.1, "longitudinal": 0.1, "height": 0.1, "yaw": 0.1}
+
+
+def nonlinear_step_response(
+    channel: str, config: ControllerConfig, step: float, horizon: float, outer_period: float = 0.02
+) -> Tuple[np.ndarray, np.ndarray, bool]:
+    """``(t, y, finite)``: the nonlinear helicopter (truth feedback, delay, servo lags and
+    limits; one C++ call) starting ``step`` short of its hover target along the channel's axis
+    (east, north, height up, heading), normalised so that y goes from 0 to 1. If the run
+    diverges, y holds the samples up to that point."""
+    from .control import fly_truth
+
+    offset = {"lateral": (0.0, -step, 0.0), "longitudinal": (-step, 0.0, 0.0), "height": (0.0, 0.0, step)}
+    if channel == "yaw":
+        hist = fly_truth(config, horizon, yaw_offset=-step, outer_period=outer_period)
+        deviation = np.angle(np.exp(1j * hist["psi"]))
+    else:
+        hist = fly_truth(config, horizon, offset_ned=offset[channel], outer_period=outer_period)
+        deviation = {"lateral": hist["y"], "longitudinal": hist["x"], "height": -hist["z"] - 1.0}[channel]
+    y = 1.0 + deviation / step
+    steps = int(round(horizon / 1e-3))
+    t = hist.t[:steps]
+    return t, y[:steps], bool(hist.finite) and len(hist) > steps
+
+
 @dataclasses.dataclass
 class TuningResult:
     """Outcome of :func:`tune_itae`."""
@@ -442,6 +471,9 @@ class TuningResult:
     elapsed: float  #: seconds of wall time
     success: bool
     message: str
+    evaluate: str = "linear"  #: "linear" or "nonlinear": what .itae and .step_response() use
+    step: float = 1.0  #: step size of the evaluation (1 for the linear one)
+    base: Optional[ControllerConfig] = None
 
     @property
     def gain_vector(self) -> np.ndarray:
@@ -461,6 +493,10 @@ class TuningResult:
         """``(t, y)``: position response (1 = the step) of the tuned (or the initial) loop,
         sampled at the dynamics rate over the tuning horizon."""
         gains = self.gain_vector if not initial else _vector(self.channel, self.initial_gains)
+        if self.evaluate == "nonlinear":
+            config = _apply(self.channel, gains, self.base)
+            t, y, _ = nonlinear_step_response(self.channel, config, self.step, self.spec.horizon, self.spec.outer_period)
+            return t, y
         t, y, _ = _simulate(self.spec, _LoopMatrices(self.spec), gains)
         return t, y
 
@@ -491,6 +527,13 @@ def _pid_dict(channel: str, vector: Sequence[float], base: ControllerConfig) -> 
         g = getattr(base.copy(), name)
         g.kp, g.ki, g.kd = (float(v) for v in vector[3 * i : 3 * i + 3])
         out[name] = g
+    return out
+
+
+def _apply(channel: str, vector: Sequence[float], base: ControllerConfig) -> ControllerConfig:
+    out = base.copy()
+    for name, g in _pid_dict(channel, vector, base).items():
+        setattr(out, name, g)
     return out
 
 
@@ -532,6 +575,8 @@ def tune_itae(
     source: str = "auto",
     base: Optional[ControllerConfig] = None,
     progress: bool = True,
+    evaluate: str = "linear",
+    step_size: Optional[float] = None,
 ) -> TuningResult:
     """Tunes the inner attitude and outer position PIDs of one channel for minimum ITAE.
 
@@ -551,6 +596,12 @@ def tune_itae(
     base: configuration providing the derivative filters and the non-tuned fields of the
         returned gains (default: the shipped configuration).
     progress: show a tqdm bar.
+    evaluate: ``"linear"`` (default, a few ms per candidate) or ``"nonlinear"``: each
+        candidate that the linear loop finds stable is flown on the nonlinear helicopter
+        (truth feedback, delay, servo lags and limits, :func:`snaphover.control.fly_truth`;
+        ~20 ms per candidate) for a step of ``step_size`` (default :data:`NONLINEAR_STEP`),
+        and the ITAE of its normalised response is the cost; a run that diverges costs
+        ``1e3 + 1e3 * (fraction of the horizon not flown)``. The poles stay the linear ones.
 
     The search is deterministic (Nelder–Mead, fixed initial simplex).
     """
@@ -581,10 +632,33 @@ def tune_itae(
                      outer_period=outer_period, horizon=horizon, base=base)
     mats = _LoopMatrices(spec)
     t0 = time.perf_counter()
-    _, initial_itae, _ = itae_cost(spec, start, min_damping, mats)
+    if evaluate not in ("linear", "nonlinear"):
+        raise ValueError(f"evaluate must be 'linear' or 'nonlinear', got {evaluate!r}")
+    if evaluate == "nonlinear":
+        step_size = NONLINEAR_STEP[channel] if step_size is None else step_size
+        if not (isinstance(step_size, (int, float)) and math.isfinite(step_size) and step_size > 0):
+            raise ValueError(f"step_size must be positive and finite, got {step_size!r}")
+    elif step_size is not None:
+        raise ValueError("step_size applies to evaluate='nonlinear' only")
+
+    def evaluate_gains(gains: np.ndarray) -> Tuple[float, float]:
+        """(cost, itae) of one candidate."""
+        cost_value, itae_value, worst = itae_cost(spec, gains, min_damping, mats)
+        if evaluate == "linear" or not math.isfinite(itae_value):
+            return cost_value, itae_value
+        penalty = cost_value - itae_value  # the damping penalty of the linear loop
+        t, y, finite = nonlinear_step_response(channel, _apply(channel, gains, base), float(step_size),
+                                               spec.horizon, spec.outer_period)
+        if not finite:
+            flown = len(t) / int(round(spec.horizon / spec.dt))
+            return UNSTABLE_COST + UNSTABLE_COST * (1.0 - flown), math.inf
+        value = itae(t, y)
+        return value + penalty, value
+
+    _, initial_itae = evaluate_gains(start)
 
     def cost(logk: np.ndarray) -> float:
-        return itae_cost(spec, np.exp(logk), min_damping, mats)[0]
+        return evaluate_gains(np.exp(logk))[0]
 
     # Fixed initial simplex: each gain scaled by e^step (or e^-step where that leaves the box).
     origin = np.log(start)
@@ -615,7 +689,7 @@ def tune_itae(
         if bar is not None:
             bar.close()
     tuned = np.exp(res.x)
-    _, value, _ = itae_cost(spec, tuned, min_damping, mats)
+    _, value = evaluate_gains(tuned)
     poles, _ = _poles(mats.lifted(tuned)[0], spec.outer_period)
     initial_poles, _ = _poles(mats.lifted(start)[0], spec.outer_period)
     return TuningResult(
@@ -627,6 +701,9 @@ def tune_itae(
         closed_loop_poles=poles,
         initial_poles=initial_poles,
         min_damping=float(min_damping),
+        evaluate=evaluate,
+        step=1.0 if evaluate == "linear" else float(step_size),
+        base=base,
         spec=spec,
         nit=int(res.nit),
         nfev=int(res.nfev),
