@@ -181,9 +181,12 @@ def main() -> None:
     import cv2
 
     cv2.setNumThreads(1)
-    mxcsr = flush_denormals()
     rng = np.random.default_rng(2024)
     small, camera, renderer = rendered_pairs(args.pairs, 0.2, 16.0, rng)
+    phase = methods()["cv2.phaseCorrelate"]
+    phase(*small[0][:2])
+    before = measure_all({"phase": phase}, small, args.repeat)["phase"][0]
+    mxcsr = flush_denormals()
     large, _, _ = rendered_pairs(args.pairs, 16.0, 70.0, rng)
     sets = {
         "grass render <=16": small,
@@ -194,6 +197,7 @@ def main() -> None:
     }
     print(f"OpenCV {cv2.__version__}, 1 thread, MXCSR = {mxcsr:#06x} (FTZ+DAZ); "
           f"{args.pairs} pairs per set, {N}x{N}, min of {args.repeat} runs per pair")
+    print(f"(phaseCorrelate before FTZ/DAZ was set: {before:.3f} ms/pair on the first set)")
     runs = methods()
     for run in runs.values():
         run(*small[0][:2])  # warm-up (allocations, DIS buffers)

@@ -386,3 +386,29 @@ def test_non_square_and_small_images(accurate, shape):
     field = accurate.flow_field(window(0, 0), window(4.3, -2.2))
     assert np.mean(field.x) == pytest.approx(cols / 2, abs=1) and np.mean(field.y) == pytest.approx(rows / 2, abs=1)
     assert np.nanmax(np.abs(field.u - 4.3)) < 0.05
+
+
+@pytest.mark.parametrize("name", ["grass", "blobs"])
+def test_accurate_mode_with_sensor_noise(accurate, name):
+    # 2 gray levels of independent noise in each frame: the estimate stays unbiased and within
+    # the 0.05 px (the 32 px prefilter averages the noise)
+    texture = TEXTURES[name]()
+    rng = np.random.default_rng(7)
+    errors = []
+    for dx, dy in random_shifts(16.0, 8, seed=9):
+        a = as_uint8(shifted(texture, 0, 0) + rng.normal(0.0, 2.0, (N, N)))
+        b = as_uint8(shifted(texture, dx, dy) + rng.normal(0.0, 2.0, (N, N)))
+        est = accurate.translation(a, b)
+        errors.append(np.hypot(est.dx - dx, est.dy - dy))
+    assert max(errors) <= 0.05, errors
+
+
+def test_guess_extends_the_range_beyond_the_coarse_search(accurate):
+    texture = TEXTURES["blobs"]()
+    ref, cur = shifted(texture, 0, 0), shifted(texture, 104.2, -3.1)
+    far = accurate.translation(ref, cur, guess=(100.0, 0.0))
+    assert (far.dx, far.dy) == pytest.approx((104.2, -3.1), abs=0.1)
+    field = accurate.flow_field(ref, cur, guess=(100.0, 0.0))
+    assert field.count_valid() > 0 and np.nanmax(np.abs(field.u - 104.2)) < 0.1
+    with pytest.raises(ValueError, match="guess"):
+        accurate.translation(ref, cur, guess=(1.0, 2.0, 3.0))

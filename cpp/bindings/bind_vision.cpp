@@ -136,7 +136,7 @@ void bind_vision(py::module_& m) {
       .def("translation", &I2A::translation, py::arg("ref"), py::arg("cur"),
            py::arg("guess") = Eigen::Vector2d::Zero(), py::call_guard<py::gil_scoped_release>())
       .def("flow_field", &I2A::flow_field, py::arg("ref"), py::arg("cur"), py::arg("dense") = false,
-           py::call_guard<py::gil_scoped_release>());
+           py::arg("guess") = Eigen::Vector2d::Zero(), py::call_guard<py::gil_scoped_release>());
 
   m.def("loom", &loom, py::arg("field"), "L = Zdot/Z per frame interval (SPEC eq 9)");
   m.def("scale_change", &scale_change, py::arg("field"),

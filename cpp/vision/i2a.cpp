@@ -614,7 +614,8 @@ Translation I2A::translation(const PreparedImage& ref, const PreparedImage& cur,
   return out;
 }
 
-FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur, bool dense) const {
+FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur, bool dense,
+                          const Eigen::Vector2d& guess) const {
   check_pair(ref, cur);
   const I2AParams& p = params_;
   const double offset = ref.offset();
@@ -650,7 +651,7 @@ FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur, bo
   }
   // Accurate: global similarity, coarse to fine from the translation, then the residual.
   const double cx0 = field.centre_x - offset, cy0 = field.centre_y - offset;
-  const Translation t = translation(ref, cur);
+  const Translation t = translation(ref, cur, guess);
   const ImageF& r0 = ref.levels[0];
   const ImageF& c0 = cur.levels[0];
   double model[4] = {t.dx, t.dy, 0.0, 0.0};

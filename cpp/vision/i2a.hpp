@@ -118,8 +118,10 @@ class I2A {
 
   // Per-pixel solve sampled on the G x G grid (paper mode: single step with D; accurate mode:
   // global similarity plus the residual solved with refine_shift). dense = true returns every
-  // pixel whose patch fits instead of the grid (same O(1)-per-pixel running sums).
-  FlowField flow_field(const PreparedImage& ref, const PreparedImage& cur, bool dense = false) const;
+  // pixel whose patch fits instead of the grid (same O(1)-per-pixel running sums). guess: as
+  // for translation() (accurate mode's global fit starts from it).
+  FlowField flow_field(const PreparedImage& ref, const PreparedImage& cur, bool dense = false,
+                       const Eigen::Vector2d& guess = Eigen::Vector2d::Zero()) const;
 
  private:
   void check_pair(const PreparedImage& ref, const PreparedImage& cur) const;

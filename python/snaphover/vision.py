@@ -97,6 +97,15 @@ def _check_image(image: np.ndarray, name: str) -> np.ndarray:
     return array
 
 
+def _guess(guess: Optional[Sequence[float]]) -> np.ndarray:
+    if guess is None:
+        return np.zeros(2)
+    g = np.asarray(guess, dtype=float)
+    if g.shape != (2,):
+        raise ValueError(f"guess must be (dx, dy), got shape {g.shape}")
+    return g
+
+
 class I2A:
     """Image Interpolation Algorithm with its settings.
 
@@ -201,17 +210,18 @@ class I2A:
         previous frame's estimate when tracking. Returns a :class:`Shift`.
         """
         ref, cur = self._pair(reference, current)
-        g = np.zeros(2) if guess is None else np.asarray(guess, dtype=float).reshape(2)
-        t = self._core.translation(ref, cur, g)
+        t = self._core.translation(ref, cur, _guess(guess))
         return Shift(t.dx, t.dy, t.valid, t.iterations)
 
-    def flow_field(self, reference: ImageLike, current: ImageLike, dense: bool = False) -> FlowField:
+    def flow_field(self, reference: ImageLike, current: ImageLike, dense: bool = False,
+                   guess: Optional[Sequence[float]] = None) -> FlowField:
         """Flow on the grid x grid patch centres: ``field.u``, ``field.v`` (px, NaN where
         invalid), ``field.valid``, ``field.x``, ``field.y`` (patch centres, image coordinates
         with pixel (r, c) centred at (c + 0.5, r + 0.5)). ``dense=True``: the per-pixel solve
-        at every pixel whose patch fits (arrays of that size) instead of the grid."""
+        at every pixel whose patch fits (arrays of that size) instead of the grid. ``guess``
+        as for :meth:`translation` (the accurate mode's global fit starts from it)."""
         ref, cur = self._pair(reference, current)
-        return self._core.flow_field(ref, cur, bool(dense))
+        return self._core.flow_field(ref, cur, bool(dense), _guess(guess))
 
 
 class Snapshot:
@@ -257,9 +267,9 @@ class Snapshot:
         return shift
 
     def flow_field(self, image: ImageLike) -> FlowField:
-        """Snapshot-to-current flow field."""
+        """Snapshot-to-current flow field (started from the last displacement)."""
         self._require()
-        return self.i2a.flow_field(self._reference, image)
+        return self.i2a.flow_field(self._reference, image, guess=self._last)
 
     def scale_change(self, image: ImageLike) -> float:
         """Image scale change s of ``image`` relative to the snapshot (SPEC section 6)."""
