@@ -1,0 +1,37 @@
+"""`snaphover run`: writes telemetry.npz, summary.json and the figures; --set overrides."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import snaphover as sh
+from snaphover import cli
+
+
+def test_run_writes_telemetry_summary_and_figures(tmp_path, capsys):
+    out = tmp_path / "run"
+    code = cli.main(["run", "snapshot-2d", "--seed", "2", "--out", str(out), "--quiet",
+                     "--set", "duration=1.2", "--set", "snapshot_time=0.6", "--set", "w20=2.0"])
+    assert code == 0
+    result = sh.SimResult.load(out / "telemetry.npz")
+    assert result.seed == 2 and result.ok and len(result.t) == 60
+    assert result.snapshot_time == pytest.approx(0.6)
+    assert result.config["wind"]["w20"] == 2.0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["scenario"] == "snapshot-2d" and summary["frames"] == 60
+    assert summary["speed_at_1s"] == pytest.approx(result.summary()["speed_at_1s"])
+    assert "render" in summary["timing"]
+    pngs = sorted(p.name for p in out.glob("*.png"))
+    assert "snapshot_vs_truth.png" in pngs and "flow_and_snapshot.png" in pngs
+    assert "snapshot-2d: ok" in capsys.readouterr().out
+
+
+def test_bad_settings_are_reported(tmp_path):
+    with pytest.raises(SystemExit, match="unknown setting 'wind.gust'"):
+        cli.main(["run", "takeoff", "--out", str(tmp_path), "--set", "wind.gust=3"])
+    with pytest.raises(SystemExit, match="KEY=VALUE"):
+        cli.main(["run", "takeoff", "--out", str(tmp_path), "--set", "duration"])
+    with pytest.raises(SystemExit):
+        cli.main(["run", "hover-4d"])
