@@ -363,6 +363,10 @@ def test_bad_stepping_input_raises(heli, trim):
         h.run(10, [0.0, float("nan"), 300.0, 0.0])
     with pytest.raises(ValueError, match="dt"):
         sh.Helicopter(dt=0.0)
+    with pytest.raises(ValueError, match="servo_delay"):
+        sh.Helicopter(dt=3e-3)  # 40 ms is not a whole number of 3 ms steps
+    assert sh.Helicopter(dt=2e-3).delay_steps == 20
+    assert sh.Helicopter(sh.HelicopterParams(servo_delay=0.0)).delay_steps == 0
     with pytest.raises(ValueError, match="rotor_speed"):
         s = sh.HelicopterState()
         s.rotor_speed = -1.0

@@ -94,7 +94,7 @@ void bind_model(py::module_& m) {
   add_field(params, "tail_height", &HelicopterParams::tail_height, "h_tr, m (assumed)");
   add_field(params, "tail_rotor_tau", &HelicopterParams::tail_rotor_tau, "tail-thrust lag, s (assumed)");
   add_field(params, "servo_tau", &HelicopterParams::servo_tau, "servo lag tau_a, s");
-  add_field(params, "servo_delay", &HelicopterParams::servo_delay, "transport delay Td, s (whole steps)");
+  add_field(params, "servo_delay", &HelicopterParams::servo_delay, "transport delay Td, s (a whole number of dynamics steps)");
   add_field(params, "cyclic_limit", &HelicopterParams::cyclic_limit, "|cyclic| limit at the rotor, rad");
   add_field(params, "cyclic_rate_limit", &HelicopterParams::cyclic_rate_limit, "cyclic servo rate limit, rad/s");
   add_field(params, "rotor_speed_min", &HelicopterParams::rotor_speed_min, "rad/s");

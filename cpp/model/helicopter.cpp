@@ -69,8 +69,12 @@ Helicopter::Helicopter(const HelicopterParams& params, double dt)
     : params_((params.validate(), params)), constants_(params), dt_(dt) {
   require_positive(dt, "dt");
   if (dt > 0.05) fail("dt must be at most 0.05 s, got ", dt);
+  // The delay line holds whole steps: refuse a delay it cannot represent rather than round it.
   const double delay = params_.servo_delay / dt_;
   delay_steps_ = static_cast<int>(std::lround(delay));
+  if (std::abs(delay - delay_steps_) > 1e-6 * std::max(1.0, delay))
+    fail("servo_delay (", params_.servo_delay, " s) must be a whole number of steps of dt = ", dt_,
+         " s (nearest: ", delay_steps_ * dt_, " s)");
   servo_decay_ = std::exp(-dt_ / params_.servo_tau);
   lower_ << -params_.cyclic_limit, -params_.cyclic_limit, params_.rotor_speed_min, -params_.tail_thrust_limit;
   upper_ << params_.cyclic_limit, params_.cyclic_limit, params_.rotor_speed_max, params_.tail_thrust_limit;

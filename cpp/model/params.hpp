@@ -35,7 +35,7 @@ struct HelicopterParams {
   double tail_rotor_tau = 0.05;         // s
   // Servo on every channel: exp(-Td s)/(tau_a s + 1) (paper), then rate and position limits.
   double servo_tau = 0.029;             // tau_a, s
-  double servo_delay = 0.040;           // Td, s (rounded to a whole number of steps)
+  double servo_delay = 0.040;           // Td, s (a whole number of dynamics steps)
   // Limits on the servo outputs (our defaults; +inf switches a limit off).
   double cyclic_limit = 0.2;            // |d_lon|, |d_lat| <= this, rad at the rotor (11.5 deg)
   double cyclic_rate_limit = 10.0;      // rad/s
