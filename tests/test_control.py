@@ -171,10 +171,11 @@ A_LAT = np.array([[0, 0, 9.81, 9.81], [0, 0, 0, 4117], [0, 1, 0, 0], [-0.468, -1
 B_CYC = np.array([0, 0, 0, 122.4])
 
 
-def _closed_loop_step(channel: str, seconds: float = 6.0, yaw: float = 0.0):
+def _closed_loop_step(channel: str, seconds: float = 6.0, yaw: float = 0.0, latency: int = 0):
     """Unit position step through the C++ controller on the paper's linear model with the
-    servo lag (29 ms) and the 40 ms delay, dynamics 1 kHz, outer loop 50 Hz. Returns the
-    position along the step direction (heading axes) at 1 kHz."""
+    servo lag (29 ms) and the 40 ms delay, dynamics 1 kHz, outer loop 50 Hz fed with the
+    position and velocity of `latency` frames ago. Returns the position along the step
+    direction (heading axes) at 1 kHz."""
     lateral = channel == "lateral"
     a = A_LAT if lateral else A_LON
     n = 6  # [vel rate angle flap servo position]
@@ -194,9 +195,12 @@ def _closed_loop_step(channel: str, seconds: float = 6.0, yaw: float = 0.0):
     x = np.zeros(n)
     direction = np.array([-math.sin(yaw), math.cos(yaw)]) if lateral else np.array([math.cos(yaw), math.sin(yaw)])
     out = []
+    measured = collections.deque([(0.0, 0.0)] * latency)
     for k in range(int(round(seconds / DT))):
         if k % 20 == 0:
-            ctl.update_outer(direction * (1.0 - x[5]), direction * x[0], yaw, 0.02)
+            measured.append((x[5], x[0]))
+            pos, vel = measured.popleft()
+            ctl.update_outer(direction * (1.0 - pos), direction * vel, yaw, 0.02)
         # The linear model is in deviations from the trim the controller works about.
         euler = [trim.roll + x[2], trim.pitch, yaw] if lateral else [trim.roll, trim.pitch + x[2], yaw]
         rates = [x[1], 0.0, 0.0] if lateral else [0.0, x[1], 0.0]

@@ -71,12 +71,13 @@ def _unlimited(config: sh.ControllerConfig) -> sh.ControllerConfig:
     return config
 
 
+@pytest.mark.parametrize("latency", [0, 2])
 @pytest.mark.parametrize("channel", CHANNELS)
-def test_tuning_simulation_equals_the_cpp_controller(channel, monkeypatch):
+def test_tuning_simulation_equals_the_cpp_controller(channel, latency, monkeypatch):
     """The tuning mirrors the C++ PID law: stepping the C++ CascadedController on the same
     linear model gives the same response to rounding (limits off, paper matrices)."""
     gains = tuning._parse_x0(channel, {"inner_kp": 0.1, "outer_kd": 0.5})
-    spec = tuning.loop_spec(channel, source="paper", horizon=4.0)
+    spec = tuning.loop_spec(channel, source="paper", horizon=4.0, outer_latency=latency)
     t, y, _ = tuning._simulate(spec, tuning._LoopMatrices(spec), gains)
     config = _unlimited(sh.ControllerConfig())
     inner, outer, _ = tuning.CHANNELS[channel]
@@ -84,7 +85,7 @@ def test_tuning_simulation_equals_the_cpp_controller(channel, monkeypatch):
         g = getattr(config, name)
         g.kp, g.ki, g.kd = kp, ki, kd
     monkeypatch.setattr(test_control.sh, "CascadedController", lambda: sh._core.CascadedController(config))
-    y_cpp = test_control._closed_loop_step(channel, seconds=4.0, yaw=0.7)
+    y_cpp = test_control._closed_loop_step(channel, seconds=4.0, yaw=0.7, latency=latency)
     # The C++ loop records the position after each step: y_cpp[k] = y[k + 1].
     np.testing.assert_allclose(y[1:], y_cpp[:-1], rtol=0, atol=1e-10)
 
@@ -193,6 +194,8 @@ def test_apply_writes_the_channel_pids():
         ({"maxiter": 0}, "maxiter"),
         ({"source": "wind tunnel"}, "source"),
         ({"channel": "height", "source": "paper"}, "no linear model"),
+        ({"outer_latency": -1}, "outer_latency"),
+        ({"channel": "yaw", "outer_latency": 1}, "cascaded"),
         ({"channel": "yaw", "x0": [0.01, 0.01, 0.01, 1.0, 1.0, 1.0]}, "3 gains"),
     ],
 )

@@ -208,6 +208,7 @@ class LoopSpec:
     horizon: float = 10.0
     inner_tau_d: float = 0.0
     outer_tau_d: float = 0.0
+    outer_latency: int = 0  #: outer-loop measurement latency in outer periods (camera frames)
 
     @property
     def delay_steps(self) -> int:
@@ -228,6 +229,7 @@ def loop_spec(
     outer_period: float = 0.02,
     horizon: float = 10.0,
     base: Optional[ControllerConfig] = None,
+    outer_latency: int = 0,
 ) -> LoopSpec:
     """Validates the settings and builds the channel's :class:`LoopSpec` (the derivative
     filter constants come from ``base``, default the shipped configuration)."""
@@ -243,6 +245,10 @@ def loop_spec(
     n_delay = delay / dt
     if abs(n_delay - round(n_delay)) > 1e-6:
         raise ValueError(f"delay ({delay}) must be a whole number of dt ({dt})")
+    if not (isinstance(outer_latency, (int, np.integer)) and not isinstance(outer_latency, bool) and 0 <= outer_latency <= 10):
+        raise ValueError(f"outer_latency must be an int in [0, 10] (outer periods), got {outer_latency!r}")
+    if outer_latency and channel in SINGLE_CHANNELS:
+        raise ValueError(f"outer_latency applies to the cascaded channels only, not {channel!r}")
     if horizon < 2 * outer_period:
         raise ValueError(f"horizon ({horizon}) must cover at least two outer periods")
     base = ControllerConfig.default() if base is None else base
@@ -251,6 +257,7 @@ def loop_spec(
     return LoopSpec(
         channel, a, b, used, float(servo_tau), float(delay), float(dt), float(outer_period),
         float(horizon), getattr(base, names[0]).tau_d, getattr(base, names[-1]).tau_d if len(names) > 1 else 0.0,
+        int(outer_latency),
     )
 
 
@@ -297,7 +304,11 @@ class _LoopMatrices:
         self.i_delay = n_p
         self.i_iin = n_p + self.nd
         self.i_din, self.i_iout, self.i_dout, self.i_cmd = self.i_iin + 1, self.i_iin + 2, self.i_iin + 3, self.i_iin + 4
-        self.n = self.i_iin + 5
+        # Outer measurement latency: shift registers of past positions and velocities.
+        self.latency = spec.outer_latency if spec.channel in _CASCADES else 0
+        self.i_pbuf = self.i_iin + 5
+        self.i_vbuf = self.i_pbuf + self.latency
+        self.n = self.i_vbuf + self.latency
 
     def _embed(self, row: np.ndarray) -> np.ndarray:
         out = np.zeros(self.n)
@@ -335,7 +346,7 @@ class _LoopMatrices:
             f[:n_p] += np.outer(self.bd, c_row)
         f[self.i_iin] = i_row
         f[self.i_din] = d_row
-        for idx in (self.i_iout, self.i_dout, self.i_cmd):
+        for idx in (self.i_iout, self.i_dout, self.i_cmd) + tuple(range(self.i_pbuf, self.n)):
             f[idx, idx] = 1.0
         # Outer jump J, j (the reference r enters here).
         jm = np.eye(n)
@@ -343,12 +354,23 @@ class _LoopMatrices:
         if cascade:
             kp_o, ki_o, kd_o = gains[3:6]
             a_o = spec.outer_tau_d / (spec.outer_tau_d + T)
+            # The measured position and velocity: now, or `latency` outer periods ago.
+            pos_now, vel_now = np.eye(n)[self.i_out], self._embed(self.c_vel)
+            lat = self.latency
+            if lat:
+                pos_meas, vel_meas = np.eye(n)[self.i_pbuf], np.eye(n)[self.i_vbuf]
+                for buf, now in ((self.i_pbuf, pos_now), (self.i_vbuf, vel_now)):
+                    for j in range(lat - 1):
+                        jm[buf + j] = np.eye(n)[buf + j + 1]
+                    jm[buf + lat - 1] = now
+            else:
+                pos_meas, vel_meas = pos_now, vel_now
             # e = r - pos; I+ = I + T e; D+ = a D + (1 - a)(-vel); out = kp e + ki I+ + kd D+
-            jm[self.i_iout, self.i_out] -= T
+            jm[self.i_iout] -= T * pos_meas
             jv[self.i_iout] = T
-            jm[self.i_dout] = -(1.0 - a_o) * self._embed(self.c_vel)
-            jm[self.i_dout, self.i_dout] = a_o
-            out_row = -kp_o * np.eye(n)[self.i_out] + ki_o * jm[self.i_iout] + kd_o * jm[self.i_dout]
+            jm[self.i_dout] = -(1.0 - a_o) * vel_meas
+            jm[self.i_dout, self.i_dout] += a_o
+            out_row = -kp_o * pos_meas + ki_o * jm[self.i_iout] + kd_o * jm[self.i_dout]
             out_const = kp_o + ki_o * jv[self.i_iout]
             sign = CHANNELS[spec.channel][2]
             jm[self.i_cmd] = sign * out_row
@@ -572,6 +594,7 @@ def tune_itae(
     delay: float = 0.040,
     dt: float = 1e-3,
     outer_period: float = 0.02,
+    outer_latency: int = 0,
     source: str = "auto",
     base: Optional[ControllerConfig] = None,
     progress: bool = True,
@@ -592,6 +615,9 @@ def tune_itae(
         ``x0`` must lie inside them.
     horizon: ITAE horizon, s. servo_tau, delay: servo lag and transport delay, s.
     dt, outer_period: dynamics step and outer (camera) period, s.
+    outer_latency: age of the outer loop's position and velocity measurements, in outer
+        periods (0: the current state, as with truth feedback; 1: one camera frame, as when
+        the image of frame k is processed and used at frame k + 1). Cascaded channels only.
     source: linear model source, see :func:`channel_model`.
     base: configuration providing the derivative filters and the non-tuned fields of the
         returned gains (default: the shipped configuration).
@@ -629,11 +655,13 @@ def tune_itae(
     log_bounds = [(math.log(box[n][0]), math.log(box[n][1])) for n in names]
     base = ControllerConfig.default() if base is None else base
     spec = loop_spec(channel, source=source, servo_tau=servo_tau, delay=delay, dt=dt,
-                     outer_period=outer_period, horizon=horizon, base=base)
+                     outer_period=outer_period, horizon=horizon, base=base, outer_latency=outer_latency)
     mats = _LoopMatrices(spec)
     t0 = time.perf_counter()
     if evaluate not in ("linear", "nonlinear"):
         raise ValueError(f"evaluate must be 'linear' or 'nonlinear', got {evaluate!r}")
+    if evaluate == "nonlinear" and outer_latency:
+        raise ValueError("outer_latency is modelled by the linear evaluation only (the truth loop has none)")
     if evaluate == "nonlinear":
         step_size = NONLINEAR_STEP[channel] if step_size is None else step_size
         if not (isinstance(step_size, (int, float)) and math.isfinite(step_size) and step_size > 0):
