@@ -92,8 +92,8 @@ def test_same_seed_same_run_and_seeds_differ():
     assert not np.array_equal(a.dyn_wind, c.dyn_wind)
 
 
-@pytest.mark.xfail(strict=True, reason="shipped gains (issue 6) do not yet hold heading and height in "
-                   "Dryden W20 = 5 m/s: heading range ~170-250 deg, height range ~0.9 m with truth feedback")
+@pytest.mark.xfail(strict=True, reason="shipped gains (issue 6) do not hold heading and height in "
+                   "Dryden W20 = 5 m/s: heading range ~80-95 deg, height range ~0.2 m with truth feedback")
 def test_tuned_gains_hold_1m_hover_against_dryden_w20_5():
     for seed in (0, 1):
         r = truth(seed=seed, duration=10.0, wind_enabled=True, w20=5.0).run()

@@ -280,9 +280,13 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
     focal_px_ = render_->camera.focal_px();
     flow_i2a_ = std::make_unique<I2A>(c.flow);
     snapshot_i2a_ = std::make_unique<I2A>(c.snapshot);
-    // The two prepared images are the same computation when these settings agree.
+    // The two prepared images are the same computation when these settings agree; with the
+    // same prefilter but paper-mode flow and accurate snapshot, the flow's image is the
+    // snapshot's level 0 (no second prefilter).
     share_prefilter_ = c.flow.prefilter == c.snapshot.prefilter && c.flow.iterate == c.snapshot.iterate &&
                        (!c.flow.iterate || c.flow.levels == c.snapshot.levels);
+    flow_from_snapshot_level0_ = !share_prefilter_ && c.flow.prefilter == c.snapshot.prefilter &&
+                                 !c.flow.iterate && c.snapshot.iterate;
     const std::size_t pixels = static_cast<std::size_t>(c.camera_width) * static_cast<std::size_t>(c.camera_height);
     image_.assign(pixels, 0);
     next_image_.assign(pixels, 0);
@@ -421,7 +425,16 @@ void ClosedLoop::process_frame() {
     if (camera) {
       t0 = Clock::now();
       current_ = snapshot_i2a_->prepare(image_.data(), config_.camera_height, config_.camera_width);
-      if (!share_prefilter_) current_flow_ = flow_i2a_->prepare(image_.data(), config_.camera_height, config_.camera_width);
+      if (flow_from_snapshot_level0_) {
+        current_flow_.source_rows = current_.source_rows;
+        current_flow_.source_cols = current_.source_cols;
+        current_flow_.prefilter = current_.prefilter;
+        current_flow_.pyramid = 0;
+        current_flow_.levels.resize(1);
+        current_flow_.levels[0] = current_.levels[0];
+      } else if (!share_prefilter_) {
+        current_flow_ = flow_i2a_->prepare(image_.data(), config_.camera_height, config_.camera_width);
+      }
       timing_.vision += seconds_since(t0);
     }
     fire_events(t);

@@ -236,6 +236,7 @@ class ClosedLoop {
   std::unique_ptr<RenderState> render_;
   std::unique_ptr<I2A> flow_i2a_, snapshot_i2a_;
   bool share_prefilter_ = false;
+  bool flow_from_snapshot_level0_ = false;
   double focal_px_ = 0.0;
   std::vector<std::uint8_t> image_, next_image_;
   bool next_image_ready_ = false;
