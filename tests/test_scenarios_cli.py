@@ -35,3 +35,20 @@ def test_bad_settings_are_reported(tmp_path):
         cli.main(["run", "takeoff", "--out", str(tmp_path), "--set", "duration"])
     with pytest.raises(SystemExit):
         cli.main(["run", "hover-4d"])
+
+
+def test_progress_bar_and_python_events(capsys):
+    # A snapshot taken from Python between chunks of frames, and the progress bar.
+    s = sh.scenarios.snapshot_2d(duration=1.0, snapshot_trigger="never", wind_enabled=False)
+    taken = []
+
+    def callback(loop):
+        if loop.time >= 0.5 and not loop.has_snapshot:
+            loop.take_snapshot()
+            taken.append(loop.time)
+
+    r = s.run(progress=True, chunk_frames=5, callback=callback)
+    assert r.ok and taken == [0.5]
+    assert r.snapshot_time == pytest.approx(0.5)
+    assert np.isnan(r.snapshot_position[:25]).all() and np.isfinite(r.snapshot_position[25:]).all()
+    assert "frame" in capsys.readouterr().err
