@@ -276,6 +276,48 @@ def test_loom_formula_on_a_synthetic_field():
     assert sh.loom(field) == pytest.approx(-(u[right].mean() - u[left].mean()) / two_d, rel=1e-12)
 
 
+def similar(texture, dx, dy, scale, angle, n=N):
+    """Window whose content is moved by (dx, dy), magnified by 1 + scale and rotated by angle
+    (from +columns towards +rows) about the window centre, by NumPy bilinear sampling."""
+    rows, cols = texture.shape
+    top, left = (rows - n) // 2, (cols - n) // 2
+    c0 = 0.5 * (n - 1)
+    r, c = np.mgrid[0:n, 0:n].astype(float)
+    X, Y = c - c0 - dx, r - c0 - dy
+    ca, sa = np.cos(angle), np.sin(angle)
+    xs = left + c0 + (ca * X + sa * Y) / (1 + scale)
+    ys = top + c0 + (-sa * X + ca * Y) / (1 + scale)
+    xi, yi = np.floor(xs).astype(int), np.floor(ys).astype(int)
+    fx, fy = xs - xi, ys - yi
+    t = texture
+    return ((1 - fy) * ((1 - fx) * t[yi, xi] + fx * t[yi, xi + 1])
+            + fy * ((1 - fx) * t[yi + 1, xi] + fx * t[yi + 1, xi + 1]))
+
+
+@pytest.mark.parametrize("name", ["grass", "pink", "blobs"])
+@pytest.mark.parametrize("motion", [(3.1, -1.4, 0.02, 0.0), (3.1, -1.4, -0.015, 2.0),
+                                    (0.0, 0.0, 0.01, -3.0), (20.0, 10.0, 0.03, 1.0)])
+def test_similarity_recovers_shift_scale_and_rotation(accurate, name, motion):
+    dx, dy, scale, degrees = motion
+    texture = TEXTURES[name]()
+    ref = as_uint8(similar(texture, 0, 0, 0, 0))
+    cur = as_uint8(similar(texture, dx, dy, scale, np.radians(degrees)))
+    sim = accurate.similarity(ref, cur)
+    assert sim.valid
+    assert (sim.dx, sim.dy) == pytest.approx((dx, dy), abs=0.03)
+    assert sim.scale == pytest.approx(scale, rel=0.02)
+    assert np.degrees(sim.rotation) == pytest.approx(degrees, abs=0.02)
+    # eq 9 on the accurate flow field agrees with the global fit's scale
+    assert sh.scale_change(accurate.flow_field(ref, cur)) == pytest.approx(scale, rel=0.05)
+
+
+def test_similarity_of_textureless_images_is_invalid(accurate, paper):
+    flat = np.zeros((N, N), np.uint8)
+    for i2a in (accurate, paper):
+        sim = i2a.similarity(flat, flat)
+        assert not sim.valid and np.isnan(sim.scale)
+
+
 # ------------------------------------------------------------------------------------------------
 # Snapshot and conversions
 
@@ -311,6 +353,16 @@ def test_conversions_px_rad_m_and_body_axes():
 
 # ------------------------------------------------------------------------------------------------
 # Bad input and degenerate images
+
+
+def test_shift_unpacks_and_pickles():
+    import pickle
+
+    shift = sh.Shift(1.5, -2.0, valid=False, iterations=3)
+    dx, dy = shift
+    assert (dx, dy) == (1.5, -2.0) and (shift.dx, shift.dy) == (1.5, -2.0)
+    back = pickle.loads(pickle.dumps(shift))
+    assert back == shift and back.valid is False and back.iterations == 3
 
 
 def test_textureless_image_is_invalid_not_an_error(accurate, paper):

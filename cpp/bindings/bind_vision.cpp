@@ -111,6 +111,20 @@ void bind_vision(py::module_& m) {
         return s.str();
       });
 
+  py::class_<Similarity>(m, "Similarity",
+                         "Global similarity: centre translation (px), scale change, rotation (rad).")
+      .def_readonly("dx", &Similarity::dx)
+      .def_readonly("dy", &Similarity::dy)
+      .def_readonly("scale", &Similarity::scale)
+      .def_readonly("rotation", &Similarity::rotation)
+      .def_readonly("valid", &Similarity::valid)
+      .def("__repr__", [](const Similarity& t) {
+        std::ostringstream s;
+        s << "Similarity(dx=" << t.dx << ", dy=" << t.dy << ", scale=" << t.scale
+          << ", rotation=" << t.rotation << ", valid=" << (t.valid ? "True" : "False") << ")";
+        return s.str();
+      });
+
   py::class_<FlowField>(m, "FlowField",
                         "Flow on a grid of patch centres: u (+columns), v (+rows) in px.")
       .def_property_readonly("x", [](const FlowField& f) { return grid_array(f.x, f.grid_rows, f.grid_cols); })
@@ -134,6 +148,8 @@ void bind_vision(py::module_& m) {
           "prepare", [](const I2A& i2a, const py::array& image) { return prepare_array(i2a, image); },
           py::arg("image"))
       .def("translation", &I2A::translation, py::arg("ref"), py::arg("cur"),
+           py::arg("guess") = Eigen::Vector2d::Zero(), py::call_guard<py::gil_scoped_release>())
+      .def("similarity", &I2A::similarity, py::arg("ref"), py::arg("cur"),
            py::arg("guess") = Eigen::Vector2d::Zero(), py::call_guard<py::gil_scoped_release>())
       .def("flow_field", &I2A::flow_field, py::arg("ref"), py::arg("cur"), py::arg("dense") = false,
            py::arg("guess") = Eigen::Vector2d::Zero(), py::call_guard<py::gil_scoped_release>());

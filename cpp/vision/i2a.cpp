@@ -614,6 +614,87 @@ Translation I2A::translation(const PreparedImage& ref, const PreparedImage& cur,
   return out;
 }
 
+bool I2A::fit_similarity(const PreparedImage& ref, const PreparedImage& cur,
+                         const Eigen::Vector2d& guess, double* model) const {
+  // Global similarity, coarse to fine from the translation, fitted down to level 1 (the
+  // per-patch residual at level 0 absorbs what is left; a quarter of the full-resolution cost).
+  const I2AParams& p = params_;
+  const double cx0 = 0.5 * ref.source_cols - ref.offset(), cy0 = 0.5 * ref.source_rows - ref.offset();
+  const Translation t = translation(ref, cur, guess);
+  model[0] = t.dx;
+  model[1] = t.dy;
+  model[2] = model[3] = 0.0;
+  if (!t.valid) return false;
+  const int start = std::min(2, static_cast<int>(ref.levels.size()) - 1);
+  const int stop = std::min(1, start);
+  model[0] = std::ldexp(t.dx, -start);
+  model[1] = std::ldexp(t.dy, -start);
+  for (int level = start; level >= stop; --level) {
+    if (level != start) {
+      model[0] *= 2.0;
+      model[1] *= 2.0;
+    }
+    const double cx = to_level(cx0, level), cy = to_level(cy0, level);
+    const double norm = 0.5 * std::max(ref.levels[level].cols, ref.levels[level].rows);
+    for (int it = 0; it < p.max_iterations; ++it) {
+      double d[4];
+      if (!similarity_step(ref.levels[level], cur.levels[level], cx, cy, model, d, p)) return false;
+      for (int k = 0; k < 4; ++k) model[k] += d[k];
+      if (std::hypot(d[0], d[1]) + norm * std::hypot(d[2], d[3]) < std::ldexp(p.tolerance, -level))
+        break;
+    }
+  }
+  model[0] = std::ldexp(model[0], stop);
+  model[1] = std::ldexp(model[1], stop);
+  return true;
+}
+
+Similarity I2A::similarity(const PreparedImage& ref, const PreparedImage& cur,
+                           const Eigen::Vector2d& guess) const {
+  check_pair(ref, cur);
+  require_finite(guess.x(), "guess dx");
+  require_finite(guess.y(), "guess dy");
+  Similarity out;
+  double model[4] = {kNaN, kNaN, kNaN, kNaN};
+  bool ok = false;
+  if (params_.iterate) {
+    ok = fit_similarity(ref, cur, guess, model);
+  } else {
+    // Paper mode: least squares of the similarity on the single-step grid field.
+    const FlowField f = flow_field(ref, cur);
+    Eigen::Matrix4d H = Eigen::Matrix4d::Zero();
+    Eigen::Vector4d g = Eigen::Vector4d::Zero();
+    const double norm = 0.5 * std::max(ref.source_cols, ref.source_rows);
+    int n = 0;
+    for (std::size_t k = 0; k < f.valid.size(); ++k) {
+      if (!f.valid[k]) continue;
+      const double X = (f.x[k] - f.centre_x) / norm, Y = (f.y[k] - f.centre_y) / norm;
+      const Eigen::Vector4d ju(1.0, 0.0, X, -Y), jv(0.0, 1.0, Y, X);
+      H += ju * ju.transpose() + jv * jv.transpose();
+      g += ju * f.u[k] + jv * f.v[k];
+      ++n;
+    }
+    if (n >= 3) {
+      const Eigen::Vector4d m = H.ldlt().solve(g);
+      ok = m.allFinite();
+      model[0] = m(0);
+      model[1] = m(1);
+      model[2] = m(2) / norm;
+      model[3] = m(3) / norm;
+    }
+  }
+  if (!ok) {
+    out.dx = out.dy = out.scale = out.rotation = kNaN;
+    return out;
+  }
+  out.dx = model[0];
+  out.dy = model[1];
+  out.scale = std::hypot(1.0 + model[2], model[3]) - 1.0;
+  out.rotation = std::atan2(model[3], 1.0 + model[2]);
+  out.valid = true;
+  return out;
+}
+
 FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur, bool dense,
                           const Eigen::Vector2d& guess) const {
   check_pair(ref, cur);
@@ -649,41 +730,12 @@ FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur, bo
          nullptr, 0.0, 0.0);
     return field;
   }
-  // Accurate: global similarity, coarse to fine from the translation, then the residual.
+  // Accurate: global similarity, then the per-patch residual at full resolution.
   const double cx0 = field.centre_x - offset, cy0 = field.centre_y - offset;
-  const Translation t = translation(ref, cur, guess);
   const ImageF& r0 = ref.levels[0];
   const ImageF& c0 = cur.levels[0];
-  double model[4] = {t.dx, t.dy, 0.0, 0.0};
-  bool ok = t.valid;
-  // The similarity is fitted down to level 1 (the per-patch residual at level 0 absorbs what is
-  // left), which costs a quarter of fitting it at full resolution.
-  const int start = std::min(2, static_cast<int>(ref.levels.size()) - 1);
-  const int stop = std::min(1, start);
-  if (ok) {
-    model[0] = std::ldexp(t.dx, -start);
-    model[1] = std::ldexp(t.dy, -start);
-  }
-  for (int level = start; ok && level >= stop; --level) {
-    if (level != start) {
-      model[0] *= 2.0;
-      model[1] *= 2.0;
-    }
-    const double cx = to_level(cx0, level), cy = to_level(cy0, level);
-    const double norm = 0.5 * std::max(ref.levels[level].cols, ref.levels[level].rows);
-    for (int it = 0; it < p.max_iterations; ++it) {
-      double d[4];
-      if (!similarity_step(ref.levels[level], cur.levels[level], cx, cy, model, d, p)) {
-        ok = false;
-        break;
-      }
-      for (int k = 0; k < 4; ++k) model[k] += d[k];
-      if (std::hypot(d[0], d[1]) + norm * std::hypot(d[2], d[3]) < std::ldexp(p.tolerance, -level))
-        break;
-    }
-  }
-  model[0] = std::ldexp(model[0], stop);
-  model[1] = std::ldexp(model[1], stop);
+  double model[4];
+  const bool ok = fit_similarity(ref, cur, guess, model);
   // Warp the current image by the model; the residual is solved with the small shift.
   ImageF warped;
   warped.rows = r0.rows;

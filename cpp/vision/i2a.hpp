@@ -102,6 +102,16 @@ struct FlowField {
   int count_valid() const;
 };
 
+// Global similarity between two images: content at image point x in the reference appears at
+// c + t + (1 + scale) R(rotation) (x - c) in the current image, c = image centre.
+struct Similarity {
+  double dx = 0.0;        // translation of the image centre, +columns (px)
+  double dy = 0.0;        // +rows (px)
+  double scale = 0.0;     // magnification - 1: the scale change s (> 0 = closer), -loom
+  double rotation = 0.0;  // rad, from +columns towards +rows (clockwise on screen)
+  bool valid = false;
+};
+
 class I2A {
  public:
   explicit I2A(const I2AParams& params = I2AParams::paper());
@@ -123,7 +133,15 @@ class I2A {
   FlowField flow_field(const PreparedImage& ref, const PreparedImage& cur, bool dense = false,
                        const Eigen::Vector2d& guess = Eigen::Vector2d::Zero()) const;
 
+  // Global similarity (translation, scale change, rotation). Accurate mode: fitted by the same
+  // coarse-to-fine Gauss-Newton iterations down to pyramid level 1 (no dense residual, so much
+  // cheaper than flow_field); paper mode: least squares on the single-step grid field.
+  Similarity similarity(const PreparedImage& ref, const PreparedImage& cur,
+                        const Eigen::Vector2d& guess = Eigen::Vector2d::Zero()) const;
+
  private:
+  bool fit_similarity(const PreparedImage& ref, const PreparedImage& cur,
+                      const Eigen::Vector2d& guess, double* model) const;
   void check_pair(const PreparedImage& ref, const PreparedImage& cur) const;
   I2AParams params_;
 };

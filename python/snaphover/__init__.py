@@ -16,7 +16,7 @@ from .results import SimResult  # closed loop (issue 7)
 from . import plotting, scenarios  # closed loop (issue 7)
 from .wind import Dryden, Rng, Vibration  # disturbances (issue 5)
 from .render import Camera, Ground, Renderer  # renderer (issue 3)
-from .vision import (I2A, FlowField, PreparedImage, Shift, Snapshot, flow_px_to_rad_s,  # vision (issue 4)
+from .vision import (I2A, FlowField, PreparedImage, Shift, Similarity, Snapshot, flow_px_to_rad_s,  # vision (issue 4)
                      height_ratio, image_to_body, loom, px_to_m, px_to_rad, rad_to_m,
                      scale_change)
 
@@ -32,6 +32,6 @@ __all__ += ["SimResult", "plotting", "scenarios"]  # closed loop (issue 7)
 __all__ += ["control", "tuning", "AttitudeCommand", "CascadedController", "ControllerConfig", "ControllerTrim", "Pid", "PidGains"]
 __all__ += ["Dryden", "Rng", "Vibration"]  # disturbances (issue 5)
 __all__ += ["Camera", "Ground", "Renderer"]  # renderer (issue 3)
-__all__ += ["I2A", "FlowField", "PreparedImage", "Shift", "Snapshot", "flow_px_to_rad_s",  # vision (issue 4)
+__all__ += ["I2A", "FlowField", "PreparedImage", "Shift", "Similarity", "Snapshot", "flow_px_to_rad_s",  # vision (issue 4)
             "height_ratio", "image_to_body", "loom", "px_to_m", "px_to_rad", "rad_to_m",
             "scale_change"]

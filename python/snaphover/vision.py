@@ -34,6 +34,7 @@ from . import _core
 
 PreparedImage = _core.PreparedImage
 FlowField = _core.FlowField
+Similarity = _core.Similarity
 I2AParams = _core.I2AParams
 
 ImageLike = Union[np.ndarray, "_core.PreparedImage"]
@@ -45,6 +46,7 @@ __all__ = [
     "Snapshot",
     "FlowField",
     "PreparedImage",
+    "Similarity",
     "loom",
     "scale_change",
     "height_ratio",
@@ -81,6 +83,9 @@ class Shift(tuple):
     @property
     def dy(self) -> float:
         return self[1]
+
+    def __getnewargs__(self):  # pickle and copy keep valid and iterations
+        return (self[0], self[1], self.valid, self.iterations)
 
     def __repr__(self) -> str:
         return f"Shift(dx={self[0]:.4f}, dy={self[1]:.4f}, valid={self.valid})"
@@ -224,6 +229,16 @@ class I2A:
         return self._core.flow_field(ref, cur, bool(dense), _guess(guess))
 
 
+    def similarity(self, reference: ImageLike, current: ImageLike,
+                   guess: Optional[Sequence[float]] = None) -> Similarity:
+        """Global similarity: ``.dx, .dy`` (translation of the image centre, px), ``.scale``
+        (the scale change s, magnification - 1; ``-scale`` is the loom of a frame pair),
+        ``.rotation`` (rad, from +columns towards +rows), ``.valid``. In accurate mode much
+        cheaper than :meth:`flow_field` (no per-patch residual)."""
+        ref, cur = self._pair(reference, current)
+        return self._core.similarity(ref, cur, _guess(guess))
+
+
 class Snapshot:
     """A stored reference frame; every later frame is compared with it (absolute displacement).
 
@@ -270,6 +285,11 @@ class Snapshot:
         """Snapshot-to-current flow field (started from the last displacement)."""
         self._require()
         return self.i2a.flow_field(self._reference, image, guess=self._last)
+
+    def similarity(self, image: ImageLike) -> Similarity:
+        """Global similarity of ``image`` against the snapshot (see :meth:`I2A.similarity`)."""
+        self._require()
+        return self.i2a.similarity(self._reference, image, guess=self._last)
 
     def scale_change(self, image: ImageLike) -> float:
         """Image scale change s of ``image`` relative to the snapshot (SPEC section 6)."""
