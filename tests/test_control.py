@@ -265,3 +265,24 @@ def test_malformed_json_raises_value_error():
         sh.ControllerConfig.from_json("{not json")
     with pytest.raises(ValueError, match="nan"):
         sh.ControllerConfig.from_json('{"roll": {"kp": NaN}}')
+
+
+def test_config_and_gains_pickle_round_trip():
+    import pickle
+
+    cfg = sh.ControllerConfig()
+    cfg.pitch.kd = 0.0321
+    cfg.x.output_limit = math.inf
+    back = pickle.loads(pickle.dumps(cfg))
+    assert back == cfg and back is not cfg
+    g = pickle.loads(pickle.dumps(cfg.roll))
+    assert g == cfg.roll
+
+
+def test_integrator_stays_empty_while_ki_is_zero():
+    pid = sh.Pid(sh.PidGains(kp=1.0))
+    for _ in range(100):
+        pid.update(1.0, DT)
+    assert pid.integral == 0.0
+    pid.gains = sh.PidGains(kp=1.0, ki=2.0)
+    assert pid.update(1.0, DT) == pytest.approx(1.0 + 2.0 * DT)

@@ -59,8 +59,9 @@ double Pid::step(double error, double error_rate, double dt) {
   const PidGains& g = gains_;
   // Conditional integration: while the previous output sat on a limit, stop integrating
   // errors that would drive it further into that limit.
+  // With ki = 0 the integrator stays empty, so that setting ki later starts it from zero.
   const bool winding_up = saturated_ && (error * output_ > 0.0);
-  if (!winding_up) integral_ += error * dt;
+  if (!winding_up && g.ki > 0.0) integral_ += error * dt;
   if (g.ki > 0.0 && std::isfinite(g.integral_limit)) {
     const double bound = g.integral_limit / g.ki;
     integral_ = std::clamp(integral_, -bound, bound);

@@ -3,7 +3,8 @@
 // The update law for one call with error e, sample time dt (all gains in the output's units
 // per unit of the error):
 //   integral  I += e dt                      (skipped while the output is saturated in the
-//                                              direction e pushes: conditional integration),
+//                                              direction e pushes: conditional integration;
+//                                              and while ki = 0),
 //             then |ki I| <= integral_limit  (clamping anti-windup)
 //   rate      de = (e - e_prev)/dt            (error form; 0 on the first call: no kick), or
 //             de = the caller's measured error rate (e.g. -gyro rate: no derivative kick)

@@ -183,6 +183,18 @@ def _gains_eq(self: PidGains, other: object) -> bool:
     return all(getattr(self, f) == getattr(other, f) for f in GAIN_FIELDS)
 
 
+def _config_from_dict(data: Mapping[str, Any]) -> ControllerConfig:
+    """Module-level constructor for pickling."""
+    return ControllerConfig.from_dict(data)
+
+
+def _gains_from_fields(values) -> PidGains:
+    """Module-level constructor for pickling."""
+    return PidGains(*values)
+
+
+PidGains.__reduce__ = lambda self: (_gains_from_fields, (tuple(getattr(self, f) for f in GAIN_FIELDS),))
+ControllerConfig.__reduce__ = lambda self: (_config_from_dict, (self.to_dict(),))
 PidGains.__eq__ = _gains_eq
 PidGains.__hash__ = None
 PidGains.to_dict = _gains_to_dict
