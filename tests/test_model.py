@@ -471,3 +471,19 @@ def test_nonlinear_free_response_follows_the_decoupled_paper_models(heli, trim, 
     linear = np.array([scipy.linalg.expm(model.A * t) @ dx0 for t in hist.t])
     rel = np.max(np.abs(nonlinear - linear), axis=0) / np.max(np.abs(linear), axis=0)
     assert np.all(rel < 1e-3), dict(zip(model.states, rel))
+
+
+def test_copy_continues_bit_for_bit_including_the_delay_line(heli, trim):
+    import copy
+
+    h = sh.Helicopter(heli.params)
+    h.reset(trim)
+    command = trim.controls.to_array()
+    command[1] += 0.02
+    h.run(25, command)  # the step is half-way through the 40 ms delay line
+    twin = copy.deepcopy(h)
+    assert twin is not h and twin.time == h.time
+    a = h.run(100, trim.controls)
+    b = twin.run(100, trim.controls)
+    np.testing.assert_array_equal(a.data, b.data)
+    assert np.ptp(a.servo_d_lat) > 0.01  # the delayed step came out of both delay lines

@@ -228,6 +228,8 @@ void bind_model(py::module_& m) {
       .def("reset", py::overload_cast<const HelicopterState&, const Controls&>(&Helicopter::reset),
            py::arg("state"), py::arg("delay_fill"))
       .def("reset", py::overload_cast<const Trim&>(&Helicopter::reset), py::arg("trim"))
+      .def("_assign", [](Helicopter& self, const Helicopter& other) { self = other; },
+           "copy everything (params, state, delay line, servo, time) from another helicopter")
       .def("step", &Helicopter::step, py::arg("command"), py::arg("wind_ned") = Eigen::Vector3d::Zero(),
            "One RK4 step of dt; returns whether the state is still finite.")
       .def(

@@ -262,6 +262,17 @@ class Helicopter(_core.Helicopter):
             raise ValueError("wind_ned must be finite")
         return n, cmd, wind
 
+    def copy(self) -> "Helicopter":
+        """An independent copy: parameters, state, delay line, servo outputs and time."""
+        other = type(self)(self.params, self.dt)
+        other._assign(self)
+        return other
+
+    __copy__ = copy
+
+    def __deepcopy__(self, memo) -> "Helicopter":
+        return self.copy()
+
     def __getitem__(self, name: str) -> float:
         """The current value of one state by name (STATE_NAMES)."""
         try:
