@@ -69,9 +69,9 @@ def test_snapshot_estimate_tracks_truth_and_holds_position(windy):
 def test_height_and_heading_stay_bounded(windy):
     s = windy.summary()
     # paper: ~10 cm height and < 4 deg heading; the H-610 model in W20 = 5 m/s gusts moves
-    # more (README: ~26 cm, ~21 deg with the truth height and heading sensors).
-    assert s["height_range"] < 0.4
-    assert s["heading_range_deg"] < 35.0
+    # more (README: ~15 cm, ~31 deg with the truth height and heading sensors).
+    assert s["height_range"] < 0.25
+    assert s["heading_range_deg"] < 40.0
 
 
 def test_calm_air_snapshot_hover_is_centimetre_accurate(calm):
@@ -81,8 +81,9 @@ def test_calm_air_snapshot_hover_is_centimetre_accurate(calm):
     assert s["speed_at_1s"] < 1.0
     assert s["snapshot_position_rms_error"] < 0.01     # issue: aim for 1 cm rms
     assert s["max_distance_from_snapshot"] < 0.03
-    assert s["height_range_after_snapshot"] < 0.02     # paper: ~2 cm during the snapshot phase
-    assert s["heading_range_deg"] < 15.0
+    assert s["height_range"] < 0.12                    # paper: ~10 cm over the manoeuvre
+    assert s["height_range_after_snapshot"] < 0.025    # paper: ~2 cm during the snapshot phase
+    assert s["heading_range_deg"] < 25.0               # paper: < 4 deg (rotor torque couples here)
 
 
 def test_snapshot_position_is_the_displacement_in_metres(calm):

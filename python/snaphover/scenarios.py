@@ -333,6 +333,13 @@ def snapshot_2d(seed: int = 0, overrides: Optional[Mapping[str, Any]] = None, **
     c.snapshot_trigger = _core.SnapshotTrigger.time
     c.snapshot_time = 3.0
     c.position_feedback_after_snapshot = True
+    # With the (ideal) height sensor of the 2D set-up a stiffer height loop is affordable:
+    # re-tuned on truth-feedback hover in W20 = 5 m/s it halves the gust-driven height range
+    # (0.41 -> 0.23 m worst of 5 seeds) at some cost in heading (the rotor torque couples).
+    c.controller.height.kp = 544.0
+    c.controller.height.kd = 117.0
+    c.controller.height.ki = 2.94
+    c.controller.height.output_limit = 150.0
     return _make("snapshot-2d", c, seed, snapshot_2d.__doc__ or "", overrides, kwargs)
 
 
