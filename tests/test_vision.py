@@ -264,16 +264,28 @@ def test_loom_and_scale_change_of_a_known_magnification(accurate, name, scale):
     assert sh.height_ratio(sh.scale_change(field)) == pytest.approx(1 / scale, abs=0.05 * abs(s))
 
 
-def test_loom_formula_on_a_synthetic_field():
-    # eq 9 on the field a magnification produces: u = s (x - c); L = -s exactly
+def test_loom_formula_is_eq_9_over_mirror_pairs():
     texture = TEXTURES["pink"]()
     i2a = sh.I2A.accurate()
     field = i2a.flow_field(shifted(texture, 0, 0), shifted(texture, 0, 0, scale=1.015))
-    x = field.x[field.valid]
-    right, left = x > field.centre_x, x < field.centre_x
-    u = field.u[field.valid]
-    two_d = x[right].mean() - x[left].mean()
-    assert sh.loom(field) == pytest.approx(-(u[right].mean() - u[left].mean()) / two_d, rel=1e-12)
+    G = field.valid.shape[1]
+    pair = field.valid & field.valid[:, ::-1]  # a point and its mirror in the row both valid
+    right = pair & (np.arange(G) >= G // 2)[None, :]
+    left = pair & (np.arange(G) < G // 2)[None, :]
+    assert right.sum() == left.sum() > 50
+    two_d = field.x[right].mean() - field.x[left].mean()
+    expected = -(field.u[right].mean() - field.u[left].mean()) / two_d
+    assert sh.loom(field) == pytest.approx(expected, rel=1e-9)
+    assert sh.loom(field) == pytest.approx(-0.015, rel=0.05)
+    # A rotation by theta leaves u_R - u_L = 2 ((1 + s) cos(theta) - 1) x for points mirrored in
+    # the same row; with some vectors invalid (the corners rotate out of view) only mirror pairs
+    # count, so the lopsided valid set does not leak the -theta y part of u into the loom.
+    ref = similar(texture, 0, 0, 0.0, 0.0)
+    for degrees, scale in [(3.0, 0.0), (-3.0, 0.01), (2.0, -0.015)]:
+        field = i2a.flow_field(ref, similar(texture, 0, 0, scale, np.radians(degrees)))
+        assert not field.valid.all()
+        expected = (1 + scale) * np.cos(np.radians(degrees)) - 1
+        assert sh.scale_change(field) == pytest.approx(expected, abs=3e-4)
 
 
 def similar(texture, dx, dy, scale, angle, n=N):
@@ -307,8 +319,9 @@ def test_similarity_recovers_shift_scale_and_rotation(accurate, name, motion):
     assert (sim.dx, sim.dy) == pytest.approx((dx, dy), abs=0.03)
     assert sim.scale == pytest.approx(scale, rel=0.02)
     assert np.degrees(sim.rotation) == pytest.approx(degrees, abs=0.02)
-    # eq 9 on the accurate flow field agrees with the global fit's scale
-    assert sh.scale_change(accurate.flow_field(ref, cur)) == pytest.approx(scale, rel=0.05)
+    # eq 9 on the accurate flow field sees the horizontal expansion (1 + s) cos(theta) - 1
+    expected = (1 + scale) * np.cos(np.radians(degrees)) - 1
+    assert sh.scale_change(accurate.flow_field(ref, cur)) == pytest.approx(expected, rel=0.05)
 
 
 def test_similarity_of_textureless_images_is_invalid(accurate, paper):

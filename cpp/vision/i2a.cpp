@@ -773,23 +773,25 @@ FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur, bo
 // Loom and scale change (SPEC eq 9, 10)
 
 double scale_change(const FlowField& field) {
+  // Eq 9 over mirror pairs: grid point (r, c) on the right with (r, cols - 1 - c) on the left,
+  // both valid. Pairs share their row, so a rotation (u = -theta y) cancels exactly even when
+  // invalid patches make the valid set asymmetric; with every point valid this is eq 9 itself.
   double ur = 0, ul = 0, xr = 0, xl = 0;
-  int nr = 0, nl = 0;
-  for (std::size_t k = 0; k < field.valid.size(); ++k) {
-    if (!field.valid[k]) continue;
-    if (field.x[k] > field.centre_x) {
-      ur += field.u[k];
-      xr += field.x[k];
-      ++nr;
-    } else if (field.x[k] < field.centre_x) {
-      ul += field.u[k];
-      xl += field.x[k];
-      ++nl;
+  int n = 0;
+  for (int r = 0; r < field.grid_rows; ++r)
+    for (int c = 0; c < field.grid_cols / 2; ++c) {
+      const std::size_t left = static_cast<std::size_t>(r) * field.grid_cols + c;
+      const std::size_t right = static_cast<std::size_t>(r) * field.grid_cols + (field.grid_cols - 1 - c);
+      if (!field.valid[left] || !field.valid[right]) continue;
+      if (!(field.x[right] > field.centre_x && field.x[left] < field.centre_x)) continue;
+      ur += field.u[right];
+      xr += field.x[right];
+      ul += field.u[left];
+      xl += field.x[left];
+      ++n;
     }
-  }
-  if (nr == 0 || nl == 0) return kNaN;
-  const double two_d = xr / nr - xl / nl;
-  return (ur / nr - ul / nl) / two_d;
+  if (n == 0) return kNaN;
+  return (ur - ul) / (xr - xl);  // (mean u_R - mean u_L) / (2 d)
 }
 
 double loom(const FlowField& field) { return -scale_change(field); }

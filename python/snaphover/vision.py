@@ -303,7 +303,9 @@ class Snapshot:
 def loom(field: FlowField) -> float:
     """Loom L = Zdot / Z per frame interval from a frame-to-frame flow field (SPEC eq 9):
     ``L = -(mean u right half - mean u left half) / (2 d)``, 2 d = distance between the halves'
-    centroids (px). Divide by the frame interval for 1/s. NaN if a half has no valid vector."""
+    centroids (px). The halves are mirror pairs of grid points (same row, mirrored column,
+    both valid), so image rotation cancels even where patches are invalid. Divide by the frame
+    interval for 1/s. NaN if no pair is valid."""
     return _core.loom(field)
 
 
