@@ -102,3 +102,33 @@ def test_tuned_gains_hold_1m_hover_against_dryden_w20_5():
         assert np.hypot(r.position[:, 0], r.position[:, 1]).max() < 0.2
         assert np.abs(r.height - 1.0).max() < 0.2
         assert s["heading_range_deg"] < 20.0
+
+
+def test_bad_camera_and_texture_settings_raise():
+    s = scenarios.snapshot_2d(duration=0.1)
+    with pytest.raises(ValueError, match="uint8"):
+        s.set("texture", np.zeros((64, 64), dtype=np.float32))
+    with pytest.raises(ValueError, match="texture must be a uint8 array"):
+        s.config.texture = np.zeros((64, 64), dtype=np.float64)
+    with pytest.raises(ValueError, match="does not exist"):
+        s.set("texture", "/nonexistent/field.png")
+    with pytest.raises(ValueError, match="smaller than the"):
+        scenarios.snapshot_2d(duration=0.1, resolution=64).run()
+    with pytest.raises(ValueError, match="camera_fov"):
+        scenarios.snapshot_2d(duration=0.1, fov_deg=200.0).run()
+    with pytest.raises(ValueError, match="alpha"):
+        scenarios.snapshot_3d(duration=0.1, alpha=2.0).run()
+    with pytest.raises(ValueError, match="i2a_mode must be"):
+        scenarios.snapshot_2d(i2a_mode="fast")
+    with pytest.raises(ValueError, match="initial_height"):
+        scenarios.snapshot_2d(initial_height=0.01).run()
+
+
+def test_gray_texture_array_and_small_camera_run():
+    rng = np.random.default_rng(0)
+    texture = (rng.random((256, 256)) * 255).astype(np.uint8)
+    r = scenarios.snapshot_2d(duration=0.5, texture=texture, resolution=200,
+                              **{"flow.patch": 64, "flow.shift": 8, "flow.prefilter": 8,
+                                 "snapshot.patch": 64, "snapshot.prefilter": 8}).run()
+    assert r.ok, r.status
+    assert np.isfinite(r.flow_velocity[1:]).all()
