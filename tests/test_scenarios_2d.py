@@ -125,3 +125,20 @@ def test_same_seed_bit_identical_and_overlap_matches_serial():
         np.testing.assert_array_equal(a[name], b[name], err_msg=name)
         np.testing.assert_array_equal(a[name], c[name], err_msg=name)
     assert not np.array_equal(a.position, d.position)
+
+
+def test_resnapshot_keeps_estimating_over_metres_of_drift():
+    # Position feedback off and weak damping: the gusts carry the vehicle ~2 m after the
+    # snapshot. One snapshot loses lock (NaN or garbage); re-taking it every 30 px keeps
+    # a continuous estimate with a few percent of the distance as error.
+    kw = dict(seed=0, position_feedback_after_snapshot=False, **{"controller.x.kd": 0.05, "controller.y.kd": 0.05})
+    r = scenarios.snapshot_2d(resnapshot_px=30.0, **kw).run()
+    assert r.ok, r.status
+    k = r.snapshot_index()
+    truth = r.snapshot_truth()[k:]
+    distance = np.hypot(truth[:, 0], truth[:, 1])
+    assert distance.max() > 1.0
+    assert r.snapshot_count[-1] > 10 and r.snapshot_count[k] == 1 and (r.snapshot_count[:k] == 0).all()
+    error = np.hypot(*(r.snapshot_position[k:] - truth).T)
+    assert np.isfinite(error).all()
+    assert error.max() < 0.1 * distance.max()

@@ -122,6 +122,7 @@ void ClosedLoopConfig::validate() const {
     require_non_negative(snapshot_time, "snapshot_time");
   require_positive(snapshot_threshold, "snapshot_threshold");
   require_non_negative(snapshot_delay, "snapshot_delay");
+  require_non_negative(resnapshot_px, "resnapshot_px");
   for (std::size_t i = 0; i < events.size(); ++i) {
     if (!std::isfinite(events[i].time) || events[i].time < 0.0)
       fail("events[", i, "].time must be finite and non-negative, got ", events[i].time);
@@ -310,6 +311,7 @@ void ClosedLoop::setup_telemetry() {
   cid_.snapshot_px = cam_.add("snapshot_displacement_px", 2);
   cid_.snapshot_position = cam_.add("snapshot_position", 2);
   cid_.snapshot_valid = cam_.add("snapshot_valid");
+  cid_.snapshot_count = cam_.add("snapshot_count");
   cid_.height_estimate = cam_.add("height_estimate");
   cid_.vertical_velocity_estimate = cam_.add("vertical_velocity_estimate");
   cid_.loom = cam_.add("loom");
@@ -527,6 +529,8 @@ void ClosedLoop::take_snapshot_now(double t) {
   snapshot_time_ = t;
   snapshot_euler_ = imu_euler_;
   snapshot_guess_.setZero();
+  snapshot_offset_ne_.setZero();
+  snapshot_count_ = 1;
   position_reference_ne_.setZero();  // hold the snapshot point: the estimate is relative to it
   if (config_.height_source == HeightSource::Bootstrap) {
     // The integrated height becomes the scale from now on (paper section 7).
@@ -622,7 +626,22 @@ void ClosedLoop::vision_and_estimators(double t) {
     return Eigen::Vector2d(cpsi * xb - spsi * yb, spsi * xb + cpsi * yb);
   };
   flow_velocity_ = flow_valid_ ? Eigen::Vector2d(to_ned(flow_px_) * fps) : Eigen::Vector2d::Constant(TelemetryTable::kNaN);
-  snapshot_position_ = snapshot_valid_ ? to_ned(snapshot_px_) : Eigen::Vector2d::Constant(TelemetryTable::kNaN);
+  snapshot_position_ = snapshot_valid_ ? Eigen::Vector2d(snapshot_offset_ne_ + to_ned(snapshot_px_))
+                                       : Eigen::Vector2d::Constant(TelemetryTable::kNaN);
+
+  // Re-take the snapshot before the overlap runs low: this frame becomes the reference, the
+  // estimate so far its offset (and, with a vision height, the height estimate its Z0).
+  if (config_.resnapshot_px > 0.0 && snapshot_valid_ && snapshot_px_.norm() > config_.resnapshot_px) {
+    snapshot_offset_ne_ = snapshot_position_;
+    snapshot_image_ = current_;
+    snapshot_euler_ = euler;
+    snapshot_guess_.setZero();
+    ++snapshot_count_;
+    if (config_.height_source != HeightSource::Truth) {
+      filter_.reset(filter_.height(), filter_.climb_rate());
+      z0_ = filter_.height();
+    }
+  }
 }
 
 void ClosedLoop::outer_loop(double t) {
@@ -668,6 +687,7 @@ void ClosedLoop::record_camera(double t) {
   cam_.set_vector(cid_.snapshot_px, snapshot_px_);
   cam_.set_vector(cid_.snapshot_position, snapshot_position_);
   cam_.set(cid_.snapshot_valid, snapshot_valid_ ? 1.0 : 0.0);
+  cam_.set(cid_.snapshot_count, snapshot_count_);
   if (config_.height_source != HeightSource::Truth) {
     cam_.set(cid_.height_estimate, filter_.height());
     cam_.set(cid_.vertical_velocity_estimate, filter_.climb_rate());

@@ -132,6 +132,10 @@ struct ClosedLoopConfig {
   double snapshot_threshold = 0.1;      // m/s (SpeedBelow)
   double snapshot_delay = 0.5;          // s (TakeoffComplete)
   bool position_feedback_after_snapshot = true;
+  // Re-take the snapshot when its displacement exceeds this many pixels (0: never; beyond
+  // the paper): the position estimate continues from the accumulated offset, and with a
+  // vision height the current height estimate becomes the new Z0.
+  double resnapshot_px = 0.0;
   std::vector<Event> events;
 
   // References: the height reference starts at initial_height and moves to height_target at
@@ -250,6 +254,8 @@ class ClosedLoop {
   Eigen::Vector3d snapshot_euler_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d previous_euler_ = Eigen::Vector3d::Zero();
   Eigen::Vector2d snapshot_guess_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d snapshot_offset_ne_ = Eigen::Vector2d::Zero();  // NED of the current snapshot
+  int snapshot_count_ = 0;
   double z0_;
   SnapshotHeightFilter filter_;
   LoomHeightIntegrator integrator_;
@@ -285,7 +291,7 @@ class ClosedLoop {
     int t, position, velocity, euler, rates, flow_px, flow_velocity, flow_valid, snapshot_px,
         snapshot_position, snapshot_valid, height_estimate, vertical_velocity_estimate, loom,
         scale_change, integrated_height, scale_height, rotor_speed, attitude_command, command,
-        wind, height_reference, position_feedback, velocity_feedback, camera_position;
+        wind, height_reference, position_feedback, velocity_feedback, camera_position, snapshot_count;
   } cid_{};
   struct DynIds {
     int t, position, velocity, euler, rates, flapping, rotor_speed, tail_thrust, command, servo,
