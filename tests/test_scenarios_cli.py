@@ -52,3 +52,19 @@ def test_progress_bar_and_python_events(capsys):
     assert r.snapshot_time == pytest.approx(0.5)
     assert np.isnan(r.snapshot_position[:25]).all() and np.isfinite(r.snapshot_position[25:]).all()
     assert "frame" in capsys.readouterr().err
+
+
+def test_runs_in_threads_match_sequential_runs():
+    # run() releases the GIL and every loop owns its renderer: a sweep over threads gives the
+    # same telemetry as running one after the other.
+    from concurrent.futures import ThreadPoolExecutor
+
+    def one(seed):
+        return sh.scenarios.snapshot_2d(seed=seed, duration=0.6, snapshot_time=0.3).run()
+
+    sequential = [one(seed) for seed in (1, 2)]
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        threaded = list(pool.map(one, (1, 2)))
+    for a, b in zip(sequential, threaded):
+        for name in ("position", "flow_px", "snapshot_displacement_px", "dyn_command"):
+            np.testing.assert_array_equal(a[name], b[name], err_msg=name)
