@@ -59,3 +59,14 @@ def test_scale_change_sign_convention(windy):
     big = np.abs(dh) > 0.05
     assert big.sum() > 20
     assert np.mean(np.sign(r.scale_change[k:][big]) == -np.sign(dh[big])) > 0.95
+
+
+def test_similarity_fit_option_gives_the_same_estimates_in_calm_air(calm):
+    r = scenarios.snapshot_3d(seed=0, wind_enabled=False, duration=4.0, use_similarity=True).run()
+    assert r.ok, r.status
+    s, base = r.summary(), calm.summary()
+    assert s["height_estimate_rms_error"] < 0.003
+    assert s["snapshot_position_rms_error"] < 0.005
+    # Independent of how loom is measured, the height estimate agrees with the flow-field run.
+    assert np.abs(r.height_estimate - calm.height_estimate).max() < 0.005
+    assert base["height_estimate_rms_error"] < 0.003

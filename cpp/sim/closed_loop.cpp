@@ -562,13 +562,20 @@ void ClosedLoop::vision_and_estimators(double t) {
   const Eigen::Vector3d euler = imu_euler_;
 
   // Frame-to-frame flow (and loom when a vision height needs it).
+  if (flow_px_.allFinite()) previous_flow_px_ = flow_px_;
   flow_valid_ = false;
   flow_px_.setConstant(TelemetryTable::kNaN);
   loom_frame_ = TelemetryTable::kNaN;
   if (has_previous_) {
     const PreparedImage& prev = share_prefilter_ ? previous_ : previous_flow_;
     const PreparedImage& cur = share_prefilter_ ? current_ : current_flow_;
-    if (need_loom) {
+    if (need_loom && config_.use_similarity) {
+      const Similarity sim = flow_i2a_->similarity(prev, cur, previous_flow_px_);
+      if (sim.valid) {
+        flow_px_ << sim.dx, sim.dy;
+        loom_frame_ = -sim.scale;
+      }
+    } else if (need_loom) {
       const FlowField field = flow_i2a_->flow_field(prev, cur);
       flow_px_ = mean_flow(field);
       loom_frame_ = loom(field);
@@ -587,7 +594,19 @@ void ClosedLoop::vision_and_estimators(double t) {
   snapshot_valid_ = false;
   snapshot_px_.setConstant(TelemetryTable::kNaN);
   scale_change_ = TelemetryTable::kNaN;
-  if (has_snapshot_) {
+  if (has_snapshot_ && need_loom && config_.use_similarity) {
+    const Similarity sim = snapshot_i2a_->similarity(snapshot_image_, current_, snapshot_guess_);
+    if (sim.valid) {
+      snapshot_px_ << sim.dx, sim.dy;
+      snapshot_guess_ = snapshot_px_;
+      scale_change_ = sim.scale;
+    }
+    snapshot_valid_ = snapshot_px_.allFinite();
+    if (snapshot_valid_ && config_.derotate) {
+      snapshot_px_[0] -= f * (euler[0] - snapshot_euler_[0]);
+      snapshot_px_[1] -= f * (euler[1] - snapshot_euler_[1]);
+    }
+  } else if (has_snapshot_) {
     const Translation tr = snapshot_i2a_->translation(snapshot_image_, current_, snapshot_guess_);
     if (tr.valid) {
       snapshot_px_ << tr.dx, tr.dy;

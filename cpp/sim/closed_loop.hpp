@@ -117,6 +117,9 @@ struct ClosedLoopConfig {
   I2AParams flow = I2AParams::paper();      // frame-to-frame optic flow and loom
   I2AParams snapshot = I2AParams::paper();  // displacement and scale change against the snapshot
   bool derotate = false;  // subtract the IMU attitude change from flow and snapshot (not in the paper)
+  // Where loom and scale change are needed (vision heights): one global similarity fit per
+  // pair (I2A::similarity, warm-started) instead of a flow field plus a translation.
+  bool use_similarity = false;
 
   // Estimation.
   HorizontalSource horizontal_source = HorizontalSource::Vision;
@@ -260,6 +263,7 @@ class ClosedLoop {
   SnapshotHeightFilter filter_;
   LoomHeightIntegrator integrator_;
   Eigen::Vector2d flow_px_, flow_velocity_, snapshot_px_, snapshot_position_;
+  Eigen::Vector2d previous_flow_px_ = Eigen::Vector2d::Zero();
   double loom_frame_, scale_change_;
   bool flow_valid_ = false, snapshot_valid_ = false;
 
