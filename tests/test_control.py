@@ -140,18 +140,21 @@ def test_height_and_yaw_signs():
     trim = ctl.config.trim
     out = ctl.update_inner([0, 0, 0], [0, 0, 0], 0.1, 0.0, 0.0, DT)  # target above
     assert out.rotor_speed > trim.rotor_speed
-    # The yaw-torque feedforward adds tail thrust in proportion to the rotor-speed offset,
-    # low-passed with tail_feedforward_tau (backward Euler: dt/(tau + dt) of it after one step).
-    lag = DT / (trim.tail_feedforward_tau + DT)
-    assert out.tail_thrust == pytest.approx(
-        trim.tail_thrust + trim.tail_per_rotor_speed * lag * (out.rotor_speed - trim.rotor_speed), rel=1e-12)
-    assert trim.tail_per_rotor_speed > 0 and trim.tail_feedforward_tau > 0
+    # The yaw-torque feedforward: the rotor-speed offset W the command c produces (low-pass
+    # tail_feedforward_tau, backward Euler: W = dt/(tau + dt) c after one step), its balancing
+    # tail thrust k W (1 + W/(2 Omega_0)) plus tail_feedforward_lead times that thrust's rate.
+    c = out.rotor_speed - trim.rotor_speed
+    k, tau, lead, omega0 = trim.tail_per_rotor_speed, trim.tail_feedforward_tau, trim.tail_feedforward_lead, trim.rotor_speed
+    w = DT / (tau + DT) * c
+    expected = k * w * (1 + w / (2 * omega0)) + lead * k * (1 + w / omega0) * (c - w) / tau
+    assert out.tail_thrust == pytest.approx(trim.tail_thrust + expected, rel=1e-12)
+    assert trim.tail_per_rotor_speed > 0 and (tau, lead) == (0.1, 0.05)  # the model's rotor-speed and tail lags
     ctl.reset()
     for _ in range(2000):  # held offset: the feedforward converges to its full value
         out = ctl.update_inner([0, 0, 0], [0, 0, 0], 0.01, 0.0, 0.0, DT)
     pid_yaw = ctl.yaw_pid.last_output
-    assert out.tail_thrust == pytest.approx(
-        trim.tail_thrust + trim.tail_per_rotor_speed * (out.rotor_speed - trim.rotor_speed) - pid_yaw, rel=1e-3)
+    c = out.rotor_speed - trim.rotor_speed
+    assert out.tail_thrust == pytest.approx(trim.tail_thrust + k * c * (1 + c / (2 * omega0)) - pid_yaw, rel=1e-3)
     ctl.reset()
     out = ctl.update_inner([0, 0, 0], [0, 0, 0], 0.0, 0.5, 0.0, DT)  # climbing: damp it
     assert out.rotor_speed < trim.rotor_speed
@@ -286,3 +289,26 @@ def test_integrator_stays_empty_while_ki_is_zero():
     assert pid.integral == 0.0
     pid.gains = sh.PidGains(kp=1.0, ki=2.0)
     assert pid.update(1.0, DT) == pytest.approx(1.0 + 2.0 * DT)
+
+
+@pytest.mark.parametrize("offset", [-40.0, -20.0, 20.0, 40.0])
+def test_yaw_torque_feedforward_balances_the_main_rotor_torque(offset):
+    """Held at a rotor-speed offset, the feedforward's tail thrust balances the model's main-rotor
+    torque (N = Q_mr - l_tr Y_tr = 0) to well within the linear feedforward's error (~offset/(2 Omega_0))."""
+    heli = sh.Helicopter()
+    trim = heli.trim_hover()
+    config = sh.ControllerConfig.default().with_trim(trim, heli.linearize(trim), heli.params)
+    config.height.kp, config.height.ki, config.height.kd = 100.0, 0.0, 0.0
+    ctl = sh.CascadedController(config)
+    for _ in range(3000):  # 30 time constants of the feedforward's lag
+        out = ctl.update_inner([0, 0, 0], [0, 0, 0], offset / 100.0, 0.0, 0.0, DT)
+    assert out.rotor_speed == pytest.approx(trim.controls.rotor_speed + offset)
+    state = trim.state
+    state.rotor_speed = out.rotor_speed
+    heli.reset(state, trim.controls)
+    balancing = heli.rotor_outputs().torque / heli.params.tail_arm
+    change = balancing - trim.controls.tail_thrust
+    assert abs(change) > 0.1 * trim.controls.tail_thrust
+    error = out.tail_thrust - balancing
+    linear_error = trim.controls.tail_thrust + config.trim.tail_per_rotor_speed * offset - balancing
+    assert abs(error) < 0.1 * abs(linear_error) and abs(error) < 0.02 * abs(change)

@@ -232,3 +232,58 @@ def test_nonlinear_evaluation_tunes_and_is_consistent():
         tuning.tune_itae("lateral", step_size=0.1, progress=False)
     with pytest.raises(ValueError, match="step_size"):
         tuning.tune_itae("lateral", evaluate="nonlinear", step_size=-1.0, progress=False)
+
+
+@pytest.mark.parametrize("channel", ["height", "yaw"])
+def test_disturbance_objective_rejects_an_acceleration_step(channel):
+    """objective="disturbance": ITAE of the deviation after a unit step of the output's
+    acceleration entering at the plant; checked against an independent Euler simulation of the
+    continuous loop (PID + delay + servo lag + the channel's own lag on the model's 2x2 block)."""
+    res = tuning.tune_itae(channel, objective="disturbance", progress=False, maxiter=300)
+    assert res.objective == "disturbance" and res.stable and res.damping >= 0.3 - 1e-3
+    assert res.itae < res.initial_itae
+    t, y = res.disturbance_response()
+    sign, scale = tuning.DISTURBANCE[channel]
+    assert tuning.itae(t, y, 0.0) * scale == pytest.approx(res.itae, rel=1e-9)
+    assert abs(y[-1]) < 1e-3 * np.abs(y).max()  # integral action: back to zero
+    # The deviation goes the way the disturbance pushes (heading up / height up) first.
+    assert y[np.argmax(np.abs(y))] > 0
+    # .step_response() stays the reference step.
+    ts, ys = res.step_response()
+    assert ys[-1] == pytest.approx(1.0, abs=0.02)
+    # Independent check: forward-Euler simulation of the continuous loop at 0.1 ms.
+    a, b, _ = tuning.channel_model(channel, "model")
+    g = res.gains[channel]
+    dt, n_delay = 1e-4, 400
+    x = np.zeros(2)
+    servo, out, integ = 0.0, 0.0, 0.0
+    line = np.zeros(n_delay)
+    out_sign = -1.0 if channel == "height" else 1.0  # height = integral of -w; heading of r
+    rate_of = lambda x: out_sign * x[0]
+    u_sign = -1.0 if channel == "yaw" else 1.0
+    ys_ref = []
+    for k in range(int(5.0 / dt)):
+        e = -out
+        integ += e * dt
+        u = u_sign * (g.kp * e + g.ki * integ + g.kd * (-rate_of(x)))
+        line = np.roll(line, -1)
+        line[-1] = u
+        servo += dt / 0.029 * (line[0] - servo)
+        xdot = a @ x + b * servo
+        xdot[0] += sign
+        out += dt * rate_of(x)
+        x = x + dt * xdot
+        if k % 10 == 0:
+            ys_ref.append(out)
+    ys_ref = np.array(ys_ref)
+    y5 = y[: len(ys_ref)]
+    assert np.abs(y5 - ys_ref).max() < 0.05 * np.abs(ys_ref).max()
+
+
+def test_disturbance_objective_bad_input():
+    with pytest.raises(ValueError, match="objective"):
+        tuning.tune_itae("yaw", objective="gust", progress=False)
+    with pytest.raises(ValueError, match="disturbance"):
+        tuning.tune_itae("lateral", objective="disturbance", progress=False)
+    with pytest.raises(ValueError, match="linear"):
+        tuning.tune_itae("yaw", objective="disturbance", evaluate="nonlinear", progress=False)

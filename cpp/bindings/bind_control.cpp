@@ -94,7 +94,9 @@ void bind_control(py::module_& m) {
       .def_readwrite("tail_per_rotor_speed", &ControllerTrim::tail_per_rotor_speed,
                      "yaw-torque feedforward, N of tail thrust per rad/s of rotor-speed command")
       .def_readwrite("tail_feedforward_tau", &ControllerTrim::tail_feedforward_tau,
-                     "low-pass time constant of that feedforward, s (rotor-speed lag minus tail lag)")
+                     "lag of that feedforward's lead-lag (1 + lead s)/(1 + tau s), s (the rotor-speed lag)")
+      .def_readwrite("tail_feedforward_lead", &ControllerTrim::tail_feedforward_lead,
+                     "lead of that feedforward's lead-lag, s (the tail-motor lag)")
       .def("validate", &ControllerTrim::validate);
 
   py::class_<ControllerConfig>(m, "ControllerConfig", "All gains and limits of the cascaded controller (JSON round trip in snaphover.control).")

@@ -36,6 +36,10 @@ void ControllerTrim::validate() const {
   require_non_negative(tail_thrust, "ControllerConfig.trim.tail_thrust");
   require_finite(tail_per_rotor_speed, "ControllerConfig.trim.tail_per_rotor_speed");
   require_non_negative(tail_feedforward_tau, "ControllerConfig.trim.tail_feedforward_tau");
+  require_non_negative(tail_feedforward_lead, "ControllerConfig.trim.tail_feedforward_lead");
+  if (tail_feedforward_tau == 0.0 && tail_feedforward_lead != 0.0)
+    fail("ControllerConfig.trim.tail_feedforward_lead must be 0 when tail_feedforward_tau is 0 (a pure "
+         "derivative), got ", tail_feedforward_lead);
 }
 
 // Package defaults: the ITAE-tuned gains and the default model's hover trim, written by
@@ -56,7 +60,8 @@ ControllerConfig::ControllerConfig()
   trim.rotor_speed = 301.58387882148685;
   trim.tail_thrust = 0.07115173832239331;
   trim.tail_per_rotor_speed = 0.0004718537250477032;
-  trim.tail_feedforward_tau = 0.05;
+  trim.tail_feedforward_tau = 0.1;
+  trim.tail_feedforward_lead = 0.05;
   // END TUNED DEFAULTS
 }
 
@@ -141,8 +146,21 @@ Controls CascadedController::update_inner(const Eigen::Vector3d& euler,
   out.d_lon = config_.trim.d_lon + pitch_.update(command_.pitch - euler[1], -rates[1], dt);
   const double rotor_offset = height_.update(height_error, -climb_rate, dt);
   out.rotor_speed = config_.trim.rotor_speed + rotor_offset;
-  feedforward_ += dt / (config_.trim.tail_feedforward_tau + dt) * (rotor_offset - feedforward_);
-  out.tail_thrust = config_.trim.tail_thrust + config_.trim.tail_per_rotor_speed * feedforward_ -
+  // Yaw-torque feedforward. feedforward_ models the rotor-speed offset the command produces,
+  // W = LPF_tau(rotor_offset) (backward Euler), and the tail thrust must equal the torque-balancing
+  // thrust q(W) = k W (1 + W / (2 Omega_0)) (Q_mr ~ Omega^2 at hover inflow: k = 2 Y_0/Omega_0 is
+  // its slope, k/(2 Omega_0) = Y_0/Omega_0^2 its curvature, which at the ~25 rad/s rms rotor-speed
+  // activity in W20 = 5 m/s is worth ~2 rad/s^2 rms of yaw acceleration). Its command leads
+  // the tail-motor lag: q + lead dq/dt, dq/dt = k (1 + W/Omega_0) dW/dt, dW/dt = (rotor_offset -
+  // W)/tau. Linearised this is the lead-lag k (1 + lead s)/(1 + tau s) of the command.
+  const ControllerTrim& trim = config_.trim;
+  feedforward_ += dt / (trim.tail_feedforward_tau + dt) * (rotor_offset - feedforward_);
+  const double w_hat = trim.tail_feedforward_tau > 0.0 ? feedforward_ : rotor_offset;
+  const double w_rate = trim.tail_feedforward_tau > 0.0 ? (rotor_offset - feedforward_) / trim.tail_feedforward_tau : 0.0;
+  const double k = trim.tail_per_rotor_speed;
+  const double balancing = k * w_hat * (1.0 + 0.5 * w_hat / trim.rotor_speed) +
+                           trim.tail_feedforward_lead * k * (1.0 + w_hat / trim.rotor_speed) * w_rate;
+  out.tail_thrust = config_.trim.tail_thrust + balancing -
                     yaw_.update(wrap_angle(yaw_error), -rates[2], dt);
   return out;
 }

@@ -15,8 +15,9 @@
 //   +roll error -> d_lat > 0 (b' ~ +Blat d_lat, p' = L_b b); +pitch error -> d_lon > 0
 //   +height error (target above)   -> rotor speed above trim (more thrust)
 //   +heading error (target to starboard) -> tail thrust below trim (N = Q_mr - l_tr Y_tr)
-//   tail thrust also gets tail_per_rotor_speed * (rotor-speed command - trim), low-passed with
-//   tail_feedforward_tau: more rotor speed, more main-rotor torque, more tail thrust to balance it
+//   tail thrust also gets tail_per_rotor_speed * (rotor-speed command - trim), shaped by the
+//   lead-lag (1 + tail_feedforward_lead s)/(1 + tail_feedforward_tau s): more rotor speed, more
+//   main-rotor torque, more tail thrust to balance it, arriving with it
 #pragma once
 
 #include <Eigen/Core>
@@ -40,10 +41,18 @@ struct ControllerTrim {
   /// above trim, N/(rad/s), so that a height correction does not yaw the helicopter. From the
   /// linearisation: -(dr'/dOmega)/(dr'/dY_tr) (default model: 1.146/2428.6).
   double tail_per_rotor_speed = 4.72e-4;
-  /// Lag of that feedforward, s: the rotor speed follows its command more slowly than the
-  /// tail thrust (rotor_speed_tau - tail_rotor_tau = 0.1 - 0.05 s in the default model), so
-  /// the feedforward is low-passed to arrive with the torque it balances. 0: no lag.
-  double tail_feedforward_tau = 0.05;
+  /// Shaping of that feedforward, the lead-lag (1 + lead s)/(1 + tau s): the rotor speed follows
+  /// its command with the rotor-speed lag, the tail thrust its own with the tail-motor lag (both
+  /// behind the same delay and servo), so with tau = rotor_speed_tau (0.1 s) and lead =
+  /// tail_rotor_tau (0.05 s) the tail thrust arrives exactly with the main-rotor torque it
+  /// balances: (1 + lead s)/(1 + tau s) * 1/(1 + lead s) = 1/(1 + tau s). A plain low-pass
+  /// of tau - lead (the earlier form, lead = 0) leaves a residual ~ tau lead s^2 that the height
+  /// loop's rotor-speed activity in turbulence turns into ~0.6 rad/s^2 rms of yaw acceleration.
+  /// The feedforward is the torque-balancing thrust of the modelled rotor-speed offset W,
+  /// k W (1 + W/(2 rotor_speed)) (main-rotor torque ~ Omega^2), plus lead times its rate; linearised,
+  /// exactly the lead-lag above. tau = 0: no shaping (lead must be 0 too).
+  double tail_feedforward_tau = 0.1;   ///< s
+  double tail_feedforward_lead = 0.05; ///< s
   void validate() const;
 };
 
@@ -108,7 +117,7 @@ class CascadedController {
   ControllerConfig config_;
   Pid roll_, pitch_, x_, y_, height_, yaw_;
   AttitudeCommand command_;
-  double feedforward_ = 0.0;  // low-passed rotor-speed offset for the yaw-torque feedforward
+  double feedforward_ = 0.0;  // low-passed rotor-speed offset (the lag part of the lead-lag)
   bool position_feedback_ = true;
 };
 

@@ -51,7 +51,7 @@ __all__ = [
 PID_NAMES = ("roll", "pitch", "x", "y", "height", "yaw")
 GAIN_FIELDS = ("kp", "ki", "kd", "tau_d", "integral_limit", "output_limit")
 TRIM_FIELDS = ("roll", "pitch", "d_lon", "d_lat", "rotor_speed", "tail_thrust", "tail_per_rotor_speed",
-               "tail_feedforward_tau")
+               "tail_feedforward_tau", "tail_feedforward_lead")
 _LIMIT_FIELDS = ("integral_limit", "output_limit")
 DEFAULT_GAINS_FILE = "controller_gains.json"
 
@@ -217,10 +217,12 @@ def _trim_from_model(cls: type, trim, linearization=None, params=None) -> Contro
     """The controller's operating point from a model trim (``Helicopter.trim_hover()``); with
     the model's ``linearization`` about it also the yaw-torque feedforward
     ``tail_per_rotor_speed = -(dr'/dOmega)/(dr'/dY_tr)``, and with its ``params`` the
-    feedforward lag ``max(0, rotor_speed_tau - tail_rotor_tau)`` (else the default model's)."""
+    feedforward's lead-lag ``(1 + tail_rotor_tau s)/(1 + rotor_speed_tau s)`` (else the default
+    model's): the tail thrust then follows the rotor-speed command exactly as the rotor speed does."""
     out = cls()
     if params is not None:
-        out.tail_feedforward_tau = max(0.0, float(params.rotor_speed_tau) - float(params.tail_rotor_tau))
+        out.tail_feedforward_tau = float(params.rotor_speed_tau)
+        out.tail_feedforward_lead = float(params.tail_rotor_tau) if out.tail_feedforward_tau > 0 else 0.0
     if linearization is not None:
         states, a = list(linearization.states), np.asarray(linearization.A)
         r, omega, tail = states.index("r"), states.index("rotor_speed"), states.index("tail_thrust")

@@ -141,6 +141,17 @@ _PAPER_B = np.array([0.0, 0.0, 0.0, 122.4])
 
 UNSTABLE_COST = 1e3
 
+OBJECTIVES = ("reference", "disturbance")
+#: objective="disturbance": per single channel, (sign of the unit disturbance on the core model's
+#: first state, scale of its ITAE). The disturbance is a unit step of the tracked output's
+#: acceleration (yaw: 1 rad/s^2 of yaw acceleration, a main-rotor torque change; height: 1 m/s^2
+#: of climb acceleration, a vertical gust's lift change), entering the plant directly, i.e. behind
+#: the delay and lags the controller has to act through. The ITAE of the deviation (rad s^2 or
+#: m s^2) is scaled by the second number, the acceleration a turbulence peak brings in W20 = 5
+#: m/s (yaw ~5 rad/s^2, heave ~3 m/s^2 at the hover trim), so that the cost is of the order of the
+#: reference-step ITAE and the damping penalty weighs the same against it.
+DISTURBANCE: Dict[str, Tuple[float, float]] = {"yaw": (1.0, 5.0), "height": (-1.0, 3.0)}
+
 
 def _check_channel(channel: str) -> str:
     if channel not in ALL_CHANNELS:
@@ -209,6 +220,11 @@ class LoopSpec:
     inner_tau_d: float = 0.0
     outer_tau_d: float = 0.0
     outer_latency: int = 0  #: outer-loop measurement latency in outer periods (camera frames)
+    objective: str = "reference"  #: "reference" (unit reference step) or "disturbance" (see DISTURBANCE)
+
+    @property
+    def disturbance(self) -> bool:
+        return self.objective == "disturbance"
 
     @property
     def delay_steps(self) -> int:
@@ -230,6 +246,7 @@ def loop_spec(
     horizon: float = 10.0,
     base: Optional[ControllerConfig] = None,
     outer_latency: int = 0,
+    objective: str = "reference",
 ) -> LoopSpec:
     """Validates the settings and builds the channel's :class:`LoopSpec` (the derivative
     filter constants come from ``base``, default the shipped configuration)."""
@@ -249,6 +266,10 @@ def loop_spec(
         raise ValueError(f"outer_latency must be an int in [0, 10] (outer periods), got {outer_latency!r}")
     if outer_latency and channel in SINGLE_CHANNELS:
         raise ValueError(f"outer_latency applies to the cascaded channels only, not {channel!r}")
+    if objective not in OBJECTIVES:
+        raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
+    if objective == "disturbance" and channel not in SINGLE_CHANNELS:
+        raise ValueError(f"objective='disturbance' is defined for the {tuple(SINGLE_CHANNELS)} channels, not {channel!r}")
     if horizon < 2 * outer_period:
         raise ValueError(f"horizon ({horizon}) must cover at least two outer periods")
     base = ControllerConfig.default() if base is None else base
@@ -257,7 +278,7 @@ def loop_spec(
     return LoopSpec(
         channel, a, b, used, float(servo_tau), float(delay), float(dt), float(outer_period),
         float(horizon), getattr(base, names[0]).tau_d, getattr(base, names[-1]).tau_d if len(names) > 1 else 0.0,
-        int(outer_latency),
+        int(outer_latency), str(objective),
     )
 
 
@@ -293,12 +314,18 @@ class _LoopMatrices:
             ac[self.i_out, 0] = 1.0
         bc = np.zeros(n_p)
         bc[self.i_servo] = 1.0 / spec.servo_tau
-        aug = np.zeros((n_p + 1, n_p + 1))
+        # The disturbance input (objective "disturbance"): a unit acceleration of the tracked
+        # output, i.e. r' += 1 rad/s^2 (yaw) or a climb acceleration of 1 m/s^2 (w' -= 1, height).
+        bdist = np.zeros(n_p)
+        if spec.channel in SINGLE_CHANNELS:
+            bdist[0] = DISTURBANCE[spec.channel][0]
+        aug = np.zeros((n_p + 2, n_p + 2))
         aug[:n_p, :n_p] = ac
         aug[:n_p, n_p] = bc
+        aug[:n_p, n_p + 1] = bdist
         e = scipy.linalg.expm(aug * spec.dt)
         self.n_p = n_p
-        self.ad, self.bd = e[:n_p, :n_p], e[:n_p, n_p]
+        self.ad, self.bd, self.bdist = e[:n_p, :n_p], e[:n_p, n_p], e[:n_p, n_p + 1]
         self.nd = spec.delay_steps
         # X = [plant, delay line (nd, oldest first), I_in, D_in, I_out, D_out, cmd]
         self.i_delay = n_p
@@ -377,7 +404,7 @@ class _LoopMatrices:
             jv[self.i_cmd] = sign * out_const
         else:  # single loop: the inner PID tracks the reference itself
             jm[self.i_cmd] = 0.0
-            jv[self.i_cmd] = 1.0
+            jv[self.i_cmd] = 0.0 if spec.disturbance else 1.0
             jm[self.i_iout] = 0.0  # unused outer states: deadbeat, not spurious z = 1 poles
             jm[self.i_dout] = 0.0
         # Lift over one outer period.
@@ -385,10 +412,13 @@ class _LoopMatrices:
         big_m = np.empty((steps, n))
         small_m = np.empty(steps)
         p, q = jm, jv  # state after the jump, as a map of X and r
+        g = np.zeros(n)  # the disturbance, a constant input of the plant
+        if spec.disturbance:
+            g[:n_p] = self.bdist
         for i in range(steps):
             big_m[i] = p[self.i_out]
             small_m[i] = q[self.i_out]
-            p, q = f @ p, f @ q
+            p, q = f @ p, f @ q + g
         return p, q, big_m, small_m
 
 
@@ -418,10 +448,11 @@ def _simulate(spec: LoopSpec, mats: _LoopMatrices, gains: Sequence[float]):
     return t, y, phi
 
 
-def itae(t: np.ndarray, y: np.ndarray) -> float:
-    """ITAE of a unit step, rectangle rule on the uniform grid ``t`` (t[0] = 0)."""
+def itae(t: np.ndarray, y: np.ndarray, target: float = 1.0) -> float:
+    """ITAE of a unit step (error ``target - y``; ``target=0`` for a disturbance response),
+    rectangle rule on the uniform grid ``t`` (t[0] = 0)."""
     dt = t[1] - t[0]
-    return float(np.sum(t * np.abs(1.0 - y)) * dt)
+    return float(np.sum(t * np.abs(target - y)) * dt)
 
 
 def damping_ratios(poles: np.ndarray) -> np.ndarray:
@@ -441,7 +472,7 @@ def itae_cost(
     if worst >= 0.0:
         return UNSTABLE_COST + UNSTABLE_COST * worst, math.inf, worst
     t, y, _ = _simulate(spec, mats, gains)
-    value = itae(t, y)
+    value = itae(t, y, 0.0 if spec.disturbance else 1.0) * (DISTURBANCE[spec.channel][1] if spec.disturbance else 1.0)
     if not math.isfinite(value):
         return UNSTABLE_COST, math.inf, worst
     zeta = float(damping_ratios(s).min())
@@ -519,7 +550,22 @@ class TuningResult:
             config = _apply(self.channel, gains, self.base)
             t, y, _ = nonlinear_step_response(self.channel, config, self.step, self.spec.horizon, self.spec.outer_period)
             return t, y
-        t, y, _ = _simulate(self.spec, _LoopMatrices(self.spec), gains)
+        spec = dataclasses.replace(self.spec, objective="reference")
+        t, y, _ = _simulate(spec, _LoopMatrices(spec), gains)
+        return t, y
+
+    @property
+    def objective(self) -> str:
+        """What .itae scores: "reference" (a unit step of the reference) or "disturbance"."""
+        return self.spec.objective
+
+    def disturbance_response(self, initial: bool = False) -> Tuple[np.ndarray, np.ndarray]:
+        """``(t, y)``: deviation of the tracked output (rad or m) after a unit step of its
+        acceleration (1 rad/s^2 of yaw, 1 m/s^2 of climb; :data:`DISTURBANCE`), on the linear
+        loop; height and yaw channels only."""
+        gains = self.gain_vector if not initial else _vector(self.channel, self.initial_gains)
+        spec = dataclasses.replace(self.spec, objective="disturbance")
+        t, y, _ = _simulate(spec, _LoopMatrices(spec), gains)
         return t, y
 
     def settling_time(self, band: float = 0.02, initial: bool = False) -> float:
@@ -600,6 +646,7 @@ def tune_itae(
     progress: bool = True,
     evaluate: str = "linear",
     step_size: Optional[float] = None,
+    objective: str = "reference",
 ) -> TuningResult:
     """Tunes the inner attitude and outer position PIDs of one channel for minimum ITAE.
 
@@ -628,6 +675,10 @@ def tune_itae(
         ~20 ms per candidate) for a step of ``step_size`` (default :data:`NONLINEAR_STEP`),
         and the ITAE of its normalised response is the cost; a run that diverges costs
         ``1e3 + 1e3 * (fraction of the horizon not flown)``. The poles stay the linear ones.
+    objective: ``"reference"`` (default): ITAE of a unit reference step; ``"disturbance"``
+        (height and yaw): ITAE of the deviation after a unit step of the output's acceleration
+        entering at the plant, i.e. disturbance rejection (scaled as :data:`DISTURBANCE` says);
+        .step_response() stays the reference step, .disturbance_response() gives this one.
 
     The search is deterministic (Nelder–Mead, fixed initial simplex).
     """
@@ -655,11 +706,14 @@ def tune_itae(
     log_bounds = [(math.log(box[n][0]), math.log(box[n][1])) for n in names]
     base = ControllerConfig.default() if base is None else base
     spec = loop_spec(channel, source=source, servo_tau=servo_tau, delay=delay, dt=dt,
-                     outer_period=outer_period, horizon=horizon, base=base, outer_latency=outer_latency)
+                     outer_period=outer_period, horizon=horizon, base=base, outer_latency=outer_latency,
+                     objective=objective)
     mats = _LoopMatrices(spec)
     t0 = time.perf_counter()
     if evaluate not in ("linear", "nonlinear"):
         raise ValueError(f"evaluate must be 'linear' or 'nonlinear', got {evaluate!r}")
+    if evaluate == "nonlinear" and spec.disturbance:
+        raise ValueError("objective='disturbance' is evaluated on the linear loop only")
     if evaluate == "nonlinear" and outer_latency:
         raise ValueError("outer_latency is modelled by the linear evaluation only (the truth loop has none)")
     if evaluate == "nonlinear":
