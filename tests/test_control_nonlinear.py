@@ -39,12 +39,12 @@ def test_holds_a_1_m_hover_in_dryden_turbulence(seed):
     assert hist.finite and len(hist) == 20001
     horizontal = np.hypot(hist["x"], hist["y"])
     height = -hist["z"]
-    # Measured (seeds 0-2): horizontal max 3-4 cm, rms ~1.5 cm; height within 0.24-0.36 m;
-    # heading within 30-40 deg (the yaw loop is delay-bound; see snaphover.tuning.DEFAULT_BOUNDS).
+    # Measured (seeds 0-2): horizontal max 2.5-2.8 cm, rms ~1 cm; height within 0.24-0.37 m;
+    # heading within 8-18 deg (the yaw loop is delay-bound; see snaphover.tuning.DEFAULT_BOUNDS).
     assert horizontal.max() < 0.1
     assert np.sqrt(np.mean(horizontal**2)) < 0.03
     assert np.abs(height - 1.0).max() < 0.5  # never near the ground
-    assert np.abs(hist["psi"]).max() < np.radians(60)
+    assert np.abs(hist["psi"]).max() < np.radians(25)
     tilt = np.hypot(hist["phi"] - sh.ControllerConfig.default().trim.roll, hist["theta"])
     assert tilt.max() < np.radians(20)
 
