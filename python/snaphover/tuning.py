@@ -107,11 +107,13 @@ DEFAULT_BOUNDS: Dict[str, Dict[str, Tuple[float, float]]] = {
     "lateral": {"inner_kp": (1e-3, 10.0), "inner_ki": (0.05, 10.0), "inner_kd": (1e-4, 1.0),
                 "outer_kp": (1e-3, 20.0), "outer_ki": (0.01, 5.0), "outer_kd": (1e-3, 10.0)},
     # Height: kp <= 150 (rad/s)/m, i.e. a 10 cm error asks for at most 15 rad/s (5 % of the hover
-    # rotor speed). Unbounded, ITAE goes to ~260 and the rotor-speed activity in turbulence
-    # changes the main-rotor torque enough to swing the heading by ~55 deg (W20 = 5 m/s, truth
-    # feedback); at 150 the heading stays within ~40 deg and the height within ~0.36 m; at 100,
-    # 31 deg and 0.5 m. The tail channel's 40 ms delay + 29 ms servo + 50 ms motor lag is what
-    # limits the yaw loop.
+    # rotor speed). A stiffer height loop holds the height better in turbulence but swings the
+    # heading more: holding the height against a vertical gust makes the rotor see the gust's
+    # full inflow, and the main-rotor torque's inflow sensitivity (~3.4 rad/s^2 per m/s) is not
+    # measured by the feedforward. W20 = 5 m/s, truth feedback, 20 s, seeds 0-2, heading / height
+    # range: kp 150 (kd 50): 14-33 deg / 0.32-0.58 m; kp 300, kd 120: 14-42 deg / 0.21-0.31 m
+    # (objective="disturbance" gives kp ~310, ki ~445, kd ~90: 18-45 deg / 0.23-0.31 m). The tail
+    # channel's 40 ms delay + 29 ms servo + 50 ms motor lag is what limits the yaw loop.
     "height": {"inner_kp": (0.1, 150.0), "inner_ki": (3.0, 1e4), "inner_kd": (0.01, 1e4)},
     "yaw": {"inner_kp": (1e-5, 1.0), "inner_ki": (5e-4, 1.0), "inner_kd": (1e-6, 1.0)},
 }
