@@ -142,3 +142,43 @@ def test_gray_texture_array_and_small_camera_run():
                                  "snapshot.patch": 64, "snapshot.prefilter": 8}).run()
     assert r.ok, r.status
     assert np.isfinite(r.flow_velocity[1:]).all()
+
+
+def test_wind_series_constant_and_per_step():
+    # A (3,) constant: every dynamics step sees it (no Dryden: wind_enabled False).
+    s = truth(duration=0.2)
+    s.config.wind_series = [0.5, -0.25, 0.1]
+    r = s.run()
+    assert r.ok, r.status
+    assert np.array_equal(r.dyn_wind, np.tile([0.5, -0.25, 0.1], (len(r.dyn_t), 1)))
+    # (n, 3): row i acts over step i, and a steady north wind pushes the helicopter south
+    # first (it tilts into the wind only after the position error builds).
+    s = truth(duration=1.0)
+    series = np.zeros((1000, 3))
+    series[:, 0] = np.linspace(0.0, 2.0, 1000)
+    s.config.wind_series = series
+    r = s.run()
+    assert r.ok, r.status
+    assert np.array_equal(r.dyn_wind, series)
+    assert r.position[-1, 0] > 0.001  # blown downwind (+north)
+
+
+def test_wind_series_rejects_bad_input():
+    c = truth(duration=1.0).config
+    with pytest.raises(ValueError, match="wind_series"):
+        c.wind_series = np.zeros((10, 2))
+    with pytest.raises(ValueError, match="wind_series"):
+        c.wind_series = [0.0, np.nan, 0.0]
+    c.wind_series = np.zeros((999, 3))  # one step short of the run
+    with pytest.raises(ValueError, match="wind_series"):
+        _core.ClosedLoop(c)
+    c.wind_series = None
+    assert c.wind_series.shape == (0, 3)
+
+
+def test_fly_truth_given_wind():
+    still = sh.control.fly_truth(duration=1.0, offset_ned=(0.05, 0.0, 0.0))
+    zeros = sh.control.fly_truth(duration=1.0, offset_ned=(0.05, 0.0, 0.0), wind=np.zeros((1000, 3)))
+    assert np.array_equal(still.data, zeros.data)
+    blown = sh.control.fly_truth(duration=1.0, wind=(1.0, 0.0, 0.0))
+    assert blown.finite and blown["x"][-1] > 0.001  # downwind (+north) before the loop pulls back

@@ -6,7 +6,6 @@
 #include "bindings/bindings.hpp"
 #include "control/cascaded.hpp"
 #include "control/pid.hpp"
-#include "control/truth_loop.hpp"
 #include "model/helicopter.hpp"
 
 #include <pybind11/numpy.h>
@@ -143,49 +142,6 @@ void bind_control(py::module_& m) {
       .def_property_readonly("y_pid", &CascadedController::y_pid, py::return_value_policy::reference_internal)
       .def_property_readonly("height_pid", &CascadedController::height_pid, py::return_value_policy::reference_internal)
       .def_property_readonly("yaw_pid", &CascadedController::yaw_pid, py::return_value_policy::reference_internal);
-
-  m.def(
-      "_run_truth_feedback",
-      [](Helicopter& heli, CascadedController& controller, int n, const Eigen::Vector3d& target_ned,
-         double yaw_target, double outer_period, py::object winds_obj) {
-        TruthLoopSettings settings;
-        settings.target_ned = target_ned;
-        settings.yaw_target = yaw_target;
-        settings.outer_period = outer_period;
-        settings.validate(heli.dt());
-        if (n < 0) throw py::value_error("n must be non-negative, got " + std::to_string(n));
-        py::array_t<double, py::array::c_style | py::array::forcecast> winds;
-        const double* wind_ptr = nullptr;
-        std::ptrdiff_t wind_stride = 0;
-        if (!winds_obj.is_none()) {
-          winds = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(winds_obj);
-          if (!winds) throw py::value_error("wind_ned must be a float array of shape (3,) or (n, 3)");
-          if (winds.ndim() == 1 && winds.shape(0) == 3) {
-            wind_stride = 0;
-          } else if (winds.ndim() == 2 && winds.shape(0) == n && winds.shape(1) == 3) {
-            wind_stride = 3;
-          } else {
-            throw py::value_error("wind_ned must have shape (3,) or (n, 3) with n = " + std::to_string(n) + ", got " +
-                                  std::string(py::str(py::tuple(winds.attr("shape")))));
-          }
-          wind_ptr = winds.data();
-          for (py::ssize_t i = 0; i < winds.size(); ++i)
-            if (!std::isfinite(wind_ptr[i])) throw py::value_error("wind_ned must be finite");
-        }
-        py::array_t<double> history({static_cast<py::ssize_t>(n) + 1, static_cast<py::ssize_t>(kNumRecorded)});
-        double* out = history.mutable_data();
-        int done;
-        {
-          py::gil_scoped_release release;
-          done = run_truth_feedback(heli, controller, settings, n, wind_ptr, wind_stride, out);
-        }
-        if (done < n) history = py::array_t<double>(history[py::slice(0, done + 1, 1)]);
-        return py::make_tuple(done, history);
-      },
-      py::arg("heli"), py::arg("controller"), py::arg("n"), py::arg("target_ned"), py::arg("yaw_target") = 0.0,
-      py::arg("outer_period") = 0.02, py::arg("wind_ned") = py::none(),
-      "n dynamics steps of the helicopter under the controller with truth feedback (GIL released); "
-      "returns (steps_done, history (steps_done + 1, 20)).");
 
   m.def("wrap_angle", &wrap_angle, py::arg("angle"), "Wraps an angle to [-pi, pi).");
 }

@@ -157,6 +157,27 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("initial_position_ne", &C::initial_position_ne, "m (2,)")
       .def_readwrite("wind_enabled", &C::wind_enabled)
       .def_readwrite("wind", &C::wind)
+      .def_property(
+          "wind_series", [](const C& c) { return c.wind_series; },
+          [](C& c, py::object value) {
+            if (value.is_none()) {
+              c.wind_series.resize(0, 3);
+              return;
+            }
+            auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+            if (!a) fail("wind_series must be a float array of shape (3,) or (n, 3)");
+            if (a.ndim() == 1 && a.shape(0) == 3) {
+              c.wind_series = Eigen::Map<const Eigen::Matrix<double, 1, 3>>(a.data());
+            } else if (a.ndim() == 2 && a.shape(1) == 3) {
+              c.wind_series = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+                  a.data(), a.shape(0), 3);
+            } else {
+              fail("wind_series must have shape (3,) or (n, 3), got ", std::string(py::str(a.attr("shape"))));
+            }
+            if (!c.wind_series.allFinite()) fail("wind_series must be finite");
+          },
+          "wind added to the mean and the gusts, NED m/s: (0, 3) none, (1, 3) constant, or one row per "
+          "dynamics step; set from (3,) or (n, 3), or None")
       .def_readwrite("vibration_enabled", &C::vibration_enabled)
       .def_readwrite("vibration", &C::vibration)
       .def_readwrite("imu", &C::imu)
@@ -204,6 +225,8 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("max_distance", &C::max_distance, "m")
       .def_readwrite("overlap_render", &C::overlap_render)
       .def_readwrite("record_dynamics", &C::record_dynamics)
+      .def_readwrite("record_states", &C::record_states,
+                     "record the full helicopter state (Helicopter.record rows) at every step")
       .def("validate", &C::validate)
       .def("__copy__", [](const C& c) { return C(c); })
       .def("__deepcopy__", [](const C& c, py::dict) { return C(c); }, py::arg("memo"))
@@ -254,6 +277,17 @@ void bind_closed_loop(py::module_& m) {
         std::memcpy(a.mutable_data(), img.data(), img.size());
         return a;
       }, "The frame to be processed next (rows, cols) uint8.")
+      .def_property_readonly("dynamics_steps", &ClosedLoop::dynamics_steps, "dynamics steps done")
+      .def_property_readonly("state_history", [](py::object self) {
+        // A read-only view (no copy) that keeps the loop alive: the rows are reserved for the
+        // whole run at construction, so they never move, and rows written never change.
+        const auto& h = self.cast<const ClosedLoop&>().state_history();
+        const auto rows = static_cast<py::ssize_t>(h.size() / kNumRecorded);
+        py::array_t<double> a({rows, static_cast<py::ssize_t>(kNumRecorded)}, h.data(), self);
+        py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+        return a;
+      }, "(rows, 20) Helicopter.record rows (config.record_states), a read-only view: the initial "
+         "state, then one row per dynamics step")
       .def_property_readonly("trim_controls", [](const ClosedLoop& s) { return s.trim().controls.vector(); })
       .def_property_readonly("trim_euler", [](const ClosedLoop& s) { return s.trim().state.euler; });
 }

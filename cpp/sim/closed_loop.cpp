@@ -94,6 +94,11 @@ void ClosedLoopConfig::validate() const {
     w.validate();
   }
   validate_vector(wind.mean_wind_ned, "wind.mean_wind_ned");
+  if (wind_series.rows() > 1 &&
+      wind_series.rows() < static_cast<Eigen::Index>(total_frames()) * steps_per_frame())
+    fail("wind_series must have 0, 1 or at least total_frames * steps_per_frame = ",
+         static_cast<long>(total_frames()) * steps_per_frame(), " rows, got ", wind_series.rows());
+  if (!wind_series.allFinite()) fail("wind_series must be finite");
   if (vibration_enabled) vibration.validate();
   imu.validate();
   if (camera_enabled) {
@@ -294,9 +299,20 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
     if (c.overlap_render && heli_.delay_steps() >= steps_per_frame_) worker_ = std::make_unique<Worker>();
   }
   setup_telemetry();
+  if (c.record_states) {
+    state_history_.reserve(static_cast<std::size_t>(kNumRecorded) *
+                           (static_cast<std::size_t>(total_frames_) * static_cast<std::size_t>(steps_per_frame_) + 1));
+    record_state();
+  }
 }
 
 ClosedLoop::~ClosedLoop() = default;
+
+void ClosedLoop::record_state() {
+  const std::size_t at = state_history_.size();
+  state_history_.resize(at + static_cast<std::size_t>(kNumRecorded));
+  heli_.record(state_history_.data() + at);
+}
 
 void ClosedLoop::setup_telemetry() {
   cid_.t = cam_.add("t");
@@ -396,7 +412,16 @@ void ClosedLoop::process_frame() {
 
   // The wind over this frame does not depend on the state: draw it first, so the overlapped
   // prediction below and the real steps use the same series.
-  for (auto& w : frame_winds_) w = config_.wind.mean_wind_ned + (dryden_ ? dryden_->step() : Eigen::Vector3d::Zero());
+  const Eigen::Index series_rows = config_.wind_series.rows();
+  for (int s = 0; s < steps_per_frame_; ++s) {
+    Eigen::Vector3d& w = frame_winds_[static_cast<std::size_t>(s)];
+    w = config_.wind.mean_wind_ned + (dryden_ ? dryden_->step() : Eigen::Vector3d::Zero());
+    if (series_rows == 1) {
+      w += config_.wind_series.row(0).transpose();
+    } else if (series_rows > 1) {
+      w += config_.wind_series.row(static_cast<Eigen::Index>(frame_) * steps_per_frame_ + s).transpose();
+    }
+  }
 
   Clock::time_point t0 = Clock::now();
   if (camera && !next_image_ready_) render_pose(heli_, image_.data(), t);
@@ -497,6 +522,7 @@ void ClosedLoop::fire_events(double t) {
       case EventKind::VelocityFeedback: velocity_feedback_ = e.value != 0.0; break;
       case EventKind::HorizontalSource:
         horizontal_source_ = e.value != 0.0 ? HorizontalSource::Vision : HorizontalSource::Truth;
+        if (horizontal_source_ == HorizontalSource::Truth) set_position_feedback(true);  // truth: always a position
         break;
       case EventKind::HeightReference: set_height_target(e.value); break;
       case EventKind::YawReference: yaw_reference_ = e.value; break;
@@ -670,7 +696,8 @@ void ClosedLoop::outer_loop(double t) {
   if (horizontal_source_ == HorizontalSource::Truth) {
     const ContinuousState x = heli_.state_vector();
     const Eigen::Vector3d v = body_to_ned(x.segment<3>(kPhi)) * x.segment<3>(kU);
-    if (!position_feedback_) set_position_feedback(true);
+    // Position feedback as set (on unless an event turned it off: velocity-only hold).
+    if (controller_.position_feedback() != position_feedback_) controller_.set_position_feedback(position_feedback_);
     controller_.update_outer(position_reference_ne_ - Eigen::Vector2d(x[kX], x[kY]), v.head<2>(), euler[2], dt_frame);
     return;
   }
@@ -734,7 +761,10 @@ bool ClosedLoop::step_dynamics(double t_frame) {
     const ContinuousState x = heli_.state_vector();
     const Eigen::Vector3d euler = x.segment<3>(kPhi);
     const Eigen::Matrix3d R = body_to_ned(euler);
-    const Eigen::Vector3d force = heli_.specific_force_body();
+    // The accelerometer costs a rotor evaluation: only when the height filter or the
+    // telemetry reads it (the noise below is drawn regardless, so the stream stays the same).
+    const bool need_force = c.height_source != HeightSource::Truth || c.record_dynamics;
+    const Eigen::Vector3d force = need_force ? heli_.specific_force_body() : Eigen::Vector3d::Zero();
 
     // IMU: truth plus bias plus white noise (drawn only when asked for).
     imu_euler_ = euler + imu.attitude_bias;
@@ -792,26 +822,31 @@ bool ClosedLoop::step_dynamics(double t_frame) {
     if (c.height_source != HeightSource::Truth) filter_.predict((body_to_ned(imu_euler_) * imu_accel_)[2], dt);
 
     const bool finite = heli_.step(command_, frame_winds_[static_cast<std::size_t>(s)]);
+    ++steps_done_;
+    if (c.record_states) record_state();
     const double t_end = t + dt;
     if (!finite) {
       stop("non-finite state at t = " + format_time(t_end) + " s");
       return false;
     }
     const ContinuousState y = heli_.state_vector();
+    const bool grounded = -y[kZ] < c.min_height;
+    const bool tilted = std::abs(y[kPhi]) > c.max_attitude || std::abs(y[kTheta]) > c.max_attitude;
+    const double dx = y[kX] - c.initial_position_ne[0], dy = y[kY] - c.initial_position_ne[1];
+    const bool away = dx * dx + dy * dy > c.max_distance * c.max_distance;
+    if (!(grounded || tilted || away)) continue;  // the common case: no message to build
     std::ostringstream why;
-    if (-y[kZ] < c.min_height) {
+    if (grounded) {
       why << "ground contact at t = " << format_time(t_end) << " s (height " << -y[kZ] << " m)";
-    } else if (std::abs(y[kPhi]) > c.max_attitude || std::abs(y[kTheta]) > c.max_attitude) {
+    } else if (tilted) {
       why << "attitude limit exceeded at t = " << format_time(t_end) << " s (roll " << y[kPhi] * 57.29577951308232
           << " deg, pitch " << y[kTheta] * 57.29577951308232 << " deg, limit " << c.max_attitude * 57.29577951308232
           << " deg)";
-    } else if (std::hypot(y[kX] - c.initial_position_ne[0], y[kY] - c.initial_position_ne[1]) > c.max_distance) {
+    } else {
       why << "fly-away at t = " << format_time(t_end) << " s (more than " << c.max_distance << " m from the start)";
     }
-    if (!why.str().empty()) {
-      stop(why.str());
-      return false;
-    }
+    stop(why.str());
+    return false;
   }
   return true;
 }

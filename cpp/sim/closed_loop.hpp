@@ -100,6 +100,10 @@ struct ClosedLoopConfig {
   // Disturbances and sensors.
   bool wind_enabled = true;
   DrydenParams wind;            // height defaults to initial_height if <= 0
+  // A given wind series (NED, m/s), added to the mean wind and the Dryden gusts: no rows
+  // (none), one row (constant), or at least one row per dynamics step of the run
+  // (total_frames() * steps_per_frame(); row i acts over step i).
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> wind_series;
   bool vibration_enabled = true;
   VibrationParams vibration;    // frequency 0: the trimmed rotor speed
   ImuParams imu;
@@ -159,6 +163,9 @@ struct ClosedLoopConfig {
   // Performance and output.
   bool overlap_render = true;
   bool record_dynamics = true;
+  // The helicopter's full recorded state (Helicopter::record, kNumRecorded doubles a row):
+  // the initial state, then one row after every dynamics step.
+  bool record_states = false;
 
   void validate() const;
   int steps_per_frame() const;
@@ -195,7 +202,10 @@ class ClosedLoop {
   void take_snapshot() { snapshot_requested_ = true; }
   void set_position_feedback(bool on);
   void set_velocity_feedback(bool on) { velocity_feedback_ = on; }
-  void set_horizontal_source(HorizontalSource source) { horizontal_source_ = source; }
+  void set_horizontal_source(HorizontalSource source) {
+    horizontal_source_ = source;
+    if (source == HorizontalSource::Truth) set_position_feedback(true);  // truth: a position to hold
+  }
   void set_height_target(double height);
 
   double time() const;
@@ -208,6 +218,9 @@ class ClosedLoop {
   const TelemetryTable& camera_telemetry() const { return cam_; }
   const TelemetryTable& dynamics_telemetry() const { return dyn_; }
   const ClosedLoopTiming& timing() const { return timing_; }
+  // Rows of Helicopter::record (kNumRecorded doubles each) when config.record_states is set.
+  const std::vector<double>& state_history() const { return state_history_; }
+  long dynamics_steps() const { return steps_done_; }
   double focal_px() const { return focal_px_; }
   // The latest camera frame (rows x cols intensities), empty without a camera.
   const std::vector<std::uint8_t>& image() const { return image_; }
@@ -223,6 +236,7 @@ class ClosedLoop {
   void vision_and_estimators(double t);
   void outer_loop(double t);
   void record_camera(double t);
+  void record_state();
   bool step_dynamics(double t_frame);
   void stop(const std::string& why);
   double scale_height() const;
@@ -287,6 +301,8 @@ class ClosedLoop {
   std::string status_ = "running";
   bool diverged_ = false;
   TelemetryTable cam_, dyn_;
+  std::vector<double> state_history_;
+  long steps_done_ = 0;
   ClosedLoopTiming timing_;
   std::unique_ptr<Worker> worker_;
 

@@ -264,15 +264,19 @@ def fly_truth(
     dt: float = 1e-3,
 ):
     """Flies the nonlinear helicopter under the cascaded controller with truth feedback
-    (no camera): the whole run is one C++ call.
+    (no camera): the closed loop ``sim::ClosedLoop`` in its truth mode (camera off, truth
+    height and horizontal position, no IMU noise, no vibration), the whole run one C++ call.
 
     The helicopter starts in its hover trim at ``height`` and heading ``yaw``, displaced by
     ``offset_ned`` (m) and ``yaw_offset`` (rad) from the target (the trim point and heading
     ``yaw``), with the delay line full of the trim
     controls. ``config`` defaults to the shipped gains; its trim is replaced by the model's.
+    The outer loop runs every ``outer_period`` (the closed loop's frame period).
     Wind: ``wind`` an (n, 3) NED array or a (3,) constant (m/s), or ``w20`` for Dryden
-    turbulence (``snaphover.Dryden(w20, height, seed=seed)``). Returns the model's
-    :class:`~snaphover.model.StateHistory` (n + 1 rows; ``finite`` False if it diverged).
+    turbulence (``snaphover.Dryden(w20, height, seed=seed)``, drawn by the closed loop).
+    Returns the model's :class:`~snaphover.model.StateHistory` (n + 1 rows; ``finite`` False
+    if it diverged, then ``status`` says why: a non-finite state, ground contact, a tilt
+    beyond 1 rad or a fly-away beyond 20 m).
     """
     from .model import Helicopter, StateHistory
 
@@ -281,31 +285,66 @@ def fly_truth(
     offset = np.asarray(offset_ned, dtype=float)
     if offset.shape != (3,) or not np.all(np.isfinite(offset)):
         raise ValueError(f"offset_ned must be 3 finite numbers, got {offset_ned!r}")
-    heli = Helicopter(params, dt)
-    trim = heli.trim_hover(float(height), float(yaw))
-    config = (ControllerConfig.default() if config is None else config).with_trim(trim, heli.linearize(trim), heli.params)
-    controller = CascadedController(config)
-    controller.position_feedback = bool(position_feedback)
-    state = trim.state
-    target = np.array(state.position, dtype=float)
-    state.position = target + offset
     if not math.isfinite(yaw_offset):
         raise ValueError(f"yaw_offset must be finite, got {yaw_offset!r}")
-    euler = np.array(state.euler, dtype=float)
-    euler[2] += yaw_offset
-    state.euler = euler
-    heli.reset(state, trim.controls)
-    n = int(round(duration / heli.dt))
     if wind is not None and w20 is not None:
         raise ValueError("give either wind or w20, not both")
+    heli = Helicopter(params, dt)
+    dt = heli.dt
+    ratio = float(outer_period) / dt if math.isfinite(outer_period) and outer_period > 0 else math.nan
+    if not (math.isfinite(ratio) and abs(ratio - round(ratio)) <= 1e-9 and round(ratio) >= 1):
+        raise ValueError(f"outer_period must be a whole number of dynamics steps (dt = {dt}), got {outer_period!r}")
+    steps_per_frame = int(round(ratio))
+    n = int(round(duration / dt))
+    frames = max(1, -(-n // steps_per_frame))  # whole outer periods covering the n steps
+    if wind is not None:
+        wind = np.asarray(wind, dtype=float)
+        if not (wind.shape == (3,) or wind.shape == (n, 3)):
+            raise ValueError(f"wind_ned must have shape (3,) or (n, 3) with n = {n}, got {wind.shape}")
+        if not np.all(np.isfinite(wind)):
+            raise ValueError("wind_ned must be finite")
+        if wind.ndim == 2 and frames * steps_per_frame > n:  # steps run past n (not returned)
+            wind = np.vstack([wind, np.repeat(wind[-1:], frames * steps_per_frame - n, axis=0)])
+
+    trim = heli.trim_hover(float(height), float(yaw))
+    config = (ControllerConfig.default() if config is None else config).with_trim(trim, heli.linearize(trim), heli.params)
+    c = _core.ClosedLoopConfig()
+    c.dt = dt
+    c.frame_rate = 1.0 / (steps_per_frame * dt)
+    c.duration = frames * steps_per_frame * dt
+    c.helicopter = heli.params
+    c.initial_height = float(height) - offset[2]  # NED: +z is down
+    c.initial_yaw = float(yaw) + float(yaw_offset)
+    c.initial_position_ne = offset[:2]
+    c.height_target = float(height)
+    c.climb_rate = 0.0
+    c.camera_enabled = False
+    c.horizontal_source = _core.HorizontalSource.truth
+    c.height_source = _core.HeightSource.truth
+    c.vibration_enabled = False
+    c.wind_enabled = w20 is not None
     if w20 is not None:
         from .wind import Dryden
 
-        wind = Dryden(w20=float(w20), height=float(height), seed=seed).sample(n, heli.dt, frame="ned")
-    done, data = _core._run_truth_feedback(heli, controller, n, target, float(yaw), float(outer_period),
-                                           None if wind is None else np.asarray(wind, dtype=float))
-    t = heli.dt * np.arange(data.shape[0])
-    return StateHistory(t, data, n)
+        c.wind = Dryden(w20=float(w20), height=float(height), seed=seed).params
+    c.wind_series = wind
+    c.controller = config
+    c.controller_trim_from_model = False  # config carries the model's trim and feedforward
+    events = [_core.Event(0.0, _core.EventKind.yaw_reference, float(yaw))]
+    if not position_feedback:
+        events.append(_core.Event(0.0, _core.EventKind.position_feedback, 0.0))
+    c.events = events
+    c.overlap_render = False
+    c.record_dynamics = False
+    c.record_states = True
+    loop = _core.ClosedLoop(c)
+    loop.run()
+    data = loop.state_history[: n + 1]
+    hist = StateHistory(dt * np.arange(data.shape[0]), data, n)
+    hist.status = loop.status
+    if loop.diverged:
+        hist.finite = False
+    return hist
 
 
 def default_config() -> ControllerConfig:
