@@ -32,7 +32,7 @@ def _cpp_line(name: str, g: sh.PidGains) -> str:
     def num(v: float) -> str:
         return "kInf" if np.isinf(v) else repr(float(v))
 
-    return f"      {name}(make_gains({num(g.kp)}, {num(g.ki)}, {num(g.kd)}, {num(g.tau_d)}, {num(g.integral_limit)}, {num(g.output_limit)})),"
+    return f"      {name}(PidGains{{{num(g.kp)}, {num(g.ki)}, {num(g.kd)}, {num(g.tau_d)}, {num(g.integral_limit)}, {num(g.output_limit)}}}),"
 
 
 def main(argv=None) -> int:

@@ -39,13 +39,7 @@ void bind_control(py::module_& m) {
                              "D the measured error rate low-passed with tau_d, |ki I| <= integral_limit.");
   gains.def(py::init([](double kp, double ki, double kd, double tau_d, double integral_limit,
                         double output_limit) {
-              PidGains g;
-              g.kp = kp;
-              g.ki = ki;
-              g.kd = kd;
-              g.tau_d = tau_d;
-              g.integral_limit = integral_limit;
-              g.output_limit = output_limit;
+              const PidGains g{kp, ki, kd, tau_d, integral_limit, output_limit};
               g.validate("PidGains");
               return g;
             }),

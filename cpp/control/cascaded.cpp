@@ -6,20 +6,6 @@
 
 namespace snaphover {
 
-namespace {
-PidGains make_gains(double kp, double ki, double kd, double tau_d, double integral_limit,
-                    double output_limit) {
-  PidGains g;
-  g.kp = kp;
-  g.ki = ki;
-  g.kd = kd;
-  g.tau_d = tau_d;
-  g.integral_limit = integral_limit;
-  g.output_limit = output_limit;
-  return g;
-}
-}  // namespace
-
 double wrap_angle(double angle) {
   constexpr double two_pi = 2.0 * M_PI;
   double wrapped = std::fmod(angle + M_PI, two_pi);
@@ -47,12 +33,12 @@ void ControllerTrim::validate() const {
 // tests/test_control.py keeps the two equal.
 ControllerConfig::ControllerConfig()
     // BEGIN TUNED DEFAULTS (scripts/tune_gains.py)
-    : roll(make_gains(0.1702262512201109, 0.13859831662488264, 0.0060500789117287615, 0.0, 0.05, 0.2)),
-      pitch(make_gains(0.18000827034503186, 0.5064276174272831, 0.014175867893528893, 0.0, 0.05, 0.2)),
-      x(make_gains(1.1703560880437016, 0.010297465590928648, 0.3435115301022712, 0.0, 0.05, 0.35)),
-      y(make_gains(2.7267455279268287, 0.010000000000000004, 0.7415490301629228, 0.0, 0.05, 0.35)),
-      height(make_gains(149.99999999999997, 3.0000000000000004, 49.92488809008762, 0.0, 20.0, 80.0)),
-      yaw(make_gains(0.008827974646567913, 0.015500982597277143, 0.0027985375962412892, 0.0, 0.02, 0.06)) {
+    : roll(PidGains{0.1702262512201109, 0.13859831662488264, 0.0060500789117287615, 0.0, 0.05, 0.2}),
+      pitch(PidGains{0.18000827034503186, 0.5064276174272831, 0.014175867893528893, 0.0, 0.05, 0.2}),
+      x(PidGains{1.1703560880437016, 0.010297465590928648, 0.3435115301022712, 0.0, 0.05, 0.35}),
+      y(PidGains{2.7267455279268287, 0.010000000000000004, 0.7415490301629228, 0.0, 0.05, 0.35}),
+      height(PidGains{149.99999999999997, 3.0000000000000004, 49.92488809008762, 0.0, 20.0, 80.0}),
+      yaw(PidGains{0.008827974646567913, 0.015500982597277143, 0.0027985375962412892, 0.0, 0.02, 0.06}) {
   trim.roll = -0.07259354700352155;
   trim.pitch = 0.0;
   trim.d_lon = 0.0;
