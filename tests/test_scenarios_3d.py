@@ -31,8 +31,10 @@ def test_height_estimate_within_2cm_rms(windy):
     s = windy.summary()
     assert s["height_estimate_rms_error"] < 0.02            # issue: within 2 cm rms
     assert s["vertical_velocity_estimate_rms_error"] < 0.1
-    # Correlated with the true height motion (the gusts move it by tens of cm).
-    assert np.corrcoef(windy.height_estimate, windy.height)[0, 1] > 0.9
+    # It follows the true height motion (the gusts move it by ~10 cm; 2.6 cm std): an
+    # estimate that merely sat at 1 m would have an rms error equal to that spread.
+    assert np.corrcoef(windy.height_estimate, windy.height)[0, 1] > 0.85
+    assert s["height_estimate_rms_error"] < 0.6 * np.std(windy.height)
 
 
 def test_horizontal_position_held(windy):

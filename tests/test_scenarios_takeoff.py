@@ -49,4 +49,8 @@ def test_stable_hover_after_the_snapshot(takeoff):
     assert s["snapshot_position_rms_error"] < 0.03
     after = r.height[k:]
     assert 0.8 < after.min() and after.max() < 1.4
-    assert np.abs(r.rotor_speed[k:] - 302.0).max() < 40.0
+    # The rotor speed works about its hover value without running away: the gust feedforward
+    # moves it by dOmega = -(dT / T) Omega / 2, tens of rad/s against W20 = 5 m/s gusts, never
+    # near the 0 / 600 rad/s servo limits.
+    assert np.abs(r.rotor_speed[k:] - 302.0).max() < 60.0
+    assert abs(np.mean(r.rotor_speed[k:]) - 302.0) < 10.0

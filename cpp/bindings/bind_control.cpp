@@ -92,6 +92,35 @@ void bind_control(py::module_& m) {
                      "lead of that feedforward's lead-lag, s (the tail-motor lag)")
       .def("validate", &ControllerTrim::validate);
 
+  py::class_<GustFeedforward>(m, "GustFeedforward",
+                              "Rotor-load gust feedforward (beyond the paper): the accelerometer's thrust and the rotor "
+                              "speed give the main rotor's gust torque and thrust (cpp/control/rotor_load.hpp), cancelled "
+                              "by tail thrust and rotor speed, each through (1 + lead s)/(1 + lag s).")
+      .def(py::init<>())
+      .def_readwrite("yaw", &GustFeedforward::yaw, "tail thrust += gust torque / tail arm")
+      .def_readwrite("height", &GustFeedforward::height, "rotor speed -= gust thrust / (dT/dOmega)")
+      .def_readwrite("yaw_lead", &GustFeedforward::yaw_lead, "lead of the tail correction, s")
+      .def_readwrite("yaw_lag", &GustFeedforward::yaw_lag, "lag of the tail correction, s (> 0)")
+      .def_readwrite("height_lead", &GustFeedforward::height_lead, "lead of the rotor-speed correction, s")
+      .def_readwrite("height_lag", &GustFeedforward::height_lag, "lag of the rotor-speed correction, s (> 0)")
+      .def("validate", &GustFeedforward::validate)
+      .def("__repr__", [](const GustFeedforward& g) {
+        return py::str("GustFeedforward(yaw={!r}, height={!r}, yaw_lead={!r}, yaw_lag={!r}, height_lead={!r}, "
+                       "height_lag={!r})")
+            .format(g.yaw, g.height, g.yaw_lead, g.yaw_lag, g.height_lead, g.height_lag)
+            .cast<std::string>();
+      });
+
+  py::class_<RotorLoadModel>(m, "RotorLoadModel",
+                             "Hover rotor relations of one helicopter (uniform inflow, mu = 0): C_T from the "
+                             "accelerometer and rotor speed, C_Q(C_T), C_T at an axial inflow ratio.")
+      .def(py::init<const HelicopterParams&>(), py::arg("params") = HelicopterParams{})
+      .def("thrust_coefficient", &RotorLoadModel::thrust_coefficient, py::arg("specific_force_z"), py::arg("rotor_speed"))
+      .def("torque_coefficient", &RotorLoadModel::torque_coefficient, py::arg("thrust_coefficient"))
+      .def("axial_thrust_coefficient", &RotorLoadModel::axial_thrust_coefficient, py::arg("mu_z"))
+      .def("torque", &RotorLoadModel::torque, py::arg("torque_coefficient"), py::arg("rotor_speed"))
+      .def("thrust", &RotorLoadModel::thrust, py::arg("thrust_coefficient"), py::arg("rotor_speed"));
+
   py::class_<ControllerConfig>(m, "ControllerConfig", "All gains and limits of the cascaded controller (JSON round trip in snaphover.control).")
       .def(py::init<>(), "The C++ built-in defaults (equal to the shipped tuned gains).")
       .def_readwrite("roll", &ControllerConfig::roll, "roll error (rad) -> d_lat (rad)")
@@ -101,6 +130,7 @@ void bind_control(py::module_& m) {
       .def_readwrite("height", &ControllerConfig::height, "height error (m) -> rotor-speed offset (rad/s)")
       .def_readwrite("yaw", &ControllerConfig::yaw, "heading error (rad) -> -tail-thrust offset (N)")
       .def_readwrite("trim", &ControllerConfig::trim)
+      .def_readwrite("gust", &ControllerConfig::gust)
       .def("validate", &ControllerConfig::validate);
 
   py::class_<AttitudeCommand>(m, "AttitudeCommand")
@@ -115,7 +145,12 @@ void bind_control(py::module_& m) {
   py::class_<CascadedController>(m, "CascadedController",
                                  "Cascaded PID hover controller: outer position/velocity loop at the camera "
                                  "rate, inner attitude, height and yaw loops at the dynamics rate.")
-      .def(py::init<const ControllerConfig&>(), py::arg("config") = ControllerConfig{})
+      .def(py::init<const ControllerConfig&, const RotorLoadModel&>(), py::arg("config") = ControllerConfig{},
+           py::arg("rotor") = RotorLoadModel{})
+      .def("observe_rotor_load", &CascadedController::observe_rotor_load, py::arg("specific_force_z"),
+           py::arg("rotor_speed"), py::arg("climb_rate"), py::arg("dt"),
+           "Accelerometer body-z specific force (m/s^2), rotor speed (rad/s), climb rate (m/s up) for the gust "
+           "feedforward; call before update_inner.")
       .def("update_outer", &CascadedController::update_outer, py::arg("position_error_ne"),
            py::arg("velocity_ne"), py::arg("yaw"), py::arg("dt"),
            "Position error (reference - estimate, north/east m) and velocity estimate (north/east m/s) "

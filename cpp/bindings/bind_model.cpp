@@ -293,9 +293,14 @@ void bind_model(py::module_& m) {
       .def_property_readonly("constants", [](const Helicopter& h) { return h.constants(); })
       .def("on_ground", &Helicopter::on_ground, "a skid point touches the ground")
       .def("resting_on_ground", &Helicopter::resting_on_ground, "level at rest on the skids, rotor stopped")
-      .def("specific_force_body", &Helicopter::specific_force_body,
-           "ideal accelerometer at the CG, body axes, m/s^2 (about (0, 0, -g) in hover)")
-      .def("rotor_outputs", &Helicopter::rotor_outputs)
+      .def("specific_force_body", py::overload_cast<>(&Helicopter::specific_force_body, py::const_),
+           "ideal accelerometer at the CG, body axes, m/s^2 (about (0, 0, -g) in hover), in the last step's wind")
+      .def("specific_force_body", py::overload_cast<const Eigen::Vector3d&>(&Helicopter::specific_force_body, py::const_),
+           py::arg("wind_ned"), "the same in the wind wind_ned (NED, m/s)")
+      .def("rotor_outputs", py::overload_cast<>(&Helicopter::rotor_outputs, py::const_),
+           "thrust, torque, inflow, C_T, ... at the current state in the last step's wind")
+      .def("rotor_outputs", py::overload_cast<const Eigen::Vector3d&>(&Helicopter::rotor_outputs, py::const_),
+           py::arg("wind_ned"), "the same in the wind wind_ned (NED, m/s)")
       .def("trim_hover", &Helicopter::trim_hover, py::arg("height") = 1.0, py::arg("yaw") = 0.0,
            py::arg("wind_ned") = Eigen::Vector3d::Zero())
       .def("_linearize", &Helicopter::linearize, py::arg("trim"))

@@ -59,16 +59,18 @@ void ControllerConfig::validate() const {
   height.validate("ControllerConfig.height");
   yaw.validate("ControllerConfig.yaw");
   trim.validate();
+  gust.validate();
 }
 
-CascadedController::CascadedController(const ControllerConfig& config)
+CascadedController::CascadedController(const ControllerConfig& config, const RotorLoadModel& rotor)
     : config_(config),
       roll_((config.validate(), config.roll)),
       pitch_(config.pitch),
       x_(config.x),
       y_(config.y),
       height_(config.height),
-      yaw_(config.yaw) {
+      yaw_(config.yaw),
+      gust_(config.gust, rotor) {
   command_ = {config_.trim.roll, config_.trim.pitch};
 }
 
@@ -79,6 +81,7 @@ void CascadedController::reset() {
   y_.reset();
   height_.reset();
   yaw_.reset();
+  gust_.reset();
   feedforward_ = 0.0;
   command_ = {config_.trim.roll, config_.trim.pitch};
 }
@@ -130,7 +133,9 @@ Controls CascadedController::update_inner(const Eigen::Vector3d& euler,
   Controls out;
   out.d_lat = config_.trim.d_lat + roll_.update(command_.roll - euler[0], -rates[0], dt);
   out.d_lon = config_.trim.d_lon + pitch_.update(command_.pitch - euler[1], -rates[1], dt);
-  const double rotor_offset = height_.update(height_error, -climb_rate, dt);
+  // The gust correction joins the height loop's command, so the yaw feedforward below
+  // balances the torque of both.
+  const double rotor_offset = height_.update(height_error, -climb_rate, dt) + gust_.rotor_speed();
   out.rotor_speed = config_.trim.rotor_speed + rotor_offset;
   // Yaw-torque feedforward. feedforward_ models the rotor-speed offset the command produces,
   // W = LPF_tau(rotor_offset) (backward Euler), and the tail thrust must equal the torque-balancing
@@ -146,7 +151,7 @@ Controls CascadedController::update_inner(const Eigen::Vector3d& euler,
   const double k = trim.tail_per_rotor_speed;
   const double balancing = k * w_hat * (1.0 + 0.5 * w_hat / trim.rotor_speed) +
                            trim.tail_feedforward_lead * k * (1.0 + w_hat / trim.rotor_speed) * w_rate;
-  out.tail_thrust = config_.trim.tail_thrust + balancing -
+  out.tail_thrust = config_.trim.tail_thrust + balancing + gust_.tail_thrust() -
                     yaw_.update(wrap_angle(yaw_error), -rates[2], dt);
   return out;
 }

@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 
 #include "control/pid.hpp"
+#include "control/rotor_load.hpp"
 
 #include "model/helicopter.hpp"  // Controls
 
@@ -66,6 +67,7 @@ struct ControllerConfig {
   PidGains height;  ///< height error (m) -> rotor-speed offset (rad/s); D input -climb rate
   PidGains yaw;     ///< heading error (rad) -> -tail-thrust offset (N); D input -r
   ControllerTrim trim;
+  GustFeedforward gust;  ///< rotor-load gust feedforward (off here; on in the scenarios)
 
   ControllerConfig();  ///< the package defaults (tuned; equal to data/controller_gains.json)
   void validate() const;  ///< throws std::invalid_argument naming the field
@@ -78,7 +80,10 @@ struct AttitudeCommand {
 
 class CascadedController {
  public:
-  explicit CascadedController(const ControllerConfig& config = ControllerConfig{});
+  /// rotor: the helicopter whose rotor relations the gust feedforward uses (only read when
+  /// config.gust enables it).
+  explicit CascadedController(const ControllerConfig& config = ControllerConfig{},
+                              const RotorLoadModel& rotor = RotorLoadModel{});
 
   /// Outer loop (camera rate). position_error_ne = reference - estimate (north, east; m),
   /// velocity_ne = velocity estimate (north, east; m/s), yaw = heading used to rotate both
@@ -92,6 +97,14 @@ class CascadedController {
   /// yaw_error = psi_ref - psi (rad; wrapped to [-pi, pi) here). Returns servo commands.
   Controls update_inner(const Eigen::Vector3d& euler, const Eigen::Vector3d& rates,
                         double height_error, double climb_rate, double yaw_error, double dt);
+
+  /// Rotor-load observation for the gust feedforward (dynamics rate, before update_inner):
+  /// body-z specific force (accelerometer, m/s^2), measured rotor speed (rad/s), climb rate
+  /// (m/s, up). A no-op unless config.gust enables a correction.
+  void observe_rotor_load(double specific_force_z, double rotor_speed, double climb_rate, double dt) {
+    gust_.update(specific_force_z, rotor_speed, climb_rate, dt);
+  }
+  const GustObserver& gust_observer() const { return gust_; }
 
   /// Position feedback on (default) or off (velocity-only damping, paper 2D for t < 3 s).
   /// Switching it on clears the x and y integrators.
@@ -117,6 +130,7 @@ class CascadedController {
   ControllerConfig config_;
   Pid roll_, pitch_, x_, y_, height_, yaw_;
   AttitudeCommand command_;
+  GustObserver gust_;
   double feedforward_ = 0.0;  // low-passed rotor-speed offset (the lag part of the lead-lag)
   bool position_feedback_ = true;
 };

@@ -341,15 +341,21 @@ void Helicopter::record(double* row) const {
 
 bool Helicopter::state_is_finite() const { return x_.allFinite() && servo_.allFinite(); }
 
-RotorOutputs Helicopter::rotor_outputs() const {
+RotorOutputs Helicopter::rotor_outputs() const { return rotor_outputs(wind_); }
+
+RotorOutputs Helicopter::rotor_outputs(const Eigen::Vector3d& wind_ned) const {
   RotorOutputs out;
   ContinuousState xdot;
   double inflow = inflow_;
-  derivatives(x_, servo_, wind_, inflow, xdot, &out);
+  derivatives(x_, servo_, wind_ned, inflow, xdot, &out);
   return out;
 }
 
 Eigen::Vector3d Helicopter::specific_force_body() const { return rotor_outputs().force / params_.mass; }
+
+Eigen::Vector3d Helicopter::specific_force_body(const Eigen::Vector3d& wind_ned) const {
+  return rotor_outputs(wind_ned).force / params_.mass;
+}
 
 // ---------------------------------------------------------------------------------------------
 namespace {

@@ -116,11 +116,15 @@ class Helicopter {
   // What an ideal accelerometer at the CG reads, body axes, m/s^2: aerodynamic force / m
   // (about (0, 0, -g) in hover), at the current state, servo outputs and last wind.
   Eigen::Vector3d specific_force_body() const;
+  /// The same in the wind wind_ned (m/s, NED) instead of the last step's: what an
+  /// accelerometer reads at this instant when the air has just changed.
+  Eigen::Vector3d specific_force_body(const Eigen::Vector3d& wind_ned) const;
   // A skid point touches or penetrates the ground plane (false without ground_contact).
   bool on_ground() const;
   // Level, at rest on the skids at the origin, rotor stopped: the state after construction.
   HelicopterState resting_on_ground() const;
-  RotorOutputs rotor_outputs() const;
+  RotorOutputs rotor_outputs() const;                                  // in the last step's wind
+  RotorOutputs rotor_outputs(const Eigen::Vector3d& wind_ned) const;   // in this wind (NED, m/s)
 
   // Hover trim: zero ground velocity and rates at the given height and yaw, in a steady wind.
   // Solves for rotor speed, tail thrust, roll, pitch, flapping and cyclic (Newton).

@@ -258,7 +258,7 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
     controller.trim.rotor_speed = trim_.controls.rotor_speed;
     controller.trim.tail_thrust = trim_.controls.tail_thrust;
   }
-  controller_ = CascadedController(controller);
+  controller_ = CascadedController(controller, RotorLoadModel(c.helicopter));
   position_feedback_ = horizontal_source_ == HorizontalSource::Truth;
   controller_.set_position_feedback(position_feedback_);
   velocity_feedback_ = c.velocity_feedback_time <= 0.0;
@@ -761,10 +761,15 @@ bool ClosedLoop::step_dynamics(double t_frame) {
     const ContinuousState x = heli_.state_vector();
     const Eigen::Vector3d euler = x.segment<3>(kPhi);
     const Eigen::Matrix3d R = body_to_ned(euler);
-    // The accelerometer costs a rotor evaluation: only when the height filter or the
-    // telemetry reads it (the noise below is drawn regardless, so the stream stays the same).
-    const bool need_force = c.height_source != HeightSource::Truth || c.record_dynamics;
-    const Eigen::Vector3d force = need_force ? heli_.specific_force_body() : Eigen::Vector3d::Zero();
+    // The accelerometer costs a rotor evaluation: only when the height filter, the gust
+    // feedforward or the telemetry reads it (the noise below is drawn regardless, so the
+    // stream stays the same).
+    const GustFeedforward& gust = c.controller.gust;
+    const bool need_force = c.height_source != HeightSource::Truth || gust.yaw || gust.height || c.record_dynamics;
+    // In this step's wind: the last step's would lag the air by one sample and, at t = 0, see
+    // calm air and then a step to the first gust.
+    const Eigen::Vector3d& wind = frame_winds_[static_cast<std::size_t>(s)];
+    const Eigen::Vector3d force = need_force ? heli_.specific_force_body(wind) : Eigen::Vector3d::Zero();
 
     // IMU: truth plus bias plus white noise (drawn only when asked for).
     imu_euler_ = euler + imu.attitude_bias;
@@ -796,6 +801,8 @@ bool ClosedLoop::step_dynamics(double t_frame) {
       climb = filter_.climb_rate();
     }
     const double yaw_error = yaw_reference_ - imu_euler_[2];
+    // The rotor speed is the ESC governor's reading (truth): the gust feedforward's C_T needs it.
+    controller_.observe_rotor_load(imu_accel_[2], x[kOmega], climb, dt);
     command_ = controller_.update_inner(imu_euler_, imu_rates_, height_reference_ - height, climb, yaw_error, dt);
 
     if (c.record_dynamics) {
@@ -810,7 +817,7 @@ bool ClosedLoop::step_dynamics(double t_frame) {
       dyn_.set(did_.tail_thrust, x[kTail]);
       dyn_.set_vector(did_.command, command_.vector());
       dyn_.set_vector(did_.servo, heli_.state().servo.vector());
-      dyn_.set_vector(did_.wind, frame_winds_[static_cast<std::size_t>(s)]);
+      dyn_.set_vector(did_.wind, wind);
       dyn_.set_vector(did_.specific_force, force);
       if (c.height_source != HeightSource::Truth) {
         dyn_.set(did_.height_estimate, filter_.height());
@@ -821,7 +828,7 @@ bool ClosedLoop::step_dynamics(double t_frame) {
     // Eq 11-12 with the accelerometer rotated to NED by the IMU attitude.
     if (c.height_source != HeightSource::Truth) filter_.predict((body_to_ned(imu_euler_) * imu_accel_)[2], dt);
 
-    const bool finite = heli_.step(command_, frame_winds_[static_cast<std::size_t>(s)]);
+    const bool finite = heli_.step(command_, wind);
     ++steps_done_;
     if (c.record_states) record_state();
     const double t_end = t + dt;

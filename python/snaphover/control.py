@@ -31,18 +31,22 @@ from importlib import resources
 from typing import Any, Dict, Mapping, Optional, Sequence, Union
 
 from . import _core
-from ._core import AttitudeCommand, CascadedController, ControllerConfig, ControllerTrim, Pid, PidGains
+from ._core import (AttitudeCommand, CascadedController, ControllerConfig, ControllerTrim, GustFeedforward, Pid,
+                    PidGains, RotorLoadModel)
 
 __all__ = [
     "AttitudeCommand",
     "CascadedController",
     "ControllerConfig",
     "ControllerTrim",
+    "GustFeedforward",
+    "RotorLoadModel",
     "Pid",
     "PidGains",
     "PID_NAMES",
     "GAIN_FIELDS",
     "TRIM_FIELDS",
+    "GUST_FIELDS",
     "DEFAULT_GAINS_FILE",
     "default_config",
     "fly_truth",
@@ -52,6 +56,8 @@ PID_NAMES = ("roll", "pitch", "x", "y", "height", "yaw")
 GAIN_FIELDS = ("kp", "ki", "kd", "tau_d", "integral_limit", "output_limit")
 TRIM_FIELDS = ("roll", "pitch", "d_lon", "d_lat", "rotor_speed", "tail_thrust", "tail_per_rotor_speed",
                "tail_feedforward_tau", "tail_feedforward_lead")
+GUST_FIELDS = ("yaw", "height", "yaw_lead", "yaw_lag", "height_lead", "height_lag")
+_GUST_SWITCHES = ("yaw", "height")
 _LIMIT_FIELDS = ("integral_limit", "output_limit")
 DEFAULT_GAINS_FILE = "controller_gains.json"
 
@@ -95,6 +101,7 @@ def _to_dict(self: ControllerConfig) -> Dict[str, Any]:
     """The configuration as plain JSON-ready data (infinite limits as None)."""
     out: Dict[str, Any] = {name: _gains_to_dict(getattr(self, name)) for name in PID_NAMES}
     out["trim"] = {field: getattr(self.trim, field) for field in TRIM_FIELDS}
+    out["gust"] = {field: getattr(self.gust, field) for field in GUST_FIELDS}
     return out
 
 
@@ -104,9 +111,9 @@ def _from_dict(cls: type, data: Mapping[str, Any]) -> ControllerConfig:
     the field."""
     if not isinstance(data, Mapping):
         raise ValueError(f"ControllerConfig data must be a mapping, got {type(data).__name__}")
-    unknown = set(data) - set(PID_NAMES) - {"trim", "comment", "provenance"}
+    unknown = set(data) - set(PID_NAMES) - {"trim", "gust", "comment", "provenance"}
     if unknown:
-        raise ValueError(f"ControllerConfig: unknown key(s) {sorted(unknown)}; expected {PID_NAMES + ('trim',)}")
+        raise ValueError(f"ControllerConfig: unknown key(s) {sorted(unknown)}; expected {PID_NAMES + ('trim', 'gust')}")
     config = cls()
     for name in PID_NAMES:
         if name in data:
@@ -126,6 +133,25 @@ def _from_dict(cls: type, data: Mapping[str, Any]) -> ControllerConfig:
             if field in trim_data:
                 setattr(trim, field, _number(trim_data[field], f"ControllerConfig.trim.{field}", False))
         config.trim = trim
+    if "gust" in data:
+        gust_data = data["gust"]
+        if not isinstance(gust_data, Mapping):
+            raise ValueError(f"ControllerConfig.gust must be a mapping, got {gust_data!r}")
+        unknown = set(gust_data) - set(GUST_FIELDS)
+        if unknown:
+            raise ValueError(f"ControllerConfig.gust: unknown field(s) {sorted(unknown)}; expected {GUST_FIELDS}")
+        gust = config.gust
+        for field in GUST_FIELDS:
+            if field not in gust_data:
+                continue
+            value = gust_data[field]
+            if field in _GUST_SWITCHES:
+                if not isinstance(value, bool):
+                    raise ValueError(f"ControllerConfig.gust.{field} must be true or false, got {value!r}")
+                setattr(gust, field, value)
+            else:
+                setattr(gust, field, _number(value, f"ControllerConfig.gust.{field}", False))
+        config.gust = gust
     config.validate()
     return config
 

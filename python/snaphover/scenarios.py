@@ -267,14 +267,23 @@ def _controller_config(value: Any) -> "_core.ControllerConfig":
 # Scenario gains on top of the shipped (ITAE, linear-model) gains. Those are tuned for small
 # steps; from 2 m/s with the camera in the loop their outer loop saturates the tilt, and the
 # rotation-induced flow and snapshot displacement (f * attitude change) then feed back into
-# the attitude loop. Gentler position/velocity gains with a 0.3 s velocity filter, a 0.15 rad
-# tilt limit, and height/yaw gains re-tuned on the nonlinear model in Dryden W20 = 5 m/s
-# (Nelder-Mead on truth-feedback hover, heading range + height range) keep it flying.
-SCENARIO_GAINS: Dict[str, float] = {
+# the attitude loop. Gentler position/velocity gains with a 0.3 s velocity filter and a
+# 0.15 rad tilt limit keep it flying.
+# Gusts: the fixed-pitch rotor's thrust and torque follow the vertical air speed, so in
+# Dryden W20 = 5 m/s the height and heading loops (40 ms delay, 29 ms servo, then the 0.1 s
+# rotor-speed and 0.05 s tail-motor lags) are mostly fighting the rotor. The rotor-load gust
+# feedforward (control/rotor_load.hpp: thrust from the accelerometer, torque from the hover
+# C_Q(C_T) relation) cancels what it can reach in time; its leads cover the motor lags and part
+# of the delay. The yaw gains and the yaw lead/lag were tuned together with it on the
+# nonlinear model (Nelder-Mead on the 10 s 2D set-up with truth feedback, seeds 0-5, heading
+# range, with the linear yaw loop's peak sensitivity held at or below 4).
+SCENARIO_GAINS: Dict[str, Any] = {
     "x.kp": 0.3, "x.kd": 0.2, "x.tau_d": 0.3, "x.output_limit": 0.15,
     "y.kp": 0.3, "y.kd": 0.2, "y.tau_d": 0.3, "y.output_limit": 0.15,
-    "yaw.kp": 0.00595, "yaw.kd": 0.00703, "yaw.ki": 0.00737, "yaw.output_limit": 0.15, "yaw.integral_limit": 0.05,
+    "yaw.kp": 0.00754, "yaw.ki": 0.0231, "yaw.kd": 0.00438, "yaw.output_limit": 0.15, "yaw.integral_limit": 0.05,
     "height.kp": 169.0, "height.kd": 56.3, "height.ki": 3.2,
+    "gust.yaw": True, "gust.yaw_lead": 0.111, "gust.yaw_lag": 0.0047,
+    "gust.height": True, "gust.height_lead": 0.17, "gust.height_lag": 0.03,
 }
 
 
@@ -348,7 +357,7 @@ def snapshot_3d(seed: int = 0, overrides: Optional[Mapping[str, Any]] = None, **
 
     Snapshot at t = 0.04 s; X and Y as in 2D; height from the snapshot scale change and
     climb rate from frame-to-frame loom blended with the accelerometer (eq 11-15; the paper's
-    alpha = beta = 0.1 are re-tuned to 0.02 / 0.05 here); the initial height Z0 = 1 m sets
+    alpha = 0.1 is 0.02 here, beta = 0.1 as in the paper); the initial height Z0 = 1 m sets
     every scale. Dryden W20 = 5 m/s and
     vibration as in 2D."""
     c = _base_config()
@@ -362,10 +371,11 @@ def snapshot_3d(seed: int = 0, overrides: Optional[Mapping[str, Any]] = None, **
     c.scale_mode = _core.ScaleMode.fixed
     c.assumed_height = 1.0
     c.height_target = 1.0
-    # The paper's alpha = beta = 0.1 let frame-to-frame loom noise (paper I2A, gusts, tilt)
-    # into the height loop, which then diverges in W20 = 5 m/s; 0.02 / 0.05 hold 1.5 cm rms.
+    # The paper's alpha = 0.1 lets frame-to-frame loom noise (paper I2A, gusts, tilt) into the
+    # climb rate: 1.9-2.6 cm rms height error over seeds 0-3 in W20 = 5 m/s (with the gust
+    # feedforward; without it the loop diverged); alpha = 0.02 holds 0.6-1.5 cm.
     c.height_filter.alpha = 0.02
-    c.height_filter.beta = 0.05
+    c.height_filter.beta = 0.1
     c.velocity_feedback_time = 0.0
     c.snapshot_trigger = _core.SnapshotTrigger.time
     c.snapshot_time = 0.04

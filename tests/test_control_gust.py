@@ -1,0 +1,113 @@
+"""Rotor-load gust feedforward (control/rotor_load.hpp): the observer's thrust and torque
+against the helicopter model's own rotor solution and SPEC's hover numbers, and what the
+feedforward does to a vertical gust step."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import snaphover as sh
+from snaphover import control, scenarios
+
+
+@pytest.fixture(scope="module")
+def hover():
+    heli = sh.Helicopter()
+    trim = heli.trim_hover(1.0)
+    heli.reset(trim)
+    return heli, trim
+
+
+def test_hover_thrust_coefficient_matches_spec():
+    model = control.RotorLoadModel()
+    # SPEC section 2: hover C_T = 0.00298, induced velocity 2.04 m/s at 302 rad/s.
+    ct = model.axial_thrust_coefficient(0.0)
+    assert ct == pytest.approx(0.00298, rel=0.01)
+    assert model.thrust(ct, 302.0) == pytest.approx(0.981, rel=0.01)
+    # Momentum theory: lambda = sqrt(C_T / 2) in hover, v_i = lambda Omega R.
+    assert np.sqrt(ct / 2) * 302.0 * 0.175 == pytest.approx(2.04, rel=0.01)
+    # Climbing (mu_z < 0) unloads the fixed-pitch rotor, descending loads it.
+    assert model.axial_thrust_coefficient(-0.02) < ct < model.axial_thrust_coefficient(0.02)
+
+
+@pytest.mark.parametrize("w_air", [-1.0, -0.4, 0.3, 0.8])
+@pytest.mark.parametrize("rotor_speed", [260.0, 302.0, 340.0])
+def test_observer_reads_the_model_rotor_from_the_accelerometer(hover, w_air, rotor_speed):
+    # The model solves the inflow iteratively with the full force vector; the observer has only
+    # the body-z specific force and the rotor speed and uses the closed-form hover relations.
+    heli, trim = hover
+    state = trim.state
+    state.rotor_speed = rotor_speed
+    heli.reset(state, trim.controls)
+    wind = np.array([0.0, 0.0, -w_air])  # vertical air speed through the disc w_air (down +)
+    model = control.RotorLoadModel(heli.params)
+    f_z = heli.specific_force_body(wind)[2]
+    truth = heli.rotor_outputs(wind)
+    ct = model.thrust_coefficient(f_z, rotor_speed)
+    assert ct == pytest.approx(truth.thrust_coefficient, rel=2e-3)
+    assert model.torque(model.torque_coefficient(ct), rotor_speed) == pytest.approx(truth.torque, rel=5e-3)
+    # The thrust the observer expects for that axial flow (here all of it the vehicle's own).
+    mu_z = w_air * np.cos(trim.roll) / (rotor_speed * heli.params.rotor_radius)
+    assert model.axial_thrust_coefficient(mu_z) == pytest.approx(truth.thrust_coefficient, rel=5e-3)
+
+
+def test_calm_hover_gives_no_correction():
+    c = control.ControllerConfig.default()
+    g = c.gust
+    g.yaw = g.height = True
+    c.gust = g
+    heli = sh.Helicopter()
+    trim = heli.trim_hover(1.0)
+    heli.reset(trim)
+    ctl = control.CascadedController(c.with_trim(trim, heli.linearize(trim), heli.params), control.RotorLoadModel(heli.params))
+    f_z = heli.specific_force_body()[2]
+    for _ in range(50):
+        ctl.observe_rotor_load(f_z, trim.controls.rotor_speed, 0.0, 1e-3)
+    u = ctl.update_inner(np.array([trim.roll, trim.pitch, 0.0]), np.zeros(3), 0.0, 0.0, 0.0, 1e-3)
+    assert u.rotor_speed == pytest.approx(trim.controls.rotor_speed, abs=1e-3)
+    assert u.tail_thrust == pytest.approx(trim.controls.tail_thrust, abs=1e-6)
+
+
+def test_feedforward_cuts_the_response_to_an_updraft_step():
+    # A 0.5 m/s updraft from t = 1 s, truth feedback: the feedback alone needs about a second
+    # to push back, the feedforward reacts after the actuator delay. Both excursions shrink by
+    # more than 3x (measured: heading 1.9 -> 0.3 deg, height 8.7 -> 1.0 cm).
+    wind = np.zeros((4000, 3))
+    wind[1000:, 2] = -0.5
+    peaks = {}
+    for on in (False, True):
+        c = scenarios.scenario_controller()
+        g = c.gust
+        g.yaw = g.height = on
+        c.gust = g
+        h = control.fly_truth(c, 4.0, wind=wind)
+        assert h.finite, h.status
+        d = h.to_dict()
+        peaks[on] = (np.abs(d["psi"]).max(), np.abs(-np.asarray(d["z"]) - 1.0).max())
+    assert peaks[False][0] > 3 * peaks[True][0]
+    assert peaks[False][1] > 3 * peaks[True][1]
+    assert peaks[False][1] > 0.05  # the step is a real disturbance without it
+
+
+def test_gust_settings_validate_and_round_trip():
+    c = control.ControllerConfig.default()
+    assert not c.gust.yaw and not c.gust.height  # the package default: off
+    g = c.gust
+    g.yaw_lag = -0.1
+    c.gust = g
+    with pytest.raises(ValueError, match="gust.yaw_lag"):
+        c.validate()
+    s = scenarios.scenario_controller()
+    data = json.loads(s.to_json())
+    assert data["gust"]["yaw"] is True and data["gust"]["height"] is True
+    back = control.ControllerConfig.from_dict(data)
+    assert back.to_dict() == s.to_dict()
+    with pytest.raises(ValueError, match="gust.yaw must be true or false"):
+        control.ControllerConfig.from_dict({"gust": {"yaw": 1}})
+    with pytest.raises(ValueError, match="unknown field"):
+        control.ControllerConfig.from_dict({"gust": {"lead": 0.1}})
+    with pytest.raises(ValueError, match="rotor_speed"):
+        ctl = control.CascadedController(s)
+        ctl.observe_rotor_load(-9.81, 0.0, 0.0, 1e-3)
