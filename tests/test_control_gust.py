@@ -71,11 +71,15 @@ def test_calm_hover_gives_no_correction():
 
 
 def test_feedforward_cuts_the_response_to_an_updraft_step():
-    # A 0.5 m/s updraft from t = 1 s, truth feedback: the feedback alone needs about a second
-    # to push back, the feedforward reacts after the actuator delay. Both excursions shrink by
-    # more than 3x (measured: heading 1.9 -> 0.3 deg, height 8.7 -> 1.0 cm).
+    # A 0.5 m/s updraft from t = 1 s (a 0.1 s raised-cosine rise: an instant step through the
+    # lead would ask the rotor speed for more than its servo's 5000 rad/s^2), truth feedback:
+    # the feedback alone needs about a second to push back, the feedforward reacts after the
+    # actuator delay. Both excursions shrink by more than 3x (measured: heading 1.9 -> 0.26
+    # deg, height 5.4 -> 0.6 cm).
+    t = np.arange(4000) * 1e-3
+    rise = np.clip((t - 1.0) / 0.1, 0.0, 1.0)
     wind = np.zeros((4000, 3))
-    wind[1000:, 2] = -0.5
+    wind[:, 2] = -0.5 * (0.5 - 0.5 * np.cos(np.pi * rise))
     peaks = {}
     for on in (False, True):
         c = scenarios.scenario_controller()

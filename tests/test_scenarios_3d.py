@@ -24,7 +24,8 @@ def test_timeline_and_fields(windy):
     assert r.snapshot_time == pytest.approx(0.04)
     assert np.isfinite(r.height_estimate).all() and np.isfinite(r.vertical_velocity_estimate).all()
     assert np.isfinite(r.scale_change[r.snapshot_index() + 1:]).all()
-    assert r.config["height_filter"]["alpha"] == 0.02 and r.config["height_source"] == "snapshot"
+    assert r.config["height_filter"]["alpha"] == 0.1 and r.config["height_filter"]["beta"] == 0.1  # the paper's
+    assert r.config["height_source"] == "snapshot"
 
 
 def test_height_estimate_within_2cm_rms(windy):
@@ -39,9 +40,9 @@ def test_height_estimate_within_2cm_rms(windy):
 
 def test_horizontal_position_held(windy):
     s = windy.summary()
-    # paper: "held within a few cm"; ~12 cm peak in W20 = 5 m/s here (README)
-    assert s["max_distance_from_snapshot"] < 0.2
-    assert s["snapshot_position_rms_error"] < 0.03
+    # paper: "held within a few cm"; seed 0: 7.7 cm peak, 0.6 cm rms estimate error (README)
+    assert s["max_distance_from_snapshot"] < 0.1
+    assert s["snapshot_position_rms_error"] < 0.01
 
 
 def test_calm_air_estimates_are_millimetre_accurate(calm):
@@ -58,7 +59,7 @@ def test_scale_change_sign_convention(windy):
     r = windy
     k = r.snapshot_index() + 1
     dh = r.height[k:] - r.height[r.snapshot_index()]
-    big = np.abs(dh) > 0.05
+    big = np.abs(dh) > 0.02
     assert big.sum() > 20
     assert np.mean(np.sign(r.scale_change[k:][big]) == -np.sign(dh[big])) > 0.95
 

@@ -267,7 +267,7 @@ def _controller_config(value: Any) -> "_core.ControllerConfig":
 # Scenario gains on top of the shipped (ITAE, linear-model) gains. Those are tuned for small
 # steps; from 2 m/s with the camera in the loop their outer loop saturates the tilt, and the
 # rotation-induced flow and snapshot displacement (f * attitude change) then feed back into
-# the attitude loop. Gentler position/velocity gains with a 0.3 s velocity filter and a
+# the attitude loop. Gentler position/velocity gains with a 0.2 s velocity filter and a
 # 0.15 rad tilt limit keep it flying.
 # Gusts: the fixed-pitch rotor's thrust and torque follow the vertical air speed, so in
 # Dryden W20 = 5 m/s the height and heading loops (40 ms delay, 29 ms servo, then the 0.1 s
@@ -276,14 +276,16 @@ def _controller_config(value: Any) -> "_core.ControllerConfig":
 # C_Q(C_T) relation) cancels what it can reach in time; its leads cover the motor lags and part
 # of the delay. The yaw gains and the yaw lead/lag were tuned together with it on the
 # nonlinear model (Nelder-Mead on the 10 s 2D set-up with truth feedback, seeds 0-5, heading
-# range, with the linear yaw loop's peak sensitivity held at or below 4).
+# range, with the linear yaw loop's peak sensitivity held at or below 4); then the height gains
+# and the height lead/lag the same way (height range after the snapshot, peak sensitivity of
+# the linear height loop with heave damping <= 2.5).
 SCENARIO_GAINS: Dict[str, Any] = {
-    "x.kp": 0.3, "x.kd": 0.2, "x.tau_d": 0.3, "x.output_limit": 0.15,
-    "y.kp": 0.3, "y.kd": 0.2, "y.tau_d": 0.3, "y.output_limit": 0.15,
+    "x.kp": 0.6, "x.kd": 0.3, "x.tau_d": 0.2, "x.output_limit": 0.15,
+    "y.kp": 0.6, "y.kd": 0.3, "y.tau_d": 0.2, "y.output_limit": 0.15,
     "yaw.kp": 0.00754, "yaw.ki": 0.0231, "yaw.kd": 0.00438, "yaw.output_limit": 0.15, "yaw.integral_limit": 0.05,
-    "height.kp": 169.0, "height.kd": 56.3, "height.ki": 3.2,
+    "height.kp": 236.2, "height.ki": 2.715, "height.kd": 112.1,
     "gust.yaw": True, "gust.yaw_lead": 0.111, "gust.yaw_lag": 0.0047,
-    "gust.height": True, "gust.height_lead": 0.17, "gust.height_lag": 0.03,
+    "gust.height": True, "gust.height_lead": 0.169, "gust.height_lag": 0.0068,
 }
 
 
@@ -302,13 +304,18 @@ def _base_config() -> "_core.ClosedLoopConfig":
     c = _core.ClosedLoopConfig()
     c.controller = scenario_controller()
     # Beyond the paper (SPEC section 8 options), on by default here: derotation of flow and
-    # snapshot with the IMU attitude, and the accurate (coarse-to-fine) I2A for the snapshot.
-    # Without derotation f * (attitude change) enters the position and velocity feedback and
-    # the loop limit-cycles in pitch and roll (README, "Closed-loop scenarios"); the paper's
-    # single-step I2A underestimates shifts beyond ~D/2 and loses the snapshot past ~10 cm.
-    # set(derotate=False, **{"snapshot.mode": "paper"}) gives the paper's configuration.
+    # snapshot with the IMU attitude, and the accurate (coarse-to-fine) I2A for the snapshot
+    # and the frame-to-frame flow. Without derotation f * (attitude change) enters the position
+    # and velocity feedback and the loop limit-cycles in pitch and roll (README, "Closed-loop
+    # scenarios"). The paper's single-step I2A (D = 32 px) underestimates shifts beyond ~D/2,
+    # losing the snapshot past ~10 cm, and overestimates the sub-pixel to few-pixel shifts of
+    # hover by 2-2.3x (the finite-difference gradient over +-D, SPEC section 9): the velocity
+    # and the loom come out twice too large, which forced gentler gains and a smaller 3D
+    # alpha. The accurate flow shares the snapshot's prefilter and pyramid, so it also costs
+    # less per frame. set(derotate=False, i2a_mode="paper") gives the paper's configuration.
     c.derotate = True
     c.snapshot = _core.I2AParams.accurate()
+    c.flow = _core.I2AParams.accurate()
     return c
 
 
@@ -357,7 +364,7 @@ def snapshot_3d(seed: int = 0, overrides: Optional[Mapping[str, Any]] = None, **
 
     Snapshot at t = 0.04 s; X and Y as in 2D; height from the snapshot scale change and
     climb rate from frame-to-frame loom blended with the accelerometer (eq 11-15; the paper's
-    alpha = 0.1 is 0.02 here, beta = 0.1 as in the paper); the initial height Z0 = 1 m sets
+    alpha = beta = 0.1 as in the paper); the initial height Z0 = 1 m sets
     every scale. Dryden W20 = 5 m/s and
     vibration as in 2D."""
     c = _base_config()
@@ -371,10 +378,9 @@ def snapshot_3d(seed: int = 0, overrides: Optional[Mapping[str, Any]] = None, **
     c.scale_mode = _core.ScaleMode.fixed
     c.assumed_height = 1.0
     c.height_target = 1.0
-    # The paper's alpha = 0.1 lets frame-to-frame loom noise (paper I2A, gusts, tilt) into the
-    # climb rate: 1.9-2.6 cm rms height error over seeds 0-3 in W20 = 5 m/s (with the gust
-    # feedforward; without it the loop diverged); alpha = 0.02 holds 0.6-1.5 cm.
-    c.height_filter.alpha = 0.02
+    # The paper's alpha = beta = 0.1. (With the paper's single-step flow the loom is twice too
+    # large and alpha = 0.1 diverged; the accurate flow of _base_config is unbiased.)
+    c.height_filter.alpha = 0.1
     c.height_filter.beta = 0.1
     c.velocity_feedback_time = 0.0
     c.snapshot_trigger = _core.SnapshotTrigger.time
@@ -407,9 +413,9 @@ def bootstrapped_takeoff(seed: int = 0, overrides: Optional[Mapping[str, Any]] =
     c.snapshot_trigger = _core.SnapshotTrigger.takeoff_complete
     c.snapshot_delay = 0.5
     c.min_height = 0.02
-    # Integrating loom needs it unbiased: the paper's single-step I2A overestimates the small
-    # frame-to-frame shifts (~1.2x), which compounds to +50 % in height over the climb.
-    c.flow = _core.I2AParams.accurate()
+    # Integrating loom needs it unbiased (the accurate flow of _base_config): the paper's
+    # single-step I2A overestimates the small frame-to-frame shifts, which compounds to +50 % in
+    # height over the climb.
     return _make("takeoff", c, seed, bootstrapped_takeoff.__doc__ or "", overrides, kwargs)
 
 
