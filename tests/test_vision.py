@@ -477,3 +477,16 @@ def test_guess_extends_the_range_beyond_the_coarse_search(accurate):
     assert field.count_valid() > 0 and np.nanmax(np.abs(field.u - 104.2)) < 0.1
     with pytest.raises(ValueError, match="guess"):
         accurate.translation(ref, cur, guess=(1.0, 2.0, 3.0))
+
+
+def test_paper_mode_measures_images_prepared_with_a_pyramid(paper):
+    # The closed loop prepares each frame once (accurate snapshot, with its pyramid) and runs
+    # the paper-mode flow on level 0 of the same image: the same numbers as paper-prepared ones.
+    texture = TEXTURES["brown"]()
+    ref, cur = as_uint8(shifted(texture, 0, 0)), as_uint8(shifted(texture, 3.3, -1.7))
+    accurate = sh.I2A.accurate()
+    a = paper.translation(paper.prepare(ref), paper.prepare(cur))
+    b = paper.translation(accurate.prepare(ref), accurate.prepare(cur))
+    assert a.valid and (a.dx, a.dy) == (b.dx, b.dy)
+    with pytest.raises(ValueError, match="prepare them with this I2A"):
+        paper.translation(sh.I2A(prefilter=16).prepare(ref), paper.prepare(cur))

@@ -265,6 +265,8 @@ void bind_closed_loop(py::module_& m) {
         d["dynamics"] = t.dynamics;
         d["other"] = t.other;
         d["render_wait"] = t.render_wait;
+        d["predict"] = t.predict;
+        d["serial_renders"] = t.serial_renders;
         d["wall"] = t.wall;
         d["frames"] = t.frames;
         return d;

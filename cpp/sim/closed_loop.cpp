@@ -4,6 +4,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <deque>
 #include <exception>
 #include <functional>
 #include <mutex>
@@ -145,58 +146,75 @@ void ClosedLoopConfig::validate() const {
   require_positive(max_distance, "max_distance");
 }
 
-// Persistent helper thread running one job at a time (the overlapped render).
+// Persistent helper thread rendering future frames, in submission order (the overlap). Each
+// frame it renders has a slot: the job fills it, the loop reads it once it is marked done.
 struct ClosedLoop::Worker {
+  struct Slot {
+    int frame = -1;  // the frame this slot holds or is rendering; -1: free
+    bool done = false;
+    bool rendered = false;  // false: the predicted pose could not be rendered (render serially)
+    ContinuousState predicted;  // the state the image was rendered from (checked by the loop)
+    std::vector<std::uint8_t> image;
+    double predict_time = 0.0, render_time = 0.0;
+    std::exception_ptr error;
+  };
+
   std::mutex mutex;
   std::condition_variable cv;
-  std::function<void()> job;
-  bool has_job = false, busy = false, quit = false;
-  std::exception_ptr error;
+  std::deque<std::function<void()>> jobs;
+  bool quit = false;
+  std::vector<Slot> slots;
   std::thread thread;  // last: started only after the members it uses are constructed
 
-  Worker() { thread = std::thread([this] { loop(); }); }
+  Worker(int n_slots, std::size_t pixels) : slots(static_cast<std::size_t>(n_slots)) {
+    for (Slot& s : slots) s.image.assign(pixels, 0);
+    thread = std::thread([this] { loop(); });
+  }
   ~Worker() {
     {
       std::lock_guard<std::mutex> lock(mutex);
-      quit = true;
+      quit = true;  // queued jobs are dropped; the running one finishes
     }
     cv.notify_all();
     thread.join();
   }
+  Slot& slot(int frame) { return slots[static_cast<std::size_t>(frame) % slots.size()]; }
   void submit(std::function<void()> f) {
-    std::lock_guard<std::mutex> lock(mutex);
-    job = std::move(f);
-    has_job = true;
-    busy = true;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      jobs.push_back(std::move(f));
+    }
     cv.notify_all();
   }
-  void wait() {
+  // Blocks until the job of `s` has run; rethrows its exception.
+  void wait(Slot& s) {
     std::unique_lock<std::mutex> lock(mutex);
-    cv.wait(lock, [this] { return !busy; });
-    if (error) {
-      std::exception_ptr e = error;
-      error = nullptr;
+    cv.wait(lock, [&s] { return s.done; });
+    if (s.error) {
+      std::exception_ptr e = s.error;
+      s.error = nullptr;
+      s.frame = -1;
       std::rethrow_exception(e);
     }
+  }
+  void finish(Slot& s, std::exception_ptr error) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      s.error = error;
+      s.done = true;
+    }
+    cv.notify_all();
   }
   void loop() {
     std::unique_lock<std::mutex> lock(mutex);
     for (;;) {
-      cv.wait(lock, [this] { return has_job || quit; });
-      if (!has_job) return;
-      std::function<void()> f = std::move(job);
-      has_job = false;
+      cv.wait(lock, [this] { return !jobs.empty() || quit; });
+      if (quit) return;
+      std::function<void()> f = std::move(jobs.front());
+      jobs.pop_front();
       lock.unlock();
-      try {
-        f();
-      } catch (...) {
-        lock.lock();
-        error = std::current_exception();
-        lock.unlock();
-      }
+      f();  // catches its own exceptions (finish())
       lock.lock();
-      busy = false;
-      cv.notify_all();
     }
   }
 };
@@ -289,15 +307,18 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
     // The two prepared images are the same computation when these settings agree; with the
     // same prefilter but paper-mode flow and accurate snapshot, the flow's image is the
     // snapshot's level 0 (no second prefilter).
-    share_prefilter_ = c.flow.prefilter == c.snapshot.prefilter && c.flow.iterate == c.snapshot.iterate &&
-                       (!c.flow.iterate || c.flow.levels == c.snapshot.levels);
-    flow_from_snapshot_level0_ = !share_prefilter_ && c.flow.prefilter == c.snapshot.prefilter &&
-                                 !c.flow.iterate && c.snapshot.iterate;
+    // A paper-mode flow reads only level 0, so it shares the snapshot's prepared image too.
+    share_prefilter_ = c.flow.prefilter == c.snapshot.prefilter &&
+                       (!c.flow.iterate || (c.snapshot.iterate && c.flow.levels == c.snapshot.levels));
     const std::size_t pixels = static_cast<std::size_t>(c.camera_width) * static_cast<std::size_t>(c.camera_height);
     image_.assign(pixels, 0);
-    next_image_.assign(pixels, 0);
-    if (c.overlap_render && heli_.delay_steps() >= steps_per_frame_) worker_ = std::make_unique<Worker>();
+    // A command reaches the rotor delay_steps steps after it is given, so the pose up to that
+    // many steps ahead is already decided: render up to that many whole frames ahead.
+    lookahead_ = c.overlap_render ? std::min(heli_.delay_steps() / steps_per_frame_, kMaxLookahead) : 0;
+    if (lookahead_ > 0) worker_ = std::make_unique<Worker>(lookahead_ + 1, pixels);
   }
+  wind_ahead_.assign(static_cast<std::size_t>(std::max(lookahead_, 1)),
+                     std::vector<Eigen::Vector3d>(static_cast<std::size_t>(steps_per_frame_)));
   setup_telemetry();
   if (c.record_states) {
     state_history_.reserve(static_cast<std::size_t>(kNumRecorded) *
@@ -405,97 +426,124 @@ void ClosedLoop::render_pose(const Helicopter& heli, std::uint8_t* out, double t
   render_->renderer->render(camera, s.euler, out);
 }
 
-void ClosedLoop::process_frame() {
-  const double t = time();
-  const double dt_frame = 1.0 / config_.frame_rate;
-  const bool camera = config_.camera_enabled;
-
-  // The wind over this frame does not depend on the state: draw it first, so the overlapped
-  // prediction below and the real steps use the same series.
+void ClosedLoop::draw_winds(int frame, std::vector<Eigen::Vector3d>& winds) {
   const Eigen::Index series_rows = config_.wind_series.rows();
   for (int s = 0; s < steps_per_frame_; ++s) {
-    Eigen::Vector3d& w = frame_winds_[static_cast<std::size_t>(s)];
+    Eigen::Vector3d& w = winds[static_cast<std::size_t>(s)];
     w = config_.wind.mean_wind_ned + (dryden_ ? dryden_->step() : Eigen::Vector3d::Zero());
     if (series_rows == 1) {
       w += config_.wind_series.row(0).transpose();
     } else if (series_rows > 1) {
-      w += config_.wind_series.row(static_cast<Eigen::Index>(frame_) * steps_per_frame_ + s).transpose();
+      w += config_.wind_series.row(static_cast<Eigen::Index>(frame) * steps_per_frame_ + s).transpose();
     }
   }
+}
 
-  Clock::time_point t0 = Clock::now();
-  if (camera && !next_image_ready_) render_pose(heli_, image_.data(), t);
-  if (camera) timing_.render += seconds_since(t0);
-  next_image_ready_ = false;
-
-  // Overlap: render frame k+1 from a copy of the helicopter advanced over this frame.
-  std::unique_ptr<Helicopter> predictor;
-  double worker_render_time = 0.0;
-  const bool overlap = worker_ && frame_ + 1 < total_frames_;
-  if (overlap) {
-    predictor = std::make_unique<Helicopter>(heli_);
-    const double t_next = static_cast<double>(frame_ + 1) / config_.frame_rate;
-    const Controls fill = command_;  // a copy: the main thread updates command_ meanwhile
-    worker_->submit([this, &predictor, t_next, fill, &worker_render_time] {
-      // Commands pushed now leave the delay line only after delay_steps >= steps_per_frame
-      // steps, so any finite command gives the real trajectory over this frame.
-      for (int s = 0; s < steps_per_frame_; ++s) predictor->step(fill, frame_winds_[static_cast<std::size_t>(s)]);
+void ClosedLoop::submit_render(int frame) {
+  Worker::Slot& slot = worker_->slot(frame);
+  slot.frame = frame;
+  slot.done = false;
+  slot.rendered = false;
+  slot.error = nullptr;
+  // The helicopter now (t_k), advanced with any finite command over the frames up to `frame`
+  // on its own winds: the commands given meanwhile reach the rotor only later.
+  auto predictor = std::make_shared<Helicopter>(heli_);
+  std::vector<Eigen::Vector3d> winds;
+  winds.reserve(static_cast<std::size_t>((frame - frame_) * steps_per_frame_));
+  for (int f = frame_; f < frame; ++f) {
+    const std::vector<Eigen::Vector3d>& w = wind_ahead_[static_cast<std::size_t>(f) % wind_ahead_.size()];
+    winds.insert(winds.end(), w.begin(), w.end());
+  }
+  const Controls fill = command_;
+  const double t = static_cast<double>(frame) / config_.frame_rate;
+  worker_->submit([this, &slot, predictor, winds = std::move(winds), fill, t] {
+    std::exception_ptr error;
+    try {
+      const Clock::time_point p0 = Clock::now();
+      for (const Eigen::Vector3d& w : winds) predictor->step(fill, w);
       const Clock::time_point r0 = Clock::now();
-      if (predictor->state_is_finite() && -predictor->state().position[2] > 0.0)
-        render_pose(*predictor, next_image_.data(), t_next);
-      worker_render_time = seconds_since(r0);
-    });
+      slot.predict_time = std::chrono::duration<double>(r0 - p0).count();
+      slot.predicted = predictor->state_vector();
+      if (predictor->state_is_finite() && -predictor->state().position[2] > 0.0) {
+        render_pose(*predictor, slot.image.data(), t);
+        slot.rendered = true;
+      }
+      slot.render_time = seconds_since(r0);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    worker_->finish(slot, error);
+  });
+}
+
+void ClosedLoop::process_frame() {
+  const double t = time();
+  const bool camera = config_.camera_enabled;
+
+  // The wind does not depend on the state: the series is drawn frame by frame in order (the
+  // same stream with or without the overlap), as far ahead as the frames rendered ahead need.
+  const int wind_end = std::min(frame_ + std::max(lookahead_, 1), total_frames_);
+  for (; winds_drawn_ < wind_end; ++winds_drawn_)
+    draw_winds(winds_drawn_, wind_ahead_[static_cast<std::size_t>(winds_drawn_) % wind_ahead_.size()]);
+  frame_winds_ = wind_ahead_[static_cast<std::size_t>(frame_) % wind_ahead_.size()];
+
+  // Overlap: queue the frames up to lookahead_ ahead not queued yet (in steady state one, the
+  // frame lookahead_ ahead), rendered from copies of the helicopter on the worker thread while
+  // this thread runs the vision and the dynamics of this frame.
+  Clock::time_point t0 = Clock::now();
+  if (worker_) {
+    const int last = std::min(frame_ + lookahead_, total_frames_ - 1);
+    for (int m = std::max(next_render_frame_, frame_ + 1); m <= last; ++m) submit_render(m);
+    next_render_frame_ = std::max(next_render_frame_, last + 1);
+  }
+
+  // This frame's image: rendered ahead if its predicted state is the real one bit for bit
+  // (always, unless the delay is shorter than assumed), else now.
+  if (camera) {
+    bool ready = false;
+    if (worker_) {
+      Worker::Slot& slot = worker_->slot(frame_);
+      if (slot.frame == frame_) {
+        const Clock::time_point w0 = Clock::now();
+        worker_->wait(slot);
+        timing_.render_wait += seconds_since(w0);
+        timing_.render += slot.render_time;
+        timing_.predict += slot.predict_time;
+        if (slot.rendered && slot.predicted == heli_.state_vector()) {
+          std::swap(image_, slot.image);
+          ready = true;
+        }
+        slot.frame = -1;
+      }
+    }
+    if (!ready) {
+      t0 = Clock::now();
+      render_pose(heli_, image_.data(), t);
+      timing_.render += seconds_since(t0);
+      ++timing_.serial_renders;
+    }
   }
 
   Eigen::Vector3d frame_euler = imu_euler_;
-  try {
-    if (camera) {
-      t0 = Clock::now();
-      current_ = snapshot_i2a_->prepare(image_.data(), config_.camera_height, config_.camera_width);
-      if (flow_from_snapshot_level0_) {
-        current_flow_.source_rows = current_.source_rows;
-        current_flow_.source_cols = current_.source_cols;
-        current_flow_.prefilter = current_.prefilter;
-        current_flow_.pyramid = 0;
-        current_flow_.levels.resize(1);
-        current_flow_.levels[0] = current_.levels[0];
-      } else if (!share_prefilter_) {
-        current_flow_ = flow_i2a_->prepare(image_.data(), config_.camera_height, config_.camera_width);
-      }
-      timing_.vision += seconds_since(t0);
-    }
-    fire_events(t);
-    if (camera) vision_and_estimators(t);
+  if (camera) {
     t0 = Clock::now();
-    outer_loop(t);
-    record_camera(t);
-    timing_.other += seconds_since(t0);
-    frame_euler = imu_euler_;
-    t0 = Clock::now();
-    step_dynamics(t);
-    timing_.dynamics += seconds_since(t0);
-  } catch (...) {
-    if (overlap) {
-      try {
-        worker_->wait();
-      } catch (...) {
-      }
+    current_ = snapshot_i2a_->prepare(image_.data(), config_.camera_height, config_.camera_width);
+    if (!share_prefilter_) {
+      current_flow_ = flow_i2a_->prepare(image_.data(), config_.camera_height, config_.camera_width);
     }
-    throw;
+    timing_.vision += seconds_since(t0);
   }
+  fire_events(t);
+  if (camera) vision_and_estimators(t);
+  t0 = Clock::now();
+  outer_loop(t);
+  record_camera(t);
+  timing_.other += seconds_since(t0);
+  frame_euler = imu_euler_;
+  t0 = Clock::now();
+  step_dynamics(t);
+  timing_.dynamics += seconds_since(t0);
 
-  if (overlap) {
-    t0 = Clock::now();
-    worker_->wait();
-    timing_.render_wait += seconds_since(t0);
-    timing_.render += worker_render_time;
-    // The prediction must equal the real trajectory bit for bit; otherwise render serially.
-    const bool same = !diverged_ && predictor->state_vector() == heli_.state_vector();
-    if (same) {
-      std::swap(image_, next_image_);
-      next_image_ready_ = true;
-    }
-  }
   if (camera) {
     if (share_prefilter_) {
       std::swap(previous_, current_);
@@ -505,7 +553,6 @@ void ClosedLoop::process_frame() {
     has_previous_ = true;
     previous_euler_ = frame_euler;
   }
-  (void)dt_frame;
   ++frame_;
   ++timing_.frames;
 }

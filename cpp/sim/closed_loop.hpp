@@ -13,11 +13,14 @@
 //   5. steps_per_frame dynamics steps, each: IMU sample, height-filter prediction, inner loop,
 //      wind, one RK4 step, divergence checks, dynamics-rate telemetry.
 // Overlap (overlap_render): the commands of step 5 enter the servo delay line (Td = 40 ms) and
-// reach the rotor only after two frames, so the pose at t_{k+1} does not depend on anything
-// computed in frame k. A copy of the helicopter is advanced over the frame with the same wind
-// on a worker thread and renders frame k+1 while this thread runs steps 1-5; the result is
-// bit-identical to the serial order (checked every frame; the loop falls back to serial
-// rendering if the delay is shorter than a frame).
+// reach the rotor only after two frames, so the poses at t_{k+1} and t_{k+2} do not depend on
+// anything computed from frame k on. At frame k a copy of the helicopter is advanced with the
+// same winds (drawn ahead, in the same order) over the frames up to k + L, L = delay / frame
+// (at most 2), and renders frame k + L on a worker thread, in a queue, while this thread runs
+// steps 1-5; the worker always has a frame to render, so neither thread waits for the other's
+// wake-up. The result is bit-identical to the serial order (each prediction is checked
+// against the real state; the frame is rendered serially otherwise, and there is no overlap
+// if the delay is shorter than a frame).
 //
 // Sign conventions: positions and velocities NED; heights and climb rates up (see
 // control/estimators.hpp); image displacements (+columns, +rows) of the image content. A body
@@ -180,7 +183,9 @@ struct ClosedLoopTiming {
   double other = 0.0;     // estimators, outer loop, telemetry
   double wall = 0.0;      // total inside run()
   double render_wait = 0.0;  // time the loop waited for the overlapped render
+  double predict = 0.0;      // worker: advancing the helicopter copies (overlap)
   long frames = 0;
+  long serial_renders = 0;   // frames rendered on the loop's thread (the first, fallbacks)
 };
 
 class ClosedLoop {
@@ -230,6 +235,8 @@ class ClosedLoop {
 
   void setup_telemetry();
   void render_pose(const Helicopter& heli, std::uint8_t* out, double t);
+  void draw_winds(int frame, std::vector<Eigen::Vector3d>& winds);
+  void submit_render(int frame);
   void process_frame();
   void fire_events(double t);
   void take_snapshot_now(double t);
@@ -257,10 +264,11 @@ class ClosedLoop {
   std::unique_ptr<RenderState> render_;
   std::unique_ptr<I2A> flow_i2a_, snapshot_i2a_;
   bool share_prefilter_ = false;
-  bool flow_from_snapshot_level0_ = false;
   double focal_px_ = 0.0;
-  std::vector<std::uint8_t> image_, next_image_;
-  bool next_image_ready_ = false;
+  std::vector<std::uint8_t> image_;
+  static constexpr int kMaxLookahead = 2;  // frames rendered ahead at most (overlap)
+  int lookahead_ = 0;                      // frames rendered ahead (0: serial)
+  int next_render_frame_ = 0;              // first frame not yet queued for the worker
   PreparedImage previous_, current_, previous_flow_, current_flow_, snapshot_image_;
   bool has_previous_ = false;
 
@@ -294,6 +302,8 @@ class ClosedLoop {
   // Per-step signals.
   Eigen::Vector3d wind_ = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> frame_winds_;
+  std::vector<std::vector<Eigen::Vector3d>> wind_ahead_;  // winds of the frames drawn, by frame % size
+  int winds_drawn_ = 0;                                   // frames whose winds are drawn
   Controls command_;
   Eigen::Vector3d imu_euler_, imu_rates_, imu_accel_;
 

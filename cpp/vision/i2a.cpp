@@ -128,6 +128,61 @@ bool solve2(double A, double B, double E, double C, double F, double npix, doubl
   return true;
 }
 
+// One domain row of the five I2A products (g1^2, g1 g2, g2^2, e g1, e g2; g1 = f0(x - D) -
+// f0(x + D), g2 = f0(y - D) - f0(y + D), e = f - f0) added to or subtracted from the column
+// sums c0..c4; with a mask (1 = usable), e-products of unusable pixels count as 0 and c5 counts
+// the usable ones. __restrict (the sums never overlap the images) lets the loops vectorise;
+// element-wise float arithmetic, so the sums are the same as in scalar code.
+void accumulate_products(const float* __restrict left, const float* __restrict right,
+                         const float* __restrict centre, const float* __restrict up,
+                         const float* __restrict down, const float* __restrict cur,
+                         const std::uint8_t* __restrict mask, float* __restrict c0, float* __restrict c1,
+                         float* __restrict c2, float* __restrict c3, float* __restrict c4,
+                         float* __restrict c5, int n, bool add) {
+  if (!mask) {
+    if (add) {
+      for (int j = 0; j < n; ++j) {
+        const float g1 = left[j] - right[j], g2 = up[j] - down[j], e = cur[j] - centre[j];
+        c0[j] += g1 * g1;
+        c1[j] += g1 * g2;
+        c2[j] += g2 * g2;
+        c3[j] += e * g1;
+        c4[j] += e * g2;
+      }
+    } else {
+      for (int j = 0; j < n; ++j) {
+        const float g1 = left[j] - right[j], g2 = up[j] - down[j], e = cur[j] - centre[j];
+        c0[j] -= g1 * g1;
+        c1[j] -= g1 * g2;
+        c2[j] -= g2 * g2;
+        c3[j] -= e * g1;
+        c4[j] -= e * g2;
+      }
+    }
+    return;
+  }
+  for (int j = 0; j < n; ++j) {
+    const float g1 = left[j] - right[j], g2 = up[j] - down[j], e = cur[j] - centre[j];
+    const bool usable = mask[j] != 0;
+    const float p3 = usable ? e * g1 : 0.0f, p4 = usable ? e * g2 : 0.0f, p5 = usable ? 1.0f : 0.0f;
+    if (add) {
+      c0[j] += g1 * g1;
+      c1[j] += g1 * g2;
+      c2[j] += g2 * g2;
+      c3[j] += p3;
+      c4[j] += p4;
+      c5[j] += p5;
+    } else {
+      c0[j] -= g1 * g1;
+      c1[j] -= g1 * g2;
+      c2[j] -= g2 * g2;
+      c3[j] -= p3;
+      c4[j] -= p4;
+      c5[j] -= p5;
+    }
+  }
+}
+
 // Patch positions: a G x G grid, or (G = 0, dense) every position where the patch fits.
 // f0 = reference, f = current (same size). mask (optional, 1 = usable pixel of f) excludes
 // patches that touch unusable pixels. The five product images are box-summed by running sums:
@@ -138,49 +193,22 @@ GridSolve per_pixel_grid(const ImageF& f0, const ImageF& f, const std::vector<st
   const int W = f0.cols;
   const int wd = W - 2 * D, hd = f0.rows - 2 * D;  // domain where the shifted references exist
   const int nch = mask ? 6 : 5;
-  std::vector<float> prod(static_cast<std::size_t>(nch) * wd);
   // Column sums in float: each holds at most P products and sees each row once in and once
   // out, so its rounding stays near 1e-6 relative; the prefix along a row is in double.
   std::vector<float> column(static_cast<std::size_t>(nch) * wd, 0.0f);
   std::vector<double> prefix(static_cast<std::size_t>(nch) * (wd + 1));
-  auto products = [&](int i) {  // domain row i
+  // Adds (sign = +1) or subtracts (-1) the products of domain row i to the column sums, in one
+  // pass (no product rows stored: the same values as computing them first).
+  auto accumulate = [&](int i, float sign) {
     const int y = i + D;
     const float* r0 = f0.row(y) + D;
-    const float* ru = f0.row(y - D) + D;
-    const float* rd = f0.row(y + D) + D;
-    const float* r = f.row(y) + D;
-    float* p0 = prod.data();
-    float* p1 = p0 + wd;
-    float* p2 = p1 + wd;
-    float* p3 = p2 + wd;
-    float* p4 = p3 + wd;
-    for (int j = 0; j < wd; ++j) {
-      const float g1 = r0[j - D] - r0[j + D];
-      const float g2 = ru[j] - rd[j];
-      const float e = r[j] - r0[j];
-      p0[j] = g1 * g1;
-      p1[j] = g1 * g2;
-      p2[j] = g2 * g2;
-      p3[j] = e * g1;
-      p4[j] = e * g2;
-    }
-    if (mask) {
-      const std::uint8_t* m = mask->data() + static_cast<std::size_t>(y) * W + D;
-      float* p5 = p4 + wd;
-      for (int j = 0; j < wd; ++j) {
-        p5[j] = m[j] ? 1.0f : 0.0f;
-        if (!m[j]) p3[j] = p4[j] = 0.0f;
-      }
-    }
+    float* c = column.data();
+    const std::uint8_t* m = mask ? mask->data() + static_cast<std::size_t>(y) * W + D : nullptr;
+    accumulate_products(r0 - D, r0 + D, r0, f0.row(y - D) + D, f0.row(y + D) + D, f.row(y) + D, m, c, c + wd,
+                        c + 2 * wd, c + 3 * wd, c + 4 * wd, mask ? c + 5 * wd : nullptr, wd, sign > 0.0f);
   };
-  auto add = [&](int i) {
-    products(i);
-    for (std::size_t k = 0; k < column.size(); ++k) column[k] += prod[k];
-  };
-  auto subtract = [&](int i) {
-    products(i);
-    for (std::size_t k = 0; k < column.size(); ++k) column[k] -= prod[k];
-  };
+  auto add = [&](int i) { accumulate(i, 1.0f); };
+  auto subtract = [&](int i) { accumulate(i, -1.0f); };
 
   GridSolve out;
   const bool dense = G <= 0;
@@ -544,9 +572,11 @@ void I2A::check_pair(const PreparedImage& ref, const PreparedImage& cur) const {
   if (ref.source_rows != cur.source_rows || ref.source_cols != cur.source_cols)
     fail("reference and current images differ in shape: ", ref.source_rows, " x ",
          ref.source_cols, " vs ", cur.source_rows, " x ", cur.source_cols);
+  // Paper mode reads only level 0, so it also measures images prepared with a pyramid (the
+  // closed loop's frames, prepared once for an accurate snapshot and the paper-mode flow).
   const int pyramid = params_.iterate ? params_.levels : 0;
   if (ref.prefilter != params_.prefilter || cur.prefilter != params_.prefilter ||
-      ref.pyramid != pyramid || cur.pyramid != pyramid)
+      (params_.iterate && (ref.pyramid != pyramid || cur.pyramid != pyramid)))
     fail("images were prepared with other settings (prefilter ", ref.prefilter, " / ",
          cur.prefilter, ", pyramid levels ", ref.pyramid, " / ", cur.pyramid,
          "; this I2A uses prefilter ", params_.prefilter, ", pyramid levels ", pyramid,
