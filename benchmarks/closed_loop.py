@@ -39,7 +39,7 @@ def main() -> None:
     args = parser.parse_args()
 
     print(f"{'scenario':<13} {'mode':<9} {'sim s':>6} {'run s':>7} {'x real':>7} {'start s':>8} "
-          f"{'render':>7} {'vision':>7} {'dynamics':>8} {'other':>6} {'wait':>6} {'python':>7}  status")
+          f"{'render':>7} {'vision':>7} {'dynamics':>8} {'other':>6} {'wait':>6} {'python':>7} {'serial':>6}  status")
     for name in args.scenarios.split(","):
         rows = {}
         for mode, overrides in (("overlap", {}), ("serial", {"overlap_render": False}),
@@ -58,7 +58,7 @@ def main() -> None:
             rows[mode] = wall
             print(f"{name:<13} {mode:<9} {duration:6.2f} {wall:7.3f} {duration / wall:7.1f} {startup:8.3f} "
                   f"{t['render']:7.3f} {t['vision']:7.3f} {t['dynamics']:8.3f} {t['other']:6.3f} "
-                  f"{t['render_wait']:6.3f} {python:7.4f}  {loop.status[:40]}")
+                  f"{t['render_wait']:6.3f} {python:7.4f} {t['serial_renders']:6d}  {loop.status[:40]}")
         result = scenarios.result_from_loop(best[0], name, 0, {})
         t0 = time.perf_counter()
         figs = plotting.figures(result)
@@ -68,7 +68,11 @@ def main() -> None:
         print(f"{'':<13} overlap speed-up over serial: {rows['serial'] / rows['overlap']:.2f}x; "
               f"plotting {len(figs)} figures: {plot_time:.2f} s")
     print("(render time is on the worker thread when overlapped; 'wait' is the main thread "
-          "waiting for it. Per-frame costs: divide by the frame count, 50 per simulated second.)")
+          "waiting for it; 'serial': frames rendered on the main thread, 1 when the overlap works. "
+          "Per-frame costs: divide by the frame count, 50 per simulated second.)")
+    import os
+    print(f"load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}, "
+          f"LP_NUM_THREADS={os.environ.get('LP_NUM_THREADS', 'unset')}")
 
 
 if __name__ == "__main__":

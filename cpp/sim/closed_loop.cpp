@@ -304,10 +304,9 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
     focal_px_ = render_->camera.focal_px();
     flow_i2a_ = std::make_unique<I2A>(c.flow);
     snapshot_i2a_ = std::make_unique<I2A>(c.snapshot);
-    // The two prepared images are the same computation when these settings agree; with the
-    // same prefilter but paper-mode flow and accurate snapshot, the flow's image is the
-    // snapshot's level 0 (no second prefilter).
-    // A paper-mode flow reads only level 0, so it shares the snapshot's prepared image too.
+    // The two prepared images are the same computation when these settings agree; a
+    // paper-mode flow reads only level 0, so with the same prefilter it also measures the
+    // accurate snapshot's prepared image (one prefilter per frame, no copy).
     share_prefilter_ = c.flow.prefilter == c.snapshot.prefilter &&
                        (!c.flow.iterate || (c.snapshot.iterate && c.flow.levels == c.snapshot.levels));
     const std::size_t pixels = static_cast<std::size_t>(c.camera_width) * static_cast<std::size_t>(c.camera_height);
