@@ -60,20 +60,20 @@ def test_flow_velocity_estimate_follows_truth(windy):
 
 def test_snapshot_estimate_tracks_truth_and_holds_position(windy):
     s = windy.summary()
-    # paper: "within a few cm"; the issue aims for 1 cm rms (seed 0: 0.6 cm rms, 8 cm peak
-    # distance from the snapshot point while it brakes from 2 m/s, 2.5 cm at the end)
-    assert s["snapshot_position_rms_error"] < 0.01
-    assert s["max_distance_from_snapshot"] < 0.12
-    assert s["final_distance_from_snapshot"] < 0.05
+    # paper: "within a few cm"; the issue aims for 1 cm rms (seed 0: 0.47 cm rms, 4.9 cm peak
+    # distance from the snapshot point while it brakes from 2 m/s, 1 cm at the end)
+    assert s["snapshot_position_rms_error"] < 0.008
+    assert s["max_distance_from_snapshot"] < 0.07
+    assert s["final_distance_from_snapshot"] < 0.03
 
 
 def test_height_and_heading_stay_bounded(windy):
     s = windy.summary()
     # paper: ~10 cm height overall, ~2 cm after the snapshot, < 4 deg heading. With the gust
-    # feedforward, seed 0: 10.6 cm, 4.4 cm, 6.2 deg (README; without it 14 cm, 13 cm, 11 deg).
+    # feedforward, seed 0: 10.4 cm, 4.4 cm, 5.3 deg (README; without it 14 cm, 13 cm, 11 deg).
     assert s["height_range"] < 0.12
     assert s["height_range_after_snapshot"] < 0.06
-    assert s["heading_range_deg"] < 8.0
+    assert s["heading_range_deg"] < 7.0
 
 
 def test_calm_air_snapshot_hover_is_centimetre_accurate(calm):

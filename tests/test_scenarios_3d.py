@@ -30,7 +30,7 @@ def test_timeline_and_fields(windy):
 
 def test_height_estimate_within_2cm_rms(windy):
     s = windy.summary()
-    assert s["height_estimate_rms_error"] < 0.02            # issue: within 2 cm rms
+    assert s["height_estimate_rms_error"] < 0.02            # issue: within 2 cm rms (seed 0: 0.39 cm)
     assert s["vertical_velocity_estimate_rms_error"] < 0.1
     # It follows the true height motion (the gusts move it by ~10 cm; 2.6 cm std): an
     # estimate that merely sat at 1 m would have an rms error equal to that spread.
@@ -40,8 +40,8 @@ def test_height_estimate_within_2cm_rms(windy):
 
 def test_horizontal_position_held(windy):
     s = windy.summary()
-    # paper: "held within a few cm"; seed 0: 7.7 cm peak, 0.6 cm rms estimate error (README)
-    assert s["max_distance_from_snapshot"] < 0.1
+    # paper: "held within a few cm"; seed 0: 4.9 cm peak, 0.64 cm rms estimate error (README)
+    assert s["max_distance_from_snapshot"] < 0.06
     assert s["snapshot_position_rms_error"] < 0.01
 
 

@@ -45,8 +45,9 @@ def test_stable_hover_after_the_snapshot(takeoff):
     r = takeoff
     k = r.snapshot_index()
     s = r.summary()
-    assert s["max_distance_from_snapshot"] < 0.3
-    assert s["snapshot_position_rms_error"] < 0.03
+    # seed 0: 5.5 cm peak from the snapshot point, 0.7 cm rms estimate error (README)
+    assert s["max_distance_from_snapshot"] < 0.08
+    assert s["snapshot_position_rms_error"] < 0.012
     after = r.height[k:]
     assert 0.8 < after.min() and after.max() < 1.4
     # The rotor speed works about its hover value without running away: the gust feedforward

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import snaphover as sh
 import snaphover._core as core
 
 G = 9.81
@@ -146,3 +147,49 @@ def test_loom_integrator_rejects_bad_input():
         integ.update(1.0)
     with pytest.raises(ValueError, match="initial_height"):
         core.LoomHeightIntegrator(-1.0)
+
+
+# --- IMU-aided flow velocity (control/estimators.hpp) ---------------------------------------
+
+def _flow_filter_run(gain, v0, a, error0=(0.0, 0.0), frames=30, steps=20, dt=1e-3):
+    """Constant acceleration a from velocity v0; the flow of each frame is the true mean velocity
+    over the frame interval. Returns the estimate error after each frame."""
+    f = core.FlowVelocityFilter(core.VelocityFilterParams(gain))
+    v0, a = np.asarray(v0, float), np.asarray(a, float)
+    t = 0.0
+    f.correct(v0 + np.asarray(error0))  # the first call initialises (here with an error)
+    errors = []
+    for _ in range(frames):
+        t_start = t
+        for _ in range(steps):
+            f.predict(a, dt)
+            t += dt
+        flow = v0 + a * 0.5 * (t_start + t)  # mean of a linear velocity over the interval
+        f.correct(flow)
+        errors.append(f.velocity - (v0 + a * t))
+    return np.array(errors)
+
+
+def test_flow_velocity_filter_is_exact_for_constant_acceleration():
+    e = _flow_filter_run(0.2, (0.3, -0.1), (0.5, 0.25))
+    assert np.abs(e).max() < 1e-12
+
+
+def test_flow_velocity_filter_error_decays_by_one_minus_gain_per_frame():
+    e = _flow_filter_run(0.25, (0.0, 0.0), (0.2, 0.0), error0=(0.1, -0.05))
+    # Prediction carries the error unchanged; each correction removes gain of it.
+    np.testing.assert_allclose(e[:, 0], 0.1 * 0.75 ** np.arange(1, 31), rtol=1e-9, atol=1e-15)
+    np.testing.assert_allclose(e[:, 1], -0.05 * 0.75 ** np.arange(1, 31), rtol=1e-9, atol=1e-15)
+
+
+def test_flow_velocity_filter_settings_are_checked():
+    with pytest.raises(ValueError, match="velocity_filter.gain"):
+        core.VelocityFilterParams(1.5)
+    with pytest.raises(ValueError, match="velocity_filter.gain"):
+        core.VelocityFilterParams(float("nan"))
+    c = core.ClosedLoopConfig()
+    c.camera_enabled = False
+    c.horizontal_source = core.HorizontalSource.truth
+    c.velocity_filter.gain = -0.1
+    with pytest.raises(ValueError, match="velocity_filter.gain"):
+        core.ClosedLoop(c)

@@ -41,6 +41,33 @@ void bind_estimators(py::module_& m) {
         return "HeightFilterParams(alpha=" + std::to_string(p.alpha) + ", beta=" + std::to_string(p.beta) + ")";
       });
 
+  py::class_<VelocityFilterParams>(m, "VelocityFilterParams",
+                                   "IMU-aided optic-flow velocity for the outer loop (beyond the paper): the "
+                                   "accelerometer's horizontal acceleration integrated at the IMU rate, pulled "
+                                   "towards the flow velocity by `gain` each frame (0: off, the raw flow).")
+      .def(py::init([](double gain) {
+             VelocityFilterParams p;
+             p.gain = gain;
+             p.validate();
+             return p;
+           }),
+           py::arg("gain") = 0.0)
+      .def_readwrite("gain", &VelocityFilterParams::gain, "per-frame weight of the flow velocity, [0, 1]; 0: off")
+      .def("validate", &VelocityFilterParams::validate)
+      .def("__repr__", [](const VelocityFilterParams& p) { return "VelocityFilterParams(gain=" + std::to_string(p.gain) + ")"; });
+
+  py::class_<FlowVelocityFilter>(m, "FlowVelocityFilter",
+                                 "Horizontal velocity (NED north, east; m/s) from the accelerometer and the "
+                                 "optic-flow velocity (control/estimators.hpp).")
+      .def(py::init<const VelocityFilterParams&>(), py::arg("params") = VelocityFilterParams{})
+      .def("reset", &FlowVelocityFilter::reset)
+      .def("predict", &FlowVelocityFilter::predict, py::arg("acceleration_ne"), py::arg("dt"),
+           "One IMU step with the horizontal NED acceleration (m/s^2).")
+      .def("correct", &FlowVelocityFilter::correct, py::arg("flow_velocity_ne"),
+           "One frame with the flow velocity, the mean velocity since the last frame (m/s).")
+      .def_property_readonly("velocity", &FlowVelocityFilter::velocity)
+      .def_property_readonly("initialised", &FlowVelocityFilter::initialised);
+
   py::class_<SnapshotHeightFilter>(m, "SnapshotHeightFilter",
                                    "Height Z (m, up) and climb rate w (m/s, up) from the vertical "
                                    "accelerometer, frame-to-frame loom and the snapshot scale change "
@@ -207,6 +234,7 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("scale_mode", &C::scale_mode)
       .def_readwrite("assumed_height", &C::assumed_height, "m")
       .def_readwrite("height_filter", &C::height_filter)
+      .def_readwrite("velocity_filter", &C::velocity_filter)
       .def_readwrite("velocity_feedback_time", &C::velocity_feedback_time, "s")
       .def_readwrite("snapshot_trigger", &C::snapshot_trigger)
       .def_readwrite("snapshot_time", &C::snapshot_time, "s")

@@ -65,4 +65,40 @@ double LoomHeightIntegrator::update(double loom_per_frame) {
   return height_;
 }
 
+void VelocityFilterParams::validate() const {
+  if (!(gain >= 0.0 && gain <= 1.0)) fail("velocity_filter.gain must be in [0, 1], got ", gain);
+}
+
+FlowVelocityFilter::FlowVelocityFilter(const VelocityFilterParams& params) : params_(params) {
+  params_.validate();
+}
+
+void FlowVelocityFilter::reset() {
+  velocity_.setZero();
+  sum_.setZero();
+  time_ = 0.0;
+  initialised_ = false;
+}
+
+void FlowVelocityFilter::predict(const Eigen::Vector2d& acceleration_ne, double dt) {
+  require_positive(dt, "FlowVelocityFilter dt");
+  // Trapezoidal mean over the step: the estimate at its start and its end.
+  const Eigen::Vector2d start = velocity_;
+  velocity_ += acceleration_ne * dt;
+  sum_ += 0.5 * (start + velocity_) * dt;
+  time_ += dt;
+}
+
+void FlowVelocityFilter::correct(const Eigen::Vector2d& flow_velocity_ne) {
+  if (!flow_velocity_ne.allFinite()) return;
+  if (!initialised_ || time_ <= 0.0) {
+    velocity_ = flow_velocity_ne;
+    initialised_ = true;
+  } else {
+    velocity_ += params_.gain * (flow_velocity_ne - sum_ / time_);
+  }
+  sum_.setZero();
+  time_ = 0.0;
+}
+
 }  // namespace snaphover

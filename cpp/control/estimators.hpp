@@ -11,6 +11,8 @@
 // w_pred = w - (f_down + g) dT, with f_down the NED-down component of the specific force.
 #pragma once
 
+#include <Eigen/Core>
+
 namespace snaphover {
 
 struct HeightFilterParams {
@@ -73,6 +75,42 @@ class LoomHeightIntegrator {
  private:
   double height_ = 1.0;
   int frames_ = 0;
+};
+
+// IMU-aided optic-flow velocity (beyond the paper; off in the paper's configuration). The flow
+// velocity of one frame pair is noisy, and filtering it (the PIDs' tau_d) delays it. The
+// accelerometer knows the horizontal acceleration exactly up to its noise and bias,
+// a_ne = (R_body_to_ned f_body)_{north, east} (gravity is vertical), so
+//   predict (IMU rate):     v += a_ne dT
+//   correct (camera rate):  v += gain (v_flow - mean of v over the frame interval)
+// since a frame pair's flow measures the mean velocity between the two frames. gain = 1 takes
+// the flow as it is (apart from the half-frame lag); a smaller gain is a complementary filter
+// with time constant ~ frame_period / gain: flow at low, accelerometer at high frequencies.
+struct VelocityFilterParams {
+  double gain = 0.0;  // (0, 1]; 0: off, the outer loop uses the flow velocity directly
+  bool enabled() const { return gain > 0.0; }
+  void validate() const;
+};
+
+class FlowVelocityFilter {
+ public:
+  explicit FlowVelocityFilter(const VelocityFilterParams& params = {});
+  void reset();
+  // One IMU step with the horizontal NED acceleration (m/s^2).
+  void predict(const Eigen::Vector2d& acceleration_ne, double dt);
+  // One camera frame with the flow velocity (NED north, east; m/s). The first call sets the
+  // estimate to it.
+  void correct(const Eigen::Vector2d& flow_velocity_ne);
+  const Eigen::Vector2d& velocity() const { return velocity_; }
+  bool initialised() const { return initialised_; }
+  const VelocityFilterParams& params() const { return params_; }
+
+ private:
+  VelocityFilterParams params_;
+  Eigen::Vector2d velocity_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d sum_ = Eigen::Vector2d::Zero();  // of the estimate over the frame interval
+  double time_ = 0.0;                              // length of that interval, s
+  bool initialised_ = false;
 };
 
 }  // namespace snaphover

@@ -123,6 +123,7 @@ void ClosedLoopConfig::validate() const {
   }
   require_positive(assumed_height, "assumed_height");
   height_filter.validate();
+  velocity_filter.validate();
   require_non_negative(velocity_feedback_time, "velocity_feedback_time");
   if (snapshot_trigger == SnapshotTrigger::Time || snapshot_trigger == SnapshotTrigger::SpeedBelow)
     require_non_negative(snapshot_time, "snapshot_time");
@@ -243,6 +244,7 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
       snapshot_time_(TelemetryTable::kNaN),
       z0_(config_.assumed_height),
       filter_(config_.height_filter),
+      velocity_filter_(config_.velocity_filter),
       flow_px_(Eigen::Vector2d::Constant(TelemetryTable::kNaN)),
       flow_velocity_(flow_px_),
       snapshot_px_(flow_px_),
@@ -344,6 +346,7 @@ void ClosedLoop::setup_telemetry() {
   cid_.flow_px = cam_.add("flow_px", 2);
   cid_.flow_velocity = cam_.add("flow_velocity", 2);
   cid_.flow_valid = cam_.add("flow_valid");
+  cid_.velocity_estimate = cam_.add("velocity_estimate", 2);
   cid_.snapshot_px = cam_.add("snapshot_displacement_px", 2);
   cid_.snapshot_position = cam_.add("snapshot_position", 2);
   cid_.snapshot_valid = cam_.add("snapshot_valid");
@@ -717,6 +720,7 @@ void ClosedLoop::vision_and_estimators(double t) {
     return Eigen::Vector2d(cpsi * xb - spsi * yb, spsi * xb + cpsi * yb);
   };
   flow_velocity_ = flow_valid_ ? Eigen::Vector2d(to_ned(flow_px_) * fps) : Eigen::Vector2d::Constant(TelemetryTable::kNaN);
+  if (config_.velocity_filter.enabled() && flow_valid_) velocity_filter_.correct(flow_velocity_);
   snapshot_position_ = snapshot_valid_ ? Eigen::Vector2d(snapshot_offset_ne_ + to_ned(snapshot_px_))
                                        : Eigen::Vector2d::Constant(TelemetryTable::kNaN);
 
@@ -735,6 +739,11 @@ void ClosedLoop::vision_and_estimators(double t) {
   }
 }
 
+Eigen::Vector2d ClosedLoop::velocity_estimate() const {
+  if (config_.velocity_filter.enabled() && velocity_filter_.initialised()) return velocity_filter_.velocity();
+  return flow_velocity_;
+}
+
 void ClosedLoop::outer_loop(double t) {
   (void)t;
   const double dt_frame = 1.0 / config_.frame_rate;
@@ -747,7 +756,10 @@ void ClosedLoop::outer_loop(double t) {
     controller_.update_outer(position_reference_ne_ - Eigen::Vector2d(x[kX], x[kY]), v.head<2>(), euler[2], dt_frame);
     return;
   }
-  if (!velocity_feedback_ || !flow_valid_) {
+  // The velocity the outer loop damps with: the IMU-aided filter once it has a flow
+  // measurement, else this frame's flow.
+  const bool filtered = config_.velocity_filter.enabled() && velocity_filter_.initialised();
+  if (!velocity_feedback_ || !(flow_valid_ || filtered)) {
     if (!velocity_feedback_) controller_.set_attitude_command(AttitudeCommand{controller_.config().trim.roll,
                                                                               controller_.config().trim.pitch});
     return;  // no measurement: hold the last command
@@ -755,7 +767,7 @@ void ClosedLoop::outer_loop(double t) {
   const bool use_position = position_feedback_ && snapshot_valid_;
   if (use_position != controller_.position_feedback()) controller_.set_position_feedback(use_position);
   const Eigen::Vector2d error = use_position ? Eigen::Vector2d(-snapshot_position_) : Eigen::Vector2d::Zero();
-  controller_.update_outer(error, flow_velocity_, euler[2], dt_frame);
+  controller_.update_outer(error, velocity_estimate(), euler[2], dt_frame);
 }
 
 void ClosedLoop::record_camera(double t) {
@@ -775,6 +787,7 @@ void ClosedLoop::record_camera(double t) {
   }
   cam_.set_vector(cid_.flow_px, flow_px_);
   cam_.set_vector(cid_.flow_velocity, flow_velocity_);
+  cam_.set_vector(cid_.velocity_estimate, velocity_estimate());
   cam_.set(cid_.flow_valid, flow_valid_ ? 1.0 : 0.0);
   cam_.set_vector(cid_.snapshot_px, snapshot_px_);
   cam_.set_vector(cid_.snapshot_position, snapshot_position_);
@@ -811,7 +824,9 @@ bool ClosedLoop::step_dynamics(double t_frame) {
     // feedforward or the telemetry reads it (the noise below is drawn regardless, so the
     // stream stays the same).
     const GustFeedforward& gust = c.controller.gust;
-    const bool need_force = c.height_source != HeightSource::Truth || gust.yaw || gust.height || c.record_dynamics;
+    const bool use_velocity_filter = c.velocity_filter.enabled() && horizontal_source_ == HorizontalSource::Vision;
+    const bool need_force = c.height_source != HeightSource::Truth || gust.yaw || gust.height || use_velocity_filter ||
+                            c.record_dynamics;
     // In this step's wind: the last step's would lag the air by one sample and, at t = 0, see
     // calm air and then a step to the first gust.
     const Eigen::Vector3d& wind = frame_winds_[static_cast<std::size_t>(s)];
@@ -871,8 +886,13 @@ bool ClosedLoop::step_dynamics(double t_frame) {
       }
     }
 
-    // Eq 11-12 with the accelerometer rotated to NED by the IMU attitude.
-    if (c.height_source != HeightSource::Truth) filter_.predict((body_to_ned(imu_euler_) * imu_accel_)[2], dt);
+    // Eq 11-12 and the flow-velocity filter's prediction, with the accelerometer rotated to NED
+    // by the IMU attitude.
+    if (c.height_source != HeightSource::Truth || use_velocity_filter) {
+      const Eigen::Vector3d accel_ned = body_to_ned(imu_euler_) * imu_accel_;
+      if (c.height_source != HeightSource::Truth) filter_.predict(accel_ned[2], dt);
+      if (use_velocity_filter) velocity_filter_.predict(accel_ned.head<2>(), dt);
+    }
 
     const bool finite = heli_.step(command_, wind);
     ++steps_done_;

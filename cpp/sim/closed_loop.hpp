@@ -134,6 +134,9 @@ struct ClosedLoopConfig {
   ScaleMode scale_mode = ScaleMode::Fixed;
   double assumed_height = 1.0;  // m: the fixed scale (2D) and Z0 of the 3D snapshot
   HeightFilterParams height_filter;
+  // IMU-aided flow velocity for the outer loop (control/estimators.hpp; gain 0: the raw flow
+  // velocity, as in the paper).
+  VelocityFilterParams velocity_filter;
 
   // Events.
   double velocity_feedback_time = 0.0;  // s: optic-flow damping on from this time
@@ -242,6 +245,7 @@ class ClosedLoop {
   void take_snapshot_now(double t);
   void vision_and_estimators(double t);
   void outer_loop(double t);
+  Eigen::Vector2d velocity_estimate() const;  // what the outer loop damps with (NED, m/s)
   void record_camera(double t);
   void record_state();
   bool step_dynamics(double t_frame);
@@ -283,6 +287,7 @@ class ClosedLoop {
   int snapshot_count_ = 0;
   double z0_;
   SnapshotHeightFilter filter_;
+  FlowVelocityFilter velocity_filter_;
   LoomHeightIntegrator integrator_;
   Eigen::Vector2d flow_px_, flow_velocity_, snapshot_px_, snapshot_position_;
   Eigen::Vector2d previous_flow_px_ = Eigen::Vector2d::Zero();
@@ -321,7 +326,8 @@ class ClosedLoop {
     int t, position, velocity, euler, rates, flow_px, flow_velocity, flow_valid, snapshot_px,
         snapshot_position, snapshot_valid, height_estimate, vertical_velocity_estimate, loom,
         scale_change, integrated_height, scale_height, rotor_speed, attitude_command, command,
-        wind, height_reference, position_feedback, velocity_feedback, camera_position, snapshot_count;
+        wind, height_reference, position_feedback, velocity_feedback, camera_position, snapshot_count,
+        velocity_estimate;
   } cid_{};
   struct DynIds {
     int t, position, velocity, euler, rates, flapping, rotor_speed, tail_thrust, command, servo,

@@ -267,8 +267,9 @@ def _controller_config(value: Any) -> "_core.ControllerConfig":
 # Scenario gains on top of the shipped (ITAE, linear-model) gains. Those are tuned for small
 # steps; from 2 m/s with the camera in the loop their outer loop saturates the tilt, and the
 # rotation-induced flow and snapshot displacement (f * attitude change) then feed back into
-# the attitude loop. Gentler position/velocity gains with a 0.2 s velocity filter and a
-# 0.15 rad tilt limit keep it flying.
+# the attitude loop. The longitudinal ITAE gains on both axes (the lateral ones are stiffer
+# than the vision loop takes), a 0.15 rad tilt limit, and the velocity from the IMU-aided flow
+# filter (no derivative low-pass: the filter is smooth without lag) keep it flying.
 # Gusts: the fixed-pitch rotor's thrust and torque follow the vertical air speed, so in
 # Dryden W20 = 5 m/s the height and heading loops (40 ms delay, 29 ms servo, then the 0.1 s
 # rotor-speed and 0.05 s tail-motor lags) are mostly fighting the rotor. The rotor-load gust
@@ -280,8 +281,8 @@ def _controller_config(value: Any) -> "_core.ControllerConfig":
 # and the height lead/lag the same way (height range after the snapshot, peak sensitivity of
 # the linear height loop with heave damping <= 2.5).
 SCENARIO_GAINS: Dict[str, Any] = {
-    "x.kp": 0.6, "x.kd": 0.3, "x.tau_d": 0.2, "x.output_limit": 0.15,
-    "y.kp": 0.6, "y.kd": 0.3, "y.tau_d": 0.2, "y.output_limit": 0.15,
+    "x.kp": 1.17, "x.ki": 0.0, "x.kd": 0.3435, "x.tau_d": 0.0, "x.output_limit": 0.15,
+    "y.kp": 1.17, "y.ki": 0.0, "y.kd": 0.3435, "y.tau_d": 0.0, "y.output_limit": 0.15,
     "yaw.kp": 0.00754, "yaw.ki": 0.0231, "yaw.kd": 0.00438, "yaw.output_limit": 0.15, "yaw.integral_limit": 0.05,
     "height.kp": 236.2, "height.ki": 2.715, "height.kd": 112.1,
     "gust.yaw": True, "gust.yaw_lead": 0.111, "gust.yaw_lag": 0.0047,
@@ -316,6 +317,11 @@ def _base_config() -> "_core.ClosedLoopConfig":
     c.derotate = True
     c.snapshot = _core.I2AParams.accurate()
     c.flow = _core.I2AParams.accurate()
+    # IMU-aided flow velocity (control/estimators.hpp, beyond the paper): the accelerometer
+    # between frames, the flow's mean velocity pulling it 3 % a frame (time constant ~0.7 s).
+    # One frame pair's flow is noisy and filtering it delays it; with it the stiffer position
+    # gains hold the snapshot point to ~5 cm in gusts instead of 7-18 cm.
+    c.velocity_filter.gain = 0.03
     return c
 
 
