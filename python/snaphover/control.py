@@ -105,6 +105,27 @@ def _to_dict(self: ControllerConfig) -> Dict[str, Any]:
     return out
 
 
+def _section_from_dict(section: Any, data: Any, name: str, fields: Sequence[str], switches: Sequence[str] = ()) -> Any:
+    """``section`` (a bound struct: ControllerTrim, GustFeedforward) with the fields in ``data``
+    set: numbers, or true/false for the ``switches``; unknown fields raise ValueError."""
+    if not isinstance(data, Mapping):
+        raise ValueError(f"ControllerConfig.{name} must be a mapping, got {data!r}")
+    unknown = set(data) - set(fields)
+    if unknown:
+        raise ValueError(f"ControllerConfig.{name}: unknown field(s) {sorted(unknown)}; expected {tuple(fields)}")
+    for field in fields:
+        if field not in data:
+            continue
+        value = data[field]
+        if field in switches:
+            if not isinstance(value, bool):
+                raise ValueError(f"ControllerConfig.{name}.{field} must be true or false, got {value!r}")
+            setattr(section, field, value)
+        else:
+            setattr(section, field, _number(value, f"ControllerConfig.{name}.{field}", False))
+    return section
+
+
 def _from_dict(cls: type, data: Mapping[str, Any]) -> ControllerConfig:
     """Builds a configuration from :meth:`to_dict` data. Missing PIDs or fields keep the C++
     built-in defaults; unknown keys, NaN or negative gains and limits raise ValueError naming
@@ -122,36 +143,9 @@ def _from_dict(cls: type, data: Mapping[str, Any]) -> ControllerConfig:
             base.update(data[name])
             setattr(config, name, _gains_from_dict(base, name))
     if "trim" in data:
-        trim_data = data["trim"]
-        if not isinstance(trim_data, Mapping):
-            raise ValueError(f"ControllerConfig.trim must be a mapping, got {trim_data!r}")
-        unknown = set(trim_data) - set(TRIM_FIELDS)
-        if unknown:
-            raise ValueError(f"ControllerConfig.trim: unknown field(s) {sorted(unknown)}; expected {TRIM_FIELDS}")
-        trim = config.trim
-        for field in TRIM_FIELDS:
-            if field in trim_data:
-                setattr(trim, field, _number(trim_data[field], f"ControllerConfig.trim.{field}", False))
-        config.trim = trim
+        config.trim = _section_from_dict(config.trim, data["trim"], "trim", TRIM_FIELDS)
     if "gust" in data:
-        gust_data = data["gust"]
-        if not isinstance(gust_data, Mapping):
-            raise ValueError(f"ControllerConfig.gust must be a mapping, got {gust_data!r}")
-        unknown = set(gust_data) - set(GUST_FIELDS)
-        if unknown:
-            raise ValueError(f"ControllerConfig.gust: unknown field(s) {sorted(unknown)}; expected {GUST_FIELDS}")
-        gust = config.gust
-        for field in GUST_FIELDS:
-            if field not in gust_data:
-                continue
-            value = gust_data[field]
-            if field in _GUST_SWITCHES:
-                if not isinstance(value, bool):
-                    raise ValueError(f"ControllerConfig.gust.{field} must be true or false, got {value!r}")
-                setattr(gust, field, value)
-            else:
-                setattr(gust, field, _number(value, f"ControllerConfig.gust.{field}", False))
-        config.gust = gust
+        config.gust = _section_from_dict(config.gust, data["gust"], "gust", GUST_FIELDS, switches=_GUST_SWITCHES)
     config.validate()
     return config
 
