@@ -144,3 +144,18 @@ def test_resnapshot_keeps_estimating_over_metres_of_drift():
     error = np.hypot(*(r.snapshot_position[k:] - truth).T)
     assert np.isfinite(error).all()
     assert error.max() < 0.1 * distance.max()
+
+
+def test_realistic_imu_noise_keeps_the_hover():
+    # The gust feedforward and the IMU-aided flow velocity read the accelerometer every step:
+    # with MEMS-grade white noise (0.07 m/s^2, 0.005 rad/s, 2 mrad per 1 kHz sample) the seed-0
+    # run keeps the windy run's bounds (measured: 4.5 cm height after the snapshot, 5.4 deg
+    # heading, 0.63 cm rms snapshot error, 4.8 cm from the snapshot point).
+    r = scenarios.snapshot_2d(seed=0, **{"imu.accel_noise": 0.07, "imu.gyro_noise": 0.005,
+                                         "imu.attitude_noise": 0.002}).run()
+    assert r.ok, r.status
+    s = r.summary()
+    assert s["height_range_after_snapshot"] < 0.06
+    assert s["heading_range_deg"] < 7.0
+    assert s["snapshot_position_rms_error"] < 0.01
+    assert s["max_distance_from_snapshot"] < 0.07
