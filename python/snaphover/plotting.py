@@ -106,11 +106,16 @@ def snapshot_vs_truth(result: SimResult, title: Optional[str] = None) -> Figure:
 
 
 def velocity_vs_truth(result: SimResult, title: Optional[str] = None) -> Figure:
-    """Fig 9: optic-flow velocity estimate against the true horizontal velocity (m/s)."""
+    """Fig 9: optic-flow velocity estimate against the true horizontal velocity (m/s); with the
+    IMU-aided velocity filter on, also the filtered estimate the outer loop used."""
     fig, axes = _figure(2)
     t = result.t
+    filtered = "velocity_estimate" in result and not np.array_equal(
+        np.nan_to_num(result["velocity_estimate"]), np.nan_to_num(result.flow_velocity))
     for i, ax in enumerate(axes):
-        ax.plot(t, result.flow_velocity[:, i], label="optic-flow estimate")
+        ax.plot(t, result.flow_velocity[:, i], label="optic-flow estimate", alpha=0.6 if filtered else 1.0)
+        if filtered:
+            ax.plot(t, result["velocity_estimate"][:, i], label="IMU-aided estimate (used)")
         ax.plot(t, result.velocity[:, i], "--", label="actual")
         ax.set_ylabel(f"V {_AXIS_NAMES[i][2:]} (m/s)")
         _mark_snapshot(ax, result)

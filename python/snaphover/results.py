@@ -3,7 +3,9 @@
 A result holds two time bases:
 
 * **camera rate** (one row per rendered frame, 50 Hz by default): ``t``, ``position``,
-  ``velocity``, ``euler``, ``flow_velocity``, ``snapshot_position``,
+  ``velocity``, ``euler``, ``flow_velocity`` (one frame pair's optic flow), ``velocity_estimate``
+  (what the outer loop damps with: the IMU-aided filter of it, or the flow itself),
+  ``snapshot_position``,
   ``snapshot_displacement_px``, ``height_estimate``, ``vertical_velocity_estimate``, ``loom``,
   ``rotor_speed``, ...;
 * **dynamics rate** (one row per integration step, 1 kHz by default): the same truth under the
