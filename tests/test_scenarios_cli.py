@@ -31,6 +31,10 @@ def test_run_writes_telemetry_summary_and_figures(tmp_path, capsys):
 def test_bad_settings_are_reported(tmp_path):
     with pytest.raises(SystemExit, match="unknown setting 'wind.gust'"):
         cli.main(["run", "takeoff", "--out", str(tmp_path), "--set", "wind.gust=3"])
+    # Values the C++ configuration rejects are reported the same way, before anything is written.
+    with pytest.raises(SystemExit, match=r"velocity_filter.gain must be in \[0, 1\], got 2"):
+        cli.main(["run", "snapshot-2d", "--out", str(tmp_path / "bad"), "--set", "velocity_filter.gain=2"])
+    assert not (tmp_path / "bad").exists()
     with pytest.raises(SystemExit, match="KEY=VALUE"):
         cli.main(["run", "takeoff", "--out", str(tmp_path), "--set", "duration"])
     with pytest.raises(SystemExit):

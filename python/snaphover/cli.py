@@ -38,11 +38,13 @@ def _cmd_run(args) -> int:
         overrides[key.strip()] = scenarios._parse_value(value.strip())
     try:
         scenario = scenarios.get(args.scenario, seed=args.seed, overrides=overrides)
+        # The C++ loop checks the whole configuration when it is built: a bad value ends here,
+        # before anything is written.
+        result = scenario.run(progress=not args.quiet)
     except ValueError as exc:
         raise SystemExit(f"snaphover run: {exc}")
     out = pathlib.Path(args.out or pathlib.Path("out") / args.scenario)
     out.mkdir(parents=True, exist_ok=True)
-    result = scenario.run(progress=not args.quiet)
     result.save(out / "telemetry.npz")
     summary = result.summary()
     summary["timing"] = result.config.get("timing", {})
