@@ -466,3 +466,31 @@ def test_forked_child_gets_an_error_not_a_hang(threads, child):
                             capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
     assert result.stdout.split("\n")[:3] == [child, child, "parent True"], result.stdout
+
+
+THREADS_SCRIPT = """
+import os, snaphover as sh
+sh.Renderer(sh.Camera(32, 32), sh.Ground.default()).render((0, 0, -1), (0, 0, 0))
+names = [open(f"/proc/self/task/{t}/comm").read().strip() for t in os.listdir("/proc/self/task")]
+print(sum(n.startswith("llvmpipe") for n in names))
+"""
+
+
+@pytest.mark.skipif(not __import__("os").path.isdir("/proc/self/task"), reason="needs Linux /proc")
+@pytest.mark.parametrize("setting", [None, "1", "0"])
+def test_rasteriser_threads_default_two_per_cpu_unless_set(setting):
+    """Unset, snaphover asks llvmpipe for two rasteriser threads per CPU (the closed loop's
+    vision shares the CPUs with them); a user's LP_NUM_THREADS is kept."""
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "LP_NUM_THREADS"}
+    if setting is not None:
+        env["LP_NUM_THREADS"] = setting
+    result = subprocess.run([sys.executable, "-c", THREADS_SCRIPT], env=env, capture_output=True, text=True,
+                            timeout=120)
+    assert result.returncode == 0, result.stderr
+    cpus = os.cpu_count() or 1
+    expected = int(setting) if setting is not None else (min(2 * cpus, 16) if cpus >= 2 else cpus)
+    assert int(result.stdout.split()[-1]) == expected

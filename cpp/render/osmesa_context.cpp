@@ -3,9 +3,11 @@
 #include <GL/osmesa.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
+#include <string>
 #include <stdexcept>
 #include <vector>
 
@@ -64,6 +66,21 @@ void note_driver_process() {
   p.pid = long(::getpid());
 }
 
+// llvmpipe starts one rasteriser thread per CPU by default. The closed loop renders on a
+// worker thread while its own thread runs the vision, so with as many rasteriser threads as
+// CPUs one of them shares a CPU with the vision and the frame waits for its last tiles; with
+// two threads per CPU the tiles spread at a finer grain (on 2 vCPUs the overlapped 2D run
+// measured 5-12 % faster with 4 threads than with 2; standalone renders the same within the
+// noise). Only a default: an LP_NUM_THREADS set by the user is kept. Called before the first
+// context, under osmesa_global_mutex (llvmpipe reads the variable when it creates its screen).
+void default_rasteriser_threads() {
+  if (driver_process().pid != 0 || std::getenv("LP_NUM_THREADS") != nullptr) return;
+  const long cpus = ::sysconf(_SC_NPROCESSORS_ONLN);
+  if (cpus < 2) return;  // one CPU: llvmpipe's default
+  const std::string threads = std::to_string(std::min(2 * cpus, 16L));  // llvmpipe's maximum
+  ::setenv("LP_NUM_THREADS", threads.c_str(), /*overwrite=*/0);
+}
+
 const char* kForkHint =
     "OSMesa's llvmpipe was started with rasteriser threads in the parent process before this process "
     "was forked, and they do not exist here: create renderers only in the worker processes (or use the "
@@ -76,6 +93,7 @@ class OsmesaContext final : public GlContext {
     std::lock_guard<std::mutex> lock(osmesa_global_mutex());
     check_gallium_driver();
     if (!driver_usable_here()) throw std::runtime_error(std::string("could not create an OSMesa context: ") + kForkHint);
+    default_rasteriser_threads();
     note_driver_process();
     context_ = OSMesaCreateContextExt(OSMESA_RGBA, /*depthBits=*/0, /*stencilBits=*/0,
                                       /*accumBits=*/0, /*sharelist=*/nullptr);
