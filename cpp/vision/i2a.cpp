@@ -403,6 +403,83 @@ void sample_range(double ax, double bx, int limit_x, double ay, double by, int l
   while (*hi > *lo && !inside(*hi - 1)) --*hi;
 }
 
+// One row of the similarity normal equations: the terms of pixel x added to hr (upper
+// triangle of J^T J) and gr (J^T e), in order of x.
+struct SimilarityRow {
+  const float* r;   // reference row y, and the rows above and below
+  const float* ru;
+  const float* rd;
+  double Y, axr, bxr, ayr, byr;
+  int lo, hi;  // columns sampled
+};
+
+inline void similarity_pixel(const ImageF& cur, const SimilarityRow& row, int x, double cx, double norm,
+                             double* hr, double* gr) {
+  const double X = x - cx, Y = row.Y;
+  const double xs = row.axr * x + row.bxr, ys = row.ayr * x + row.byr;
+  const int xi = static_cast<int>(xs), yi = static_cast<int>(ys);
+  const double ax = xs - xi, ay = ys - yi;
+  const float* c0 = cur.row(yi) + xi;
+  const float* c1 = cur.row(yi + 1) + xi;
+  const double w = (1 - ay) * ((1 - ax) * c0[0] + ax * c0[1]) + ay * ((1 - ax) * c1[0] + ax * c1[1]);
+  const double e = w - row.r[x];
+  const double gx = 0.5 * (static_cast<double>(row.r[x + 1]) - row.r[x - 1]);
+  const double gy = 0.5 * (static_cast<double>(row.rd[x]) - row.ru[x]);
+  const double s0 = gx, s1 = gy, s2 = (gx * X + gy * Y) / norm, s3 = (gy * X - gx * Y) / norm;
+  hr[0] += s0 * s0; hr[1] += s0 * s1; hr[2] += s0 * s2; hr[3] += s0 * s3;
+  hr[4] += s1 * s1; hr[5] += s1 * s2; hr[6] += s1 * s3;
+  hr[7] += s2 * s2; hr[8] += s2 * s3;
+  hr[9] += s3 * s3;
+  gr[0] += s0 * e; gr[1] += s1 * e; gr[2] += s2 * e; gr[3] += s3 * e;
+}
+
+// Two rows at once, one per lane of a 2-double vector, over the columns both sample: each
+// lane does exactly the arithmetic of similarity_pixel for its row, in the same order of x,
+// so the sums are the same as one row at a time.
+typedef double Double2 __attribute__((vector_size(16)));
+
+void similarity_pixels2(const ImageF& cur, const SimilarityRow& a, const SimilarityRow& b, int x0, int x1,
+                        double cx, double norm, double* hra, double* gra, double* hrb, double* grb) {
+  Double2 H[10], G[4];
+  for (int k = 0; k < 10; ++k) H[k] = Double2{hra[k], hrb[k]};
+  for (int k = 0; k < 4; ++k) G[k] = Double2{gra[k], grb[k]};
+  const Double2 Y = {a.Y, b.Y}, axr = {a.axr, b.axr}, bxr = {a.bxr, b.bxr}, ayr = {a.ayr, b.ayr},
+                byr = {a.byr, b.byr};
+  const Double2 one = {1.0, 1.0}, half = {0.5, 0.5}, nrm = {norm, norm};
+  for (int x = x0; x < x1; ++x) {
+    const double xd = x;
+    const Double2 xv = {xd, xd};
+    const Double2 X = xv - Double2{cx, cx};
+    const Double2 xs = axr * xv + bxr, ys = ayr * xv + byr;
+    const int xia = static_cast<int>(xs[0]), xib = static_cast<int>(xs[1]);
+    const int yia = static_cast<int>(ys[0]), yib = static_cast<int>(ys[1]);
+    const Double2 ax = xs - Double2{double(xia), double(xib)}, ay = ys - Double2{double(yia), double(yib)};
+    const float* c0a = cur.row(yia) + xia;
+    const float* c1a = cur.row(yia + 1) + xia;
+    const float* c0b = cur.row(yib) + xib;
+    const float* c1b = cur.row(yib + 1) + xib;
+    const Double2 c00 = {c0a[0], c0b[0]}, c01 = {c0a[1], c0b[1]}, c10 = {c1a[0], c1b[0]}, c11 = {c1a[1], c1b[1]};
+    const Double2 w = (one - ay) * ((one - ax) * c00 + ax * c01) + ay * ((one - ax) * c10 + ax * c11);
+    const Double2 e = w - Double2{a.r[x], b.r[x]};
+    const Double2 gx = half * (Double2{a.r[x + 1], b.r[x + 1]} - Double2{a.r[x - 1], b.r[x - 1]});
+    const Double2 gy = half * (Double2{a.rd[x], b.rd[x]} - Double2{a.ru[x], b.ru[x]});
+    const Double2 s0 = gx, s1 = gy, s2 = (gx * X + gy * Y) / nrm, s3 = (gy * X - gx * Y) / nrm;
+    H[0] += s0 * s0; H[1] += s0 * s1; H[2] += s0 * s2; H[3] += s0 * s3;
+    H[4] += s1 * s1; H[5] += s1 * s2; H[6] += s1 * s3;
+    H[7] += s2 * s2; H[8] += s2 * s3;
+    H[9] += s3 * s3;
+    G[0] += s0 * e; G[1] += s1 * e; G[2] += s2 * e; G[3] += s3 * e;
+  }
+  for (int k = 0; k < 10; ++k) {
+    hra[k] = H[k][0];
+    hrb[k] = H[k][1];
+  }
+  for (int k = 0; k < 4; ++k) {
+    gra[k] = G[k][0];
+    grb[k] = G[k][1];
+  }
+}
+
 // Global similarity warp x -> x + t + a (x - c) + b R90 (x - c) (level coordinates), fitted by
 // Gauss-Newton on the whole overlap. p = (tx, ty, a, b).
 bool similarity_step(const ImageF& ref, const ImageF& cur, double cx, double cy, const double* p,
@@ -412,39 +489,52 @@ bool similarity_step(const ImageF& ref, const ImageF& cur, double cx, double cy,
   double h[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};  // upper triangle, row-major
   double g[4] = {0, 0, 0, 0};
   double n = 0.0;
-  for (int y = 1; y < H - 1; ++y) {
-    const float* r = ref.row(y);
-    const float* ru = ref.row(y - 1);
-    const float* rd = ref.row(y + 1);
-    const double Y = y - cy;
-    double hr[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-    double gr[4] = {0, 0, 0, 0};
-    const double axr = 1.0 + p[2], bxr = p[0] - p[2] * cx - p[3] * Y;
-    const double ayr = p[3], byr = y + p[1] + p[2] * Y - p[3] * cx;
-    int lo, hi;
-    sample_range(axr, bxr, W - 1, ayr, byr, H - 1, W - 1, &lo, &hi);
-    lo = std::max(lo, 1);
-    for (int x = lo; x < hi; ++x) {
-      const double X = x - cx;
-      const double xs = axr * x + bxr, ys = ayr * x + byr;
-      const int xi = static_cast<int>(xs), yi = static_cast<int>(ys);
-      const double ax = xs - xi, ay = ys - yi;
-      const float* c0 = cur.row(yi) + xi;
-      const float* c1 = cur.row(yi + 1) + xi;
-      const double w = (1 - ay) * ((1 - ax) * c0[0] + ax * c0[1]) + ay * ((1 - ax) * c1[0] + ax * c1[1]);
-      const double e = w - r[x];
-      const double gx = 0.5 * (static_cast<double>(r[x + 1]) - r[x - 1]);
-      const double gy = 0.5 * (static_cast<double>(rd[x]) - ru[x]);
-      const double s0 = gx, s1 = gy, s2 = (gx * X + gy * Y) / norm, s3 = (gy * X - gx * Y) / norm;
-      hr[0] += s0 * s0; hr[1] += s0 * s1; hr[2] += s0 * s2; hr[3] += s0 * s3;
-      hr[4] += s1 * s1; hr[5] += s1 * s2; hr[6] += s1 * s3;
-      hr[7] += s2 * s2; hr[8] += s2 * s3;
-      hr[9] += s3 * s3;
-      gr[0] += s0 * e; gr[1] += s1 * e; gr[2] += s2 * e; gr[3] += s3 * e;
-      n += 1.0;
+  auto setup = [&](int y) {
+    SimilarityRow row;
+    row.r = ref.row(y);
+    row.ru = ref.row(y - 1);
+    row.rd = ref.row(y + 1);
+    row.Y = y - cy;
+    row.axr = 1.0 + p[2];
+    row.bxr = p[0] - p[2] * cx - p[3] * row.Y;
+    row.ayr = p[3];
+    row.byr = y + p[1] + p[2] * row.Y - p[3] * cx;
+    sample_range(row.axr, row.bxr, W - 1, row.ayr, row.byr, H - 1, W - 1, &row.lo, &row.hi);
+    row.lo = std::max(row.lo, 1);
+    row.hi = std::max(row.hi, row.lo);
+    return row;
+  };
+  // Rows in pairs (the last one alone if the count is odd); each row's sums are added to the
+  // totals in order of y, as a row at a time would.
+  for (int y = 1; y < H - 1; y += 2) {
+    const bool pair = y + 1 < H - 1;
+    const SimilarityRow a = setup(y);
+    double hra[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, gra[4] = {0, 0, 0, 0};
+    double hrb[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, grb[4] = {0, 0, 0, 0};
+    if (!pair) {
+      for (int x = a.lo; x < a.hi; ++x) similarity_pixel(cur, a, x, cx, norm, hra, gra);
+    } else {
+      const SimilarityRow b = setup(y + 1);
+      const int common_lo = std::max(a.lo, b.lo), common_hi = std::min(a.hi, b.hi);
+      if (common_lo < common_hi) {
+        for (int x = a.lo; x < common_lo; ++x) similarity_pixel(cur, a, x, cx, norm, hra, gra);
+        for (int x = b.lo; x < common_lo; ++x) similarity_pixel(cur, b, x, cx, norm, hrb, grb);
+        similarity_pixels2(cur, a, b, common_lo, common_hi, cx, norm, hra, gra, hrb, grb);
+        for (int x = common_hi; x < a.hi; ++x) similarity_pixel(cur, a, x, cx, norm, hra, gra);
+        for (int x = common_hi; x < b.hi; ++x) similarity_pixel(cur, b, x, cx, norm, hrb, grb);
+      } else {
+        for (int x = a.lo; x < a.hi; ++x) similarity_pixel(cur, a, x, cx, norm, hra, gra);
+        for (int x = b.lo; x < b.hi; ++x) similarity_pixel(cur, b, x, cx, norm, hrb, grb);
+      }
+      n += static_cast<double>(b.hi - b.lo);
     }
-    for (int k = 0; k < 10; ++k) h[k] += hr[k];
-    for (int k = 0; k < 4; ++k) g[k] += gr[k];
+    n += static_cast<double>(a.hi - a.lo);
+    for (int k = 0; k < 10; ++k) h[k] += hra[k];
+    for (int k = 0; k < 4; ++k) g[k] += gra[k];
+    if (pair) {
+      for (int k = 0; k < 10; ++k) h[k] += hrb[k];
+      for (int k = 0; k < 4; ++k) g[k] += grb[k];
+    }
   }
   if (n < 64.0) return false;
   Eigen::Matrix4d Hm;
