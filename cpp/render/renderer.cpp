@@ -215,31 +215,33 @@ const std::uint8_t* Renderer::draw(const Eigen::Vector3d& position_ned, const Ei
   return context_->finish_frame();
 }
 
-void Renderer::render(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler,
-                      std::uint8_t* gray_out) {
+template <typename Convert>
+void Renderer::render_converted(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler, Convert convert) {
   check_process();
   std::lock_guard<std::mutex> lock(mutex_);
   CurrentContext current(*context_);
-  const std::uint8_t* rgba = draw(position_ned, euler);
-  const std::size_t count = std::size_t(camera_.width()) * camera_.height();
-  for (std::size_t i = 0; i < count; ++i) {
-    const unsigned sum = unsigned(rgba[4 * i]) + rgba[4 * i + 1] + rgba[4 * i + 2];
-    gray_out[i] = std::uint8_t((sum + 1u) / 3u);
-  }
+  convert(draw(position_ned, euler), std::size_t(camera_.width()) * camera_.height());
+}
+
+void Renderer::render(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler,
+                      std::uint8_t* gray_out) {
+  render_converted(position_ned, euler, [gray_out](const std::uint8_t* rgba, std::size_t count) {
+    for (std::size_t i = 0; i < count; ++i) {
+      const unsigned sum = unsigned(rgba[4 * i]) + rgba[4 * i + 1] + rgba[4 * i + 2];
+      gray_out[i] = std::uint8_t((sum + 1u) / 3u);
+    }
+  });
 }
 
 void Renderer::render_rgb(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler,
                           std::uint8_t* rgb_out) {
-  check_process();
-  std::lock_guard<std::mutex> lock(mutex_);
-  CurrentContext current(*context_);
-  const std::uint8_t* rgba = draw(position_ned, euler);
-  const std::size_t count = std::size_t(camera_.width()) * camera_.height();
-  for (std::size_t i = 0; i < count; ++i) {
-    rgb_out[3 * i + 0] = rgba[4 * i + 0];
-    rgb_out[3 * i + 1] = rgba[4 * i + 1];
-    rgb_out[3 * i + 2] = rgba[4 * i + 2];
-  }
+  render_converted(position_ned, euler, [rgb_out](const std::uint8_t* rgba, std::size_t count) {
+    for (std::size_t i = 0; i < count; ++i) {
+      rgb_out[3 * i + 0] = rgba[4 * i + 0];
+      rgb_out[3 * i + 1] = rgba[4 * i + 1];
+      rgb_out[3 * i + 2] = rgba[4 * i + 2];
+    }
+  });
 }
 
 }  // namespace snaphover

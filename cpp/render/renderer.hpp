@@ -45,6 +45,10 @@ class Renderer {
   // Draws one frame and returns the context's RGBA buffer (row 0 = top image row). Caller
   // holds mutex_, and must release the context after reading the buffer.
   const std::uint8_t* draw(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler);
+  // One frame under the lock with the context current; convert(rgba, pixel count) writes the
+  // caller's output from the RGBA buffer (defined and instantiated in renderer.cpp).
+  template <typename Convert>
+  void render_converted(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler, Convert convert);
 
   Camera camera_;
   double metres_per_texel_;
