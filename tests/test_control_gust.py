@@ -115,3 +115,10 @@ def test_gust_settings_validate_and_round_trip():
     with pytest.raises(ValueError, match="rotor_speed"):
         ctl = control.CascadedController(s)
         ctl.observe_rotor_load(-9.81, 0.0, 0.0, 1e-3)
+    model = control.RotorLoadModel()
+    with pytest.raises(ValueError, match="rotor_speed"):
+        model.thrust_coefficient(-9.81, 0.0)
+    with pytest.raises(ValueError, match="specific_force_z"):
+        model.thrust_coefficient(float("nan"), 300.0)
+    with pytest.raises(ValueError, match="mass"):
+        control.RotorLoadModel(sh.HelicopterParams(mass=-0.1))

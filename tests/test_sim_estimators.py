@@ -187,6 +187,9 @@ def test_flow_velocity_filter_settings_are_checked():
         core.VelocityFilterParams(1.5)
     with pytest.raises(ValueError, match="velocity_filter.gain"):
         core.VelocityFilterParams(float("nan"))
+    f = core.FlowVelocityFilter(core.VelocityFilterParams(0.1))
+    with pytest.raises(ValueError, match="acceleration_ne must be finite"):
+        f.predict(np.array([np.nan, 0.0]), 1e-3)
     c = core.ClosedLoopConfig()
     c.camera_enabled = False
     c.horizontal_source = core.HorizontalSource.truth

@@ -82,6 +82,7 @@ void FlowVelocityFilter::reset() {
 
 void FlowVelocityFilter::predict(const Eigen::Vector2d& acceleration_ne, double dt) {
   require_positive(dt, "FlowVelocityFilter dt");
+  if (!acceleration_ne.allFinite()) fail("FlowVelocityFilter: acceleration_ne must be finite, got (", acceleration_ne[0], ", ", acceleration_ne[1], ")");
   // Trapezoidal mean over the step: the estimate at its start and its end.
   const Eigen::Vector2d start = velocity_;
   velocity_ += acceleration_ne * dt;

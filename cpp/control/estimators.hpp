@@ -99,7 +99,7 @@ class FlowVelocityFilter {
   // One IMU step with the horizontal NED acceleration (m/s^2).
   void predict(const Eigen::Vector2d& acceleration_ne, double dt);
   // One camera frame with the flow velocity (NED north, east; m/s). The first call sets the
-  // estimate to it.
+  // estimate to it; a non-finite flow (no valid measurement this frame) is skipped.
   void correct(const Eigen::Vector2d& flow_velocity_ne);
   const Eigen::Vector2d& velocity() const { return velocity_; }
   bool initialised() const { return initialised_; }

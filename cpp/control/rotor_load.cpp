@@ -19,6 +19,8 @@ RotorLoadModel::RotorLoadModel(const HelicopterParams& params) {
 }
 
 double RotorLoadModel::thrust_coefficient(double specific_force_z, double rotor_speed) const {
+  require_finite(specific_force_z, "RotorLoadModel: specific_force_z");
+  require_positive(rotor_speed, "RotorLoadModel: rotor_speed");
   return -mass_ * specific_force_z / (thrust_scale_ * rotor_speed * rotor_speed);
 }
 
@@ -27,6 +29,7 @@ double RotorLoadModel::torque_coefficient(double ct) const {
 }
 
 double RotorLoadModel::axial_thrust_coefficient(double mu_z) const {
+  require_finite(mu_z, "RotorLoadModel: mu_z");
   // 2 v^2 + (2 mu_z + c1) v - c0 = 0, the positive root (normal working state).
   const double b = 2.0 * mu_z + c1_;
   const double v = (-b + std::sqrt(b * b + 8.0 * c0_)) / 4.0;
@@ -65,8 +68,7 @@ void GustObserver::update(double specific_force_z, double rotor_speed, double cl
   // Torque: everything the calm-hover Omega^2 law (the rotor-speed feedforward) does not
   // explain. Thrust: what the vehicle's own climb does not explain (that part is the rotor's
   // natural heave damping, which the height loop was tuned with; cancelling it would not help).
-  const double ct_calm = m.axial_thrust_coefficient(0.0);
-  gust_torque_ = m.torque(m.torque_coefficient(ct) - m.torque_coefficient(ct_calm), rotor_speed);
+  gust_torque_ = m.torque(m.torque_coefficient(ct) - calm_torque_coefficient_, rotor_speed);
   const double ct_own = m.axial_thrust_coefficient(-climb_rate / (rotor_speed * m.rotor_radius()));
   gust_thrust_ = m.thrust(ct - ct_own, rotor_speed);
 
