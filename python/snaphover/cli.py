@@ -12,7 +12,8 @@ def _add_run(subparsers) -> None:
         "run",
         help="run a closed-loop scenario of the paper and write telemetry, summary and figures",
         description="Run snapshot-2d, snapshot-3d or takeoff; writes DIR/telemetry.npz, "
-        "DIR/summary.json and DIR/*.png.",
+        "DIR/summary.json (strict JSON: a missing metric is null; metrics are documented in "
+        "SimResult.summary) and DIR/*.png.",
     )
     p.add_argument("scenario", choices=["snapshot-2d", "snapshot-3d", "takeoff"])
     p.add_argument("--seed", type=int, default=0, help="random seed (wind, IMU noise); default 0")
@@ -25,10 +26,10 @@ def _add_run(subparsers) -> None:
 
 
 def _cmd_run(args) -> int:
-    import json
     import pathlib
 
     from . import plotting, scenarios
+    from .results import dumps_json
 
     overrides = {}
     for item in args.settings:
@@ -48,7 +49,8 @@ def _cmd_run(args) -> int:
     result.save(out / "telemetry.npz")
     summary = result.summary()
     summary["timing"] = result.config.get("timing", {})
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=str) + "\n")
+    # Strict JSON: a missing metric (NaN) is written as null, never as the non-standard NaN.
+    (out / "summary.json").write_text(dumps_json(summary, indent=2) + "\n")
     figures = {} if args.no_figures else plotting.save_figures(result, out)
     print(f"{scenario.name}: {result.status}; {len(result.t)} frames")
     for key in ("speed_at_1s", "height_range", "height_range_after_snapshot", "heading_range_deg",
@@ -84,12 +86,11 @@ def _add_linearize(commands: "argparse._SubParsersAction") -> None:
 
 
 def _run_linearize(args: argparse.Namespace) -> int:
-    import json
-
     from .model import format_hover_report, hover_report
+    from .results import dumps_json
 
     report = hover_report(height=args.height)
-    print(json.dumps(report, indent=2) if args.json else format_hover_report(report))
+    print(dumps_json(report, indent=2) if args.json else format_hover_report(report))
     return 0
 
 

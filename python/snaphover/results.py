@@ -127,6 +127,9 @@ class SimResult(Mapping[str, np.ndarray]):
     def save(self, path: PathLike) -> pathlib.Path:
         """Write all arrays, the scalars and the config to one ``.npz`` file (compressed).
 
+        The config is stored as strict JSON (:func:`dumps_json`: NaN and inf become ``null``,
+        so they load back as None).
+
         Returns the path written (``.npz`` is appended if missing, as NumPy does)."""
         path = pathlib.Path(path)
         if path.suffix != ".npz":
@@ -138,7 +141,7 @@ class SimResult(Mapping[str, np.ndarray]):
             scenario=np.array(self.scenario),
             snapshot_time=np.array(self.snapshot_time),
             seed=np.array(self.seed),
-            config_json=np.array(json.dumps(self.config, default=_json_default)),
+            config_json=np.array(dumps_json(self.config)),
             **self._arrays,
         )
         return path
@@ -186,17 +189,108 @@ class SimResult(Mapping[str, np.ndarray]):
             out[k:] = position[k:, :2] - position[k, :2]
         return out
 
-    def summary(self) -> Dict[str, Any]:
-        """Scalar metrics of the run (the numbers the paper reports), JSON-serialisable.
+    def estimate_window(self, name: str) -> Optional[slice]:
+        """The frames (camera rate) in which the estimate ``name`` is supposed to exist, or None
+        if this run does not estimate it. The rules (see :data:`ESTIMATE_WINDOWS`):
 
-        Keys (NaN where not applicable): ``speed_at_1s`` (m/s), ``time_speed_below_1`` (s, first
-        time the horizontal speed is below 1 m/s), ``height_range`` (m, whole run),
-        ``height_range_after_snapshot`` (m), ``heading_range_deg``,
-        ``snapshot_position_rms_error`` (m, estimate vs truth after the snapshot),
-        ``snapshot_position_max_error`` (m), ``max_distance_from_snapshot`` (m, truth),
-        ``final_distance_from_snapshot`` (m), ``height_estimate_rms_error`` (m),
-        ``vertical_velocity_estimate_rms_error`` (m/s), ``height_estimate_error_at_snapshot``
-        (m) and ``..._relative``; plus ``status``, ``snapshot_time``, ``duration``, ``seed``.
+        * ``snapshot_position``, ``scale_change``: from the snapshot frame
+          (:meth:`snapshot_index`, inclusive) to the last frame; None if no snapshot was taken;
+        * ``flow_velocity``, ``velocity_estimate``, ``loom`` (frame-to-frame quantities): from
+          frame 1 (the first frame pair) to the last frame;
+        * ``height_estimate``, ``vertical_velocity_estimate``, ``integrated_height``: every frame.
+
+        Whether the run estimates it at all is read from its config when the config says
+        (``camera_enabled`` for the flow, ``height_source`` not ``"truth"`` for the height
+        filter, loom and scale change, ``height_source == "bootstrap"`` for ``integrated_height``);
+        a result without those config keys (e.g. built from arrays) estimates a quantity if its
+        array is present and has at least one finite sample. Windows end at the last recorded
+        frame, also for a run that stopped early (see ``status``)."""
+        rule = ESTIMATE_WINDOWS.get(name)
+        if rule is None:
+            raise ValueError(f"no estimate window for {name!r}; known: {sorted(ESTIMATE_WINDOWS)}")
+        start, requires = rule
+        a = self._arrays
+        if name not in a or not len(a[name]):
+            return None
+        config = self.config
+        if requires == "snapshot":
+            estimated = True   # every snapshot is scored from its frame on
+        elif requires == "camera" and "camera_enabled" in config:
+            estimated = bool(config["camera_enabled"])
+        elif requires == "vision_height" and "height_source" in config:
+            estimated = str(config["height_source"]) != "truth"
+        elif requires == "bootstrap" and "height_source" in config:
+            estimated = str(config["height_source"]) == "bootstrap"
+        else:
+            estimated = bool(np.isfinite(a[name]).any())
+        if not estimated:
+            return None
+        if start == "snapshot":
+            k = self.snapshot_index()
+            return None if k is None else slice(k, len(a[name]))
+        first = 1 if start == "second_frame" else 0
+        return slice(first, len(a[name])) if len(a[name]) > first else None
+
+    def finite_fraction(self, name: str) -> float:
+        """Fraction (0..1) of the frames in :meth:`estimate_window` whose sample of ``name`` is
+        finite (every component, for a vector); NaN if the run does not estimate it."""
+        window = self.estimate_window(name)
+        if window is None:
+            return math.nan
+        values = self._arrays[name][window]
+        finite = np.isfinite(values.reshape(len(values), -1)).all(axis=1)
+        return float(np.mean(finite)) if len(finite) else math.nan
+
+    def summary(self) -> Dict[str, Any]:
+        """Scalar metrics of the run (the numbers the paper reports), JSON-serialisable with
+        :func:`json_safe` (NaN becomes ``null``).
+
+        A metric is NaN where it does not apply (no snapshot, a quantity the run does not
+        estimate, a run shorter than 1 s) **and where samples are missing**: every rms, max or
+        range metric is computed over a fixed window of frames and is NaN if any sample in that
+        window is not finite. A lost estimate is reported as missing, never as a smaller
+        number; how much of it exists is the matching ``<estimate>_finite_fraction``.
+
+        Notation: camera-rate frames 0..n-1; k = :meth:`snapshot_index` (the snapshot frame);
+        "after the snapshot" = frames k..n-1 (inclusive). Truth is the recorded state.
+
+        Run:
+          ``scenario``, ``status`` (``"ok"`` or why the run stopped), ``seed``;
+          ``duration`` (s, time of the last frame); ``frames`` (count);
+          ``snapshot_time`` (s, NaN if none was taken).
+        Speed (true horizontal ground speed, m/s):
+          ``initial_speed`` (frame 0); ``speed_at_1s`` (interpolated at t = 1 s, NaN if the run
+          is shorter); ``time_speed_below_1`` (s, first frame time with speed < 1 m/s, NaN if
+          never); ``final_speed`` (last frame).
+        Height and heading (truth):
+          ``height_range`` (m, max - min of the true height over all frames);
+          ``height_range_after_snapshot`` (m, over frames k..n-1); ``height_at_snapshot`` (m,
+          frame k); ``final_height`` (m, last frame); ``heading_range_deg`` (deg, max - min of
+          the unwrapped true yaw over all frames).
+        Horizontal hold (truth, relative to the true position at frame k):
+          ``max_distance_from_snapshot`` (m, max over frames k..n-1);
+          ``final_distance_from_snapshot`` (m, last frame).
+        Estimate errors:
+          ``snapshot_position_rms_error`` and ``snapshot_position_max_error`` (m): rms and max
+          over frames k..n-1 of the horizontal distance between ``snapshot_position`` and
+          :meth:`snapshot_truth`;
+          ``height_estimate_rms_error`` (m): rms over all frames of ``height_estimate`` minus the
+          true height;
+          ``vertical_velocity_estimate_rms_error`` (m/s): rms over all frames of
+          ``vertical_velocity_estimate`` minus the true climb rate (both up);
+          ``height_estimate_error_at_snapshot`` (m, estimate minus truth at frame k) and
+          ``height_estimate_error_at_snapshot_relative`` (-, that divided by the true height);
+          ``scale_height`` (m, the height that scales flow and snapshot, at frame k; present
+          only when recorded and a snapshot was taken).
+        Availability (-, 0..1, see :meth:`estimate_window` for the windows and
+        :meth:`finite_fraction`), NaN where the run does not estimate the quantity:
+          ``snapshot_position_finite_fraction`` (frames k..n-1),
+          ``flow_velocity_finite_fraction``, ``velocity_estimate_finite_fraction``,
+          ``loom_finite_fraction`` (frames 1..n-1),
+          ``scale_change_finite_fraction`` (frames k..n-1),
+          ``height_estimate_finite_fraction``, ``vertical_velocity_estimate_finite_fraction``,
+          ``integrated_height_finite_fraction`` (all frames).
+          An error metric above is finite only when its estimate's fraction is exactly 1.
         """
         a = self._arrays
         t = a["t"]
@@ -218,10 +312,13 @@ class SimResult(Mapping[str, np.ndarray]):
         out["speed_at_1s"] = float(np.interp(1.0, t, speed)) if t[-1] >= 1.0 else nan
         below = np.nonzero(speed < 1.0)[0]
         out["time_speed_below_1"] = float(t[below[0]]) if len(below) else nan
-        out["height_range"] = float(np.ptp(height))
-        out["height_range_after_snapshot"] = float(np.ptp(height[k:])) if k is not None else nan
+        out["height_range"] = _strict_range(height)
+        out["height_range_after_snapshot"] = _strict_range(height[k:]) if k is not None else nan
         yaw = np.unwrap(a["euler"][:, 2])
-        out["heading_range_deg"] = float(np.degrees(np.ptp(yaw)))
+        out["heading_range_deg"] = float(np.degrees(_strict_range(yaw)))
+
+        for name in ESTIMATE_WINDOWS:
+            out[f"{name}_finite_fraction"] = self.finite_fraction(name)
 
         out["snapshot_position_rms_error"] = nan
         out["snapshot_position_max_error"] = nan
@@ -230,24 +327,25 @@ class SimResult(Mapping[str, np.ndarray]):
         if k is not None:
             truth = self.snapshot_truth()[k:]
             distance = np.hypot(truth[:, 0], truth[:, 1])
-            out["max_distance_from_snapshot"] = float(distance.max())
+            out["max_distance_from_snapshot"] = _strict_max(distance)
             out["final_distance_from_snapshot"] = float(distance[-1])
-            if "snapshot_position" in a:
-                err = a["snapshot_position"][k:] - truth
-                err = err[np.all(np.isfinite(err), axis=1)]
-                if len(err):
-                    e = np.hypot(err[:, 0], err[:, 1])
-                    out["snapshot_position_rms_error"] = float(np.sqrt(np.mean(e**2)))
-                    out["snapshot_position_max_error"] = float(e.max())
+            window = self.estimate_window("snapshot_position")
+            if window is not None:
+                err = a["snapshot_position"][window] - self.snapshot_truth()[window]
+                e = np.hypot(err[:, 0], err[:, 1])
+                out["snapshot_position_rms_error"] = _strict_rms(e)
+                out["snapshot_position_max_error"] = _strict_max(e)
 
-        out["height_estimate_rms_error"] = _rms_error(a.get("height_estimate"), height)
         climb = -a["velocity"][:, 2]
-        out["vertical_velocity_estimate_rms_error"] = _rms_error(a.get("vertical_velocity_estimate"), climb)
+        for name, truth_series, key in (("height_estimate", height, "height_estimate_rms_error"),
+                                        ("vertical_velocity_estimate", climb, "vertical_velocity_estimate_rms_error")):
+            window = self.estimate_window(name)
+            out[key] = nan if window is None else _strict_rms(a[name][window] - truth_series[window])
         out["height_estimate_error_at_snapshot"] = nan
         out["height_estimate_error_at_snapshot_relative"] = nan
         out["height_at_snapshot"] = float(height[k]) if k is not None else nan
-        if k is not None and "height_estimate" in a and math.isfinite(a["height_estimate"][k]):
-            err = float(a["height_estimate"][k] - height[k])
+        if k is not None and self.estimate_window("height_estimate") is not None:
+            err = float(a["height_estimate"][k] - height[k])   # NaN if the sample is missing
             out["height_estimate_error_at_snapshot"] = err
             out["height_estimate_error_at_snapshot_relative"] = err / float(height[k])
         if "scale_height" in a and k is not None:
@@ -257,18 +355,75 @@ class SimResult(Mapping[str, np.ndarray]):
         return out
 
 
-def _rms_error(estimate: Optional[np.ndarray], truth: np.ndarray) -> float:
-    if estimate is None:
-        return math.nan
-    mask = np.isfinite(estimate)
-    if not mask.any():
-        return math.nan
-    return float(np.sqrt(np.mean((estimate[mask] - truth[mask]) ** 2)))
+# Estimates scored by SimResult.summary(): telemetry name -> (where its window starts, what the
+# run must do to estimate it). Starts: "snapshot" = the snapshot frame, "second_frame" = frame 1
+# (frame-to-frame quantities), "first_frame" = frame 0. Requirements: "snapshot" (a snapshot
+# was taken), "camera" (config camera_enabled), "vision_height" (config height_source is not
+# "truth"), "bootstrap" (config height_source is "bootstrap"). snapshot_displacement_px has the
+# NaN pattern of snapshot_position (the same measurement in pixels) and is not scored separately.
+ESTIMATE_WINDOWS: Dict[str, tuple] = {
+    "snapshot_position": ("snapshot", "snapshot"),
+    "flow_velocity": ("second_frame", "camera"),
+    "velocity_estimate": ("second_frame", "camera"),
+    "loom": ("second_frame", "vision_height"),
+    "scale_change": ("snapshot", "vision_height"),
+    "height_estimate": ("first_frame", "vision_height"),
+    "vertical_velocity_estimate": ("first_frame", "vision_height"),
+    "integrated_height": ("first_frame", "bootstrap"),
+}
 
 
-def _json_default(value: Any) -> Any:
-    if isinstance(value, np.generic):
-        return value.item()
+def _strict_rms(values: np.ndarray) -> float:
+    """Root mean square; NaN if empty or if any sample is not finite."""
+    values = np.asarray(values, dtype=float)
+    if not len(values) or not np.isfinite(values).all():
+        return math.nan
+    return float(np.sqrt(np.mean(values**2)))
+
+
+def _strict_max(values: np.ndarray) -> float:
+    """Maximum; NaN if empty or if any sample is not finite."""
+    values = np.asarray(values, dtype=float)
+    if not len(values) or not np.isfinite(values).all():
+        return math.nan
+    return float(values.max())
+
+
+def _strict_range(values: np.ndarray) -> float:
+    """Max - min; NaN if empty or if any sample is not finite."""
+    values = np.asarray(values, dtype=float)
+    if not len(values) or not np.isfinite(values).all():
+        return math.nan
+    return float(np.ptp(values))
+
+
+def json_safe(value: Any) -> Any:
+    """``value`` as plain Python objects that strict JSON can hold: non-finite floats (NaN,
+    +-inf, also NumPy's) become ``None`` (JSON ``null``), NumPy scalars and arrays become
+    Python numbers and (nested) lists, mappings become dicts with string keys, tuples and sets
+    lists, complex numbers ``[real, imag]``; anything else its ``str()``."""
+    if value is None or isinstance(value, (bool, str)):
+        return value
+    if isinstance(value, np.bool_):
+        return bool(value)
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        value = float(value)
+        return value if math.isfinite(value) else None
+    if isinstance(value, (complex, np.complexfloating)):
+        return [json_safe(value.real), json_safe(value.imag)]
     if isinstance(value, np.ndarray):
-        return value.tolist()
+        return json_safe(value.tolist())
+    if isinstance(value, Mapping):
+        return {str(k): json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple, set, frozenset)):
+        return [json_safe(v) for v in value]
     return str(value)
+
+
+def dumps_json(value: Any, **kwargs: Any) -> str:
+    """Strict JSON text of ``value`` (through :func:`json_safe`: NaN and inf become ``null``,
+    never the non-standard ``NaN``/``Infinity`` tokens). Keyword arguments go to
+    :func:`json.dumps` (e.g. ``indent=2``)."""
+    return json.dumps(json_safe(value), allow_nan=False, **kwargs)
