@@ -59,10 +59,21 @@ def test_full_jacobian_shapes_and_names(lin):
     assert lin.A.shape == (16, 16) and lin.B.shape == (16, 4)
     assert lin.states[:6] == ["x", "y", "z", "u", "v", "w"]
     assert lin.inputs == ["d_lon", "d_lat", "rotor_speed", "tail_thrust"]
-    # Rotor-speed and tail-thrust lags appear as their own poles.
-    i = lin.states.index("rotor_speed")
+    # The rotor speed responds with rotor_speed_tau = 0.1 s about the hover (SPEC 3.1). With the
+    # default DC-motor drivetrain that is the shaft balance I_r (Omega' - r') = Q_m - Q_mr, i.e.
+    # the rotor's speed relative to a fuselage held in yaw: the rows Omega - r of A and B.
+    i, r = lin.states.index("rotor_speed"), lin.states.index("r")
+    assert lin.A[i, i] - lin.A[r, i] == pytest.approx(-1 / 0.1, rel=2e-3)
+    assert lin.B[i, 2] - lin.B[r, 2] == pytest.approx(1 / 0.1, rel=2e-3)
+
+
+def test_ideal_drivetrain_rotor_speed_is_a_first_order_lag_of_its_command():
+    heli = sh.Helicopter(sh.HelicopterParams(drivetrain="ideal"))
+    lin = heli.linearize(heli.trim_hover())
+    i, r = lin.states.index("rotor_speed"), lin.states.index("r")
     assert lin.A[i, i] == pytest.approx(-1 / 0.1, rel=1e-6)
     assert lin.B[i, 2] == pytest.approx(1 / 0.1, rel=1e-6)
+    assert lin.B[r, 2] == 0.0  # the fuselage feels Q_mr(Omega), not the command
 
 
 def _unstable_complex_pair(A):
@@ -189,7 +200,9 @@ def _body_to_ned(phi, theta, psi):
 
 # ---- rigid body -----------------------------------------------------------------------------
 def test_torque_free_rigid_body_conserves_momentum_and_energy():
-    params = sh.HelicopterParams(aerodynamics=False, gravity=0.0, ground_contact=False)
+    # The ideal drivetrain has no rotor inertia: the fuselage alone is the rigid body. (With the
+    # DC motor the spinning rotor exchanges yaw momentum with it: tests/test_model_drivetrain.py.)
+    params = sh.HelicopterParams(aerodynamics=False, gravity=0.0, ground_contact=False, drivetrain="ideal")
     h = sh.Helicopter(params)
     s = sh.HelicopterState()
     s.rates = np.array([5.0, 0.2, 0.3])  # mostly about x (the stable minor axis): no gimbal lock
@@ -272,14 +285,28 @@ def test_servo_rate_and_position_limits():
     assert np.max(hist.servo_d_lon) <= 0.1
 
 
-def test_rotor_speed_follows_its_command_with_first_order_lag(heli, trim):
-    h = sh.Helicopter(heli.params)
+def test_rotor_speed_follows_its_command_with_first_order_lag():
+    h = sh.Helicopter(sh.HelicopterParams(drivetrain="ideal"))
+    trim = h.trim_hover()
     h.reset(trim)
     command = trim.controls.to_array()
     command[2] += 10.0
     hist = h.run(1500, command)
     assert hist.rotor_speed[-1] == pytest.approx(trim.rotor_speed + 10.0, abs=0.01)
     # More rotor speed, more thrust: the helicopter climbs (z decreases).
+    assert hist.z[-1] < -1.05
+
+
+def test_dc_motor_rotor_speed_settles_where_motor_and_rotor_torques_balance(heli, trim):
+    # The ESC maps the command to the voltage that holds it in calm hover; in the climb the
+    # higher speed causes, the rotor's torque differs from the hover's, so the speed settles
+    # where Q_m = Q_mr (SPEC 3.1) near, not at, the command.
+    h = sh.Helicopter(heli.params)
+    h.reset(trim)
+    command = trim.controls.to_array()
+    command[2] += 10.0
+    hist = h.run(1500, command)
+    assert abs(hist.rotor_speed[-1] - (trim.rotor_speed + 10.0)) < 2.0
     assert hist.z[-1] < -1.05
 
 
@@ -335,7 +362,9 @@ def test_bad_params_raise_value_error_naming_the_field(field, value):
 
 
 def test_every_param_field_is_settable():
-    p = sh.HelicopterParams()
+    # The ideal drivetrain: the DC motor's checks (hover voltage within the battery's, a rotor-speed
+    # time constant the motor can reach) would refuse some of the one-at-a-time changes below.
+    p = sh.HelicopterParams(drivetrain="ideal")
     fields = sh.HelicopterParams.fields()
     assert {"mass", "ixx", "iyy", "izz", "servo_tau", "servo_delay", "hub_height", "blade_pitch"} <= set(fields)
     for name in fields:
@@ -346,6 +375,7 @@ def test_every_param_field_is_settable():
         setattr(p, name, new)
         assert getattr(p, name) == new
     assert sh.HelicopterParams(mass=0.12).mass == 0.12
+    assert sh.HelicopterParams(rotor_inertia=4e-5, motor_constant=0.011).motor_constant == 0.011
     with pytest.raises(TypeError, match="no field"):
         sh.HelicopterParams(masss=0.1)
 

@@ -37,8 +37,11 @@ def test_drop_lands_and_settles_without_going_through_the_ground():
 
 
 def test_rotor_spin_up_lifts_off():
-    h = sh.Helicopter(GROUND)
-    trim = sh.Helicopter().trim_hover()
+    # The ideal drivetrain: with the DC motor an open-loop spin-up from rest, tail held, spins
+    # the fuselage on its skids by the reaction I_r Omega' (tests/test_model_drivetrain.py).
+    params = sh.HelicopterParams(ground_contact=True, drivetrain="ideal")
+    h = sh.Helicopter(params)
+    trim = sh.Helicopter(sh.HelicopterParams(drivetrain="ideal")).trim_hover()
     command = trim.controls.to_array()
     command[2] += 15.0  # a little above hover speed
     hist = h.run(3000, command)

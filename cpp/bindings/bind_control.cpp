@@ -90,7 +90,23 @@ void bind_control(py::module_& m) {
                      "lag of that feedforward's lead-lag (1 + lead s)/(1 + tau s), s (the rotor-speed lag)")
       .def_readwrite("tail_feedforward_lead", &ControllerTrim::tail_feedforward_lead,
                      "lead of that feedforward's lead-lag, s (the tail-motor lag)")
-      .def("validate", &ControllerTrim::validate);
+      .def_readwrite("tail_feedforward_inertia", &ControllerTrim::tail_feedforward_inertia,
+                     "tail thrust per rad/s^2 of modelled rotor acceleration, N s^2/rad: the drivetrain's "
+                     "spin-up reaction I_r / l_tr (dc_motor), 0 for the ideal drivetrain")
+      .def("validate", &ControllerTrim::validate)
+      .def_static(
+          "_from_model",
+          [](const HelicopterParams& params, const Trim& trim,
+             const Eigen::Matrix<double, kNumContinuous, kNumContinuous>& A,
+             const Eigen::Matrix<double, kNumContinuous, kNumInputs>& B) {
+            Linearization lin;
+            lin.A = A;
+            lin.B = B;
+            return ControllerTrim::from_model(params, trim, lin);
+          },
+          py::arg("params"), py::arg("trim"), py::arg("A"), py::arg("B"),
+          "ControllerTrim::from_model (the closed loop's mapping) on the full 16-state Jacobians about trim; "
+          "Python: ControllerTrim.from_trim.");
 
   py::class_<GustFeedforward>(m, "GustFeedforward",
                               "Rotor-load gust feedforward (beyond the paper): the accelerometer's thrust and the rotor "

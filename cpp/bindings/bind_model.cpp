@@ -90,6 +90,20 @@ void bind_model(py::module_& m) {
   add_field(params, "flap_lon_gain", &HelicopterParams::flap_lon_gain, "Alon, rad/rad");
   add_field(params, "flap_lat_gain", &HelicopterParams::flap_lat_gain, "Blat, rad/rad");
   add_field(params, "rotor_speed_tau", &HelicopterParams::rotor_speed_tau, "rotor-speed response, s (assumed)");
+  param_fields().emplace_back("drivetrain");
+  params.def_property(
+      "drivetrain", [](const HelicopterParams& p) { return std::string(drivetrain_name(p.drivetrain)); },
+      [](HelicopterParams& p, const std::string& name) {
+        HelicopterParams candidate = p;
+        candidate.drivetrain = drivetrain_from_name(name.c_str());
+        candidate.validate();
+        p = candidate;
+      },
+      "'dc_motor' (default: DC motor, rotor inertia and ESC; the fuselage feels the motor's reaction, "
+      "SPEC 3.1) or 'ideal' (rotor speed a first-order lag of its command, the fuselage feels Q_mr)");
+  add_field(params, "rotor_inertia", &HelicopterParams::rotor_inertia, "I_r about the shaft, kg m^2 (dc_motor)");
+  add_field(params, "motor_constant", &HelicopterParams::motor_constant, "k, N m/A = V s/rad (dc_motor)");
+  add_field(params, "battery_voltage", &HelicopterParams::battery_voltage, "the ESC's voltage ceiling, V (dc_motor)");
   add_field(params, "tail_arm", &HelicopterParams::tail_arm, "l_tr, m (assumed)");
   add_field(params, "tail_height", &HelicopterParams::tail_height, "h_tr, m (assumed)");
   add_field(params, "tail_rotor_tau", &HelicopterParams::tail_rotor_tau, "tail-thrust lag, s (assumed)");
@@ -139,7 +153,12 @@ void bind_model(py::module_& m) {
       .def_readonly("solidity", &RotorConstants::solidity)
       .def_readonly("lock_number", &RotorConstants::lock_number)
       .def_readonly("a_sigma", &RotorConstants::a_sigma)
-      .def_readonly("thrust_scale", &RotorConstants::thrust_scale);
+      .def_readonly("thrust_scale", &RotorConstants::thrust_scale)
+      .def_readonly("hover_thrust_coefficient", &RotorConstants::hover_thrust_coefficient)
+      .def_readonly("hover_torque_coefficient", &RotorConstants::hover_torque_coefficient)
+      .def_readonly("hover_rotor_speed", &RotorConstants::hover_rotor_speed)
+      .def_readonly("hover_torque_per_speed2", &RotorConstants::hover_torque_per_speed2)
+      .def_readonly("motor_resistance", &RotorConstants::motor_resistance, "R_m, ohm (NaN for the ideal drivetrain)");
 
   // ---- controls and state -----------------------------------------------------------------
   py::class_<Controls>(m, "Controls",
@@ -187,6 +206,9 @@ void bind_model(py::module_& m) {
       .def_readonly("moment", &RotorOutputs::moment)
       .def_readonly("thrust", &RotorOutputs::thrust)
       .def_readonly("torque", &RotorOutputs::torque)
+      .def_readonly("shaft_torque", &RotorOutputs::shaft_torque)
+      .def_readonly("motor_voltage", &RotorOutputs::motor_voltage)
+      .def_readonly("motor_current", &RotorOutputs::motor_current)
       .def_readonly("inflow", &RotorOutputs::inflow)
       .def_readonly("thrust_coefficient", &RotorOutputs::thrust_coefficient)
       .def_readonly("flap_tau", &RotorOutputs::flap_tau)

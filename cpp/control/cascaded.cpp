@@ -23,9 +23,38 @@ void ControllerTrim::validate() const {
   require_finite(tail_per_rotor_speed, "ControllerConfig.trim.tail_per_rotor_speed");
   require_non_negative(tail_feedforward_tau, "ControllerConfig.trim.tail_feedforward_tau");
   require_non_negative(tail_feedforward_lead, "ControllerConfig.trim.tail_feedforward_lead");
+  require_non_negative(tail_feedforward_inertia, "ControllerConfig.trim.tail_feedforward_inertia");
+  if (tail_feedforward_tau == 0.0 && tail_feedforward_inertia != 0.0)
+    fail("ControllerConfig.trim.tail_feedforward_inertia must be 0 when tail_feedforward_tau is 0 (no "
+         "modelled rotor acceleration), got ", tail_feedforward_inertia);
   if (tail_feedforward_tau == 0.0 && tail_feedforward_lead != 0.0)
     fail("ControllerConfig.trim.tail_feedforward_lead must be 0 when tail_feedforward_tau is 0 (a pure "
          "derivative), got ", tail_feedforward_lead);
+}
+
+ControllerTrim ControllerTrim::from_model(const HelicopterParams& params, const Trim& trim,
+                                          const Linearization& lin) {
+  ControllerTrim out;
+  out.roll = trim.state.euler[0];
+  out.pitch = trim.state.euler[1];
+  out.d_lon = trim.controls.d_lon;
+  out.d_lat = trim.controls.d_lat;
+  out.rotor_speed = trim.controls.rotor_speed;
+  out.tail_thrust = trim.controls.tail_thrust;
+  // The command moves the steady rotor speed with it (in calm hover Omega = Omega_c), so the
+  // steady torque change is that of the state and the input together (the input term is zero
+  // for the ideal drivetrain, whose fuselage feels Q_mr(Omega) only).
+  const double torque_per_speed = lin.A(kR, kOmega) + lin.B(kR, 2);
+  const double torque_per_tail = lin.A(kR, kTail);
+  if (!(torque_per_tail < 0.0)) fail("ControllerTrim.from_model: the linearisation has no yaw authority (dr'/dY_tr = ",
+                                     torque_per_tail, ")");
+  out.tail_per_rotor_speed = -torque_per_speed / torque_per_tail;
+  out.tail_feedforward_tau = params.rotor_speed_tau;
+  out.tail_feedforward_lead = params.tail_rotor_tau;
+  out.tail_feedforward_inertia =
+      params.drivetrain == Drivetrain::DcMotor ? params.rotor_inertia / params.tail_arm : 0.0;
+  out.validate();
+  return out;
 }
 
 // Package defaults: the ITAE-tuned gains and the default model's hover trim, written by
@@ -83,6 +112,7 @@ void CascadedController::reset() {
   yaw_.reset();
   gust_.reset();
   feedforward_ = 0.0;
+  feedforward_rate_ = 0.0;
   command_ = {config_.trim.roll, config_.trim.pitch};
 }
 
@@ -149,8 +179,16 @@ Controls CascadedController::update_inner(const Eigen::Vector3d& euler,
   const double w_hat = trim.tail_feedforward_tau > 0.0 ? feedforward_ : rotor_offset;
   const double w_rate = trim.tail_feedforward_tau > 0.0 ? (rotor_offset - feedforward_) / trim.tail_feedforward_tau : 0.0;
   const double k = trim.tail_per_rotor_speed;
-  const double balancing = k * w_hat * (1.0 + 0.5 * w_hat / trim.rotor_speed) +
-                           trim.tail_feedforward_lead * k * (1.0 + w_hat / trim.rotor_speed) * w_rate;
+  double balancing = k * w_hat * (1.0 + 0.5 * w_hat / trim.rotor_speed) +
+                     trim.tail_feedforward_lead * k * (1.0 + w_hat / trim.rotor_speed) * w_rate;
+  if (trim.tail_feedforward_inertia != 0.0) {
+    // The drivetrain's reaction I_r dW/dt, led like the rest: J (dW/dt + lead d2W/dt2), the
+    // second derivative by a backward difference of dW/dt (its input already passes the
+    // servo lag before it reaches the rotor).
+    const double w_accel = (w_rate - feedforward_rate_) / dt;
+    balancing += trim.tail_feedforward_inertia * (w_rate + trim.tail_feedforward_lead * w_accel);
+    feedforward_rate_ = w_rate;
+  }
   out.tail_thrust = config_.trim.tail_thrust + balancing + gust_.tail_thrust() -
                     yaw_.update(wrap_angle(yaw_error), -rates[2], dt);
   return out;

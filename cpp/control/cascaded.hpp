@@ -54,7 +54,22 @@ struct ControllerTrim {
   /// exactly the lead-lag above. tau = 0: no shaping (lead must be 0 too).
   double tail_feedforward_tau = 0.1;   ///< s
   double tail_feedforward_lead = 0.05; ///< s
+  /// The drivetrain's reaction to spinning the rotor up (SPEC 3.1, dc_motor): the fuselage feels
+  /// Q_m = Q_mr + I_r (Omega' - r'), so holding the heading takes l_tr Y_tr = Q_mr + I_r Omega'.
+  /// Tail thrust per rad/s^2 of modelled rotor acceleration, I_r / l_tr (N s^2/rad; 0 for the
+  /// ideal drivetrain). Added as J dW/dt, led by tail_feedforward_lead like the rest.
+  double tail_feedforward_inertia = 0.0;
   void validate() const;
+
+  /// The operating point of the model's hover trim and the feedforward that fits its
+  /// drivetrain: attitude, cyclic, rotor speed and tail thrust of `trim`;
+  /// tail_per_rotor_speed = the steady tail thrust per rad/s of rotor-speed command,
+  /// -(dr'/dOmega + dr'/dOmega_c)/(dr'/dY_tr) from `linearization` (about `trim`);
+  /// tail_feedforward_tau = rotor_speed_tau, tail_feedforward_lead = tail_rotor_tau and, for the
+  /// dc_motor drivetrain, tail_feedforward_inertia = rotor_inertia / tail_arm. The one mapping
+  /// from model to controller: the closed loop and Python's ControllerTrim.from_trim use it.
+  static ControllerTrim from_model(const HelicopterParams& params, const Trim& trim,
+                                   const Linearization& linearization);
 };
 
 /// All gains and limits of the cascaded controller. Units of each PID: output units per unit
@@ -132,6 +147,7 @@ class CascadedController {
   AttitudeCommand command_;
   GustObserver gust_;
   double feedforward_ = 0.0;  // low-passed rotor-speed offset (the lag part of the lead-lag)
+  double feedforward_rate_ = 0.0;  // its rate at the previous step (for the inertia term's lead)
   bool position_feedback_ = true;
 };
 

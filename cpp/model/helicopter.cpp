@@ -129,10 +129,23 @@ void Helicopter::reset(const HelicopterState& s, const Controls& fill) {
   derivatives(x_, servo_, wind_, inflow_, scratch);  // converge the warm start once
 }
 
+double Helicopter::esc_voltage(double command) const {
+  const double k = params_.motor_constant;
+  const double v = k * command + constants_.motor_resistance * constants_.hover_torque_per_speed2 * command * command / k;
+  return std::min(std::max(v, 0.0), params_.battery_voltage);
+}
+
 void Helicopter::derivatives(const ContinuousState& x, const Eigen::Vector4d& u,
                              const Eigen::Vector3d& wind_ned, double& inflow, ContinuousState& xdot,
                              RotorOutputs* out) const {
+  derivatives_impl(x, u, wind_ned, inflow, xdot, out, false);
+}
+
+void Helicopter::derivatives_impl(const ContinuousState& x, const Eigen::Vector4d& u,
+                                  const Eigen::Vector3d& wind_ned, double& inflow, ContinuousState& xdot,
+                                  RotorOutputs* out, bool steady_shaft) const {
   const HelicopterParams& P = params_;
+  const bool motor = P.drivetrain == Drivetrain::DcMotor;
   const double sphi = std::sin(x[kPhi]), cphi = std::cos(x[kPhi]);
   const double sth = std::sin(x[kTheta]), cth = std::cos(x[kTheta]);
   const double spsi = std::sin(x[kPsi]), cpsi = std::cos(x[kPsi]);
@@ -148,6 +161,13 @@ void Helicopter::derivatives(const ContinuousState& x, const Eigen::Vector4d& u,
 
   Eigen::Vector3d F = Eigen::Vector3d::Zero(), Mom = Eigen::Vector3d::Zero();
   double a_dot = 0.0, b_dot = 0.0;
+  // DC motor: the torque it puts on the shaft, and its reaction on the fuselage.
+  double voltage = std::numeric_limits<double>::quiet_NaN(), motor_torque = 0.0;
+  if (motor) {
+    voltage = esc_voltage(u[2]);
+    motor_torque = P.motor_constant * (voltage - P.motor_constant * omega) / constants_.motor_resistance;
+  }
+  double rotor_torque = 0.0;  // Q_mr
   if (P.aerodynamics) {
     const double Rr = P.rotor_radius;
     double thrust = 0.0, torque = 0.0, ct = 0.0, lambda = 0.0;
@@ -176,10 +196,12 @@ void Helicopter::derivatives(const ContinuousState& x, const Eigen::Vector4d& u,
     // Thrust along the TPP normal, applied at the hub h_mr above the CG; the moment is that
     // force's lever arm (h T sin, equal to SPEC's T h b to first order) plus the hub spring.
     const double sa = std::sin(a), ca = std::cos(a), sb = std::sin(b), cb = std::cos(b);
+    const double shaft = (motor && !steady_shaft) ? motor_torque : torque;
     F << -thrust * sa, thrust * sb + tail, -thrust * ca * cb;
     Mom << P.hub_height * thrust * sb + P.hub_stiffness * b + P.tail_height * tail,
         P.hub_height * thrust * sa + P.hub_stiffness * a,
-        torque - P.tail_arm * tail;
+        shaft - P.tail_arm * tail;
+    rotor_torque = torque;
     if (out) {
       out->thrust = thrust;
       out->torque = torque;
@@ -189,10 +211,16 @@ void Helicopter::derivatives(const ContinuousState& x, const Eigen::Vector4d& u,
       out->blowback = inv_tau > 0.0 ? au_over_tau / inv_tau : 0.0;
     }
   }
+  // Without aerodynamics the motor still turns the rotor against the fuselage.
+  if (!P.aerodynamics && motor && !steady_shaft) Mom[2] = motor_torque;
   if (P.ground_contact) add_ground_contact(x, R, F, Mom);
   if (out) {
     out->force = F;
     out->moment = Mom;
+    out->shaft_torque = (motor && !steady_shaft) ? motor_torque : rotor_torque;
+    out->motor_voltage = voltage;
+    out->motor_current = motor ? (voltage - P.motor_constant * omega) / constants_.motor_resistance
+                               : std::numeric_limits<double>::quiet_NaN();
   }
 
   const double g = P.gravity, m = P.mass;
@@ -209,7 +237,10 @@ void Helicopter::derivatives(const ContinuousState& x, const Eigen::Vector4d& u,
   xdot[kR] = ((P.ixx - P.iyy) * p * q + Mom[2]) / P.izz;
   xdot[kFlapA] = a_dot;
   xdot[kFlapB] = b_dot;
-  xdot[kOmega] = (u[2] - omega) / P.rotor_speed_tau;
+  if (motor && !steady_shaft)
+    xdot[kOmega] = xdot[kR] + (motor_torque - rotor_torque) / P.rotor_inertia;  // I_r (Omega' - r') = Q_m - Q_mr
+  else
+    xdot[kOmega] = (u[2] - omega) / P.rotor_speed_tau;
   xdot[kTail] = (u[3] - tail) / P.tail_rotor_tau;
 }
 
@@ -396,7 +427,7 @@ Trim Helicopter::trim_hover(double height, double yaw, const Eigen::Vector3d& wi
     Eigen::Vector4d u;
     assemble(z, x, u);
     double warm = inflow;
-    derivatives(x, u, wind_ned, warm, xdot);
+    derivatives_impl(x, u, wind_ned, warm, xdot, nullptr, true);
     TrimVector r;
     r << xdot[kU], xdot[kV], xdot[kW], xdot[kP], xdot[kQ], xdot[kR], xdot[kFlapA], xdot[kFlapB];
     return r;
@@ -427,7 +458,7 @@ Trim Helicopter::trim_hover(double height, double yaw, const Eigen::Vector3d& wi
     ContinuousState x, xdot;
     Eigen::Vector4d u;
     assemble(z, x, u);
-    derivatives(x, u, wind_ned, inflow, xdot);
+    derivatives_impl(x, u, wind_ned, inflow, xdot, nullptr, true);
   }
 
   Trim trim;
@@ -436,6 +467,21 @@ Trim Helicopter::trim_hover(double height, double yaw, const Eigen::Vector3d& wi
   ContinuousState x, xdot;
   Eigen::Vector4d u;
   assemble(z, x, u);
+  if (params_.drivetrain == Drivetrain::DcMotor) {
+    // The steady state above has the fuselage feeling Q_mr, i.e. Q_m = Q_mr. The ESC command
+    // that gives it: V = k Omega + R_m Q_mr / k, and V = k Omega_c + (R_m q / k) Omega_c^2
+    // (Q_hover = q Omega^2) solved for its positive root. In calm air Omega_c = Omega.
+    RotorOutputs out;
+    double warm = inflow;
+    derivatives_impl(x, u, wind_ned, warm, xdot, &out, true);
+    const double k = params_.motor_constant, rm = constants_.motor_resistance;
+    const double voltage = k * x[kOmega] + rm * out.torque / k;
+    if (!(voltage > 0.0 && voltage <= params_.battery_voltage))
+      fail("trim_hover: the hover needs a motor voltage of ", voltage, " V, outside [0, battery_voltage = ",
+           params_.battery_voltage, " V]");
+    const double quad = rm * constants_.hover_torque_per_speed2 / k;
+    u[2] = quad > 0.0 ? 2.0 * voltage / (k + std::sqrt(k * k + 4.0 * quad * voltage)) : voltage / k;
+  }
   derivatives(x, u, wind_ned, inflow, xdot);
   trim.residual = xdot.cwiseAbs().maxCoeff();
   if (!(trim.residual < 1e-8))

@@ -49,7 +49,11 @@ struct RotorOutputs {
   Eigen::Vector3d force = Eigen::Vector3d::Zero();   // aerodynamic + tail force, N
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();  // about the CG, N m
   double thrust = 0.0;        // main-rotor thrust T, N
-  double torque = 0.0;        // main-rotor torque Q_mr, N m
+  double torque = 0.0;        // main-rotor aerodynamic torque Q_mr, N m
+  double shaft_torque = 0.0;  // the drivetrain's torque on the fuselage about body z, N m (the sign of Q_mr
+                              // in N = Q_mr - l_tr Y_tr): the motor's reaction Q_m (dc_motor), Q_mr (ideal)
+  double motor_voltage = 0.0; // the ESC's output V, V (NaN for the ideal drivetrain)
+  double motor_current = 0.0; // (V - k Omega) / R_m, A (NaN for the ideal drivetrain)
   double inflow = 0.0;        // lambda0 (induced inflow ratio)
   double thrust_coefficient = 0.0;  // C_T
   double flap_tau = 0.0;      // tau_mr = 16/(gamma Omega), s (inf when Omega = 0)
@@ -140,6 +144,12 @@ class Helicopter {
 
  private:
   Eigen::Vector4d servo_update(const Eigen::Vector4d& delayed) const;
+  // derivatives() with, if steady_shaft, the fuselage feeling Q_mr as in the ideal drivetrain
+  // (the trim solves the steady state, where Q_m = Q_mr, with it).
+  void derivatives_impl(const ContinuousState& x, const Eigen::Vector4d& u, const Eigen::Vector3d& wind_ned,
+                        double& inflow, ContinuousState& xdot, RotorOutputs* outputs, bool steady_shaft) const;
+  // The ESC: rotor-speed command -> motor voltage, V = k Omega_c + R_m Q_hover(Omega_c) / k in [0, V_max].
+  double esc_voltage(double rotor_speed_command) const;
   void add_ground_contact(const ContinuousState& x, const Eigen::Matrix3d& R, Eigen::Vector3d& force,
                           Eigen::Vector3d& moment) const;
 

@@ -1,10 +1,22 @@
 #include "model/params.hpp"
 
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
 
 #include "common/check.hpp"
+#include "model/helicopter.hpp"  // solve_inflow
 
 namespace snaphover {
+
+const char* drivetrain_name(Drivetrain d) { return d == Drivetrain::Ideal ? "ideal" : "dc_motor"; }
+
+Drivetrain drivetrain_from_name(const char* name) {
+  if (std::strcmp(name, "dc_motor") == 0) return Drivetrain::DcMotor;
+  if (std::strcmp(name, "ideal") == 0) return Drivetrain::Ideal;
+  fail("drivetrain must be 'dc_motor' or 'ideal', got '", name, "'");
+}
 
 namespace {
 // A limit may be +inf (off) but must be positive and not NaN.
@@ -31,6 +43,11 @@ void HelicopterParams::validate() const {
   require_finite(flap_lon_gain, "flap_lon_gain");
   require_finite(flap_lat_gain, "flap_lat_gain");
   require_positive(rotor_speed_tau, "rotor_speed_tau");
+  if (drivetrain != Drivetrain::DcMotor && drivetrain != Drivetrain::Ideal)
+    fail("drivetrain must be dc_motor or ideal, got ", static_cast<int>(drivetrain));
+  require_positive(rotor_inertia, "rotor_inertia");
+  require_positive(motor_constant, "motor_constant");
+  require_positive(battery_voltage, "battery_voltage");
   require_positive(tail_arm, "tail_arm");
   require_finite(tail_height, "tail_height");
   require_positive(tail_rotor_tau, "tail_rotor_tau");
@@ -55,6 +72,23 @@ void HelicopterParams::validate() const {
   require_non_negative(ground_damping, "ground_damping");
   require_non_negative(ground_friction, "ground_friction");
   require_non_negative(ground_friction_coefficient, "ground_friction_coefficient");
+  if (drivetrain == Drivetrain::DcMotor) {
+    // The winding resistance must come out positive: the rotor's own aerodynamic damping
+    // already gives the time constant I_r / (dQ/dOmega); the motor can only make it shorter.
+    const RotorConstants k(*this);
+    if (!(k.motor_resistance > 0.0) || !std::isfinite(k.motor_resistance)) {
+      const double damping = 2.0 * k.hover_torque_per_speed2 * k.hover_rotor_speed;
+      fail("rotor_speed_tau (", rotor_speed_tau, " s) must be shorter than the rotor's own aerodynamic "
+           "time constant I_r / (dQ/dOmega) = ", rotor_inertia / damping,
+           " s for the dc_motor drivetrain (the motor can only stiffen the rotor speed)");
+    }
+    const double v_hover = motor_constant * k.hover_rotor_speed +
+                           k.motor_resistance * k.hover_torque_per_speed2 * k.hover_rotor_speed *
+                               k.hover_rotor_speed / motor_constant;
+    if (v_hover > battery_voltage)
+      fail("battery_voltage (", battery_voltage, " V) must exceed the hover voltage ", v_hover,
+           " V of the dc_motor drivetrain");
+  }
 }
 
 RotorConstants::RotorConstants(const HelicopterParams& p) {
@@ -64,6 +98,21 @@ RotorConstants::RotorConstants(const HelicopterParams& p) {
   lock_number = p.air_density * p.lift_slope * p.blade_chord * R * R * R * R / p.blade_flap_inertia;
   a_sigma = p.lift_slope * solidity;
   thrust_scale = p.air_density * disc_area * R * R;
+  // Calm hover: C_T0 from the blade-element/momentum balance at mu = mu_z = 0, then
+  // C_Q0 = C_T0 lambda0 + sigma Cd0 / 8 (SPEC section 3).
+  const double c0 = a_sigma * p.blade_pitch / 6.0, c1 = 0.25 * a_sigma;
+  const double lambda0 = solve_inflow(0.0, 0.0, c0, c1, 0.05);
+  hover_thrust_coefficient = c0 - c1 * lambda0;
+  hover_torque_coefficient = hover_thrust_coefficient * lambda0 + solidity * p.profile_drag / 8.0;
+  hover_rotor_speed = hover_thrust_coefficient > 0.0
+                          ? std::sqrt(p.mass * p.gravity / (hover_thrust_coefficient * thrust_scale))
+                          : 0.0;
+  hover_torque_per_speed2 = p.aerodynamics ? hover_torque_coefficient * thrust_scale * R : 0.0;
+  motor_resistance = std::numeric_limits<double>::quiet_NaN();
+  if (p.drivetrain == Drivetrain::DcMotor) {
+    const double damping = 2.0 * hover_torque_per_speed2 * hover_rotor_speed;  // dQ_hover/dOmega
+    motor_resistance = p.motor_constant * p.motor_constant / (p.rotor_inertia / p.rotor_speed_tau - damping);
+  }
 }
 
 }  // namespace snaphover

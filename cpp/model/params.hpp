@@ -7,6 +7,22 @@
 
 namespace snaphover {
 
+/// How the fuselage feels the main rotor (SPEC section 3.1).
+enum class Drivetrain {
+  /// A DC motor with rotor inertia and an ESC (the default): the rotor speed is a state of the
+  /// shaft balance I_r (Omega' - r') = Q_m - Q_mr and the fuselage feels the motor's reaction
+  /// Q_m, not the aerodynamic torque Q_mr; a gust's torque first slows the rotor.
+  DcMotor,
+  /// The first model: an infinitely stiff motor. The rotor speed follows its command with the
+  /// first-order lag rotor_speed_tau and the fuselage feels Q_mr at once (N = Q_mr - l_tr Y_tr).
+  Ideal,
+};
+
+/// The name of a drivetrain as Python and JSON spell it ("dc_motor", "ideal"), and back
+/// (throws std::invalid_argument listing the choices).
+const char* drivetrain_name(Drivetrain d);
+Drivetrain drivetrain_from_name(const char* name);
+
 struct HelicopterParams {
   // Rigid body (paper Table 1; Izz assumed).
   double mass = 0.1;       // kg
@@ -25,8 +41,17 @@ struct HelicopterParams {
   double hub_stiffness = 0.0;           // K_beta, N m/rad (0: eq 7/8 contain only T h_mr)
   double flap_lon_gain = 1.0;           // Alon, rad of TPP per rad of cyclic
   double flap_lat_gain = 1.0;           // Blat
-  // Rotor speed: first-order response to the (servoed) rotor-speed command. Assumed.
+  // Rotor speed: its linearised response time to the (servoed) rotor-speed command about the
+  // hover. Ideal drivetrain: the first-order lag itself. DC motor: sets the winding resistance
+  // (RotorConstants::motor_resistance) so that I_r / (k^2/R_m + dQ_mr/dOmega) equals it. Assumed.
   double rotor_speed_tau = 0.1;         // s
+  // Drivetrain (SPEC section 3.1): a DC motor on the rotor shaft (values reflected through the
+  // gear) driven by an ESC that maps the rotor-speed command to the voltage
+  // V = k Omega_c + R_m Q_hover(Omega_c) / k, clamped to [0, battery_voltage].
+  Drivetrain drivetrain = Drivetrain::DcMotor;
+  double rotor_inertia = 3.72e-5;       // I_r about the shaft, kg m^2 (assumed: b Ib, slender blades, hub neglected)
+  double motor_constant = 0.01;         // k, N m/A = V s/rad (assumed)
+  double battery_voltage = 4.2;         // V, the ESC's ceiling (one LiPo cell)
   // Tail rotor: thrust along body +y at l_tr behind and h_tr above the CG, first-order motor
   // lag on its (servoed) thrust command. tau_tr is our assumption (a small fixed-pitch tail
   // motor of a 100 g helicopter spins up in tens of milliseconds).
@@ -75,6 +100,15 @@ struct RotorConstants {
   double lock_number;      // gamma = rho a c R^4 / Ib
   double a_sigma;          // a sigma
   double thrust_scale;     // rho pi R^2 R^2: T = C_T * thrust_scale * Omega^2
+  // Calm hover (uniform inflow, mu = mu_z = 0) at the rotor speed that carries the weight.
+  double hover_thrust_coefficient;   // C_T0
+  double hover_torque_coefficient;   // C_Q0
+  double hover_rotor_speed;          // Omega_h = sqrt(m g / (C_T0 thrust_scale)), rad/s
+  double hover_torque_per_speed2;    // Q_hover(Omega) = this * Omega^2, N m s^2 (0 without aerodynamics)
+  // DC-motor drivetrain: the winding resistance that gives the rotor-speed time constant
+  // rotor_speed_tau about the hover, R_m = k^2 / (I_r / tau - dQ_hover/dOmega(Omega_h)), ohm
+  // (NaN for the ideal drivetrain).
+  double motor_resistance;
   explicit RotorConstants(const HelicopterParams& p);
 };
 

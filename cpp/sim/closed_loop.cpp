@@ -270,18 +270,13 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
   imu_accel_ = heli_.specific_force_body();
 
   ControllerConfig controller = c.controller;
-  if (c.controller_trim_from_model) {
-    controller.trim.roll = trim_.state.euler[0];
-    controller.trim.pitch = trim_.state.euler[1];
-    controller.trim.d_lon = trim_.controls.d_lon;
-    controller.trim.d_lat = trim_.controls.d_lat;
-    controller.trim.rotor_speed = trim_.controls.rotor_speed;
-    controller.trim.tail_thrust = trim_.controls.tail_thrust;
-  }
+  if (c.controller_trim_from_model)
+    controller.trim = ControllerTrim::from_model(c.helicopter, trim_, heli_.linearize(trim_));
   controller_ = CascadedController(controller, RotorLoadModel(c.helicopter));
   position_feedback_ = horizontal_source_ == HorizontalSource::Truth;
   controller_.set_position_feedback(position_feedback_);
   velocity_feedback_ = c.velocity_feedback_time <= 0.0;
+  velocity_feedback_time_passed_ = velocity_feedback_;
 
   if (c.wind_enabled) {
     DrydenParams w = c.wind;
@@ -577,9 +572,12 @@ void ClosedLoop::fire_events(double t) {
       case EventKind::YawReference: yaw_reference_ = e.value; break;
     }
   }
-  if (!velocity_feedback_ && t + eps >= config_.velocity_feedback_time && config_.velocity_feedback_time > 0.0 &&
-      frame_ == static_cast<int>(std::lround(config_.velocity_feedback_time * config_.frame_rate)))
+  // velocity_feedback_time switches the damping on once, at the first frame at or after it
+  // (a time between frames waits for the next one); an event may turn it off again later.
+  if (!velocity_feedback_time_passed_ && t + eps >= config_.velocity_feedback_time) {
+    velocity_feedback_time_passed_ = true;
     velocity_feedback_ = true;
+  }
 
   if (!has_snapshot_ && config_.camera_enabled) {
     bool trigger = snapshot_requested_;

@@ -296,6 +296,7 @@ class ClosedLoop {
 
   // Modes and references.
   bool velocity_feedback_ = false;
+  bool velocity_feedback_time_passed_ = false;  // velocity_feedback_time has switched it on
   bool position_feedback_ = false;
   HorizontalSource horizontal_source_;
   std::vector<bool> event_fired_;

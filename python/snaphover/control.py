@@ -55,7 +55,7 @@ __all__ = [
 PID_NAMES = ("roll", "pitch", "x", "y", "height", "yaw")
 GAIN_FIELDS = ("kp", "ki", "kd", "tau_d", "integral_limit", "output_limit")
 TRIM_FIELDS = ("roll", "pitch", "d_lon", "d_lat", "rotor_speed", "tail_thrust", "tail_per_rotor_speed",
-               "tail_feedforward_tau", "tail_feedforward_lead")
+               "tail_feedforward_tau", "tail_feedforward_lead", "tail_feedforward_inertia")
 GUST_FIELDS = ("yaw", "height", "yaw_lead", "yaw_lag", "height_lead", "height_lag")
 _GUST_SWITCHES = ("yaw", "height")
 _LIMIT_FIELDS = ("integral_limit", "output_limit")
@@ -234,24 +234,23 @@ ControllerConfig.__repr__ = _repr
 
 
 def _trim_from_model(cls: type, trim, linearization=None, params=None) -> ControllerTrim:
-    """The controller's operating point from a model trim (``Helicopter.trim_hover()``); with
-    the model's ``linearization`` about it also the yaw-torque feedforward
-    ``tail_per_rotor_speed = -(dr'/dOmega)/(dr'/dY_tr)``, and with its ``params`` the
-    feedforward's lead-lag ``(1 + tail_rotor_tau s)/(1 + rotor_speed_tau s)`` (else the default
-    model's): the tail thrust then follows the rotor-speed command exactly as the rotor speed does."""
-    out = cls()
-    if params is not None:
-        out.tail_feedforward_tau = float(params.rotor_speed_tau)
-        out.tail_feedforward_lead = float(params.tail_rotor_tau) if out.tail_feedforward_tau > 0 else 0.0
-    if linearization is not None:
-        states, a = list(linearization.states), np.asarray(linearization.A)
-        r, omega, tail = states.index("r"), states.index("rotor_speed"), states.index("tail_thrust")
-        out.tail_per_rotor_speed = float(-a[r, omega] / a[r, tail])
-    out.roll, out.pitch = float(trim.roll), float(trim.pitch)
-    out.d_lon, out.d_lat = float(trim.controls.d_lon), float(trim.controls.d_lat)
-    out.rotor_speed, out.tail_thrust = float(trim.controls.rotor_speed), float(trim.controls.tail_thrust)
-    out.validate()
-    return out
+    """The controller's operating point from a model trim (``Helicopter.trim_hover()``) and the
+    yaw feedforward that fits the model's drivetrain: the closed loop's own mapping,
+    ``ControllerTrim::from_model`` in C++ (``cpp/control/cascaded.hpp``): the trim's attitude,
+    cyclic, rotor-speed and tail-thrust commands; ``tail_per_rotor_speed`` = the steady tail
+    thrust per rad/s of rotor-speed command from the linearisation; the lead-lag
+    ``(1 + tail_rotor_tau s)/(1 + rotor_speed_tau s)``; and for the dc_motor drivetrain the
+    spin-up reaction ``tail_feedforward_inertia = rotor_inertia / tail_arm``.
+
+    ``params``: the model's :class:`HelicopterParams` (default: the default vehicle);
+    ``linearization``: ``Helicopter(params).linearize(trim)`` (computed when not given)."""
+    from .model import Helicopter
+
+    del cls
+    params = _core.HelicopterParams() if params is None else params
+    if linearization is None:
+        linearization = Helicopter(params).linearize(trim)
+    return ControllerTrim._from_model(params, trim, np.asarray(linearization.A), np.asarray(linearization.B))
 
 
 def _with_trim(self: ControllerConfig, trim, linearization=None, params=None) -> ControllerConfig:

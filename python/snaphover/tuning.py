@@ -192,6 +192,13 @@ def _hover_linearization():
 
 
 _SINGLE_BLOCKS = {"height": (("w", "rotor_speed"), "rotor_speed"), "yaw": (("r", "tail_thrust"), "tail_thrust")}
+#: The blocks for the dc_motor drivetrain (SPEC 3.1), whose fuselage feels the motor's reaction:
+#: the yaw block keeps the rotor speed, which the yaw rate moves (the shaft balance
+#: I_r (Omega' - r') = Q_m - Q_mr) and which moves the motor torque on the fuselage; the height
+#: block's rotor speed is the shaft's own response with the fuselage held in heading by the yaw
+#: loop (row Omega minus row r of the Jacobians).
+_SINGLE_BLOCKS_DC = {"height": (("w", "rotor_speed"), "rotor_speed"),
+                     "yaw": (("r", "tail_thrust", "rotor_speed"), "tail_thrust")}
 
 
 def _linearized_channel(channel: str) -> Tuple[np.ndarray, np.ndarray]:
@@ -199,11 +206,24 @@ def _linearized_channel(channel: str) -> Tuple[np.ndarray, np.ndarray]:
     if channel in _CASCADES:
         block = lin.lateral if channel == "lateral" else lin.longitudinal
         return np.array(block.A, dtype=float), np.array(block.B, dtype=float).reshape(4)
-    states, inp = _SINGLE_BLOCKS[channel]
+    full_a, full_b = np.array(lin.A, dtype=float), np.array(lin.B, dtype=float)
+    dc_motor = _hover_drivetrain() == "dc_motor"
+    if dc_motor:
+        omega, r = lin.states.index("rotor_speed"), lin.states.index("r")
+        if channel == "height":
+            full_a[omega] -= full_a[r]
+            full_b[omega] -= full_b[r]
+    states, inp = (_SINGLE_BLOCKS_DC if dc_motor else _SINGLE_BLOCKS)[channel]
     idx = [lin.states.index(x) for x in states]
-    a = np.array(lin.A)[np.ix_(idx, idx)]
-    b = np.array(lin.B)[idx, lin.inputs.index(inp)]
+    a = full_a[np.ix_(idx, idx)]
+    b = full_b[idx, lin.inputs.index(inp)]
     return a, b
+
+
+def _hover_drivetrain() -> str:
+    from .model import Helicopter
+
+    return Helicopter().params.drivetrain
 
 
 @dataclasses.dataclass(frozen=True)
