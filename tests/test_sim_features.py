@@ -110,8 +110,9 @@ def test_speed_below_trigger_waits_for_snapshot_time_and_never_fires_above_the_t
     r = calm_2d(duration=1.0, snapshot_trigger="speed_below", snapshot_time=0.5, snapshot_threshold=10.0).run()
     assert r.ok, r.status
     assert r.snapshot_time == pytest.approx(0.5)
-    # A threshold no speed reaches (the vehicle brakes from 2 m/s to tens of cm/s in 1 s, but
-    # the flow of a flying vehicle never reads 1 mm/s): no snapshot, no position estimate.
+    # A threshold no speed reaches: from 2 m/s, braking at the tilt limit's g tan(0.15) =
+    # 1.5 m/s^2, the vehicle still moves at ~0.5 m/s after 1 s, nowhere near 1 mm/s: no
+    # snapshot, no position estimate, no position feedback.
     r = calm_2d(duration=1.0, snapshot_trigger="speed_below", snapshot_time=0.0, snapshot_threshold=1e-3).run()
     assert r.ok, r.status
     assert math.isnan(r.snapshot_time)
@@ -157,11 +158,12 @@ def test_scale_mode_converts_image_angles_at_the_right_height(height, mode):
 # sign. Checked by hand: the bias set to zero in the run (offset 0, not b/kp) fails.
 @pytest.mark.parametrize("axis, bias", [(0, 0.02), (1, 0.02), (1, -0.015)])
 def test_attitude_bias_is_flown_out_with_the_position_offset_the_gains_give(axis, bias):
-    # The IMU reads roll/pitch + b. Holding position needs the true attitude at trim, so the
-    # inner loop (integral action: no steady error in the measured angle) must be commanded
-    # trim + b, and the position loop (a PD: x.ki = 0) gives that only at the offset
-    # e = b / kp: pitch_cmd = trim - kp_x (-x)  =>  x = b / kp_x;  roll_cmd = trim + kp_y (-y)
-    # => y = -b / kp_y (control/cascaded.hpp).
+    # The IMU reads roll/pitch + b. Holding position needs the true attitude at trim; in that
+    # steady state the cyclic is the trim's and the rates are zero, so the attitude PID sees no
+    # error: the measured angle equals the command, i.e. the command is trim + b. The position
+    # loop (a PD: x.ki = y.ki = 0) gives that only at the offset e = b / kp:
+    # pitch_cmd = trim - kp_x (-x)  =>  x = b / kp_x;  roll_cmd = trim + kp_y (-y)  =>
+    # y = -b / kp_y (control/cascaded.hpp).
     b = [0.0, 0.0, 0.0]
     b[axis] = bias
     s = truth_loop(duration=6.0, **{"imu.attitude_bias": b})
@@ -201,18 +203,20 @@ def test_gyro_bias_gives_the_steady_attitude_error_of_the_pid_law(axis, integral
     loop, r = run_loop(s)
     assert loop.status == "ok", loop.status
     pid = (c.roll, c.pitch, c.yaw)[axis]
-    error = 0.0 if integral else pid.kd * bias / pid.kp
-    expected = np.zeros(3)  # x, y, yaw
+    error_without_integral = pid.kd * bias / pid.kp
+    offset = np.zeros(3)  # x, y (m), yaw (rad) without integral action
     if axis == 0:
-        expected[1] = -error / c.y.kp
+        offset[1] = -error_without_integral / c.y.kp
     elif axis == 1:
-        expected[0] = error / c.x.kp
+        offset[0] = error_without_integral / c.x.kp
     else:
-        expected[2] = -error
+        offset[2] = -error_without_integral
+    expected = np.zeros(3) if integral else offset
     final = np.array([r["position"][-1, 0], r["position"][-1, 1], r["euler"][-1, 2]])
-    # 5 % of the integral-off offset (it is of order mm and mrad) covers the settling after 6 s.
-    scale = abs((c.pitch.kd / c.pitch.kp) * bias / c.x.kp)
-    np.testing.assert_allclose(final, expected, rtol=0.05, atol=0.05 * scale)
+    # 5 % of the integral-free offset (mm, mrad) covers the settling after 6 s; 0.1 mm / mrad
+    # on the axes the bias does not drive.
+    tolerance = np.where(offset != 0.0, 0.05 * np.abs(offset), 1e-4)
+    assert np.all(np.abs(final - expected) <= tolerance), (final, expected, tolerance)
 
 
 def velocity_filter_steady_error(gain: float, bias: float, steps_per_frame: int, dt: float) -> float:
@@ -364,13 +368,15 @@ def test_velocity_feedback_event_starts_the_damping_at_its_time():
     np.testing.assert_array_equal(r["attitude_command"][before], np.tile(loop.trim_euler[:2], (before.sum(), 1)))
     same = t <= t_event + servo_delay(s) + 1e-9
     np.testing.assert_array_equal(r["position"][same], base.position[same])
-    # Coasting keeps the speed (no drag in the model; the cyclic holds the attitude): within
-    # 15 % over 2 s. With the damping on, the tilt limit allows g tan(0.15) = 1.5 m/s^2: more
-    # than half of the 1.1 m/s is gone within 1 s (after the delay and lags).
+    # Without damping the vehicle coasts (the model has no drag; only the flapping blow-back,
+    # g Au u ~ 0.04 m/s^2 per m/s, acts until the pitch loop's cyclic takes it): it keeps
+    # three quarters of its speed over the second after t_event. With the damping on, the
+    # tilt limit allows g tan(0.15) = 1.5 m/s^2: more than half of the 1.1 m/s is gone within
+    # that second (after the delay and lags).
     speed = np.hypot(r["velocity"][:, 0], r["velocity"][:, 1])
-    k = np.searchsorted(t, t_event - 1e-9)
-    assert base.horizontal_speed[-1] > 0.85 * base.horizontal_speed[0]
-    assert speed[np.searchsorted(t, t_event + 1.0)] < 0.5 * speed[k]
+    k, k1 = np.searchsorted(t, t_event - 1e-9), np.searchsorted(t, t_event + 1.0)
+    assert base.horizontal_speed[k1] > 0.75 * base.horizontal_speed[k]
+    assert speed[k1] < 0.5 * speed[k]
 
 
 # Catches: a velocity-feedback event with value 0 not turning the damping off (the outer loop
@@ -404,9 +410,10 @@ def test_trim_in_a_mean_wind_tilts_the_rotor_command_into_the_wind(wind):
     # there is no fuselage drag and no rotor H-force. Holding still in a wind then needs the
     # same force balance as in calm air: a level TPP (flapping a = b = 0, no hub moment) and
     # the calm pitch (0). What the wind changes is the blow-back Au u_air of the flapping
-    # (eq 1): the cyclic cancels it, d_lon = -Au u_air and d_lat = +Au v_air (Alon = Blat = 1),
-    # i.e. the commanded disc tilt (-d_lon, d_lat) points into the wind (against the air's
-    # body velocity... the air moves with the wind, the vehicle's air velocity is -wind).
+    # (eq 1): the cyclic cancels it, d_lon = -Au u_air and d_lat = +Au v_air (Alon = Blat = 1)
+    # with (u_air, v_air) the vehicle's body-axis air velocity (-wind at rest), i.e. the
+    # commanded disc tilt (-d_lon, d_lat) (aft positive d_lon, right positive d_lat) points
+    # into the wind, towards where it comes from.
     heli = sh.Helicopter()
     w = np.array(wind, dtype=float)
     calm = heli.trim_hover(1.0, 0.0)
@@ -471,8 +478,7 @@ def test_vision_loop_holds_the_snapshot_point_in_a_mean_wind():
     "with the calm hover at mu = 0, so a steady mean wind (translational lift: a higher C_T and a "
     "lower torque at the trim) reads as a permanent gust, and either feedforward pushes a trimmed "
     "vehicle off its equilibrium: in 2 m/s the yaw one turns the heading by ~0.7 deg, the height "
-    "one moves the height by ~6 cm and the heading by ~20 deg (before the scenario retune it "
-    "rolled the vehicle over within 3 s)"))
+    "one moves the height by ~6 cm and the heading by ~20 deg"))
 @pytest.mark.parametrize("feedforward", ["yaw", "height"])
 def test_gust_feedforward_leaves_a_mean_wind_trim_alone(feedforward):
     # As test_truth_loop_started_in_a_mean_wind_stays_put with one gust feedforward on: an
@@ -523,9 +529,7 @@ def test_vibration_moves_the_rendered_view_by_the_spec_amplitude():
     freq = 12.5
     loop, on, off = vibration_pair(200, freq)
     assert loop.status == "ok", loop.status
-    s = loop.config
-    amplitude_m = s.vibration.horizontal_accel / (2 * np.pi * freq) ** 2
-    assert amplitude_m == pytest.approx(2 * G / (2 * np.pi * freq) ** 2)
+    amplitude_m = 2 * G / (2 * np.pi * freq) ** 2  # SPEC's 2 g
     height = -on["position"][:, 2].mean()
     expected_px = loop.focal_px * amplitude_m / height
     t = on["t"]
@@ -634,7 +638,10 @@ def test_the_papers_exact_configuration_completes_in_calm_air():
                               **{"velocity_filter.gain": 0.0})
     c = s.config
     assert c.camera_width == 400 and not c.derotate and c.velocity_filter.gain == 0.0
-    assert c.flow.iterate == _core.I2AParams.paper().iterate == c.snapshot.iterate
+    paper = _core.I2AParams.paper()
+    assert (paper.prefilter, paper.patch, paper.shift, paper.grid, paper.iterate) == (32, 128, 32, 16, False)  # SPEC 6
+    for i2a in (c.flow, c.snapshot):
+        assert (i2a.prefilter, i2a.patch, i2a.shift, i2a.grid, i2a.iterate) == (32, 128, 32, 16, False)
     r = s.run()
     assert r.ok, r.status
     assert r.snapshot_time == pytest.approx(3.0)
@@ -648,8 +655,8 @@ def test_the_papers_exact_configuration_completes_in_calm_air():
 
 # Catches: a velocity estimate that does not follow the true velocity (wrong scale, sign,
 # frame, lag) or an IMU-aided filter that does not beat the raw flow. Checked by hand:
-# velocity_filter.gain 0 (estimate = raw flow, not below half its error) and imu.accel_bias
-# [0.5, 0, 0] fail.
+# velocity_filter.gain 0 (the estimate is the raw flow: 16-18 cm/s rms error, 0.3 of the
+# velocity's rms) and imu.accel_bias [0.5, 0, 0] fail.
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_velocity_estimate_follows_the_true_velocity(seed):
     # The 2D braking from 2 m/s in light gusts (W20 = 1 m/s; the seed draws them). The filter
@@ -707,6 +714,8 @@ def test_resnapshot_with_a_vision_height_continues_the_estimate(velocity):
     error = r["snapshot_position"] - truth
     step = np.hypot(*np.diff(error, axis=0).T)  # step[j]: from frame j to j + 1
     assert step[retakes - 1].max() < 0.005 and step[retakes].max() < 0.005
+    # It drifted over more than two re-take distances, and the estimate kept within 10 % of the
+    # distance (the bound of the 2D re-snapshot test in test_scenarios_2d.py).
     assert np.hypot(*truth[-1]) > 2 * threshold / loop.focal_px
     assert np.hypot(*error[-1]) < 0.1 * np.hypot(*truth[-1])
     # The height estimate becomes the new Z0 without a jump either.
