@@ -57,6 +57,8 @@ def main(argv=None) -> int:
         for name in tuning.pid_names(channel):
             g = res.gains[name]
             print(f"  {name:6s} kp={g.kp:.6g} ki={g.ki:.6g} kd={g.kd:.6g}")
+        for name, why in tuning.bounds_that_bind(res).items():
+            print(f"  {name} on its {why}")
         print(f"  slowest poles {np.round(res.closed_loop_poles[:3], 3)}, min damping {res.damping:.3f}, "
               f"2 % settling {res.settling_time():.3f} s (initial gains: {res.settling_time(initial=True):.3f} s)")
     print(f"tuning time {time.perf_counter() - t_all:.1f} s")

@@ -147,8 +147,15 @@ def test_height_and_yaw_signs():
     k, tau, lead, omega0 = trim.tail_per_rotor_speed, trim.tail_feedforward_tau, trim.tail_feedforward_lead, trim.rotor_speed
     w = DT / (tau + DT) * c
     expected = k * w * (1 + w / (2 * omega0)) + lead * k * (1 + w / omega0) * (c - w) / tau
+    # The DC-motor drivetrain's spin-up reaction J dW/dt, led: J (dW/dt + lead d2W/dt2), the
+    # second derivative a backward difference from rest.
+    j = trim.tail_feedforward_inertia
+    w_rate = (c - w) / tau
+    expected += j * (w_rate + lead * w_rate / DT)
     assert out.tail_thrust == pytest.approx(trim.tail_thrust + expected, rel=1e-12)
     assert trim.tail_per_rotor_speed > 0 and (tau, lead) == (0.1, 0.05)  # the model's rotor-speed and tail lags
+    # I_r / l_tr of the default (dc_motor) vehicle
+    assert j == pytest.approx(sh.HelicopterParams().rotor_inertia / sh.HelicopterParams().tail_arm, rel=1e-12)
     ctl.reset()
     for _ in range(2000):  # held offset: the feedforward converges to its full value
         out = ctl.update_inner([0, 0, 0], [0, 0, 0], 0.01, 0.0, 0.0, DT)

@@ -83,11 +83,17 @@ def test_scenario_truth_mode_agrees_with_fly_truth():
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_shipped_gains_hold_1_m_hover_in_dryden_w20_5(seed):
+    # Catches: a horizontal loop that does not hold (sign or gain), a height loop that lets the
+    # gusts carry the vehicle to the ground, and a yaw loop that does not act: with yaw kp = ki =
+    # kd = 0 (the second run, same gusts) the heading drifts with every torque gust, and a working
+    # loop must keep it to a small fraction of that drift.
     r = _truth(seed=seed, duration=20.0, wind_enabled=True, w20=5.0).run()
     assert r.ok, r.status
     horizontal = np.hypot(r.position[:, 0], r.position[:, 1])
-    # Measured (seeds 0-2): horizontal max 2.7-4.2 cm; height within 0.23-0.37 m; heading
-    # range 30-55 deg (the delay-bound yaw loop; the paper reports < 4 deg of heading variation).
-    assert horizontal.max() < 0.1
-    assert np.abs(r.height - 1.0).max() < 0.5
-    assert r.summary()["heading_range_deg"] < 90.0
+    assert horizontal.max() < 0.08  # SPEC 8's hold for the vision loop; truth feedback does no worse
+    assert np.abs(r.height - 1.0).max() < 0.5  # never half-way to the ground
+    free = _truth(seed=seed, duration=20.0, wind_enabled=True, w20=5.0)
+    free.config.controller.yaw = sh.PidGains(kp=0.0, ki=0.0, kd=0.0)
+    drift = free.run()
+    held, unheld = r.summary()["heading_range_deg"], drift.summary()["heading_range_deg"]
+    assert (not drift.ok) or held < 0.25 * unheld, (held, unheld)  # a run that tumbles has drifted

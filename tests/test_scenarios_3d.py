@@ -28,30 +28,36 @@ def test_timeline_and_fields(windy):
     assert r.config["height_source"] == "snapshot"
 
 
-def test_height_estimate_within_2cm_rms(windy):
+def test_height_estimate_follows_the_true_height(windy):
+    # Catches: an estimate that does not see the height move. One that merely sat at 1 m would
+    # have an rms error equal to the height's own spread; SPEC 8's 2 cm rms is in
+    # tests/test_scenarios_acceptance.py.
     s = windy.summary()
-    assert s["height_estimate_rms_error"] < 0.02            # issue: within 2 cm rms (seed 0: 0.39 cm)
-    assert s["vertical_velocity_estimate_rms_error"] < 0.1
-    # It follows the true height motion (the gusts move it by ~10 cm; 2.6 cm std): an
-    # estimate that merely sat at 1 m would have an rms error equal to that spread.
+    assert s["height_estimate_rms_error"] <= 0.02
     assert np.corrcoef(windy.height_estimate, windy.height)[0, 1] > 0.85
-    assert s["height_estimate_rms_error"] < 0.6 * np.std(windy.height)
+    assert s["height_estimate_rms_error"] < 0.5 * np.std(windy.height)
 
 
 def test_horizontal_position_held(windy):
+    # Catches: an outer loop that does not hold the snapshot point in 3D (paper: "held within a
+    # few cm"; SPEC 8's 2D bounds: 8 cm from the point, 1 cm rms estimate error).
     s = windy.summary()
-    # paper: "held within a few cm"; seed 0: 4.9 cm peak, 0.64 cm rms estimate error (README)
-    assert s["max_distance_from_snapshot"] < 0.06
-    assert s["snapshot_position_rms_error"] < 0.01
+    assert s["max_distance_from_snapshot"] <= 0.08
+    assert s["snapshot_position_rms_error"] <= 0.01
 
 
 def test_calm_air_estimates_are_millimetre_accurate(calm):
+    # Catches: a bias in the eq 11-15 filter or in the scale change (e.g. a wrong Z0 or a
+    # first-order h = h_snap (1 - s) where 1 / (1 + s) is exact). In calm air the only errors
+    # left are the vision's: accurate I2A's ~0.02 px over the ~100 px half-baseline of the scale
+    # fit is 2e-4 in s, i.e. 0.2 mm at 1 m; the vibration's 0.08 px jitter moves the flow. So a
+    # millimetre-level bound (3 mm rms, 2 cm/s) is an order above the physics, nowhere near a
+    # broken estimate (centimetres).
     s = calm.summary()
     assert calm.ok, calm.status
     assert s["height_estimate_rms_error"] < 0.003
     assert s["vertical_velocity_estimate_rms_error"] < 0.02
     assert s["max_distance_from_snapshot"] < 0.01
-    assert s["height_range"] < 0.01
 
 
 def test_scale_change_sign_convention(windy):

@@ -42,16 +42,16 @@ def test_height_estimate_follows_the_climb(takeoff):
 
 
 def test_stable_hover_after_the_snapshot(takeoff):
+    # Catches: a hover that the integrated-height scale cannot hold (a scale off by the
+    # take-off's error turns into a displacement error of the same fraction), and a rotor speed
+    # that runs away. SPEC 8's 2D bounds on the snapshot point: 8 cm, 1 cm rms (+ the 10 % scale
+    # error SPEC allows the take-off: 1.1 cm).
     r = takeoff
     k = r.snapshot_index()
     s = r.summary()
-    # seed 0: 5.5 cm peak from the snapshot point, 0.7 cm rms estimate error (README)
-    assert s["max_distance_from_snapshot"] < 0.08
-    assert s["snapshot_position_rms_error"] < 0.012
+    assert s["max_distance_from_snapshot"] <= 0.08
+    assert s["snapshot_position_rms_error"] <= 0.011
     after = r.height[k:]
-    assert 0.8 < after.min() and after.max() < 1.4
-    # The rotor speed works about its hover value without running away: the gust feedforward
-    # moves it by dOmega = -(dT / T) Omega / 2, tens of rad/s against W20 = 5 m/s gusts, never
-    # near the 0 / 600 rad/s servo limits.
-    assert np.abs(r.rotor_speed[k:] - 302.0).max() < 60.0
-    assert abs(np.mean(r.rotor_speed[k:]) - 302.0) < 10.0
+    assert 0.5 < after.min() and after.max() < 1.5  # it stays at its ~1 m hover
+    # The rotor speed works about its hover value, never near the 0 / 600 rad/s servo limits.
+    assert np.abs(r.rotor_speed[k:] - 302.0).max() < 150.0

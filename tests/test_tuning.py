@@ -99,14 +99,15 @@ def _single_loop_cpp(channel: str, gains, seconds: float) -> np.ndarray:
 
     spec = tuning.loop_spec(channel, horizon=seconds)
     a, b = spec.a, spec.b
-    n = 4  # core(2), servo, output
+    nc = a.shape[0]  # the core block: [w, Omega]; [r, Y_tr] (+ Omega for the dc_motor drivetrain)
+    n = nc + 2  # core, servo, output
     ac = np.zeros((n, n))
-    ac[:2, :2] = a
-    ac[:2, 2] = b
-    ac[2, 2] = -1.0 / spec.servo_tau
-    ac[3, 0] = -1.0 if channel == "height" else 1.0  # dh/dt = -w ; dpsi/dt = r
+    ac[:nc, :nc] = a
+    ac[:nc, nc] = b
+    ac[nc, nc] = -1.0 / spec.servo_tau
+    ac[nc + 1, 0] = -1.0 if channel == "height" else 1.0  # dh/dt = -w ; dpsi/dt = r
     bc = np.zeros(n)
-    bc[2] = 1.0 / spec.servo_tau
+    bc[nc] = 1.0 / spec.servo_tau
     phi = scipy.linalg.expm(np.block([[ac, bc[:, None]], [np.zeros((1, n + 1))]]) * spec.dt)
     ad, bd = phi[:n, :n], phi[:n, n]
     config = _unlimited(sh.ControllerConfig())
@@ -117,15 +118,16 @@ def _single_loop_cpp(channel: str, gains, seconds: float) -> np.ndarray:
     delay = collections.deque([0.0] * spec.delay_steps)
     x = np.zeros(n)
     out = []
+    o = nc + 1
     for _ in range(int(round(seconds / spec.dt))):
         if channel == "height":
-            c = ctl.update_inner([0, 0, 0], [0, 0, 0], 1.0 - x[3], -x[0], 0.0, spec.dt)
+            c = ctl.update_inner([0, 0, 0], [0, 0, 0], 1.0 - x[o], -x[0], 0.0, spec.dt)
             delay.append(c.rotor_speed - trim.rotor_speed)
         else:
-            c = ctl.update_inner([0, 0, x[3]], [0, 0, x[0]], 0.0, 0.0, 1.0 - x[3], spec.dt)
+            c = ctl.update_inner([0, 0, x[o]], [0, 0, x[0]], 0.0, 0.0, 1.0 - x[o], spec.dt)
             delay.append(c.tail_thrust - trim.tail_thrust)
         x = ad @ x + bd * delay.popleft()
-        out.append(x[3])
+        out.append(x[o])
     return np.array(out)
 
 
@@ -238,7 +240,7 @@ def test_nonlinear_evaluation_tunes_and_is_consistent():
 def test_disturbance_objective_rejects_an_acceleration_step(channel):
     """objective="disturbance": ITAE of the deviation after a unit step of the output's
     acceleration entering at the plant; checked against an independent Euler simulation of the
-    continuous loop (PID + delay + servo lag + the channel's own lag on the model's 2x2 block)."""
+    continuous loop (PID + delay + servo lag + the channel's own lag on the model's block)."""
     res = tuning.tune_itae(channel, objective="disturbance", progress=False, maxiter=300)
     assert res.objective == "disturbance" and res.stable and res.damping >= 0.3 - 1e-3
     assert res.itae < res.initial_itae
@@ -255,7 +257,7 @@ def test_disturbance_objective_rejects_an_acceleration_step(channel):
     a, b, _ = tuning.channel_model(channel, "model")
     g = res.gains[channel]
     dt, n_delay = 1e-4, 400
-    x = np.zeros(2)
+    x = np.zeros(a.shape[0])
     servo, out, integ = 0.0, 0.0, 0.0
     line = np.zeros(n_delay)
     out_sign = -1.0 if channel == "height" else 1.0  # height = integral of -w; heading of r

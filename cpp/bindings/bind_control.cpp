@@ -147,6 +147,9 @@ void bind_control(py::module_& m) {
       .def_readwrite("yaw", &ControllerConfig::yaw, "heading error (rad) -> -tail-thrust offset (N)")
       .def_readwrite("trim", &ControllerConfig::trim)
       .def_readwrite("gust", &ControllerConfig::gust)
+      .def_readwrite("rotor_command_lag", &ControllerConfig::rotor_command_lag,
+                     "first-order lag on the rotor-speed command, s (0: none); the yaw feedforward's lead is "
+                     "reduced by it (cpp/control/cascaded.hpp)")
       .def("validate", &ControllerConfig::validate);
 
   py::class_<AttitudeCommand>(m, "AttitudeCommand")

@@ -66,17 +66,18 @@ ControllerConfig::ControllerConfig()
       pitch(PidGains{0.18000827034503186, 0.5064276174272831, 0.014175867893528893, 0.0, 0.05, 0.2}),
       x(PidGains{1.1703560880437016, 0.010297465590928648, 0.3435115301022712, 0.0, 0.05, 0.35}),
       y(PidGains{2.7267455279268287, 0.010000000000000004, 0.7415490301629228, 0.0, 0.05, 0.35}),
-      height(PidGains{149.99999999999997, 3.0000000000000004, 49.92488809008762, 0.0, 20.0, 80.0}),
-      yaw(PidGains{0.008827974646567913, 0.015500982597277143, 0.0027985375962412892, 0.0, 0.02, 0.06}) {
+      height(PidGains{149.99999999999997, 3.0000000000000004, 50.637640443740764, 0.0, 20.0, 80.0}),
+      yaw(PidGains{0.01744464964023708, 0.034133618597828624, 0.004377619354922702, 0.0, 0.02, 0.06}) {
   trim.roll = -0.07259354700352155;
   trim.pitch = 0.0;
   trim.d_lon = 0.0;
   trim.d_lat = 0.0;
   trim.rotor_speed = 301.58387882148685;
   trim.tail_thrust = 0.07115173832239331;
-  trim.tail_per_rotor_speed = 0.0004718537250477032;
+  trim.tail_per_rotor_speed = 0.0004718537249800318;
   trim.tail_feedforward_tau = 0.1;
   trim.tail_feedforward_lead = 0.05;
+  trim.tail_feedforward_inertia = 0.00021882352941176471;
   // END TUNED DEFAULTS
 }
 
@@ -89,6 +90,10 @@ void ControllerConfig::validate() const {
   yaw.validate("ControllerConfig.yaw");
   trim.validate();
   gust.validate();
+  require_non_negative(rotor_command_lag, "ControllerConfig.rotor_command_lag");
+  if (rotor_command_lag > trim.tail_feedforward_lead)
+    fail("ControllerConfig.rotor_command_lag (", rotor_command_lag, " s) must not exceed trim.tail_feedforward_lead (",
+         trim.tail_feedforward_lead, " s): the yaw feedforward would have to lag the torque it balances");
 }
 
 CascadedController::CascadedController(const ControllerConfig& config, const RotorLoadModel& rotor)
@@ -101,6 +106,10 @@ CascadedController::CascadedController(const ControllerConfig& config, const Rot
       yaw_(config.yaw),
       gust_(config.gust, rotor) {
   command_ = {config_.trim.roll, config_.trim.pitch};
+  // No gust at the trim: there the body-z specific force balances gravity, -g cos(roll) cos(pitch).
+  if (config_.gust.yaw || config_.gust.height)
+    gust_.set_reference(-rotor.gravity() * std::cos(config_.trim.roll) * std::cos(config_.trim.pitch),
+                        config_.trim.rotor_speed);
 }
 
 void CascadedController::reset() {
@@ -113,6 +122,7 @@ void CascadedController::reset() {
   gust_.reset();
   feedforward_ = 0.0;
   feedforward_rate_ = 0.0;
+  rotor_command_ = 0.0;
   command_ = {config_.trim.roll, config_.trim.pitch};
 }
 
@@ -166,7 +176,12 @@ Controls CascadedController::update_inner(const Eigen::Vector3d& euler,
   // The gust correction joins the height loop's command, so the yaw feedforward below
   // balances the torque of both.
   const double rotor_offset = height_.update(height_error, -climb_rate, dt) + gust_.rotor_speed();
-  out.rotor_speed = config_.trim.rotor_speed + rotor_offset;
+  if (config_.rotor_command_lag > 0.0) {
+    rotor_command_ += dt / (config_.rotor_command_lag + dt) * (rotor_offset - rotor_command_);
+    out.rotor_speed = config_.trim.rotor_speed + rotor_command_;
+  } else {
+    out.rotor_speed = config_.trim.rotor_speed + rotor_offset;
+  }
   // Yaw-torque feedforward. feedforward_ models the rotor-speed offset the command produces,
   // W = LPF_tau(rotor_offset) (backward Euler), and the tail thrust must equal the torque-balancing
   // thrust q(W) = k W (1 + W / (2 Omega_0)) (Q_mr ~ Omega^2 at hover inflow: k = 2 Y_0/Omega_0 is
@@ -179,14 +194,16 @@ Controls CascadedController::update_inner(const Eigen::Vector3d& euler,
   const double w_hat = trim.tail_feedforward_tau > 0.0 ? feedforward_ : rotor_offset;
   const double w_rate = trim.tail_feedforward_tau > 0.0 ? (rotor_offset - feedforward_) / trim.tail_feedforward_tau : 0.0;
   const double k = trim.tail_per_rotor_speed;
+  // The rotor-speed command's own lag already plays part of the tail lag's role.
+  const double lead = trim.tail_feedforward_lead - config_.rotor_command_lag;
   double balancing = k * w_hat * (1.0 + 0.5 * w_hat / trim.rotor_speed) +
-                     trim.tail_feedforward_lead * k * (1.0 + w_hat / trim.rotor_speed) * w_rate;
+                     lead * k * (1.0 + w_hat / trim.rotor_speed) * w_rate;
   if (trim.tail_feedforward_inertia != 0.0) {
     // The drivetrain's reaction I_r dW/dt, led like the rest: J (dW/dt + lead d2W/dt2), the
     // second derivative by a backward difference of dW/dt (its input already passes the
     // servo lag before it reaches the rotor).
     const double w_accel = (w_rate - feedforward_rate_) / dt;
-    balancing += trim.tail_feedforward_inertia * (w_rate + trim.tail_feedforward_lead * w_accel);
+    balancing += trim.tail_feedforward_inertia * (w_rate + lead * w_accel);
     feedforward_rate_ = w_rate;
   }
   out.tail_thrust = config_.trim.tail_thrust + balancing + gust_.tail_thrust() -

@@ -83,6 +83,16 @@ struct ControllerConfig {
   PidGains yaw;     ///< heading error (rad) -> -tail-thrust offset (N); D input -r
   ControllerTrim trim;
   GustFeedforward gust;  ///< rotor-load gust feedforward (off here; on in the scenarios)
+  /// First-order lag on the rotor-speed command, s (0: none). With the dc_motor drivetrain the
+  /// fuselage feels the motor's reaction at once when the voltage changes, but the tail thrust
+  /// that balances it arrives only through the tail-motor lag, so the yaw feedforward has to lead
+  /// by that lag: on the spin-up term J dW/dt a second derivative of the command, which the tail
+  /// servo's limits clip. Giving the rotor-speed command the tail's lag instead (lag =
+  /// tail_feedforward_lead) lets the two arrive together with the feedforward's lead reduced by
+  /// it (to zero): the feedforward stays the lead-lag of the raw command,
+  /// (k + J s)(1 + (lead - lag) s)/(1 + tau s), and the rotor sees the command through 1/(1 + lag s).
+  /// Must not exceed trim.tail_feedforward_lead.
+  double rotor_command_lag = 0.0;
 
   ControllerConfig();  ///< the package defaults (tuned; equal to data/controller_gains.json)
   void validate() const;  ///< throws std::invalid_argument naming the field
@@ -148,6 +158,7 @@ class CascadedController {
   GustObserver gust_;
   double feedforward_ = 0.0;  // low-passed rotor-speed offset (the lag part of the lead-lag)
   double feedforward_rate_ = 0.0;  // its rate at the previous step (for the inertia term's lead)
+  double rotor_command_ = 0.0;     // the rotor-speed offset through rotor_command_lag
   bool position_feedback_ = true;
 };
 

@@ -10,6 +10,7 @@ RotorLoadModel::RotorLoadModel(const HelicopterParams& params) {
   params.validate();
   const RotorConstants k(params);
   mass_ = params.mass;
+  gravity_ = params.gravity;
   radius_ = params.rotor_radius;
   tail_arm_ = params.tail_arm;
   thrust_scale_ = k.thrust_scale;
@@ -58,6 +59,14 @@ void GustObserver::reset() {
   started_ = false;
 }
 
+void GustObserver::set_reference(double specific_force_z, double rotor_speed) {
+  require_finite(specific_force_z, "GustObserver.set_reference: specific_force_z");
+  require_positive(rotor_speed, "GustObserver.set_reference: rotor_speed");
+  const double ct = model_.thrust_coefficient(specific_force_z, rotor_speed);
+  calm_torque_coefficient_ = model_.torque_coefficient(ct);
+  reference_thrust_offset_ = ct - model_.axial_thrust_coefficient(0.0);
+}
+
 void GustObserver::update(double specific_force_z, double rotor_speed, double climb_rate, double dt) {
   if (!config_.yaw && !config_.height) return;
   require_finite(specific_force_z, "GustObserver: specific_force_z");
@@ -70,7 +79,7 @@ void GustObserver::update(double specific_force_z, double rotor_speed, double cl
   // natural heave damping, which the height loop was tuned with; cancelling it would not help).
   gust_torque_ = m.torque(m.torque_coefficient(ct) - calm_torque_coefficient_, rotor_speed);
   const double ct_own = m.axial_thrust_coefficient(-climb_rate / (rotor_speed * m.rotor_radius()));
-  gust_thrust_ = m.thrust(ct - ct_own, rotor_speed);
+  gust_thrust_ = m.thrust(ct - ct_own - reference_thrust_offset_, rotor_speed);
 
   // Lag (backward Euler), then lead: filtered + lead * its rate.
   if (!started_) {  // start on the first sample, so a run begins without a transient

@@ -14,8 +14,10 @@
 // and, for a known axial speed mu_z (the vehicle's own climb, no gust), momentum theory
 // lambda = C_T / (2 v) closes it: 2 v^2 + (2 mu_z + c1) v - c0 = 0.
 // So the observer reports, per IMU sample,
-//   gust torque   Q(C_T measured) - Q(C_T calm), at the measured rotor speed (N m), and
+//   gust torque   Q(C_T measured) - Q(C_T reference), at the measured rotor speed (N m), and
 //   gust thrust   T measured - T expected for the vehicle's own climb rate (N),
+// both zero at the reference: the calm hover, or (set_reference) the trim the controller flies
+// about, so that a steady wind, which loads the rotor differently at its trim, is no gust.
 // which the cascaded controller turns into tail-thrust and rotor-speed corrections.
 #pragma once
 
@@ -40,11 +42,12 @@ class RotorLoadModel {
   double thrust(double thrust_coefficient, double rotor_speed) const;
 
   double mass() const { return mass_; }
+  double gravity() const { return gravity_; }
   double rotor_radius() const { return radius_; }
   double tail_arm() const { return tail_arm_; }
 
  private:
-  double mass_, radius_, tail_arm_, thrust_scale_, c0_, c1_, profile_torque_;
+  double mass_, gravity_, radius_, tail_arm_, thrust_scale_, c0_, c1_, profile_torque_;
 };
 
 /// Gust feedforward from the rotor-load observer (ControllerConfig::gust). Off by default; the
@@ -74,6 +77,9 @@ class GustObserver {
   /// climb rate (m/s, up; the height loop's), and the step dt (s).
   void update(double specific_force_z, double rotor_speed, double climb_rate, double dt);
   void reset();
+  /// The operating point that counts as no gust: the body-z specific force (m/s^2) and rotor
+  /// speed (rad/s) of the trim (default: the calm hover, whatever the rotor speed).
+  void set_reference(double specific_force_z, double rotor_speed);
 
   /// Tail-thrust correction (N) and rotor-speed correction (rad/s), 0 where not enabled.
   double tail_thrust() const { return config_.yaw ? tail_thrust_ : 0.0; }
@@ -85,7 +91,8 @@ class GustObserver {
  private:
   GustFeedforward config_;
   RotorLoadModel model_;
-  double calm_torque_coefficient_ = 0.0;  // C_Q of the calm hover (any rotor speed)
+  double calm_torque_coefficient_ = 0.0;  // C_Q of the reference (calm hover: any rotor speed)
+  double reference_thrust_offset_ = 0.0;  // C_T of the reference minus that of the calm hover
   double filtered_torque_ = 0.0, filtered_thrust_ = 0.0;  // low-passed observations
   double tail_thrust_ = 0.0, rotor_speed_ = 0.0;
   double gust_torque_ = 0.0, gust_thrust_ = 0.0;

@@ -102,6 +102,7 @@ def _to_dict(self: ControllerConfig) -> Dict[str, Any]:
     out: Dict[str, Any] = {name: _gains_to_dict(getattr(self, name)) for name in PID_NAMES}
     out["trim"] = {field: getattr(self.trim, field) for field in TRIM_FIELDS}
     out["gust"] = {field: getattr(self.gust, field) for field in GUST_FIELDS}
+    out["rotor_command_lag"] = self.rotor_command_lag
     return out
 
 
@@ -132,9 +133,10 @@ def _from_dict(cls: type, data: Mapping[str, Any]) -> ControllerConfig:
     the field."""
     if not isinstance(data, Mapping):
         raise ValueError(f"ControllerConfig data must be a mapping, got {type(data).__name__}")
-    unknown = set(data) - set(PID_NAMES) - {"trim", "gust", "comment", "provenance"}
+    unknown = set(data) - set(PID_NAMES) - {"trim", "gust", "rotor_command_lag", "comment", "provenance"}
     if unknown:
-        raise ValueError(f"ControllerConfig: unknown key(s) {sorted(unknown)}; expected {PID_NAMES + ('trim', 'gust')}")
+        raise ValueError(f"ControllerConfig: unknown key(s) {sorted(unknown)}; "
+                         f"expected {PID_NAMES + ('trim', 'gust', 'rotor_command_lag')}")
     config = cls()
     for name in PID_NAMES:
         if name in data:
@@ -146,6 +148,8 @@ def _from_dict(cls: type, data: Mapping[str, Any]) -> ControllerConfig:
         config.trim = _section_from_dict(config.trim, data["trim"], "trim", TRIM_FIELDS)
     if "gust" in data:
         config.gust = _section_from_dict(config.gust, data["gust"], "gust", GUST_FIELDS, switches=_GUST_SWITCHES)
+    if "rotor_command_lag" in data:
+        config.rotor_command_lag = _number(data["rotor_command_lag"], "ControllerConfig.rotor_command_lag", False)
     config.validate()
     return config
 

@@ -264,30 +264,28 @@ def _controller_config(value: Any) -> "_core.ControllerConfig":
     raise ValueError(f"gains must be a ControllerConfig, a JSON path or a dict, got {type(value).__name__}")
 
 
-# Scenario gains on top of the shipped (ITAE, linear-model) gains. Those are tuned for small
-# steps; from 2 m/s with the camera in the loop their outer loop saturates the tilt, and the
-# rotation-induced flow and snapshot displacement (f * attitude change) then feed back into
-# the attitude loop. The longitudinal ITAE gains on both axes (the lateral ones are stiffer
-# than the vision loop takes), a 0.15 rad tilt limit, and the velocity from the IMU-aided flow
-# filter (no derivative low-pass: the filter is smooth without lag) keep it flying.
-# Gusts: the fixed-pitch rotor's thrust and torque follow the vertical air speed, so in
-# Dryden W20 = 5 m/s the height and heading loops (40 ms delay, 29 ms servo, then the 0.1 s
-# rotor-speed and 0.05 s tail-motor lags) are mostly fighting the rotor. The rotor-load gust
-# feedforward (control/rotor_load.hpp: thrust from the accelerometer, torque from the hover
-# C_Q(C_T) relation) cancels what it can reach in time; its leads cover the motor lags and part
-# of the delay. The yaw gains and the yaw lead/lag were tuned together with it on the
-# nonlinear model (Nelder-Mead on the 10 s 2D set-up with truth feedback, seeds 0-5, heading
-# range, with the linear yaw loop's peak sensitivity held at or below 4); then the height gains
-# and the height lead/lag the same way (height range after the snapshot, peak sensitivity of
-# the linear height loop with heave damping <= 2.5).
-SCENARIO_GAINS: Dict[str, Any] = {
-    "x.kp": 1.17, "x.ki": 0.0, "x.kd": 0.3435, "x.tau_d": 0.0, "x.output_limit": 0.15,
-    "y.kp": 1.17, "y.ki": 0.0, "y.kd": 0.3435, "y.tau_d": 0.0, "y.output_limit": 0.15,
-    "yaw.kp": 0.00754, "yaw.ki": 0.0231, "yaw.kd": 0.00438, "yaw.output_limit": 0.15, "yaw.integral_limit": 0.05,
-    "height.kp": 236.2, "height.ki": 2.715, "height.kd": 112.1,
-    "gust.yaw": True, "gust.yaw_lead": 0.111, "gust.yaw_lag": 0.0047,
-    "gust.height": True, "gust.height_lead": 0.169, "gust.height_lag": 0.0068,
-}
+#: Scenario gains on top of the shipped (ITAE, linear-model) gains, as dotted keys: data written by
+#: ``scripts/tune_scenario_gains.py`` to ``data/scenario_gains.json`` (its docstring says how they
+#: are found). In short: the longitudinal ITAE position gains on both axes with a 0.15 rad tilt
+#: limit (from 2 m/s with the camera in the loop the shipped outer loop saturates the tilt and
+#: the rotation-induced flow feeds back into the attitude loop); the yaw and height PIDs and the
+#: rotor-load gust feedforward's yaw lead and lag (control/rotor_load.hpp) searched by
+#: Nelder-Mead on truth-feedback hovers in W20 = 5 m/s gusts; the gust feedforward's thrust
+#: correction off (with the DC-motor drivetrain its fast rotor-speed corrections yaw the
+#: fuselage by the reaction I_r Omega').
+SCENARIO_GAINS_FILE = "scenario_gains.json"
+
+
+def _load_scenario_gains() -> Dict[str, Any]:
+    from importlib import resources
+
+    text = resources.files("snaphover").joinpath("data", SCENARIO_GAINS_FILE).read_text(encoding="utf-8")
+    import json
+
+    return dict(json.loads(text)["gains"])
+
+
+SCENARIO_GAINS: Dict[str, Any] = _load_scenario_gains()
 
 
 def scenario_controller() -> "_core.ControllerConfig":
@@ -296,8 +294,11 @@ def scenario_controller() -> "_core.ControllerConfig":
 
     c = control.ControllerConfig.default()
     for key, value in SCENARIO_GAINS.items():
-        pid, field = key.split(".")
-        setattr(getattr(c, pid), field, value)
+        if "." in key:
+            section, field = key.split(".")
+            setattr(getattr(c, section), field, value)
+        else:
+            setattr(c, key, value)
     return c
 
 
@@ -355,13 +356,6 @@ def snapshot_2d(seed: int = 0, overrides: Optional[Mapping[str, Any]] = None, **
     c.snapshot_trigger = _core.SnapshotTrigger.time
     c.snapshot_time = 3.0
     c.position_feedback_after_snapshot = True
-    # With the (ideal) height sensor of the 2D set-up a stiffer height loop is affordable:
-    # re-tuned on truth-feedback hover in W20 = 5 m/s it halves the gust-driven height range
-    # (0.41 -> 0.23 m worst of 5 seeds) at some cost in heading (the rotor torque couples).
-    c.controller.height.kp = 544.0
-    c.controller.height.kd = 117.0
-    c.controller.height.ki = 2.94
-    c.controller.height.output_limit = 150.0
     return _make("snapshot-2d", c, seed, snapshot_2d.__doc__ or "", overrides, kwargs)
 
 

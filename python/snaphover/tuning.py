@@ -110,7 +110,7 @@ DEFAULT_BOUNDS: Dict[str, Dict[str, Tuple[float, float]]] = {
     # rotor speed). A stiffer height loop holds the height better in turbulence but swings the
     # heading more: holding the height against a vertical gust makes the rotor see the gust's
     # full inflow, and the main-rotor torque's inflow sensitivity (~3.4 rad/s^2 per m/s) is not
-    # measured by the feedforward. W20 = 5 m/s, truth feedback, 20 s, seeds 0-2, heading / height
+    # measured by the feedforward. Ideal drivetrain, W20 = 5 m/s, truth feedback, 20 s, seeds 0-2, heading / height
     # range: kp 150 (kd 50): 14-33 deg / 0.32-0.58 m; kp 300, kd 120: 14-42 deg / 0.21-0.31 m
     # (objective="disturbance" gives kp ~310, ki ~445, kd ~90: 18-45 deg / 0.23-0.31 m). The tail
     # channel's 40 ms delay + 29 ms servo + 50 ms motor lag is what limits the yaw loop.
@@ -118,6 +118,35 @@ DEFAULT_BOUNDS: Dict[str, Dict[str, Tuple[float, float]]] = {
     "yaw": {"inner_kp": (1e-5, 1.0), "inner_ki": (5e-4, 1.0), "inner_kd": (1e-6, 1.0)},
 }
 DEFAULT_BOUNDS["longitudinal"] = dict(DEFAULT_BOUNDS["lateral"])
+
+#: Why a default bound may bind (the tuned gain then sits on it, on purpose). ITAE of a
+#: disturbance-free reference step rewards no integral action at all, so the integral floors bind
+#: whenever the step alone decides; the floors keep the integral action the shipped controller
+#: needs for trim errors and a steady wind. The height kp cap trades height against heading: with
+#: the DC-motor drivetrain every rotor-speed change also yaws the fuselage by the reaction
+#: I_r Omega' (SPEC 3.1), so a stiffer height loop swings the heading more.
+BOUND_REASONS: Dict[str, str] = {
+    "inner_ki": "integral floor: a reference step's ITAE drives integral gains to zero; the floor keeps "
+                "integral action for trim errors and a steady wind",
+    "outer_ki": "integral floor: a reference step's ITAE drives integral gains to zero; the floor keeps "
+                "integral action for trim errors and a steady wind",
+    "height.inner_kp": "height kp cap (150 (rad/s)/m): a stiffer height loop swings the heading more "
+                       "(rotor torque and the drivetrain's spin-up reaction); see DEFAULT_BOUNDS",
+}
+
+
+def bounds_that_bind(result: "TuningResult", rtol: float = 1e-6) -> Dict[str, str]:
+    """The gains of a tuning result that sit on a default bound, with the reason that bound binds
+    (``BOUND_REASONS``; "no reason recorded" means the bound should be widened)."""
+    bounds = DEFAULT_BOUNDS[result.channel]
+    out: Dict[str, str] = {}
+    for name, value in zip(gain_names(result.channel), result.gain_vector):
+        low, high = bounds[name]
+        if math.isclose(value, low, rel_tol=rtol) or math.isclose(value, high, rel_tol=rtol):
+            side = "lower" if math.isclose(value, low, rel_tol=rtol) else "upper"
+            reason = BOUND_REASONS.get(f"{result.channel}.{name}", BOUND_REASONS.get(name, "no reason recorded"))
+            out[name] = f"{side} bound {low if side == 'lower' else high:g}: {reason}"
+    return out
 
 
 def gain_names(channel: str) -> Tuple[str, ...]:

@@ -1,0 +1,214 @@
+#!/usr/bin/env python3
+"""Reproduces the scenario gains (python/snaphover/data/scenario_gains.json).
+
+The scenarios fly the shipped (ITAE, linear-model) gains with these changes on top:
+
+* outer loop, both axes: the longitudinal ITAE position gains (x PID of the shipped file,
+  integral off), tilt limit 0.15 rad, no derivative low-pass (the IMU-aided flow velocity is
+  smooth without lag). The lateral ITAE gains are stiffer than the vision loop takes. Not
+  searched: copied from the shipped file by this script.
+* yaw and height PIDs and the rotor-load gust feedforward's yaw lead and lag: searched here with
+  Nelder-Mead (scipy) on the nonlinear model in Dryden W20 = 5 m/s gusts with truth feedback
+  (``snaphover.control.fly_truth``, 10 s hovers at 1 m, seeds 0-7, common random numbers).
+  The cost per run is (heading range / 4 deg)^2 + (height range / 2 cm)^2 (the paper's 2D
+  numbers as scales; the height's scale 5 cm), the mean plus the worst over the seeds and two plants: the default vehicle and one
+  with 30 % more yaw inertia and a 30 % slower tail motor (SPEC leaves both assumed), so the
+  gains keep a margin instead of sitting on the edge of the nominal plant. A run that diverges
+  costs 1e3. The linear yaw and height loops (snaphover.tuning's models of them) must keep a
+  damping ratio of 0.3 (MIN_DAMPING): each 0.01 below it costs 1.
+
+    python3 scripts/tune_scenario_gains.py              # tune from the current file, write it
+    python3 scripts/tune_scenario_gains.py --check      # tune and compare with the shipped file
+    python3 scripts/tune_scenario_gains.py --maxfev 50  # a quick look
+
+Bounds: none are imposed except positivity (the search runs on the logarithms of the gains);
+the tail-thrust and rotor-speed authority (output limits) are set here, not searched.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import pathlib
+import sys
+import time
+
+import numpy as np
+import scipy.optimize
+
+import snaphover as sh
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+OUTPUT = ROOT / "python" / "snaphover" / "data" / "scenario_gains.json"
+SHIPPED = ROOT / "python" / "snaphover" / "data" / "controller_gains.json"
+
+#: Searched, in this order (all positive: searched as logarithms).
+SEARCHED = ("yaw.kp", "yaw.ki", "yaw.kd", "gust.yaw_lead", "gust.yaw_lag",
+            "height.kp", "height.ki", "height.kd")
+#: Set, not searched.
+FIXED = {
+    "x.ki": 0.0, "x.tau_d": 0.0, "x.output_limit": 0.15,
+    "y.ki": 0.0, "y.tau_d": 0.0, "y.output_limit": 0.15,
+    "yaw.output_limit": 0.15, "yaw.integral_limit": 0.05,
+    # The gust thrust correction goes into the rotor-speed command, whose every fast change the
+    # DC-motor drivetrain turns into a yaw reaction I_r Omega' (SPEC 3.1): with it the heading
+    # diverges in W20 = 5 m/s, so the height feedforward stays off and the height PID alone
+    # holds the height. The torque correction (tail thrust) stays on.
+    "gust.yaw": True, "gust.height": False,
+}
+SEEDS = tuple(range(8))
+W20 = 5.0
+DURATION = 10.0
+HEADING_SCALE_DEG, HEIGHT_SCALE_M = 4.0, 0.05
+DIVERGED_COST = 1e3
+
+
+def rotor_speed_authority(params: sh.HelicopterParams = None, margin: float = 0.98) -> float:
+    """The height loop's rotor-speed authority above the hover trim (rad/s): the command at which
+    the ESC reaches margin x the battery voltage, V = k Omega_c + R_m q Omega_c^2 / k (SPEC 3.1).
+    Beyond it the motor cannot follow its command, the rotor accelerates less than the yaw
+    feedforward expects, and the feedforward's excess thrust yaws the fuselage."""
+    params = sh.HelicopterParams() if params is None else params
+    heli = sh.Helicopter(params)
+    k, c = params.motor_constant, heli.constants
+    quad = c.motor_resistance * c.hover_torque_per_speed2 / k
+    volts = margin * params.battery_voltage
+    top = 2.0 * volts / (k + math.sqrt(k * k + 4.0 * quad * volts))
+    return float(top - heli.trim_hover().controls.rotor_speed)
+
+
+def apply(config: sh.ControllerConfig, settings) -> sh.ControllerConfig:
+    out = config.copy()
+    for key, value in settings.items():
+        if "." in key:
+            section, field = key.split(".")
+            setattr(getattr(out, section), field, value)
+        else:
+            setattr(out, key, value)
+    return out
+
+
+def base_settings() -> dict:
+    """The fixed part: the shipped longitudinal position gains on both axes, plus FIXED."""
+    shipped = sh.ControllerConfig.load(SHIPPED)
+    out = {"x.kp": shipped.x.kp, "x.kd": shipped.x.kd, "y.kp": shipped.x.kp, "y.kd": shipped.x.kd}
+    out.update(FIXED)
+    out["height.output_limit"] = round(rotor_speed_authority(), 1)
+    return out
+
+
+def plants():
+    nominal = sh.HelicopterParams()
+    margin = sh.HelicopterParams(izz=1.3 * nominal.izz, tail_rotor_tau=1.3 * nominal.tail_rotor_tau)
+    return (nominal, margin)
+
+
+def run_cost(config: sh.ControllerConfig, params, seed: int) -> float:
+    hist = sh.control.fly_truth(config, DURATION, w20=W20, seed=seed, params=params)
+    if not hist.finite or hist.status != "ok":
+        return DIVERGED_COST
+    heading = math.degrees(float(np.ptp(np.unwrap(hist["psi"]))))
+    height = float(np.ptp(hist["z"]))
+    return (heading / HEADING_SCALE_DEG) ** 2 + (height / HEIGHT_SCALE_M) ** 2
+
+
+#: Least damping ratio the linear yaw and height loops must keep (the shipped ITAE tuning's
+#: min_damping): truth-feedback hovers alone reward gains whose poles sit close to the imaginary
+#: axis, which then ring when the camera loop adds its own excitation.
+MIN_DAMPING = 0.3
+DAMPING_WEIGHT = 100.0
+
+
+def linear_damping(config: sh.ControllerConfig) -> dict:
+    """Least damping ratio of the yaw and height loops on the model's linearisation (servo lag,
+    delay and 1 kHz PID as snaphover.tuning models them); -inf for an unstable loop."""
+    from snaphover import tuning
+
+    out = {}
+    for channel in ("yaw", "height"):
+        spec = tuning.loop_spec(channel, base=config)
+        mats = tuning._LoopMatrices(spec)
+        g = getattr(config, channel)
+        phi, _, _, _ = mats.lifted([g.kp, g.ki, g.kd])
+        poles, _ = tuning._poles(phi, spec.outer_period)
+        out[channel] = -math.inf if poles.real.max() >= 0 else float(tuning.damping_ratios(poles).min())
+    return out
+
+
+def cost(config: sh.ControllerConfig, seeds=SEEDS) -> float:
+    zeta = linear_damping(config)
+    if min(zeta.values()) == -math.inf:
+        return DIVERGED_COST
+    penalty = DAMPING_WEIGHT * sum(max(0.0, MIN_DAMPING - z) for z in zeta.values())
+    runs = np.array([run_cost(config, p, s) for p in plants() for s in seeds])
+    # The mean and the worst run: a gain set that is good on average but loses one seed is
+    # what fails the vision scenarios (a heading or height excursion the snapshot cannot follow).
+    return float(runs.mean() + runs.max()) + penalty
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--check", action="store_true", help="compare with the shipped file instead of writing it")
+    parser.add_argument("--output", type=pathlib.Path, default=OUTPUT)
+    parser.add_argument("--maxfev", type=int, default=600)
+    parser.add_argument("--start", type=pathlib.Path, default=OUTPUT,
+                        help="start from this file's searched values (default: the shipped file; "
+                             "falls back to the shipped PID gains)")
+    args = parser.parse_args(argv)
+
+    shipped = sh.ControllerConfig.load(SHIPPED)
+    base = apply(shipped, base_settings())
+    if args.start.exists():
+        start = json.loads(args.start.read_text(encoding="utf-8"))["gains"]
+        x0 = np.array([start[k] for k in SEARCHED], float)
+    else:
+        x0 = np.array([0.0] * len(SEARCHED))
+        for i, key in enumerate(SEARCHED):
+            section, field = key.split(".")
+            x0[i] = getattr(getattr(base, section), field)
+    evaluations = []
+
+    def objective(logx: np.ndarray) -> float:
+        value = cost(apply(base, dict(zip(SEARCHED, np.exp(logx)))))
+        evaluations.append(value)
+        if sys.stderr.isatty() and len(evaluations) % 10 == 0:
+            print(f"  {len(evaluations)} evaluations, best {min(evaluations):.4f}", file=sys.stderr)
+        return value
+
+    t0 = time.perf_counter()
+    initial = objective(np.log(x0))
+    result = scipy.optimize.minimize(objective, np.log(x0), method="Nelder-Mead",
+                                     options={"maxfev": args.maxfev, "xatol": 1e-3, "fatol": 1e-4,
+                                              "initial_simplex": None, "adaptive": True})
+    tuned = dict(zip(SEARCHED, map(float, np.exp(result.x))))
+    print(f"cost {initial:.4f} -> {result.fun:.4f} ({result.nfev} evaluations, {time.perf_counter() - t0:.0f} s)")
+    for key in SEARCHED:
+        print(f"  {key:18s} {tuned[key]:.6g}")
+    settings = {**base_settings(), **tuned}
+    final = apply(shipped, settings)
+    for p, name in zip(plants(), ("nominal", "margin")):
+        ranges = []
+        for s in SEEDS:
+            hist = sh.control.fly_truth(final, DURATION, w20=W20, seed=s, params=p)
+            ranges.append((math.degrees(np.ptp(np.unwrap(hist["psi"]))), 100 * np.ptp(hist["z"])))
+        r = np.array(ranges)
+        print(f"  {name} plant, seeds {SEEDS[0]}-{SEEDS[-1]}: heading range median {np.median(r[:, 0]):.1f} "
+              f"worst {r[:, 0].max():.1f} deg; height range median {np.median(r[:, 1]):.1f} worst {r[:, 1].max():.1f} cm")
+    if args.check:
+        shipped_file = json.loads(OUTPUT.read_text(encoding="utf-8"))["gains"]
+        ok = all(math.isclose(shipped_file[k], tuned[k], rel_tol=1e-3) for k in SEARCHED)
+        print("scenario gains reproduced" if ok else "scenario gains NOT reproduced")
+        return 0 if ok else 1
+    data = {
+        "provenance": ("scripts/tune_scenario_gains.py: Nelder-Mead on fly_truth hovers, W20 = 5 m/s, seeds "
+                       f"{SEEDS[0]}-{SEEDS[-1]}, nominal and margin plants; x/y from the shipped longitudinal gains"),
+        "cost": result.fun,
+        "gains": settings,
+    }
+    args.output.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    print(f"wrote {args.output}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
