@@ -55,6 +55,12 @@ FIXED = {
     # diverges in W20 = 5 m/s, so the height feedforward stays off and the height PID alone
     # holds the height. The torque correction (tail thrust) stays on.
     "gust.yaw": True, "gust.height": False,
+    # The rotor-speed command through the tail motor's lag (ControllerConfig::rotor_command_lag):
+    # the motor's reaction to a voltage change is immediate, the tail's balancing thrust comes
+    # through that lag, so with the same lag on the command the yaw feedforward cancels the
+    # spin-up reaction of even a 60 rad/s step (without it, the lead's second derivative is
+    # clipped by the tail servo from ~15 rad/s up and the fuselage yaws by tens of degrees).
+    "rotor_command_lag": sh.HelicopterParams().tail_rotor_tau,
 }
 SEEDS = tuple(range(8))
 W20 = 5.0
@@ -150,11 +156,16 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--check", action="store_true", help="compare with the shipped file instead of writing it")
     parser.add_argument("--output", type=pathlib.Path, default=OUTPUT)
-    parser.add_argument("--maxfev", type=int, default=600)
+    parser.add_argument("--maxfev", type=int, default=1500)
+    parser.add_argument("--height-scale", type=float, default=None,
+                        help=f"height range (m) that costs as much as HEADING_SCALE_DEG of heading "
+                             f"(default {HEIGHT_SCALE_M})")
     parser.add_argument("--start", type=pathlib.Path, default=OUTPUT,
                         help="start from this file's searched values (default: the shipped file; "
                              "falls back to the shipped PID gains)")
     args = parser.parse_args(argv)
+    if args.height_scale is not None:
+        globals()["HEIGHT_SCALE_M"] = args.height_scale
 
     shipped = sh.ControllerConfig.load(SHIPPED)
     base = apply(shipped, base_settings())

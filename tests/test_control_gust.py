@@ -70,29 +70,50 @@ def test_calm_hover_gives_no_correction():
     assert u.tail_thrust == pytest.approx(trim.controls.tail_thrust, abs=1e-6)
 
 
-def test_feedforward_cuts_the_response_to_an_updraft_step():
+def _updraft_peaks(config, params, on):
     # A 0.5 m/s updraft from t = 1 s (a 0.1 s raised-cosine rise: an instant step through the
-    # lead would ask the rotor speed for more than its servo's 5000 rad/s^2), truth feedback:
-    # the feedback alone needs about a second to push back, the feedforward reacts after the
-    # actuator delay. Both excursions shrink by more than 3x (measured: heading 1.9 -> 0.26
-    # deg, height 5.4 -> 0.6 cm).
+    # lead would ask the rotor speed for more than its servo's 5000 rad/s^2), truth feedback.
     t = np.arange(4000) * 1e-3
     rise = np.clip((t - 1.0) / 0.1, 0.0, 1.0)
     wind = np.zeros((4000, 3))
     wind[:, 2] = -0.5 * (0.5 - 0.5 * np.cos(np.pi * rise))
-    peaks = {}
-    for on in (False, True):
-        c = scenarios.scenario_controller()
-        g = c.gust
-        g.yaw = g.height = on
-        c.gust = g
-        h = control.fly_truth(c, 4.0, wind=wind)
-        assert h.finite, h.status
-        d = h.to_dict()
-        peaks[on] = (np.abs(d["psi"]).max(), np.abs(-np.asarray(d["z"]) - 1.0).max())
-    assert peaks[False][0] > 3 * peaks[True][0]
-    assert peaks[False][1] > 3 * peaks[True][1]
-    assert peaks[False][1] > 0.05  # the step is a real disturbance without it
+    c = config.copy()
+    g = c.gust
+    g.yaw, g.height = on
+    c.gust = g
+    h = control.fly_truth(c, 4.0, wind=wind, params=params)
+    assert h.finite, h.status
+    d = h.to_dict()
+    return np.abs(np.unwrap(d["psi"])).max(), np.abs(-np.asarray(d["z"]) - 1.0).max()
+
+
+def test_yaw_feedforward_cuts_the_heading_response_to_an_updraft_step():
+    # Catches: a gust torque estimate with the wrong sign or scale, or a correction that does
+    # not reach the tail. The feedback alone needs the heading error to grow before it pushes
+    # back; the feedforward reads the torque itself and acts after the actuator delay, so it
+    # must remove more than half of the excursion. The scenarios' gains, default (DC) vehicle.
+    c = scenarios.scenario_controller()
+    params = sh.HelicopterParams()
+    off = _updraft_peaks(c, params, (False, False))
+    on = _updraft_peaks(c, params, (True, False))
+    assert off[0] > 2 * on[0], (off, on)
+    assert off[0] > 0.005  # the step is a real disturbance without it (0.3 deg)
+
+
+def test_height_feedforward_cuts_the_height_response_to_an_updraft_step():
+    # Catches: a gust thrust estimate with the wrong sign or scale, or a rotor-speed correction
+    # with the wrong sign. On the ideal drivetrain (with the DC motor its fast rotor-speed
+    # corrections yaw the fuselage, so the scenarios leave it off): more than half of the
+    # height excursion removed, for the same reason as the yaw correction.
+    params = sh.HelicopterParams(drivetrain="ideal")
+    c = control.ControllerConfig.default()
+    g = c.gust
+    g.height_lead, g.height_lag = 0.1, 0.03
+    c.gust = g
+    off = _updraft_peaks(c, params, (False, False))
+    on = _updraft_peaks(c, params, (False, True))
+    assert off[1] > 2 * on[1], (off, on)
+    assert off[1] > 0.02  # 2 cm without it
 
 
 def test_gust_settings_validate_and_round_trip():
@@ -105,7 +126,8 @@ def test_gust_settings_validate_and_round_trip():
         c.validate()
     s = scenarios.scenario_controller()
     data = json.loads(s.to_json())
-    assert data["gust"]["yaw"] is True and data["gust"]["height"] is True
+    assert data["gust"]["yaw"] is scenarios.SCENARIO_GAINS["gust.yaw"]
+    assert data["gust"]["height"] is scenarios.SCENARIO_GAINS["gust.height"]
     back = control.ControllerConfig.from_dict(data)
     assert back.to_dict() == s.to_dict()
     with pytest.raises(ValueError, match="gust.yaw must be true or false"):

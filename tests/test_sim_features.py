@@ -448,7 +448,7 @@ def test_trim_in_a_mean_wind_tilts_the_rotor_command_into_the_wind(wind):
 def test_truth_loop_started_in_a_mean_wind_stays_put(wind):
     # The run starts in the trim for this wind and the controller's operating point is that
     # trim: an equilibrium. Nothing but the trim residual (< 1e-8 m/s^2) can move it: over
-    # 3 s that is far below a micrometre. Without the gust feedforward (see the xfail below).
+    # 3 s that is far below a micrometre. Without the gust feedforward (with it: the test below).
     s = truth_loop(duration=3.0, mean_wind=list(wind),
                    **{"controller.gust.yaw": False, "controller.gust.height": False})
     r = s.run()
@@ -473,12 +473,9 @@ def test_vision_loop_holds_the_snapshot_point_in_a_mean_wind():
     assert np.abs(r.height - 1.0).max() < 0.01
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "bug: the rotor-load gust observer (control/rotor_load.hpp) compares the measured rotor load "
-    "with the calm hover at mu = 0, so a steady mean wind (translational lift: a higher C_T and a "
-    "lower torque at the trim) reads as a permanent gust, and either feedforward pushes a trimmed "
-    "vehicle off its equilibrium: in 2 m/s the yaw one turns the heading by ~0.7 deg, the height "
-    "one moves the height by ~6 cm and the heading by ~20 deg"))
+# Catches: a gust observer whose zero point is the calm hover rather than the trim (fixed in
+# issue 11: a steady wind then read as a permanent gust, turning the heading ~0.7 deg (yaw) and
+# moving the height ~6 cm (height) in 2 m/s); checked by hand before the fix: both failed.
 @pytest.mark.parametrize("feedforward", ["yaw", "height"])
 def test_gust_feedforward_leaves_a_mean_wind_trim_alone(feedforward):
     # As test_truth_loop_started_in_a_mean_wind_stays_put with one gust feedforward on: an

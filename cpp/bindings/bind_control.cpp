@@ -93,6 +93,8 @@ void bind_control(py::module_& m) {
       .def_readwrite("tail_feedforward_inertia", &ControllerTrim::tail_feedforward_inertia,
                      "tail thrust per rad/s^2 of modelled rotor acceleration, N s^2/rad: the drivetrain's "
                      "spin-up reaction I_r / l_tr (dc_motor), 0 for the ideal drivetrain")
+      .def_readwrite("measured_rotor_speed", &ControllerTrim::measured_rotor_speed,
+                     "the rotor speed at the trim, rad/s (0: the command); the gust observer's zero point")
       .def("validate", &ControllerTrim::validate)
       .def_static(
           "_from_model",

@@ -24,6 +24,7 @@ void ControllerTrim::validate() const {
   require_non_negative(tail_feedforward_tau, "ControllerConfig.trim.tail_feedforward_tau");
   require_non_negative(tail_feedforward_lead, "ControllerConfig.trim.tail_feedforward_lead");
   require_non_negative(tail_feedforward_inertia, "ControllerConfig.trim.tail_feedforward_inertia");
+  require_non_negative(measured_rotor_speed, "ControllerConfig.trim.measured_rotor_speed");
   if (tail_feedforward_tau == 0.0 && tail_feedforward_inertia != 0.0)
     fail("ControllerConfig.trim.tail_feedforward_inertia must be 0 when tail_feedforward_tau is 0 (no "
          "modelled rotor acceleration), got ", tail_feedforward_inertia);
@@ -53,6 +54,7 @@ ControllerTrim ControllerTrim::from_model(const HelicopterParams& params, const 
   out.tail_feedforward_lead = params.tail_rotor_tau;
   out.tail_feedforward_inertia =
       params.drivetrain == Drivetrain::DcMotor ? params.rotor_inertia / params.tail_arm : 0.0;
+  out.measured_rotor_speed = trim.state.rotor_speed;
   out.validate();
   return out;
 }
@@ -109,7 +111,8 @@ CascadedController::CascadedController(const ControllerConfig& config, const Rot
   // No gust at the trim: there the body-z specific force balances gravity, -g cos(roll) cos(pitch).
   if (config_.gust.yaw || config_.gust.height)
     gust_.set_reference(-rotor.gravity() * std::cos(config_.trim.roll) * std::cos(config_.trim.pitch),
-                        config_.trim.rotor_speed);
+                        config_.trim.measured_rotor_speed > 0.0 ? config_.trim.measured_rotor_speed
+                                                                : config_.trim.rotor_speed);
 }
 
 void CascadedController::reset() {

@@ -59,6 +59,9 @@ struct ControllerTrim {
   /// Tail thrust per rad/s^2 of modelled rotor acceleration, I_r / l_tr (N s^2/rad; 0 for the
   /// ideal drivetrain). Added as J dW/dt, led by tail_feedforward_lead like the rest.
   double tail_feedforward_inertia = 0.0;
+  /// The rotor speed itself at the trim, rad/s (0: the command rotor_speed). With the dc_motor
+  /// drivetrain in a steady wind it differs from the command: the gust observer's zero point.
+  double measured_rotor_speed = 0.0;
   void validate() const;
 
   /// The operating point of the model's hover trim and the feedforward that fits its

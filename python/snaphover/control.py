@@ -55,7 +55,7 @@ __all__ = [
 PID_NAMES = ("roll", "pitch", "x", "y", "height", "yaw")
 GAIN_FIELDS = ("kp", "ki", "kd", "tau_d", "integral_limit", "output_limit")
 TRIM_FIELDS = ("roll", "pitch", "d_lon", "d_lat", "rotor_speed", "tail_thrust", "tail_per_rotor_speed",
-               "tail_feedforward_tau", "tail_feedforward_lead", "tail_feedforward_inertia")
+               "tail_feedforward_tau", "tail_feedforward_lead", "tail_feedforward_inertia", "measured_rotor_speed")
 GUST_FIELDS = ("yaw", "height", "yaw_lead", "yaw_lag", "height_lead", "height_lag")
 _GUST_SWITCHES = ("yaw", "height")
 _LIMIT_FIELDS = ("integral_limit", "output_limit")
