@@ -9,20 +9,26 @@ The scenarios fly the shipped (ITAE, linear-model) gains with these changes on t
   searched: copied from the shipped file by this script.
 * yaw and height PIDs and the rotor-load gust feedforward's yaw lead and lag: searched here with
   Nelder-Mead (scipy) on the nonlinear model in Dryden W20 = 5 m/s gusts with truth feedback
-  (``snaphover.control.fly_truth``, 10 s hovers at 1 m, seeds 0-7, common random numbers).
-  The cost per run is (heading range / 4 deg)^2 + (height range / 2 cm)^2 (the paper's 2D
-  numbers as scales; the height's scale 5 cm), the mean plus the worst over the seeds and two plants: the default vehicle and one
+  (``snaphover.control.fly_truth``, 10 s hovers at 1 m, seeds 0-5, common random numbers).
+  The cost per run is (heading range / 4 deg)^2 + (height range / 5 cm)^2 (the paper's 4 deg
+  heading; 5 cm, the height swing a gust-free height loop leaves with truth feedback, rather
+  than the paper's 2 cm, which would sacrifice the heading), averaged over the seeds and two
+  plants: the default vehicle and one
   with 30 % more yaw inertia and a 30 % slower tail motor (SPEC leaves both assumed), so the
   gains keep a margin instead of sitting on the edge of the nominal plant. A run that diverges
-  costs 1e3. The linear yaw and height loops (snaphover.tuning's models of them) must keep a
+  costs 1e3. The search runs from START (the shipped yaw and height gains) with up to
+  --maxfev evaluations (Nelder-Mead, adaptive), so a run reproduces the file. The linear yaw and height loops (snaphover.tuning's models of them) must keep a
   damping ratio of 0.3 (MIN_DAMPING): each 0.01 below it costs 1.
 
-    python3 scripts/tune_scenario_gains.py              # tune from the current file, write it
+    python3 scripts/tune_scenario_gains.py              # tune from START, write the file
     python3 scripts/tune_scenario_gains.py --check      # tune and compare with the shipped file
     python3 scripts/tune_scenario_gains.py --maxfev 50  # a quick look
 
 Bounds: none are imposed except positivity (the search runs on the logarithms of the gains);
 the tail-thrust and rotor-speed authority (output limits) are set here, not searched.
+Not used (tried, worse on the vision scenarios): the gust thrust correction (see FIXED) and
+ControllerConfig.rotor_command_lag (it lets the yaw feedforward cancel large rotor-speed steps,
+but the height loop it lags then swings more in gusts).
 """
 from __future__ import annotations
 
@@ -55,32 +61,16 @@ FIXED = {
     # diverges in W20 = 5 m/s, so the height feedforward stays off and the height PID alone
     # holds the height. The torque correction (tail thrust) stays on.
     "gust.yaw": True, "gust.height": False,
-    # The rotor-speed command through the tail motor's lag (ControllerConfig::rotor_command_lag):
-    # the motor's reaction to a voltage change is immediate, the tail's balancing thrust comes
-    # through that lag, so with the same lag on the command the yaw feedforward cancels the
-    # spin-up reaction of even a 60 rad/s step (without it, the lead's second derivative is
-    # clipped by the tail servo from ~15 rad/s up and the fuselage yaws by tens of degrees).
-    "rotor_command_lag": sh.HelicopterParams().tail_rotor_tau,
 }
-SEEDS = tuple(range(8))
+#: The search starts from the shipped (linear-model ITAE) yaw and height gains and a neutral
+#: yaw-correction lead-lag (lead = lag: a plain gain of 1).
+START = {"yaw.kp": 0.01744, "yaw.ki": 0.0341, "yaw.kd": 0.00438, "gust.yaw_lead": 0.05, "gust.yaw_lag": 0.05,
+         "height.kp": 150.0, "height.ki": 3.0, "height.kd": 50.6}
+SEEDS = tuple(range(6))
 W20 = 5.0
 DURATION = 10.0
 HEADING_SCALE_DEG, HEIGHT_SCALE_M = 4.0, 0.05
 DIVERGED_COST = 1e3
-
-
-def rotor_speed_authority(params: sh.HelicopterParams = None, margin: float = 0.98) -> float:
-    """The height loop's rotor-speed authority above the hover trim (rad/s): the command at which
-    the ESC reaches margin x the battery voltage, V = k Omega_c + R_m q Omega_c^2 / k (SPEC 3.1).
-    Beyond it the motor cannot follow its command, the rotor accelerates less than the yaw
-    feedforward expects, and the feedforward's excess thrust yaws the fuselage."""
-    params = sh.HelicopterParams() if params is None else params
-    heli = sh.Helicopter(params)
-    k, c = params.motor_constant, heli.constants
-    quad = c.motor_resistance * c.hover_torque_per_speed2 / k
-    volts = margin * params.battery_voltage
-    top = 2.0 * volts / (k + math.sqrt(k * k + 4.0 * quad * volts))
-    return float(top - heli.trim_hover().controls.rotor_speed)
 
 
 def apply(config: sh.ControllerConfig, settings) -> sh.ControllerConfig:
@@ -99,7 +89,7 @@ def base_settings() -> dict:
     shipped = sh.ControllerConfig.load(SHIPPED)
     out = {"x.kp": shipped.x.kp, "x.kd": shipped.x.kd, "y.kp": shipped.x.kp, "y.kd": shipped.x.kd}
     out.update(FIXED)
-    out["height.output_limit"] = round(rotor_speed_authority(), 1)
+    out["height.output_limit"] = 80.0
     return out
 
 
@@ -147,9 +137,7 @@ def cost(config: sh.ControllerConfig, seeds=SEEDS) -> float:
         return DIVERGED_COST
     penalty = DAMPING_WEIGHT * sum(max(0.0, MIN_DAMPING - z) for z in zeta.values())
     runs = np.array([run_cost(config, p, s) for p in plants() for s in seeds])
-    # The mean and the worst run: a gain set that is good on average but loses one seed is
-    # what fails the vision scenarios (a heading or height excursion the snapshot cannot follow).
-    return float(runs.mean() + runs.max()) + penalty
+    return float(runs.mean()) + penalty
 
 
 def main(argv=None) -> int:
@@ -160,23 +148,17 @@ def main(argv=None) -> int:
     parser.add_argument("--height-scale", type=float, default=None,
                         help=f"height range (m) that costs as much as HEADING_SCALE_DEG of heading "
                              f"(default {HEIGHT_SCALE_M})")
-    parser.add_argument("--start", type=pathlib.Path, default=OUTPUT,
-                        help="start from this file's searched values (default: the shipped file; "
-                             "falls back to the shipped PID gains)")
+    parser.add_argument("--start", type=pathlib.Path, default=None,
+                        help="start from this file's searched values (default: START, so that a run "
+                             "reproduces the shipped file)")
     args = parser.parse_args(argv)
     if args.height_scale is not None:
         globals()["HEIGHT_SCALE_M"] = args.height_scale
 
     shipped = sh.ControllerConfig.load(SHIPPED)
     base = apply(shipped, base_settings())
-    if args.start.exists():
-        start = json.loads(args.start.read_text(encoding="utf-8"))["gains"]
-        x0 = np.array([start[k] for k in SEARCHED], float)
-    else:
-        x0 = np.array([0.0] * len(SEARCHED))
-        for i, key in enumerate(SEARCHED):
-            section, field = key.split(".")
-            x0[i] = getattr(getattr(base, section), field)
+    start = START if args.start is None else json.loads(args.start.read_text(encoding="utf-8"))["gains"]
+    x0 = np.array([start[k] for k in SEARCHED], float)
     evaluations = []
 
     def objective(logx: np.ndarray) -> float:

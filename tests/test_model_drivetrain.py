@@ -109,7 +109,7 @@ def test_yaw_angular_momentum_is_conserved_without_aerodynamics_or_tail():
     assert np.max(np.abs(momentum - momentum[0])) < 1e-9
 
 
-def _controller_for_step(params, trim, rotor_offset: float, feedforward: bool):
+def _controller_for_step(params, trim, rotor_offset: float, feedforward: bool, command_lag: float = 0.0):
     """A controller whose height PID is a pure gain holding a constant rotor-speed offset, and
     whose yaw PID is off: what the tail does is the yaw feedforward alone (or nothing)."""
     heli = sh.Helicopter(params)
@@ -119,14 +119,15 @@ def _controller_for_step(params, trim, rotor_offset: float, feedforward: bool):
     if not feedforward:
         config.trim.tail_per_rotor_speed = 0.0
         config.trim.tail_feedforward_inertia = 0.0
+    config.rotor_command_lag = command_lag
     return sh.CascadedController(config)
 
 
-def _fly_rotor_step(params, offset: float, feedforward: bool, seconds: float = 1.0):
+def _fly_rotor_step(params, offset: float, feedforward: bool, seconds: float = 1.0, command_lag: float = 0.0):
     heli = sh.Helicopter(params)
     trim = heli.trim_hover()
     heli.reset(trim)
-    ctl = _controller_for_step(params, trim, offset, feedforward)
+    ctl = _controller_for_step(params, trim, offset, feedforward, command_lag)
     rows = []
     for i in range(int(round(seconds / DT))):
         s = heli.state
@@ -160,6 +161,23 @@ def test_rotor_speed_step_follows_one_time_constant_and_the_feedforward_cancels_
     swing = np.ptp(bare[:, 3])
     assert swing > math.radians(2.0)
     assert np.ptp(run[:, 3]) < 0.1 * swing
+
+
+def test_a_rotor_command_lag_equal_to_the_tail_lag_lets_the_feedforward_cancel_large_steps():
+    # A 10 % step (30 rad/s). The motor's reaction follows the voltage at once, the tail thrust
+    # through its motor lag: without a lag on the command the feedforward must lead by a second
+    # derivative of the command, which the tail servo's position and rate limits clip, so it
+    # removes far less of the swing than for a small step; with the tail's lag on the rotor-speed
+    # command (ControllerConfig.rotor_command_lag = tail_rotor_tau) the two arrive together and
+    # the feedforward needs no lead at all.
+    params = sh.HelicopterParams()
+    offset = 30.0
+    _, bare = _fly_rotor_step(params, offset, feedforward=False, seconds=0.6)
+    _, led = _fly_rotor_step(params, offset, feedforward=True, seconds=0.6)
+    _, lagged = _fly_rotor_step(params, offset, feedforward=True, seconds=0.6, command_lag=params.tail_rotor_tau)
+    swing = np.ptp(bare[:, 3])
+    assert np.ptp(lagged[:, 3]) < 0.05 * swing
+    assert np.ptp(led[:, 3]) > 0.1 * swing  # the clipped lead
 
 
 def test_fuselage_yaw_obeys_the_angular_momentum_balance_during_a_rotor_step():
