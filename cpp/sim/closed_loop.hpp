@@ -153,11 +153,13 @@ struct ClosedLoopConfig {
 
   // References: the height reference starts at initial_height and moves to height_target at
   // climb_rate (m/s; 0: jumps). Position reference: the snapshot point (vision) or the
-  // initial position (truth).
+  // NED origin (truth; initial_position_ne offsets the start from it).
   double height_target = 1.0;
   double climb_rate = 0.0;
 
-  // Control: the controller's trim is set from the model's hover trim unless told otherwise.
+  // Control: the controller's trim is set from the model's hover trim unless told otherwise
+  // (ControllerTrim::from_model: attitude, cyclic, rotor speed, tail thrust and the yaw
+  // feedforward that fits the vehicle's drivetrain).
   ControllerConfig controller;
   bool controller_trim_from_model = true;
 
