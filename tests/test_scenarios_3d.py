@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import snaphover as sh
 from snaphover import scenarios
 
 
@@ -79,3 +80,23 @@ def test_similarity_fit_option_gives_the_same_estimates_in_calm_air(calm):
     # Independent of how loom is measured, the height estimate agrees with the flow-field run.
     assert np.abs(r.height_estimate - calm.height_estimate).max() < 0.005
     assert base["height_estimate_rms_error"] < 0.003
+
+
+def test_resnapshot_on_scale_keeps_the_height_estimate_through_a_30_percent_climb():
+    # Catches: a scale registration pushed past its range (beyond ~12 % it loses lock and the
+    # height estimate runs away) and a re-take that jumps the estimate. Calm air, the height
+    # reference climbs 1.0 -> 1.3 m at 0.3 m/s: with resnapshot_scale = 0.06 the snapshot is
+    # re-taken each time |s| passes 6 % (at least 30 % / 6 % - 1 = 4 times), and the estimate
+    # follows truth within SPEC 8's 2 cm rms through every re-take (each carries the filter's
+    # error on as the new Z0). Checked by hand: resnapshot_scale = 0 loses the estimate
+    # (0.83 m rms, and the loop diverges; fails).
+    s = scenarios.snapshot_3d(seed=0, wind_enabled=False, duration=4.0, climb_rate=0.3)
+    s.config.events = [sh._core.Event(0.5, sh._core.EventKind.height_reference, 1.3)]
+    r = s.run()
+    assert r.ok, r.status
+    assert r.height[-1] == pytest.approx(1.3, abs=0.02)
+    assert r.snapshot_count[-1] >= 5
+    err = r.height_estimate - r.height
+    assert np.isfinite(err).all()
+    assert np.sqrt(np.mean(err**2)) < 0.02
+    assert np.abs(np.diff(r.height_estimate)).max() < 0.01  # no jump at a re-take (climb: 6 mm/frame)

@@ -37,15 +37,13 @@ def run(name: str, seed: int, calm: bool = False):
 
 
 # ---- every run completes ------------------------------------------------------------------
-@pytest.mark.parametrize("name, seed", [(n, s) for n in ("snapshot-2d", "snapshot-3d", "takeoff") for s in SEEDS
-                                        if (n, s) != ("snapshot-3d", 3)] +
-                         [pytest.param("snapshot-3d", 3, marks=pytest.mark.xfail(strict=True, reason=_OPEN))])
+@pytest.mark.parametrize("name, seed", [(n, s) for n in ("snapshot-2d", "snapshot-3d", "takeoff") for s in SEEDS])
 def test_every_run_completes(name, seed):
     # Catches: any divergence (an unstable gain, a sign error in a feedback path, a lost
     # estimate that the loop chases): the run then stops early with a readable status.
     # Checked by hand: roll kp = 5 (3D: attitude limit at 0.21 s), a wrong Z0 (3D
     # assumed_height = 1.2: attitude limit at 0.24 s), the paper's biased flow in the take-off
-    # (ground contact at 4.2 s) all fail.
+    # (ground contact at 4.2 s), and 3D without resnapshot_scale (seed 3 diverges) all fail.
     r = run(name, seed)
     assert r.ok, r.status
     assert r.t[-1] == pytest.approx(r.config["duration"] - 1.0 / r.config["frame_rate"])
@@ -94,7 +92,7 @@ def test_2d_calm_air_reproduces_the_paper():
 
 
 # ---- 3D -----------------------------------------------------------------------------------
-@pytest.mark.parametrize("seed", _seeds(2, 3))
+@pytest.mark.parametrize("seed", _seeds(3))
 def test_3d_height_estimate_within_2cm_rms_and_follows_the_climb_rate(seed):
     # Catches: a wrong height scale or a height filter that the vision does not correct, and a
     # climb-rate estimate that is not estimated at all: a constant zero has an rms error equal

@@ -243,6 +243,8 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("position_feedback_after_snapshot", &C::position_feedback_after_snapshot)
       .def_readwrite("resnapshot_px", &C::resnapshot_px,
                      "re-take the snapshot beyond this displacement (px; 0: never)")
+      .def_readwrite("resnapshot_scale", &C::resnapshot_scale,
+                     "re-take the snapshot beyond this image scale change |s| (0: never; < 1)")
       .def_readwrite("events", &C::events)
       .def_readwrite("height_target", &C::height_target, "m")
       .def_readwrite("climb_rate", &C::climb_rate, "m/s")

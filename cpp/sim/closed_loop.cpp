@@ -130,6 +130,8 @@ void ClosedLoopConfig::validate() const {
   require_positive(snapshot_threshold, "snapshot_threshold");
   require_non_negative(snapshot_delay, "snapshot_delay");
   require_non_negative(resnapshot_px, "resnapshot_px");
+  require_non_negative(resnapshot_scale, "resnapshot_scale");
+  if (resnapshot_scale >= 1.0) fail("resnapshot_scale must be below 1 (a fraction of the height), got ", resnapshot_scale);
   for (std::size_t i = 0; i < events.size(); ++i) {
     if (!std::isfinite(events[i].time) || events[i].time < 0.0)
       fail("events[", i, "].time must be finite and non-negative, got ", events[i].time);
@@ -724,7 +726,10 @@ void ClosedLoop::vision_and_estimators(double t) {
 
   // Re-take the snapshot before the overlap runs low: this frame becomes the reference, the
   // estimate so far its offset (and, with a vision height, the height estimate its Z0).
-  if (config_.resnapshot_px > 0.0 && snapshot_valid_ && snapshot_px_.norm() > config_.resnapshot_px) {
+  const bool displaced = config_.resnapshot_px > 0.0 && snapshot_px_.norm() > config_.resnapshot_px;
+  const bool scaled = config_.resnapshot_scale > 0.0 && std::isfinite(scale_change_) &&
+                      std::abs(scale_change_) > config_.resnapshot_scale;
+  if (snapshot_valid_ && (displaced || scaled)) {
     snapshot_offset_ne_ = snapshot_position_;
     snapshot_image_ = current_;
     snapshot_euler_ = euler;

@@ -149,6 +149,10 @@ struct ClosedLoopConfig {
   // the paper): the position estimate continues from the accumulated offset, and with a
   // vision height the current height estimate becomes the new Z0.
   double resnapshot_px = 0.0;
+  // Likewise when the image scale change against the snapshot exceeds this in magnitude
+  // (0: never): the height has moved by about that fraction since the snapshot, and the
+  // scale registration of a larger change is no longer reliable (3D: it loses lock near 12 %).
+  double resnapshot_scale = 0.0;
   std::vector<Event> events;
 
   // References: the height reference starts at initial_height and moves to height_target at

@@ -302,6 +302,15 @@ def scenario_controller() -> "_core.ControllerConfig":
     return c
 
 
+#: Beyond the paper (SPEC 8 allows re-taking the snapshot): where the height comes from the
+#: snapshot's scale change (3D, take-off), the snapshot is re-taken once the image scale has
+#: changed by 6 % since it, half the ~12 % at which the scale registration of this camera and
+#: texture loses lock (then the height estimate, and the loop with it, runs away: 3D seeds 2, 3
+#: and 8 in W20 = 5 m/s without it). The height estimate becomes the new Z0, so each re-take
+#: carries its error on.
+RESNAPSHOT_SCALE = 0.06
+
+
 def _base_config() -> "_core.ClosedLoopConfig":
     c = _core.ClosedLoopConfig()
     c.controller = scenario_controller()
@@ -385,6 +394,7 @@ def snapshot_3d(seed: int = 0, overrides: Optional[Mapping[str, Any]] = None, **
     c.velocity_feedback_time = 0.0
     c.snapshot_trigger = _core.SnapshotTrigger.time
     c.snapshot_time = 0.04
+    c.resnapshot_scale = RESNAPSHOT_SCALE
     return _make("snapshot-3d", c, seed, snapshot_3d.__doc__ or "", overrides, kwargs)
 
 
@@ -413,6 +423,7 @@ def bootstrapped_takeoff(seed: int = 0, overrides: Optional[Mapping[str, Any]] =
     c.snapshot_trigger = _core.SnapshotTrigger.takeoff_complete
     c.snapshot_delay = 0.5
     c.min_height = 0.02
+    c.resnapshot_scale = RESNAPSHOT_SCALE
     # Integrating loom needs it unbiased (the accurate flow of _base_config): the paper's
     # single-step I2A overestimates the small frame-to-frame shifts, which compounds to +50 % in
     # height over the climb.
