@@ -62,10 +62,14 @@ def test_calm_air_estimates_are_millimetre_accurate(calm):
 
 
 def test_scale_change_sign_convention(windy):
-    # s > 0 when the camera is lower than at the snapshot (the image has expanded).
+    # s > 0 when the camera is lower than at the snapshot (the image has expanded). The
+    # reference is the current snapshot: the scenario re-takes it beyond |s| = 6 %.
     r = windy
     k = r.snapshot_index() + 1
-    dh = r.height[k:] - r.height[r.snapshot_index()]
+    count = r.snapshot_count
+    taken = np.flatnonzero(np.diff(count, prepend=0) > 0)  # frames where a snapshot was (re-)taken
+    reference = taken[np.searchsorted(taken, np.arange(len(count)), side="right") - 1]
+    dh = (r.height - r.height[np.maximum(reference, 0)])[k:]
     big = np.abs(dh) > 0.02
     assert big.sum() > 20
     assert np.mean(np.sign(r.scale_change[k:][big]) == -np.sign(dh[big])) > 0.95

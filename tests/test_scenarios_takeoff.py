@@ -23,7 +23,10 @@ def test_climb_and_snapshot_timeline(takeoff):
     assert np.isfinite(r.integrated_height[:k + 1]).all()
     # The integrated height is frozen at the snapshot: it is the scale from then on.
     assert (r.integrated_height[k:] == r.integrated_height[k]).all()
-    np.testing.assert_allclose(r.scale_height[k:], r.integrated_height[k])
+    # ... until the snapshot is first re-taken (beyond a 6 % scale change; then the height
+    # estimate becomes the scale).
+    first = r.snapshot_count == 1
+    np.testing.assert_allclose(r.scale_height[first], r.integrated_height[k])
 
 
 def test_integrated_height_at_the_snapshot_within_10_percent(takeoff):
