@@ -73,15 +73,7 @@ HEADING_SCALE_DEG, HEIGHT_SCALE_M = 4.0, 0.05
 DIVERGED_COST = 1e3
 
 
-def apply(config: sh.ControllerConfig, settings) -> sh.ControllerConfig:
-    out = config.copy()
-    for key, value in settings.items():
-        if "." in key:
-            section, field = key.split(".")
-            setattr(getattr(out, section), field, value)
-        else:
-            setattr(out, key, value)
-    return out
+apply = sh.scenarios.with_gains  # dotted keys into a ControllerConfig (a copy)
 
 
 def base_settings() -> dict:

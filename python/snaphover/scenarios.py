@@ -288,18 +288,24 @@ def _load_scenario_gains() -> Dict[str, Any]:
 SCENARIO_GAINS: Dict[str, Any] = _load_scenario_gains()
 
 
+def with_gains(config: "_core.ControllerConfig", gains: Mapping[str, Any]) -> "_core.ControllerConfig":
+    """A copy of ``config`` with ``gains`` applied: dotted keys into its PIDs and sections
+    (``"yaw.kp"``, ``"gust.yaw_lead"``) or its own fields (``"rotor_command_lag"``)."""
+    out = config.copy()
+    for key, value in gains.items():
+        if "." in key:
+            section, field = key.split(".")
+            setattr(getattr(out, section), field, value)
+        else:
+            setattr(out, key, value)
+    return out
+
+
 def scenario_controller() -> "_core.ControllerConfig":
     """The shipped gains with :data:`SCENARIO_GAINS` applied (the scenarios' default)."""
     from . import control
 
-    c = control.ControllerConfig.default()
-    for key, value in SCENARIO_GAINS.items():
-        if "." in key:
-            section, field = key.split(".")
-            setattr(getattr(c, section), field, value)
-        else:
-            setattr(c, key, value)
-    return c
+    return with_gains(control.ControllerConfig.default(), SCENARIO_GAINS)
 
 
 #: Beyond the paper (SPEC 8 allows re-taking the snapshot): where the height comes from the
