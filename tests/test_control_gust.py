@@ -144,3 +144,15 @@ def test_gust_settings_validate_and_round_trip():
         model.thrust_coefficient(float("nan"), 300.0)
     with pytest.raises(ValueError, match="mass"):
         control.RotorLoadModel(sh.HelicopterParams(mass=-0.1))
+
+
+def test_with_gains_applies_dotted_keys_and_refuses_unknown_ones():
+    base = control.ControllerConfig.default()
+    c = scenarios.with_gains(base, {"yaw.kp": 0.02, "gust.yaw_lead": 0.07, "rotor_command_lag": 0.01})
+    assert (c.yaw.kp, c.gust.yaw_lead, c.rotor_command_lag) == (0.02, 0.07, 0.01)
+    assert base.yaw.kp != 0.02  # a copy: the input is left alone
+    for bad in ({"yaw.kpp": 1.0}, {"nope": 1.0}, {"a.b.c": 1.0}, {"to_dict": 1.0}):
+        with pytest.raises(ValueError, match="unknown controller setting"):
+            scenarios.with_gains(base, bad)
+    with pytest.raises(ValueError, match="kp"):
+        scenarios.with_gains(base, {"yaw.kp": -1.0})

@@ -63,7 +63,7 @@ void GustObserver::set_reference(double specific_force_z, double rotor_speed) {
   require_finite(specific_force_z, "GustObserver.set_reference: specific_force_z");
   require_positive(rotor_speed, "GustObserver.set_reference: rotor_speed");
   const double ct = model_.thrust_coefficient(specific_force_z, rotor_speed);
-  calm_torque_coefficient_ = model_.torque_coefficient(ct);
+  reference_torque_coefficient_ = model_.torque_coefficient(ct);
   reference_thrust_offset_ = ct - model_.axial_thrust_coefficient(0.0);
 }
 
@@ -77,7 +77,7 @@ void GustObserver::update(double specific_force_z, double rotor_speed, double cl
   // Torque: everything the calm-hover Omega^2 law (the rotor-speed feedforward) does not
   // explain. Thrust: what the vehicle's own climb does not explain (that part is the rotor's
   // natural heave damping, which the height loop was tuned with; cancelling it would not help).
-  gust_torque_ = m.torque(m.torque_coefficient(ct) - calm_torque_coefficient_, rotor_speed);
+  gust_torque_ = m.torque(m.torque_coefficient(ct) - reference_torque_coefficient_, rotor_speed);
   const double ct_own = m.axial_thrust_coefficient(-climb_rate / (rotor_speed * m.rotor_radius()));
   gust_thrust_ = m.thrust(ct - ct_own - reference_thrust_offset_, rotor_speed);
 

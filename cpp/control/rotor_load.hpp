@@ -71,7 +71,7 @@ class GustObserver {
   GustObserver() = default;
   GustObserver(const GustFeedforward& config, const RotorLoadModel& model)
       : config_(config), model_(model),
-        calm_torque_coefficient_(model.torque_coefficient(model.axial_thrust_coefficient(0.0))) {}
+        reference_torque_coefficient_(model.torque_coefficient(model.axial_thrust_coefficient(0.0))) {}
 
   /// One IMU sample: body-z specific force (m/s^2), measured rotor speed (rad/s), the vehicle's
   /// climb rate (m/s, up; the height loop's), and the step dt (s).
@@ -91,7 +91,7 @@ class GustObserver {
  private:
   GustFeedforward config_;
   RotorLoadModel model_;
-  double calm_torque_coefficient_ = 0.0;  // C_Q of the reference (calm hover: any rotor speed)
+  double reference_torque_coefficient_ = 0.0;  // C_Q of the reference (calm hover: any rotor speed)
   double reference_thrust_offset_ = 0.0;  // C_T of the reference minus that of the calm hover
   double filtered_torque_ = 0.0, filtered_thrust_ = 0.0;  // low-passed observations
   double tail_thrust_ = 0.0, rotor_speed_ = 0.0;

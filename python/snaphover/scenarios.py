@@ -277,11 +277,10 @@ SCENARIO_GAINS_FILE = "scenario_gains.json"
 
 
 def _load_scenario_gains() -> Dict[str, Any]:
+    import json
     from importlib import resources
 
     text = resources.files("snaphover").joinpath("data", SCENARIO_GAINS_FILE).read_text(encoding="utf-8")
-    import json
-
     return dict(json.loads(text)["gains"])
 
 
@@ -293,11 +292,11 @@ def with_gains(config: "_core.ControllerConfig", gains: Mapping[str, Any]) -> "_
     (``"yaw.kp"``, ``"gust.yaw_lead"``) or its own fields (``"rotor_command_lag"``)."""
     out = config.copy()
     for key, value in gains.items():
-        if "." in key:
-            section, field = key.split(".")
-            setattr(getattr(out, section), field, value)
-        else:
-            setattr(out, key, value)
+        *path, field = key.split(".")
+        target = getattr(out, path[0], None) if len(path) == 1 else (out if not path else None)
+        if target is None or not hasattr(target, field) or callable(getattr(target, field)):
+            raise ValueError(f"unknown controller setting {key!r}")
+        setattr(target, field, value)
     return out
 
 

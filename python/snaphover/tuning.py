@@ -250,9 +250,9 @@ def _linearized_channel(channel: str) -> Tuple[np.ndarray, np.ndarray]:
 
 
 def _hover_drivetrain() -> str:
-    from .model import Helicopter
+    from .model import HelicopterParams
 
-    return Helicopter().params.drivetrain
+    return HelicopterParams().drivetrain
 
 
 @dataclasses.dataclass(frozen=True)
