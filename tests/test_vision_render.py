@@ -54,3 +54,54 @@ def test_rendered_height_change_gives_scale_change(scene, height):
     s_true = 1.0 / height - 1.0  # magnification h0 / h1 of a level pinhole camera
     assert snap.scale_change(frame) == pytest.approx(s_true, rel=0.05)
     assert snap.height_ratio(frame) == pytest.approx(height, abs=0.05 * abs(1 - height))
+
+
+def test_tracked_similarity_follows_a_climb_far_beyond_the_cold_start_range(scene):
+    # A level camera climbing from 1 m to 1.45 m in 1 cm steps: the image shrinks by
+    # h0 / h, so the scale change is s = h0 / h - 1 (geometry, exact for a pinhole over flat
+    # ground). Tracking (each fit started from the last similarity) must follow it to 1 % of
+    # s all the way (1 % of s at 45 % is 0.6 cm of height at 1.45 m), where a cold start from
+    # the translation alone holds only to ~20 %. Catches: a warm start that drops the scale or
+    # rotation (then the fit restarts from s = 0 and locks onto a wrong scale past ~20 %).
+    _, renderer = scene
+    i2a = sh.I2A.accurate()
+    snap = sh.Snapshot(i2a)
+    snap.capture(renderer.render(START, LEVEL))
+    for height in np.arange(1.0, 1.4501, 0.01):
+        sim = snap.similarity(renderer.render(np.array([START[0], START[1], -height]), LEVEL))
+        assert sim.valid
+        s_true = 1.0 / height - 1.0
+        assert sim.scale == pytest.approx(s_true, rel=0.01, abs=1e-3)
+        # No translation and no turn: both below half a pixel (the turn at the image edge).
+        assert np.hypot(sim.dx, sim.dy) < 0.5
+        assert abs(sim.rotation) * 200.0 < 0.5
+
+
+@pytest.mark.parametrize("tilt_deg", [(-4.0, 0.0), (-4.0, 2.0), (3.0, -2.0)])
+@pytest.mark.parametrize("turn_deg", [-10.0, 10.0])
+def test_derotation_turns_the_reference_tilt_with_the_heading(scene, tilt_deg, turn_deg):
+    # Same position, a heading change at a constant tilt (the trim roll is -4.2 deg): the
+    # camera did not move, so after derotation the displacement must be zero. The tilt's
+    # offset in the reference image is fixed on the ground and turns with the heading; the
+    # plain difference f * (roll, pitch) - f * (roll0, pitch0) is zero here and leaves the
+    # whole turned offset, f |tilt| |turn| (~4 px at 4 deg and 10 deg). Bound: 1 px (0.3 cm at
+    # 1 m, a third of SPEC 8's 1 cm). Catches: the turn left out or turned the wrong way.
+    camera, renderer = scene
+    i2a = sh.I2A.accurate()
+    e0 = np.radians([tilt_deg[0], tilt_deg[1], 0.0])
+    e1 = np.radians([tilt_deg[0], tilt_deg[1], turn_deg])
+    reference = i2a.prepare(renderer.render(START, e0))
+    sim = i2a.similarity(reference, renderer.render(START, e1))
+    shift = sh.vision.attitude_shift_px(e1, e0, camera.focal_px)
+    assert np.hypot(sim.dx - shift[0], sim.dy - shift[1]) < 1.0
+    turned_offset = camera.focal_px * np.hypot(*e0[:2]) * 2 * abs(np.sin(np.radians(turn_deg) / 2))
+    assert turned_offset > 3.0   # the test discriminates: the unturned formula would be this far off
+
+
+def test_attitude_shift_refuses_bad_input():
+    with pytest.raises(ValueError, match="euler"):
+        sh.vision.attitude_shift_px([0.0, 0.0], [0.0, 0.0, 0.0], 346.0)
+    with pytest.raises(ValueError, match="euler_ref"):
+        sh.vision.attitude_shift_px([0.0, 0.0, 0.0], [np.nan, 0.0, 0.0], 346.0)
+    with pytest.raises(ValueError, match="focal_px"):
+        sh.vision.attitude_shift_px([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], 0.0)

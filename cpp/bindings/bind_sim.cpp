@@ -228,7 +228,7 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("snapshot", &C::snapshot, "I2A settings of the snapshot")
       .def_readwrite("derotate", &C::derotate)
       .def_readwrite("use_similarity", &C::use_similarity,
-                     "loom and scale change from one I2A similarity fit per pair (vision heights)")
+                     "register the snapshot (and, for vision heights, the flow) with one I2A similarity fit per pair")
       .def_readwrite("horizontal_source", &C::horizontal_source)
       .def_readwrite("height_source", &C::height_source)
       .def_readwrite("scale_mode", &C::scale_mode)

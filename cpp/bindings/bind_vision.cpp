@@ -149,8 +149,15 @@ void bind_vision(py::module_& m) {
           py::arg("image"))
       .def("translation", &I2A::translation, py::arg("ref"), py::arg("cur"),
            py::arg("guess") = Eigen::Vector2d::Zero(), py::call_guard<py::gil_scoped_release>())
-      .def("similarity", &I2A::similarity, py::arg("ref"), py::arg("cur"),
-           py::arg("guess") = Eigen::Vector2d::Zero(), py::call_guard<py::gil_scoped_release>())
+      .def("similarity",
+           py::overload_cast<const PreparedImage&, const PreparedImage&, const Similarity&>(
+               &I2A::similarity, py::const_),
+           py::arg("ref"), py::arg("cur"), py::arg("guess"), py::call_guard<py::gil_scoped_release>())
+      .def("similarity",
+           py::overload_cast<const PreparedImage&, const PreparedImage&, const Eigen::Vector2d&>(
+               &I2A::similarity, py::const_),
+           py::arg("ref"), py::arg("cur"), py::arg("guess") = Eigen::Vector2d::Zero(),
+           py::call_guard<py::gil_scoped_release>())
       .def("flow_field", &I2A::flow_field, py::arg("ref"), py::arg("cur"), py::arg("dense") = false,
            py::arg("guess") = Eigen::Vector2d::Zero(), py::call_guard<py::gil_scoped_release>());
 
@@ -159,6 +166,10 @@ void bind_vision(py::module_& m) {
         "image scale change s = (u_R - u_L) / (2 d) of a snapshot-to-current field");
   m.def("height_ratio", &height_ratio, py::arg("scale_change"),
         "h / h_snap = 1 / (1 + s) for a level pinhole camera");
+  m.def("attitude_shift_px", &attitude_shift_px, py::arg("euler"), py::arg("euler_ref"),
+        py::arg("focal_px"),
+        "content shift (px, +columns, +rows) at the image centre caused by the attitude change "
+        "from euler_ref to euler (derotation)");
 }
 
 }  // namespace snaphover::bindings

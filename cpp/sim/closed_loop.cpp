@@ -604,6 +604,7 @@ void ClosedLoop::take_snapshot_now(double t) {
   snapshot_time_ = t;
   snapshot_euler_ = imu_euler_;
   snapshot_guess_.setZero();
+  snapshot_similarity_ = Similarity{};
   snapshot_offset_ne_.setZero();
   snapshot_count_ = 1;
   position_reference_ne_.setZero();  // hold the snapshot point: the estimate is relative to it
@@ -659,28 +660,30 @@ void ClosedLoop::vision_and_estimators(double t) {
       if (tr.valid) flow_px_ << tr.dx, tr.dy;
     }
     flow_valid_ = flow_px_.allFinite();
-    if (flow_valid_ && config_.derotate) {
-      flow_px_[0] -= f * (euler[0] - previous_euler_[0]);
-      flow_px_[1] -= f * (euler[1] - previous_euler_[1]);
-    }
+    if (flow_valid_ && config_.derotate) flow_px_ -= attitude_shift_px(euler, previous_euler_, f);
   }
 
   // Displacement (and scale change) against the snapshot, warm-started from the last one.
   snapshot_valid_ = false;
   snapshot_px_.setConstant(TelemetryTable::kNaN);
   scale_change_ = TelemetryTable::kNaN;
-  if (has_snapshot_ && need_loom && config_.use_similarity) {
-    const Similarity sim = snapshot_i2a_->similarity(snapshot_image_, current_, snapshot_guess_);
+  if (has_snapshot_ && config_.use_similarity) {
+    // The image centre's displacement from a global similarity fit: unlike a translation-only
+    // fit it is not pulled off by the scale change (height swings of 10-25 % in gusts) and
+    // the heading change between the snapshot and now.
+    // Tracking: started from the last frame's full similarity (scale and rotation too), so
+    // that a height swing far beyond the cold-start capture range is followed frame by frame.
+    const Similarity sim = snapshot_similarity_.valid
+                               ? snapshot_i2a_->similarity(snapshot_image_, current_, snapshot_similarity_)
+                               : snapshot_i2a_->similarity(snapshot_image_, current_, snapshot_guess_);
+    snapshot_similarity_ = sim;
     if (sim.valid) {
       snapshot_px_ << sim.dx, sim.dy;
       snapshot_guess_ = snapshot_px_;
       scale_change_ = sim.scale;
     }
     snapshot_valid_ = snapshot_px_.allFinite();
-    if (snapshot_valid_ && config_.derotate) {
-      snapshot_px_[0] -= f * (euler[0] - snapshot_euler_[0]);
-      snapshot_px_[1] -= f * (euler[1] - snapshot_euler_[1]);
-    }
+    if (snapshot_valid_ && config_.derotate) snapshot_px_ -= attitude_shift_px(euler, snapshot_euler_, f);
   } else if (has_snapshot_) {
     const Translation tr = snapshot_i2a_->translation(snapshot_image_, current_, snapshot_guess_);
     if (tr.valid) {
@@ -692,10 +695,7 @@ void ClosedLoop::vision_and_estimators(double t) {
       scale_change_ = scale_change(field);
     }
     snapshot_valid_ = snapshot_px_.allFinite();
-    if (snapshot_valid_ && config_.derotate) {
-      snapshot_px_[0] -= f * (euler[0] - snapshot_euler_[0]);
-      snapshot_px_[1] -= f * (euler[1] - snapshot_euler_[1]);
-    }
+    if (snapshot_valid_ && config_.derotate) snapshot_px_ -= attitude_shift_px(euler, snapshot_euler_, f);
   }
   timing_.vision += seconds_since(t0);
 
@@ -734,6 +734,7 @@ void ClosedLoop::vision_and_estimators(double t) {
     snapshot_image_ = current_;
     snapshot_euler_ = euler;
     snapshot_guess_.setZero();
+    snapshot_similarity_ = Similarity{};
     ++snapshot_count_;
     if (config_.height_source != HeightSource::Truth) {
       filter_.reset(filter_.height(), filter_.climb_rate());

@@ -124,8 +124,12 @@ struct ClosedLoopConfig {
   I2AParams flow = I2AParams::paper();      // frame-to-frame optic flow and loom
   I2AParams snapshot = I2AParams::paper();  // displacement and scale change against the snapshot
   bool derotate = false;  // subtract the IMU attitude change from flow and snapshot (not in the paper)
-  // Where loom and scale change are needed (vision heights): one global similarity fit per
-  // pair (I2A::similarity, warm-started) instead of a flow field plus a translation.
+  // Register the snapshot with one global similarity fit (I2A::similarity, warm-started:
+  // translation of the image centre, scale change, rotation) instead of a translation alone
+  // (plus a flow field for the scale change where a vision height needs it). A translation-only
+  // fit is pulled off the image centre's displacement by the scale change and the rotation
+  // since the snapshot (several px at 10-25 % scale). Where loom is needed the frame-to-frame
+  // flow is a similarity fit too.
   bool use_similarity = false;
 
   // Estimation.
@@ -289,6 +293,7 @@ class ClosedLoop {
   Eigen::Vector3d snapshot_euler_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d previous_euler_ = Eigen::Vector3d::Zero();
   Eigen::Vector2d snapshot_guess_ = Eigen::Vector2d::Zero();
+  Similarity snapshot_similarity_;  // last frame's fit against the snapshot (invalid: none)
   Eigen::Vector2d snapshot_offset_ne_ = Eigen::Vector2d::Zero();  // NED of the current snapshot
   int snapshot_count_ = 0;
   double z0_;

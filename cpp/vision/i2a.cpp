@@ -735,20 +735,31 @@ Translation I2A::translation(const PreparedImage& ref, const PreparedImage& cur,
 }
 
 bool I2A::fit_similarity(const PreparedImage& ref, const PreparedImage& cur,
-                         const Eigen::Vector2d& guess, double* model) const {
+                         const Eigen::Vector2d& guess, double* model,
+                         const Similarity* start_from) const {
   // Global similarity, coarse to fine from the translation, fitted down to level 1 (the
   // per-patch residual at level 0 absorbs what is left; a quarter of the full-resolution cost).
+  // start_from (tracking): the previous pair's full similarity instead of a translation-only
+  // fit with no scale and rotation, so that a scale change far beyond the cold-start capture
+  // range (~12 %) is followed frame by frame.
   const I2AParams& p = params_;
   const double cx0 = 0.5 * ref.source_cols - ref.offset(), cy0 = 0.5 * ref.source_rows - ref.offset();
-  const Translation t = translation(ref, cur, guess);
-  model[0] = t.dx;
-  model[1] = t.dy;
-  model[2] = model[3] = 0.0;
-  if (!t.valid) return false;
+  if (start_from != nullptr) {
+    model[0] = start_from->dx;
+    model[1] = start_from->dy;
+    model[2] = (1.0 + start_from->scale) * std::cos(start_from->rotation) - 1.0;
+    model[3] = (1.0 + start_from->scale) * std::sin(start_from->rotation);
+  } else {
+    const Translation t = translation(ref, cur, guess);
+    model[0] = t.dx;
+    model[1] = t.dy;
+    model[2] = model[3] = 0.0;
+    if (!t.valid) return false;
+  }
   const int start = std::min(2, static_cast<int>(ref.levels.size()) - 1);
   const int stop = std::min(1, start);
-  model[0] = std::ldexp(t.dx, -start);
-  model[1] = std::ldexp(t.dy, -start);
+  model[0] = std::ldexp(model[0], -start);
+  model[1] = std::ldexp(model[1], -start);
   for (int level = start; level >= stop; --level) {
     if (level != start) {
       model[0] *= 2.0;
@@ -770,11 +781,25 @@ bool I2A::fit_similarity(const PreparedImage& ref, const PreparedImage& cur,
 }
 
 Similarity I2A::similarity(const PreparedImage& ref, const PreparedImage& cur,
+                           const Similarity& guess) const {
+  if (!guess.valid) return similarity(ref, cur, Eigen::Vector2d::Zero());
+  if (!params_.iterate) return similarity(ref, cur, Eigen::Vector2d(guess.dx, guess.dy));
+  check_pair(ref, cur);
+  require_finite(guess.dx, "guess dx");
+  require_finite(guess.dy, "guess dy");
+  require_finite(guess.scale, "guess scale");
+  require_finite(guess.rotation, "guess rotation");
+  if (guess.scale <= -1.0) fail("guess scale must be above -1, got ", guess.scale);
+  double model[4] = {kNaN, kNaN, kNaN, kNaN};
+  const bool ok = fit_similarity(ref, cur, Eigen::Vector2d(guess.dx, guess.dy), model, &guess);
+  return similarity_from_model(ok, model);
+}
+
+Similarity I2A::similarity(const PreparedImage& ref, const PreparedImage& cur,
                            const Eigen::Vector2d& guess) const {
   check_pair(ref, cur);
   require_finite(guess.x(), "guess dx");
   require_finite(guess.y(), "guess dy");
-  Similarity out;
   double model[4] = {kNaN, kNaN, kNaN, kNaN};
   bool ok = false;
   if (params_.iterate) {
@@ -803,7 +828,13 @@ Similarity I2A::similarity(const PreparedImage& ref, const PreparedImage& cur,
       model[3] = m(3) / norm;
     }
   }
-  if (!ok) {
+  return similarity_from_model(ok, model);
+}
+
+Similarity I2A::similarity_from_model(bool ok, const double* model) {
+  Similarity out;
+  if (!ok || !std::isfinite(model[0]) || !std::isfinite(model[1]) || !std::isfinite(model[2]) ||
+      !std::isfinite(model[3])) {
     out.dx = out.dy = out.scale = out.rotation = kNaN;
     return out;
   }
@@ -917,5 +948,14 @@ double scale_change(const FlowField& field) {
 double loom(const FlowField& field) { return -scale_change(field); }
 
 double height_ratio(double s) { return 1.0 / (1.0 + s); }
+
+Eigen::Vector2d attitude_shift_px(const Eigen::Vector3d& euler, const Eigen::Vector3d& euler_ref,
+                                  double focal_px) {
+  const double dpsi = euler[2] - euler_ref[2];
+  const double c = std::cos(dpsi), s = std::sin(dpsi);
+  const Eigen::Vector2d now = focal_px * Eigen::Vector2d(euler[0], euler[1]);
+  const Eigen::Vector2d then = focal_px * Eigen::Vector2d(euler_ref[0], euler_ref[1]);
+  return now - Eigen::Vector2d(c * then[0] + s * then[1], -s * then[0] + c * then[1]);
+}
 
 }  // namespace snaphover

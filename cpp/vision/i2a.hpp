@@ -138,10 +138,17 @@ class I2A {
   // cheaper than flow_field); paper mode: least squares on the single-step grid field.
   Similarity similarity(const PreparedImage& ref, const PreparedImage& cur,
                         const Eigen::Vector2d& guess = Eigen::Vector2d::Zero()) const;
+  // Tracking: start from a previous pair's full similarity (translation, scale, rotation), so
+  // that scale changes far beyond the cold-start capture range are followed frame by frame.
+  // An invalid guess (or paper mode) is the translation-guess call above with its dx, dy.
+  Similarity similarity(const PreparedImage& ref, const PreparedImage& cur,
+                        const Similarity& guess) const;
 
  private:
   bool fit_similarity(const PreparedImage& ref, const PreparedImage& cur,
-                      const Eigen::Vector2d& guess, double* model) const;
+                      const Eigen::Vector2d& guess, double* model,
+                      const Similarity* start_from = nullptr) const;
+  static Similarity similarity_from_model(bool ok, const double* model);
   void check_pair(const PreparedImage& ref, const PreparedImage& cur) const;
   I2AParams params_;
 };
@@ -157,5 +164,16 @@ double scale_change(const FlowField& field);
 // Height from the scale change: exactly h / h_snap = 1 / (1 + s) for a level pinhole camera
 // (an image magnified by 1 + s was taken from h_snap / (1 + s)); first order 1 - s.
 double height_ratio(double scale_change);
+
+// Derotation: the content shift (px, +columns, +rows) at the image centre that the attitude
+// change from euler_ref (the reference image's roll, pitch, yaw) to euler causes, for the
+// downward camera (columns = body +y, rows = body -x), small tilts: a tilt moves the centre's
+// content by f (roll, pitch) in that frame's image; the reference's tilt offset is fixed on
+// the ground, so in the current image it appears turned by the heading change, -dpsi (the
+// same matrix in body (x, y) and image (+columns, +rows)). Subtract it from a measured
+// displacement to leave the translation. Without the turn a 4 deg trim roll and a 7 deg
+// heading change leave ~2 px (~0.5 cm at 1 m).
+Eigen::Vector2d attitude_shift_px(const Eigen::Vector3d& euler, const Eigen::Vector3d& euler_ref,
+                                  double focal_px);
 
 }  // namespace snaphover

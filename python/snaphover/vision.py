@@ -47,6 +47,7 @@ __all__ = [
     "FlowField",
     "PreparedImage",
     "Similarity",
+    "attitude_shift_px",
     "loom",
     "scale_change",
     "height_ratio",
@@ -230,12 +231,19 @@ class I2A:
 
 
     def similarity(self, reference: ImageLike, current: ImageLike,
-                   guess: Optional[Sequence[float]] = None) -> Similarity:
+                   guess: Union[None, Sequence[float], Similarity] = None) -> Similarity:
         """Global similarity: ``.dx, .dy`` (translation of the image centre, px), ``.scale``
         (the scale change s, magnification - 1; ``-scale`` is the loom of a frame pair),
         ``.rotation`` (rad, from +columns towards +rows), ``.valid``. In accurate mode much
-        cheaper than :meth:`flow_field` (no per-patch residual)."""
+        cheaper than :meth:`flow_field` (no per-patch residual).
+
+        ``guess``: ``(dx, dy)`` (px) to start the translation from, or, when tracking a
+        sequence, the previous frame's :class:`Similarity`: accurate mode then starts from its
+        scale and rotation too and follows scale changes far beyond the ~12 % a cold start
+        captures (an invalid one is ignored)."""
         ref, cur = self._pair(reference, current)
+        if isinstance(guess, Similarity):
+            return self._core.similarity(ref, cur, guess)
         return self._core.similarity(ref, cur, _guess(guess))
 
 
@@ -251,6 +259,7 @@ class Snapshot:
         self.i2a = i2a if i2a is not None else I2A.accurate()
         self._reference: Optional[PreparedImage] = None
         self._last: Optional[Tuple[float, float]] = None
+        self._last_similarity: Optional[Similarity] = None
 
     @property
     def captured(self) -> bool:
@@ -269,6 +278,7 @@ class Snapshot:
         """Store ``image`` (prefiltered once) as the snapshot."""
         self._reference = self.i2a.prepare(image)
         self._last = None
+        self._last_similarity = None
 
     def displacement(self, image: ImageLike, guess: Optional[Sequence[float]] = None,
                      warm_start: bool = True) -> Shift:
@@ -287,9 +297,16 @@ class Snapshot:
         return self.i2a.flow_field(self._reference, image, guess=self._last)
 
     def similarity(self, image: ImageLike) -> Similarity:
-        """Global similarity of ``image`` against the snapshot (see :meth:`I2A.similarity`)."""
+        """Global similarity of ``image`` against the snapshot (see :meth:`I2A.similarity`),
+        started from the last similarity when there is one (tracking a sequence), else from
+        the last displacement."""
         self._require()
-        return self.i2a.similarity(self._reference, image, guess=self._last)
+        if self._last_similarity is not None:
+            sim = self.i2a.similarity(self._reference, image, guess=self._last_similarity)
+        else:
+            sim = self.i2a.similarity(self._reference, image, guess=self._last)
+        self._last_similarity = sim if sim.valid else None
+        return sim
 
     def scale_change(self, image: ImageLike) -> float:
         """Image scale change s of ``image`` relative to the snapshot (SPEC section 6)."""
@@ -319,6 +336,21 @@ def height_ratio(s: float) -> float:
     """Height relative to the snapshot height from the scale change: ``1 / (1 + s)``
     (exact for a level pinhole camera over flat ground; first order ``1 - s``)."""
     return _core.height_ratio(float(s))
+
+
+def attitude_shift_px(euler: Sequence[float], euler_ref: Sequence[float], focal_px: float) -> np.ndarray:
+    """Derotation: the content shift ``(+columns, +rows)`` in px at the image centre that the
+    attitude change from ``euler_ref`` (the reference image's roll, pitch, yaw, rad) to
+    ``euler`` causes in the downward camera (small tilts). A tilt moves the centre's content by
+    ``f * (roll, pitch)`` in that frame's image; the reference's offset is fixed on the ground,
+    so it is turned by the heading change before differencing. Subtract the result from a
+    measured displacement to leave the translation (the closed loop does, with ``derotate``)."""
+    e = np.asarray(euler, dtype=float)
+    e_ref = np.asarray(euler_ref, dtype=float)
+    for name, v in (("euler", e), ("euler_ref", e_ref)):
+        if v.shape != (3,) or not np.isfinite(v).all():
+            raise ValueError(f"{name} must be 3 finite (roll, pitch, yaw) in rad, got {v!r}")
+    return np.asarray(_core.attitude_shift_px(e, e_ref, _positive(focal_px, "focal_px")))
 
 
 def _positive(value: float, name: str) -> float:
