@@ -136,6 +136,9 @@ void bind_closed_loop(py::module_& m) {
   py::enum_<ScaleMode>(m, "ScaleMode", "Height converting image angles to metres.")
       .value("fixed", ScaleMode::Fixed)
       .value("estimate", ScaleMode::Estimate);
+  py::enum_<SnapshotLostAction>(m, "SnapshotLostAction", "What follows a lost snapshot.")
+      .value("hold_velocity", SnapshotLostAction::HoldVelocity)
+      .value("resnapshot", SnapshotLostAction::Resnapshot);
   py::enum_<SnapshotTrigger>(m, "SnapshotTrigger", "When the snapshot is taken.")
       .value("never", SnapshotTrigger::Never)
       .value("time", SnapshotTrigger::Time)
@@ -245,6 +248,10 @@ void bind_closed_loop(py::module_& m) {
                      "re-take the snapshot beyond this displacement (px; 0: never)")
       .def_readwrite("resnapshot_scale", &C::resnapshot_scale,
                      "re-take the snapshot beyond this image scale change |s| (0: never; < 1)")
+      .def_readwrite("snapshot_lock", &C::snapshot_lock,
+                     "lock check of the snapshot registration (LockParams)")
+      .def_readwrite("snapshot_lost_action", &C::snapshot_lost_action,
+                     "what follows a lost snapshot: hold_velocity (re-acquire) or resnapshot")
       .def_readwrite("events", &C::events)
       .def_readwrite("height_target", &C::height_target, "m")
       .def_readwrite("climb_rate", &C::climb_rate, "m/s")

@@ -2,10 +2,12 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "bindings/bindings.hpp"
 #include "vision/i2a.hpp"
+#include "vision/snapshot.hpp"
 
 namespace py = pybind11;
 
@@ -113,6 +115,17 @@ void bind_vision(py::module_& m) {
 
   py::class_<Similarity>(m, "Similarity",
                          "Global similarity: centre translation (px), scale change, rotation (rad).")
+      .def(py::init([](double dx, double dy, double scale, double rotation) {
+             Similarity t;
+             t.dx = dx;
+             t.dy = dy;
+             t.scale = scale;
+             t.rotation = rotation;
+             t.valid = std::isfinite(dx) && std::isfinite(dy) && std::isfinite(scale) &&
+                       std::isfinite(rotation) && scale > -1.0;
+             return t;
+           }),
+           py::arg("dx"), py::arg("dy"), py::arg("scale") = 0.0, py::arg("rotation") = 0.0)
       .def_readonly("dx", &Similarity::dx)
       .def_readonly("dy", &Similarity::dy)
       .def_readonly("scale", &Similarity::scale)
@@ -160,6 +173,56 @@ void bind_vision(py::module_& m) {
            py::call_guard<py::gil_scoped_release>())
       .def("flow_field", &I2A::flow_field, py::arg("ref"), py::arg("cur"), py::arg("dense") = false,
            py::arg("guess") = Eigen::Vector2d::Zero(), py::call_guard<py::gil_scoped_release>());
+
+  py::class_<LockParams>(m, "LockParams",
+                         "Lock check of a snapshot registration (NCC of the registered overlap).")
+      .def(py::init<>())
+      .def_readwrite("enabled", &LockParams::enabled)
+      .def_readwrite("min_correlation", &LockParams::min_correlation,
+                     "NCC of the registered overlap at `level` below which a match is suspect")
+      .def_readwrite("min_overlap", &LockParams::min_overlap, "fraction of the level's image")
+      .def_readwrite("level", &LockParams::level, "pyramid level of the check")
+      .def_readwrite("wide_search_radius", &LockParams::wide_search_radius,
+                     "coarse search radius (coarsest-level px) of the wide re-acquisition")
+      .def("validate", &LockParams::validate);
+
+  py::enum_<LockState>(m, "LockState")
+      .value("tracking", LockState::Tracking)
+      .value("reacquired", LockState::Reacquired)
+      .value("lost", LockState::Lost);
+
+  py::class_<SnapshotMatch>(m, "SnapshotMatch")
+      .def_readonly("fit", &SnapshotMatch::fit)
+      .def_readonly("correlation", &SnapshotMatch::correlation)
+      .def_readonly("state", &SnapshotMatch::state)
+      .def_property_readonly("valid", &SnapshotMatch::valid)
+      .def("__repr__", [](const SnapshotMatch& t) {
+        std::ostringstream s;
+        const char* state = t.state == LockState::Tracking ? "tracking"
+                            : t.state == LockState::Reacquired ? "reacquired" : "lost";
+        s << "SnapshotMatch(dx=" << t.fit.dx << ", dy=" << t.fit.dy << ", correlation=" << t.correlation
+          << ", state=" << state << ")";
+        return s.str();
+      });
+
+  py::class_<SnapshotTracker>(m, "SnapshotTracker")
+      .def(py::init<const I2AParams&, const LockParams&, bool>(), py::arg("params"), py::arg("lock"),
+           py::arg("similarity"))
+      .def("capture", &SnapshotTracker::capture, py::arg("image"))
+      .def_property_readonly("captured", &SnapshotTracker::captured)
+      .def("match", &SnapshotTracker::match, py::arg("image"), py::arg("scale_hint") = 0.0, py::arg("rotation_hint") = 0.0,
+           py::call_guard<py::gil_scoped_release>())
+      .def_property_readonly("last", &SnapshotTracker::last)
+      .def_property_readonly("lock", &SnapshotTracker::lock);
+
+  m.def("registration_correlation",
+        [](const PreparedImage& ref, const PreparedImage& cur, const Similarity& fit, int level) {
+          double overlap = 0.0;
+          const double c = registration_correlation(ref, cur, fit, level, &overlap);
+          return py::make_tuple(c, overlap);
+        },
+        py::arg("ref"), py::arg("cur"), py::arg("fit"), py::arg("level"),
+        "(NCC, overlap fraction) of the registered overlap at pyramid `level`");
 
   m.def("loom", &loom, py::arg("field"), "L = Zdot/Z per frame interval (SPEC eq 9)");
   m.def("scale_change", &scale_change, py::arg("field"),

@@ -110,6 +110,7 @@ void ClosedLoopConfig::validate() const {
     require_positive(metres_per_texel, "metres_per_texel");
     flow.validate();
     snapshot.validate();
+    snapshot_lock.validate();
     const int smallest = std::min(camera_width, camera_height);
     if (smallest < flow.min_image_size())
       fail("camera images of ", smallest, " px are smaller than the flow settings need (", flow.min_image_size(), ")");
@@ -303,6 +304,7 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
     focal_px_ = render_->camera.focal_px();
     flow_i2a_ = std::make_unique<I2A>(c.flow);
     snapshot_i2a_ = std::make_unique<I2A>(c.snapshot);
+    snapshot_tracker_ = std::make_unique<SnapshotTracker>(c.snapshot, c.snapshot_lock, c.use_similarity);
     // The two prepared images are the same computation when these settings agree; a
     // paper-mode flow reads only level 0, so with the same prefilter it also measures the
     // accurate snapshot's prepared image (one prefilter per frame, no copy).
@@ -348,6 +350,8 @@ void ClosedLoop::setup_telemetry() {
   cid_.snapshot_position = cam_.add("snapshot_position", 2);
   cid_.snapshot_valid = cam_.add("snapshot_valid");
   cid_.snapshot_count = cam_.add("snapshot_count");
+  cid_.snapshot_correlation = cam_.add("snapshot_correlation");
+  cid_.snapshot_lock = cam_.add("snapshot_lock");
   cid_.height_estimate = cam_.add("height_estimate");
   cid_.vertical_velocity_estimate = cam_.add("vertical_velocity_estimate");
   cid_.loom = cam_.add("loom");
@@ -599,13 +603,14 @@ void ClosedLoop::fire_events(double t) {
 }
 
 void ClosedLoop::take_snapshot_now(double t) {
-  snapshot_image_ = current_;
+  snapshot_tracker_->capture(current_);
+  last_scale_change_ = 0.0;
   has_snapshot_ = true;
   snapshot_time_ = t;
   snapshot_euler_ = imu_euler_;
-  snapshot_guess_.setZero();
-  snapshot_similarity_ = Similarity{};
   snapshot_offset_ne_.setZero();
+  last_trusted_position_.setZero();
+  last_trusted_time_ = t;
   snapshot_count_ = 1;
   position_reference_ne_.setZero();  // hold the snapshot point: the estimate is relative to it
   if (config_.height_source == HeightSource::Bootstrap) {
@@ -630,7 +635,6 @@ double ClosedLoop::scale_height() const {
 }
 
 void ClosedLoop::vision_and_estimators(double t) {
-  (void)t;
   const Clock::time_point t0 = Clock::now();
   const double f = focal_px_;
   const double fps = config_.frame_rate;
@@ -667,35 +671,29 @@ void ClosedLoop::vision_and_estimators(double t) {
   snapshot_valid_ = false;
   snapshot_px_.setConstant(TelemetryTable::kNaN);
   scale_change_ = TelemetryTable::kNaN;
-  if (has_snapshot_ && config_.use_similarity) {
-    // The image centre's displacement from a global similarity fit: unlike a translation-only
-    // fit it is not pulled off by the scale change (height swings of 10-25 % in gusts) and
-    // the heading change between the snapshot and now.
-    // Tracking: started from the last frame's full similarity (scale and rotation too), so
-    // that a height swing far beyond the cold-start capture range is followed frame by frame.
-    const Similarity sim = snapshot_similarity_.valid
-                               ? snapshot_i2a_->similarity(snapshot_image_, current_, snapshot_similarity_)
-                               : snapshot_i2a_->similarity(snapshot_image_, current_, snapshot_guess_);
-    snapshot_similarity_ = sim;
-    if (sim.valid) {
-      snapshot_px_ << sim.dx, sim.dy;
-      snapshot_guess_ = snapshot_px_;
-      scale_change_ = sim.scale;
+  snapshot_correlation_ = TelemetryTable::kNaN;
+  if (has_snapshot_) {
+    // Tracked from the last trusted match (a similarity also from its scale and rotation, so
+    // that height swings far beyond the cold-start capture range are followed), checked by
+    // the correlation of the registered overlap, re-acquired from zero when the check fails.
+    // (Translation mode: the check assumes the last frame's scale change and the image
+    // rotation of the heading change since the snapshot, -dpsi.)
+    const SnapshotMatch match =
+        snapshot_tracker_->match(current_, last_scale_change_, -(euler[2] - snapshot_euler_[2]));
+    snapshot_correlation_ = match.correlation;
+    snapshot_lock_ = match.state;
+    if (match.valid()) {
+      snapshot_px_ << match.fit.dx, match.fit.dy;
+      if (config_.use_similarity) {
+        scale_change_ = match.fit.scale;
+      } else if (need_loom) {
+        const FlowField field = snapshot_i2a_->flow_field(snapshot_tracker_->reference(), current_);
+        scale_change_ = scale_change(field);
+      }
     }
     snapshot_valid_ = snapshot_px_.allFinite();
     if (snapshot_valid_ && config_.derotate) snapshot_px_ -= attitude_shift_px(euler, snapshot_euler_, f);
-  } else if (has_snapshot_) {
-    const Translation tr = snapshot_i2a_->translation(snapshot_image_, current_, snapshot_guess_);
-    if (tr.valid) {
-      snapshot_px_ << tr.dx, tr.dy;
-      snapshot_guess_ = snapshot_px_;
-    }
-    if (need_loom) {
-      const FlowField field = snapshot_i2a_->flow_field(snapshot_image_, current_);
-      scale_change_ = scale_change(field);
-    }
-    snapshot_valid_ = snapshot_px_.allFinite();
-    if (snapshot_valid_ && config_.derotate) snapshot_px_ -= attitude_shift_px(euler, snapshot_euler_, f);
+    if (std::isfinite(scale_change_) && scale_change_ > -0.5) last_scale_change_ = scale_change_;
   }
   timing_.vision += seconds_since(t0);
 
@@ -729,17 +727,34 @@ void ClosedLoop::vision_and_estimators(double t) {
   const bool displaced = config_.resnapshot_px > 0.0 && snapshot_px_.norm() > config_.resnapshot_px;
   const bool scaled = config_.resnapshot_scale > 0.0 && std::isfinite(scale_change_) &&
                       std::abs(scale_change_) > config_.resnapshot_scale;
+  if (snapshot_valid_) {
+    last_trusted_position_ = snapshot_position_;
+    last_trusted_time_ = t;
+  }
   if (snapshot_valid_ && (displaced || scaled)) {
-    snapshot_offset_ne_ = snapshot_position_;
-    snapshot_image_ = current_;
-    snapshot_euler_ = euler;
-    snapshot_guess_.setZero();
-    snapshot_similarity_ = Similarity{};
-    ++snapshot_count_;
-    if (config_.height_source != HeightSource::Truth) {
-      filter_.reset(filter_.height(), filter_.climb_rate());
-      z0_ = filter_.height();
-    }
+    retake_snapshot(snapshot_position_, euler);
+  } else if (has_snapshot_ && !snapshot_valid_ &&
+             config_.snapshot_lost_action == SnapshotLostAction::Resnapshot) {
+    // Lost: this frame becomes the snapshot, offset by the last trusted estimate carried on by
+    // the velocity estimate since (this frame's estimate stays missing; the next one is new).
+    const Eigen::Vector2d v = velocity_estimate();
+    const Eigen::Vector2d carried = v.allFinite() ? Eigen::Vector2d(last_trusted_position_ + v * (t - last_trusted_time_))
+                                                  : last_trusted_position_;
+    retake_snapshot(carried, euler);
+    last_trusted_position_ = carried;
+    last_trusted_time_ = t;
+  }
+}
+
+void ClosedLoop::retake_snapshot(const Eigen::Vector2d& offset_ne, const Eigen::Vector3d& euler) {
+  snapshot_offset_ne_ = offset_ne;
+  snapshot_tracker_->capture(current_);
+  last_scale_change_ = 0.0;
+  snapshot_euler_ = euler;
+  ++snapshot_count_;
+  if (config_.height_source != HeightSource::Truth) {
+    filter_.reset(filter_.height(), filter_.climb_rate());
+    z0_ = filter_.height();
   }
 }
 
@@ -797,6 +812,8 @@ void ClosedLoop::record_camera(double t) {
   cam_.set_vector(cid_.snapshot_position, snapshot_position_);
   cam_.set(cid_.snapshot_valid, snapshot_valid_ ? 1.0 : 0.0);
   cam_.set(cid_.snapshot_count, snapshot_count_);
+  cam_.set(cid_.snapshot_correlation, snapshot_correlation_);
+  cam_.set(cid_.snapshot_lock, has_snapshot_ ? static_cast<double>(snapshot_lock_) : TelemetryTable::kNaN);
   if (config_.height_source != HeightSource::Truth) {
     cam_.set(cid_.height_estimate, filter_.height());
     cam_.set(cid_.vertical_velocity_estimate, filter_.climb_rate());

@@ -42,6 +42,7 @@
 #include "render/ground.hpp"
 #include "sim/telemetry.hpp"
 #include "vision/i2a.hpp"
+#include "vision/snapshot.hpp"
 
 namespace snaphover {
 
@@ -53,6 +54,14 @@ enum class HeightSource { Truth, Snapshot, Bootstrap };
 // The height that converts angles to metres: fixed (assumed_height, or Z0 once a vision
 // snapshot sets it) or the current height estimate.
 enum class ScaleMode { Fixed, Estimate };
+// What follows a lost snapshot (the registration failed its lock check and no re-acquisition
+// passed it; vision/snapshot.hpp).
+enum class SnapshotLostAction {
+  HoldVelocity,  // position feedback pauses (damping on the IMU-aided flow velocity holds the
+                 // vehicle); every frame re-acquires against the same snapshot, from zero
+  Resnapshot,    // this frame becomes the snapshot; its offset is the last trusted position
+                 // estimate carried on by the velocity estimate since
+};
 enum class SnapshotTrigger {
   Never,            // only events or take_snapshot()
   Time,             // first frame with t >= snapshot_time
@@ -157,6 +166,9 @@ struct ClosedLoopConfig {
   // (0: never): the height has moved by about that fraction since the snapshot, and the
   // scale registration of a larger change is no longer reliable (3D: it loses lock near 12 %).
   double resnapshot_scale = 0.0;
+  // Lock check of every snapshot registration and what follows a loss (issue 12).
+  LockParams snapshot_lock;
+  SnapshotLostAction snapshot_lost_action = SnapshotLostAction::HoldVelocity;
   std::vector<Event> events;
 
   // References: the height reference starts at initial_height and moves to height_target at
@@ -254,6 +266,8 @@ class ClosedLoop {
   void fire_events(double t);
   void take_snapshot_now(double t);
   void vision_and_estimators(double t);
+  // This frame becomes the snapshot, its estimate offset_ne (re-take or a lost snapshot).
+  void retake_snapshot(const Eigen::Vector2d& offset_ne, const Eigen::Vector3d& euler);
   void outer_loop(double t);
   Eigen::Vector2d velocity_estimate() const;  // what the outer loop damps with (NED, m/s)
   void record_camera(double t);
@@ -283,7 +297,7 @@ class ClosedLoop {
   static constexpr int kMaxLookahead = 2;  // frames rendered ahead at most (overlap)
   int lookahead_ = 0;                      // frames rendered ahead (0: serial)
   int next_render_frame_ = 0;              // first frame not yet queued for the worker
-  PreparedImage previous_, current_, previous_flow_, current_flow_, snapshot_image_;
+  PreparedImage previous_, current_, previous_flow_, current_flow_;
   bool has_previous_ = false;
 
   // Estimation state.
@@ -292,8 +306,12 @@ class ClosedLoop {
   double snapshot_time_;
   Eigen::Vector3d snapshot_euler_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d previous_euler_ = Eigen::Vector3d::Zero();
-  Eigen::Vector2d snapshot_guess_ = Eigen::Vector2d::Zero();
-  Similarity snapshot_similarity_;  // last frame's fit against the snapshot (invalid: none)
+  std::unique_ptr<SnapshotTracker> snapshot_tracker_;  // the snapshot, its lock check, warm start
+  double snapshot_correlation_ = std::numeric_limits<double>::quiet_NaN();
+  LockState snapshot_lock_ = LockState::Lost;
+  Eigen::Vector2d last_trusted_position_ = Eigen::Vector2d::Zero();  // NED, m
+  double last_trusted_time_ = 0.0;
+  double last_scale_change_ = 0.0;  // the lock check's scale in translation mode
   Eigen::Vector2d snapshot_offset_ne_ = Eigen::Vector2d::Zero();  // NED of the current snapshot
   int snapshot_count_ = 0;
   double z0_;
@@ -339,7 +357,7 @@ class ClosedLoop {
         snapshot_position, snapshot_valid, height_estimate, vertical_velocity_estimate, loom,
         scale_change, integrated_height, scale_height, rotor_speed, attitude_command, command,
         wind, height_reference, position_feedback, velocity_feedback, camera_position, snapshot_count,
-        velocity_estimate;
+        velocity_estimate, snapshot_correlation, snapshot_lock;
   } cid_{};
   struct DynIds {
     int t, position, velocity, euler, rates, flapping, rotor_speed, tail_thrust, command, servo,

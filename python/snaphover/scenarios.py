@@ -316,6 +316,15 @@ def scenario_controller() -> "_core.ControllerConfig":
 RESNAPSHOT_SCALE = 0.06
 
 
+#: The snapshot's lock check (vision/snapshot.hpp, issue 12) where the snapshot is registered as
+#: a translation (3D, take-off): off. The translation fit leaves the scale change and the
+#: heading change out of the registered overlap; with the measured scale and the IMU heading as
+#: hints a correct match still correlates only 0.5-0.8 in the 3D gust runs at times (seeds 1,
+#: 2, 3, 6, 8 then flag frames as lost), against >= 0.92 with the similarity registration
+#: of 2D. The correlation is recorded either way (``snapshot_correlation``).
+_TRANSLATION_LOCK_CHECK = False
+
+
 def _base_config() -> "_core.ClosedLoopConfig":
     c = _core.ClosedLoopConfig()
     c.controller = scenario_controller()
@@ -405,6 +414,7 @@ def snapshot_3d(seed: int = 0, overrides: Optional[Mapping[str, Any]] = None, **
     c.snapshot_trigger = _core.SnapshotTrigger.time
     c.snapshot_time = 0.04
     c.resnapshot_scale = RESNAPSHOT_SCALE
+    c.snapshot_lock.enabled = _TRANSLATION_LOCK_CHECK
     return _make("snapshot-3d", c, seed, snapshot_3d.__doc__ or "", overrides, kwargs)
 
 
@@ -434,6 +444,7 @@ def bootstrapped_takeoff(seed: int = 0, overrides: Optional[Mapping[str, Any]] =
     c.snapshot_delay = 0.5
     c.min_height = 0.02
     c.resnapshot_scale = RESNAPSHOT_SCALE
+    c.snapshot_lock.enabled = _TRANSLATION_LOCK_CHECK
     # Integrating loom needs it unbiased (the accurate flow of _base_config): the paper's
     # single-step I2A overestimates the small frame-to-frame shifts, which compounds to +50 % in
     # height over the climb.

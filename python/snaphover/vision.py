@@ -35,6 +35,9 @@ from . import _core
 PreparedImage = _core.PreparedImage
 FlowField = _core.FlowField
 Similarity = _core.Similarity
+LockParams = _core.LockParams
+LockState = _core.LockState
+SnapshotMatch = _core.SnapshotMatch
 I2AParams = _core.I2AParams
 
 ImageLike = Union[np.ndarray, "_core.PreparedImage"]
@@ -48,6 +51,10 @@ __all__ = [
     "PreparedImage",
     "Similarity",
     "attitude_shift_px",
+    "LockParams",
+    "LockState",
+    "SnapshotMatch",
+    "registration_correlation",
     "loom",
     "scale_change",
     "height_ratio",
@@ -255,8 +262,11 @@ class Snapshot:
     >>> dx, dy = snap.displacement(frame)  # doctest: +SKIP
     """
 
-    def __init__(self, i2a: Optional[I2A] = None) -> None:
+    def __init__(self, i2a: Optional[I2A] = None, lock: Optional["LockParams"] = None) -> None:
         self.i2a = i2a if i2a is not None else I2A.accurate()
+        self.lock = lock if lock is not None else LockParams()
+        self.lock.validate()
+        self._tracker = _core.SnapshotTracker(self.i2a._core.params, self.lock, False)
         self._reference: Optional[PreparedImage] = None
         self._last: Optional[Tuple[float, float]] = None
         self._last_similarity: Optional[Similarity] = None
@@ -277,19 +287,39 @@ class Snapshot:
     def capture(self, image: ImageLike) -> None:
         """Store ``image`` (prefiltered once) as the snapshot."""
         self._reference = self.i2a.prepare(image)
+        self._tracker.capture(self._reference)
         self._last = None
         self._last_similarity = None
 
     def displacement(self, image: ImageLike, guess: Optional[Sequence[float]] = None,
                      warm_start: bool = True) -> Shift:
-        """Content displacement (px) of ``image`` relative to the snapshot. With
-        ``warm_start`` the previous valid result is the guess (tracking a sequence)."""
+        """Content displacement (px) of ``image`` relative to the snapshot.
+
+        Tracking (no ``guess``, ``warm_start``): started from the last trusted result and
+        checked (``lock``, see :class:`LockParams`): a match whose registered overlap does not
+        correlate is re-registered from zero and with a wider search; if nothing passes, the
+        result is ``(nan, nan)``, ``valid = False`` and :attr:`lost` is True (the next call
+        starts from zero). :attr:`last_match` has the correlation and the lock state. With a
+        ``guess`` or ``warm_start=False``: one registration from there, unchecked."""
         self._require()
-        if guess is None and warm_start and self._last is not None:
-            guess = self._last
+        if guess is None and warm_start:
+            match = self._tracker.match(self.i2a.prepare(image))
+            self._last = (match.fit.dx, match.fit.dy) if match.valid else None
+            return Shift(match.fit.dx, match.fit.dy, match.valid)
         shift = self.i2a.translation(self._reference, image, guess)
         self._last = (shift.dx, shift.dy) if shift.valid else None
         return shift
+
+    @property
+    def last_match(self) -> "SnapshotMatch":
+        """The last tracked match: ``fit`` (dx, dy), ``correlation``, ``state``
+        (:class:`LockState`: tracking, reacquired or lost)."""
+        return self._tracker.last
+
+    @property
+    def lost(self) -> bool:
+        """Whether the last tracked :meth:`displacement` found nothing trustworthy."""
+        return self._tracker.captured and self._tracker.last.state == LockState.lost and self._last is None
 
     def flow_field(self, image: ImageLike) -> FlowField:
         """Snapshot-to-current flow field (started from the last displacement)."""
@@ -336,6 +366,16 @@ def height_ratio(s: float) -> float:
     """Height relative to the snapshot height from the scale change: ``1 / (1 + s)``
     (exact for a level pinhole camera over flat ground; first order ``1 - s``)."""
     return _core.height_ratio(float(s))
+
+
+def registration_correlation(reference: PreparedImage, current: PreparedImage, fit: Similarity,
+                             level: int = 2) -> Tuple[float, float]:
+    """``(ncc, overlap)``: the normalised cross-correlation of the registered overlap at pyramid
+    ``level`` when ``current`` is mapped by ``fit`` (a :class:`Similarity`; a translation is
+    ``Similarity(dx, dy)``), and the overlap as a fraction of the level's image. A correct
+    registration of the same ground correlates near 1, a wrong one like unrelated texture
+    (the lock check of :class:`Snapshot`). NaN if the overlap is empty or textureless."""
+    return tuple(_core.registration_correlation(reference, current, fit, int(level)))
 
 
 def attitude_shift_px(euler: Sequence[float], euler_ref: Sequence[float], focal_px: float) -> np.ndarray:
