@@ -3,8 +3,8 @@
 
 The scenarios fly the shipped (ITAE, linear-model) gains with these changes on top:
 
-* outer loop, both axes: the longitudinal ITAE position gains (x PID of the shipped file,
-  integral off), tilt limit 0.15 rad, no derivative low-pass (the IMU-aided flow velocity is
+* outer loop, both axes: the longitudinal ITAE position gains (x PID of the shipped file) with
+  integral action ki = 1.5 (see FIXED), tilt limit 0.15 rad, no derivative low-pass (the IMU-aided flow velocity is
   smooth without lag). The lateral ITAE gains are stiffer than the vision loop takes. Not
   searched: copied from the shipped file by this script.
 * yaw and height PIDs and the rotor-load gust feedforward's yaw lead and lag: searched here with
@@ -53,8 +53,12 @@ SEARCHED = ("yaw.kp", "yaw.ki", "yaw.kd", "gust.yaw_lead", "gust.yaw_lag",
             "height.kp", "height.ki", "height.kd")
 #: Set, not searched.
 FIXED = {
-    "x.ki": 0.0, "x.tau_d": 0.0, "x.output_limit": 0.15,
-    "y.ki": 0.0, "y.tau_d": 0.0, "y.output_limit": 0.15,
+    # Integral action on position (beyond the ITAE file, whose integral is off): a gust's slowly
+    # varying mean needs a steady tilt that proportional action alone pays for with a standing
+    # position error (2D seed 3: a 1.1 m/s cross-gust change moved the vehicle 9 cm from the
+    # snapshot point, past SPEC 8's 8 cm; with ki = 1.5 rad/(m s), 7.4 cm).
+    "x.ki": 1.5, "x.tau_d": 0.0, "x.output_limit": 0.15,
+    "y.ki": 1.5, "y.tau_d": 0.0, "y.output_limit": 0.15,
     "yaw.output_limit": 0.15, "yaw.integral_limit": 0.05,
     # The gust thrust correction goes into the rotor-speed command, whose every fast change the
     # DC-motor drivetrain turns into a yaw reaction I_r Omega' (SPEC 3.1): with it the heading
@@ -81,7 +85,12 @@ def base_settings() -> dict:
     shipped = sh.ControllerConfig.load(SHIPPED)
     out = {"x.kp": shipped.x.kp, "x.kd": shipped.x.kd, "y.kp": shipped.x.kp, "y.kd": shipped.x.kd}
     out.update(FIXED)
-    out["height.output_limit"] = 80.0
+    # Rotor-speed authority of the height PID (rad/s about trim). Downwards the ESC can slow the
+    # rotor far (to 0 V); a limit of 80 pinned the command at trim - 80 for most of a second in
+    # the strong updrafts of W20 = 5 m/s (2D seed 3 climbed 45 cm, 3D seed 3 54 cm, and the
+    # height estimate's errors grow with the swing). Upwards the battery voltage limits the
+    # motor to ~53 rad/s above trim whatever the command (the ESC clamps).
+    out["height.output_limit"] = 150.0
     return out
 
 
@@ -186,7 +195,8 @@ def main(argv=None) -> int:
         return 0 if ok else 1
     data = {
         "provenance": ("scripts/tune_scenario_gains.py: Nelder-Mead on fly_truth hovers, W20 = 5 m/s, seeds "
-                       f"{SEEDS[0]}-{SEEDS[-1]}, nominal and margin plants; x/y from the shipped longitudinal gains"),
+                       f"{SEEDS[0]}-{SEEDS[-1]}, nominal and margin plants; x/y from the shipped longitudinal gains "
+                       "plus position integral action (FIXED)"),
         "cost": result.fun,
         "gains": settings,
     }

@@ -50,7 +50,7 @@ def test_every_run_completes(name, seed):
 
 
 # ---- 2D -----------------------------------------------------------------------------------
-@pytest.mark.parametrize("seed", _seeds(3))
+@pytest.mark.parametrize("seed", SEEDS)
 def test_2d_snapshot_estimate_within_1cm_rms_and_vehicle_within_8cm(seed):
     # Catches: a wrong pixel-to-metre conversion (scale, axis or sign), a snapshot that loses
     # lock (missing samples make the rms NaN, and NaN fails), and position feedback that does

@@ -166,7 +166,8 @@ def test_attitude_bias_is_flown_out_with_the_position_offset_the_gains_give(axis
     # y = -b / kp_y (control/cascaded.hpp).
     b = [0.0, 0.0, 0.0]
     b[axis] = bias
-    s = truth_loop(duration=6.0, **{"imu.attitude_bias": b})
+    # The scenario gains have position integral action, which would fly the offset out: PD here.
+    s = truth_loop(duration=6.0, **{"imu.attitude_bias": b, "controller.x.ki": 0.0, "controller.y.ki": 0.0})
     c = s.config.controller
     assert c.x.ki == 0.0 and c.y.ki == 0.0, "the expectation below is for PD position loops"
     loop, r = run_loop(s)
@@ -195,7 +196,7 @@ def test_gyro_bias_gives_the_steady_attitude_error_of_the_pid_law(axis, integral
     bias = 0.05
     b = [0.0, 0.0, 0.0]
     b[axis] = bias
-    kw = {"imu.gyro_bias": b}
+    kw = {"imu.gyro_bias": b, "controller.x.ki": 0.0, "controller.y.ki": 0.0}  # PD position loops
     if not integral:
         kw.update({"controller.roll.ki": 0.0, "controller.pitch.ki": 0.0, "controller.yaw.ki": 0.0})
     s = truth_loop(duration=6.0, **kw)

@@ -150,7 +150,8 @@ void bind_closed_loop(py::module_& m) {
       .value("velocity_feedback", EventKind::VelocityFeedback)
       .value("horizontal_source", EventKind::HorizontalSource)
       .value("height_reference", EventKind::HeightReference)
-      .value("yaw_reference", EventKind::YawReference);
+      .value("yaw_reference", EventKind::YawReference)
+      .value("camera_dropout", EventKind::CameraDropout);
 
   py::class_<Event>(m, "Event", "A scheduled change, applied at the first frame with t >= time.")
       .def(py::init([](double time, EventKind kind, double value) { return Event{time, kind, value}; }),
@@ -231,7 +232,9 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("snapshot", &C::snapshot, "I2A settings of the snapshot")
       .def_readwrite("derotate", &C::derotate)
       .def_readwrite("use_similarity", &C::use_similarity,
-                     "register the snapshot (and, for vision heights, the flow) with one I2A similarity fit per pair")
+                     "register the snapshot as a tracked I2A similarity (centre shift, scale, rotation)")
+      .def_readwrite("flow_similarity", &C::flow_similarity,
+                     "vision heights: loom from one I2A similarity fit per frame pair instead of a flow field")
       .def_readwrite("horizontal_source", &C::horizontal_source)
       .def_readwrite("height_source", &C::height_source)
       .def_readwrite("scale_mode", &C::scale_mode)

@@ -139,6 +139,8 @@ void ClosedLoopConfig::validate() const {
     require_finite(events[i].value, "event value");
     if (events[i].kind == EventKind::HeightReference && !(events[i].value > 0.0))
       fail("events[", i, "]: a height reference must be positive, got ", events[i].value);
+    if (events[i].kind == EventKind::CameraDropout && !(events[i].value >= 0.0))
+      fail("events[", i, "]: a camera dropout lasts a non-negative time (s), got ", events[i].value);
   }
   require_positive(height_target, "height_target");
   require_non_negative(climb_rate, "climb_rate");
@@ -352,6 +354,7 @@ void ClosedLoop::setup_telemetry() {
   cid_.snapshot_count = cam_.add("snapshot_count");
   cid_.snapshot_correlation = cam_.add("snapshot_correlation");
   cid_.snapshot_lock = cam_.add("snapshot_lock");
+  cid_.frame_dropped = cam_.add("frame_dropped");
   cid_.height_estimate = cam_.add("height_estimate");
   cid_.vertical_velocity_estimate = cam_.add("vertical_velocity_estimate");
   cid_.loom = cam_.add("loom");
@@ -537,7 +540,18 @@ void ClosedLoop::process_frame() {
     timing_.vision += seconds_since(t0);
   }
   fire_events(t);
-  if (camera) vision_and_estimators(t);
+  if (camera && !frame_dropped_) {
+    vision_and_estimators(t);
+  } else if (camera) {
+    // A dropped frame: no measurement at all (the estimators run on the IMU alone); the last
+    // delivered frame stays the flow's previous image.
+    flow_valid_ = snapshot_valid_ = false;
+    flow_px_.setConstant(TelemetryTable::kNaN);
+    snapshot_px_.setConstant(TelemetryTable::kNaN);
+    snapshot_position_.setConstant(TelemetryTable::kNaN);
+    flow_velocity_.setConstant(TelemetryTable::kNaN);
+    snapshot_correlation_ = scale_change_ = loom_frame_ = TelemetryTable::kNaN;
+  }
   t0 = Clock::now();
   outer_loop(t);
   record_camera(t);
@@ -547,7 +561,7 @@ void ClosedLoop::process_frame() {
   step_dynamics(t);
   timing_.dynamics += seconds_since(t0);
 
-  if (camera) {
+  if (camera && !frame_dropped_) {
     if (share_prefilter_) {
       std::swap(previous_, current_);
     } else {
@@ -576,8 +590,10 @@ void ClosedLoop::fire_events(double t) {
         break;
       case EventKind::HeightReference: set_height_target(e.value); break;
       case EventKind::YawReference: yaw_reference_ = e.value; break;
+      case EventKind::CameraDropout: dropout_until_ = std::max(dropout_until_, e.time + e.value); break;
     }
   }
+  frame_dropped_ = config_.camera_enabled && t + eps < dropout_until_;
   // velocity_feedback_time switches the damping on once, at the first frame at or after it
   // (a time between frames waits for the next one); an event may turn it off again later.
   if (!velocity_feedback_time_passed_ && t + eps >= config_.velocity_feedback_time) {
@@ -585,7 +601,7 @@ void ClosedLoop::fire_events(double t) {
     velocity_feedback_ = true;
   }
 
-  if (!has_snapshot_ && config_.camera_enabled) {
+  if (!has_snapshot_ && config_.camera_enabled && !frame_dropped_) {
     bool trigger = snapshot_requested_;
     switch (config_.snapshot_trigger) {
       case SnapshotTrigger::Never: break;
@@ -599,7 +615,7 @@ void ClosedLoop::fire_events(double t) {
     }
     if (trigger) take_snapshot_now(t);
   }
-  snapshot_requested_ = false;
+  if (!frame_dropped_) snapshot_requested_ = false;  // a request waits for a delivered frame
 }
 
 void ClosedLoop::take_snapshot_now(double t) {
@@ -649,7 +665,7 @@ void ClosedLoop::vision_and_estimators(double t) {
   if (has_previous_) {
     const PreparedImage& prev = share_prefilter_ ? previous_ : previous_flow_;
     const PreparedImage& cur = share_prefilter_ ? current_ : current_flow_;
-    if (need_loom && config_.use_similarity) {
+    if (need_loom && config_.flow_similarity) {
       const Similarity sim = flow_i2a_->similarity(prev, cur, previous_flow_px_);
       if (sim.valid) {
         flow_px_ << sim.dx, sim.dy;
@@ -813,7 +829,9 @@ void ClosedLoop::record_camera(double t) {
   cam_.set(cid_.snapshot_valid, snapshot_valid_ ? 1.0 : 0.0);
   cam_.set(cid_.snapshot_count, snapshot_count_);
   cam_.set(cid_.snapshot_correlation, snapshot_correlation_);
-  cam_.set(cid_.snapshot_lock, has_snapshot_ ? static_cast<double>(snapshot_lock_) : TelemetryTable::kNaN);
+  cam_.set(cid_.snapshot_lock, has_snapshot_ && !frame_dropped_ ? static_cast<double>(snapshot_lock_)
+                                                                 : TelemetryTable::kNaN);
+  cam_.set(cid_.frame_dropped, frame_dropped_ ? 1.0 : 0.0);
   if (config_.height_source != HeightSource::Truth) {
     cam_.set(cid_.height_estimate, filter_.height());
     cam_.set(cid_.vertical_velocity_estimate, filter_.climb_rate());

@@ -75,6 +75,8 @@ enum class EventKind {
   HorizontalSource,   // 0: truth, 1: vision
   HeightReference,    // new target height (m); the reference moves to it at climb_rate
   YawReference,       // rad
+  CameraDropout,      // value: seconds of dropped camera frames from the event time (no vision;
+                      // the estimators predict on the IMU; the frame after sees the jump)
 };
 struct Event {
   double time = 0.0;  // s: fires at the first frame with t_k >= time
@@ -133,13 +135,16 @@ struct ClosedLoopConfig {
   I2AParams flow = I2AParams::paper();      // frame-to-frame optic flow and loom
   I2AParams snapshot = I2AParams::paper();  // displacement and scale change against the snapshot
   bool derotate = false;  // subtract the IMU attitude change from flow and snapshot (not in the paper)
-  // Register the snapshot with one global similarity fit (I2A::similarity, warm-started:
-  // translation of the image centre, scale change, rotation) instead of a translation alone
-  // (plus a flow field for the scale change where a vision height needs it). A translation-only
-  // fit is pulled off the image centre's displacement by the scale change and the rotation
-  // since the snapshot (several px at 10-25 % scale). Where loom is needed the frame-to-frame
-  // flow is a similarity fit too.
+  // Register the snapshot with one global similarity fit (I2A::similarity, tracked: translation
+  // of the image centre, scale change, rotation) instead of a translation alone (plus a flow
+  // field for the scale change where a vision height needs it). A translation-only fit is
+  // pulled off the image centre's displacement by the scale change and the rotation since the
+  // snapshot (several px at 10-25 % scale).
   bool use_similarity = false;
+  // Where loom is needed, measure it (and the frame-to-frame flow) with one similarity fit per
+  // frame pair instead of a flow field: cheaper (~0.8 vs ~1.7 ms), but its loom (fitted at
+  // half resolution) is noisier: in the 3D gust runs the height estimate error was about 3x.
+  bool flow_similarity = false;
 
   // Estimation.
   HorizontalSource horizontal_source = HorizontalSource::Vision;
@@ -312,6 +317,8 @@ class ClosedLoop {
   Eigen::Vector2d last_trusted_position_ = Eigen::Vector2d::Zero();  // NED, m
   double last_trusted_time_ = 0.0;
   double last_scale_change_ = 0.0;  // the lock check's scale in translation mode
+  double dropout_until_ = -1.0;      // s: camera frames before this are dropped (CameraDropout)
+  bool frame_dropped_ = false;
   Eigen::Vector2d snapshot_offset_ne_ = Eigen::Vector2d::Zero();  // NED of the current snapshot
   int snapshot_count_ = 0;
   double z0_;
@@ -357,7 +364,7 @@ class ClosedLoop {
         snapshot_position, snapshot_valid, height_estimate, vertical_velocity_estimate, loom,
         scale_change, integrated_height, scale_height, rotor_speed, attitude_command, command,
         wind, height_reference, position_feedback, velocity_feedback, camera_position, snapshot_count,
-        velocity_estimate, snapshot_correlation, snapshot_lock;
+        velocity_estimate, snapshot_correlation, snapshot_lock, frame_dropped;
   } cid_{};
   struct DynIds {
     int t, position, velocity, euler, rates, flapping, rotor_speed, tail_thrust, command, servo,

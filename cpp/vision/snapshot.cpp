@@ -55,36 +55,69 @@ double registration_correlation(const PreparedImage& ref, const PreparedImage& c
   const double tx = std::ldexp(fit.dx, -k), ty = std::ldexp(fit.dy, -k);
   const double a = (1.0 + fit.scale) * std::cos(fit.rotation) - 1.0;
   const double b = (1.0 + fit.scale) * std::sin(fit.rotation);
-  double sr = 0, sc = 0, srr = 0, scc = 0, src = 0;
+  // Sums of (u - 128), (v - 128) keep the variances free of cancellation; 4 independent
+  // lanes let the compiler vectorise without reassociating (the same result everywhere).
+  constexpr int kL = 4;
+  double sr[kL] = {}, sc[kL] = {}, srr[kL] = {}, scc[kL] = {}, src[kL] = {};
   long n = 0;
+  const double xmax = c.cols - 1, ymax = c.rows - 1;
   for (int y = 0; y < r.rows; ++y) {
-    const float* rr = r.row(y);
     const double Y = y - cy;
-    for (int x = 0; x < r.cols; ++x) {
-      const double X = x - cx;
-      const double xs = x + tx + a * X - b * Y;
-      const double ys = y + ty + a * Y + b * X;
-      if (!(xs >= 0.0 && ys >= 0.0 && xs < c.cols - 1 && ys < c.rows - 1)) continue;
+    // xs = ax x + bx, ys = ay x + by over x = 0..cols-1; keep 0 <= xs < xmax, 0 <= ys < ymax.
+    const double ax = 1.0 + a, bx = tx - a * cx - b * Y;
+    const double ay = b, by = y + ty + a * Y - b * cx;
+    double lo = 0.0, hi = r.cols - 1;
+    auto clip = [&](double slope, double offset, double top) {
+      if (slope == 0.0) {
+        if (!(offset >= 0.0 && offset < top)) hi = -1.0;
+        return;
+      }
+      double x0 = (0.0 - offset) / slope, x1 = (top - offset) / slope;
+      if (slope < 0.0) std::swap(x0, x1);
+      lo = std::max(lo, std::ceil(x0));
+      hi = std::min(hi, std::ceil(x1) - 1.0);
+    };
+    clip(ax, bx, xmax);
+    clip(ay, by, ymax);
+    int x = static_cast<int>(lo);
+    const int x_end = static_cast<int>(hi);
+    // Guard the rounding at the interval ends.
+    while (x <= x_end && !(ax * x + bx >= 0.0 && ay * x + by >= 0.0)) ++x;
+    int x_last = x_end;
+    while (x_last >= x && !(ax * x_last + bx < xmax && ay * x_last + by < ymax)) --x_last;
+    if (x > x_last) continue;
+    const float* rr = r.row(y);
+    for (int j = 0; x <= x_last; ++x, ++j) {
+      const double xs = ax * x + bx, ys = ay * x + by;
       const int xi = static_cast<int>(xs), yi = static_cast<int>(ys);
       const double fx = xs - xi, fy = ys - yi;
       const float* c0 = c.row(yi) + xi;
-      const float* c1 = c.row(yi + 1) + xi;
-      const double v = (1 - fy) * ((1 - fx) * c0[0] + fx * c0[1]) + fy * ((1 - fx) * c1[0] + fx * c1[1]);
-      const double u = rr[x];
-      sr += u;
-      sc += v;
-      srr += u * u;
-      scc += v * v;
-      src += u * v;
+      const float* c1 = c0 + c.cols;
+      const double v = (1 - fy) * ((1 - fx) * c0[0] + fx * c0[1]) + fy * ((1 - fx) * c1[0] + fx * c1[1]) - 128.0;
+      const double u = rr[x] - 128.0;
+      const int l = j & (kL - 1);
+      sr[l] += u;
+      sc[l] += v;
+      srr[l] += u * u;
+      scc[l] += v * v;
+      src[l] += u * v;
       ++n;
     }
   }
   if (overlap) *overlap = static_cast<double>(n) / (static_cast<double>(r.rows) * r.cols);
   if (n < 16) return kNaN;
+  double Sr = 0, Sc = 0, Srr = 0, Scc = 0, Src = 0;
+  for (int l = 0; l < kL; ++l) {
+    Sr += sr[l];
+    Sc += sc[l];
+    Srr += srr[l];
+    Scc += scc[l];
+    Src += src[l];
+  }
   const double N = static_cast<double>(n);
-  const double var_r = srr - sr * sr / N, var_c = scc - sc * sc / N;
+  const double var_r = Srr - Sr * Sr / N, var_c = Scc - Sc * Sc / N;
   if (!(var_r > 0.0 && var_c > 0.0)) return kNaN;
-  return (src - sr * sc / N) / std::sqrt(var_r * var_c);
+  return (Src - Sr * Sc / N) / std::sqrt(var_r * var_c);
 }
 
 SnapshotTracker::SnapshotTracker(const I2AParams& i2a, const LockParams& lock, bool similarity)

@@ -26,7 +26,7 @@ struct LockParams {
   // min_correlation and the overlap covers at least min_overlap of that level's image.
   double min_correlation = 0.8;
   double min_overlap = 0.2;
-  int level = 2;
+  int level = 3;
   // Coarse search radius (px of the coarsest level) of the last, wide re-acquisition.
   int wide_search_radius = 12;
   void validate() const;  // throws std::invalid_argument naming the field

@@ -24,7 +24,7 @@ from __future__ import annotations
 import json
 import math
 import pathlib
-from typing import Any, Dict, Iterator, Mapping, Optional, Union
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Union
 
 import numpy as np
 
@@ -189,6 +189,34 @@ class SimResult(Mapping[str, np.ndarray]):
             out[k:] = position[k:, :2] - position[k, :2]
         return out
 
+    def snapshot_events(self) -> List[Dict[str, Any]]:
+        """What happened to the snapshot, from the telemetry, in time order: a list of
+        ``{"t": s, "frame": k, "event": name}`` with ``name`` one of ``"taken"`` (the first
+        snapshot), ``"retaken"`` (a re-take: ``resnapshot_px``/``resnapshot_scale``, or
+        ``snapshot_lost_action = resnapshot``), ``"lost"`` (the registration failed its lock
+        check and nothing was re-acquired: the estimate is NaN from this frame) and
+        ``"reacquired"`` (a trusted match again, after a loss or a failed check). Empty if no
+        snapshot was taken."""
+        a = self._arrays
+        k = self.snapshot_index()
+        if k is None:
+            return []
+        t = a["t"]
+        events: List[Dict[str, Any]] = [{"t": float(t[k]), "frame": int(k), "event": "taken"}]
+        count = a.get("snapshot_count")
+        lock = a.get("snapshot_lock")
+        state_prev = 0.0
+        for i in range(k, len(t)):
+            if count is not None and i > k and count[i] > count[i - 1]:
+                events.append({"t": float(t[i]), "frame": i, "event": "retaken"})
+            if lock is not None and np.isfinite(lock[i]):
+                if lock[i] == 2.0 and state_prev != 2.0:
+                    events.append({"t": float(t[i]), "frame": i, "event": "lost"})
+                elif lock[i] == 1.0:
+                    events.append({"t": float(t[i]), "frame": i, "event": "reacquired"})
+                state_prev = float(lock[i])
+        return events
+
     def estimate_window(self, name: str) -> Optional[slice]:
         """The frames (camera rate) in which the estimate ``name`` is supposed to exist, or None
         if this run does not estimate it. The rules (see :data:`ESTIMATE_WINDOWS`):
@@ -282,6 +310,10 @@ class SimResult(Mapping[str, np.ndarray]):
           ``height_estimate_error_at_snapshot_relative`` (-, that divided by the true height);
           ``scale_height`` (m, the height that scales flow and snapshot, at frame k; present
           only when recorded and a snapshot was taken).
+        Snapshot lock (issue 12; NaN without a snapshot or without lock telemetry):
+          ``snapshot_lost_frames`` (frames k..n-1 whose registration failed its lock check with
+          nothing re-acquired: their estimate is NaN) and ``snapshot_reacquisitions`` (frames
+          re-acquired from zero); :meth:`snapshot_events` lists when.
         Availability (-, 0..1, see :meth:`estimate_window` for the windows and
         :meth:`finite_fraction`), NaN where the run does not estimate the quantity:
           ``snapshot_position_finite_fraction`` (frames k..n-1),
@@ -335,6 +367,15 @@ class SimResult(Mapping[str, np.ndarray]):
                 e = np.hypot(err[:, 0], err[:, 1])
                 out["snapshot_position_rms_error"] = _strict_rms(e)
                 out["snapshot_position_max_error"] = _strict_max(e)
+
+        # The lock check (issue 12): frames after the snapshot whose registration was lost, and
+        # re-acquisitions; NaN without a snapshot or lock telemetry.
+        out["snapshot_lost_frames"] = nan
+        out["snapshot_reacquisitions"] = nan
+        if k is not None and "snapshot_lock" in a:
+            lock = a["snapshot_lock"][k:]
+            out["snapshot_lost_frames"] = int(np.sum(lock == 2.0))
+            out["snapshot_reacquisitions"] = int(np.sum(lock == 1.0))
 
         climb = -a["velocity"][:, 2]
         for name, truth_series, key in (("height_estimate", height, "height_estimate_rms_error"),

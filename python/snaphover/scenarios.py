@@ -316,15 +316,6 @@ def scenario_controller() -> "_core.ControllerConfig":
 RESNAPSHOT_SCALE = 0.06
 
 
-#: The snapshot's lock check (vision/snapshot.hpp, issue 12) where the snapshot is registered as
-#: a translation (3D, take-off): off. The translation fit leaves the scale change and the
-#: heading change out of the registered overlap; with the measured scale and the IMU heading as
-#: hints a correct match still correlates only 0.5-0.8 in the 3D gust runs at times (seeds 1,
-#: 2, 3, 6, 8 then flag frames as lost), against >= 0.92 with the similarity registration
-#: of 2D. The correlation is recorded either way (``snapshot_correlation``).
-_TRANSLATION_LOCK_CHECK = False
-
-
 def _base_config() -> "_core.ClosedLoopConfig":
     c = _core.ClosedLoopConfig()
     c.controller = scenario_controller()
@@ -341,6 +332,14 @@ def _base_config() -> "_core.ClosedLoopConfig":
     c.derotate = True
     c.snapshot = _core.I2AParams.accurate()
     c.flow = _core.I2AParams.accurate()
+    # The snapshot registered as a similarity (the image centre's shift with the scale and
+    # rotation fitted too, tracked from frame to frame) and checked for a wrong lock (the
+    # default ClosedLoopConfig.snapshot_lock). The height swings of 10-25 % in gusts pull a
+    # translation-only fit off the centre's displacement by up to 15 px (2D seed 8: 2 cm rms);
+    # the similarity fit is within ~2 px, and its registered overlap correlates >= 0.84 in
+    # every gust run of seeds 0-9 (the check's threshold is 0.8), where a translation-only
+    # overlap, which leaves scale and rotation out, dropped to 0.5-0.8 and was flagged lost.
+    c.use_similarity = True
     # IMU-aided flow velocity (control/estimators.hpp, beyond the paper): the accelerometer
     # between frames, the flow's mean velocity pulling it 3 % a frame (time constant ~0.7 s).
     # One frame pair's flow is noisy and filtering it delays it; with it the stiffer position
@@ -379,11 +378,6 @@ def snapshot_2d(seed: int = 0, overrides: Optional[Mapping[str, Any]] = None, **
     c.snapshot_trigger = _core.SnapshotTrigger.time
     c.snapshot_time = 3.0
     c.position_feedback_after_snapshot = True
-    # Beyond the paper: the snapshot registered as a similarity (the image centre's shift with
-    # the scale and rotation fitted too, tracked from frame to frame). The height swings of
-    # 10-25 % in gusts pull a translation-only fit off the centre's displacement by up to
-    # 15 px (2 cm rms on seed 8); the similarity fit is within ~2 px.
-    c.use_similarity = True
     return _make("snapshot-2d", c, seed, snapshot_2d.__doc__ or "", overrides, kwargs)
 
 
@@ -414,7 +408,6 @@ def snapshot_3d(seed: int = 0, overrides: Optional[Mapping[str, Any]] = None, **
     c.snapshot_trigger = _core.SnapshotTrigger.time
     c.snapshot_time = 0.04
     c.resnapshot_scale = RESNAPSHOT_SCALE
-    c.snapshot_lock.enabled = _TRANSLATION_LOCK_CHECK
     return _make("snapshot-3d", c, seed, snapshot_3d.__doc__ or "", overrides, kwargs)
 
 
@@ -444,7 +437,6 @@ def bootstrapped_takeoff(seed: int = 0, overrides: Optional[Mapping[str, Any]] =
     c.snapshot_delay = 0.5
     c.min_height = 0.02
     c.resnapshot_scale = RESNAPSHOT_SCALE
-    c.snapshot_lock.enabled = _TRANSLATION_LOCK_CHECK
     # Integrating loom needs it unbiased (the accurate flow of _base_config): the paper's
     # single-step I2A overestimates the small frame-to-frame shifts, which compounds to +50 % in
     # height over the climb.
