@@ -67,6 +67,8 @@ void bind_vision(py::module_& m) {
                      "reference shift of the accurate flow field's residual solve (px)")
       .def_readwrite("row_stride", &I2AParams::row_stride,
                      "full-resolution iterations sum every row_stride-th row")
+      .def_readwrite("fine_prefilter", &I2AParams::fine_prefilter,
+                     "lighter boxcar (px) of translation()'s final iterations (0 = none)")
       .def_static("paper", &I2AParams::paper)
       .def_static("accurate", &I2AParams::accurate)
       .def("validate", &I2AParams::validate)
@@ -85,6 +87,7 @@ void bind_vision(py::module_& m) {
                                return py::make_tuple(p.source_rows, p.source_cols);
                              })
       .def_readonly("prefilter", &PreparedImage::prefilter)
+      .def_readonly("fine_prefilter", &PreparedImage::fine_prefilter)
       .def_property_readonly("n_levels", [](const PreparedImage& p) { return p.levels.size(); })
       .def(
           "level",
@@ -97,7 +100,17 @@ void bind_vision(py::module_& m) {
             std::copy(im.data.begin(), im.data.end(), out.mutable_data());
             return out;
           },
-          py::arg("k") = 0, "copy of pyramid level k (0 = the boxcar-filtered image)");
+          py::arg("k") = 0, "copy of pyramid level k (0 = the boxcar-filtered image)")
+      .def(
+          "fine",
+          [](const PreparedImage& p) -> py::object {
+            if (p.fine_prefilter == 0) return py::none();
+            const ImageF& im = p.fine;
+            py::array_t<float> out({im.rows, im.cols});
+            std::copy(im.data.begin(), im.data.end(), out.mutable_data());
+            return std::move(out);
+          },
+          "copy of the fine_prefilter boxcar image (accurate mode), None without one");
 
   py::class_<Translation>(m, "Translation")
       .def_readonly("dx", &Translation::dx)

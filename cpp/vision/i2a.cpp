@@ -20,12 +20,14 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // uint8 input (exact, so the result does not depend on summation order) and double for float.
 // Vertical running sums first (vectorised across columns), then the horizontal running sums
 // of four output rows at a time, interleaved so that their dependency chains overlap.
-template <typename In, typename Acc>
-ImageF boxcar(const In* pixels, int rows, int cols, int n) {
-  ImageF out;
-  out.rows = rows - n + 1;
-  out.cols = cols - n + 1;
-  out.data.resize(static_cast<std::size_t>(out.rows) * out.cols);
+// Writes convert(sum) to out (rows - n + 1) x (cols - n + 1): the mean as float, or the sum.
+template <typename In, typename Acc, typename Out, typename Convert>
+void boxcar_into(const In* pixels, int rows, int cols, int n, Out* out_data, Convert convert) {
+  struct {
+    int rows, cols;
+    Out* data;
+    Out* row(int r) { return data + static_cast<std::size_t>(r) * cols; }
+  } out{rows - n + 1, cols - n + 1, out_data};
   const int oc = out.cols;
   constexpr int kBlock = 4;
   std::vector<Acc> column(cols, Acc(0));
@@ -35,7 +37,6 @@ ImageF boxcar(const In* pixels, int rows, int cols, int n) {
     const In* p = input(r);
     for (int c = 0; c < cols; ++c) column[c] += static_cast<Acc>(p[c]);
   }
-  const float scale = static_cast<float>(1.0 / (static_cast<double>(n) * n));
   for (int i0 = 0; i0 < out.rows; i0 += kBlock) {
     const int nb = std::min(kBlock, out.rows - i0);
     for (int b = 0; b < nb; ++b) {
@@ -51,39 +52,91 @@ ImageF boxcar(const In* pixels, int rows, int cols, int n) {
     for (int b = 0; b < nb; ++b) {
       const Acc* v = block.data() + static_cast<std::size_t>(b) * cols;
       for (int c = 0; c < n; ++c) sum[b] += v[c];
-      out.row(i0 + b)[0] = static_cast<float>(sum[b]) * scale;
+      out.row(i0 + b)[0] = convert(sum[b]);
     }
     if (nb == kBlock) {
       const Acc* v0 = block.data();
       const Acc* v1 = v0 + cols;
       const Acc* v2 = v1 + cols;
       const Acc* v3 = v2 + cols;
-      float* o0 = out.row(i0);
-      float* o1 = out.row(i0 + 1);
-      float* o2 = out.row(i0 + 2);
-      float* o3 = out.row(i0 + 3);
+      Out* o0 = out.row(i0);
+      Out* o1 = out.row(i0 + 1);
+      Out* o2 = out.row(i0 + 2);
+      Out* o3 = out.row(i0 + 3);
       for (int c = 1; c < oc; ++c) {
         sum[0] += v0[c + n - 1] - v0[c - 1];
         sum[1] += v1[c + n - 1] - v1[c - 1];
         sum[2] += v2[c + n - 1] - v2[c - 1];
         sum[3] += v3[c + n - 1] - v3[c - 1];
-        o0[c] = static_cast<float>(sum[0]) * scale;
-        o1[c] = static_cast<float>(sum[1]) * scale;
-        o2[c] = static_cast<float>(sum[2]) * scale;
-        o3[c] = static_cast<float>(sum[3]) * scale;
+        o0[c] = convert(sum[0]);
+        o1[c] = convert(sum[1]);
+        o2[c] = convert(sum[2]);
+        o3[c] = convert(sum[3]);
       }
     } else {
       for (int b = 0; b < nb; ++b) {
         const Acc* v = block.data() + static_cast<std::size_t>(b) * cols;
-        float* o = out.row(i0 + b);
+        Out* o = out.row(i0 + b);
         for (int c = 1; c < oc; ++c) {
           sum[b] += v[c + n - 1] - v[c - 1];
-          o[c] = static_cast<float>(sum[b]) * scale;
+          o[c] = convert(sum[b]);
         }
       }
     }
   }
+}
+
+template <typename In, typename Acc>
+ImageF boxcar(const In* pixels, int rows, int cols, int n) {
+  ImageF out;
+  out.rows = rows - n + 1;
+  out.cols = cols - n + 1;
+  out.data.resize(static_cast<std::size_t>(out.rows) * out.cols);
+  const float scale = static_cast<float>(1.0 / (static_cast<double>(n) * n));
+  boxcar_into<In, Acc>(pixels, rows, cols, n, out.data.data(),
+                       [scale](Acc sum) { return static_cast<float>(sum) * scale; });
   return out;
+}
+
+// Both boxcars of a uint8 image, the (m n) x (m n) one from the n x n one's integer sums:
+// an (m n)-box sum is the sum of m x m n-box sums spaced n apart, so it is exact (the same
+// floats as boxcar() with m n) at a fraction of the cost of a second pass over the source.
+void boxcar_pair(const std::uint8_t* pixels, int rows, int cols, int n, int m, ImageF* small,
+                 ImageF* large) {
+  const int sr = rows - n + 1, sc = cols - n + 1;
+  // Scratch kept per thread: a fresh ~0.6 MB block per call costs more in page faults (glibc
+  // returns it to the system) than the arithmetic.
+  thread_local std::vector<std::int32_t> sums;
+  sums.resize(static_cast<std::size_t>(sr) * sc);
+  boxcar_into<std::uint8_t, std::int32_t>(pixels, rows, cols, n, sums.data(),
+                                          [](std::int32_t v) { return v; });
+  const float small_scale = static_cast<float>(1.0 / (static_cast<double>(n) * n));
+  small->rows = sr;
+  small->cols = sc;
+  small->data.resize(sums.size());
+  for (std::size_t k = 0; k < sums.size(); ++k) small->data[k] = static_cast<float>(sums[k]) * small_scale;
+  const int N = m * n;
+  large->rows = rows - N + 1;
+  large->cols = cols - N + 1;
+  large->data.resize(static_cast<std::size_t>(large->rows) * large->cols);
+  const float scale = static_cast<float>(1.0 / (static_cast<double>(N) * N));
+  const int lc = large->cols;
+  std::vector<std::int32_t> column(sc);
+  for (int i = 0; i < large->rows; ++i) {
+    // vertical comb of the n-box sums (vectorised across columns), then horizontal
+    const std::int32_t* s0 = sums.data() + static_cast<std::size_t>(i) * sc;
+    std::copy(s0, s0 + sc, column.begin());
+    for (int a = 1; a < m; ++a) {
+      const std::int32_t* sa = s0 + static_cast<std::size_t>(a) * n * sc;
+      for (int j = 0; j < sc; ++j) column[j] += sa[j];
+    }
+    float* o = large->row(i);
+    for (int j = 0; j < lc; ++j) {
+      std::int32_t v = column[j];
+      for (int b = 1; b < m; ++b) v += column[j + b * n];
+      o[j] = static_cast<float>(v) * scale;
+    }
+  }
 }
 
 ImageF half(const ImageF& in) {
@@ -569,6 +622,7 @@ I2AParams I2AParams::accurate() {
   I2AParams p;
   p.iterate = true;
   p.row_stride = 2;
+  p.fine_prefilter = 8;
   return p;
 }
 
@@ -588,6 +642,8 @@ void I2AParams::validate() const {
   require_positive(tolerance, "tolerance");
   if (refine_shift < 1) fail("refine_shift must be >= 1 px, got ", refine_shift);
   if (row_stride < 1) fail("row_stride must be >= 1, got ", row_stride);
+  if (fine_prefilter < 0 || fine_prefilter > prefilter)
+    fail("fine_prefilter must be in [0, prefilter=", prefilter, "] px (0 = none), got ", fine_prefilter);
 }
 
 int I2AParams::min_image_size() const {
@@ -634,7 +690,15 @@ PreparedImage I2A::prepare(const std::uint8_t* pixels, int rows, int cols) const
   out.source_cols = cols;
   out.prefilter = params_.prefilter;
   out.pyramid = params_.iterate ? params_.levels : 0;
-  out.levels.push_back(boxcar<std::uint8_t, std::int32_t>(pixels, rows, cols, params_.prefilter));
+  const int fine = params_.iterate ? params_.fine_prefilter : 0;
+  if (fine > 0 && params_.prefilter % fine == 0) {
+    out.levels.emplace_back();
+    boxcar_pair(pixels, rows, cols, fine, params_.prefilter / fine, &out.fine, &out.levels[0]);
+  } else {
+    out.levels.push_back(boxcar<std::uint8_t, std::int32_t>(pixels, rows, cols, params_.prefilter));
+    if (fine > 0) out.fine = boxcar<std::uint8_t, std::int32_t>(pixels, rows, cols, fine);
+  }
+  out.fine_prefilter = fine;
   add_levels(out, params_);
   return out;
 }
@@ -653,6 +717,10 @@ PreparedImage I2A::prepare(const float* pixels, int rows, int cols) const {
   out.pyramid = params_.iterate ? params_.levels : 0;
   out.levels.push_back(boxcar<float, double>(pixels, rows, cols, params_.prefilter));
   add_levels(out, params_);
+  if (params_.iterate && params_.fine_prefilter > 0) {
+    out.fine_prefilter = params_.fine_prefilter;
+    out.fine = boxcar<float, double>(pixels, rows, cols, params_.fine_prefilter);
+  }
   return out;
 }
 
@@ -665,11 +733,14 @@ void I2A::check_pair(const PreparedImage& ref, const PreparedImage& cur) const {
   // Paper mode reads only level 0, so it also measures images prepared with a pyramid (the
   // closed loop's frames, prepared once for an accurate snapshot and the paper-mode flow).
   const int pyramid = params_.iterate ? params_.levels : 0;
+  const int fine = params_.iterate ? params_.fine_prefilter : 0;
   if (ref.prefilter != params_.prefilter || cur.prefilter != params_.prefilter ||
-      (params_.iterate && (ref.pyramid != pyramid || cur.pyramid != pyramid)))
+      (params_.iterate && (ref.pyramid != pyramid || cur.pyramid != pyramid ||
+                           ref.fine_prefilter != fine || cur.fine_prefilter != fine)))
     fail("images were prepared with other settings (prefilter ", ref.prefilter, " / ",
-         cur.prefilter, ", pyramid levels ", ref.pyramid, " / ", cur.pyramid,
-         "; this I2A uses prefilter ", params_.prefilter, ", pyramid levels ", pyramid,
+         cur.prefilter, ", pyramid levels ", ref.pyramid, " / ", cur.pyramid, ", fine_prefilter ",
+         ref.fine_prefilter, " / ", cur.fine_prefilter, "; this I2A uses prefilter ",
+         params_.prefilter, ", pyramid levels ", pyramid, ", fine_prefilter ", fine,
          "): prepare them with this I2A");
   check_image(ref.source_rows, ref.source_cols, params_);
 }
@@ -702,6 +773,10 @@ Translation I2A::translation(const PreparedImage& ref, const PreparedImage& cur,
   }
   const int coarsest = static_cast<int>(ref.levels.size()) - 1;
   const int finest = std::min(p.finest_level, coarsest);
+  // With a fine image the pyramid hands over at level 1 (level 0 when there is no level 1):
+  // the fine image replaces level 0, same source px, and only lands closer.
+  const bool use_fine = p.fine_prefilter > 0 && finest == 0;
+  const int last = use_fine ? std::min(1, coarsest) : finest;
   double tx = std::ldexp(guess.x(), -coarsest), ty = std::ldexp(guess.y(), -coarsest);
   int bx = 0, by = 0;
   if (!coarse_search(ref.levels[coarsest], cur.levels[coarsest], static_cast<int>(std::lround(tx)),
@@ -709,24 +784,40 @@ Translation I2A::translation(const PreparedImage& ref, const PreparedImage& cur,
     return out;
   tx = bx;
   ty = by;
-  for (int level = coarsest; level >= finest; --level) {
+  // Gauss-Newton on one image pair until the update is below tol; false if a step is invalid
+  // or diverges.
+  auto iterate = [&](const ImageF& r, const ImageF& c, int stride, double tol) {
+    for (int it = 0; it < p.max_iterations; ++it) {
+      const StepResult s = translation_step(r, c, tx, ty, p, stride);
+      ++out.iterations;
+      if (!s.valid) return false;
+      tx += s.dx;
+      ty += s.dy;
+      if (!(std::abs(tx) < r.cols && std::abs(ty) < r.rows)) return false;  // diverged
+      if (std::hypot(s.dx, s.dy) < tol) break;
+    }
+    return true;
+  };
+  for (int level = coarsest; level >= last; --level) {
     if (level != coarsest) {
       tx *= 2.0;
       ty *= 2.0;
     }
-    const ImageF& r = ref.levels[level];
-    const ImageF& c = cur.levels[level];
-    for (int it = 0; it < p.max_iterations; ++it) {
-      const StepResult s = translation_step(r, c, tx, ty, p, level == 0 ? p.row_stride : 1);
-      ++out.iterations;
-      if (!s.valid) return out;
-      tx += s.dx;
-      ty += s.dy;
-      if (!(std::abs(tx) < r.cols && std::abs(ty) < r.rows)) return out;  // diverged
-      // Coarse levels only need to land within the next level's capture range.
-      const double tol = level > finest ? kCoarseTolerance : std::ldexp(p.tolerance, -level);
-      if (std::hypot(s.dx, s.dy) < tol) break;
+    // Coarse levels only need to land within the next level's capture range.
+    const bool final_level = level == finest && !use_fine;
+    const double tol = final_level ? std::ldexp(p.tolerance, -level) : kCoarseTolerance;
+    if (!iterate(ref.levels[level], cur.levels[level], level == 0 ? p.row_stride : 1, tol)) return out;
+  }
+  if (use_fine) {
+    if (last == 1) {
+      tx *= 2.0;
+      ty *= 2.0;
     }
+    if (!iterate(ref.fine, cur.fine, p.row_stride, p.tolerance)) return out;
+    out.dx = tx;
+    out.dy = ty;
+    out.valid = true;
+    return out;
   }
   out.dx = std::ldexp(tx, finest);
   out.dy = std::ldexp(ty, finest);

@@ -8,6 +8,8 @@
 //    warp the current image bilinearly by the estimate and re-solve the residual with a
 //    +-1 px reference shift over the whole overlap). The fixed point is where the warped
 //    image matches the reference, so the finite-difference bias of the single step is gone.
+//    translation() does its last iterations on a lighter (fine_prefilter, 8 px) boxcar of the
+//    source instead of pyramid level 0: precise on sharp-edged, piecewise-flat scenes too.
 //
 // Conventions: images are row-major, origin top-left; a displacement (dx, dy) is the motion of
 // image content from the reference to the current image, +dx = columns right, +dy = rows down,
@@ -45,6 +47,13 @@ struct I2AParams {
   double tolerance = 0.02;
   int refine_shift = 2;     // reference shift of the residual per-pixel solve (px)
   int row_stride = 1;       // full-resolution iterations use every row_stride-th row (accurate: 2)
+  // Width of a lighter boxcar (px) on which translation() does its final full-resolution
+  // iterations, instead of level 0 of the prefilter pyramid (0 = none; accurate: 8). The
+  // 32 px boxcar spreads each sharp edge over 32 px, and there the quantisation of a
+  // sub-pixel-shifted edge (its ringing, rounded to whole gray levels) biases the fixed point
+  // by up to ~0.1 px on piecewise-flat scenes; on an 8 px boxcar it stays near 0.01 px. The
+  // pyramid above it (capture range, coarse search) still comes from the prefilter image.
+  int fine_prefilter = 0;
 
   // Exactly the paper's snapshot settings: 32 prefilter, 128 patch, D = 32, 16 x 16 grid,
   // single step.
@@ -76,6 +85,10 @@ struct PreparedImage {
   int prefilter = 0;
   int pyramid = 0;  // pyramid levels requested by the I2A that prepared it (0 in paper mode)
   std::vector<ImageF> levels;
+  // Accurate mode with fine_prefilter > 0: the source boxcar-filtered with that width,
+  // (rows - n + 1) x (cols - n + 1), pixel (i, j) centred at (j + n/2, i + n/2).
+  int fine_prefilter = 0;
+  ImageF fine;
   bool empty() const { return levels.empty(); }
   double offset() const { return 0.5 * prefilter; }  // source coordinate of filtered index 0
 };

@@ -123,8 +123,11 @@ class I2A:
     shift : reference shift D of the per-pixel solve (px); paper 32.
     grid : the flow field is sampled on a grid x grid of patch centres; paper 16.
     iterate : accurate mode (coarse-to-fine iterative registration) instead of a single step.
-    levels, search_radius, finest_level, max_iterations, tolerance, refine_shift :
+    levels, search_radius, finest_level, max_iterations, tolerance, refine_shift, row_stride :
         accurate-mode settings (see :class:`I2AParams`).
+    fine_prefilter : accurate mode: width (px) of the lighter boxcar on which
+        :meth:`translation` does its final full-resolution iterations (0 = none, finish on
+        the prefilter image; :meth:`accurate` uses 8, precise on sharp-edged scenes).
     min_gradient, min_eigen_ratio : validity thresholds of each 2x2 solve.
     """
 
@@ -143,6 +146,7 @@ class I2A:
         tolerance: float = 0.02,
         refine_shift: int = 2,
         row_stride: int = 1,
+        fine_prefilter: int = 0,
         min_gradient: float = 1e-4,
         min_eigen_ratio: float = 1e-3,
     ) -> None:
@@ -158,6 +162,7 @@ class I2A:
             ("max_iterations", max_iterations),
             ("refine_shift", refine_shift),
             ("row_stride", row_stride),
+            ("fine_prefilter", fine_prefilter),
         ]:
             if isinstance(value, bool) or int(value) != value:
                 raise ValueError(f"{name} must be an integer, got {value!r}")
@@ -178,6 +183,7 @@ class I2A:
         """Paper prefilter and grid with coarse-to-fine iterative registration."""
         overrides.setdefault("iterate", True)
         overrides.setdefault("row_stride", 2)
+        overrides.setdefault("fine_prefilter", 8)
         return cls(**overrides)
 
     @property
