@@ -3,12 +3,65 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
+#include <utility>
 
 #include <Eigen/Dense>
 
 #include "common/check.hpp"
 
 namespace snaphover {
+
+namespace {
+struct BufferCache {
+  static constexpr std::size_t kMaxBytes = std::size_t(16) << 20;
+  static constexpr std::size_t kMaxBlocks = 32;
+  std::mutex mutex;
+  std::vector<std::pair<std::size_t, void*>> blocks;  // (bytes, block)
+  std::size_t bytes = 0;
+  ~BufferCache() {
+    for (auto& b : blocks) ::operator delete(b.second);
+  }
+};
+BufferCache& buffer_cache() {
+  static BufferCache cache;
+  return cache;
+}
+}  // namespace
+
+void* image_buffer_allocate(std::size_t bytes) {
+  if (bytes == 0) return ::operator new(0);
+  BufferCache& c = buffer_cache();
+  {
+    std::lock_guard<std::mutex> lock(c.mutex);
+    for (std::size_t k = c.blocks.size(); k-- > 0;)
+      if (c.blocks[k].first == bytes) {
+        void* block = c.blocks[k].second;
+        c.blocks.erase(c.blocks.begin() + static_cast<std::ptrdiff_t>(k));
+        c.bytes -= bytes;
+        return block;
+      }
+  }
+  return ::operator new(bytes);
+}
+
+void image_buffer_free(void* block, std::size_t bytes) noexcept {
+  if (block == nullptr) return;
+  BufferCache& c = buffer_cache();
+  if (bytes >= (std::size_t(64) << 10)) {  // small blocks: malloc keeps them anyway
+    std::lock_guard<std::mutex> lock(c.mutex);
+    if (c.blocks.size() < BufferCache::kMaxBlocks && c.bytes + bytes <= BufferCache::kMaxBytes) {
+      try {
+        c.blocks.emplace_back(bytes, block);
+        c.bytes += bytes;
+        return;
+      } catch (...) {
+      }
+    }
+  }
+  ::operator delete(block);
+}
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -121,21 +174,25 @@ void boxcar_pair(const std::uint8_t* pixels, int rows, int cols, int n, int m, I
   large->data.resize(static_cast<std::size_t>(large->rows) * large->cols);
   const float scale = static_cast<float>(1.0 / (static_cast<double>(N) * N));
   const int lc = large->cols;
-  std::vector<std::int32_t> column(sc);
+  std::vector<std::int32_t> column(sc), row(lc);
   for (int i = 0; i < large->rows; ++i) {
-    // vertical comb of the n-box sums (vectorised across columns), then horizontal
+    // vertical comb of the n-box sums, then horizontal; every loop runs along a row, so it
+    // vectorises (integer sums: exact in any order)
     const std::int32_t* s0 = sums.data() + static_cast<std::size_t>(i) * sc;
-    std::copy(s0, s0 + sc, column.begin());
+    std::int32_t* __restrict col = column.data();
+    std::copy(s0, s0 + sc, col);
     for (int a = 1; a < m; ++a) {
-      const std::int32_t* sa = s0 + static_cast<std::size_t>(a) * n * sc;
-      for (int j = 0; j < sc; ++j) column[j] += sa[j];
+      const std::int32_t* __restrict sa = s0 + static_cast<std::size_t>(a) * n * sc;
+      for (int j = 0; j < sc; ++j) col[j] += sa[j];
     }
-    float* o = large->row(i);
-    for (int j = 0; j < lc; ++j) {
-      std::int32_t v = column[j];
-      for (int b = 1; b < m; ++b) v += column[j + b * n];
-      o[j] = static_cast<float>(v) * scale;
+    std::int32_t* __restrict acc = row.data();
+    std::copy(col, col + lc, acc);
+    for (int b = 1; b < m; ++b) {
+      const std::int32_t* __restrict shifted = col + b * n;
+      for (int j = 0; j < lc; ++j) acc[j] += shifted[j];
     }
+    float* __restrict o = large->row(i);
+    for (int j = 0; j < lc; ++j) o[j] = static_cast<float>(acc[j]) * scale;
   }
 }
 

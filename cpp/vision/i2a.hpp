@@ -16,6 +16,7 @@
 // in pixels of the source image. Pixel (r, c) is centred at image coordinates (c + 0.5, r + 0.5).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -66,11 +67,32 @@ struct I2AParams {
   int min_image_size() const;
 };
 
+// Image buffers come from a small cache of freed blocks of the same size: every frame's
+// prepared image is as large as the last one, and without the cache glibc returns the
+// freed ~1.3 MB to the system after each frame and page-faults it back in on the next,
+// which costs more than computing the images (thread-safe; at most 16 MB cached).
+void* image_buffer_allocate(std::size_t bytes);
+void image_buffer_free(void* block, std::size_t bytes) noexcept;
+
+template <typename T>
+struct ImageBufferAllocator {
+  using value_type = T;
+  ImageBufferAllocator() = default;
+  template <typename U>
+  ImageBufferAllocator(const ImageBufferAllocator<U>&) {}
+  T* allocate(std::size_t n) { return static_cast<T*>(image_buffer_allocate(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t n) noexcept { image_buffer_free(p, n * sizeof(T)); }
+  template <typename U>
+  bool operator==(const ImageBufferAllocator<U>&) const { return true; }
+  template <typename U>
+  bool operator!=(const ImageBufferAllocator<U>&) const { return false; }
+};
+
 // A single-channel float image, row-major.
 struct ImageF {
   int rows = 0;
   int cols = 0;
-  std::vector<float> data;
+  std::vector<float, ImageBufferAllocator<float>> data;
   const float* row(int r) const { return data.data() + static_cast<std::size_t>(r) * cols; }
   float* row(int r) { return data.data() + static_cast<std::size_t>(r) * cols; }
 };
