@@ -19,6 +19,16 @@ whole isolated job (prefilter/convert both images + estimate):
   cv2.setNumThreads(1) keeps OpenCV on this thread, so the flag applies and it uses one core.
 - OpenCV DISOpticalFlow FAST and MEDIUM presets; translation = median of the dense flow.
 
+Hard scenes (issue 12): "smooth 1/f^4" (procedural_texture "smooth", std 6 gray levels
+around 128) and "shapes" (piecewise-flat polygons and discs with sharp edges), 512 px tiles
+displaced by exact sub-pixel Fourier shifts (vision.fourier_shift, centre 400 x 400 window,
+nothing wraps) up to 40 px, quantised to uint8; the shipped grass photograph is shifted the
+same way for comparison. They appear in the table as sets, and a summary prints I2A
+accurate's median and max error per scene kind beside grass, with the pre-issue-12 accurate
+mode (fine_prefilter=0) measured in the same process and its cost ratio.
+
+    python benchmarks/vision.py --i2a-only   # I2A only, no OpenCV needed
+
 Speed ratios are against phaseCorrelate. Numbers measured while other builds run are noisy.
 """
 from __future__ import annotations
@@ -32,7 +42,8 @@ import time
 import numpy as np
 
 import snaphover as sh
-from snaphover.vision import procedural_texture, warp_bilinear
+from snaphover.render import default_texture_path
+from snaphover.vision import fourier_shift, procedural_texture, warp_bilinear
 
 N = 400
 
@@ -89,6 +100,74 @@ def warped_pairs(kind: str, n: int, limit_lo: float, limit_hi: float, rng):
         cur = np.round(warp_bilinear(texture, s[0], s[1], origin=origin)).astype(np.uint8)
         pairs.append((ref, cur, s))
     return pairs
+
+
+def hard_scene(kind: str, seed: int) -> np.ndarray:
+    """512 px periodic tile of a hard scene kind ("smooth", "shapes") or the grass photo."""
+    if kind == "grass":
+        from PIL import Image
+
+        return np.asarray(Image.open(default_texture_path()).convert("L"), dtype=float)
+    tile = procedural_texture(kind, 512, seed=seed)
+    if kind == "smooth":  # low contrast: std 6 gray levels around 128
+        tile = 128.0 + 6.0 * (tile - tile.mean()) / tile.std()
+    return tile
+
+
+def fourier_pairs(kind: str, n: int, limit: float, rng, per_scene: int = 6):
+    """uint8 pairs of exact sub-pixel Fourier shifts up to `limit` px, a new scene (seed)
+    every per_scene pairs (the grass photo is one scene)."""
+    quantise = lambda a: np.clip(np.round(a), 0, 255).astype(np.uint8)
+    pairs = []
+    while len(pairs) < n:
+        tile = hard_scene(kind, int(rng.integers(1 << 30)))
+        ref = quantise(fourier_shift(tile, 0.0, 0.0, (N, N)))
+        for _ in range(min(per_scene, n - len(pairs))):
+            r = limit * np.sqrt(rng.uniform(0.0025, 1.0))
+            a = rng.uniform(0, 2 * np.pi)
+            s = np.array([r * np.cos(a), r * np.sin(a)])
+            pairs.append((ref, quantise(fourier_shift(tile, s[0], s[1], (N, N))), s))
+    return pairs
+
+
+def hard_scene_summary(pairs_per_kind: int, repeat: int, rng) -> None:
+    """I2A accurate on the hard scenes beside the grass photo: median / max error (px), and
+    the pre-issue-12 accurate mode (fine_prefilter=0) in the same process, with the cost of
+    translation() on prepared 400 x 400 pairs and of prepare() as new / old ratios."""
+    engines = {"accurate": sh.I2A.accurate().core,
+               "accurate, fine_prefilter=0 (before)": sh.I2A.accurate(fine_prefilter=0).core}
+    kinds = {"grass photo (Fourier)": "grass", "smooth 1/f^4, std 6": "smooth",
+             "shapes (sharp edges)": "shapes"}
+    data = {label: fourier_pairs(kind, pairs_per_kind, 40.0, rng) for label, kind in kinds.items()}
+    print(f"\nHard scenes: exact Fourier shifts up to 40 px, uint8, {pairs_per_kind} pairs per kind "
+          "(error px: median / max)")
+    cost = {name: {"translation": np.inf, "prepare": np.inf} for name in engines}
+    for name, core in engines.items():
+        line = f"  {name:38s}"
+        for label, pairs in data.items():
+            prepared = [(core.prepare(a), core.prepare(b), s) for a, b, s in pairs]
+            e = np.array([np.hypot(t.dx - s[0], t.dy - s[1])
+                          for t, s in ((core.translation(a, b), s) for a, b, s in prepared)])
+            line += f" | {label} {np.median(e):.4f} / {e.max():.4f}"
+        print(line)
+    # cost: the engines take turns, min over repeats of the per-call CPU time
+    pairs = data["grass photo (Fourier)"] + data["shapes (sharp edges)"]
+    for _ in range(max(1, repeat)):
+        for name, core in engines.items():
+            prepared = [(core.prepare(a), core.prepare(b), s) for a, b, s in pairs]
+            t0 = time.thread_time()
+            for a, b, s in prepared:
+                core.translation(a, b, s + 0.3)  # warm-started, as when tracking
+            cost[name]["translation"] = min(cost[name]["translation"], (time.thread_time() - t0) / len(prepared))
+            t0 = time.thread_time()
+            for a, _, _ in pairs:
+                core.prepare(a)
+            cost[name]["prepare"] = min(cost[name]["prepare"], (time.thread_time() - t0) / len(pairs))
+    new, old = (cost[name] for name in engines)
+    print(f"  cost: warm-started translation {1e3 * new['translation']:.3f} ms "
+          f"(before {1e3 * old['translation']:.3f} ms, x{new['translation'] / old['translation']:.2f}); "
+          f"prepare {1e3 * new['prepare']:.3f} ms (before {1e3 * old['prepare']:.3f} ms, "
+          f"x{new['prepare'] / old['prepare']:.2f})")
 
 
 def methods():
@@ -176,7 +255,20 @@ def main() -> None:
     parser.add_argument("--pairs", type=int, default=30, help="pairs per set")
     parser.add_argument("--repeat", type=int, default=5, help="timing repeats per pair (min)")
     parser.add_argument("--frames", type=int, default=150, help="tracking sequence length")
+    parser.add_argument("--i2a-only", action="store_true",
+                        help="only the hard-scene summary and I2A tracking (no OpenCV)")
     args = parser.parse_args()
+
+    if args.i2a_only:
+        rng = np.random.default_rng(2024)
+        hard_scene_summary(args.pairs, args.repeat, rng)
+        camera = sh.Camera(N, N)
+        renderer = sh.Renderer(camera, sh.Ground.default())
+        ms, errs, span = tracking(renderer, camera, args.frames, max(1, args.repeat // 2))
+        print(f"I2A accurate, tracking: {ms:.3f} ms per frame incl. prepare, {args.frames} rendered "
+              f"frames drifting up to {span:.1f} px, rms {np.sqrt(np.mean(errs ** 2)):.4f} px, "
+              f"max {np.max(errs):.4f} px")
+        return
 
     import cv2
 
@@ -194,6 +286,8 @@ def main() -> None:
         "pink <=16": warped_pairs("pink", args.pairs, 0.2, 16.0, rng),
         "blobs <=16": warped_pairs("blobs", args.pairs, 0.2, 16.0, rng),
         "blobs 16-70": warped_pairs("blobs", args.pairs, 16.0, 70.0, rng),
+        "smooth 1/f^4 <=40": fourier_pairs("smooth", args.pairs, 40.0, rng),
+        "shapes <=40": fourier_pairs("shapes", args.pairs, 40.0, rng),
     }
     print(f"OpenCV {cv2.__version__}, 1 thread, MXCSR = {mxcsr:#06x} (FTZ+DAZ); "
           f"{args.pairs} pairs per set, {N}x{N}, min of {args.repeat} runs per pair")
@@ -221,6 +315,7 @@ def main() -> None:
     print(f"{'I2A accurate, tracking':20s} {ms:8.3f} {base / ms:11.1f}x | {args.frames} rendered "
           f"frames drifting up to {span:.1f} px from the snapshot, warm-started: rms "
           f"{np.sqrt(np.mean(errs ** 2)):.4f} px, max {np.max(errs):.4f} px (ms per frame incl. prepare)")
+    hard_scene_summary(args.pairs, args.repeat, rng)
 
 
 if __name__ == "__main__":
