@@ -18,6 +18,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <new>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -82,6 +84,15 @@ struct ImageBufferAllocator {
   ImageBufferAllocator(const ImageBufferAllocator<U>&) {}
   T* allocate(std::size_t n) { return static_cast<T*>(image_buffer_allocate(n * sizeof(T))); }
   void deallocate(T* p, std::size_t n) noexcept { image_buffer_free(p, n * sizeof(T)); }
+  // resize() default-initialises (no zero fill: every pixel is written before it is read)
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
   template <typename U>
   bool operator==(const ImageBufferAllocator<U>&) const { return true; }
   template <typename U>
