@@ -196,6 +196,102 @@ void boxcar_pair(const std::uint8_t* pixels, int rows, int cols, int n, int m, I
   }
 }
 
+// boxcar_pair for the accurate defaults (n = 8, N = m n = 32) in 16-bit integer lanes: every
+// n-px row sum (<= 8 * 255), n-box sum (<= 64 * 255) and n x N partial sum (<= 256 * 255)
+// fits in uint16, so every pass is exact and vectorises 8 lanes wide even with plain SSE2.
+// Horizontal first, shared by both images: each source row's n-px sliding sums by doubling
+// (s_2w[j] = s_w[j] + s_w[j + w], log2 n passes instead of a serial running sum), kept in a
+// ring of the last N + 1 rows. Then the vertical running sums of n and of N of those rows:
+// the small image is the first; the large one sums (int32) m of the second, n px apart.
+// false (nothing written) when the sums would not fit: the caller uses boxcar_pair.
+bool boxcar_pair_u16(const std::uint8_t* pixels, int rows, int cols, int n, int m, ImageF* small,
+                     ImageF* large) {
+  const int N = m * n;
+  constexpr long kMax = 65535 / 255;  // largest count of pixels a uint16 sum holds
+  if (n < 2 || (n & (n - 1)) != 0 || static_cast<long>(n) * N > kMax) return false;
+  const int sr = rows - n + 1, sc = cols - n + 1, lr = rows - N + 1, lc = cols - N + 1;
+  small->rows = sr;
+  small->cols = sc;
+  small->data.resize(static_cast<std::size_t>(sr) * sc);
+  large->rows = lr;
+  large->cols = lc;
+  large->data.resize(static_cast<std::size_t>(lr) * lc);
+  const float small_scale = static_cast<float>(1.0 / (static_cast<double>(n) * n));
+  const float scale = static_cast<float>(1.0 / (static_cast<double>(N) * N));
+  // ~30 KB for 400 columns: below malloc's mmap threshold, so no page faults per call
+  const int R = N + 1;
+  std::vector<std::uint16_t> scratch(static_cast<std::size_t>(R + 4) * cols);
+  std::uint16_t* ring = scratch.data();  // n-px sums of source rows r % R
+  std::uint16_t* vs = ring + static_cast<std::size_t>(R) * cols;  // n-row sums of those
+  std::uint16_t* vl = vs + cols;                                   // N-row sums of those
+  std::uint16_t* t0 = vl + cols;
+  std::uint16_t* t1 = t0 + cols;
+  std::vector<std::int32_t> acc(m == 4 ? 0 : lc);
+  auto slot = [&](int r) { return ring + static_cast<std::size_t>(r % R) * cols; };
+  int done = 0;  // source rows whose sums are in the ring
+  auto horizontal = [&](int upto) {  // rows [done, upto)
+    for (; done < upto; ++done) {
+      const std::uint8_t* __restrict p = pixels + static_cast<std::size_t>(done) * cols;
+      std::uint16_t* __restrict out = slot(done);
+      std::uint16_t* __restrict b = n == 2 ? out : t0;
+      int len = cols - 1;
+      for (int j = 0; j < len; ++j) b[j] = static_cast<std::uint16_t>(p[j] + p[j + 1]);
+      for (int w = 2; w < n; w *= 2) {
+        const std::uint16_t* __restrict a = b;
+        b = 2 * w == n ? out : (a == t0 ? t1 : t0);
+        len -= w;
+        for (int j = 0; j < len; ++j) b[j] = static_cast<std::uint16_t>(a[j] + a[j + w]);
+      }
+    }
+  };
+  horizontal(std::min(rows, N));
+  std::fill(vs, vs + sc, std::uint16_t(0));
+  std::fill(vl, vl + sc, std::uint16_t(0));
+  for (int r = 0; r < N; ++r) {
+    const std::uint16_t* __restrict h = slot(r);
+    if (r < n)
+      for (int j = 0; j < sc; ++j) vs[j] = static_cast<std::uint16_t>(vs[j] + h[j]);
+    for (int j = 0; j < sc; ++j) vl[j] = static_cast<std::uint16_t>(vl[j] + h[j]);
+  }
+  for (int i = 0; i < sr; ++i) {
+    horizontal(std::min(rows, i + N));
+    {
+      std::uint16_t* __restrict v = vs;
+      float* __restrict o = small->row(i);
+      if (i == 0) {
+        for (int j = 0; j < sc; ++j) o[j] = static_cast<float>(v[j]) * small_scale;
+      } else {
+        const std::uint16_t* __restrict add = slot(i + n - 1);
+        const std::uint16_t* __restrict sub = slot(i - 1);
+        for (int j = 0; j < sc; ++j) {
+          const std::uint16_t x = static_cast<std::uint16_t>(v[j] + add[j] - sub[j]);
+          v[j] = x;
+          o[j] = static_cast<float>(x) * small_scale;
+        }
+      }
+    }
+    if (i >= lr) continue;
+    std::uint16_t* __restrict v = vl;
+    if (i > 0) {
+      const std::uint16_t* __restrict add = slot(i + N - 1);
+      const std::uint16_t* __restrict sub = slot(i - 1);
+      for (int j = 0; j < sc; ++j) v[j] = static_cast<std::uint16_t>(v[j] + add[j] - sub[j]);
+    }
+    float* __restrict o = large->row(i);
+    if (m == 4) {
+      for (int j = 0; j < lc; ++j)
+        o[j] = static_cast<float>(static_cast<std::int32_t>(v[j]) + v[j + n] + v[j + 2 * n] + v[j + 3 * n]) * scale;
+    } else {
+      std::int32_t* __restrict a = acc.data();
+      for (int j = 0; j < lc; ++j) a[j] = v[j];
+      for (int b = 1; b < m; ++b)
+        for (int j = 0; j < lc; ++j) a[j] += v[j + b * n];
+      for (int j = 0; j < lc; ++j) o[j] = static_cast<float>(a[j]) * scale;
+    }
+  }
+  return true;
+}
+
 ImageF half(const ImageF& in) {
   ImageF out;
   out.rows = in.rows / 2;
@@ -750,7 +846,9 @@ PreparedImage I2A::prepare(const std::uint8_t* pixels, int rows, int cols) const
   const int fine = params_.iterate ? params_.fine_prefilter : 0;
   if (fine > 0 && params_.prefilter % fine == 0) {
     out.levels.emplace_back();
-    boxcar_pair(pixels, rows, cols, fine, params_.prefilter / fine, &out.fine, &out.levels[0]);
+    const int m = params_.prefilter / fine;
+    if (!boxcar_pair_u16(pixels, rows, cols, fine, m, &out.fine, &out.levels[0]))
+      boxcar_pair(pixels, rows, cols, fine, m, &out.fine, &out.levels[0]);
   } else {
     out.levels.push_back(boxcar<std::uint8_t, std::int32_t>(pixels, rows, cols, params_.prefilter));
     if (fine > 0) out.fine = boxcar<std::uint8_t, std::int32_t>(pixels, rows, cols, fine);
