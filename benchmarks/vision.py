@@ -141,7 +141,7 @@ def hard_scene_summary(pairs_per_kind: int, repeat: int, rng) -> None:
     data = {label: fourier_pairs(kind, pairs_per_kind, 40.0, rng) for label, kind in kinds.items()}
     print(f"\nHard scenes: exact Fourier shifts up to 40 px, uint8, {pairs_per_kind} pairs per kind "
           "(error px: median / max)")
-    cost = {name: {"translation": np.inf, "prepare": np.inf} for name in engines}
+    cost = {name: {"translation": np.inf, "prepare": np.inf, "frame": np.inf} for name in engines}
     for name, core in engines.items():
         line = f"  {name:38s}"
         for label, pairs in data.items():
@@ -163,11 +163,17 @@ def hard_scene_summary(pairs_per_kind: int, repeat: int, rng) -> None:
             for a, _, _ in pairs:
                 core.prepare(a)
             cost[name]["prepare"] = min(cost[name]["prepare"], (time.thread_time() - t0) / len(pairs))
+            # a tracking frame: prepare the new image, warm-started translation against the snapshot
+            t0 = time.thread_time()
+            for (a, _, _), (_, b, s) in zip(prepared, pairs):
+                core.translation(a, core.prepare(b), s + 0.3)
+            cost[name]["frame"] = min(cost[name]["frame"], (time.thread_time() - t0) / len(pairs))
     new, old = (cost[name] for name in engines)
-    print(f"  cost: warm-started translation {1e3 * new['translation']:.3f} ms "
-          f"(before {1e3 * old['translation']:.3f} ms, x{new['translation'] / old['translation']:.2f}); "
-          f"prepare {1e3 * new['prepare']:.3f} ms (before {1e3 * old['prepare']:.3f} ms, "
-          f"x{new['prepare'] / old['prepare']:.2f})")
+    print("  cost (min over repeats, the two take turns; new / before):")
+    for key, label in (("prepare", "prepare"), ("translation", "warm-started translation"),
+                       ("frame", "tracking frame (prepare + translation)")):
+        print(f"    {label:40s} {1e3 * new[key]:.3f} ms (before {1e3 * old[key]:.3f} ms), "
+              f"x{new[key] / old[key]:.2f}")
 
 
 def methods():
