@@ -72,7 +72,8 @@ struct I2AParams {
 // Image buffers come from a small cache of freed blocks of the same size: every frame's
 // prepared image is as large as the last one, and without the cache glibc returns the
 // freed ~1.3 MB to the system after each frame and page-faults it back in on the next,
-// which costs more than computing the images (thread-safe; at most 16 MB cached).
+// which costs more than computing the images (thread-safe; at most 16 MB cached). Measured
+// without it: the accurate prepare ~0.55-0.7 ms instead of ~0.16 ms (400 x 400).
 void* image_buffer_allocate(std::size_t bytes);
 void image_buffer_free(void* block, std::size_t bytes) noexcept;
 
