@@ -8,13 +8,18 @@
 //    warp the current image bilinearly by the estimate and re-solve the residual with a
 //    +-1 px reference shift over the whole overlap). The fixed point is where the warped
 //    image matches the reference, so the finite-difference bias of the single step is gone.
+//    translation() does its last iterations on a lighter (fine_prefilter, 8 px) boxcar of the
+//    source instead of pyramid level 0: precise on sharp-edged, piecewise-flat scenes too.
 //
 // Conventions: images are row-major, origin top-left; a displacement (dx, dy) is the motion of
 // image content from the reference to the current image, +dx = columns right, +dy = rows down,
 // in pixels of the source image. Pixel (r, c) is centred at image coordinates (c + 0.5, r + 0.5).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <new>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -45,6 +50,13 @@ struct I2AParams {
   double tolerance = 0.02;
   int refine_shift = 2;     // reference shift of the residual per-pixel solve (px)
   int row_stride = 1;       // full-resolution iterations use every row_stride-th row (accurate: 2)
+  // Width of a lighter boxcar (px) on which translation() does its final full-resolution
+  // iterations, instead of level 0 of the prefilter pyramid (0 = none; accurate: 8). The
+  // 32 px boxcar spreads each sharp edge over 32 px, and there the quantisation of a
+  // sub-pixel-shifted edge (its ringing, rounded to whole gray levels) biases the fixed point
+  // by up to ~0.1 px on piecewise-flat scenes; on an 8 px boxcar it stays near 0.01 px. The
+  // pyramid above it (capture range, coarse search) still comes from the prefilter image.
+  int fine_prefilter = 0;
 
   // Exactly the paper's snapshot settings: 32 prefilter, 128 patch, D = 32, 16 x 16 grid,
   // single step.
@@ -57,11 +69,42 @@ struct I2AParams {
   int min_image_size() const;
 };
 
+// Image buffers come from a small cache of freed blocks of the same size: every frame's
+// prepared image is as large as the last one, and without the cache glibc returns the
+// freed ~1.3 MB to the system after each frame and page-faults it back in on the next,
+// which costs more than computing the images (thread-safe; at most 16 MB cached). Measured
+// without it: the accurate prepare ~0.55-0.7 ms instead of ~0.16 ms (400 x 400).
+void* image_buffer_allocate(std::size_t bytes);
+void image_buffer_free(void* block, std::size_t bytes) noexcept;
+
+template <typename T>
+struct ImageBufferAllocator {
+  using value_type = T;
+  ImageBufferAllocator() = default;
+  template <typename U>
+  ImageBufferAllocator(const ImageBufferAllocator<U>&) {}
+  T* allocate(std::size_t n) { return static_cast<T*>(image_buffer_allocate(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t n) noexcept { image_buffer_free(p, n * sizeof(T)); }
+  // resize() default-initialises (no zero fill: every pixel is written before it is read)
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+  template <typename U>
+  bool operator==(const ImageBufferAllocator<U>&) const { return true; }
+  template <typename U>
+  bool operator!=(const ImageBufferAllocator<U>&) const { return false; }
+};
+
 // A single-channel float image, row-major.
 struct ImageF {
   int rows = 0;
   int cols = 0;
-  std::vector<float> data;
+  std::vector<float, ImageBufferAllocator<float>> data;
   const float* row(int r) const { return data.data() + static_cast<std::size_t>(r) * cols; }
   float* row(int r) { return data.data() + static_cast<std::size_t>(r) * cols; }
 };
@@ -76,6 +119,10 @@ struct PreparedImage {
   int prefilter = 0;
   int pyramid = 0;  // pyramid levels requested by the I2A that prepared it (0 in paper mode)
   std::vector<ImageF> levels;
+  // Accurate mode with fine_prefilter > 0: the source boxcar-filtered with that width,
+  // (rows - n + 1) x (cols - n + 1), pixel (i, j) centred at (j + n/2, i + n/2).
+  int fine_prefilter = 0;
+  ImageF fine;
   bool empty() const { return levels.empty(); }
   double offset() const { return 0.5 * prefilter; }  // source coordinate of filtered index 0
 };
