@@ -256,11 +256,91 @@ def tracking(renderer, camera, frames: int, repeat: int):
     return 1e3 * best / frames, np.asarray(errs), float(np.max(np.hypot(*np.asarray(truths).T)))
 
 
+def _lock_ground(kind: str):
+    if kind == "grass":
+        return sh.Ground.default()
+    t = procedural_texture(kind, 512, 3)
+    t = (t - t.min()) / np.ptp(t) * 255.0
+    return sh.Ground.from_image(t.astype(np.uint8), 0.002)
+
+
+def lock_summary(frames: int, repeat: int, jumps: int, rng) -> None:
+    """Issue 12: the lock check's cost on the tracking path, and what becomes of jumps."""
+    from snaphover import vision
+
+    camera = sh.Camera(N, N)
+    start, level = np.array([0.3, 0.2, -1.0]), np.zeros(3)
+    renderer = sh.Renderer(camera, sh.Ground.default())
+    i2a = sh.I2A.accurate()
+    t = np.arange(frames) / 50.0
+    path = np.c_[0.08 * np.sin(2.1 * t), 0.06 * np.sin(1.3 * t + 0.5) + 0.05 * t]
+    prepared = [i2a.prepare(renderer.render(start + np.r_[p, 0.0], level)) for p in path]
+    snap = prepared[0]
+
+    def plain() -> float:
+        guess, t0 = np.zeros(2), time.thread_time()
+        for image in prepared:
+            est = i2a.core.translation(snap, image, guess)
+            guess = np.array([est.dx, est.dy])
+        return (time.thread_time() - t0) / frames
+
+    def checked() -> float:
+        tracker = sh._core.SnapshotTracker(i2a.params, vision.LockParams(), False)
+        tracker.capture(snap)
+        t0 = time.thread_time()
+        for image in prepared:
+            tracker.match(image)
+        return (time.thread_time() - t0) / frames
+
+    a, b = np.inf, np.inf
+    for _ in range(max(3, repeat)):   # the two take turns; min over repeats
+        a = min(a, plain())
+        b = min(b, checked())
+    print(f"\nLock check (issue 12), tracking {frames} rendered grass frames, prepared: warm translation "
+          f"{1e3 * a:.3f} ms, with the check {1e3 * b:.3f} ms per frame: the check costs "
+          f"{1e3 * (b - a):.3f} ms ({b / a:.2f}x)")
+
+    def to_frame(r, d):
+        north, east = sh.image_to_body(d[0], d[1], camera.focal_px, 1.0)
+        return r.render(start + np.array([north, east, 0.0]), level)
+
+    print(f"  jumps of 60-125 px after tracking (dropped frames), {jumps} per ground: "
+          "tracked / re-acquired / flagged lost / WRONG (> 0.5 px off, valid)")
+    for kind in ("grass", "band", "brown"):
+        r = sh.Renderer(camera, _lock_ground(kind))
+        counts = {True: [0, 0, 0, 0], False: [0, 0, 0, 0]}
+        for _ in range(jumps):
+            d1 = rng.uniform(-20, 20, 2)
+            angle, size = rng.uniform(0, 2 * np.pi), rng.uniform(60, 125)
+            d2 = d1 + size * np.array([np.cos(angle), np.sin(angle)])
+            reference, first, second = r.render(start, level), to_frame(r, d1), to_frame(r, d2)
+            for enabled in (True, False):
+                lock = vision.LockParams()
+                lock.enabled = enabled
+                snapshot = vision.Snapshot(sh.I2A.accurate(), lock=lock)
+                snapshot.capture(reference)
+                snapshot.displacement(first)
+                shift = snapshot.displacement(second)
+                state = snapshot.last_match.state
+                if not shift.valid:
+                    counts[enabled][2] += 1
+                elif np.hypot(shift.dx - d2[0], shift.dy - d2[1]) > 0.5:
+                    counts[enabled][3] += 1
+                elif state == vision.LockState.reacquired:
+                    counts[enabled][1] += 1
+                else:
+                    counts[enabled][0] += 1
+        on, off = counts[True], counts[False]
+        print(f"  {kind:6s} check on: {on[0]:3d} / {on[1]:3d} / {on[2]:3d} / {on[3]:3d}"
+              f"    check off: {off[0]:3d} / {off[1]:3d} / {off[2]:3d} / {off[3]:3d}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--pairs", type=int, default=30, help="pairs per set")
     parser.add_argument("--repeat", type=int, default=5, help="timing repeats per pair (min)")
     parser.add_argument("--frames", type=int, default=150, help="tracking sequence length")
+    parser.add_argument("--jumps", type=int, default=40, help="lock check: jumps per ground")
     parser.add_argument("--i2a-only", action="store_true",
                         help="only the hard-scene summary and I2A tracking (no OpenCV)")
     args = parser.parse_args()
@@ -274,6 +354,7 @@ def main() -> None:
         print(f"I2A accurate, tracking: {ms:.3f} ms per frame incl. prepare, {args.frames} rendered "
               f"frames drifting up to {span:.1f} px, rms {np.sqrt(np.mean(errs ** 2)):.4f} px, "
               f"max {np.max(errs):.4f} px")
+        lock_summary(args.frames, args.repeat, args.jumps, rng)
         return
 
     import cv2
@@ -322,6 +403,7 @@ def main() -> None:
           f"frames drifting up to {span:.1f} px from the snapshot, warm-started: rms "
           f"{np.sqrt(np.mean(errs ** 2)):.4f} px, max {np.max(errs):.4f} px (ms per frame incl. prepare)")
     hard_scene_summary(args.pairs, args.repeat, rng)
+    lock_summary(args.frames, args.repeat, args.jumps, rng)
 
 
 if __name__ == "__main__":

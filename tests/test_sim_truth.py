@@ -58,7 +58,10 @@ def test_height_reference_event_and_climb_ramp():
 
 
 def test_divergence_gives_a_readable_status():
-    s = truth(duration=5.0)
+    # A descent into the ground (the reference ramps down at 0.5 m/s). (An instant 1 m step
+    # down with the scenario gains' 150 rad/s height authority trips the attitude limit first:
+    # the rotor's spin-down reaction yaws the fuselage faster than the tail answers.)
+    s = truth(duration=5.0, climb_rate=0.5)
     s.config.events = [_core.Event(0.5, _core.EventKind.height_reference, 0.001)]
     r = s.run()
     assert not r.ok and r.status.startswith("ground contact at t = ")

@@ -207,14 +207,14 @@ class SimResult(Mapping[str, np.ndarray]):
         lock = a.get("snapshot_lock")
         state_prev = 0.0
         for i in range(k, len(t)):
-            if count is not None and i > k and count[i] > count[i - 1]:
-                events.append({"t": float(t[i]), "frame": i, "event": "retaken"})
-            if lock is not None and np.isfinite(lock[i]):
+            if lock is not None and np.isfinite(lock[i]):   # (NaN: a dropped frame)
                 if lock[i] == 2.0 and state_prev != 2.0:
                     events.append({"t": float(t[i]), "frame": i, "event": "lost"})
                 elif lock[i] == 1.0:
                     events.append({"t": float(t[i]), "frame": i, "event": "reacquired"})
                 state_prev = float(lock[i])
+            if count is not None and i > k and count[i] > count[i - 1]:
+                events.append({"t": float(t[i]), "frame": i, "event": "retaken"})
         return events
 
     def estimate_window(self, name: str) -> Optional[slice]:
