@@ -21,15 +21,6 @@ from snaphover import scenarios
 
 SEEDS = (0, 1, 2, 3)
 
-# Where SPEC 8's acceptance does not hold yet (issue 11 stays open on it; README's paper table
-# has all seeds). Strict: a case that starts to pass fails here until its mark is removed.
-_OPEN = "issue 11: SPEC 8 acceptance not met for this seed with the DC-motor drivetrain (README, paper table)"
-
-
-def _seeds(*failing):
-    return [pytest.param(s, marks=pytest.mark.xfail(strict=True, reason=_OPEN)) if s in failing else s for s in SEEDS]
-
-
 @functools.lru_cache(maxsize=None)
 def run(name: str, seed: int, calm: bool = False):
     overrides = {"wind_enabled": False} if calm else {}
@@ -92,14 +83,16 @@ def test_2d_calm_air_reproduces_the_paper():
 
 
 # ---- 3D -----------------------------------------------------------------------------------
-@pytest.mark.parametrize("seed", _seeds(3))
+@pytest.mark.parametrize("seed", SEEDS)
 def test_3d_height_estimate_within_2cm_rms_and_follows_the_climb_rate(seed):
     # Catches: a wrong height scale or a height filter that the vision does not correct, and a
     # climb-rate estimate that is not estimated at all: a constant zero has an rms error equal
     # to the true climb rate's own rms, which the second bound refuses by construction (the
     # issue's example). Checked by hand: a wrong Z0 (assumed_height = 1.2) and alpha = beta = 0
     # with a 0.05 m/s^2 accelerometer bias both diverge (fail). (beta = 0 alone with an ideal
-    # IMU stays at 1.7 cm over 10 s: the 2 cm bound does not catch that.)
+    # IMU stays at 1.7 cm over 10 s: the 2 cm bound does not catch that.) Also a re-take that
+    # takes the filtered estimate (which lags a climb) as the new Z0 instead of the measured
+    # range: checked by hand, seed 3 then accumulates 2.25 cm rms over 19 re-takes (fails).
     r = run("snapshot-3d", seed)
     s = r.summary()
     assert s["height_estimate_finite_fraction"] == 1.0

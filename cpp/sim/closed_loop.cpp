@@ -770,7 +770,11 @@ void ClosedLoop::retake_snapshot(const Eigen::Vector2d& offset_ne, const Eigen::
   ++snapshot_count_;
   if (config_.height_source != HeightSource::Truth) {
     filter_.reset(filter_.height(), filter_.climb_rate());
-    z0_ = filter_.height();
+    // The new Z0: this frame's measured range against the old snapshot when there is one, not
+    // the filtered estimate: the filter lags the measurement while climbing, and a lag taken as
+    // Z0 stays in every later estimate (re-takes then add up the lags of a gusty climb).
+    const bool measured = std::isfinite(scale_change_) && scale_change_ > -1.0;
+    z0_ = measured ? SnapshotHeightFilter::range_from_scale_change(z0_, scale_change_) : filter_.height();
   }
 }
 
