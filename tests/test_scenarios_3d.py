@@ -75,8 +75,11 @@ def test_scale_change_sign_convention(windy):
     assert np.mean(np.sign(r.scale_change[k:][big]) == -np.sign(dh[big])) > 0.95
 
 
-def test_similarity_fit_option_gives_the_same_estimates_in_calm_air(calm):
-    r = scenarios.snapshot_3d(seed=0, wind_enabled=False, duration=4.0, use_similarity=True).run()
+def test_similarity_loom_option_gives_the_same_estimates_in_calm_air(calm):
+    # flow_similarity: the frame-to-frame loom from one similarity fit per pair instead of a flow
+    # field (the snapshot is a similarity either way). Catches: a loom from the fit with the
+    # wrong sign or scale (the height estimate would then part from the flow-field run's).
+    r = scenarios.snapshot_3d(seed=0, wind_enabled=False, duration=4.0, flow_similarity=True).run()
     assert r.ok, r.status
     s, base = r.summary(), calm.summary()
     assert s["height_estimate_rms_error"] < 0.003
