@@ -130,3 +130,18 @@ def test_2d_gust_runs_never_flag_a_correct_snapshot(seed):
     assert np.isnan(lock[:k]).all()
     assert (lock[k:] == int(vision.LockState.tracking.value)).all()
     assert (r["snapshot_correlation"][k:] >= r.config["snapshot_lock"]["min_correlation"]).all()
+
+
+def test_a_refused_frame_leaves_the_tracker_as_it_was():
+    # Bad input gives a clear exception and leaves the object usable: a frame of the wrong
+    # shape is refused (ValueError) and the next good frame is tracked as the first one
+    # (state "tracking", not "reacquired"). Catches: state advanced before the refusal.
+    camera = sh.Camera()
+    renderer = sh.Renderer(camera, sh.Ground.default())
+    snap = vision.Snapshot(sh.I2A.accurate())
+    snap.capture(renderer.render(START, LEVEL))
+    with pytest.raises(ValueError, match="differ in shape"):
+        snap.displacement(np.zeros((300, 300), np.uint8))
+    shift = snap.displacement(_render_at(camera, renderer, (2.0, 1.0)))
+    assert shift.valid and snap.last_match.state == vision.LockState.tracking
+    assert np.hypot(shift.dx - 2.0, shift.dy - 1.0) < 0.5

@@ -169,7 +169,6 @@ SnapshotMatch SnapshotTracker::match(const PreparedImage& cur, double scale_hint
   SnapshotMatch out;
   const bool warm = last_.valid();
   const bool was_lost = matches_ > 0 && !warm;
-  ++matches_;
   // 1. Warm start from the last trusted match (tracking); a cold start after a loss.
   out.fit = register_pair(i2a_, cur, warm ? &last_.fit : nullptr, scale_hint, rotation_hint);
   if (trusted(cur, out.fit, &out.correlation)) {
@@ -192,6 +191,7 @@ SnapshotMatch SnapshotTracker::match(const PreparedImage& cur, double scale_hint
     if (out.state == LockState::Lost) out.fit = invalid_fit();
   }
   last_ = out;
+  ++matches_;  // counted only once the match is done (a call that throws leaves the state)
   return out;
 }
 
