@@ -34,6 +34,11 @@ def test_estimate_after_dropped_frames_is_right_again(seed):
     assert (r.snapshot_valid[dropped] == 0).all() and np.isnan(r.snapshot_position[dropped]).all()
     after = r.t >= 6.5
     assert (r.snapshot_valid[after] == 1).all()
+    # The first frame after has no flow: its pair with the last delivered frame spans 1.5 s,
+    # not one frame (read as one frame it would be a velocity spike of ~5 m/s). Then flow again.
+    # Checked by hand: with the pair kept across the dropout this fails on every seed.
+    first = int(np.flatnonzero(dropped)[-1]) + 1
+    assert r.flow_valid[first] == 0 and (r.flow_valid[first + 1:] == 1).all()
     err = np.hypot(*(r.snapshot_position[after] - r.snapshot_truth()[after]).T)
     assert math.sqrt(np.mean(err**2)) <= 0.01
 

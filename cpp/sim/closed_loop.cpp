@@ -543,8 +543,10 @@ void ClosedLoop::process_frame() {
   if (camera && !frame_dropped_) {
     vision_and_estimators(t);
   } else if (camera) {
-    // A dropped frame: no measurement at all (the estimators run on the IMU alone); the last
-    // delivered frame stays the flow's previous image.
+    // A dropped frame: no measurement at all (the estimators run on the IMU alone). The first
+    // delivered frame after has no flow either: its pair with the last delivered frame spans
+    // the dropout, not one frame interval, and would read as a velocity spike.
+    has_previous_ = false;
     flow_valid_ = snapshot_valid_ = false;
     flow_px_.setConstant(TelemetryTable::kNaN);
     snapshot_px_.setConstant(TelemetryTable::kNaN);
