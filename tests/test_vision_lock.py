@@ -81,6 +81,7 @@ def test_unrelated_ground_is_lost_then_reacquired():
     other = sh.Renderer(camera, _generated_ground("pink", 9))
     snap = vision.Snapshot(sh.I2A.accurate())
     snap.capture(grass.render(START, LEVEL))
+    assert not snap.lost   # a fresh snapshot is not lost
     assert snap.displacement(_render_at(camera, grass, (3.0, -2.0))).valid
     shift = snap.displacement(other.render(START, LEVEL))
     assert not shift.valid and snap.lost and math.isnan(shift.dx)

@@ -277,6 +277,7 @@ class Snapshot:
         self._reference: Optional[PreparedImage] = None
         self._last: Optional[Tuple[float, float]] = None
         self._last_similarity: Optional[Similarity] = None
+        self._lost = False
 
     @property
     def captured(self) -> bool:
@@ -296,6 +297,7 @@ class Snapshot:
         self._reference = self.i2a.prepare(image)
         self._tracker.capture(self._reference)
         self._last = None
+        self._lost = False
         self._last_similarity = None
 
     def displacement(self, image: ImageLike, guess: Optional[Sequence[float]] = None,
@@ -312,6 +314,7 @@ class Snapshot:
         if guess is None and warm_start:
             match = self._tracker.match(self.i2a.prepare(image))
             self._last = (match.fit.dx, match.fit.dy) if match.valid else None
+            self._lost = not match.valid
             return Shift(match.fit.dx, match.fit.dy, match.valid)
         shift = self.i2a.translation(self._reference, image, guess)
         self._last = (shift.dx, shift.dy) if shift.valid else None
@@ -326,7 +329,7 @@ class Snapshot:
     @property
     def lost(self) -> bool:
         """Whether the last tracked :meth:`displacement` found nothing trustworthy."""
-        return self._tracker.captured and self._tracker.last.state == LockState.lost and self._last is None
+        return self._lost
 
     def flow_field(self, image: ImageLike) -> FlowField:
         """Snapshot-to-current flow field (started from the last displacement)."""
