@@ -187,7 +187,7 @@ class I2A {
                         const Eigen::Vector2d& guess = Eigen::Vector2d::Zero()) const;
   // Tracking: start from a previous pair's full similarity (translation, scale, rotation), so
   // that scale changes far beyond the cold-start capture range are followed frame by frame.
-  // An invalid guess (or paper mode) is the translation-guess call above with its dx, dy.
+  // An invalid guess is a cold start (the call above from zero); paper mode uses its dx, dy.
   Similarity similarity(const PreparedImage& ref, const PreparedImage& cur,
                         const Similarity& guess) const;
 
