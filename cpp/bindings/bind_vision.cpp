@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "bindings/bindings.hpp"
+#include "vision/geometry.hpp"
 #include "vision/i2a.hpp"
 #include "vision/snapshot.hpp"
 

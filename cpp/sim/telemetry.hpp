@@ -3,6 +3,7 @@
 // that is not estimated at some sample simply stays NaN.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <limits>
 #include <string>
@@ -42,6 +43,20 @@ class TelemetryTable {
     double* r = row(id);
     for (int k = 0; k < channels_[static_cast<std::size_t>(id)].cols; ++k) r[k] = v[k];
   }
+  // Records: a struct that lists its fields once, as visit(f) calling f(name, field) for each
+  // double or fixed-size Eigen vector (sim/records.hpp). add_channels declares a channel per
+  // field, append writes one row of them, in that order.
+  template <typename Record>
+  void add_channels(const Record& record) {
+    record.visit([this](const char* name, const auto& field) { add(name, columns(field)); });
+  }
+  template <typename Record>
+  void append(const Record& record) {
+    new_row();
+    int id = 0;
+    record.visit([this, &id](const char*, const auto& field) { write(id++, field); });
+  }
+
   std::size_t rows() const { return rows_; }
   const std::vector<Channel>& channels() const { return channels_; }
   void clear() {
@@ -52,6 +67,16 @@ class TelemetryTable {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
  private:
+  static int columns(double) { return 1; }
+  template <int N>
+  static int columns(const Eigen::Matrix<double, N, 1>&) { return N; }
+  void write(int id, double value) { set(id, value); }
+  template <int N>
+  void write(int id, const Eigen::Matrix<double, N, 1>& v) {
+    double* r = row(id);
+    for (int k = 0; k < N; ++k) r[k] = v[k];
+  }
+
   std::vector<Channel> channels_;
   std::size_t rows_ = 0;
 };

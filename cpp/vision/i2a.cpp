@@ -1193,15 +1193,17 @@ double scale_change(const FlowField& field) {
 
 double loom(const FlowField& field) { return -scale_change(field); }
 
-double height_ratio(double s) { return 1.0 / (1.0 + s); }
-
-Eigen::Vector2d attitude_shift_px(const Eigen::Vector3d& euler, const Eigen::Vector3d& euler_ref,
-                                  double focal_px) {
-  const double dpsi = euler[2] - euler_ref[2];
-  const double c = std::cos(dpsi), s = std::sin(dpsi);
-  const Eigen::Vector2d now = focal_px * Eigen::Vector2d(euler[0], euler[1]);
-  const Eigen::Vector2d then = focal_px * Eigen::Vector2d(euler_ref[0], euler_ref[1]);
-  return now - Eigen::Vector2d(c * then[0] + s * then[1], -s * then[0] + c * then[1]);
+Eigen::Vector2d mean_flow(const FlowField& field) {
+  double su = 0.0, sv = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < field.u.size(); ++i) {
+    if (!field.valid[i]) continue;
+    su += field.u[i];
+    sv += field.v[i];
+    ++n;
+  }
+  if (n == 0) return Eigen::Vector2d::Constant(kNaN);
+  return {su / n, sv / n};
 }
 
 }  // namespace snaphover

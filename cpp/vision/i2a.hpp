@@ -208,19 +208,7 @@ class I2A {
 double loom(const FlowField& field);
 // Image scale change s = (u_R - u_L) / (2 d) of a snapshot-to-current field (= -loom).
 double scale_change(const FlowField& field);
-// Height from the scale change: exactly h / h_snap = 1 / (1 + s) for a level pinhole camera
-// (an image magnified by 1 + s was taken from h_snap / (1 + s)); first order 1 - s.
-double height_ratio(double scale_change);
-
-// Derotation: the content shift (px, +columns, +rows) at the image centre that the attitude
-// change from euler_ref (the reference image's roll, pitch, yaw) to euler causes, for the
-// downward camera (columns = body +y, rows = body -x), small tilts: a tilt moves the centre's
-// content by f (roll, pitch) in that frame's image; the reference's tilt offset is fixed on
-// the ground, so in the current image it appears turned by the heading change, -dpsi (the
-// same matrix in body (x, y) and image (+columns, +rows)). Subtract it from a measured
-// displacement to leave the translation. Without the turn a 4 deg trim roll and a 7 deg
-// heading change leave ~2 px (~0.5 cm at 1 m).
-Eigen::Vector2d attitude_shift_px(const Eigen::Vector3d& euler, const Eigen::Vector3d& euler_ref,
-                                  double focal_px);
+// Mean of the valid vectors of a flow field (px); NaN if none is valid.
+Eigen::Vector2d mean_flow(const FlowField& field);
 
 }  // namespace snaphover

@@ -1,0 +1,95 @@
+#include "sim/config.hpp"
+
+#include <cmath>
+
+#include "common/check.hpp"
+
+namespace snaphover {
+
+namespace {
+void validate_vector(const Eigen::Vector3d& v, const char* name) {
+  if (!v.allFinite()) fail(name, " must be finite, got (", v[0], ", ", v[1], ", ", v[2], ")");
+}
+}  // namespace
+
+int ClosedLoopConfig::steps_per_frame() const { return static_cast<int>(std::lround(1.0 / (dt * frame_rate))); }
+
+int ClosedLoopConfig::total_frames() const { return static_cast<int>(std::lround(duration * frame_rate)); }
+
+void ClosedLoopConfig::validate() const {
+  require_positive(duration, "duration");
+  require_positive(dt, "dt");
+  require_positive(frame_rate, "frame_rate");
+  const double ratio = 1.0 / (dt * frame_rate);
+  if (std::abs(ratio - std::round(ratio)) > 1e-6 || std::round(ratio) < 1.0)
+    fail("1 / (dt * frame_rate) must be a whole number of dynamics steps per frame, got ", ratio);
+  if (total_frames() < 1) fail("duration must cover at least one camera frame, got ", duration);
+  helicopter.validate();
+  require_positive(initial_height, "initial_height");
+  require_finite(initial_yaw, "initial_yaw");
+  validate_vector(initial_velocity_ned, "initial_velocity_ned");
+  if (!initial_position_ne.allFinite()) fail("initial_position_ne must be finite");
+  if (wind_enabled) {
+    DrydenParams w = wind;
+    if (w.height <= 0.0) w.height = initial_height;
+    w.validate();
+  }
+  validate_vector(wind.mean_wind_ned, "wind.mean_wind_ned");
+  if (wind_series.rows() > 1 &&
+      wind_series.rows() < static_cast<Eigen::Index>(total_frames()) * steps_per_frame())
+    fail("wind_series must have 0, 1 or at least total_frames * steps_per_frame = ",
+         static_cast<long>(total_frames()) * steps_per_frame(), " rows, got ", wind_series.rows());
+  if (!wind_series.allFinite()) fail("wind_series must be finite");
+  if (vibration_enabled) vibration.validate();
+  imu.validate();
+  if (camera_enabled) {
+    if (camera_width < 16 || camera_height < 16)
+      fail("camera size must be at least 16 x 16, got ", camera_width, " x ", camera_height);
+    if (!(camera_fov > 0.0 && camera_fov < 3.1)) fail("camera_fov must be in (0, 3.1) rad, got ", camera_fov);
+    texture.validate();
+    require_positive(metres_per_texel, "metres_per_texel");
+    flow.validate();
+    snapshot.validate();
+    snapshot_lock.validate();
+    const int smallest = std::min(camera_width, camera_height);
+    if (smallest < flow.min_image_size())
+      fail("camera images of ", smallest, " px are smaller than the flow settings need (", flow.min_image_size(), ")");
+    if (smallest < snapshot.min_image_size())
+      fail("camera images of ", smallest, " px are smaller than the snapshot settings need (",
+           snapshot.min_image_size(), ")");
+  } else {
+    if (horizontal_source == HorizontalSource::Vision)
+      fail("horizontal_source = vision needs camera_enabled = true");
+    if (height_source != HeightSource::Truth) fail("a vision height_source needs camera_enabled = true");
+  }
+  require_positive(assumed_height, "assumed_height");
+  height_filter.validate();
+  velocity_filter.validate();
+  require_non_negative(velocity_feedback_time, "velocity_feedback_time");
+  if (snapshot_trigger == SnapshotTrigger::Time || snapshot_trigger == SnapshotTrigger::SpeedBelow)
+    require_non_negative(snapshot_time, "snapshot_time");
+  require_positive(snapshot_threshold, "snapshot_threshold");
+  require_non_negative(snapshot_delay, "snapshot_delay");
+  require_non_negative(resnapshot_px, "resnapshot_px");
+  require_non_negative(resnapshot_scale, "resnapshot_scale");
+  if (resnapshot_scale >= 1.0) fail("resnapshot_scale must be below 1 (a fraction of the height), got ", resnapshot_scale);
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    if (!std::isfinite(events[i].time) || events[i].time < 0.0)
+      fail("events[", i, "].time must be finite and non-negative, got ", events[i].time);
+    require_finite(events[i].value, "event value");
+    if (events[i].kind == EventKind::HeightReference && !(events[i].value > 0.0))
+      fail("events[", i, "]: a height reference must be positive, got ", events[i].value);
+    if (events[i].kind == EventKind::CameraDropout && !(events[i].value >= 0.0))
+      fail("events[", i, "]: a camera dropout lasts a non-negative time (s), got ", events[i].value);
+  }
+  require_positive(height_target, "height_target");
+  require_non_negative(climb_rate, "climb_rate");
+  controller.validate();
+  require_non_negative(min_height, "min_height");
+  if (!(initial_height > min_height))
+    fail("initial_height (", initial_height, ") must be above min_height (", min_height, ")");
+  if (!(max_attitude > 0.0 && max_attitude < 1.5)) fail("max_attitude must be in (0, 1.5) rad, got ", max_attitude);
+  require_positive(max_distance, "max_distance");
+}
+
+}  // namespace snaphover

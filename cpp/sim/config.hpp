@@ -1,0 +1,182 @@
+// Everything one closed-loop run needs (sim/closed_loop.hpp runs it): timing, vehicle and
+// initial condition, disturbances and sensors, camera and ground, vision, estimation, events,
+// references, control and divergence limits. Plain data with one validate(); the defaults
+// here are the C++ defaults (the scenarios' settings are in python/snaphover/scenarios.py).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "control/cascaded.hpp"
+#include "control/estimators.hpp"
+#include "env/dryden.hpp"
+#include "env/vibration.hpp"
+#include "model/helicopter.hpp"
+#include "render/ground.hpp"
+#include "sim/imu.hpp"
+#include "vision/i2a.hpp"
+#include "vision/snapshot.hpp"
+
+namespace snaphover {
+
+// Where the outer loop's horizontal position and velocity come from.
+enum class HorizontalSource { Truth, Vision };
+// Where the height loop's height and climb rate come from: the height sensor (truth, 2D),
+// the 3D snapshot filter (eq 11-15), or loom integration then the 3D filter (take-off).
+enum class HeightSource { Truth, Snapshot, Bootstrap };
+// The height that converts angles to metres: fixed (assumed_height, or Z0 once a vision
+// snapshot sets it) or the current height estimate.
+enum class ScaleMode { Fixed, Estimate };
+// What follows a lost snapshot (the registration failed its lock check and no re-acquisition
+// passed it; vision/snapshot.hpp).
+enum class SnapshotLostAction {
+  HoldVelocity,  // position feedback pauses (damping on the IMU-aided flow velocity holds the
+                 // vehicle); every frame re-acquires against the same snapshot, from zero
+  Resnapshot,    // this frame becomes the snapshot; its offset is the last trusted position
+                 // estimate carried on by the velocity estimate since
+};
+enum class SnapshotTrigger {
+  Never,            // only events or take_snapshot()
+  Time,             // first frame with t >= snapshot_time
+  SpeedBelow,       // first frame with |flow velocity| < snapshot_threshold (after snapshot_time)
+  TakeoffComplete,  // height reference at its target for snapshot_delay seconds
+};
+enum class EventKind {
+  TakeSnapshot,       // value ignored
+  PositionFeedback,   // value != 0: on
+  VelocityFeedback,   // value != 0: on
+  HorizontalSource,   // 0: truth, 1: vision
+  HeightReference,    // new target height (m); the reference moves to it at climb_rate
+  YawReference,       // rad
+  CameraDropout,      // value: seconds of dropped camera frames from the event time (no vision;
+                      // the estimators predict on the IMU; the frame after sees the jump)
+};
+struct Event {
+  double time = 0.0;  // s: fires at the first frame with t_k >= time
+  EventKind kind = EventKind::TakeSnapshot;
+  double value = 0.0;
+};
+
+struct ClosedLoopConfig {
+  // Timing.
+  double duration = 10.0;    // s
+  double dt = 1e-3;          // dynamics step, s
+  double frame_rate = 50.0;  // camera frames per second; 1 / (dt frame_rate) must be whole
+
+  // Vehicle and initial condition: hover trim at initial_height and initial_yaw, then the
+  // NED ground velocity replaced by initial_velocity_ned.
+  HelicopterParams helicopter;
+  double initial_height = 1.0;  // m
+  double initial_yaw = 0.0;     // rad
+  Eigen::Vector3d initial_velocity_ned = Eigen::Vector3d::Zero();
+  Eigen::Vector2d initial_position_ne = Eigen::Vector2d::Zero();
+
+  // Disturbances and sensors.
+  bool wind_enabled = true;
+  DrydenParams wind;            // height defaults to initial_height if <= 0
+  // A given wind series (NED, m/s), added to the mean wind and the Dryden gusts: no rows
+  // (none), one row (constant), or at least one row per dynamics step of the run
+  // (total_frames() * steps_per_frame(); row i acts over step i).
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> wind_series;
+  bool vibration_enabled = true;
+  VibrationParams vibration;    // frequency 0: the trimmed rotor speed
+  ImuParams imu;
+
+  // Camera and ground (render/). camera_enabled = false: no rendering and no vision (truth
+  // feedback only); the vision telemetry stays NaN.
+  bool camera_enabled = true;
+  int camera_width = 400;
+  int camera_height = 400;
+  double camera_fov = 1.0471975511965976;  // horizontal, rad (60 deg)
+  Texture texture;                         // empty: a texture must be given when the camera is on
+  double metres_per_texel = 0.002;
+
+  // Vision (vision/).
+  I2AParams flow = I2AParams::paper();      // frame-to-frame optic flow and loom
+  I2AParams snapshot = I2AParams::paper();  // displacement and scale change against the snapshot
+  bool derotate = false;  // subtract the IMU attitude change from flow and snapshot (not in the paper)
+  // Register the snapshot with one global similarity fit (I2A::similarity, tracked: translation
+  // of the image centre, scale change, rotation) instead of a translation alone (plus a flow
+  // field for the scale change where a vision height needs it). A translation-only fit is
+  // pulled off the image centre's displacement by the scale change and the rotation since the
+  // snapshot (several px at 10-25 % scale).
+  bool use_similarity = false;
+  // Where loom is needed, measure it (and the frame-to-frame flow) with one similarity fit per
+  // frame pair instead of a flow field: cheaper (~0.8 vs ~1.7 ms), but its loom (fitted at
+  // half resolution) is noisier: in the 3D gust runs the height estimate error was about 3x.
+  bool flow_similarity = false;
+
+  // Estimation.
+  HorizontalSource horizontal_source = HorizontalSource::Vision;
+  HeightSource height_source = HeightSource::Truth;
+  ScaleMode scale_mode = ScaleMode::Fixed;
+  double assumed_height = 1.0;  // m: the fixed scale (2D) and Z0 of the 3D snapshot
+  HeightFilterParams height_filter;
+  // IMU-aided flow velocity for the outer loop (control/estimators.hpp; gain 0: the raw flow
+  // velocity, as in the paper).
+  VelocityFilterParams velocity_filter;
+
+  // Events.
+  double velocity_feedback_time = 0.0;  // s: optic-flow damping on from this time
+  SnapshotTrigger snapshot_trigger = SnapshotTrigger::Time;
+  double snapshot_time = 3.0;           // s (Time; earliest time for SpeedBelow)
+  double snapshot_threshold = 0.1;      // m/s (SpeedBelow)
+  double snapshot_delay = 0.5;          // s (TakeoffComplete)
+  bool position_feedback_after_snapshot = true;
+  // Re-take the snapshot when its displacement exceeds this many pixels (0: never; beyond
+  // the paper): the position estimate continues from the accumulated offset, and with a
+  // vision height the current height estimate becomes the new Z0.
+  double resnapshot_px = 0.0;
+  // Likewise when the image scale change against the snapshot exceeds this in magnitude
+  // (0: never): the height has moved by about that fraction since the snapshot, and the
+  // scale registration of a larger change is no longer reliable (3D: it loses lock near 12 %).
+  double resnapshot_scale = 0.0;
+  // Lock check of every snapshot registration and what follows a loss (issue 12).
+  LockParams snapshot_lock;
+  SnapshotLostAction snapshot_lost_action = SnapshotLostAction::HoldVelocity;
+  std::vector<Event> events;
+
+  // References: the height reference starts at initial_height and moves to height_target at
+  // climb_rate (m/s; 0: jumps). Position reference: the snapshot point (vision) or the
+  // NED origin (truth; initial_position_ne offsets the start from it).
+  double height_target = 1.0;
+  double climb_rate = 0.0;
+
+  // Control: the controller's trim is set from the model's hover trim unless told otherwise
+  // (ControllerTrim::from_model: attitude, cyclic, rotor speed, tail thrust and the yaw
+  // feedforward that fits the vehicle's drivetrain).
+  ControllerConfig controller;
+  bool controller_trim_from_model = true;
+
+  // Divergence: the run stops with a readable status.
+  double min_height = 0.02;     // m: ground contact below this
+  double max_attitude = 1.0;    // rad: |roll| or |pitch| beyond this
+  double max_distance = 20.0;   // m from the start, horizontally (fly-away)
+
+  // Performance and output.
+  bool overlap_render = true;
+  bool record_dynamics = true;
+  // The helicopter's full recorded state (Helicopter::record, kNumRecorded doubles a row):
+  // the initial state, then one row after every dynamics step.
+  bool record_states = false;
+
+  void validate() const;
+  int steps_per_frame() const;
+  int total_frames() const;
+};
+
+// Wall-clock time split of a run (s).
+struct ClosedLoopTiming {
+  double render = 0.0;    // rendering (on the worker thread when overlapped)
+  double vision = 0.0;    // prepare + flow + snapshot
+  double dynamics = 0.0;  // dynamics steps incl. IMU, inner loop, wind
+  double other = 0.0;     // estimators, outer loop, telemetry
+  double wall = 0.0;      // total inside run()
+  double render_wait = 0.0;  // time the loop waited for the overlapped render
+  double predict = 0.0;      // worker: advancing the helicopter copies (overlap)
+  long frames = 0;
+  long serial_renders = 0;   // frames rendered on the loop's thread (the first, fallbacks)
+};
+
+}  // namespace snaphover

@@ -1,0 +1,110 @@
+#include "sim/vision_frontend.hpp"
+
+#include <cmath>
+
+#include "vision/geometry.hpp"
+
+namespace snaphover {
+
+VisionFrontEnd::VisionFrontEnd(const ClosedLoopConfig& config, double focal_px)
+    : config_(config),
+      focal_px_(focal_px),
+      need_loom_(config.height_source != HeightSource::Truth),
+      flow_i2a_(config.flow),
+      snapshot_i2a_(config.snapshot),
+      tracker_(config.snapshot, config.snapshot_lock, config.use_similarity) {
+  // A paper-mode flow reads only level 0, so with the same prefilter it also measures the
+  // accurate snapshot's prepared image (one prefilter per frame, no copy).
+  share_ = config.flow.prefilter == config.snapshot.prefilter &&
+           (!config.flow.iterate || (config.snapshot.iterate && config.flow.levels == config.snapshot.levels));
+}
+
+void VisionFrontEnd::prepare(const std::vector<std::uint8_t>& image) {
+  current_ = snapshot_i2a_.prepare(image.data(), config_.camera_height, config_.camera_width);
+  if (!share_) current_flow_ = flow_i2a_.prepare(image.data(), config_.camera_height, config_.camera_width);
+}
+
+void VisionFrontEnd::capture_snapshot(const Eigen::Vector3d& euler) {
+  tracker_.capture(current_);
+  last_scale_change_ = 0.0;
+  snapshot_euler_ = euler;
+  ++snapshot_count_;
+}
+
+VisionMeasurement VisionFrontEnd::measure(const Eigen::Vector3d& euler) {
+  VisionMeasurement m;
+  delivered_ = true;
+  const double f = focal_px_;
+  if (last_flow_px_.allFinite()) flow_guess_ = last_flow_px_;
+
+  // Frame-to-frame flow (and loom where a vision height needs it).
+  if (has_previous_) {
+    const PreparedImage& prev = share_ ? previous_ : previous_flow_;
+    const PreparedImage& cur = share_ ? current_ : current_flow_;
+    if (need_loom_ && config_.flow_similarity) {
+      const Similarity sim = flow_i2a_.similarity(prev, cur, flow_guess_);
+      if (sim.valid) {
+        m.flow_px << sim.dx, sim.dy;
+        m.loom_frame = -sim.scale;
+      }
+    } else if (need_loom_) {
+      const FlowField field = flow_i2a_.flow_field(prev, cur);
+      m.flow_px = mean_flow(field);
+      m.loom_frame = loom(field);
+    } else {
+      // From zero: the coarse search at the top of the pyramid finds a frame's shift.
+      const Translation tr = flow_i2a_.translation(prev, cur, Eigen::Vector2d::Zero());
+      if (tr.valid) m.flow_px << tr.dx, tr.dy;
+    }
+    m.flow_valid = m.flow_px.allFinite();
+    if (m.flow_valid && config_.derotate) m.flow_px -= attitude_shift_px(euler, previous_euler_, f);
+  }
+  last_flow_px_ = m.flow_px;
+
+  // Displacement (and scale change) against the snapshot.
+  if (has_snapshot()) {
+    // Tracked from the last trusted match (a similarity also from its scale and rotation, so
+    // that height swings far beyond the cold-start capture range are followed), checked by
+    // the correlation of the registered overlap, re-acquired from zero when the check fails.
+    // (Translation mode: the check assumes the last frame's scale change and the image
+    // rotation of the heading change since the snapshot, -dpsi.)
+    const SnapshotMatch match = tracker_.match(current_, last_scale_change_, -(euler[2] - snapshot_euler_[2]));
+    m.snapshot_correlation = match.correlation;
+    m.snapshot_lock = match.state;
+    if (match.valid()) {
+      m.snapshot_px << match.fit.dx, match.fit.dy;
+      if (config_.use_similarity) {
+        m.scale_change = match.fit.scale;
+      } else if (need_loom_) {
+        const FlowField field = snapshot_i2a_.flow_field(tracker_.reference(), current_);
+        m.scale_change = scale_change(field);
+      }
+    }
+    m.snapshot_valid = m.snapshot_px.allFinite();
+    if (m.snapshot_valid && config_.derotate) m.snapshot_px -= attitude_shift_px(euler, snapshot_euler_, f);
+    if (std::isfinite(m.scale_change) && m.scale_change > -0.5) last_scale_change_ = m.scale_change;
+  }
+  return m;
+}
+
+VisionMeasurement VisionFrontEnd::dropped() {
+  VisionMeasurement m;
+  m.frame_dropped = true;
+  delivered_ = false;
+  has_previous_ = false;
+  last_flow_px_ = m.flow_px;
+  return m;
+}
+
+void VisionFrontEnd::end_frame(const Eigen::Vector3d& euler) {
+  if (!delivered_) return;
+  if (share_) {
+    std::swap(previous_, current_);
+  } else {
+    std::swap(previous_flow_, current_flow_);
+  }
+  has_previous_ = true;
+  previous_euler_ = euler;
+}
+
+}  // namespace snaphover
