@@ -364,6 +364,38 @@ def test_conversions_px_rad_m_and_body_axes():
         sh.px_to_m(1.0, f, -1.0)
 
 
+def test_image_to_ned_turns_the_body_displacement_by_the_heading():
+    # Geometry: at heading psi the body x axis points at (cos psi, sin psi) in (north, east),
+    # the body y axis at (-sin psi, cos psi). Arrays broadcast like the inputs.
+    f, h = 346.4, 1.0
+    cols = np.array([[0.0, -34.64], [10.0, 3.0]])
+    rows = np.array([[34.64, 0.0], [-5.0, 7.0]])
+    for psi in (0.0, 0.7, -2.5):
+        xb, yb = sh.vision.image_to_body(cols, rows, f, h)
+        north, east = sh.vision.image_to_ned(cols, rows, f, h, psi)
+        assert north.shape == cols.shape
+        np.testing.assert_allclose(north, np.cos(psi) * xb - np.sin(psi) * yb, atol=1e-12)
+        np.testing.assert_allclose(east, np.sin(psi) * xb + np.cos(psi) * yb, atol=1e-12)
+    # forward at heading east (psi = 90 deg): the camera moved east
+    north, east = sh.vision.image_to_ned(0.0, 34.64, f, h, np.pi / 2)
+    assert north == pytest.approx(0.0, abs=1e-12) and east == pytest.approx(0.1)
+    with pytest.raises(ValueError, match="yaw"):
+        sh.vision.image_to_ned(0.0, 1.0, f, h, float("nan"))
+
+
+def test_mean_flow_is_the_mean_of_the_valid_vectors():
+    # A second method: NumPy's mean over the field's valid mask.
+    texture = sh.vision.procedural_texture("pink", 480, seed=3)
+    ref = np.clip(sh.vision.fourier_shift(texture, 0.0, 0.0, (300, 300)), 0, 255).astype(np.uint8)
+    cur = np.clip(sh.vision.fourier_shift(texture, 2.3, -1.1, (300, 300)), 0, 255).astype(np.uint8)
+    field = sh.I2A.accurate().flow_field(ref, cur)
+    valid = np.asarray(field.valid, dtype=bool)
+    assert valid.any()
+    expected = [np.asarray(field.u)[valid].mean(), np.asarray(field.v)[valid].mean()]
+    np.testing.assert_allclose(sh.vision.mean_flow(field), expected, rtol=1e-12)
+    np.testing.assert_allclose(sh.vision.mean_flow(field), [2.3, -1.1], atol=0.1)
+
+
 # ------------------------------------------------------------------------------------------------
 # Bad input and degenerate images
 

@@ -25,4 +25,18 @@ Eigen::Vector2d image_to_ned(const Eigen::Vector2d& px, double height, double fo
   return {c * b[0] - s * b[1], s * b[0] + c * b[1]};
 }
 
+DisplacementArray image_to_body(const DisplacementArray& px, double height, double focal_px) {
+  DisplacementArray out(px.rows(), 2);
+  for (Eigen::Index i = 0; i < px.rows(); ++i)
+    out.row(i) = image_to_body(Eigen::Vector2d(px.row(i).transpose()), height, focal_px).transpose();
+  return out;
+}
+
+DisplacementArray image_to_ned(const DisplacementArray& px, double height, double focal_px, double yaw) {
+  DisplacementArray out(px.rows(), 2);
+  for (Eigen::Index i = 0; i < px.rows(); ++i)
+    out.row(i) = image_to_ned(Eigen::Vector2d(px.row(i).transpose()), height, focal_px, yaw).transpose();
+  return out;
+}
+
 }  // namespace snaphover

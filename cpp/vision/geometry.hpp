@@ -29,4 +29,9 @@ Eigen::Vector2d image_to_body(const Eigen::Vector2d& px, double height, double f
 // The same displacement in NED (north, east) for a heading yaw (rad).
 Eigen::Vector2d image_to_ned(const Eigen::Vector2d& px, double height, double focal_px, double yaw);
 
+// Row by row over n displacements (n x 2: +columns, +rows) -> n x 2 (body x, y or north, east).
+using DisplacementArray = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
+DisplacementArray image_to_body(const DisplacementArray& px, double height, double focal_px);
+DisplacementArray image_to_ned(const DisplacementArray& px, double height, double focal_px, double yaw);
+
 }  // namespace snaphover

@@ -63,6 +63,8 @@ __all__ = [
     "px_to_m",
     "flow_px_to_rad_s",
     "image_to_body",
+    "image_to_ned",
+    "mean_flow",
     "procedural_texture",
     "fourier_shift",
     "warp_bilinear",
@@ -434,9 +436,35 @@ def flow_px_to_rad_s(px_per_frame, focal_px: float, frame_rate: float):
 def image_to_body(dx_px, dy_px, focal_px: float, height: float):
     """Content displacement (columns, rows) in px -> camera translation (m) in body axes
     (x forward, y right) for a level downward camera: the ground content moves by
-    ``(-f dy_b / h, +f dx_b / h)``, so ``dx_b = +rows h / f`` and ``dy_b = -cols h / f``."""
-    scale = _positive(height, "height") / _positive(focal_px, "focal_px")
-    return np.asarray(dy_px, dtype=float) * scale, -np.asarray(dx_px, dtype=float) * scale
+    ``(-f dy_b / h, +f dx_b / h)``, so ``dx_b = +rows h / f`` and ``dy_b = -cols h / f``.
+    Arrays broadcast; the conversion is the closed loop's own (cpp/vision/geometry.hpp)."""
+    cols, rows = np.broadcast_arrays(np.asarray(dx_px, dtype=float), np.asarray(dy_px, dtype=float))
+    px = np.column_stack([cols.ravel(), rows.ravel()])
+    body = _core.image_to_body(px, _positive(height, "height"), _positive(focal_px, "focal_px"))
+    return _shaped(body[:, 0], cols.shape), _shaped(body[:, 1], cols.shape)
+
+
+def image_to_ned(dx_px, dy_px, focal_px: float, height: float, yaw: float):
+    """As :func:`image_to_body`, turned to (north, east) by the heading ``yaw`` (rad): what the
+    closed loop does with every flow and snapshot displacement."""
+    yaw = float(yaw)
+    if not math.isfinite(yaw):
+        raise ValueError(f"yaw must be finite, got {yaw}")
+    cols, rows = np.broadcast_arrays(np.asarray(dx_px, dtype=float), np.asarray(dy_px, dtype=float))
+    px = np.column_stack([cols.ravel(), rows.ravel()])
+    ned = _core.image_to_ned(px, _positive(height, "height"), _positive(focal_px, "focal_px"), yaw)
+    return _shaped(ned[:, 0], cols.shape), _shaped(ned[:, 1], cols.shape)
+
+
+def _shaped(values: np.ndarray, shape: tuple):
+    """values in the broadcast input shape; a float for scalar inputs."""
+    return float(values[0]) if shape == () else values.reshape(shape)
+
+
+def mean_flow(field) -> np.ndarray:
+    """Mean ``(u, v)`` (px) of the valid vectors of a :class:`FlowField`; NaN if none is valid
+    (the closed loop's frame-to-frame flow with a flow field)."""
+    return np.asarray(_core.mean_flow(field))
 
 
 # ---------------------------------------------------------------------------------------------
