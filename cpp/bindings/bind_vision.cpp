@@ -7,6 +7,7 @@
 
 #include "bindings/bindings.hpp"
 #include "vision/geometry.hpp"
+#include "vision/loom.hpp"
 #include "vision/i2a.hpp"
 #include "vision/snapshot.hpp"
 

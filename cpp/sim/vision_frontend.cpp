@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "vision/geometry.hpp"
+#include "vision/loom.hpp"
 
 namespace snaphover {
 
