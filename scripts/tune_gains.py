@@ -41,7 +41,7 @@ def main(argv=None) -> int:
     parser.add_argument("--output", type=pathlib.Path, default=SHIPPED)
     parser.add_argument("--write-cpp", action="store_true",
                         help="also rewrite the C++ built-in defaults in cpp/control/cascaded.cpp")
-    parser.add_argument("--source", default="auto", choices=("auto", "model", "paper"))
+    parser.add_argument("--source", default="model", choices=("model", "paper"))
     args = parser.parse_args(argv)
 
     base = sh.ControllerConfig.load(SHIPPED) if SHIPPED.exists() else sh.ControllerConfig()

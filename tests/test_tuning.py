@@ -289,3 +289,26 @@ def test_disturbance_objective_bad_input():
         tuning.tune_itae("lateral", objective="disturbance", progress=False)
     with pytest.raises(ValueError, match="linear"):
         tuning.tune_itae("yaw", objective="disturbance", evaluate="nonlinear", progress=False)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_lifted_loop_pid_law_is_the_cpp_pid(seed):
+    # The PID law exists once: the tuner's linear rows (tuning.pid_rows, used for the inner and
+    # the outer loop of the lifted model) against the C++ Pid that flies, on random errors,
+    # error rates, gains, filter constants and steps (no limits: the linear model has none).
+    rng = np.random.default_rng(seed)
+    for _ in range(5):
+        kp, ki, kd = rng.uniform(0.01, 5.0, 3)
+        tau_d = float(rng.choice([0.0, rng.uniform(1e-3, 0.1)]))
+        dt = float(rng.choice([1e-3, 0.02]))
+        pid = sh.Pid(sh.PidGains(kp=kp, ki=ki, kd=kd, tau_d=tau_d))
+        i_row, d_row, u_row = tuning.pid_rows(kp, ki, kd, tau_d, dt, np.array([1.0, 0, 0, 0]),
+                                              np.array([0, 1.0, 0, 0]), 2, 3)
+        integral = filtered = 0.0
+        for _ in range(200):
+            e, de = rng.normal(size=2)
+            x = np.array([e, de, integral, filtered])
+            u = float(u_row @ x)
+            integral, filtered = float(i_row @ x), float(d_row @ x)
+            assert pid.update(e, de, dt) == pytest.approx(u, rel=1e-12, abs=1e-12)
+            assert pid.integral == pytest.approx(integral, rel=1e-12, abs=1e-12)

@@ -1,0 +1,78 @@
+"""The linear plant of each channel: the model's own linearisation about the hover trim (or,
+asked for explicitly, the paper's eq 7/8). A linearisation that cannot be made raises; it never
+falls back to the paper's matrices silently."""
+from __future__ import annotations
+
+import functools
+from typing import Tuple
+
+import numpy as np
+
+from .channels import _CASCADES, SINGLE_CHANNELS, _check_channel
+
+def channel_model(channel: str, source: str = "model") -> Tuple[np.ndarray, np.ndarray, str]:
+    """The channel's linear hover model ``(A, B, source_used)``.
+
+    ``source="model"`` (default) takes it from the nonlinear model's own linearisation about the
+    hover trim (``snaphover.Helicopter().linearize(trim)``); ``"paper"`` uses paper eq 7/8
+    (:func:`snaphover.model.paper_models`; the cascades only). ``"auto"`` is the same as
+    ``"model"`` (kept for old scripts): a linearisation that fails raises, it never falls back
+    to the paper's matrices.
+    """
+    _check_channel(channel)
+    if source not in ("auto", "model", "paper"):
+        raise ValueError(f"source must be 'model', 'paper' or 'auto' (= 'model'), got {source!r}")
+    if source == "paper":
+        if channel in SINGLE_CHANNELS:
+            raise ValueError(f"the paper gives no linear model for the {channel} channel; use source='model'")
+        from ..model import paper_models
+
+        block = paper_models()[channel]
+        return np.array(block.A, dtype=float), np.array(block.B, dtype=float).reshape(4), "paper"
+    a, b = _linearized_channel(channel)
+    return a, b, "model"
+
+
+@functools.lru_cache(maxsize=1)
+def _hover_linearization():
+    from ..model import Helicopter
+
+    heli = Helicopter()
+    return heli.linearize(heli.trim_hover())
+
+
+_SINGLE_BLOCKS = {"height": (("w", "rotor_speed"), "rotor_speed"), "yaw": (("r", "tail_thrust"), "tail_thrust")}
+#: The blocks for the dc_motor drivetrain (SPEC 3.1), whose fuselage feels the motor's reaction:
+#: the yaw block keeps the rotor speed, which the yaw rate moves (the shaft balance
+#: I_r (Omega' - r') = Q_m - Q_mr) and which moves the motor torque on the fuselage; the height
+#: block's rotor speed is the shaft's own response with the fuselage held in heading by the yaw
+#: loop (row Omega minus row r of the Jacobians).
+_SINGLE_BLOCKS_DC = {"height": (("w", "rotor_speed"), "rotor_speed"),
+                     "yaw": (("r", "tail_thrust", "rotor_speed"), "tail_thrust")}
+
+
+def _linearized_channel(channel: str) -> Tuple[np.ndarray, np.ndarray]:
+    lin = _hover_linearization()
+    if channel in _CASCADES:
+        block = lin.lateral if channel == "lateral" else lin.longitudinal
+        return np.array(block.A, dtype=float), np.array(block.B, dtype=float).reshape(4)
+    full_a, full_b = np.array(lin.A, dtype=float), np.array(lin.B, dtype=float)
+    dc_motor = _hover_drivetrain() == "dc_motor"
+    if dc_motor:
+        omega, r = lin.states.index("rotor_speed"), lin.states.index("r")
+        if channel == "height":
+            full_a[omega] -= full_a[r]
+            full_b[omega] -= full_b[r]
+    states, inp = (_SINGLE_BLOCKS_DC if dc_motor else _SINGLE_BLOCKS)[channel]
+    idx = [lin.states.index(x) for x in states]
+    a = full_a[np.ix_(idx, idx)]
+    b = full_b[idx, lin.inputs.index(inp)]
+    return a, b
+
+
+def _hover_drivetrain() -> str:
+    from ..model import HelicopterParams
+
+    return HelicopterParams().drivetrain
+
+

@@ -1,0 +1,305 @@
+"""The search: Nelder-Mead over the log-gains within box bounds, and its result."""
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+import warnings
+from typing import Dict, Optional, Sequence, Tuple
+
+import numpy as np
+import scipy.optimize
+
+from ..control import ControllerConfig, PidGains
+from .channels import DEFAULT_BOUNDS, INITIAL_GAINS, _check_channel, gain_names, pid_names
+from .loop import LoopSpec, _LoopMatrices, _poles, _simulate, loop_spec
+from .objectives import NONLINEAR_STEP, UNSTABLE_COST, damping_ratios, itae, itae_cost, nonlinear_step_response
+
+@dataclasses.dataclass
+class TuningResult:
+    """Outcome of :func:`tune_itae`."""
+
+    channel: str
+    gains: Dict[str, PidGains]  #: tuned PIDs by ControllerConfig name (e.g. {"roll": ..., "y": ...})
+    itae: float  #: ITAE of the tuned loop (s^2, unit step, finite horizon)
+    initial_itae: float  #: ITAE of the starting gains
+    initial_gains: Dict[str, PidGains]
+    closed_loop_poles: np.ndarray  #: exact continuous equivalents ln(z)/T of the lifted loop, slowest first
+    initial_poles: np.ndarray
+    min_damping: float
+    spec: LoopSpec
+    nit: int
+    nfev: int
+    elapsed: float  #: seconds of wall time
+    success: bool
+    message: str
+    evaluate: str = "linear"  #: "linear" or "nonlinear": what .itae and .step_response() use
+    step: float = 1.0  #: step size of the evaluation (1 for the linear one)
+    base: Optional[ControllerConfig] = None
+
+    @property
+    def gain_vector(self) -> np.ndarray:
+        """The tuned gains in :func:`gain_names` order."""
+        return _vector(self.channel, self.gains)
+
+    @property
+    def damping(self) -> float:
+        """Smallest damping ratio among the closed-loop poles."""
+        return float(damping_ratios(self.closed_loop_poles).min())
+
+    @property
+    def stable(self) -> bool:
+        return bool(np.all(self.closed_loop_poles.real < 0))
+
+    def step_response(self, initial: bool = False) -> Tuple[np.ndarray, np.ndarray]:
+        """``(t, y)``: position response (1 = the step) of the tuned (or the initial) loop,
+        sampled at the dynamics rate over the tuning horizon."""
+        gains = self.gain_vector if not initial else _vector(self.channel, self.initial_gains)
+        if self.evaluate == "nonlinear":
+            config = _apply(self.channel, gains, self.base)
+            t, y, _ = nonlinear_step_response(self.channel, config, self.step, self.spec.horizon, self.spec.outer_period)
+            return t, y
+        spec = dataclasses.replace(self.spec, objective="reference")
+        t, y, _ = _simulate(spec, _LoopMatrices(spec), gains)
+        return t, y
+
+    @property
+    def objective(self) -> str:
+        """What .itae scores: "reference" (a unit step of the reference) or "disturbance"."""
+        return self.spec.objective
+
+    def disturbance_response(self, initial: bool = False) -> Tuple[np.ndarray, np.ndarray]:
+        """``(t, y)``: deviation of the tracked output (rad or m) after a unit step of its
+        acceleration (1 rad/s^2 of yaw, 1 m/s^2 of climb; :data:`DISTURBANCE`), on the linear
+        loop; height and yaw channels only."""
+        gains = self.gain_vector if not initial else _vector(self.channel, self.initial_gains)
+        spec = dataclasses.replace(self.spec, objective="disturbance")
+        t, y, _ = _simulate(spec, _LoopMatrices(spec), gains)
+        return t, y
+
+    def settling_time(self, band: float = 0.02, initial: bool = False) -> float:
+        """Time after which the step response stays within ``band`` of 1 (inf if never)."""
+        t, y = self.step_response(initial=initial)
+        outside = np.nonzero(np.abs(y - 1.0) > band)[0]
+        if outside.size == 0:
+            return 0.0
+        last = outside[-1]
+        return math.inf if last + 1 >= t.size else float(t[last + 1])
+
+    def apply(self, config: Optional[ControllerConfig] = None) -> ControllerConfig:
+        """A copy of ``config`` (default: the shipped one) with this channel's tuned gains."""
+        out = (ControllerConfig.default() if config is None else config).copy()
+        for name, g in self.gains.items():
+            setattr(out, name, g)
+        return out
+
+
+def _vector(channel: str, gains: Dict[str, PidGains]) -> np.ndarray:
+    return np.array([v for name in pid_names(channel) for v in (gains[name].kp, gains[name].ki, gains[name].kd)])
+
+
+def _pid_dict(channel: str, vector: Sequence[float], base: ControllerConfig) -> Dict[str, PidGains]:
+    out = {}
+    for i, name in enumerate(pid_names(channel)):
+        g = getattr(base.copy(), name)
+        g.kp, g.ki, g.kd = (float(v) for v in vector[3 * i : 3 * i + 3])
+        out[name] = g
+    return out
+
+
+def _apply(channel: str, vector: Sequence[float], base: ControllerConfig) -> ControllerConfig:
+    out = base.copy()
+    for name, g in _pid_dict(channel, vector, base).items():
+        setattr(out, name, g)
+    return out
+
+
+def _parse_x0(channel: str, x0) -> np.ndarray:
+    names = gain_names(channel)
+    if x0 is None:
+        x0 = INITIAL_GAINS[channel]
+    if isinstance(x0, dict):
+        unknown = set(x0) - set(names)
+        if unknown:
+            raise ValueError(f"x0: unknown gain name(s) {sorted(unknown)}; expected {names}")
+        merged = dict(INITIAL_GAINS[channel])
+        merged.update(x0)
+        x0 = [merged[k] for k in names]
+    vec = np.asarray(x0, dtype=float)
+    if vec.shape != (len(names),):
+        raise ValueError(f"x0 must hold {len(names)} gains {names}, got shape {vec.shape}")
+    for name, value in zip(names, vec):
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"x0.{name} must be positive and finite (the search is over log-gains), got {value}")
+    return vec
+
+
+def tune_itae(
+    channel: str = "lateral",
+    x0=None,
+    *,
+    maxiter: int = 1500,
+    xatol: float = 1e-3,
+    fatol: float = 1e-6,
+    step: float = 0.3,
+    min_damping: float = 0.3,
+    bounds: Optional[Dict[str, Tuple[float, float]]] = None,
+    horizon: float = 10.0,
+    servo_tau: Optional[float] = None,
+    delay: Optional[float] = None,
+    dt: Optional[float] = None,
+    outer_period: Optional[float] = None,
+    outer_latency: int = 0,
+    source: str = "model",
+    base: Optional[ControllerConfig] = None,
+    progress: bool = True,
+    evaluate: str = "linear",
+    step_size: Optional[float] = None,
+    objective: str = "reference",
+) -> TuningResult:
+    """Tunes the inner attitude and outer position PIDs of one channel for minimum ITAE.
+
+    Parameters
+    ----------
+    channel: ``"lateral"`` (roll + y PIDs) or ``"longitudinal"`` (pitch + x PIDs).
+    x0: starting gains: ``None`` (:data:`INITIAL_GAINS`), a dict by GAIN_ORDER name (missing
+        ones from INITIAL_GAINS) or six numbers ``(inner kp, ki, kd, outer kp, ki, kd)``.
+    maxiter, xatol, fatol: Nelder–Mead options (xatol in log-gain units).
+    step: initial simplex size in log-gain units (0.3 = factor 1.35 per gain).
+    min_damping: soft floor on the closed-loop damping ratio (0: pure ITAE); see the module doc.
+    bounds: per-gain (low, high) by GAIN_ORDER name, merged over :data:`DEFAULT_BOUNDS`;
+        ``x0`` must lie inside them.
+    horizon: ITAE horizon, s. servo_tau, delay: servo lag and transport delay, s (default: the
+        vehicle's, ``HelicopterParams``). dt, outer_period: dynamics step and outer (camera)
+        period, s (default: the closed loop's, ``ClosedLoopConfig``).
+    outer_latency: age of the outer loop's position and velocity measurements, in outer
+        periods (0: the current state, as with truth feedback; 1: one camera frame, as when
+        the image of frame k is processed and used at frame k + 1). Cascaded channels only.
+    source: linear model source, see :func:`channel_model`.
+    base: configuration providing the derivative filters and the non-tuned fields of the
+        returned gains (default: the shipped configuration).
+    progress: show a tqdm bar.
+    evaluate: ``"linear"`` (default, a few ms per candidate) or ``"nonlinear"``: each
+        candidate that the linear loop finds stable is flown on the nonlinear helicopter
+        (truth feedback, delay, servo lags and limits, :func:`snaphover.control.fly_truth`;
+        ~20 ms per candidate) for a step of ``step_size`` (default :data:`NONLINEAR_STEP`),
+        and the ITAE of its normalised response is the cost; a run that diverges costs
+        ``1e3 + 1e3 * (fraction of the horizon not flown)``. The poles stay the linear ones.
+    objective: ``"reference"`` (default): ITAE of a unit reference step; ``"disturbance"``
+        (height and yaw): ITAE of the deviation after a unit step of the output's acceleration
+        entering at the plant, i.e. disturbance rejection (scaled as :data:`DISTURBANCE` says);
+        .step_response() stays the reference step, .disturbance_response() gives this one.
+
+    The search is deterministic (Nelder–Mead, fixed initial simplex).
+    """
+    _check_channel(channel)
+    start = _parse_x0(channel, x0)
+    if not (isinstance(maxiter, int) and maxiter > 0):
+        raise ValueError(f"maxiter must be a positive int, got {maxiter!r}")
+    if not (math.isfinite(step) and step > 0):
+        raise ValueError(f"step must be positive and finite, got {step!r}")
+    if not (isinstance(min_damping, (int, float)) and 0.0 <= min_damping < 1.0):
+        raise ValueError(f"min_damping must be in [0, 1), got {min_damping!r}")
+    names = gain_names(channel)
+    box = dict(DEFAULT_BOUNDS[channel])
+    if bounds is not None:
+        unknown = set(bounds) - set(names)
+        if unknown:
+            raise ValueError(f"bounds: unknown gain name(s) {sorted(unknown)}; expected {names}")
+        box.update(bounds)
+    for name, value in zip(names, start):
+        low, high = box[name]
+        if not (0.0 < low < high and math.isfinite(high)):
+            raise ValueError(f"bounds.{name} must satisfy 0 < low < high < inf, got {box[name]}")
+        if not (low <= value <= high):
+            raise ValueError(f"x0.{name} = {value} lies outside bounds.{name} = {box[name]}")
+    log_bounds = [(math.log(box[n][0]), math.log(box[n][1])) for n in names]
+    base = ControllerConfig.default() if base is None else base
+    spec = loop_spec(channel, source=source, servo_tau=servo_tau, delay=delay, dt=dt,
+                     outer_period=outer_period, horizon=horizon, base=base, outer_latency=outer_latency,
+                     objective=objective)
+    mats = _LoopMatrices(spec)
+    t0 = time.perf_counter()
+    if evaluate not in ("linear", "nonlinear"):
+        raise ValueError(f"evaluate must be 'linear' or 'nonlinear', got {evaluate!r}")
+    if evaluate == "nonlinear" and spec.disturbance:
+        raise ValueError("objective='disturbance' is evaluated on the linear loop only")
+    if evaluate == "nonlinear" and outer_latency:
+        raise ValueError("outer_latency is modelled by the linear evaluation only (the truth loop has none)")
+    if evaluate == "nonlinear":
+        step_size = NONLINEAR_STEP[channel] if step_size is None else step_size
+        if not (isinstance(step_size, (int, float)) and math.isfinite(step_size) and step_size > 0):
+            raise ValueError(f"step_size must be positive and finite, got {step_size!r}")
+    elif step_size is not None:
+        raise ValueError("step_size applies to evaluate='nonlinear' only")
+
+    def evaluate_gains(gains: np.ndarray) -> Tuple[float, float]:
+        """(cost, itae) of one candidate."""
+        cost_value, itae_value, worst = itae_cost(spec, gains, min_damping, mats)
+        if evaluate == "linear" or not math.isfinite(itae_value):
+            return cost_value, itae_value
+        penalty = cost_value - itae_value  # the damping penalty of the linear loop
+        t, y, finite = nonlinear_step_response(channel, _apply(channel, gains, base), float(step_size),
+                                               spec.horizon, spec.outer_period)
+        if not finite:
+            flown = len(t) / int(round(spec.horizon / spec.dt))
+            return UNSTABLE_COST + UNSTABLE_COST * (1.0 - flown), math.inf
+        value = itae(t, y)
+        return value + penalty, value
+
+    _, initial_itae = evaluate_gains(start)
+
+    def cost(logk: np.ndarray) -> float:
+        return evaluate_gains(np.exp(logk))[0]
+
+    # Fixed initial simplex: each gain scaled by e^step (or e^-step where that leaves the box).
+    origin = np.log(start)
+    vertices = [origin]
+    for i in range(len(names)):
+        v = origin.copy()
+        v[i] += step if origin[i] + step <= log_bounds[i][1] else -step
+        vertices.append(v)
+    simplex = np.vstack(vertices)
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=maxiter, desc=f"ITAE {channel}", unit="it", leave=False)
+    def callback(intermediate_result) -> None:
+        if bar is not None:
+            bar.update(1)
+            bar.set_postfix(cost=f"{intermediate_result.fun:.4g}")
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            res = scipy.optimize.minimize(
+                cost, np.log(start), method="Nelder-Mead", callback=callback, bounds=log_bounds,
+                options={"maxiter": maxiter, "xatol": xatol, "fatol": fatol, "initial_simplex": simplex},
+            )
+    finally:
+        if bar is not None:
+            bar.close()
+    tuned = np.exp(res.x)
+    _, value = evaluate_gains(tuned)
+    poles, _ = _poles(mats.lifted(tuned)[0], spec.outer_period)
+    initial_poles, _ = _poles(mats.lifted(start)[0], spec.outer_period)
+    return TuningResult(
+        channel=channel,
+        gains=_pid_dict(channel, tuned, base),
+        itae=value,
+        initial_itae=initial_itae,
+        initial_gains=_pid_dict(channel, start, base),
+        closed_loop_poles=poles,
+        initial_poles=initial_poles,
+        min_damping=float(min_damping),
+        evaluate=evaluate,
+        step=1.0 if evaluate == "linear" else float(step_size),
+        base=base,
+        spec=spec,
+        nit=int(res.nit),
+        nfev=int(res.nfev),
+        elapsed=time.perf_counter() - t0,
+        success=bool(res.success),
+        message=str(res.message),
+    )
