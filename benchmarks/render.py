@@ -55,7 +55,7 @@ def worker(frames: int) -> dict:
 
     import snaphover as sh
 
-    camera = sh.Camera(400, 400, fov_deg=60.0)
+    camera = sh.Camera(400, 400, fov=np.radians(60.0))
     ground = sh.Ground.default()
     t0 = time.perf_counter()
     renderer = sh.Renderer(camera, ground)
@@ -93,7 +93,7 @@ def aliasing() -> dict:
 
     import snaphover as sh
 
-    camera = sh.Camera(400, 400, fov_deg=60.0)
+    camera = sh.Camera(400, 400, fov=np.radians(60.0))
     ground = sh.Ground.default()
     renderer = sh.Renderer(camera, ground)
     texture = ground.texture

@@ -14,6 +14,7 @@ import pytest
 from scipy import ndimage
 
 import snaphover as sh
+from snaphover import _core
 
 F60 = 200.0 / math.tan(math.radians(30.0))  # focal length of the default camera, px
 
@@ -34,7 +35,7 @@ def test_camera_intrinsics(camera):
     assert camera.shape == (400, 400)
     assert camera.focal_px == pytest.approx(F60, rel=1e-12)
     assert camera.principal_point == (200.0, 200.0)
-    assert sh.Camera(640, 480, fov_deg=90.0).focal_px == pytest.approx(320.0, rel=1e-12)
+    assert sh.Camera(640, 480, fov=np.pi / 2).focal_px == pytest.approx(320.0, rel=1e-12)
 
 
 def test_project_level_camera_by_hand(camera):
@@ -288,7 +289,7 @@ def test_out_is_filled_and_returned(grass_renderer):
 
 
 def test_several_renderers_and_threads(camera):
-    small = sh.Camera(160, 120, fov_deg=70)
+    small = sh.Camera(160, 120, fov=np.radians(70.0))
     grass = sh.Ground.default()
     renderers = [sh.Renderer(camera, grass), sh.Renderer(small, grass),
                  sh.Renderer(camera, sh.Ground.from_image(np.flipud(grass.texture).copy()))]
@@ -314,13 +315,25 @@ def test_several_renderers_and_threads(camera):
 # ----- Bad input ------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("kwargs, words", [
-    (dict(width=0), "width"), (dict(height=-3), "-3"), (dict(fov_deg=0.0), "fov"),
-    (dict(fov_deg=180.0), "180"), (dict(fov_deg=float("nan")), "nan"),
+    (dict(width=0), "width"), (dict(height=-3), "-3"), (dict(fov=0.0), "fov"),
+    (dict(fov=np.pi), "pi"), (dict(fov=float("nan")), "nan"),
     (dict(mount_offset=(0, float("nan"), 0)), "mount_offset"), (dict(mount_euler=(1, 2)), "mount_euler"),
 ])
 def test_bad_camera(kwargs, words):
     with pytest.raises(ValueError, match=words):
         sh.Camera(**kwargs)
+
+
+def test_camera_fov_is_in_radians_like_the_closed_loop():
+    # One unit for one setting: Camera(fov=) and ClosedLoopConfig.camera_fov are radians with
+    # the same limits (0, pi); the old degrees keyword is gone.
+    assert sh.Camera(fov=np.radians(60.0)).focal_px == pytest.approx(200.0 / np.tan(np.radians(30.0)))
+    assert sh.Camera().fov == pytest.approx(_core.ClosedLoopConfig().camera_fov)
+    with pytest.raises(TypeError):
+        sh.Camera(fov_deg=60.0)
+    for bad in (0.0, np.pi):
+        with pytest.raises(ValueError, match="fov"):
+            sh.Camera(fov=bad)
 
 
 @pytest.mark.parametrize("image, mpt, words", [

@@ -117,7 +117,7 @@ def test_bad_camera_and_texture_settings_raise():
     s = scenarios.snapshot_2d(duration=0.1)
     with pytest.raises(ValueError, match="uint8"):
         s.set("texture", np.zeros((64, 64), dtype=np.float32))
-    with pytest.raises(ValueError, match="texture must be a uint8 array"):
+    with pytest.raises(ValueError, match="texture must have dtype uint8"):
         s.config.texture = np.zeros((64, 64), dtype=np.float64)
     with pytest.raises(ValueError, match="does not exist"):
         s.set("texture", "/nonexistent/field.png")

@@ -186,10 +186,14 @@ def test_negative_n_raises_and_zero_is_empty():
 
 
 def test_default_vibration_is_2g_3g_at_the_hover_rotor_speed():
+    # Standalone, the rotor frequency is the default vehicle's hover trim (SPEC section 2:
+    # T = m g at about 302 rad/s), one number with the closed loop's, not a second copy of it.
     v = sh.Vibration()
-    f = 302.0 / (2 * math.pi)
-    assert v.frequency() == pytest.approx(f)  # 48.06 Hz
-    assert 47.5 < f < 48.5
+    trim_speed = sh.Helicopter().trim_hover().rotor_speed
+    assert 300.0 < trim_speed < 303.0
+    f = trim_speed / (2 * math.pi)
+    assert v.frequency() == pytest.approx(f)  # ~48.0 Hz
+    assert sh.wind.hover_rotor_speed() == pytest.approx(trim_speed)
     np.testing.assert_allclose(v.amplitude(), np.array([2, 2, 3]) * 9.81 / (2 * math.pi * f) ** 2)
     assert v.frequency(rotor_speed=250.0) == pytest.approx(250.0 / (2 * math.pi))
     assert sh.Vibration(frequency_hz=30.0).frequency(rotor_speed=250.0) == 30.0

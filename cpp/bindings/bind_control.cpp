@@ -43,9 +43,9 @@ void bind_control(py::module_& m) {
               g.validate("PidGains");
               return g;
             }),
-            py::arg("kp") = 0.0, py::arg("ki") = 0.0, py::arg("kd") = 0.0, py::arg("tau_d") = 0.0,
-            py::arg("integral_limit") = std::numeric_limits<double>::infinity(),
-            py::arg("output_limit") = std::numeric_limits<double>::infinity());
+            py::arg("kp") = PidGains{}.kp, py::arg("ki") = PidGains{}.ki, py::arg("kd") = PidGains{}.kd,
+            py::arg("tau_d") = PidGains{}.tau_d, py::arg("integral_limit") = PidGains{}.integral_limit,
+            py::arg("output_limit") = PidGains{}.output_limit);
   gain_property<&PidGains::kp>(gains, "kp", false, "proportional gain");
   gain_property<&PidGains::ki>(gains, "ki", false, "integral gain, 1/s");
   gain_property<&PidGains::kd>(gains, "kd", false, "derivative gain, s");

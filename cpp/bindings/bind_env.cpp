@@ -125,11 +125,10 @@ void bind_env(py::module_& m) {
       .def_readwrite("horizontal_phase", &VibrationParams::horizontal_phase, "rad")
       .def_readwrite("vertical_phase", &VibrationParams::vertical_phase, "rad")
       .def("validate", &VibrationParams::validate);
-  m.attr("NOMINAL_HOVER_ROTOR_SPEED") = kNominalHoverRotorSpeed;
+  m.attr("STANDARD_GRAVITY") = kStandardGravity;
 
   py::class_<Vibration>(m, "VibrationModel", "Once-per-rev camera vibration (offset in body axes).")
-      .def(py::init<const VibrationParams&, double>(), py::arg("params"),
-           py::arg("rotor_speed") = kNominalHoverRotorSpeed)
+      .def(py::init<const VibrationParams&, double>(), py::arg("params"), py::arg("rotor_speed"))
       .def_property_readonly("frequency_hz", &Vibration::frequency_hz)
       .def_property_readonly("amplitude", &Vibration::amplitude)
       .def_property_readonly("params", &Vibration::params)

@@ -246,7 +246,7 @@ void bind_model(py::module_& m) {
   py::class_<Helicopter>(m, "Helicopter", py::dynamic_attr(),
                          "The nonlinear H-610: fixed-step RK4 with servo delay and lag on every channel.")
       .def(py::init<const HelicopterParams&, double>(), py::arg("params") = HelicopterParams(),
-           py::arg("dt") = 1e-3)
+           py::arg("dt") = kDefaultDynamicsStep)
       .def("reset", py::overload_cast<const HelicopterState&, const Controls&>(&Helicopter::reset),
            py::arg("state"), py::arg("delay_fill"))
       .def("reset", py::overload_cast<const Trim&>(&Helicopter::reset), py::arg("trim"))
@@ -328,12 +328,8 @@ void bind_model(py::module_& m) {
       .def("_linearize", &Helicopter::linearize, py::arg("trim"))
       .def(
           "derivatives",
-          [](const Helicopter& h, const ContinuousState& x, const Eigen::Vector4d& u, const Eigen::Vector3d& wind) {
-            ContinuousState xdot;
-            double inflow = 0.05;
-            h.derivatives(x, u, wind, inflow, xdot);
-            return xdot;
-          },
+          py::overload_cast<const ContinuousState&, const Eigen::Vector4d&, const Eigen::Vector3d&>(
+              &Helicopter::derivatives, py::const_),
           py::arg("x"), py::arg("u"), py::arg("wind_ned") = Eigen::Vector3d::Zero(),
           "f(x, u, wind): the continuous dynamics, u = servo outputs");
 }

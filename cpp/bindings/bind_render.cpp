@@ -31,26 +31,6 @@ std::string shape_string(const py::array& a) {
   return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
-// A uint8 (H, W), (H, W, 1) or (H, W, 3) array -> Texture; anything else -> ValueError.
-Texture texture_from_array(const py::handle& object, const char* name) {
-  if (!py::isinstance<py::array>(object))
-    fail(name, " must be a NumPy uint8 array or a path, got ", py::str(py::type::of(object)).cast<std::string>());
-  py::array array = py::reinterpret_borrow<py::array>(object);
-  if (array.dtype().kind() != 'u' || array.itemsize() != 1)
-    fail(name, " must have dtype uint8, got ", dtype_name(array));
-  const bool gray = array.ndim() == 2 || (array.ndim() == 3 && array.shape(2) == 1);
-  const bool colour = array.ndim() == 3 && array.shape(2) == 3;
-  if (!gray && !colour) fail(name, " must have shape (H, W) or (H, W, 3), got ", shape_string(array));
-  if (array.size() == 0) fail(name, " must not be empty, got shape ", shape_string(array));
-  auto contiguous = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(array);
-  Texture texture;
-  texture.height = int(array.shape(0));
-  texture.width = int(array.shape(1));
-  texture.channels = colour ? 3 : 1;
-  texture.texels.assign(contiguous.data(), contiguous.data() + contiguous.size());
-  return texture;
-}
-
 bool is_path(const py::handle& object) {
   return py::isinstance<py::str>(object) || py::hasattr(object, "__fspath__");
 }
@@ -72,6 +52,27 @@ Eigen::Vector3d vector3(const py::handle& object, const char* name) {
 
 }  // namespace
 
+Texture texture_from_array(const py::handle& object, const char* name) {
+  if (!py::isinstance<py::array>(object))
+    fail(name, " must be a NumPy uint8 array or a path, got ", py::str(py::type::of(object)).cast<std::string>());
+  py::array array = py::reinterpret_borrow<py::array>(object);
+  if (array.dtype().kind() != 'u' || array.itemsize() != 1)
+    fail(name, " must have dtype uint8, got ", dtype_name(array));
+  const bool gray = array.ndim() == 2 || (array.ndim() == 3 && array.shape(2) == 1);
+  const bool colour = array.ndim() == 3 && array.shape(2) == 3;
+  if (!gray && !colour) fail(name, " must have shape (H, W) or (H, W, 3), got ", shape_string(array));
+  if (array.size() == 0) fail(name, " must not be empty, got shape ", shape_string(array));
+  auto contiguous = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(array);
+  Texture texture;
+  texture.height = int(array.shape(0));
+  texture.width = int(array.shape(1));
+  texture.channels = colour ? 3 : 1;
+  texture.texels.assign(contiguous.data(), contiguous.data() + contiguous.size());
+  texture.validate();
+  return texture;
+}
+
+
 void bind_render(py::module_& m) {
   py::class_<Camera>(m, "Camera", R"doc(
 Downward-looking pinhole camera fixed to the body (SPEC section 5).
@@ -85,19 +86,20 @@ Parameters
 ----------
 width, height : int
     Image size in pixels.
-fov_deg : float
-    Horizontal field of view in degrees, 0 < fov_deg < 180.
+fov : float
+    Horizontal field of view in radians, 0 < fov < pi (default 60 deg), the unit of
+    ``ClosedLoopConfig.camera_fov`` and of the scenario setting ``camera_fov``.
 mount_offset : (3,) float
     Camera centre in body axes, metres.
 mount_euler : (3,) float
     Camera (roll, pitch, yaw) relative to the body, radians, 3-2-1.
 )doc")
-      .def(py::init([](int width, int height, double fov_deg, const py::object& mount_offset,
+      .def(py::init([](int width, int height, double fov, const py::object& mount_offset,
                        const py::object& mount_euler) {
-             return Camera(width, height, fov_deg * kDeg, vector3(mount_offset, "mount_offset"),
-                           vector3(mount_euler, "mount_euler"));
+             return Camera(width, height, fov, vector3(mount_offset, "mount_offset"), vector3(mount_euler, "mount_euler"));
            }),
-           py::arg("width") = 400, py::arg("height") = 400, py::arg("fov_deg") = 60.0,
+           py::arg("width") = Camera::kDefaultWidth, py::arg("height") = Camera::kDefaultHeight,
+           py::arg("fov") = Camera::kDefaultFov,
            py::arg("mount_offset") = py::make_tuple(0.0, 0.0, 0.0),
            py::arg("mount_euler") = py::make_tuple(0.0, 0.0, 0.0))
       .def_property_readonly("width", &Camera::width)
@@ -138,7 +140,8 @@ points_ned (N, 3) (or one point, (3,)) in metres, body pose ``position`` (NED, m
 or behind the camera plane.)doc")
       .def("__repr__", [](const Camera& c) {
         return "Camera(width=" + std::to_string(c.width()) + ", height=" + std::to_string(c.height()) +
-               ", fov_deg=" + py::str("{:.10g}").format(c.fov() / kDeg).cast<std::string>() + ")";
+               ", fov=" + py::str("{:.10g}").format(c.fov()).cast<std::string>() + ")  # " +
+               py::str("{:.10g}").format(c.fov() / kDeg).cast<std::string>() + " deg";
       });
 
   py::class_<Ground>(m, "Ground", R"doc(
@@ -155,7 +158,7 @@ Build it with ``Ground.from_image``, ``Ground.from_tiles`` or ``Ground.default``
             if (is_path(image)) return Ground::from_file(fspath(image), metres_per_texel);
             return Ground(texture_from_array(image, "image"), metres_per_texel);
           },
-          py::arg("image"), py::arg("metres_per_texel") = 0.002,
+          py::arg("image"), py::arg("metres_per_texel") = Ground::kDefaultMetresPerTexel,
           "Ground from a uint8 array (H, W) gray or (H, W, 3) RGB, or from an image file path.")
       .def_static(
           "from_tiles",
@@ -166,7 +169,7 @@ Build it with ``Ground.from_image``, ``Ground.from_tiles`` or ``Ground.default``
             if (textures.empty()) fail("tiles must not be empty");
             return Ground::from_tiles(textures, grid.first, grid.second, metres_per_texel);
           },
-          py::arg("tiles"), py::arg("grid") = std::make_pair(6, 6), py::arg("metres_per_texel") = 0.002,
+          py::arg("tiles"), py::arg("grid") = std::make_pair(6, 6), py::arg("metres_per_texel") = Ground::kDefaultMetresPerTexel,
           "Ground from equal uint8 tiles laid row-major in a (rows, cols) grid (the paper: 6 x 6 of 256 x 256).")
       .def_property_readonly("metres_per_texel", &Ground::metres_per_texel)
       .def_property_readonly("tile_size", [](const Ground& g) { return py::make_tuple(g.tile_north(), g.tile_east()); },

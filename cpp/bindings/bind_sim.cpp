@@ -29,8 +29,9 @@ void bind_estimators(py::module_& m) {
              p.validate();
              return p;
            }),
-           py::arg("alpha") = 0.1, py::arg("beta") = 0.1, py::arg("gravity") = 9.81,
-           py::arg("loom_scale_by_estimate") = false)
+           py::arg("alpha") = HeightFilterParams{}.alpha, py::arg("beta") = HeightFilterParams{}.beta,
+           py::arg("gravity") = HeightFilterParams{}.gravity,
+           py::arg("loom_scale_by_estimate") = HeightFilterParams{}.loom_scale_by_estimate)
       .def_readwrite("alpha", &HeightFilterParams::alpha, "eq 14 weight of the loom climb rate")
       .def_readwrite("beta", &HeightFilterParams::beta, "eq 15 weight of the snapshot range")
       .def_readwrite("gravity", &HeightFilterParams::gravity, "m/s^2")
@@ -51,7 +52,7 @@ void bind_estimators(py::module_& m) {
              p.validate();
              return p;
            }),
-           py::arg("gain") = 0.0)
+           py::arg("gain") = VelocityFilterParams{}.gain)
       .def_readwrite("gain", &VelocityFilterParams::gain, "per-frame weight of the flow velocity, [0, 1]; 0: off")
       .def("validate", &VelocityFilterParams::validate)
       .def("__repr__", [](const VelocityFilterParams& p) { return "VelocityFilterParams(gain=" + std::to_string(p.gain) + ")"; });
@@ -92,7 +93,7 @@ void bind_estimators(py::module_& m) {
 
   py::class_<LoomHeightIntegrator>(m, "LoomHeightIntegrator",
                                    "Bootstrapped take-off: height integrated from frame-to-frame loom.")
-      .def(py::init<double>(), py::arg("initial_height") = 1.0)
+      .def(py::init<double>(), py::arg("initial_height") = LoomHeightIntegrator{}.height())
       .def("reset", &LoomHeightIntegrator::reset, py::arg("initial_height"))
       .def("update", &LoomHeightIntegrator::update, py::arg("loom_per_frame"),
            "One frame: h <- h / (1 - L_frame); returns the new height (m).")
@@ -110,19 +111,8 @@ py::dict table_to_dict(const TelemetryTable& table, py::dict out) {
   return out;
 }
 
-void set_texture(ClosedLoopConfig& config, const py::array& image) {
-  if (image.dtype().kind() != 'u' || image.itemsize() != 1)
-    fail("texture must be a uint8 array, got dtype ", std::string(py::str(image.dtype())));
-  if (image.ndim() != 2 && !(image.ndim() == 3 && image.shape(2) == 3))
-    fail("texture must have shape (rows, cols) or (rows, cols, 3), got ndim ", image.ndim());
-  auto c = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(image);
-  Texture t;
-  t.height = static_cast<int>(c.shape(0));
-  t.width = static_cast<int>(c.shape(1));
-  t.channels = c.ndim() == 3 ? 3 : 1;
-  t.texels.assign(c.data(), c.data() + c.size());
-  t.validate();
-  config.texture = std::move(t);
+void set_texture(ClosedLoopConfig& config, const py::object& image) {
+  config.texture = texture_from_array(image, "texture");
 }
 
 void bind_closed_loop(py::module_& m) {

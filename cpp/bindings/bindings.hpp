@@ -4,6 +4,8 @@
 
 #include <pybind11/pybind11.h>
 
+#include "render/ground.hpp"
+
 namespace snaphover::bindings {
 void bind_model(pybind11::module_& m);
 void bind_env(pybind11::module_& m);
@@ -11,4 +13,9 @@ void bind_render(pybind11::module_& m);
 void bind_vision(pybind11::module_& m);
 void bind_control(pybind11::module_& m);
 void bind_sim(pybind11::module_& m);
+
+// The one NumPy -> Texture converter (Ground.from_image, Ground.from_tiles, the closed loop's
+// texture): a uint8 (H, W), (H, W, 1) or (H, W, 3) array; anything else raises ValueError
+// naming `name`.
+Texture texture_from_array(const pybind11::handle& object, const char* name);
 }  // namespace snaphover::bindings

@@ -29,19 +29,21 @@
 
 namespace snaphover {
 
-/// The hover operating point the controller's outputs are offsets about (from the model's
-/// trim solver; the defaults are the SPEC hover's approximate values).
+/// The hover operating point the controller's outputs are offsets about: from the model's trim
+/// solver (ControllerTrim::from_model), or the default model's in ControllerConfig() (written by
+/// scripts/tune_gains.py). A ControllerTrim of its own holds no vehicle's numbers: zeros, which
+/// fail validate() until a trim is set.
 struct ControllerTrim {
   double roll = 0.0;            ///< hover roll angle, rad
   double pitch = 0.0;           ///< hover pitch angle, rad
   double d_lon = 0.0;           ///< hover longitudinal cyclic, rad
   double d_lat = 0.0;           ///< hover lateral cyclic, rad
-  double rotor_speed = 302.0;   ///< hover rotor speed, rad/s
-  double tail_thrust = 0.0712;  ///< hover tail-rotor thrust, N
+  double rotor_speed = 0.0;     ///< hover rotor speed, rad/s
+  double tail_thrust = 0.0;     ///< hover tail-rotor thrust, N
   /// Yaw-torque feedforward ("revo mixing"): tail thrust added per rad/s of rotor-speed command
   /// above trim, N/(rad/s), so that a height correction does not yaw the helicopter. From the
-  /// linearisation: -(dr'/dOmega)/(dr'/dY_tr) (default model: 1.146/2428.6).
-  double tail_per_rotor_speed = 4.72e-4;
+  /// linearisation: -(dr'/dOmega)/(dr'/dY_tr).
+  double tail_per_rotor_speed = 0.0;
   /// Shaping of that feedforward, the lead-lag (1 + lead s)/(1 + tau s): the rotor speed follows
   /// its command with the rotor-speed lag, the tail thrust its own with the tail-motor lag (both
   /// behind the same delay and servo), so with tau = rotor_speed_tau (0.1 s) and lead =
@@ -52,8 +54,8 @@ struct ControllerTrim {
   /// The feedforward is the torque-balancing thrust of the modelled rotor-speed offset W,
   /// k W (1 + W/(2 rotor_speed)) (main-rotor torque ~ Omega^2), plus lead times its rate; linearised,
   /// exactly the lead-lag above. tau = 0: no shaping (lead must be 0 too).
-  double tail_feedforward_tau = 0.1;   ///< s
-  double tail_feedforward_lead = 0.05; ///< s
+  double tail_feedforward_tau = 0.0;   ///< s (from_model: the vehicle's rotor_speed_tau)
+  double tail_feedforward_lead = 0.0;  ///< s (from_model: the vehicle's tail_rotor_tau)
   /// The drivetrain's reaction to spinning the rotor up (SPEC 3.1, dc_motor): the fuselage feels
   /// Q_m = Q_mr + I_r (Omega' - r'), so holding the heading takes l_tr Y_tr = Q_mr + I_r Omega'.
   /// Tail thrust per rad/s^2 of modelled rotor acceleration, I_r / l_tr (N s^2/rad; 0 for the

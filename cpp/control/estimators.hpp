@@ -13,12 +13,14 @@
 
 #include <Eigen/Core>
 
+#include "common/constants.hpp"
+
 namespace snaphover {
 
 struct HeightFilterParams {
   double alpha = 0.1;   // eq 14: weight of the loom climb-rate measurement, [0, 1]
   double beta = 0.1;    // eq 15: weight of the snapshot range measurement, [0, 1]
-  double gravity = 9.81;
+  double gravity = kStandardGravity;
   // Eq 14 scales the loom by the snapshot height Z0 (the paper). When true, by the current
   // height estimate instead (w = L Z holds for any height; an option beyond the paper).
   bool loom_scale_by_estimate = false;

@@ -85,7 +85,8 @@ void DrydenParams::validate() const {
   require_non_negative(height, "DrydenParams.height");
   require_non_negative(airspeed, "DrydenParams.airspeed");
   for (int i = 0; i < 3; ++i) require_finite(mean_wind_ned[i], "DrydenParams.mean_wind_ned");
-  require_positive(span, "DrydenParams.span");
+  if (!(span > 0.0) || !std::isfinite(span))
+    fail("DrydenParams.span must be positive and finite (the vehicle's rotor diameter 2R, m), got ", span);
   if (height > kMaxHeightFt * kFoot)
     fail("DrydenParams.height must be at most ", kMaxHeightFt * kFoot,
          " m (the MIL-F-8785C low-altitude model holds up to 1000 ft), got ", height);

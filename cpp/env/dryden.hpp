@@ -51,7 +51,9 @@ struct DrydenParams {
   double airspeed = 5.0;  // vehicle air speed used as convection speed, m/s
   std::uint64_t seed = 0;
   Eigen::Vector3d mean_wind_ned = Eigen::Vector3d::Zero();  // steady wind, m/s (added by the loop)
-  double span = 0.35;     // b of the rotational gusts, m (the H-610 rotor diameter 2R)
+  // b of the rotational gusts, m: the rotor diameter 2R of the vehicle the gusts act on. 0: not
+  // given; the closed loop sets its vehicle's 2R (a Dryden of its own needs a positive span).
+  double span = 0.0;
 
   void validate() const;  // throws std::invalid_argument naming the field
 };

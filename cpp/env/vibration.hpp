@@ -12,16 +12,13 @@
 
 #include <Eigen/Core>
 
+#include "common/constants.hpp"
+
 namespace snaphover {
 
-// Hover trim rotor speed of the H-610 (SPEC section 2: T = m g at Omega = 302 rad/s, about
-// 48 Hz); the default vibration frequency when none is given. The closed loop passes its own
-// trimmed rotor speed instead.
-inline constexpr double kNominalHoverRotorSpeed = 302.0;  // rad/s
-
 struct VibrationParams {
-  double horizontal_accel = 2.0 * 9.81;  // amplitude on body x and on body y, m/s^2
-  double vertical_accel = 3.0 * 9.81;    // amplitude on body z, m/s^2
+  double horizontal_accel = 2.0 * kStandardGravity;  // amplitude on body x and on body y, m/s^2
+  double vertical_accel = 3.0 * kStandardGravity;  // amplitude on body z, m/s^2
   double frequency_hz = 0.0;             // > 0: this frequency; 0: rotor speed / (2 pi)
   double horizontal_phase = 0.0;         // rad
   double vertical_phase = 0.0;           // rad
@@ -31,8 +28,10 @@ struct VibrationParams {
 
 class Vibration {
  public:
-  // rotor_speed (rad/s) sets the frequency when params.frequency_hz == 0.
-  explicit Vibration(const VibrationParams& params = {}, double rotor_speed = kNominalHoverRotorSpeed);
+  // rotor_speed (rad/s) sets the frequency when params.frequency_hz == 0: the vehicle's trimmed
+  // rotor speed (the closed loop passes its trim's; there is no default, so that no second
+  // copy of the trim exists).
+  Vibration(const VibrationParams& params, double rotor_speed);
 
   double frequency_hz() const { return frequency_hz_; }
   // Displacement amplitudes (x, y, z), m: A / (2 pi f)^2.

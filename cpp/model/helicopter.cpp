@@ -124,7 +124,7 @@ void Helicopter::reset(const HelicopterState& s, const Controls& fill) {
   delay_head_ = 0;
   steps_ = 0;
   wind_.setZero();
-  inflow_ = 0.05;
+  inflow_ = kInflowWarmStart;
   ContinuousState scratch;
   derivatives(x_, servo_, wind_, inflow_, scratch);  // converge the warm start once
 }
@@ -405,7 +405,7 @@ Trim Helicopter::trim_hover(double height, double yaw, const Eigen::Vector3d& wi
 
   // Initial rotor speed from the hover thrust coefficient at zero advance ratio.
   const double c0 = constants_.a_sigma * params_.blade_pitch / 6.0, c1 = 0.25 * constants_.a_sigma;
-  const double lambda_hover = solve_inflow(0.0, 0.0, c0, c1, 0.05);
+  const double lambda_hover = solve_inflow(0.0, 0.0, c0, c1, kInflowWarmStart);
   const double ct_hover = c0 - c1 * lambda_hover;
   if (!(ct_hover > 0.0)) fail("blade_pitch gives no hover thrust (C_T = ", ct_hover, ")");
 
@@ -507,7 +507,7 @@ Linearization Helicopter::linearize(const Trim& trim) const {
   x0 << s.position, s.velocity, s.euler, s.rates, s.flap_a, s.flap_b, s.rotor_speed, s.tail_thrust;
   if (!x0.allFinite()) fail("linearize: the trim state must be finite");
   const Eigen::Vector4d u0 = s.servo.vector();
-  double inflow0 = 0.05;
+  double inflow0 = kInflowWarmStart;
   ContinuousState f0;
   derivatives(x0, u0, trim.wind_ned, inflow0, f0);
 
@@ -534,6 +534,14 @@ Linearization Helicopter::linearize(const Trim& trim) const {
     lin.B.col(j) = (fp - fm) / (2.0 * h);
   }
   return lin;
+}
+
+ContinuousState Helicopter::derivatives(const ContinuousState& x, const Eigen::Vector4d& u,
+                                        const Eigen::Vector3d& wind_ned) const {
+  ContinuousState xdot;
+  double inflow = kInflowWarmStart;
+  derivatives(x, u, wind_ned, inflow, xdot);
+  return xdot;
 }
 
 }  // namespace snaphover

@@ -22,6 +22,11 @@
 
 namespace snaphover {
 
+// The dynamics step of the closed loop and of a Helicopter made without one, s (1 kHz).
+inline constexpr double kDefaultDynamicsStep = 1e-3;
+// Where every inflow solve without a better guess starts: about the hover inflow ratio.
+inline constexpr double kInflowWarmStart = 0.05;
+
 // Commands at the servo input (or, as HelicopterState::servo, the servo outputs).
 struct Controls {
   double d_lon = 0.0;        // longitudinal cyclic, rad at the rotor (+ tilts the TPP aft)
@@ -89,7 +94,7 @@ struct Linearization {
 
 class Helicopter {
  public:
-  explicit Helicopter(const HelicopterParams& params = HelicopterParams(), double dt = 1e-3);
+  explicit Helicopter(const HelicopterParams& params = HelicopterParams(), double dt = kDefaultDynamicsStep);
 
   // Sets the state (servo outputs included) and fills every delay line with `delay_fill`.
   void reset(const HelicopterState& state, const Controls& delay_fill);
@@ -141,6 +146,9 @@ class Helicopter {
   // warm start of the inflow solve and receives the solution. Allocation-free.
   void derivatives(const ContinuousState& x, const Eigen::Vector4d& u, const Eigen::Vector3d& wind_ned,
                    double& inflow, ContinuousState& xdot, RotorOutputs* outputs = nullptr) const;
+  // The same from the standard warm start (kInflowWarmStart), returning xdot.
+  ContinuousState derivatives(const ContinuousState& x, const Eigen::Vector4d& u,
+                              const Eigen::Vector3d& wind_ned) const;
 
  private:
   Eigen::Vector4d servo_update(const Eigen::Vector4d& delayed) const;

@@ -5,6 +5,8 @@
 // the delay buffers live in Helicopter (helicopter.hpp).
 #pragma once
 
+#include "common/constants.hpp"
+
 namespace snaphover {
 
 /// How the fuselage feels the main rotor (SPEC section 3.1).
@@ -70,7 +72,7 @@ struct HelicopterParams {
   double tail_thrust_limit = 0.5;       // |Y_tr command| <= this, N
   double tail_thrust_rate_limit = 50.0; // N/s
   // Environment.
-  double gravity = 9.81;                // m/s^2 (0 allowed: free-body tests)
+  double gravity = kStandardGravity;                // m/s^2 (0 allowed: free-body tests)
   double air_density = 1.225;           // kg/m^3
   // false: no rotor forces or moments at all (pure rigid body; for tests of the integrator).
   bool aerodynamics = true;

@@ -15,14 +15,18 @@ void require_finite3(const Eigen::Vector3d& v, const char* name) {
 }
 }  // namespace
 
+void Camera::validate_fov(double fov, const char* name) {
+  if (!std::isfinite(fov) || fov <= 0.0 || fov >= M_PI)
+    fail(name, " must be in (0, pi) rad (0 to 180 deg, the horizontal field of view), got ", fov, " rad");
+}
+
 Camera::Camera(int width, int height, double fov, const Eigen::Vector3d& mount_offset_body,
                const Eigen::Vector3d& mount_euler)
     : width_(width), height_(height), fov_(fov), mount_offset_body_(mount_offset_body),
       mount_euler_(mount_euler) {
   if (width <= 0 || width > kMaxImageSide) fail("width must be in 1..", kMaxImageSide, ", got ", width);
   if (height <= 0 || height > kMaxImageSide) fail("height must be in 1..", kMaxImageSide, ", got ", height);
-  if (!std::isfinite(fov) || fov <= 0.0 || fov >= M_PI)
-    fail("fov must be in (0, 180) deg, got ", fov * 180.0 / M_PI, " deg");
+  validate_fov(fov, "fov");
   require_finite3(mount_offset_body, "mount_offset");
   require_finite3(mount_euler, "mount_euler");
   focal_px_ = 0.5 * width_ / std::tan(0.5 * fov_);

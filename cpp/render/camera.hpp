@@ -24,7 +24,13 @@ class Camera {
   // fov is the horizontal field of view in radians, 0 < fov < pi. mount_offset_body is the
   // camera centre in body axes (m); mount_euler the camera's (roll, pitch, yaw) relative to
   // the body (3-2-1, rad).
-  Camera(int width = 400, int height = 400, double fov = 1.0471975511965976,
+  static constexpr int kDefaultWidth = 400;             // px (SPEC section 5)
+  static constexpr int kDefaultHeight = 400;            // px
+  static constexpr double kDefaultFov = 1.0471975511965976;  // rad (60 deg, horizontal)
+  // Throws unless 0 < fov < pi (rad); `name` names the setting in the message.
+  static void validate_fov(double fov, const char* name);
+
+  Camera(int width = kDefaultWidth, int height = kDefaultHeight, double fov = kDefaultFov,
          const Eigen::Vector3d& mount_offset_body = Eigen::Vector3d::Zero(),
          const Eigen::Vector3d& mount_euler = Eigen::Vector3d::Zero());
 

@@ -26,13 +26,15 @@ struct Texture {
 
 class Ground {
  public:
-  explicit Ground(Texture texture, double metres_per_texel = 0.002);
+  static constexpr double kDefaultMetresPerTexel = 0.002;  // m (SPEC section 5)
+
+  explicit Ground(Texture texture, double metres_per_texel = kDefaultMetresPerTexel);
 
   // Reads an 8-bit PNG/JPEG/... with OpenCV: gray stays gray, colour becomes RGB, alpha dropped.
-  static Ground from_file(const std::string& path, double metres_per_texel = 0.002);
+  static Ground from_file(const std::string& path, double metres_per_texel = kDefaultMetresPerTexel);
   // Lays equal-sized tiles (row-major, grid_rows x grid_cols) side by side into one texture.
   static Ground from_tiles(const std::vector<Texture>& tiles, int grid_rows, int grid_cols,
-                           double metres_per_texel = 0.002);
+                           double metres_per_texel = kDefaultMetresPerTexel);
 
   const Texture& texture() const { return texture_; }
   double metres_per_texel() const { return metres_per_texel_; }

@@ -12,6 +12,13 @@ void validate_vector(const Eigen::Vector3d& v, const char* name) {
 }
 }  // namespace
 
+DrydenParams ClosedLoopConfig::wind_params() const {
+  DrydenParams w = wind;
+  if (w.height <= 0.0) w.height = initial_height;
+  if (w.span <= 0.0) w.span = 2.0 * helicopter.rotor_radius;
+  return w;
+}
+
 int ClosedLoopConfig::steps_per_frame() const { return static_cast<int>(std::lround(1.0 / (dt * frame_rate))); }
 
 int ClosedLoopConfig::total_frames() const { return static_cast<int>(std::lround(duration * frame_rate)); }
@@ -29,11 +36,7 @@ void ClosedLoopConfig::validate() const {
   require_finite(initial_yaw, "initial_yaw");
   validate_vector(initial_velocity_ned, "initial_velocity_ned");
   if (!initial_position_ne.allFinite()) fail("initial_position_ne must be finite");
-  if (wind_enabled) {
-    DrydenParams w = wind;
-    if (w.height <= 0.0) w.height = initial_height;
-    w.validate();
-  }
+  if (wind_enabled) wind_params().validate();
   validate_vector(wind.mean_wind_ned, "wind.mean_wind_ned");
   if (wind_series.rows() > 1 &&
       wind_series.rows() < static_cast<Eigen::Index>(total_frames()) * steps_per_frame())
@@ -45,7 +48,7 @@ void ClosedLoopConfig::validate() const {
   if (camera_enabled) {
     if (camera_width < 16 || camera_height < 16)
       fail("camera size must be at least 16 x 16, got ", camera_width, " x ", camera_height);
-    if (!(camera_fov > 0.0 && camera_fov < 3.1)) fail("camera_fov must be in (0, 3.1) rad, got ", camera_fov);
+    Camera::validate_fov(camera_fov, "camera_fov");
     texture.validate();
     require_positive(metres_per_texel, "metres_per_texel");
     flow.validate();

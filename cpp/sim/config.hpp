@@ -13,6 +13,7 @@
 #include "env/dryden.hpp"
 #include "env/vibration.hpp"
 #include "model/helicopter.hpp"
+#include "render/camera.hpp"
 #include "render/ground.hpp"
 #include "sim/imu.hpp"
 #include "vision/i2a.hpp"
@@ -61,7 +62,7 @@ struct Event {
 struct ClosedLoopConfig {
   // Timing.
   double duration = 10.0;    // s
-  double dt = 1e-3;          // dynamics step, s
+  double dt = kDefaultDynamicsStep;  // dynamics step, s
   double frame_rate = 50.0;  // camera frames per second; 1 / (dt frame_rate) must be whole
 
   // Vehicle and initial condition: hover trim at initial_height and initial_yaw, then the
@@ -74,7 +75,7 @@ struct ClosedLoopConfig {
 
   // Disturbances and sensors.
   bool wind_enabled = true;
-  DrydenParams wind;            // height defaults to initial_height if <= 0
+  DrydenParams wind;            // height <= 0: initial_height; span <= 0: the rotor diameter 2R
   // A given wind series (NED, m/s), added to the mean wind and the Dryden gusts: no rows
   // (none), one row (constant), or at least one row per dynamics step of the run
   // (total_frames() * steps_per_frame(); row i acts over step i).
@@ -86,11 +87,11 @@ struct ClosedLoopConfig {
   // Camera and ground (render/). camera_enabled = false: no rendering and no vision (truth
   // feedback only); the vision telemetry stays NaN.
   bool camera_enabled = true;
-  int camera_width = 400;
-  int camera_height = 400;
-  double camera_fov = 1.0471975511965976;  // horizontal, rad (60 deg)
+  int camera_width = Camera::kDefaultWidth;
+  int camera_height = Camera::kDefaultHeight;
+  double camera_fov = Camera::kDefaultFov;  // horizontal, rad (as Camera's fov)
   Texture texture;                         // empty: a texture must be given when the camera is on
-  double metres_per_texel = 0.002;
+  double metres_per_texel = Ground::kDefaultMetresPerTexel;
 
   // Vision (vision/).
   I2AParams flow = I2AParams::paper();      // frame-to-frame optic flow and loom
@@ -162,6 +163,9 @@ struct ClosedLoopConfig {
   bool record_states = false;
 
   void validate() const;
+  // The wind settings the run uses: wind with height <= 0 set to initial_height and span <= 0
+  // to the vehicle's rotor diameter 2R.
+  DrydenParams wind_params() const;
   int steps_per_frame() const;
   int total_frames() const;
 };

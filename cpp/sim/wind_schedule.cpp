@@ -11,11 +11,7 @@ WindSchedule::WindSchedule(const ClosedLoopConfig& config, int steps_per_frame, 
       steps_per_frame_(steps_per_frame),
       kept_(static_cast<std::size_t>(std::max(frames_kept, 1)),
             std::vector<Eigen::Vector3d>(static_cast<std::size_t>(steps_per_frame))) {
-  if (config.wind_enabled) {
-    DrydenParams w = config.wind;
-    if (w.height <= 0.0) w.height = config.initial_height;
-    dryden_ = std::make_unique<Dryden>(w, config.dt);
-  }
+  if (config.wind_enabled) dryden_ = std::make_unique<Dryden>(config.wind_params(), config.dt);
 }
 
 void WindSchedule::draw_until(int frame_end) {

@@ -281,10 +281,10 @@ def fly_truth(
     wind=None,
     w20: Optional[float] = None,
     seed: int = 0,
-    outer_period: float = 0.02,
+    outer_period: Optional[float] = None,
     position_feedback: bool = True,
     params=None,
-    dt: float = 1e-3,
+    dt: Optional[float] = None,
 ):
     """Flies the nonlinear helicopter under the cascaded controller with truth feedback
     (no camera): the closed loop ``sim::ClosedLoop`` in its truth mode (camera off, truth
@@ -314,6 +314,8 @@ def fly_truth(
         raise ValueError("give either wind or w20, not both")
     heli = Helicopter(params, dt)
     dt = heli.dt
+    if outer_period is None:  # the closed loop's frame period
+        outer_period = 1.0 / _core.ClosedLoopConfig().frame_rate
     ratio = float(outer_period) / dt if math.isfinite(outer_period) and outer_period > 0 else math.nan
     if not (math.isfinite(ratio) and abs(ratio - round(ratio)) <= 1e-9 and round(ratio) >= 1):
         raise ValueError(f"outer_period must be a whole number of dynamics steps (dt = {dt}), got {outer_period!r}")

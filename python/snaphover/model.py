@@ -196,7 +196,8 @@ def _controls_array(controls: ControlsLike) -> np.ndarray:
 
 
 class Helicopter(_core.Helicopter):
-    """The nonlinear H-610 with its state: ``Helicopter(params=None, dt=1e-3)``.
+    """The nonlinear H-610 with its state: ``Helicopter(params=None, dt=None)`` (dt: the core's
+    default dynamics step, 1 ms).
 
     It starts level at rest on its skids with the rotor stopped (with ``ground_contact`` off,
     the default, it then falls through z = 0); ``reset(trim)`` puts it in a trim.
@@ -204,8 +205,12 @@ class Helicopter(_core.Helicopter):
     n steps in one C++ call (GIL released) and returns a :class:`StateHistory`.
     """
 
-    def __init__(self, params: Optional[HelicopterParams] = None, dt: float = 1e-3):
-        super().__init__(params if params is not None else HelicopterParams(), dt)
+    def __init__(self, params: Optional[HelicopterParams] = None, dt: Optional[float] = None):
+        params = params if params is not None else HelicopterParams()
+        if dt is None:
+            super().__init__(params)
+        else:
+            super().__init__(params, dt)
 
     def reset(self, state: Union[Trim, HelicopterState, None] = None, delay_fill: Optional[ControlsLike] = None) -> None:
         """Reset to a trim (controls fill the delay line), or to a state with `delay_fill`

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import importlib.resources
 import pathlib
+from typing import Optional
 
 import numpy as np
 
@@ -25,8 +26,10 @@ def default_texture_path() -> pathlib.Path:
     return pathlib.Path(str(importlib.resources.files("snaphover") / "data" / "grass.png"))
 
 
-def _default_ground(metres_per_texel: float = 0.002) -> Ground:
+def _default_ground(metres_per_texel: Optional[float] = None) -> Ground:
     """The shipped grass photograph as ground, 2 mm per texel by default (SPEC section 5)."""
+    if metres_per_texel is None:
+        return Ground.from_image(default_texture_path())
     return Ground.from_image(default_texture_path(), metres_per_texel=metres_per_texel)
 
 

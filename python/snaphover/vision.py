@@ -122,6 +122,10 @@ def _guess(guess: Optional[Sequence[float]]) -> np.ndarray:
     return g
 
 
+#: The C++ defaults (cpp/vision/i2a.hpp), the one home of every I2A number.
+_I2A_DEFAULTS = _core.I2AParams()
+
+
 class I2A:
     """Image Interpolation Algorithm with its settings.
 
@@ -142,22 +146,22 @@ class I2A:
 
     def __init__(
         self,
-        prefilter: int = 32,
-        patch: int = 128,
-        shift: int = 32,
-        grid: int = 16,
+        prefilter: int = _I2A_DEFAULTS.prefilter,
+        patch: int = _I2A_DEFAULTS.patch,
+        shift: int = _I2A_DEFAULTS.shift,
+        grid: int = _I2A_DEFAULTS.grid,
         *,
-        iterate: bool = False,
-        levels: int = 4,
-        search_radius: int = 5,
-        finest_level: int = 0,
-        max_iterations: int = 8,
-        tolerance: float = 0.02,
-        refine_shift: int = 2,
-        row_stride: int = 1,
-        fine_prefilter: int = 0,
-        min_gradient: float = 1e-4,
-        min_eigen_ratio: float = 1e-3,
+        iterate: bool = _I2A_DEFAULTS.iterate,
+        levels: int = _I2A_DEFAULTS.levels,
+        search_radius: int = _I2A_DEFAULTS.search_radius,
+        finest_level: int = _I2A_DEFAULTS.finest_level,
+        max_iterations: int = _I2A_DEFAULTS.max_iterations,
+        tolerance: float = _I2A_DEFAULTS.tolerance,
+        refine_shift: int = _I2A_DEFAULTS.refine_shift,
+        row_stride: int = _I2A_DEFAULTS.row_stride,
+        fine_prefilter: int = _I2A_DEFAULTS.fine_prefilter,
+        min_gradient: float = _I2A_DEFAULTS.min_gradient,
+        min_eigen_ratio: float = _I2A_DEFAULTS.min_eigen_ratio,
     ) -> None:
         p = _core.I2AParams()
         for name, value in [

@@ -11,6 +11,7 @@ C++ core (``cpp/env/``), so what you sample here is exactly what the closed loop
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import operator
 from typing import Optional, Sequence, Tuple, Union
@@ -19,12 +20,26 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["Dryden", "Vibration", "Rng", "G", "NOMINAL_HOVER_ROTOR_SPEED"]
+__all__ = ["Dryden", "Vibration", "Rng", "G", "hover_rotor_speed", "rotor_span"]
 
-#: Standard gravity used for the vibration defaults, m/s^2 (SPEC section 1).
-G = 9.81
-#: Hover trim rotor speed of the H-610, rad/s (SPEC section 2); default vibration frequency / 2 pi.
-NOMINAL_HOVER_ROTOR_SPEED: float = _core.NOMINAL_HOVER_ROTOR_SPEED
+#: Standard gravity, m/s^2 (the core's, cpp/common/constants.hpp).
+G: float = _core.STANDARD_GRAVITY
+
+# The defaults of every field below are the C++ structs' (one home for each number).
+_DRYDEN = _core.DrydenParams()
+_VIBRATION = _core.VibrationParams()
+
+
+@functools.lru_cache(maxsize=1)
+def hover_rotor_speed() -> float:
+    """The default vehicle's hover trim rotor speed at 1 m, rad/s (~301.6): the rotor frequency
+    a standalone :class:`Vibration` uses (the closed loop passes its own trim's)."""
+    return float(_core.Helicopter().trim_hover().rotor_speed)
+
+
+def rotor_span() -> float:
+    """The default vehicle's rotor diameter 2R, m: the span of the rotational gusts."""
+    return 2.0 * float(_core.HelicopterParams().rotor_radius)
 
 #: The core's seeded generator (xoshiro256**, identical streams on every platform).
 Rng = _core.Rng
@@ -57,7 +72,8 @@ class Dryden:
     seed : seed of the core's generator; the same seed gives the same series, bit for bit.
     mean_wind : steady wind (north, east, down), m/s. Not part of the gust: the closed loop adds
         it. Its horizontal direction sets the u axis (north when it is zero).
-    span : the span b of the rotational gusts, m (default the H-610 rotor diameter, 0.35 m).
+    span : the span b of the rotational gusts, m (default ``None``: the default vehicle's
+        rotor diameter 2R, :func:`rotor_span`; the closed loop uses its own vehicle's).
 
     Gusts are (u, v, w): longitudinal (along the mean wind, or north), lateral (90 deg to the
     right, i.e. east for u north) and vertical (down), in m/s. The rotational gusts (p, q, r)
@@ -66,18 +82,20 @@ class Dryden:
     convected past the vehicle along +u, as by the mean wind) and ``p`` from its own spectrum.
     """
 
-    w20: float = 5.0
-    height: float = 1.0
-    airspeed: float = 5.0
-    seed: int = 0
-    mean_wind: Tuple[float, float, float] = (0.0, 0.0, 0.0)
-    span: float = 0.35
+    w20: float = _DRYDEN.w20
+    height: float = _DRYDEN.height
+    airspeed: float = _DRYDEN.airspeed
+    seed: int = _DRYDEN.seed
+    mean_wind: Tuple[float, float, float] = tuple(float(x) for x in _DRYDEN.mean_wind_ned)
+    span: Optional[float] = None
 
     def __post_init__(self) -> None:
         mean = np.asarray(self.mean_wind, dtype=float)
         if mean.shape != (3,):
             raise ValueError(f"mean_wind must have 3 components (north, east, down), got shape {mean.shape}")
         object.__setattr__(self, "mean_wind", tuple(float(x) for x in mean))
+        if self.span is None:
+            object.__setattr__(self, "span", rotor_span())
         for name in ("w20", "height", "airspeed", "span"):
             object.__setattr__(self, name, float(getattr(self, name)))
         object.__setattr__(self, "seed", _seed(self.seed))
@@ -184,15 +202,15 @@ class Vibration:
     rendered from, never to the dynamics.
 
     ``frequency_hz=None`` (or 0) means the rotor frequency: ``rotor_speed / (2 pi)`` where the
-    closed loop passes its trimmed rotor speed; standalone, the nominal hover trim
-    ``NOMINAL_HOVER_ROTOR_SPEED`` = 302 rad/s (48.1 Hz) is used.
+    closed loop passes its trimmed rotor speed; standalone, the default vehicle's hover trim
+    :func:`hover_rotor_speed` (~301.6 rad/s, 48.0 Hz) is used.
     """
 
-    horizontal_accel: float = 2.0 * G
-    vertical_accel: float = 3.0 * G
+    horizontal_accel: float = _VIBRATION.horizontal_accel
+    vertical_accel: float = _VIBRATION.vertical_accel
     frequency_hz: Optional[float] = None
-    horizontal_phase: float = 0.0
-    vertical_phase: float = 0.0
+    horizontal_phase: float = _VIBRATION.horizontal_phase
+    vertical_phase: float = _VIBRATION.vertical_phase
 
     def __post_init__(self) -> None:
         if self.frequency_hz is not None and float(self.frequency_hz) == 0.0:
@@ -213,7 +231,7 @@ class Vibration:
         return p
 
     def model(self, rotor_speed: Optional[float] = None) -> _core.VibrationModel:
-        speed = NOMINAL_HOVER_ROTOR_SPEED if rotor_speed is None else float(rotor_speed)
+        speed = hover_rotor_speed() if rotor_speed is None else float(rotor_speed)
         return _core.VibrationModel(self.params, speed)
 
     def frequency(self, rotor_speed: Optional[float] = None) -> float:

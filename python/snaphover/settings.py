@@ -1,0 +1,253 @@
+"""The settings language of a scenario: a :class:`Scenario` holds a name, a seed and a
+:class:`~snaphover._core.ClosedLoopConfig`, and takes its settings by keyword, by dotted key
+or on the config directly; it writes them back as JSON and runs them. The scenario library
+(the paper's experiments and their gains) is :mod:`snaphover.scenarios`.
+
+Keyword and dotted keys are attribute paths into the config (``wind.w20``,
+``height_filter.alpha``, ``flow.prefilter``; ``__`` may stand for ``.`` in keywords), plus
+these shortcuts: ``seed``; ``w20`` (``wind.w20``); ``alpha``/``beta`` (height filter);
+``texture`` (an image path or a uint8 array); ``resolution`` (square camera size, px);
+``fov_deg`` (``camera_fov`` in degrees); ``i2a_mode`` / ``flow.mode`` / ``snapshot.mode``
+(``"paper"`` or ``"accurate"``); ``gains`` (a :class:`ControllerConfig`, a JSON path or a
+dict). Enumerations take their names as strings (``height_source="snapshot"``).
+"""
+from __future__ import annotations
+
+import copy
+import math
+import pathlib
+from typing import Any, Callable, Dict, Mapping, Optional, Union
+
+import numpy as np
+
+from . import _core
+from .results import SimResult
+
+__all__ = ["Scenario", "result_from_loop"]
+
+_ALIASES = {
+    "w20": "wind.w20",
+    "mean_wind": "wind.mean_wind_ned",
+    "alpha": "height_filter.alpha",
+    "beta": "height_filter.beta",
+}
+
+
+def _default_texture(metres_per_texel: float) -> np.ndarray:
+    from .render import default_texture_path
+
+    return _load_texture(default_texture_path(), metres_per_texel)
+
+
+def _load_texture(path: Union[str, pathlib.Path], metres_per_texel: float = 0.002) -> np.ndarray:
+    path = pathlib.Path(path)
+    if not path.is_file():
+        raise ValueError(f"texture file {str(path)!r} does not exist")
+    return np.asarray(_core.Ground.from_image(str(path), metres_per_texel=metres_per_texel).texture)
+
+
+def _parse_value(text: str) -> Any:
+    """A command-line value: a Python literal if it parses as one, else the string."""
+    import ast
+
+    try:
+        return ast.literal_eval(text)
+    except (ValueError, SyntaxError):
+        lowered = text.strip().lower()
+        if lowered in ("true", "false"):
+            return lowered == "true"
+        return text
+
+
+def _jsonable(value: Any, depth: int = 0) -> Any:
+    if isinstance(value, (bool, int, str)) or value is None:
+        return value
+    if isinstance(value, float):
+        return value if math.isfinite(value) else str(value)
+    if isinstance(value, np.ndarray):
+        return _jsonable(value.tolist(), depth)
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v, depth + 1) for v in value]
+    if hasattr(value, "__members__") and hasattr(value, "name"):  # pybind11 enum
+        return value.name
+    if depth > 4:
+        return repr(value)
+    out = {}
+    for name in dir(value):
+        if name.startswith("_") or name in ("texture",):
+            continue
+        try:
+            attr = getattr(value, name)
+        except Exception:  # noqa: BLE001 - a property that cannot be read is simply skipped
+            continue
+        if callable(attr):
+            continue
+        out[name] = _jsonable(attr, depth + 1)
+    return out
+
+
+class Scenario:
+    """One closed-loop experiment: a name, a seed and a :class:`ClosedLoopConfig`.
+
+    ``run()`` builds the C++ :class:`~snaphover._core.ClosedLoop`, runs it (in chunks of
+    frames when a progress bar is asked for; the C++ call releases the GIL) and returns a
+    :class:`SimResult`.
+    """
+
+    def __init__(self, name: str, config: "_core.ClosedLoopConfig", seed: int = 0, description: str = "") -> None:
+        self.name = name
+        self.config = config
+        self.seed = int(seed)
+        self.description = description
+        self.texture_source = "grass.png (shipped)"
+        self.loop: Optional["_core.ClosedLoop"] = None
+
+    def __repr__(self) -> str:
+        c = self.config
+        return f"Scenario({self.name!r}, seed={self.seed}, duration={c.duration} s, frames={c.total_frames})"
+
+    def copy(self) -> "Scenario":
+        """An independent copy (the config is copied)."""
+        other = Scenario(self.name, copy.copy(self.config), self.seed, self.description)
+        other.texture_source = self.texture_source
+        return other
+
+    # Settings ------------------------------------------------------------------------------
+    def set(self, key: str, value: Any) -> "Scenario":
+        """Set one setting by dotted key (see the module docstring); returns self."""
+        key = key.replace("__", ".")
+        key = _ALIASES.get(key, key)
+        c = self.config
+        if key == "seed":
+            self.seed = int(value)
+        elif key == "texture":
+            if isinstance(value, (str, pathlib.Path)):
+                c.texture = _load_texture(value, c.metres_per_texel)
+                self.texture_source = str(value)
+            else:
+                array = np.asarray(value)
+                if array.dtype != np.uint8:
+                    raise ValueError(f"a texture array must be uint8, got {array.dtype}")
+                c.texture = array
+                self.texture_source = f"array {array.shape}"
+        elif key == "resolution":
+            c.camera_width = c.camera_height = int(value)
+        elif key == "fov_deg":
+            c.camera_fov = math.radians(float(value))
+        elif key in ("i2a_mode", "flow.mode", "snapshot.mode"):
+            if value not in ("paper", "accurate"):
+                raise ValueError(f"{key} must be 'paper' or 'accurate', got {value!r}")
+            params = getattr(_core.I2AParams, value)()
+            if key in ("i2a_mode", "flow.mode"):
+                c.flow = params
+            if key in ("i2a_mode", "snapshot.mode"):
+                c.snapshot = getattr(_core.I2AParams, value)()
+        elif key == "gains":
+            c.controller = _controller_config(value)
+        else:
+            self._set_path(key, value)
+        return self
+
+    def update(self, settings: Optional[Mapping[str, Any]] = None, **kwargs: Any) -> "Scenario":
+        """Set several settings (a mapping and/or keywords); returns self."""
+        for k, v in {**(settings or {}), **kwargs}.items():
+            self.set(k, v)
+        return self
+
+    def _set_path(self, key: str, value: Any) -> None:
+        parts = key.split(".")
+        # Nested structs are reached by reference, so setting the leaf edits the config.
+        target = self.config
+        for i, part in enumerate(parts[:-1]):
+            if not hasattr(target, part):
+                raise ValueError(f"unknown setting {key!r}: {'.'.join(parts[: i + 1])!r} does not exist")
+            target = getattr(target, part)
+        leaf = parts[-1]
+        if not hasattr(target, leaf) or callable(getattr(target, leaf)):
+            raise ValueError(f"unknown setting {key!r}")
+        current = getattr(target, leaf)
+        if isinstance(value, str) and hasattr(type(current), "__members__"):
+            members = type(current).__members__
+            if value not in members:
+                raise ValueError(f"{key} must be one of {sorted(members)}, got {value!r}")
+            value = members[value]
+        elif isinstance(current, np.ndarray):
+            value = np.asarray(value, dtype=float)
+            if value.shape != current.shape:
+                raise ValueError(f"{key} must have shape {current.shape}, got {value.shape}")
+        elif isinstance(current, bool):
+            if not isinstance(value, (bool, int, np.bool_)):
+                raise ValueError(f"{key} must be true or false, got {value!r}")
+            value = bool(value)
+        elif isinstance(current, (int, float)) and not isinstance(value, (int, float, np.number)):
+            raise ValueError(f"{key} must be a number, got {value!r}")
+        try:
+            setattr(target, leaf, value)
+        except TypeError as exc:
+            raise ValueError(f"cannot set {key} to {value!r}: {exc}") from None
+
+    def settings(self) -> Dict[str, Any]:
+        """The whole configuration as JSON-serialisable nested dicts (texture by source)."""
+        out = _jsonable(self.config)
+        out["texture"] = self.texture_source
+        out["seed"] = self.seed
+        out["scenario"] = self.name
+        return out
+
+    # Running -------------------------------------------------------------------------------
+    def build(self) -> "_core.ClosedLoop":
+        """The C++ closed loop for this scenario, seeded (not yet run)."""
+        c = copy.copy(self.config)
+        c.wind.seed = self.seed
+        c.imu.seed = self.seed + 1_000_003
+        if c.camera_enabled and c.texture.size == 0:
+            c.texture = _default_texture(c.metres_per_texel)
+        return _core.ClosedLoop(c)
+
+    def run(self, progress: bool = False, chunk_frames: int = 25,
+            callback: Optional[Callable[["_core.ClosedLoop"], None]] = None) -> SimResult:
+        """Run to the end (or to divergence) and return the telemetry.
+
+        progress: show a tqdm bar (camera frames). callback: called with the loop after every
+        chunk of ``chunk_frames`` frames (e.g. to switch modes from Python)."""
+        loop = self.build()
+        self.loop = loop
+        total = loop.config.total_frames
+        bar = None
+        if progress:
+            from tqdm.auto import tqdm
+
+            bar = tqdm(total=total, desc=self.name, unit="frame", leave=False)
+        chunk = total if (bar is None and callback is None) else max(1, int(chunk_frames))
+        try:
+            while not loop.finished:
+                n = loop.run(chunk)
+                if bar is not None:
+                    bar.update(n)
+                if callback is not None:
+                    callback(loop)
+        finally:
+            if bar is not None:
+                bar.close()
+        return result_from_loop(loop, self.name, self.seed, self.settings())
+
+
+def result_from_loop(loop: "_core.ClosedLoop", scenario: str, seed: int, config: Mapping[str, Any]) -> SimResult:
+    """The :class:`SimResult` of a (finished or stopped) :class:`ClosedLoop`."""
+    arrays = loop.telemetry()
+    config = dict(config)
+    config["timing"] = dict(loop.timing)
+    return SimResult(arrays, status=loop.status, scenario=scenario, snapshot_time=loop.snapshot_time,
+                     seed=seed, config=config)
+
+
+def _controller_config(value: Any) -> "_core.ControllerConfig":
+    from . import control
+
+    if isinstance(value, _core.ControllerConfig):
+        return value
+    if isinstance(value, (str, pathlib.Path)):
+        return control.ControllerConfig.load(value)
+    if isinstance(value, Mapping):
+        return control.ControllerConfig.from_dict(value)
+    raise ValueError(f"gains must be a ControllerConfig, a JSON path or a dict, got {type(value).__name__}")
