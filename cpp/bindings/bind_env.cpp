@@ -17,20 +17,18 @@ namespace py = pybind11;
 namespace snaphover::bindings {
 namespace {
 
-using RowMatrix3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-
 void check_count(py::ssize_t n) {
   if (n < 0) fail("n must be non-negative, got ", n);
 }
 
-template <typename Draw>
-py::array_t<double> draw_array(Rng& rng, py::ssize_t n, Draw draw) {
+// n draws of `fill` (Rng::fill_uniform or fill_normal) into a new array, the GIL released.
+py::array_t<double> draw_array(Rng& rng, py::ssize_t n, void (Rng::*fill)(double*, std::size_t)) {
   check_count(n);
   py::array_t<double> out(n);
   double* data = out.mutable_data();
   {
     py::gil_scoped_release release;
-    for (py::ssize_t i = 0; i < n; ++i) data[i] = draw(rng);
+    (rng.*fill)(data, static_cast<std::size_t>(n));
   }
   return out;
 }
@@ -46,10 +44,10 @@ void bind_env(py::module_& m) {
       .def("next_u64", &Rng::next_u64, "The next 64 raw bits.")
       .def("jump", &Rng::jump, "Advance by 2^128 steps.")
       .def("uniform", [](Rng& r) { return r.uniform(); }, "Uniform on [0, 1) (top 53 bits).")
-      .def("uniform", [](Rng& r, py::ssize_t n) { return draw_array(r, n, [](Rng& g) { return g.uniform(); }); },
+      .def("uniform", [](Rng& r, py::ssize_t n) { return draw_array(r, n, &Rng::fill_uniform); },
            py::arg("n"), "n uniforms on [0, 1).")
       .def("normal", [](Rng& r) { return r.normal(); }, "Standard normal.")
-      .def("normal", [](Rng& r, py::ssize_t n) { return draw_array(r, n, [](Rng& g) { return g.normal(); }); },
+      .def("normal", [](Rng& r, py::ssize_t n) { return draw_array(r, n, &Rng::fill_normal); },
            py::arg("n"), "n standard normals.");
   m.def("_deterministic_log", py::vectorize(&deterministic_log),
         "The portable natural logarithm used by Rng.normal (exposed for tests).");
@@ -82,21 +80,11 @@ void bind_env(py::module_& m) {
       .def_readonly("sigma_rates", &DrydenScales::sigma_rates);
   m.def("dryden_scales", &dryden_scales, py::arg("params"));
   m.def(
-      "dryden_psd",
-      [](const DrydenScales& scales, const Eigen::Ref<const Eigen::VectorXd>& f) {
-        RowMatrix3 out(f.size(), 3);
-        for (Eigen::Index i = 0; i < f.size(); ++i) out.row(i) = dryden_psd(scales, f[i]).transpose();
-        return out;
-      },
+      "dryden_psd", py::overload_cast<const DrydenScales&, const Eigen::VectorXd&>(&dryden_psd),
       py::arg("scales"), py::arg("frequency_hz"),
       "One-sided PSD of (u, v, w) per Hz, (m/s)^2/Hz, one row per frequency.");
   m.def(
-      "dryden_rate_psd",
-      [](const DrydenScales& scales, const Eigen::Ref<const Eigen::VectorXd>& f) {
-        RowMatrix3 out(f.size(), 3);
-        for (Eigen::Index i = 0; i < f.size(); ++i) out.row(i) = dryden_rate_psd(scales, f[i]).transpose();
-        return out;
-      },
+      "dryden_rate_psd", py::overload_cast<const DrydenScales&, const Eigen::VectorXd&>(&dryden_rate_psd),
       py::arg("scales"), py::arg("frequency_hz"),
       "One-sided PSD of the rotational gusts (p, q, r) per Hz, (rad/s)^2/Hz, one row per frequency.");
 
@@ -132,22 +120,10 @@ void bind_env(py::module_& m) {
       .def_property_readonly("frequency_hz", &Vibration::frequency_hz)
       .def_property_readonly("amplitude", &Vibration::amplitude)
       .def_property_readonly("params", &Vibration::params)
-      .def(
-          "offset_body",
-          [](const Vibration& v, const Eigen::Ref<const Eigen::VectorXd>& t) {
-            RowMatrix3 out(t.size(), 3);
-            for (Eigen::Index i = 0; i < t.size(); ++i) out.row(i) = v.offset_body(t[i]).transpose();
-            return out;
-          },
-          py::arg("t"), "Offsets (m, body axes) at the times t (s), one row each.")
-      .def(
-          "acceleration_body",
-          [](const Vibration& v, const Eigen::Ref<const Eigen::VectorXd>& t) {
-            RowMatrix3 out(t.size(), 3);
-            for (Eigen::Index i = 0; i < t.size(); ++i) out.row(i) = v.acceleration_body(t[i]).transpose();
-            return out;
-          },
-          py::arg("t"), "Accelerations (m/s^2, body axes) at the times t (s), one row each.");
+      .def("offset_body", py::overload_cast<const Eigen::VectorXd&>(&Vibration::offset_body, py::const_), py::arg("t"),
+           "Offsets (m, body axes) at the times t (s), one row each.")
+      .def("acceleration_body", py::overload_cast<const Eigen::VectorXd&>(&Vibration::acceleration_body, py::const_),
+           py::arg("t"), "Accelerations (m/s^2, body axes) at the times t (s), one row each.");
 }
 
 }  // namespace snaphover::bindings

@@ -5,9 +5,11 @@
 
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "bindings/bindings.hpp"
+#include "common/check.hpp"
 #include "model/helicopter.hpp"
 
 namespace py = pybind11;
@@ -27,15 +29,28 @@ std::vector<std::string>& param_fields() {
 template <typename T>
 void add_field(ParamsClass& cls, const char* name, T HelicopterParams::*member, const char* doc) {
   param_fields().emplace_back(name);
-  cls.def_property(
-      name, [member](const HelicopterParams& p) { return p.*member; },
-      [member](HelicopterParams& p, T value) {
-        HelicopterParams candidate = p;
-        candidate.*member = value;
-        candidate.validate();
-        p = candidate;
-      },
-      doc);
+  if constexpr (std::is_same_v<T, Drivetrain>) {
+    // By name in Python: 'dc_motor' or 'ideal'.
+    cls.def_property(
+        name, [member](const HelicopterParams& p) { return std::string(drivetrain_name(p.*member)); },
+        [member](HelicopterParams& p, const std::string& value) {
+          HelicopterParams candidate = p;
+          candidate.*member = drivetrain_from_name(value.c_str());
+          candidate.validate();
+          p = candidate;
+        },
+        doc);
+  } else {
+    cls.def_property(
+        name, [member](const HelicopterParams& p) { return p.*member; },
+        [member](HelicopterParams& p, T value) {
+          HelicopterParams candidate = p;
+          candidate.*member = value;
+          candidate.validate();
+          p = candidate;
+        },
+        doc);
+  }
 }
 
 py::dict params_to_dict(const HelicopterParams& p) {
@@ -58,6 +73,19 @@ HelicopterParams params_from_kwargs(const py::kwargs& kwargs) {
   return self.cast<HelicopterParams>();
 }
 
+// A 1-D or 2-D float array as a Helicopter::run input (the shape rules are the core's).
+Helicopter::StepInput step_input(const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
+                                 const char* name) {
+  Helicopter::StepInput in;
+  if (a.ndim() != 1 && a.ndim() != 2)
+    fail(name, " must be a 1-D or 2-D array, got ", a.ndim(), " dimensions");
+  in.data = a.data();
+  in.one_dimensional = a.ndim() == 1;
+  in.rows = a.ndim() == 1 ? 1 : static_cast<long>(a.shape(0));
+  in.cols = static_cast<long>(a.shape(a.ndim() - 1));
+  return in;
+}
+
 template <typename T>
 std::string to_repr(const T& value) {
   std::ostringstream s;
@@ -74,61 +102,9 @@ void bind_model(py::module_& m) {
                      "Revolutor H-610 parameters (SPEC section 2). Every field is settable; a bad value "
                      "raises ValueError naming the field. HelicopterParams(**fields) sets several at once.");
   params.def(py::init([](const py::kwargs& kw) { return params_from_kwargs(kw); }));
-  add_field(params, "mass", &HelicopterParams::mass, "kg");
-  add_field(params, "ixx", &HelicopterParams::ixx, "roll inertia, kg m^2");
-  add_field(params, "iyy", &HelicopterParams::iyy, "pitch inertia, kg m^2");
-  add_field(params, "izz", &HelicopterParams::izz, "yaw inertia, kg m^2 (assumed)");
-  add_field(params, "blade_flap_inertia", &HelicopterParams::blade_flap_inertia, "Ib, kg m^2");
-  add_field(params, "blades", &HelicopterParams::blades, "number of main-rotor blades");
-  add_field(params, "rotor_radius", &HelicopterParams::rotor_radius, "R, m");
-  add_field(params, "blade_chord", &HelicopterParams::blade_chord, "c, m");
-  add_field(params, "lift_slope", &HelicopterParams::lift_slope, "a, 1/rad");
-  add_field(params, "blade_pitch", &HelicopterParams::blade_pitch, "fixed collective theta0, rad (6 deg)");
-  add_field(params, "profile_drag", &HelicopterParams::profile_drag, "Cd0 (assumed)");
-  add_field(params, "hub_height", &HelicopterParams::hub_height, "h_mr, hub above CG, m");
-  add_field(params, "hub_stiffness", &HelicopterParams::hub_stiffness, "K_beta, N m/rad");
-  add_field(params, "flap_lon_gain", &HelicopterParams::flap_lon_gain, "Alon, rad/rad");
-  add_field(params, "flap_lat_gain", &HelicopterParams::flap_lat_gain, "Blat, rad/rad");
-  add_field(params, "rotor_speed_tau", &HelicopterParams::rotor_speed_tau, "rotor-speed response, s (assumed)");
-  param_fields().emplace_back("drivetrain");
-  params.def_property(
-      "drivetrain", [](const HelicopterParams& p) { return std::string(drivetrain_name(p.drivetrain)); },
-      [](HelicopterParams& p, const std::string& name) {
-        HelicopterParams candidate = p;
-        candidate.drivetrain = drivetrain_from_name(name.c_str());
-        candidate.validate();
-        p = candidate;
-      },
-      "'dc_motor' (default: DC motor, rotor inertia and ESC; the fuselage feels the motor's reaction, "
-      "SPEC 3.1) or 'ideal' (rotor speed a first-order lag of its command, the fuselage feels Q_mr)");
-  add_field(params, "rotor_inertia", &HelicopterParams::rotor_inertia, "I_r about the shaft, kg m^2 (dc_motor)");
-  add_field(params, "motor_constant", &HelicopterParams::motor_constant, "k, N m/A = V s/rad (dc_motor)");
-  add_field(params, "battery_voltage", &HelicopterParams::battery_voltage, "the ESC's voltage ceiling, V (dc_motor)");
-  add_field(params, "tail_arm", &HelicopterParams::tail_arm, "l_tr, m (assumed)");
-  add_field(params, "tail_height", &HelicopterParams::tail_height, "h_tr, m (assumed)");
-  add_field(params, "tail_rotor_tau", &HelicopterParams::tail_rotor_tau, "tail-thrust lag, s (assumed)");
-  add_field(params, "servo_tau", &HelicopterParams::servo_tau, "servo lag tau_a, s");
-  add_field(params, "servo_delay", &HelicopterParams::servo_delay, "transport delay Td, s (a whole number of dynamics steps)");
-  add_field(params, "cyclic_limit", &HelicopterParams::cyclic_limit, "|cyclic| limit at the rotor, rad");
-  add_field(params, "cyclic_rate_limit", &HelicopterParams::cyclic_rate_limit, "cyclic servo rate limit, rad/s");
-  add_field(params, "rotor_speed_min", &HelicopterParams::rotor_speed_min, "rad/s");
-  add_field(params, "rotor_speed_max", &HelicopterParams::rotor_speed_max, "rad/s");
-  add_field(params, "rotor_speed_rate_limit", &HelicopterParams::rotor_speed_rate_limit, "rad/s^2");
-  add_field(params, "tail_thrust_limit", &HelicopterParams::tail_thrust_limit, "|tail thrust command|, N");
-  add_field(params, "tail_thrust_rate_limit", &HelicopterParams::tail_thrust_rate_limit, "N/s");
-  add_field(params, "gravity", &HelicopterParams::gravity, "m/s^2");
-  add_field(params, "air_density", &HelicopterParams::air_density, "kg/m^3");
-  add_field(params, "aerodynamics", &HelicopterParams::aerodynamics,
-            "False: no rotor or tail forces and moments (pure rigid body)");
-  add_field(params, "ground_contact", &HelicopterParams::ground_contact, "False: no ground (free fall through z = 0)");
-  add_field(params, "skid_height", &HelicopterParams::skid_height, "CG above the skid contact points, m");
-  add_field(params, "skid_half_length", &HelicopterParams::skid_half_length, "m");
-  add_field(params, "skid_half_width", &HelicopterParams::skid_half_width, "m");
-  add_field(params, "ground_stiffness", &HelicopterParams::ground_stiffness, "N/m, four skid points together");
-  add_field(params, "ground_damping", &HelicopterParams::ground_damping, "N s/m, four skid points together");
-  add_field(params, "ground_friction", &HelicopterParams::ground_friction, "N s/m viscous, four points together");
-  add_field(params, "ground_friction_coefficient", &HelicopterParams::ground_friction_coefficient,
-            "Coulomb cap on the friction, mu");
+  HelicopterParams::for_each_field([&params](const char* name, auto member, const char* doc) {
+    add_field(params, name, member, doc);
+  });
   params.def("validate", &HelicopterParams::validate, "Raise ValueError naming the first bad field.");
   params.def("to_dict", &params_to_dict);
   params.def_static("fields", [] { return param_fields(); }, "The names of all fields.");
@@ -258,40 +234,22 @@ void bind_model(py::module_& m) {
           "_run",
           [](Helicopter& h, int n, py::array_t<double, py::array::c_style | py::array::forcecast> commands,
              py::object winds_obj, bool record) {
-            if (n < 0) throw py::value_error("n must be non-negative, got " + std::to_string(n));
-            std::ptrdiff_t command_stride = 0;
-            if (commands.ndim() == 1 && commands.shape(0) == kNumInputs) {
-              command_stride = 0;
-            } else if (commands.ndim() == 2 && commands.shape(0) == n && commands.shape(1) == kNumInputs) {
-              command_stride = 1;
-            } else {
-              throw py::value_error("controls must have shape (4,) or (n, 4) = (" + std::to_string(n) +
-                                    ", 4); got " + std::string(py::str(py::tuple(commands.attr("shape")))));
-            }
+            const Helicopter::StepInput controls = step_input(commands, "controls");
             py::array_t<double, py::array::c_style | py::array::forcecast> winds;
-            const double* wind_ptr = nullptr;
-            std::ptrdiff_t wind_stride = 0;
+            Helicopter::StepInput wind;
             if (!winds_obj.is_none()) {
               winds = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(winds_obj);
               if (!winds) throw py::value_error("wind_ned must be a float array of shape (3,) or (n, 3)");
-              if (winds.ndim() == 1 && winds.shape(0) == 3) {
-                wind_stride = 0;
-              } else if (winds.ndim() == 2 && winds.shape(0) == n && winds.shape(1) == 3) {
-                wind_stride = 1;
-              } else {
-                throw py::value_error("wind_ned must have shape (3,) or (n, 3) = (" + std::to_string(n) +
-                                      ", 3); got " + std::string(py::str(py::tuple(winds.attr("shape")))));
-              }
-              wind_ptr = winds.data();
+              wind = step_input(winds, "wind_ned");
             }
+            if (n < 0) throw py::value_error("n must be non-negative, got " + std::to_string(n));
             py::array_t<double> history;
             if (record) history = py::array_t<double>({static_cast<py::ssize_t>(n) + 1, static_cast<py::ssize_t>(kNumRecorded)});
-            const double* cmd_ptr = commands.data();
             double* out = record ? history.mutable_data() : nullptr;
             int done;
             {
               py::gil_scoped_release release;
-              done = h.run(n, cmd_ptr, command_stride, wind_ptr, wind_stride, out);
+              done = h.run(n, controls, wind, out);
             }
             if (!record) return py::make_tuple(done, py::object(py::none()));
             if (done < n) history = py::array_t<double>(history[py::slice(0, done + 1, 1)]);

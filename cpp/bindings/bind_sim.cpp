@@ -187,15 +187,16 @@ void bind_closed_loop(py::module_& m) {
             }
             auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
             if (!a) fail("wind_series must be a float array of shape (3,) or (n, 3)");
+            WindSeries series;
             if (a.ndim() == 1 && a.shape(0) == 3) {
-              c.wind_series = Eigen::Map<const Eigen::Matrix<double, 1, 3>>(a.data());
+              series = Eigen::Map<const Eigen::Matrix<double, 1, 3>>(a.data());
             } else if (a.ndim() == 2 && a.shape(1) == 3) {
-              c.wind_series = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
-                  a.data(), a.shape(0), 3);
+              series = Eigen::Map<const WindSeries>(a.data(), a.shape(0), 3);
             } else {
               fail("wind_series must have shape (3,) or (n, 3), got ", std::string(py::str(a.attr("shape"))));
             }
-            if (!c.wind_series.allFinite()) fail("wind_series must be finite");
+            validate_wind_series(series);  // a bad series leaves the config as it was
+            c.wind_series = std::move(series);
           },
           "wind added to the mean and the gusts, NED m/s: (0, 3) none, (1, 3) constant, or one row per "
           "dynamics step; set from (3,) or (n, 3), or None")

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #if defined(__clang__)
@@ -106,6 +107,14 @@ class Rng {
     cached_normal_ = y * factor;
     has_cached_normal_ = true;
     return x * factor;
+  }
+
+  // n draws into out, the same stream as n calls.
+  void fill_uniform(double* out, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) out[i] = uniform();
+  }
+  void fill_normal(double* out, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) out[i] = normal();
   }
 
   // Normal with the given mean and standard deviation.

@@ -256,4 +256,19 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Dryden::s
   return out;
 }
 
+Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> dryden_psd(const DrydenScales& scales,
+                                                                     const Eigen::VectorXd& frequency_hz) {
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> out(frequency_hz.size(), 3);
+  for (Eigen::Index i = 0; i < frequency_hz.size(); ++i) out.row(i) = dryden_psd(scales, frequency_hz[i]).transpose();
+  return out;
+}
+
+Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> dryden_rate_psd(const DrydenScales& scales,
+                                                                          const Eigen::VectorXd& frequency_hz) {
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> out(frequency_hz.size(), 3);
+  for (Eigen::Index i = 0; i < frequency_hz.size(); ++i)
+    out.row(i) = dryden_rate_psd(scales, frequency_hz[i]).transpose();
+  return out;
+}
+
 }  // namespace snaphover

@@ -75,8 +75,13 @@ DrydenScales dryden_scales(const DrydenParams& params);
 // Analytic one-sided PSD of (u, v, w) per Hz at frequency f >= 0 (Hz): 2 pi Phi(2 pi f), so
 // that its integral over f in [0, inf) is sigma^2.
 Eigen::Vector3d dryden_psd(const DrydenScales& scales, double frequency_hz);
+// The same at every frequency of `frequency_hz`: one row each.
+Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> dryden_psd(const DrydenScales& scales,
+                                                                     const Eigen::VectorXd& frequency_hz);
 // The same for the rotational gusts (p_g, q_g, r_g), (rad/s)^2/Hz.
 Eigen::Vector3d dryden_rate_psd(const DrydenScales& scales, double frequency_hz);
+Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> dryden_rate_psd(const DrydenScales& scales,
+                                                                          const Eigen::VectorXd& frequency_hz);
 
 class Dryden {
  public:

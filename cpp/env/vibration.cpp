@@ -44,4 +44,16 @@ Eigen::Vector3d Vibration::offset_body(double t) const {
   return -acceleration_body(t) / (omega_ * omega_);
 }
 
+Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> Vibration::offset_body(const Eigen::VectorXd& t) const {
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> out(t.size(), 3);
+  for (Eigen::Index i = 0; i < t.size(); ++i) out.row(i) = offset_body(t[i]).transpose();
+  return out;
+}
+
+Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> Vibration::acceleration_body(const Eigen::VectorXd& t) const {
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> out(t.size(), 3);
+  for (Eigen::Index i = 0; i < t.size(); ++i) out.row(i) = acceleration_body(t[i]).transpose();
+  return out;
+}
+
 }  // namespace snaphover

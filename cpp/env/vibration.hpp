@@ -38,8 +38,11 @@ class Vibration {
   Eigen::Vector3d amplitude() const;
   // Camera position offset in body axes at time t (s), m.
   Eigen::Vector3d offset_body(double t) const;
+  // At every time of t: one row each.
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> offset_body(const Eigen::VectorXd& t) const;
   // Its second time derivative, m/s^2.
   Eigen::Vector3d acceleration_body(double t) const;
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> acceleration_body(const Eigen::VectorXd& t) const;
   const VibrationParams& params() const { return params_; }
 
  private:

@@ -324,6 +324,26 @@ bool Helicopter::step(const Controls& command, const Eigen::Vector3d& wind_ned) 
   return state_is_finite();
 }
 
+namespace {
+// The stride (in rows) of a run() input: 0 for one row for all steps, 1 for one row per step.
+std::ptrdiff_t step_stride(const Helicopter::StepInput& in, int n, long cols, const char* name) {
+  const bool once = in.one_dimensional ? in.cols == cols : (in.rows == 1 && in.cols == cols);
+  const bool per_step = !in.one_dimensional && in.rows == n && in.cols == cols;
+  if (per_step) return 1;
+  if (once) return 0;
+  const std::string got = in.one_dimensional ? "(" + std::to_string(in.cols) + ",)"
+                                             : "(" + std::to_string(in.rows) + ", " + std::to_string(in.cols) + ")";
+  fail(name, " must have shape (", cols, ",) or (n, ", cols, ") = (", n, ", ", cols, "); got ", got);
+}
+}  // namespace
+
+int Helicopter::run(int n, const StepInput& commands, const StepInput& winds, double* history) {
+  if (n < 0) fail("n must be non-negative, got ", n);
+  const std::ptrdiff_t command_stride = step_stride(commands, n, kNumInputs, "controls");
+  const std::ptrdiff_t wind_stride = winds.data ? step_stride(winds, n, 3, "wind_ned") : 0;
+  return run(n, commands.data, command_stride, winds.data, wind_stride, history);
+}
+
 int Helicopter::run(int n, const double* commands, std::ptrdiff_t command_stride, const double* winds,
                     std::ptrdiff_t wind_stride, double* history) {
   if (n < 0) fail("n must be non-negative, got ", n);

@@ -104,6 +104,19 @@ class Helicopter {
   // Returns state_is_finite(); throws std::invalid_argument on a non-finite command or wind.
   bool step(const Controls& command, const Eigen::Vector3d& wind_ned = Eigen::Vector3d::Zero());
 
+  // An input of run(): `rows` rows of `cols` doubles, row-major; one row is used for every step,
+  // n rows one per step. one_dimensional: it came as a flat (cols,) array (for messages).
+  struct StepInput {
+    const double* data = nullptr;  // null: none (calm air for the wind)
+    long rows = 0;
+    long cols = 0;
+    bool one_dimensional = false;
+  };
+  // n steps with the commands (4 columns) and the winds (3 columns, NED m/s) of each step, or
+  // one row for all; throws std::invalid_argument naming the input for any other shape. The
+  // history as below.
+  int run(int n, const StepInput& commands, const StepInput& winds, double* history);
+
   // n steps; commands and winds are row-major (rows of 4 / 3 doubles) with a stride in rows
   // (0 = the same row every step). Writes up to n + 1 rows of kNumRecorded doubles (the
   // initial state, then after every step) to `history` if not null. Stops early at a

@@ -93,6 +93,57 @@ struct HelicopterParams {
 
   // Throws std::invalid_argument naming the first bad field and its value.
   void validate() const;
+
+  // Every field with its name and unit, in order: f(name, member pointer, doc). The one list
+  // behind the Python bindings' properties, to_dict, __eq__, pickle and keyword construction.
+  template <typename F>
+  static void for_each_field(F&& f) {
+    f("mass", &HelicopterParams::mass, "kg");
+    f("ixx", &HelicopterParams::ixx, "roll inertia, kg m^2");
+    f("iyy", &HelicopterParams::iyy, "pitch inertia, kg m^2");
+    f("izz", &HelicopterParams::izz, "yaw inertia, kg m^2 (assumed)");
+    f("blade_flap_inertia", &HelicopterParams::blade_flap_inertia, "Ib, kg m^2");
+    f("blades", &HelicopterParams::blades, "number of main-rotor blades");
+    f("rotor_radius", &HelicopterParams::rotor_radius, "R, m");
+    f("blade_chord", &HelicopterParams::blade_chord, "c, m");
+    f("lift_slope", &HelicopterParams::lift_slope, "a, 1/rad");
+    f("blade_pitch", &HelicopterParams::blade_pitch, "fixed collective theta0, rad (6 deg)");
+    f("profile_drag", &HelicopterParams::profile_drag, "Cd0 (assumed)");
+    f("hub_height", &HelicopterParams::hub_height, "h_mr, hub above CG, m");
+    f("hub_stiffness", &HelicopterParams::hub_stiffness, "K_beta, N m/rad");
+    f("flap_lon_gain", &HelicopterParams::flap_lon_gain, "Alon, rad/rad");
+    f("flap_lat_gain", &HelicopterParams::flap_lat_gain, "Blat, rad/rad");
+    f("rotor_speed_tau", &HelicopterParams::rotor_speed_tau, "rotor-speed response, s (assumed)");
+    f("drivetrain", &HelicopterParams::drivetrain,
+      "'dc_motor' (default: DC motor, rotor inertia and ESC; the fuselage feels the motor's reaction, "
+      "SPEC 3.1) or 'ideal' (rotor speed a first-order lag of its command, the fuselage feels Q_mr)");
+    f("rotor_inertia", &HelicopterParams::rotor_inertia, "I_r about the shaft, kg m^2 (dc_motor)");
+    f("motor_constant", &HelicopterParams::motor_constant, "k, N m/A = V s/rad (dc_motor)");
+    f("battery_voltage", &HelicopterParams::battery_voltage, "the ESC's voltage ceiling, V (dc_motor)");
+    f("tail_arm", &HelicopterParams::tail_arm, "l_tr, m (assumed)");
+    f("tail_height", &HelicopterParams::tail_height, "h_tr, m (assumed)");
+    f("tail_rotor_tau", &HelicopterParams::tail_rotor_tau, "tail-thrust lag, s (assumed)");
+    f("servo_tau", &HelicopterParams::servo_tau, "servo lag tau_a, s");
+    f("servo_delay", &HelicopterParams::servo_delay, "transport delay Td, s (a whole number of dynamics steps)");
+    f("cyclic_limit", &HelicopterParams::cyclic_limit, "|cyclic| limit at the rotor, rad");
+    f("cyclic_rate_limit", &HelicopterParams::cyclic_rate_limit, "cyclic servo rate limit, rad/s");
+    f("rotor_speed_min", &HelicopterParams::rotor_speed_min, "rad/s");
+    f("rotor_speed_max", &HelicopterParams::rotor_speed_max, "rad/s");
+    f("rotor_speed_rate_limit", &HelicopterParams::rotor_speed_rate_limit, "rad/s^2");
+    f("tail_thrust_limit", &HelicopterParams::tail_thrust_limit, "|tail thrust command|, N");
+    f("tail_thrust_rate_limit", &HelicopterParams::tail_thrust_rate_limit, "N/s");
+    f("gravity", &HelicopterParams::gravity, "m/s^2");
+    f("air_density", &HelicopterParams::air_density, "kg/m^3");
+    f("aerodynamics", &HelicopterParams::aerodynamics, "False: no rotor or tail forces and moments (pure rigid body)");
+    f("ground_contact", &HelicopterParams::ground_contact, "False: no ground (free fall through z = 0)");
+    f("skid_height", &HelicopterParams::skid_height, "CG above the skid contact points, m");
+    f("skid_half_length", &HelicopterParams::skid_half_length, "m");
+    f("skid_half_width", &HelicopterParams::skid_half_width, "m");
+    f("ground_stiffness", &HelicopterParams::ground_stiffness, "N/m, four skid points together");
+    f("ground_damping", &HelicopterParams::ground_damping, "N s/m, four skid points together");
+    f("ground_friction", &HelicopterParams::ground_friction, "N s/m viscous, four points together");
+    f("ground_friction_coefficient", &HelicopterParams::ground_friction_coefficient, "Coulomb cap on the friction, mu");
+  }
 };
 
 // Constants derived from HelicopterParams, used by the dynamics.

@@ -12,6 +12,10 @@ void validate_vector(const Eigen::Vector3d& v, const char* name) {
 }
 }  // namespace
 
+void validate_wind_series(const WindSeries& series) {
+  if (!series.allFinite()) fail("wind_series must be finite");
+}
+
 DrydenParams ClosedLoopConfig::wind_params() const {
   DrydenParams w = wind;
   if (w.height <= 0.0) w.height = initial_height;
@@ -42,7 +46,7 @@ void ClosedLoopConfig::validate() const {
       wind_series.rows() < static_cast<Eigen::Index>(total_frames()) * steps_per_frame())
     fail("wind_series must have 0, 1 or at least total_frames * steps_per_frame = ",
          static_cast<long>(total_frames()) * steps_per_frame(), " rows, got ", wind_series.rows());
-  if (!wind_series.allFinite()) fail("wind_series must be finite");
+  validate_wind_series(wind_series);
   if (vibration_enabled) vibration.validate();
   imu.validate();
   if (camera_enabled) {

@@ -59,6 +59,12 @@ struct Event {
   double value = 0.0;
 };
 
+// A wind series, NED m/s, one row per dynamics step (or one row: constant).
+using WindSeries = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+// Throws unless every value of the series is finite (the row count is checked against the run
+// by ClosedLoopConfig::validate).
+void validate_wind_series(const WindSeries& series);
+
 struct ClosedLoopConfig {
   // Timing.
   double duration = 10.0;    // s
@@ -79,7 +85,7 @@ struct ClosedLoopConfig {
   // A given wind series (NED, m/s), added to the mean wind and the Dryden gusts: no rows
   // (none), one row (constant), or at least one row per dynamics step of the run
   // (total_frames() * steps_per_frame(); row i acts over step i).
-  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> wind_series;
+  WindSeries wind_series;
   bool vibration_enabled = true;
   VibrationParams vibration;    // frequency 0: the trimmed rotor speed
   ImuParams imu;
