@@ -8,7 +8,7 @@ rest of the C++ frame (estimators, outer loop, telemetry) and Python. Baselines 
 process: the same run with the render overlap off (serial order; results are bit-identical)
 and without the camera (truth feedback: the cost of everything but the camera).
 
-Target (issue 7): the 10 s 2D scenario at >= 10x real time on this 2-core machine.
+Targets (issue 13): 2D >= 12x, 3D and take-off >= 10x real time on this 2-core machine.
 
     python benchmarks/closed_loop.py [--repeats 3] [--scenarios snapshot-2d,snapshot-3d,takeoff]
 """
@@ -52,6 +52,8 @@ def main() -> None:
                 if best is None or wall < best[2]:
                     best = (loop, startup, wall)
             loop, startup, wall = best
+            if mode == "overlap":
+                best_overlap = loop
             t = loop.timing
             duration = loop.time
             python = max(wall - t["wall"], 0.0)
@@ -59,6 +61,15 @@ def main() -> None:
             print(f"{name:<13} {mode:<9} {duration:6.2f} {wall:7.3f} {duration / wall:7.1f} {startup:8.3f} "
                   f"{t['render']:7.3f} {t['vision']:7.3f} {t['dynamics']:8.3f} {t['other']:6.3f} "
                   f"{t['render_wait']:6.3f} {python:7.4f} {t['serial_renders']:6d}  {loop.status[:40]}")
+        # The per-stage split of the overlapped run, ms per frame (the stages of sim/closed_loop.hpp).
+        t = best_overlap.timing
+        frames = max(t["frames"], 1)
+        ms = lambda key: 1e3 * t[key] / frames  # noqa: E731
+        print(f"{'':<13} per frame, overlapped: render {ms('render'):.2f} ms (worker), wait {ms('render_wait'):.2f}; "
+              f"vision {ms('vision'):.2f} = prepare {ms('vision_prepare'):.2f} + flow "
+              f"{ms('vision_flow'):.2f} + snapshot {ms('vision_snapshot'):.2f}; estimation {ms('estimation'):.3f}; "
+              f"controller + telemetry {ms('other'):.3f} (telemetry {ms('telemetry'):.3f}); "
+              f"dynamics {ms('dynamics'):.3f} ms")
         result = scenarios.result_from_loop(best[0], name, 0, {})
         t0 = time.perf_counter()
         figs = plotting.figures(result)

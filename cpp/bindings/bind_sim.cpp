@@ -293,6 +293,11 @@ void bind_closed_loop(py::module_& m) {
         py::dict d;
         d["render"] = t.render;
         d["vision"] = t.vision;
+        d["vision_prepare"] = t.vision_prepare;
+        d["vision_flow"] = t.vision_flow;
+        d["vision_snapshot"] = t.vision_snapshot;
+        d["estimation"] = t.estimation;
+        d["telemetry"] = t.telemetry;
         d["dynamics"] = t.dynamics;
         d["other"] = t.other;
         d["render_wait"] = t.render_wait;

@@ -163,7 +163,9 @@ void ClosedLoop::process_frame() {
   Clock::time_point t0 = Clock::now();
   controller_->update_outer(*mission_, measurement_, *estimation_, heli_.state_vector(), imu_.euler,
                             1.0 / config_.frame_rate);
+  const Clock::time_point r0 = Clock::now();
   record_camera(t);
+  timing_.telemetry += seconds_since(r0);
   timing_.other += seconds_since(t0);
 
   // 8. Dynamics.
@@ -172,7 +174,12 @@ void ClosedLoop::process_frame() {
   step_dynamics(t);
   timing_.dynamics += seconds_since(t0);
 
-  if (vision_) vision_->end_frame(frame_euler);
+  if (vision_) {
+    vision_->end_frame(frame_euler);
+    timing_.vision_prepare = vision_->timing().prepare;
+    timing_.vision_flow = vision_->timing().flow;
+    timing_.vision_snapshot = vision_->timing().snapshot;
+  }
   ++frame_;
   ++timing_.frames;
 }
@@ -190,6 +197,7 @@ void ClosedLoop::measure_and_estimate(double t) {
   measurement_ = vision_->measure(euler);
   timing_.vision += seconds_since(t0);
 
+  const Clock::time_point e0 = Clock::now();
   const bool snapshot = has_snapshot();
   estimation_->correct(measurement_, euler, snapshot, -heli_.state_vector()[kZ], t);
   // Re-take the snapshot before the overlap runs low, or when it is lost (as configured):
@@ -199,6 +207,7 @@ void ClosedLoop::measure_and_estimate(double t) {
     estimation_->rebase(why, estimation_->retake_offset(why, t), measurement_, t);
     vision_->capture_snapshot(euler);
   }
+  timing_.estimation += seconds_since(e0);
 }
 
 void ClosedLoop::record_camera(double t) {

@@ -179,9 +179,14 @@ struct ClosedLoopConfig {
 // Wall-clock time split of a run (s).
 struct ClosedLoopTiming {
   double render = 0.0;    // rendering (on the worker thread when overlapped)
-  double vision = 0.0;    // prepare + flow + snapshot
+  double vision = 0.0;    // prepare + flow + snapshot (the vision front end)
+  double vision_prepare = 0.0;   // of which: prefilter and pyramid
+  double vision_flow = 0.0;      //   frame-to-frame flow (and loom)
+  double vision_snapshot = 0.0;  //   registration against the snapshot, lock check, re-take
   double dynamics = 0.0;  // dynamics steps incl. IMU, inner loop, wind
   double other = 0.0;     // estimators, outer loop, telemetry
+  double estimation = 0.0;  // of the vision step's time: the camera-rate estimators and re-take
+  double telemetry = 0.0;   // of `other`: the camera-rate record
   double wall = 0.0;      // total inside run()
   double render_wait = 0.0;  // time the loop waited for the overlapped render
   double predict = 0.0;      // worker: advancing the helicopter copies (overlap)

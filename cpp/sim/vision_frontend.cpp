@@ -1,11 +1,17 @@
 #include "sim/vision_frontend.hpp"
 
+#include <chrono>
 #include <cmath>
 
 #include "vision/geometry.hpp"
 #include "vision/loom.hpp"
 
 namespace snaphover {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+}  // namespace
 
 VisionFrontEnd::VisionFrontEnd(const ClosedLoopConfig& config, double focal_px)
     : config_(config),
@@ -21,12 +27,16 @@ VisionFrontEnd::VisionFrontEnd(const ClosedLoopConfig& config, double focal_px)
 }
 
 void VisionFrontEnd::prepare(const std::vector<std::uint8_t>& image) {
+  const Clock::time_point t0 = Clock::now();
   current_ = snapshot_i2a_.prepare(image.data(), config_.camera_height, config_.camera_width);
   if (!share_) current_flow_ = flow_i2a_.prepare(image.data(), config_.camera_height, config_.camera_width);
+  timing_.prepare += seconds_since(t0);
 }
 
 void VisionFrontEnd::capture_snapshot(const Eigen::Vector3d& euler) {
+  const Clock::time_point t0 = Clock::now();
   tracker_.capture(current_);
+  timing_.snapshot += seconds_since(t0);
   last_scale_change_ = 0.0;
   snapshot_euler_ = euler;
   ++snapshot_count_;
@@ -39,6 +49,7 @@ VisionMeasurement VisionFrontEnd::measure(const Eigen::Vector3d& euler) {
   if (last_flow_px_.allFinite()) flow_guess_ = last_flow_px_;
 
   // Frame-to-frame flow (and loom where a vision height needs it).
+  Clock::time_point t0 = Clock::now();
   if (has_previous_) {
     const PreparedImage& prev = share_ ? previous_ : previous_flow_;
     const PreparedImage& cur = share_ ? current_ : current_flow_;
@@ -61,8 +72,10 @@ VisionMeasurement VisionFrontEnd::measure(const Eigen::Vector3d& euler) {
     if (m.flow_valid && config_.derotate) m.flow_px -= attitude_shift_px(euler, previous_euler_, f);
   }
   last_flow_px_ = m.flow_px;
+  timing_.flow += seconds_since(t0);
 
   // Displacement (and scale change) against the snapshot.
+  t0 = Clock::now();
   if (has_snapshot()) {
     // Tracked from the last trusted match (a similarity also from its scale and rotation, so
     // that height swings far beyond the cold-start capture range are followed), checked by
@@ -85,6 +98,7 @@ VisionMeasurement VisionFrontEnd::measure(const Eigen::Vector3d& euler) {
     if (m.snapshot_valid && config_.derotate) m.snapshot_px -= attitude_shift_px(euler, snapshot_euler_, f);
     if (std::isfinite(m.scale_change) && m.scale_change > -0.5) last_scale_change_ = m.scale_change;
   }
+  timing_.snapshot += seconds_since(t0);
   return m;
 }
 

@@ -39,6 +39,12 @@ class VisionFrontEnd {
   // After the frame: a delivered frame (attitude euler) becomes the previous one.
   void end_frame(const Eigen::Vector3d& euler);
 
+  // Wall time spent so far (s), by step.
+  struct Timing {
+    double prepare = 0.0, flow = 0.0, snapshot = 0.0;
+  };
+  const Timing& timing() const { return timing_; }
+
  private:
   const ClosedLoopConfig& config_;
   double focal_px_;
@@ -56,6 +62,7 @@ class VisionFrontEnd {
   Eigen::Vector2d flow_guess_ = Eigen::Vector2d::Zero();                // last finite flow
   double last_scale_change_ = 0.0;  // the lock check's scale in translation mode
   int snapshot_count_ = 0;
+  Timing timing_;
 };
 
 }  // namespace snaphover
