@@ -13,6 +13,7 @@ void bind_render(pybind11::module_& m);
 void bind_vision(pybind11::module_& m);
 void bind_control(pybind11::module_& m);
 void bind_sim(pybind11::module_& m);
+void bind_stages(pybind11::module_& m);  // the submodule _core.stages
 
 // The one NumPy -> Texture converter (Ground.from_image, Ground.from_tiles, the closed loop's
 // texture): a uint8 (H, W), (H, W, 1) or (H, W, 3) array; anything else raises ValueError

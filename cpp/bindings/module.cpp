@@ -11,4 +11,5 @@ PYBIND11_MODULE(_core, m) {
   snaphover::bindings::bind_vision(m);
   snaphover::bindings::bind_control(m);
   snaphover::bindings::bind_sim(m);
+  snaphover::bindings::bind_stages(m);
 }

@@ -1,0 +1,141 @@
+// Bindings of the closed loop's stages (cpp/sim/) in the submodule _core.stages, so that each
+// stage can be driven and tested alone. Types only.
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+
+#include "bindings/bindings.hpp"
+#include "sim/estimation.hpp"
+#include "sim/frame_data.hpp"
+#include "sim/imu.hpp"
+#include "sim/mission.hpp"
+#include "sim/render_ahead.hpp"
+#include "sim/wind_schedule.hpp"
+
+namespace py = pybind11;
+
+namespace snaphover::bindings {
+
+namespace {
+// A stage keeps a reference to its config: the Python object owns a copy next to the stage.
+template <typename Stage>
+struct WithConfig {
+  std::unique_ptr<ClosedLoopConfig> config;
+  std::unique_ptr<Stage> stage;
+};
+}  // namespace
+
+void bind_stages(py::module_& parent) {
+  py::module_ m = parent.def_submodule("stages", "The closed loop's stages, one at a time (cpp/sim/).");
+
+  py::class_<VisionMeasurement>(m, "VisionMeasurement", "What the vision front end measured in one frame.")
+      .def(py::init<>())
+      .def_readwrite("frame_dropped", &VisionMeasurement::frame_dropped)
+      .def_readwrite("flow_px", &VisionMeasurement::flow_px)
+      .def_readwrite("flow_valid", &VisionMeasurement::flow_valid)
+      .def_readwrite("loom_frame", &VisionMeasurement::loom_frame)
+      .def_readwrite("snapshot_px", &VisionMeasurement::snapshot_px)
+      .def_readwrite("snapshot_valid", &VisionMeasurement::snapshot_valid)
+      .def_readwrite("scale_change", &VisionMeasurement::scale_change)
+      .def_readwrite("snapshot_correlation", &VisionMeasurement::snapshot_correlation)
+      .def_readwrite("snapshot_lock", &VisionMeasurement::snapshot_lock);
+
+  py::class_<Estimate>(m, "Estimate", "What the estimators make of a measurement (NED, m and m/s).")
+      .def_readonly("flow_velocity", &Estimate::flow_velocity)
+      .def_readonly("snapshot_position", &Estimate::snapshot_position);
+
+  py::class_<ImuSample>(m, "ImuSample")
+      .def_readonly("euler", &ImuSample::euler)
+      .def_readonly("rates", &ImuSample::rates)
+      .def_readonly("accel", &ImuSample::accel);
+
+  py::class_<ImuModel>(m, "ImuModel", "Truth plus bias plus seeded white noise.")
+      .def(py::init<const ImuParams&>(), py::arg("params"))
+      .def("sample", &ImuModel::sample, py::arg("euler"), py::arg("rates"), py::arg("specific_force"));
+
+  using MissionStage = WithConfig<Mission>;
+  py::class_<MissionStage>(m, "Mission", "Events, triggers, references and feedback modes of a run.")
+      .def(py::init([](const ClosedLoopConfig& config, std::function<void(bool)> on_position_feedback) {
+             config.validate();
+             auto out = std::make_unique<MissionStage>();
+             out->config = std::make_unique<ClosedLoopConfig>(config);
+             out->stage = std::make_unique<Mission>(*out->config, std::move(on_position_feedback));
+             return out;
+           }),
+           py::arg("config"), py::arg("on_position_feedback") = std::function<void(bool)>())
+      .def("begin_frame",
+           [](MissionStage& s, double t, bool has_snapshot, bool flow_valid, const Eigen::Vector2d& flow_velocity) {
+             return s.stage->begin_frame(t, has_snapshot, flow_valid, flow_velocity);
+           },
+           py::arg("t"), py::arg("has_snapshot"), py::arg("flow_valid"), py::arg("flow_velocity"),
+           "Fires what is due at t; True when the snapshot must be taken in this frame.")
+      .def("snapshot_taken", [](MissionStage& s) { s.stage->snapshot_taken(); })
+      .def("step_reference", [](MissionStage& s, double t, double dt) { s.stage->step_reference(t, dt); },
+           py::arg("t"), py::arg("dt"))
+      .def("request_snapshot", [](MissionStage& s) { s.stage->request_snapshot(); })
+      .def("set_height_target", [](MissionStage& s, double h) { s.stage->set_height_target(h); }, py::arg("height"))
+      .def_property_readonly("frame_dropped", [](const MissionStage& s) { return s.stage->frame_dropped(); })
+      .def_property_readonly("position_feedback", [](const MissionStage& s) { return s.stage->position_feedback(); })
+      .def_property_readonly("velocity_feedback", [](const MissionStage& s) { return s.stage->velocity_feedback(); })
+      .def_property_readonly("horizontal_source", [](const MissionStage& s) { return s.stage->horizontal_source(); })
+      .def_property_readonly("height_reference", [](const MissionStage& s) { return s.stage->height_reference(); })
+      .def_property_readonly("yaw_reference", [](const MissionStage& s) { return s.stage->yaw_reference(); });
+
+  using EstimationStage = WithConfig<Estimation>;
+  py::class_<EstimationStage>(m, "Estimation", "The closed loop's estimators, px to m, and the re-take rule.")
+      .def(py::init([](const ClosedLoopConfig& config, double focal_px) {
+             config.validate();
+             auto out = std::make_unique<EstimationStage>();
+             out->config = std::make_unique<ClosedLoopConfig>(config);
+             out->stage = std::make_unique<Estimation>(*out->config, focal_px);
+             return out;
+           }),
+           py::arg("config"), py::arg("focal_px"))
+      .def("snapshot_taken", [](EstimationStage& s, double t) { s.stage->snapshot_taken(t); }, py::arg("t"))
+      .def("correct",
+           [](EstimationStage& s, const VisionMeasurement& m, const Eigen::Vector3d& euler, bool has_snapshot,
+              double true_height, double t) { s.stage->correct(m, euler, has_snapshot, true_height, t); },
+           py::arg("measurement"), py::arg("euler"), py::arg("has_snapshot"), py::arg("true_height"), py::arg("t"))
+      .def("retake_due",
+           [](const EstimationStage& s, const VisionMeasurement& m, bool has_snapshot) {
+             switch (s.stage->retake_due(m, has_snapshot)) {
+               case Estimation::Retake::Displaced: return "displaced";
+               case Estimation::Retake::Lost: return "lost";
+               case Estimation::Retake::None: break;
+             }
+             return "none";
+           },
+           py::arg("measurement"), py::arg("has_snapshot"), "'none', 'displaced' or 'lost'")
+      .def_property_readonly("estimate", [](const EstimationStage& s) { return s.stage->estimate(); })
+      .def_property_readonly("velocity", [](const EstimationStage& s) { return s.stage->velocity(); })
+      .def_property_readonly("height", [](const EstimationStage& s) { return s.stage->height(); });
+
+  using Winds = WithConfig<WindSchedule>;
+  py::class_<Winds>(m, "WindSchedule", "The winds of every dynamics step, drawn frame by frame in order.")
+      .def(py::init([](const ClosedLoopConfig& config, int frames_kept) {
+             config.validate();
+             auto out = std::make_unique<Winds>();
+             out->config = std::make_unique<ClosedLoopConfig>(config);
+             out->stage = std::make_unique<WindSchedule>(*out->config, out->config->steps_per_frame(), frames_kept);
+             return out;
+           }),
+           py::arg("config"), py::arg("frames_kept") = 1)
+      .def("draw_until", [](Winds& w, int frame_end) { w.stage->draw_until(frame_end); }, py::arg("frame_end"))
+      .def("frame", [](const Winds& w, int k) { return w.stage->frame(k); }, py::arg("k"),
+           "the steps_per_frame winds (NED m/s) of a drawn frame still kept");
+
+  m.def("render_lookahead_frames", &RenderAhead::lookahead_frames, py::arg("delay_steps"),
+        py::arg("steps_per_frame"), py::arg("max_frames"), "frames the servo delay lets the loop render ahead");
+  m.def(
+      "check_render_ahead",
+      [](int lookahead, int delay_steps, int steps_per_frame) {
+        RenderAhead ahead(lookahead, delay_steps, steps_per_frame, 50.0, 16,
+                          [](const Helicopter&, double, std::uint8_t*) {});
+      },
+      py::arg("lookahead"), py::arg("delay_steps"), py::arg("steps_per_frame"),
+      "constructs a RenderAhead: raises unless lookahead * steps_per_frame <= delay_steps");
+}
+
+}  // namespace snaphover::bindings
