@@ -39,7 +39,8 @@ def _default_texture(metres_per_texel: float) -> np.ndarray:
     return _load_texture(default_texture_path(), metres_per_texel)
 
 
-def _load_texture(path: Union[str, pathlib.Path], metres_per_texel: float = 0.002) -> np.ndarray:
+def _load_texture(path: Union[str, pathlib.Path],
+                  metres_per_texel: float = _core.Ground.DEFAULT_METRES_PER_TEXEL) -> np.ndarray:
     path = pathlib.Path(path)
     if not path.is_file():
         raise ValueError(f"texture file {str(path)!r} does not exist")
