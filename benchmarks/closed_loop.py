@@ -76,6 +76,18 @@ def main() -> None:
         for fig in figs.values():
             fig.canvas.draw()
         plot_time = time.perf_counter() - t0
+        if name == "snapshot-2d":
+            # Issue 14: the same run stepped frame by frame from Python (no external input).
+            best_stepped = None
+            for _ in range(args.repeats):
+                loop = scenarios.get(name, seed=0).build()
+                t0 = time.perf_counter()
+                while not loop.finished:
+                    loop.step_frame()
+                wall = time.perf_counter() - t0
+                best_stepped = wall if best_stepped is None else min(best_stepped, wall)
+            print(f"{'':<13} stepped from Python (step_frame per frame): {best_stepped:.3f} s, "
+                  f"{loop.time / best_stepped:.1f}x real time, {best_stepped / rows['overlap']:.2f}x the wall time of run()")
         print(f"{'':<13} overlap speed-up over serial: {rows['serial'] / rows['overlap']:.2f}x; "
               f"plotting {len(figs)} figures: {plot_time:.2f} s")
     print("(render time is on the worker thread when overlapped; 'wait' is the main thread "

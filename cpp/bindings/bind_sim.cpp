@@ -115,6 +115,79 @@ void set_texture(ClosedLoopConfig& config, const py::object& image) {
   config.texture = texture_from_array(image, "texture");
 }
 
+void bind_frame_observation(py::module_& m) {
+  py::class_<VisionMeasurement>(m, "VisionMeasurement", "What the vision front end measured in one frame.")
+      .def(py::init<>())
+      .def_readwrite("frame_dropped", &VisionMeasurement::frame_dropped)
+      .def_readwrite("flow_px", &VisionMeasurement::flow_px)
+      .def_readwrite("flow_valid", &VisionMeasurement::flow_valid)
+      .def_readwrite("loom_frame", &VisionMeasurement::loom_frame)
+      .def_readwrite("snapshot_px", &VisionMeasurement::snapshot_px)
+      .def_readwrite("snapshot_valid", &VisionMeasurement::snapshot_valid)
+      .def_readwrite("scale_change", &VisionMeasurement::scale_change)
+      .def_readwrite("snapshot_correlation", &VisionMeasurement::snapshot_correlation)
+      .def_readwrite("snapshot_lock", &VisionMeasurement::snapshot_lock);
+
+  py::class_<Estimate>(m, "Estimate", "What the estimators make of a measurement (NED, m and m/s).")
+      .def_readonly("flow_velocity", &Estimate::flow_velocity)
+      .def_readonly("snapshot_position", &Estimate::snapshot_position);
+
+  py::class_<FrameObservation>(m, "FrameObservation",
+                               "What one camera frame produced (ClosedLoop.step_frame): the image, the frame's IMU "
+                               "samples, the built-in vision's measurement and estimate, and the truth apart.")
+      .def_readonly("t", &FrameObservation::t, "s: the frame's time t_k")
+      .def_readonly("frame", &FrameObservation::frame)
+      .def_readonly("status", &FrameObservation::status, "the run's status after the frame")
+      .def_property_readonly(
+          "image",
+          [](const FrameObservation& o) {
+            py::array_t<std::uint8_t> a({static_cast<py::ssize_t>(o.image_rows), static_cast<py::ssize_t>(o.image_cols)});
+            if (!o.image.empty()) std::memcpy(a.mutable_data(), o.image.data(), o.image.size());
+            return a;
+          },
+          "(H, W) uint8: the frame the vision saw ((0, 0) without a camera)")
+      .def_property_readonly(
+          "imu",
+          [](const FrameObservation& o) {
+            py::dict d;
+            d["accel"] = o.accel;
+            d["gyro"] = o.gyro;
+            d["attitude"] = o.attitude;
+            return d;
+          },
+          "the frame's dynamics-rate IMU samples, [t_k, t_{k+1}): accel (body m/s^2), gyro (body rad/s), "
+          "attitude (roll, pitch, yaw rad), each (steps_per_frame, 3), noise and bias as configured")
+      .def_readonly("vision", &FrameObservation::vision, "the built-in front end's VisionMeasurement")
+      .def_property_readonly(
+          "estimate",
+          [](const FrameObservation& o) {
+            py::dict d;
+            d["snapshot_position"] = o.estimate.snapshot_position;
+            d["flow_velocity"] = o.estimate.flow_velocity;
+            d["velocity"] = o.velocity_estimate;
+            d["height"] = o.height_estimate;
+            d["climb_rate"] = o.climb_rate_estimate;
+            return d;
+          },
+          "the built-in estimators at t_k: snapshot_position (NED m), flow_velocity and velocity (NED m/s, the "
+          "latter what the outer loop damps with), height (m) and climb_rate (m/s up; NaN with a truth height)")
+      .def_property_readonly(
+          "truth",
+          [](const FrameObservation& o) {
+            py::dict d;
+            d["position"] = o.position;
+            d["velocity"] = o.velocity;
+            d["euler"] = o.euler;
+            d["rates"] = o.rates;
+            return d;
+          },
+          "the true state at t_k: position (NED m), velocity (NED m/s), euler (rad), rates (body rad/s)")
+      .def("__repr__", [](const FrameObservation& o) {
+        return "FrameObservation(frame=" + std::to_string(o.frame) + ", t=" + std::to_string(o.t) + ", status='" +
+               o.status + "')";
+      });
+}
+
 void bind_closed_loop(py::module_& m) {
   py::enum_<HorizontalSource>(m, "HorizontalSource", "Source of the outer loop's position and velocity.")
       .value("truth", HorizontalSource::Truth)
@@ -282,6 +355,18 @@ void bind_closed_loop(py::module_& m) {
       .def("set_velocity_feedback", &ClosedLoop::set_velocity_feedback, py::arg("on"))
       .def("set_horizontal_source", &ClosedLoop::set_horizontal_source, py::arg("source"))
       .def("set_height_target", &ClosedLoop::set_height_target, py::arg("height"))
+      .def(
+          "step_frame",
+          [](ClosedLoop& s) {
+            FrameObservation copy;
+            {
+              py::gil_scoped_release release;
+              copy = s.step_frame();
+            }
+            return copy;
+          },
+          "Advance exactly one camera frame; returns its FrameObservation (the same telemetry as run()). "
+          "Raises RuntimeError with the status once the run has finished or diverged.")
       .def("telemetry", [](const ClosedLoop& s) {
         py::dict out;
         table_to_dict(s.camera_telemetry(), out);
@@ -334,6 +419,7 @@ void bind_closed_loop(py::module_& m) {
 
 void bind_sim(py::module_& m) {
   bind_estimators(m);
+  bind_frame_observation(m);
   bind_closed_loop(m);
 }
 

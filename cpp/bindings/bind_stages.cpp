@@ -30,21 +30,9 @@ struct WithConfig {
 void bind_stages(py::module_& parent) {
   py::module_ m = parent.def_submodule("stages", "The closed loop's stages, one at a time (cpp/sim/).");
 
-  py::class_<VisionMeasurement>(m, "VisionMeasurement", "What the vision front end measured in one frame.")
-      .def(py::init<>())
-      .def_readwrite("frame_dropped", &VisionMeasurement::frame_dropped)
-      .def_readwrite("flow_px", &VisionMeasurement::flow_px)
-      .def_readwrite("flow_valid", &VisionMeasurement::flow_valid)
-      .def_readwrite("loom_frame", &VisionMeasurement::loom_frame)
-      .def_readwrite("snapshot_px", &VisionMeasurement::snapshot_px)
-      .def_readwrite("snapshot_valid", &VisionMeasurement::snapshot_valid)
-      .def_readwrite("scale_change", &VisionMeasurement::scale_change)
-      .def_readwrite("snapshot_correlation", &VisionMeasurement::snapshot_correlation)
-      .def_readwrite("snapshot_lock", &VisionMeasurement::snapshot_lock);
-
-  py::class_<Estimate>(m, "Estimate", "What the estimators make of a measurement (NED, m and m/s).")
-      .def_readonly("flow_velocity", &Estimate::flow_velocity)
-      .def_readonly("snapshot_position", &Estimate::snapshot_position);
+  // The data between the stages are bound with the closed loop (bind_sim.cpp); here too.
+  m.attr("VisionMeasurement") = parent.attr("VisionMeasurement");
+  m.attr("Estimate") = parent.attr("Estimate");
 
   py::class_<ImuSample>(m, "ImuSample")
       .def_readonly("euler", &ImuSample::euler)

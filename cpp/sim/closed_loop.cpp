@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "common/check.hpp"
 #include "sim/camera_stage.hpp"
@@ -126,6 +127,29 @@ int ClosedLoop::run(int n_frames) {
   return done;
 }
 
+const FrameObservation& ClosedLoop::step_frame() {
+  if (finished())
+    throw std::logic_error("the run has ended (" + (diverged_ ? status_ : std::string("finished: ") + status_) +
+                           "): build a new loop to step again");
+  observing_ = true;
+  FrameObservation& o = observation_;
+  o.accel.resize(steps_per_frame_, 3);
+  o.gyro.resize(steps_per_frame_, 3);
+  o.attitude.resize(steps_per_frame_, 3);
+  o.accel.setConstant(kMissing);
+  o.gyro.setConstant(kMissing);
+  o.attitude.setConstant(kMissing);
+  try {
+    run(1);
+  } catch (...) {
+    observing_ = false;
+    throw;
+  }
+  observing_ = false;
+  o.status = status_;
+  return o;
+}
+
 void ClosedLoop::process_frame() {
   const double t = time();
 
@@ -168,6 +192,8 @@ void ClosedLoop::process_frame() {
   timing_.telemetry += seconds_since(r0);
   timing_.other += seconds_since(t0);
 
+  if (observing_) observe_frame(t);
+
   // 8. Dynamics.
   const Eigen::Vector3d frame_euler = imu_.euler;
   t0 = Clock::now();
@@ -208,6 +234,28 @@ void ClosedLoop::measure_and_estimate(double t) {
     vision_->capture_snapshot(euler);
   }
   timing_.estimation += seconds_since(e0);
+}
+
+void ClosedLoop::observe_frame(double t) {
+  FrameObservation& o = observation_;
+  o.t = t;
+  o.frame = frame_;
+  if (camera_) {
+    o.image = camera_->image();
+    o.image_rows = config_.camera_height;
+    o.image_cols = config_.camera_width;
+  }
+  o.vision = measurement_;
+  o.estimate = estimation_->estimate();
+  o.velocity_estimate = estimation_->velocity();
+  const bool vision_height = config_.height_source != HeightSource::Truth;
+  o.height_estimate = vision_height ? estimation_->height() : kMissing;
+  o.climb_rate_estimate = vision_height ? estimation_->climb_rate() : kMissing;
+  const ContinuousState x = heli_.state_vector();
+  o.position = x.segment<3>(kX);
+  o.velocity = body_to_ned(x.segment<3>(kPhi)) * x.segment<3>(kU);
+  o.euler = x.segment<3>(kPhi);
+  o.rates = x.segment<3>(kP);
 }
 
 void ClosedLoop::record_camera(double t) {
@@ -275,6 +323,11 @@ bool ClosedLoop::step_dynamics(double t_frame) {
     const Eigen::Vector3d& wind = frame_winds_[static_cast<std::size_t>(s)];
     const Eigen::Vector3d force = need_force ? heli_.specific_force_body(wind) : Eigen::Vector3d::Zero();
     imu_ = imu_model_.sample(euler, x.segment<3>(kP), force);
+    if (observing_) {
+      observation_.accel.row(s) = imu_.accel.transpose();
+      observation_.gyro.row(s) = imu_.rates.transpose();
+      observation_.attitude.row(s) = imu_.euler.transpose();
+    }
 
     mission_->step_reference(t, dt);
     double height, climb;

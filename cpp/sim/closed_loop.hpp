@@ -58,6 +58,10 @@ class ClosedLoop {
   // Advances up to n frames (n < 0: to the end of the duration). Returns the number of frames
   // run; stops early on divergence (see status()).
   int run(int n_frames = -1);
+  // Advances exactly one frame and returns what it produced (FrameObservation). The same
+  // telemetry as run(), bit for bit. Throws std::logic_error with the status if the run has
+  // finished or diverged.
+  const FrameObservation& step_frame();
   bool finished() const;
   // "ok", "running", or the reason of the stop.
   const std::string& status() const { return status_; }
@@ -92,6 +96,7 @@ class ClosedLoop {
   void take_snapshot_now(double t);
   void measure_and_estimate(double t);
   void record_camera(double t);
+  void observe_frame(double t);  // step_frame(): the frame's image, measurement, estimate, truth
   void record_state();
   bool step_dynamics(double t_frame);
   void stop(const std::string& why);
@@ -125,6 +130,8 @@ class ClosedLoop {
   std::vector<double> state_history_;
   long steps_done_ = 0;
   ClosedLoopTiming timing_;
+  bool observing_ = false;       // step_frame(): fill observation_ while the frame runs
+  FrameObservation observation_;
 };
 
 }  // namespace snaphover

@@ -8,7 +8,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <string>
 #include <limits>
+#include <vector>
 
 #include "vision/snapshot.hpp"
 
@@ -37,6 +40,27 @@ struct VisionMeasurement {
 struct Estimate {
   Eigen::Vector2d flow_velocity = Eigen::Vector2d::Constant(kMissing);      // this frame's flow, NED m/s
   Eigen::Vector2d snapshot_position = Eigen::Vector2d::Constant(kMissing);  // NED m from the first snapshot point
+};
+
+// Everything one camera frame produced (ClosedLoop::step_frame): what an agent may see, and
+// the truth kept apart so that it can be denied it.
+struct FrameObservation {
+  double t = 0.0;   // s: the frame's time t_k (the image, the vision, the estimates and the truth)
+  int frame = 0;    // k
+  std::string status;  // the run's status after the frame: "running", "ok" (the last frame) or why it stopped
+  std::vector<std::uint8_t> image;  // rows x cols intensities the vision saw (empty without camera)
+  int image_rows = 0, image_cols = 0;
+  // The IMU samples of the frame's dynamics steps, [t_k, t_{k+1}) (steps_per_frame rows x 3):
+  // specific force (body, m/s^2), gyro (body, rad/s), attitude (roll, pitch, yaw; rad), with the
+  // configured noise and bias.
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> accel, gyro, attitude;
+  VisionMeasurement vision;
+  Estimate estimate;
+  Eigen::Vector2d velocity_estimate = Eigen::Vector2d::Constant(kMissing);  // what the outer loop damps with
+  double height_estimate = kMissing, climb_rate_estimate = kMissing;       // vision height sources
+  // Truth at t_k: body position (NED, m), velocity (NED, m/s), Euler angles (rad), body rates (rad/s).
+  Eigen::Vector3d position = Eigen::Vector3d::Zero(), velocity = Eigen::Vector3d::Zero(),
+                  euler = Eigen::Vector3d::Zero(), rates = Eigen::Vector3d::Zero();
 };
 
 }  // namespace snaphover
