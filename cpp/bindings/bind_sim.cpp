@@ -115,6 +115,15 @@ void set_texture(ClosedLoopConfig& config, const py::object& image) {
   config.texture = texture_from_array(image, "texture");
 }
 
+// None, or a 2-vector of floats; anything else raises ValueError naming the argument.
+std::optional<Eigen::Vector2d> optional_vector2(const py::object& value, const char* name) {
+  if (value.is_none()) return std::nullopt;
+  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (!a || a.ndim() != 1 || a.shape(0) != 2)
+    fail(name, " must be 2 floats (north, east), got ", std::string(py::str(py::repr(value))));
+  return Eigen::Vector2d(a.data()[0], a.data()[1]);
+}
+
 void bind_frame_observation(py::module_& m) {
   py::class_<VisionMeasurement>(m, "VisionMeasurement", "What the vision front end measured in one frame.")
       .def(py::init<>())
@@ -131,6 +140,12 @@ void bind_frame_observation(py::module_& m) {
   py::class_<Estimate>(m, "Estimate", "What the estimators make of a measurement (NED, m and m/s).")
       .def_readonly("flow_velocity", &Estimate::flow_velocity)
       .def_readonly("snapshot_position", &Estimate::snapshot_position);
+
+  py::class_<ExternalEstimate>(m, "ExternalEstimate", "The user's estimate the External sources use.")
+      .def_readonly("position_ne", &ExternalEstimate::position_ne, "NED m")
+      .def_readonly("velocity_ne", &ExternalEstimate::velocity_ne, "NED m/s")
+      .def_readonly("height", &ExternalEstimate::height, "m")
+      .def_readonly("climb_rate", &ExternalEstimate::climb_rate, "m/s up");
 
   py::class_<FrameObservation>(m, "FrameObservation",
                                "What one camera frame produced (ClosedLoop.step_frame): the image, the frame's IMU "
@@ -191,11 +206,13 @@ void bind_frame_observation(py::module_& m) {
 void bind_closed_loop(py::module_& m) {
   py::enum_<HorizontalSource>(m, "HorizontalSource", "Source of the outer loop's position and velocity.")
       .value("truth", HorizontalSource::Truth)
-      .value("vision", HorizontalSource::Vision);
+      .value("vision", HorizontalSource::Vision)
+      .value("external", HorizontalSource::External);
   py::enum_<HeightSource>(m, "HeightSource", "Source of the height loop's height and climb rate.")
       .value("truth", HeightSource::Truth)
       .value("snapshot", HeightSource::Snapshot)
-      .value("bootstrap", HeightSource::Bootstrap);
+      .value("bootstrap", HeightSource::Bootstrap)
+      .value("external", HeightSource::External);
   py::enum_<ScaleMode>(m, "ScaleMode", "Height converting image angles to metres.")
       .value("fixed", ScaleMode::Fixed)
       .value("estimate", ScaleMode::Estimate);
@@ -355,6 +372,32 @@ void bind_closed_loop(py::module_& m) {
       .def("set_velocity_feedback", &ClosedLoop::set_velocity_feedback, py::arg("on"))
       .def("set_horizontal_source", &ClosedLoop::set_horizontal_source, py::arg("source"))
       .def("set_height_target", &ClosedLoop::set_height_target, py::arg("height"))
+      .def("set_estimate",
+           [](ClosedLoop& s, const py::object& position_ne, const py::object& velocity_ne, std::optional<double> height,
+              std::optional<double> climb_rate) {
+             s.set_estimate(optional_vector2(position_ne, "position_ne"), optional_vector2(velocity_ne, "velocity_ne"),
+                            height, climb_rate);
+           },
+           py::arg("position_ne") = py::none(),
+           py::arg("velocity_ne") = py::none(), py::arg("height") = py::none(), py::arg("climb_rate") = py::none(),
+           "A user estimate for the External sources, used from the next frame: position_ne, velocity_ne (NED m, "
+           "m/s), height (m), climb_rate (m/s up); a part not given keeps its last value.")
+      .def("set_attitude_command", &ClosedLoop::set_attitude_command, py::arg("roll"), py::arg("pitch"),
+           py::arg("yaw"), py::arg("height") = py::none(),
+           "A user outer loop from the next frame on: roll, pitch command and heading reference (rad), height "
+           "reference (m) if given; the built-in attitude, heading and height loops fly it. Holds until replaced "
+           "or cleared.")
+      .def("clear_attitude_command", &ClosedLoop::clear_attitude_command, "back to the built-in outer loop")
+      .def("set_controls",
+           [](ClosedLoop& s, double d_lon, double d_lat, double rotor_speed, double tail_thrust) {
+             s.set_controls(Controls{d_lon, d_lat, rotor_speed, tail_thrust});
+           },
+           py::arg("d_lon"), py::arg("d_lat"), py::arg("rotor_speed"), py::arg("tail_thrust"),
+           "Raw servo commands from the next frame on (rad, rad, rad/s, N), instead of the controller; hold "
+           "until replaced or cleared.")
+      .def("clear_controls", &ClosedLoop::clear_controls, "back to the built-in controller")
+      .def_property_readonly("external_estimate", &ClosedLoop::external_estimate,
+                             "the estimate the External sources use now")
       .def(
           "step_frame",
           [](ClosedLoop& s) {

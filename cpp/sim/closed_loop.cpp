@@ -49,6 +49,10 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
   imu_.euler = state.euler;
   imu_.rates = state.rates;
   imu_.accel = heli_.specific_force_body();
+  external_.position_ne = c.initial_position_ne;
+  external_.velocity_ne.setZero();
+  external_.height = c.initial_height;
+  external_.climb_rate = 0.0;
 
   controller_ = std::make_unique<ControllerStage>(c, heli_, trim_);
   mission_ = std::make_unique<Mission>(c, [this](bool on) { controller_->set_position_feedback(on); });
@@ -104,6 +108,45 @@ void ClosedLoop::set_position_feedback(bool on) { mission_->set_position_feedbac
 void ClosedLoop::set_velocity_feedback(bool on) { mission_->set_velocity_feedback(on); }
 void ClosedLoop::set_horizontal_source(HorizontalSource source) { mission_->set_horizontal_source(source); }
 void ClosedLoop::set_height_target(double height) { mission_->set_height_target(height); }
+
+void ClosedLoop::set_estimate(const std::optional<Eigen::Vector2d>& position_ne,
+                              const std::optional<Eigen::Vector2d>& velocity_ne, std::optional<double> height,
+                              std::optional<double> climb_rate) {
+  if (position_ne && !position_ne->allFinite()) fail("set_estimate: position_ne must be finite");
+  if (velocity_ne && !velocity_ne->allFinite()) fail("set_estimate: velocity_ne must be finite");
+  if (height) require_positive(*height, "set_estimate: height");
+  if (climb_rate) require_finite(*climb_rate, "set_estimate: climb_rate");
+  if (position_ne) external_.position_ne = *position_ne;
+  if (velocity_ne) external_.velocity_ne = *velocity_ne;
+  if (height) external_.height = *height;
+  if (climb_rate) external_.climb_rate = *climb_rate;
+}
+
+void ClosedLoop::set_attitude_command(double roll, double pitch, double yaw, std::optional<double> height) {
+  const double limit = config_.max_attitude;
+  if (!(std::abs(roll) < limit)) fail("set_attitude_command: |roll| must be below max_attitude = ", limit, " rad, got ", roll);
+  if (!(std::abs(pitch) < limit))
+    fail("set_attitude_command: |pitch| must be below max_attitude = ", limit, " rad, got ", pitch);
+  require_finite(yaw, "set_attitude_command: yaw");
+  if (height) require_positive(*height, "set_attitude_command: height");
+  mission_->set_yaw_reference(yaw);
+  if (height) mission_->set_height_target(*height);
+  external_attitude_ = Eigen::Vector2d(roll, pitch);
+}
+
+void ClosedLoop::set_controls(const Controls& u) {
+  const HelicopterParams& p = config_.helicopter;
+  if (!u.vector().allFinite()) fail("set_controls: every command must be finite");
+  if (std::abs(u.d_lon) > p.cyclic_limit || std::abs(u.d_lat) > p.cyclic_limit)
+    fail("set_controls: |d_lon| and |d_lat| must be at most the cyclic limit ", p.cyclic_limit, " rad, got ", u.d_lon,
+         ", ", u.d_lat);
+  if (u.rotor_speed < p.rotor_speed_min || u.rotor_speed > p.rotor_speed_max)
+    fail("set_controls: rotor_speed must be in [", p.rotor_speed_min, ", ", p.rotor_speed_max, "] rad/s, got ",
+         u.rotor_speed);
+  if (std::abs(u.tail_thrust) > p.tail_thrust_limit)
+    fail("set_controls: |tail_thrust| must be at most ", p.tail_thrust_limit, " N, got ", u.tail_thrust);
+  external_controls_ = u;
+}
 
 void ClosedLoop::stop(const std::string& why) {
   status_ = why;
@@ -185,8 +228,12 @@ void ClosedLoop::process_frame() {
 
   // 6-7. Outer loop and telemetry.
   Clock::time_point t0 = Clock::now();
-  controller_->update_outer(*mission_, measurement_, *estimation_, heli_.state_vector(), imu_.euler,
-                            1.0 / config_.frame_rate);
+  if (external_attitude_) {
+    controller_->set_attitude_command((*external_attitude_)[0], (*external_attitude_)[1]);
+  } else {
+    controller_->update_outer(*mission_, measurement_, *estimation_, heli_.state_vector(), imu_.euler,
+                              1.0 / config_.frame_rate, external_);
+  }
   const Clock::time_point r0 = Clock::now();
   record_camera(t);
   timing_.telemetry += seconds_since(r0);
@@ -225,7 +272,9 @@ void ClosedLoop::measure_and_estimate(double t) {
 
   const Clock::time_point e0 = Clock::now();
   const bool snapshot = has_snapshot();
-  estimation_->correct(measurement_, euler, snapshot, -heli_.state_vector()[kZ], t);
+  const double sensor_height =
+      config_.height_source == HeightSource::External ? external_.height : -heli_.state_vector()[kZ];
+  estimation_->correct(measurement_, euler, snapshot, sensor_height, t);
   // Re-take the snapshot before the overlap runs low, or when it is lost (as configured):
   // this frame becomes the snapshot.
   const Estimation::Retake why = estimation_->retake_due(measurement_, snapshot);
@@ -248,7 +297,7 @@ void ClosedLoop::observe_frame(double t) {
   o.vision = measurement_;
   o.estimate = estimation_->estimate();
   o.velocity_estimate = estimation_->velocity();
-  const bool vision_height = config_.height_source != HeightSource::Truth;
+  const bool vision_height = is_vision_height(config_.height_source);
   o.height_estimate = vision_height ? estimation_->height() : kMissing;
   o.climb_rate_estimate = vision_height ? estimation_->climb_rate() : kMissing;
   const ContinuousState x = heli_.state_vector();
@@ -283,7 +332,7 @@ void ClosedLoop::record_camera(double t) {
   r.snapshot_correlation = m.snapshot_correlation;
   r.snapshot_lock = snapshot && !m.frame_dropped ? static_cast<double>(m.snapshot_lock) : kMissing;
   r.frame_dropped = m.frame_dropped ? 1.0 : 0.0;
-  if (config_.height_source != HeightSource::Truth) {
+  if (is_vision_height(config_.height_source)) {
     r.height_estimate = estimation_->height();
     r.vertical_velocity_estimate = estimation_->climb_rate();
   }
@@ -317,7 +366,7 @@ bool ClosedLoop::step_dynamics(double t_frame) {
     const bool velocity_filter_on =
         c.velocity_filter.enabled() && mission_->horizontal_source() == HorizontalSource::Vision;
     const bool need_force =
-        c.height_source != HeightSource::Truth || gust.yaw || gust.height || velocity_filter_on || c.record_dynamics;
+        is_vision_height(c.height_source) || gust.yaw || gust.height || velocity_filter_on || c.record_dynamics;
     // In this step's wind: the last step's would lag the air by one sample and, at t = 0, see
     // calm air and then a step to the first gust.
     const Eigen::Vector3d& wind = frame_winds_[static_cast<std::size_t>(s)];
@@ -334,12 +383,17 @@ bool ClosedLoop::step_dynamics(double t_frame) {
     if (c.height_source == HeightSource::Truth) {
       height = -x[kZ];
       climb = -(R * x.segment<3>(kU))[2];
+    } else if (c.height_source == HeightSource::External) {
+      height = external_.height;
+      climb = external_.climb_rate;
     } else {
       height = estimation_->height();
       climb = estimation_->climb_rate();
     }
     const double yaw_error = mission_->yaw_reference() - imu_.euler[2];
-    command_ = controller_->update_inner(imu_, x[kOmega], mission_->height_reference() - height, climb, yaw_error, dt);
+    command_ = external_controls_ ? *external_controls_
+                                  : controller_->update_inner(imu_, x[kOmega], mission_->height_reference() - height,
+                                                              climb, yaw_error, dt);
 
     if (c.record_dynamics) {
       DynamicsRecord d;
@@ -355,7 +409,7 @@ bool ClosedLoop::step_dynamics(double t_frame) {
       d.servo = heli_.state().servo.vector();
       d.wind = wind;
       d.specific_force = force;
-      if (c.height_source != HeightSource::Truth) {
+      if (is_vision_height(c.height_source)) {
         d.height_estimate = estimation_->height();
         d.vertical_velocity_estimate = estimation_->climb_rate();
       }

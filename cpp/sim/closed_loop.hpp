@@ -29,6 +29,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,23 @@ class ClosedLoop {
   void set_velocity_feedback(bool on);
   void set_horizontal_source(HorizontalSource source);
   void set_height_target(double height);
+
+  // Your own parts in the loop, between frames (each takes effect at the next frame and reaches
+  // the rotor through the servo delay like the built-in commands; each holds until replaced;
+  // bad input throws std::invalid_argument and changes nothing):
+  // - an estimate for the External sources (a missing part keeps its last value; before the
+  //   first: the initial position, at rest, at the initial height);
+  void set_estimate(const std::optional<Eigen::Vector2d>& position_ne, const std::optional<Eigen::Vector2d>& velocity_ne,
+                    std::optional<double> height, std::optional<double> climb_rate);
+  // - a user outer loop: the attitude command (rad, |roll|, |pitch| < max_attitude), the heading
+  //   reference (rad) and, if given, the height reference (m), with the built-in inner loop;
+  void set_attitude_command(double roll, double pitch, double yaw, std::optional<double> height);
+  // - raw servo commands instead of the whole controller (within the servo limits).
+  void set_controls(const Controls& controls);
+  // Back to the built-in outer loop / controller.
+  void clear_attitude_command() { external_attitude_.reset(); }
+  void clear_controls() { external_controls_.reset(); }
+  const ExternalEstimate& external_estimate() const { return external_; }
 
   double time() const;
   int frame() const { return frame_; }
@@ -130,6 +148,9 @@ class ClosedLoop {
   std::vector<double> state_history_;
   long steps_done_ = 0;
   ClosedLoopTiming timing_;
+  ExternalEstimate external_;                  // the user's estimate (External sources)
+  std::optional<Eigen::Vector2d> external_attitude_;  // the user's roll, pitch command (rad)
+  std::optional<Controls> external_controls_;  // the user's raw servo commands
   bool observing_ = false;       // step_frame(): fill observation_ while the frame runs
   FrameObservation observation_;
 };

@@ -67,7 +67,7 @@ void ClosedLoopConfig::validate() const {
   } else {
     if (horizontal_source == HorizontalSource::Vision)
       fail("horizontal_source = vision needs camera_enabled = true");
-    if (height_source != HeightSource::Truth) fail("a vision height_source needs camera_enabled = true");
+    if (is_vision_height(height_source)) fail("a vision height_source needs camera_enabled = true");
   }
   require_positive(assumed_height, "assumed_height");
   height_filter.validate();

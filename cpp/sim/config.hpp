@@ -21,11 +21,15 @@
 
 namespace snaphover {
 
-// Where the outer loop's horizontal position and velocity come from.
-enum class HorizontalSource { Truth, Vision };
+// Where the outer loop's horizontal position and velocity come from. External: the user's
+// estimator (ClosedLoop::set_estimate; the initial condition until the first one).
+enum class HorizontalSource { Truth, Vision, External };
 // Where the height loop's height and climb rate come from: the height sensor (truth, 2D),
-// the 3D snapshot filter (eq 11-15), or loom integration then the 3D filter (take-off).
-enum class HeightSource { Truth, Snapshot, Bootstrap };
+// the 3D snapshot filter (eq 11-15), loom integration then the 3D filter (take-off), or the
+// user's estimator (External, as above).
+enum class HeightSource { Truth, Snapshot, Bootstrap, External };
+// The built-in vision height filter runs (Snapshot, Bootstrap).
+inline bool is_vision_height(HeightSource s) { return s == HeightSource::Snapshot || s == HeightSource::Bootstrap; }
 // The height that converts angles to metres: fixed (assumed_height, or Z0 once a vision
 // snapshot sets it) or the current height estimate.
 enum class ScaleMode { Fixed, Estimate };

@@ -19,14 +19,17 @@ ControllerStage::ControllerStage(const ClosedLoopConfig& c, const Helicopter& he
 
 void ControllerStage::update_outer(const Mission& mission, const VisionMeasurement& vision,
                                    const Estimation& estimation, const ContinuousState& x,
-                                   const Eigen::Vector3d& euler, double dt_frame) {
-  if (mission.horizontal_source() == HorizontalSource::Truth) {
-    const Eigen::Vector3d v = body_to_ned(x.segment<3>(kPhi)) * x.segment<3>(kU);
+                                   const Eigen::Vector3d& euler, double dt_frame,
+                                   const ExternalEstimate& external) {
+  if (mission.horizontal_source() != HorizontalSource::Vision) {
+    const bool truth = mission.horizontal_source() == HorizontalSource::Truth;
+    const Eigen::Vector2d position = truth ? Eigen::Vector2d(x[kX], x[kY]) : external.position_ne;
+    const Eigen::Vector2d velocity =
+        truth ? Eigen::Vector2d((body_to_ned(x.segment<3>(kPhi)) * x.segment<3>(kU)).head<2>()) : external.velocity_ne;
     // Position feedback as set (on unless an event turned it off: velocity-only hold).
     if (controller_.position_feedback() != mission.position_feedback())
       controller_.set_position_feedback(mission.position_feedback());
-    controller_.update_outer(mission.position_reference_ne() - Eigen::Vector2d(x[kX], x[kY]), v.head<2>(), euler[2],
-                             dt_frame);
+    controller_.update_outer(mission.position_reference_ne() - position, velocity, euler[2], dt_frame);
     return;
   }
   if (!mission.velocity_feedback() || !(vision.flow_valid || estimation.velocity_filter_ready())) {

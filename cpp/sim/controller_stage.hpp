@@ -23,13 +23,17 @@ class ControllerStage {
   // Immediately (the controller restarts its position integrators when it turns on).
   void set_position_feedback(bool on) { controller_.set_position_feedback(on); }
 
-  // Once a frame: position and velocity to the attitude command. Truth horizontal source: the
-  // true position against the mission's reference and the true velocity. Vision: the
+  // Once a frame: position and velocity to the attitude command. Truth (external) horizontal
+  // source: the true (the user's) position against the mission's reference and the true (the
+  // user's) velocity. Vision: the
   // snapshot position (when valid and position feedback is on) and the estimated velocity;
   // with no velocity measurement the last command holds; velocity damping off: the trim
   // attitude.
   void update_outer(const Mission& mission, const VisionMeasurement& vision, const Estimation& estimation,
-                    const ContinuousState& truth, const Eigen::Vector3d& imu_euler, double dt_frame);
+                    const ContinuousState& truth, const Eigen::Vector3d& imu_euler, double dt_frame,
+                    const ExternalEstimate& external);
+  // A user outer loop: this attitude command (rad) instead of the outer loop's.
+  void set_attitude_command(double roll, double pitch) { controller_.set_attitude_command(AttitudeCommand{roll, pitch}); }
 
   // Every dynamics step: attitude, rates, height and heading to the servo commands.
   Controls update_inner(const ImuSample& imu, double rotor_speed, double height_error, double climb_rate,

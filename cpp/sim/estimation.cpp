@@ -25,7 +25,7 @@ Estimation::Estimation(const ClosedLoopConfig& c, double focal_px)
 }
 
 void Estimation::predict(const ImuSample& imu, double dt, bool velocity_filter_on) {
-  const bool height = config_.height_source != HeightSource::Truth;
+  const bool height = is_vision_height(config_.height_source);
   if (!height && !velocity_filter_on) return;
   const Eigen::Vector3d accel_ned = body_to_ned(imu.euler) * imu.accel;
   if (height) filter_.predict(accel_ned[2], dt);
@@ -48,7 +48,8 @@ double Estimation::scale_height(bool has_snapshot, double true_height) const {
   const bool estimate = config_.scale_mode == ScaleMode::Estimate ||
                         (config_.height_source == HeightSource::Bootstrap && !has_snapshot);
   switch (config_.height_source) {
-    case HeightSource::Truth: return estimate ? true_height : config_.assumed_height;
+    case HeightSource::Truth:
+    case HeightSource::External: return estimate ? true_height : config_.assumed_height;
     case HeightSource::Snapshot:
     case HeightSource::Bootstrap: return estimate ? filter_.height() : z0_;
   }
@@ -65,7 +66,7 @@ void Estimation::correct(const VisionMeasurement& m, const Eigen::Vector3d& eule
       filter_.correct_climb_rate(m.loom_frame * fps);
       filter_.correct_height(integrator_.height());
     }
-  } else if (config_.height_source != HeightSource::Truth) {
+  } else if (is_vision_height(config_.height_source)) {
     if (std::isfinite(m.loom_frame)) filter_.correct_climb_rate(m.loom_frame * fps);
     if (std::isfinite(m.scale_change) && m.scale_change > -1.0)
       filter_.correct_height(SnapshotHeightFilter::range_from_scale_change(z0_, m.scale_change));
@@ -104,7 +105,7 @@ Eigen::Vector2d Estimation::retake_offset(Retake why, double t) const {
 
 void Estimation::rebase(Retake why, const Eigen::Vector2d& offset_ne, const VisionMeasurement& m, double t) {
   snapshot_offset_ne_ = offset_ne;
-  if (config_.height_source != HeightSource::Truth) {
+  if (is_vision_height(config_.height_source)) {
     filter_.reset(filter_.height(), filter_.climb_rate());
     // The new Z0: this frame's measured range against the old snapshot when there is one, not
     // the filtered estimate: the filter lags the measurement while climbing, and a lag taken as

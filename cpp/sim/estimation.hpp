@@ -31,7 +31,8 @@ class Estimation {
 
   // The camera-rate corrections (eq 13-15, the bootstrap integration, the flow velocity) and
   // the pixels-to-metres conversion of this frame's measurement at the IMU attitude euler.
-  // true_height: the height sensor's reading (a truth height source with ScaleMode::Estimate).
+  // true_height: the height sensor's reading, or the external height estimate (a truth or
+  // external height source with ScaleMode::Estimate).
   void correct(const VisionMeasurement& m, const Eigen::Vector3d& euler, bool has_snapshot, double true_height,
                double t);
 

@@ -42,6 +42,15 @@ struct Estimate {
   Eigen::Vector2d snapshot_position = Eigen::Vector2d::Constant(kMissing);  // NED m from the first snapshot point
 };
 
+// A user's estimator's output (ClosedLoop::set_estimate), used with the External sources: NED
+// position (m) and velocity (m/s), height (m) and climb rate (m/s up).
+struct ExternalEstimate {
+  Eigen::Vector2d position_ne = Eigen::Vector2d::Zero();
+  Eigen::Vector2d velocity_ne = Eigen::Vector2d::Zero();
+  double height = 1.0;
+  double climb_rate = 0.0;
+};
+
 // Everything one camera frame produced (ClosedLoop::step_frame): what an agent may see, and
 // the truth kept apart so that it can be denied it.
 struct FrameObservation {

@@ -15,7 +15,7 @@ Mission::Mission(const ClosedLoopConfig& c, std::function<void(bool)> on_positio
       event_fired_(c.events.size(), false),
       velocity_feedback_(c.velocity_feedback_time <= 0.0),
       velocity_feedback_time_passed_(velocity_feedback_),
-      position_feedback_(c.horizontal_source == HorizontalSource::Truth),
+      position_feedback_(c.horizontal_source != HorizontalSource::Vision),
       horizontal_source_(c.horizontal_source),
       height_reference_(c.initial_height),
       height_target_(c.height_target),
@@ -29,7 +29,12 @@ void Mission::set_position_feedback(bool on) {
 
 void Mission::set_horizontal_source(HorizontalSource source) {
   horizontal_source_ = source;
-  if (source == HorizontalSource::Truth) set_position_feedback(true);  // truth: a position to hold
+  if (source != HorizontalSource::Vision) set_position_feedback(true);  // a position to hold at once
+}
+
+void Mission::set_yaw_reference(double yaw) {
+  require_finite(yaw, "yaw reference");
+  yaw_reference_ = yaw;
 }
 
 void Mission::set_height_target(double height) {

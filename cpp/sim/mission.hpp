@@ -34,6 +34,7 @@ class Mission {
   void set_velocity_feedback(bool on) { velocity_feedback_ = on; }
   void set_horizontal_source(HorizontalSource source);
   void set_height_target(double height);
+  void set_yaw_reference(double yaw);
 
   bool frame_dropped() const { return frame_dropped_; }
   bool position_feedback() const { return position_feedback_; }

@@ -16,7 +16,7 @@ double seconds_since(Clock::time_point start) { return std::chrono::duration<dou
 VisionFrontEnd::VisionFrontEnd(const ClosedLoopConfig& config, double focal_px)
     : config_(config),
       focal_px_(focal_px),
-      need_loom_(config.height_source != HeightSource::Truth),
+      need_loom_(is_vision_height(config.height_source)),
       flow_i2a_(config.flow),
       snapshot_i2a_(config.snapshot),
       tracker_(config.snapshot, config.snapshot_lock, config.use_similarity) {
