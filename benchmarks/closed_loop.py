@@ -88,6 +88,26 @@ def main() -> None:
                 best_stepped = wall if best_stepped is None else min(best_stepped, wall)
             print(f"{'':<13} stepped from Python (step_frame per frame): {best_stepped:.3f} s, "
                   f"{loop.time / best_stepped:.1f}x real time, {best_stepped / rows['overlap']:.2f}x the wall time of run()")
+            # ... and with a trivial Python estimator in the loop (the frame's truth, one frame late).
+            # Its run flies another trajectory (truth-fed), so the wall times differ by the vision's
+            # work too: the Python side (reading the observation, set_estimate) is timed apart.
+            best_estimator = None
+            for _ in range(args.repeats):
+                loop = scenarios.get(name, seed=0, overrides={"horizontal_source": "external"}).build()
+                python_side = 0.0
+                t0 = time.perf_counter()
+                while not loop.finished:
+                    obs = loop.step_frame()
+                    p0 = time.perf_counter()
+                    truth = obs.truth
+                    loop.set_estimate(position_ne=truth["position"][:2], velocity_ne=truth["velocity"][:2])
+                    python_side += time.perf_counter() - p0
+                wall = time.perf_counter() - t0
+                if best_estimator is None or wall < best_estimator[0]:
+                    best_estimator = (wall, python_side, loop.timing["frames"])
+            wall, python_side, frames = best_estimator
+            print(f"{'':<13} stepped with a Python estimator (set_estimate per frame): {wall:.3f} s; its Python side "
+                  f"{1e6 * python_side / frames:.0f} us a frame = {100 * python_side / rows['overlap']:.1f} % of run()'s wall time")
         print(f"{'':<13} overlap speed-up over serial: {rows['serial'] / rows['overlap']:.2f}x; "
               f"plotting {len(figs)} figures: {plot_time:.2f} s")
     print("(render time is on the worker thread when overlapped; 'wait' is the main thread "
