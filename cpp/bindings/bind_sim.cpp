@@ -359,6 +359,7 @@ void bind_closed_loop(py::module_& m) {
       .def("run", &ClosedLoop::run, py::arg("n_frames") = -1, py::call_guard<py::gil_scoped_release>(),
            "Advance up to n_frames camera frames (-1: to the end); returns the number run.")
       .def_property_readonly("finished", &ClosedLoop::finished)
+      .def_property_readonly("running", &ClosedLoop::running, "run() or step_frame() is in progress (on any thread)")
       .def_property_readonly("status", &ClosedLoop::status)
       .def_property_readonly("diverged", &ClosedLoop::diverged)
       .def_property_readonly("time", &ClosedLoop::time)
@@ -412,11 +413,14 @@ void bind_closed_loop(py::module_& m) {
           "Raises RuntimeError with the status once the run has finished or diverged.")
       .def("telemetry", [](const ClosedLoop& s) {
         py::dict out;
-        table_to_dict(s.camera_telemetry(), out);
-        table_to_dict(s.dynamics_telemetry(), out);
+        TelemetryTable camera, dynamics;
+        s.copy_telemetry(&camera, &dynamics);  // consistent even while run() goes on in another thread
+        table_to_dict(camera, out);
+        table_to_dict(dynamics, out);
         return out;
       }, "All telemetry channels as {name: ndarray}: camera rate, and dyn_* at the dynamics rate.")
       .def_property_readonly("timing", [](const ClosedLoop& s) {
+        if (s.running()) throw std::runtime_error("ClosedLoop is busy: timing is read after run() returns");
         const ClosedLoopTiming& t = s.timing();
         py::dict d;
         d["render"] = t.render;
@@ -436,6 +440,7 @@ void bind_closed_loop(py::module_& m) {
         return d;
       }, "Wall-clock split of the time spent in run() (s).")
       .def_property_readonly("image", [](const ClosedLoop& s) {
+        if (s.running()) throw std::runtime_error("ClosedLoop is busy: image is read after run() returns");
         const auto& img = s.image();
         const auto& c = s.config();
         if (img.empty()) return py::array_t<std::uint8_t>(0);
@@ -447,6 +452,8 @@ void bind_closed_loop(py::module_& m) {
       .def_property_readonly("state_history", [](py::object self) {
         // A read-only view (no copy) that keeps the loop alive: the rows are reserved for the
         // whole run at construction, so they never move, and rows written never change.
+        if (self.cast<const ClosedLoop&>().running())
+          throw std::runtime_error("ClosedLoop is busy: state_history is read after run() returns");
         const auto& h = self.cast<const ClosedLoop&>().state_history();
         const auto rows = static_cast<py::ssize_t>(h.size() / kNumRecorded);
         py::array_t<double> a({rows, static_cast<py::ssize_t>(kNumRecorded)}, h.data(), self);

@@ -103,15 +103,48 @@ const std::vector<std::uint8_t>& ClosedLoop::image() const {
   return camera_ ? camera_->image() : kNoImage;
 }
 
-void ClosedLoop::take_snapshot() { mission_->request_snapshot(); }
-void ClosedLoop::set_position_feedback(bool on) { mission_->set_position_feedback(on); }
-void ClosedLoop::set_velocity_feedback(bool on) { mission_->set_velocity_feedback(on); }
-void ClosedLoop::set_horizontal_source(HorizontalSource source) { mission_->set_horizontal_source(source); }
-void ClosedLoop::set_height_target(double height) { mission_->set_height_target(height); }
+void ClosedLoop::check_idle(const char* what) {
+  if (running_)
+    throw std::runtime_error(std::string("ClosedLoop is busy: ") + what +
+                             " while run() or step_frame() runs in another thread");
+}
+
+std::string ClosedLoop::status() const {
+  std::lock_guard<std::mutex> lock(shared_);
+  return status_;
+}
+
+void ClosedLoop::copy_telemetry(TelemetryTable* camera, TelemetryTable* dynamics) const {
+  std::lock_guard<std::mutex> lock(shared_);
+  if (camera) *camera = cam_;
+  if (dynamics) *dynamics = dyn_;
+}
+
+void ClosedLoop::take_snapshot() {
+  check_idle("take_snapshot()");
+  mission_->request_snapshot();
+}
+void ClosedLoop::set_position_feedback(bool on) {
+  check_idle("set_position_feedback()");
+  mission_->set_position_feedback(on);
+}
+void ClosedLoop::set_velocity_feedback(bool on) {
+  check_idle("set_velocity_feedback()");
+  mission_->set_velocity_feedback(on);
+}
+void ClosedLoop::set_horizontal_source(HorizontalSource source) {
+  check_idle("set_horizontal_source()");
+  mission_->set_horizontal_source(source);
+}
+void ClosedLoop::set_height_target(double height) {
+  check_idle("set_height_target()");
+  mission_->set_height_target(height);
+}
 
 void ClosedLoop::set_estimate(const std::optional<Eigen::Vector2d>& position_ne,
                               const std::optional<Eigen::Vector2d>& velocity_ne, std::optional<double> height,
                               std::optional<double> climb_rate) {
+  check_idle("set_estimate()");
   if (position_ne && !position_ne->allFinite()) fail("set_estimate: position_ne must be finite");
   if (velocity_ne && !velocity_ne->allFinite()) fail("set_estimate: velocity_ne must be finite");
   if (height) require_positive(*height, "set_estimate: height");
@@ -123,6 +156,7 @@ void ClosedLoop::set_estimate(const std::optional<Eigen::Vector2d>& position_ne,
 }
 
 void ClosedLoop::set_attitude_command(double roll, double pitch, double yaw, std::optional<double> height) {
+  check_idle("set_attitude_command()");
   const double limit = config_.max_attitude;
   if (!(std::abs(roll) < limit)) fail("set_attitude_command: |roll| must be below max_attitude = ", limit, " rad, got ", roll);
   if (!(std::abs(pitch) < limit))
@@ -135,6 +169,7 @@ void ClosedLoop::set_attitude_command(double roll, double pitch, double yaw, std
 }
 
 void ClosedLoop::set_controls(const Controls& u) {
+  check_idle("set_controls()");
   const HelicopterParams& p = config_.helicopter;
   if (!u.vector().allFinite()) fail("set_controls: every command must be finite");
   if (std::abs(u.d_lon) > p.cyclic_limit || std::abs(u.d_lat) > p.cyclic_limit)
@@ -149,11 +184,38 @@ void ClosedLoop::set_controls(const Controls& u) {
 }
 
 void ClosedLoop::stop(const std::string& why) {
-  status_ = why;
+  {
+    std::lock_guard<std::mutex> lock(shared_);
+    status_ = why;
+  }
   diverged_ = true;
 }
 
+namespace {
+// Holds `busy` for a run on this thread, or throws if another thread holds it.
+class RunGuard {
+ public:
+  RunGuard(std::mutex& busy, std::atomic<bool>& running) : lock_(busy, std::try_to_lock), running_(running) {
+    if (!lock_.owns_lock())
+      throw std::runtime_error("ClosedLoop is busy: run() or step_frame() is already running in another thread");
+    running_ = true;
+  }
+  ~RunGuard() { running_ = false; }
+  RunGuard(const RunGuard&) = delete;
+  RunGuard& operator=(const RunGuard&) = delete;
+
+ private:
+  std::unique_lock<std::mutex> lock_;
+  std::atomic<bool>& running_;
+};
+}  // namespace
+
 int ClosedLoop::run(int n_frames) {
+  RunGuard guard(busy_, running_);
+  return run_frames(n_frames);
+}
+
+int ClosedLoop::run_frames(int n_frames) {
   const Clock::time_point start = Clock::now();
   int done = 0;
   try {
@@ -165,12 +227,16 @@ int ClosedLoop::run(int n_frames) {
     timing_.wall += seconds_since(start);
     throw;
   }
-  if (!diverged_ && frame_ >= total_frames_) status_ = "ok";
+  if (!diverged_ && frame_ >= total_frames_) {
+    std::lock_guard<std::mutex> lock(shared_);
+    status_ = "ok";
+  }
   timing_.wall += seconds_since(start);
   return done;
 }
 
 const FrameObservation& ClosedLoop::step_frame() {
+  RunGuard guard(busy_, running_);
   if (finished())
     throw std::logic_error("the run has ended (" + (diverged_ ? status_ : std::string("finished: ") + status_) +
                            "): build a new loop to step again");
@@ -183,13 +249,13 @@ const FrameObservation& ClosedLoop::step_frame() {
   o.gyro.setConstant(kMissing);
   o.attitude.setConstant(kMissing);
   try {
-    run(1);
+    run_frames(1);
   } catch (...) {
     observing_ = false;
     throw;
   }
   observing_ = false;
-  o.status = status_;
+  o.status = status();
   return o;
 }
 
@@ -348,6 +414,7 @@ void ClosedLoop::record_camera(double t) {
   r.height_reference = mission_->height_reference();
   r.position_feedback = mission_->position_feedback() ? 1.0 : 0.0;
   r.velocity_feedback = mission_->velocity_feedback() ? 1.0 : 0.0;
+  std::lock_guard<std::mutex> lock(shared_);
   cam_.append(r);
 }
 
@@ -413,6 +480,7 @@ bool ClosedLoop::step_dynamics(double t_frame) {
         d.height_estimate = estimation_->height();
         d.vertical_velocity_estimate = estimation_->climb_rate();
       }
+      std::lock_guard<std::mutex> lock(shared_);
       dyn_.append(d);
     }
 

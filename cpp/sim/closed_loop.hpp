@@ -27,8 +27,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,16 +58,22 @@ class ClosedLoop {
   ClosedLoop(const ClosedLoop&) = delete;
   ClosedLoop& operator=(const ClosedLoop&) = delete;
 
+  // Thread rules: run() and step_frame() run on one thread at a time; a second call while one
+  // runs, or a command (take_snapshot, set_*, clear_*) meanwhile, throws std::runtime_error
+  // ("busy"). copy_telemetry(), status(), finished(), diverged(), time() and frame() may be
+  // called from any thread at any time: the telemetry is a consistent copy of the rows so far.
+
   // Advances up to n frames (n < 0: to the end of the duration). Returns the number of frames
   // run; stops early on divergence (see status()).
   int run(int n_frames = -1);
+  bool running() const { return running_; }
   // Advances exactly one frame and returns what it produced (FrameObservation). The same
   // telemetry as run(), bit for bit. Throws std::logic_error with the status if the run has
   // finished or diverged.
   const FrameObservation& step_frame();
   bool finished() const;
   // "ok", "running", or the reason of the stop.
-  const std::string& status() const { return status_; }
+  std::string status() const;
   bool diverged() const { return diverged_; }
 
   // Commands between run() calls (take effect at the next frame).
@@ -88,8 +96,14 @@ class ClosedLoop {
   // - raw servo commands instead of the whole controller (within the servo limits).
   void set_controls(const Controls& controls);
   // Back to the built-in outer loop / controller.
-  void clear_attitude_command() { external_attitude_.reset(); }
-  void clear_controls() { external_controls_.reset(); }
+  void clear_attitude_command() {
+    check_idle("clear_attitude_command()");
+    external_attitude_.reset();
+  }
+  void clear_controls() {
+    check_idle("clear_controls()");
+    external_controls_.reset();
+  }
   const ExternalEstimate& external_estimate() const { return external_; }
 
   double time() const;
@@ -99,6 +113,9 @@ class ClosedLoop {
   const ClosedLoopConfig& config() const { return config_; }
   const Trim& trim() const { return trim_; }
   const Helicopter& helicopter() const { return heli_; }
+  // Consistent copies of the camera-rate and dynamics-rate tables (safe during a run).
+  void copy_telemetry(TelemetryTable* camera, TelemetryTable* dynamics) const;
+  // The tables themselves: not while a run is in progress on another thread.
   const TelemetryTable& camera_telemetry() const { return cam_; }
   const TelemetryTable& dynamics_telemetry() const { return dyn_; }
   const ClosedLoopTiming& timing() const { return timing_; }
@@ -110,6 +127,8 @@ class ClosedLoop {
   const std::vector<std::uint8_t>& image() const;
 
  private:
+  int run_frames(int n_frames);  // run() without the busy check
+  void check_idle(const char* what);  // throws if a run is in progress
   void process_frame();
   void take_snapshot_now(double t);
   void measure_and_estimate(double t);
@@ -141,9 +160,12 @@ class ClosedLoop {
   std::vector<Eigen::Vector3d> frame_winds_;
   double snapshot_time_;
 
-  int frame_ = 0;
-  std::string status_ = "running";
-  bool diverged_ = false;
+  std::atomic<int> frame_{0};
+  std::string status_ = "running";  // guarded by shared_
+  std::atomic<bool> diverged_{false};
+  std::atomic<bool> running_{false};
+  std::mutex busy_;                  // held by run() / step_frame()
+  mutable std::mutex shared_;        // guards the telemetry tables and status_ across threads
   TelemetryTable cam_, dyn_;
   std::vector<double> state_history_;
   long steps_done_ = 0;
