@@ -31,6 +31,11 @@ void ClosedLoopConfig::validate() const {
   require_positive(duration, "duration");
   require_positive(dt, "dt");
   require_positive(frame_rate, "frame_rate");
+  // Counts are ints: keep them far from wrapping (and the telemetry within memory).
+  if (!(duration <= kMaxDuration))
+    fail("duration must be at most ", kMaxDuration, " s (a day of simulated time), got ", duration);
+  if (!(frame_rate <= 1000.0)) fail("frame_rate must be at most 1000 frames/s, got ", frame_rate);
+  if (!(1.0 / (dt * frame_rate) <= 1e6)) fail("1 / (dt * frame_rate) must be at most 1e6 steps a frame, got ", 1.0 / (dt * frame_rate));
   const double ratio = 1.0 / (dt * frame_rate);
   if (std::abs(ratio - std::round(ratio)) > 1e-6 || std::round(ratio) < 1.0)
     fail("1 / (dt * frame_rate) must be a whole number of dynamics steps per frame, got ", ratio);

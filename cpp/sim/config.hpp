@@ -70,6 +70,8 @@ using WindSeries = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 void validate_wind_series(const WindSeries& series);
 
 struct ClosedLoopConfig {
+  static constexpr double kMaxDuration = 86400.0;  // s: the longest run validate() accepts
+
   // Timing.
   double duration = 10.0;    // s
   double dt = kDefaultDynamicsStep;  // dynamics step, s

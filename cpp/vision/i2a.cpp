@@ -22,21 +22,27 @@ I2AParams I2AParams::accurate() {
 }
 
 void I2AParams::validate() const {
-  if (prefilter < 1) fail("prefilter must be >= 1 px, got ", prefilter);
-  if (patch < 1) fail("patch must be >= 1 px, got ", patch);
-  if (shift < 1) fail("shift must be >= 1 px, got ", shift);
-  if (grid < 1) fail("grid must be >= 1, got ", grid);
+  // Every integer within a range that makes sense for an image (kMaxImageSide px a side), so
+  // that no size computed from them (min_image_size, search windows) can wrap.
+  constexpr int kMaxImageSide = 1 << 14;
+  auto within = [](int value, int low, int high, const char* name, const char* unit) {
+    if (value < low || value > high) fail(name, " must be in [", low, ", ", high, "]", unit, ", got ", value);
+  };
+  within(prefilter, 1, kMaxImageSide, "prefilter", " px");
+  within(patch, 1, kMaxImageSide, "patch", " px");
+  within(shift, 1, kMaxImageSide, "shift", " px");
+  within(grid, 1, kMaxImageSide, "grid", "");
+  within(search_radius, 0, 256, "search_radius", " px of the coarsest level");
+  within(max_iterations, 1, 1000, "max_iterations", "");
+  within(refine_shift, 1, kMaxImageSide, "refine_shift", " px");
+  within(row_stride, 1, kMaxImageSide, "row_stride", "");
   require_non_negative(min_gradient, "min_gradient");
   if (!(min_eigen_ratio >= 0.0 && min_eigen_ratio < 1.0))
     fail("min_eigen_ratio must be in [0, 1), got ", min_eigen_ratio);
   if (levels < 0 || levels > 10) fail("levels must be in [0, 10], got ", levels);
-  if (search_radius < 0) fail("search_radius must be >= 0, got ", search_radius);
   if (finest_level < 0 || finest_level > levels)
     fail("finest_level must be in [0, levels=", levels, "], got ", finest_level);
-  if (max_iterations < 1) fail("max_iterations must be >= 1, got ", max_iterations);
   require_positive(tolerance, "tolerance");
-  if (refine_shift < 1) fail("refine_shift must be >= 1 px, got ", refine_shift);
-  if (row_stride < 1) fail("row_stride must be >= 1, got ", row_stride);
   if (fine_prefilter < 0 || fine_prefilter > prefilter)
     fail("fine_prefilter must be in [0, prefilter=", prefilter, "] px (0 = none), got ", fine_prefilter);
 }
