@@ -22,6 +22,7 @@ where a quantity is not estimated (before the snapshot, or in a scenario without
 from __future__ import annotations
 
 import json
+import zipfile
 import math
 import pathlib
 from typing import Any, Dict, Iterator, List, Mapping, Optional, Union
@@ -148,17 +149,31 @@ class SimResult(Mapping[str, np.ndarray]):
 
     @classmethod
     def load(cls, path: PathLike) -> "SimResult":
-        """Read a result written by :meth:`save`."""
-        with np.load(pathlib.Path(path), allow_pickle=False) as npz:
-            arrays = {k: npz[k] for k in npz.files if k not in _SCALARS and k != "config_json"}
-            return cls(
-                arrays,
-                status=str(npz["status"]),
-                scenario=str(npz["scenario"]),
-                snapshot_time=float(npz["snapshot_time"]),
-                seed=int(npz["seed"]),
-                config=json.loads(str(npz["config_json"])) if "config_json" in npz.files else {},
-            )
+        """Read a result written by :meth:`save`. A missing file raises FileNotFoundError; a
+        file that is not such a result (damaged, truncated, another format, a missing field)
+        raises ValueError naming the file and what is wrong."""
+        path = pathlib.Path(path)
+        if not path.is_file():
+            raise FileNotFoundError(f"no result file {str(path)!r}")
+        try:
+            with np.load(path, allow_pickle=False) as npz:
+                missing = [k for k in ("status", "scenario", "snapshot_time", "seed") if k not in npz.files]
+                if missing:
+                    raise ValueError(f"it has no {', '.join(missing)}")
+                arrays = {k: npz[k] for k in npz.files if k not in _SCALARS and k != "config_json"}
+                return cls(
+                    arrays,
+                    status=str(npz["status"]),
+                    scenario=str(npz["scenario"]),
+                    snapshot_time=float(npz["snapshot_time"]),
+                    seed=int(npz["seed"]),
+                    config=json.loads(str(npz["config_json"])) if "config_json" in npz.files else {},
+                )
+        except ValueError as err:
+            raise ValueError(f"{str(path)!r} is not a snaphover result: {err}") from err
+        except (OSError, EOFError, KeyError, zipfile.BadZipFile, json.JSONDecodeError) as err:
+            raise ValueError(f"{str(path)!r} is not a readable snaphover result (damaged or truncated?): "
+                             f"{type(err).__name__}: {err}") from err
 
     # Analysis ------------------------------------------------------------------------------
     @property
