@@ -23,7 +23,33 @@ import numpy as np
 from . import _core
 from .results import SimResult
 
-__all__ = ["Scenario", "result_from_loop"]
+__all__ = ["Scenario", "result_from_loop", "check_seed", "derived_seed", "MAX_SEED"]
+
+#: Seeds are unsigned 64-bit integers: 0 <= seed <= MAX_SEED.
+MAX_SEED = 2**64 - 1
+
+
+def check_seed(value: Any) -> int:
+    """``value`` as a seed, or ValueError: an integer (not a bool, not a float) in [0, 2^64)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        if isinstance(value, str) and value.strip().lstrip("+").isdigit():
+            value = int(value)
+        else:
+            raise ValueError(f"seed must be an integer in [0, 2**64), got {value!r}")
+    value = int(value)
+    if not 0 <= value <= MAX_SEED:
+        raise ValueError(f"seed must be in [0, 2**64), got {value}")
+    return value
+
+
+def derived_seed(seed: int, stream: int) -> int:
+    """A component's seed from the run's (SplitMix64 of seed and stream): distinct streams for
+    every seed in [0, 2^64), none of them wrapping into another run's."""
+    mask = MAX_SEED
+    z = (seed + (stream + 1) * 0x9E3779B97F4A7C15) & mask
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & mask
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & mask
+    return z ^ (z >> 31)
 
 _ALIASES = {
     "w20": "wind.w20",
@@ -98,7 +124,7 @@ class Scenario:
     def __init__(self, name: str, config: "_core.ClosedLoopConfig", seed: int = 0, description: str = "") -> None:
         self.name = name
         self.config = config
-        self.seed = int(seed)
+        self.seed = check_seed(seed)
         self.description = description
         self.texture_source = "grass.png (shipped)"
         self.loop: Optional["_core.ClosedLoop"] = None
@@ -120,7 +146,7 @@ class Scenario:
         key = _ALIASES.get(key, key)
         c = self.config
         if key == "seed":
-            self.seed = int(value)
+            self.seed = check_seed(value)
         elif key == "texture":
             if isinstance(value, (str, pathlib.Path)):
                 c.texture = _load_texture(value, c.metres_per_texel)
@@ -200,7 +226,7 @@ class Scenario:
         """The C++ closed loop for this scenario, seeded (not yet run)."""
         c = copy.copy(self.config)
         c.wind.seed = self.seed
-        c.imu.seed = self.seed + 1_000_003
+        c.imu.seed = derived_seed(self.seed, 1)  # its own stream, for every seed (seed + k wraps at 2^64)
         if c.camera_enabled and c.texture.size == 0:
             c.texture = _default_texture(c.metres_per_texel)
         return _core.ClosedLoop(c)
