@@ -43,3 +43,26 @@ def test_accurate_i2a_integer_settings_are_bounded(settings, words):
 def test_paper_i2a_integer_settings_are_bounded(settings, words):
     with pytest.raises(ValueError, match=words):
         sh.I2A.paper(**settings)
+
+
+@pytest.mark.parametrize("texture", ["flat", "tiny"])
+def test_a_run_whose_vision_never_works_stops_readably(texture):
+    # Issue 17, item 4. Before: over a textureless ground the flow and snapshot were NaN in
+    # every frame, the vehicle drifted away and the status said "ok". Now a vision-fed loop
+    # with no valid measurement for max_vision_gap (0.5 s) stops, saying so.
+    import numpy as np
+
+    image = np.full((512, 512), 100, np.uint8) if texture == "flat" else np.full((1, 1), 100, np.uint8)
+    r = scenarios.get("snapshot-2d", overrides={"duration": 3.0, "texture": image}).run()
+    assert r.status.startswith("vision lost at t = ") and not r.ok
+    assert r.t[-1] <= 0.5 + 0.02 + 1e-9
+    # max_vision_gap = 0: the scenario chooses to go on; the loss shows in the telemetry
+    r = scenarios.get("snapshot-2d", overrides={"duration": 1.0, "texture": image, "max_vision_gap": 0.0}).run()
+    assert r.ok and (r["flow_valid"] == 0).all()
+
+
+def test_a_short_camera_dropout_does_not_stop_the_run():
+    # 0.3 s of dropped frames are within the default 0.5 s: the run goes on.
+    s = scenarios.snapshot_2d(seed=0, duration=5.0)
+    s.config.events = [sh._core.Event(4.0, sh._core.EventKind.camera_dropout, 0.3)]
+    assert s.run().ok

@@ -27,6 +27,7 @@ def test_estimate_after_dropped_frames_is_right_again(seed):
     # not drop frames, and a loop that does not come back to the snapshot after the dropout.
     s = scenarios.snapshot_2d(seed=seed)
     s.config.events = _dropout(5.0, 1.5)
+    s.config.max_vision_gap = 2.0  # the dropout is meant: it outlasts the default 0.5 s
     r = s.run()
     assert r.ok, r.status
     dropped = r["frame_dropped"] == 1.0

@@ -341,6 +341,8 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("climb_rate", &C::climb_rate, "m/s")
       .def_readwrite("controller", &C::controller)
       .def_readwrite("controller_trim_from_model", &C::controller_trim_from_model)
+      .def_readwrite("max_vision_gap", &C::max_vision_gap,
+                     "s: a vision-fed loop with no valid flow or snapshot this long stops (0: never)")
       .def_readwrite("min_height", &C::min_height, "m")
       .def_readwrite("max_attitude", &C::max_attitude, "rad")
       .def_readwrite("max_distance", &C::max_distance, "m")

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "common/check.hpp"
@@ -290,6 +291,21 @@ void ClosedLoop::process_frame() {
   } else if (camera_) {
     measurement_ = vision_->dropped();
     estimation_->frame_dropped();
+  }
+
+  // A vision-fed loop that has seen nothing valid for too long stops, readably.
+  if (camera_ && mission_->horizontal_source() == HorizontalSource::Vision) {
+    if (measurement_.flow_valid || measurement_.snapshot_valid) {
+      last_vision_time_ = t;
+    } else if (config_.max_vision_gap > 0.0 && t - last_vision_time_ > config_.max_vision_gap + 1e-9) {
+      char why[160];
+      std::snprintf(why, sizeof(why),
+                    "vision lost at t = %.3f s: no valid flow or snapshot measurement since t = %.3f s "
+                    "(max_vision_gap = %g s)",
+                    t, last_vision_time_, config_.max_vision_gap);
+      stop(why);
+      return;
+    }
   }
 
   // 6-7. Outer loop and telemetry.

@@ -157,6 +157,7 @@ class ClosedLoop {
   std::unique_ptr<ControllerStage> controller_;
 
   VisionMeasurement measurement_;  // this (or the last) frame's
+  double last_vision_time_ = 0.0;  // s: the last frame with a valid flow or snapshot measurement
   std::vector<Eigen::Vector3d> frame_winds_;
   double snapshot_time_;
 

@@ -97,6 +97,7 @@ void ClosedLoopConfig::validate() const {
   require_positive(height_target, "height_target");
   require_non_negative(climb_rate, "climb_rate");
   controller.validate();
+  require_non_negative(max_vision_gap, "max_vision_gap");
   require_non_negative(min_height, "min_height");
   if (!(initial_height > min_height))
     fail("initial_height (", initial_height, ") must be above min_height (", min_height, ")");

@@ -163,6 +163,10 @@ struct ClosedLoopConfig {
   bool controller_trim_from_model = true;
 
   // Divergence: the run stops with a readable status.
+  // A vision-fed horizontal loop with neither a valid flow nor a valid snapshot measurement
+  // for longer than this (s) stops: "vision lost at t = ...". 0: never (the loss then shows in
+  // the telemetry's flow_valid / snapshot_valid and in summary()).
+  double max_vision_gap = 0.5;
   double min_height = 0.02;     // m: ground contact below this
   double max_attitude = 1.0;    // rad: |roll| or |pitch| beyond this
   double max_distance = 20.0;   // m from the start, horizontally (fly-away)
