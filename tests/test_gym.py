@@ -83,6 +83,8 @@ def test_bad_options_and_actions_raise():
     env.reset(seed=0)
     with pytest.raises(ValueError, match="finite"):
         env.step(np.array([np.nan, 0.0], np.float32))
+    with pytest.raises(ValueError, match="action space"):
+        env.step(np.array([1.5, 0.0], np.float32))  # never clipped silently
     env.close()
 
 

@@ -45,6 +45,7 @@ def test_an_external_estimator_feeds_the_built_in_outer_loop():
 def test_attitude_command_tilts_the_vehicle_the_way_it_says():
     # Geometry: roll right (+) tilts the thrust to the right, accelerating east at heading 0;
     # pitch nose down (-) accelerates north. The built-in attitude loop flies the command.
+    # Catches: a command that is ignored (the outer loop's instead) or reaches the wrong axis or sign.
     for roll, pitch, axis, sign in ((0.05, 0.0, 1, +1), (0.0, -0.05, 0, +1)):
         loop = hover(duration=1.0).build()
         loop.step_frame()
@@ -60,7 +61,8 @@ def test_attitude_command_tilts_the_vehicle_the_way_it_says():
 
 def test_raw_controls_replace_the_controller():
     # Physics: the trim controls held in calm air keep the hover for a while; a rotor speed above
-    # trim gives more thrust than weight: the vehicle climbs.
+    # trim gives more thrust than weight: the vehicle climbs. Catches: raw commands that the
+    # controller's output overwrites (the height loop would hold 1 m instead of climbing).
     loop = hover(duration=1.0).build()
     trim = loop.trim_controls
     loop.set_controls(*trim)

@@ -20,8 +20,8 @@ def test_a_duration_beyond_a_day_is_refused_before_any_count_can_wrap(duration):
 
 def test_a_day_is_accepted():
     loop = scenarios.get("snapshot-2d", overrides={"duration": 86400.0, "camera_enabled": False,
-                                                   "horizontal_source": "truth", "record_dynamics": False}).build()
-    assert loop.finished is False
+                                                   "horizontal_source": "truth"}).build()
+    assert loop.finished is False and loop.run(5) == 5
 
 
 @pytest.mark.parametrize("settings, words", [

@@ -74,7 +74,7 @@ def test_stepping_a_finished_or_diverged_loop_raises_with_its_status():
         loop.step_frame()
     with pytest.raises(RuntimeError, match="ok"):
         loop.step_frame()
-    # a loop that diverges: a height target below the ground limit drives it into the ground
+    # a loop that diverges: a ground limit 1 cm below the start height, which the gusts cross
     diverging = scenarios.get("snapshot-2d", seed=0, overrides={"duration": 10.0, "camera_enabled": False,
                                                                "horizontal_source": "truth", "min_height": 0.99})
     loop = diverging.build()

@@ -28,4 +28,10 @@ inline void require_non_negative(double value, const char* name) {
   if (!std::isfinite(value) || value < 0.0) fail(name, " must be non-negative and finite, got ", value);
 }
 
+// A 3-vector (anything with x(), y(), z() and allFinite(), e.g. Eigen::Vector3d) of finite values.
+template <typename Vector3>
+void require_finite3(const Vector3& v, const char* name) {
+  if (!v.allFinite()) fail(name, " must be finite, got (", v.x(), ", ", v.y(), ", ", v.z(), ")");
+}
+
 }  // namespace snaphover

@@ -9,10 +9,6 @@ namespace snaphover {
 
 namespace {
 constexpr int kMaxImageSide = 16384;  // llvmpipe's largest framebuffer
-
-void require_finite3(const Eigen::Vector3d& v, const char* name) {
-  if (!v.allFinite()) fail(name, " must be finite, got (", v.x(), ", ", v.y(), ", ", v.z(), ")");
-}
 }  // namespace
 
 void Camera::validate_fov(double fov, const char* name) {

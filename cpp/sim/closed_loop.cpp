@@ -72,11 +72,15 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
   winds_ = std::make_unique<WindSchedule>(c, steps_per_frame_, std::max(lookahead, 1));
   frame_winds_.assign(static_cast<std::size_t>(steps_per_frame_), c.wind.mean_wind_ned);
 
+  // Room for the rows of up to ten simulated minutes up front; a longer run grows the tables
+  // as it goes (a day at 1 kHz would otherwise reserve gigabytes before the first frame).
+  const std::size_t reserved_frames = std::min<std::size_t>(static_cast<std::size_t>(total_frames_),
+                                                            static_cast<std::size_t>(600.0 * c.frame_rate));
   cam_.add_channels(CameraRecord{});
-  cam_.reserve(static_cast<std::size_t>(total_frames_));
+  cam_.reserve(reserved_frames);
   if (c.record_dynamics) {
     dyn_.add_channels(DynamicsRecord{});
-    dyn_.reserve(static_cast<std::size_t>(total_frames_) * static_cast<std::size_t>(steps_per_frame_));
+    dyn_.reserve(reserved_frames * static_cast<std::size_t>(steps_per_frame_));
   }
   if (c.record_states) {
     state_history_.reserve(static_cast<std::size_t>(kNumRecorded) *

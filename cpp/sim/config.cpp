@@ -6,12 +6,6 @@
 
 namespace snaphover {
 
-namespace {
-void validate_vector(const Eigen::Vector3d& v, const char* name) {
-  if (!v.allFinite()) fail(name, " must be finite, got (", v[0], ", ", v[1], ", ", v[2], ")");
-}
-}  // namespace
-
 void validate_wind_series(const WindSeries& series) {
   if (!series.allFinite()) fail("wind_series must be finite");
 }
@@ -43,10 +37,10 @@ void ClosedLoopConfig::validate() const {
   helicopter.validate();
   require_positive(initial_height, "initial_height");
   require_finite(initial_yaw, "initial_yaw");
-  validate_vector(initial_velocity_ned, "initial_velocity_ned");
+  require_finite3(initial_velocity_ned, "initial_velocity_ned");
   if (!initial_position_ne.allFinite()) fail("initial_position_ne must be finite");
   if (wind_enabled) wind_params().validate();
-  validate_vector(wind.mean_wind_ned, "wind.mean_wind_ned");
+  require_finite3(wind.mean_wind_ned, "wind.mean_wind_ned");
   if (wind_series.rows() > 1 &&
       wind_series.rows() < static_cast<Eigen::Index>(total_frames()) * steps_per_frame())
     fail("wind_series must have 0, 1 or at least total_frames * steps_per_frame = ",

@@ -4,19 +4,13 @@
 
 namespace snaphover {
 
-namespace {
-void validate_vector(const Eigen::Vector3d& v, const char* name) {
-  if (!v.allFinite()) fail(name, " must be finite, got (", v[0], ", ", v[1], ", ", v[2], ")");
-}
-}  // namespace
-
 void ImuParams::validate() const {
   require_non_negative(attitude_noise, "imu.attitude_noise");
   require_non_negative(gyro_noise, "imu.gyro_noise");
   require_non_negative(accel_noise, "imu.accel_noise");
-  validate_vector(attitude_bias, "imu.attitude_bias");
-  validate_vector(gyro_bias, "imu.gyro_bias");
-  validate_vector(accel_bias, "imu.accel_bias");
+  require_finite3(attitude_bias, "imu.attitude_bias");
+  require_finite3(gyro_bias, "imu.gyro_bias");
+  require_finite3(accel_bias, "imu.accel_bias");
 }
 
 ImuModel::ImuModel(const ImuParams& params) : params_(params), rng_(params.seed, 3) {}

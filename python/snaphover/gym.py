@@ -17,7 +17,8 @@ Options (``gymnasium.make(..., **options)``):
 * ``action``: ``"attitude"`` (roll and pitch offsets from the hover trim, rad, within
   +-``max_tilt``; heading and height held at their references), ``"velocity"`` (a north/east
   velocity set-point, m/s within +-``max_speed``, flown by the built-in outer loop on its own
-  velocity estimate) or ``"raw"`` (servo commands as offsets from the trim, scaled to [-1, 1]).
+  velocity estimate) or ``"raw"`` (servo commands as offsets from the trim, scaled to [-1, 1];
+  the resulting command is kept inside the servo limits where the trim is off-centre).
 * ``observation``: a subset of ``("image", "imu", "vision", "estimate")``.
 * ``image_size``: (rows, cols) of the observed image, sampled from the 400 x 400 camera frame
   (nearest pixel); the vision runs on the full frame.
@@ -128,7 +129,9 @@ class SnapshotHoverEnv(gymnasium.Env):
         a = np.asarray(action, dtype=float).reshape(self.action_space.shape)
         if not np.all(np.isfinite(a)):
             raise ValueError(f"action must be finite, got {a!r}")
-        a = np.clip(a, -1.0, 1.0)  # the Box's bounds: agents may step outside them
+        if np.any(np.abs(a) > 1.0):
+            raise ValueError(f"action must lie in the action space [-1, 1], got {a!r} "
+                             "(wrap the env in gymnasium.wrappers.ClipAction to clip it)")
         self._apply(a)
         self._last = self._loop.step_frame()
         truth = self._last.truth
