@@ -83,3 +83,18 @@ def test_stepping_a_finished_or_diverged_loop_raises_with_its_status():
     assert loop.diverged and "ground" in last.status
     with pytest.raises(RuntimeError, match="ground"):
         loop.step_frame()
+
+
+def test_scenario_result_of_a_stepped_loop_is_the_result_of_run():
+    # Catches: a SimResult of a stepped loop that loses the status, the seed, the settings or
+    # the snapshot time (summary() of it would then differ from run()'s).
+    scenario = scenarios.get("snapshot-2d", seed=2, overrides={"duration": 3.2})
+    loop = scenario.build()
+    while not loop.finished:
+        loop.step_frame()
+    stepped, ran = scenario.result(loop), scenario.run()
+    assert stepped.summary().keys() == ran.summary().keys()
+    for key, value in ran.summary().items():
+        np.testing.assert_equal(stepped.summary()[key], value, err_msg=key)
+    with pytest.raises(TypeError, match="ClosedLoop"):
+        scenario.result(ran)

@@ -258,6 +258,14 @@ class Scenario:
                 bar.close()
         return result_from_loop(loop, self.name, self.seed, self.settings())
 
+    def result(self, loop: "_core.ClosedLoop") -> SimResult:
+        """The :class:`SimResult` of a loop built from this scenario and stepped by you
+        (``loop = scenario.build()``, then ``loop.step_frame()`` until ``loop.finished``): the
+        same telemetry, status and settings as :meth:`run` returns."""
+        if not isinstance(loop, _core.ClosedLoop):
+            raise TypeError(f"result() takes the ClosedLoop this scenario built, got {type(loop).__name__}")
+        return result_from_loop(loop, self.name, self.seed, self.settings())
+
 
 def result_from_loop(loop: "_core.ClosedLoop", scenario: str, seed: int, config: Mapping[str, Any]) -> SimResult:
     """The :class:`SimResult` of a (finished or stopped) :class:`ClosedLoop`."""
