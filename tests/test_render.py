@@ -316,7 +316,7 @@ def test_several_renderers_and_threads(camera):
 
 @pytest.mark.parametrize("kwargs, words", [
     (dict(width=0), "width"), (dict(height=-3), "-3"), (dict(fov=0.0), "fov"),
-    (dict(fov=np.pi), "pi"), (dict(fov=float("nan")), "nan"),
+    (dict(fov=np.pi), "180 deg"), (dict(fov=float("nan")), "nan"),
     (dict(mount_offset=(0, float("nan"), 0)), "mount_offset"), (dict(mount_euler=(1, 2)), "mount_euler"),
 ])
 def test_bad_camera(kwargs, words):
@@ -326,7 +326,7 @@ def test_bad_camera(kwargs, words):
 
 def test_camera_fov_is_in_radians_like_the_closed_loop():
     # One unit for one setting: Camera(fov=) and ClosedLoopConfig.camera_fov are radians with
-    # the same limits (0, pi); the old degrees keyword is gone.
+    # the same limits (1 to 150 deg); the old degrees keyword is gone.
     assert sh.Camera(fov=np.radians(60.0)).focal_px == pytest.approx(200.0 / np.tan(np.radians(30.0)))
     assert sh.Camera().fov == pytest.approx(_core.ClosedLoopConfig().camera_fov)
     with pytest.raises(TypeError):

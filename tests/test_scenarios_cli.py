@@ -28,17 +28,17 @@ def test_run_writes_telemetry_summary_and_figures(tmp_path, capsys):
     assert "snapshot-2d: ok" in capsys.readouterr().out
 
 
-def test_bad_settings_are_reported(tmp_path):
-    with pytest.raises(SystemExit, match="unknown setting 'wind.gust'"):
-        cli.main(["run", "takeoff", "--out", str(tmp_path), "--set", "wind.gust=3"])
+def test_bad_settings_are_reported(tmp_path, capsys):
+    # A user's mistake: one line on stderr, exit status 2 (tests/test_cli_safety.py has the rest).
+    assert cli.main(["run", "takeoff", "--out", str(tmp_path), "--set", "wind.gust=3"]) == 2
+    assert "unknown setting 'wind.gust'" in capsys.readouterr().err
     # Values the C++ configuration rejects are reported the same way, before anything is written.
-    with pytest.raises(SystemExit, match=r"velocity_filter.gain must be in \[0, 1\], got 2"):
-        cli.main(["run", "snapshot-2d", "--out", str(tmp_path / "bad"), "--set", "velocity_filter.gain=2"])
+    assert cli.main(["run", "snapshot-2d", "--out", str(tmp_path / "bad"), "--set", "velocity_filter.gain=2"]) == 2
+    assert "velocity_filter.gain must be in [0, 1], got 2" in capsys.readouterr().err
     assert not (tmp_path / "bad").exists()
-    with pytest.raises(SystemExit, match="KEY=VALUE"):
-        cli.main(["run", "takeoff", "--out", str(tmp_path), "--set", "duration"])
-    with pytest.raises(SystemExit):
-        cli.main(["run", "hover-4d"])
+    assert cli.main(["run", "takeoff", "--out", str(tmp_path), "--set", "duration"]) == 2
+    assert "KEY=VALUE" in capsys.readouterr().err
+    assert cli.main(["run", "hover-4d"]) == 2
 
 
 def test_progress_bar_and_python_events(capsys):

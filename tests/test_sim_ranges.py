@@ -56,9 +56,11 @@ def test_a_run_whose_vision_never_works_stops_readably(texture):
     r = scenarios.get("snapshot-2d", overrides={"duration": 3.0, "texture": image}).run()
     assert r.status.startswith("vision lost at t = ") and not r.ok
     assert r.t[-1] <= 0.5 + 0.02 + 1e-9
-    # max_vision_gap = 0: the scenario chooses to go on; the loss shows in the telemetry
-    r = scenarios.get("snapshot-2d", overrides={"duration": 1.0, "texture": image, "max_vision_gap": 0.0}).run()
-    assert r.ok and (r["flow_valid"] == 0).all()
+    # vision_lost_action = "continue": the scenario chooses to go on; the loss shows in the status,
+    # result.ok and the telemetry (tests/test_sim_vision_loss.py checks the numbers).
+    r = scenarios.get("snapshot-2d", overrides={"duration": 1.0, "texture": image,
+                                                "vision_lost_action": "continue"}).run()
+    assert r.status.startswith("ok; vision lost at t = ") and not r.ok and (r["flow_valid"] == 0).all()
 
 
 def test_a_short_camera_dropout_does_not_stop_the_run():

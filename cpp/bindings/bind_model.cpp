@@ -108,6 +108,16 @@ void bind_model(py::module_& m) {
   params.def("validate", &HelicopterParams::validate, "Raise ValueError naming the first bad field.");
   params.def("to_dict", &params_to_dict);
   params.def_static("fields", [] { return param_fields(); }, "The names of all fields.");
+  params.def_static(
+      "ranges",
+      [] {
+        py::dict d;
+        HelicopterParams::for_each_range([&d](const char* name, double HelicopterParams::*, double lo, double hi,
+                                              const char* unit) { d[name] = py::make_tuple(lo, hi, unit); });
+        d["blades"] = py::make_tuple(1, HelicopterParams::kMaxBlades, "");
+        return d;
+      },
+      "The plausible range of each physical field, {name: (min, max, unit)}; validation refuses values outside.");
   params.def("__repr__", [](const HelicopterParams& p) {
     std::string s = "HelicopterParams(";
     py::dict d = params_to_dict(p);

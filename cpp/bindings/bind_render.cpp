@@ -87,7 +87,7 @@ Parameters
 width, height : int
     Image size in pixels.
 fov : float
-    Horizontal field of view in radians, 0 < fov < pi (default 60 deg), the unit of
+    Horizontal field of view in radians, 1 to 150 deg (``Camera.MIN_FOV``, ``Camera.MAX_FOV``; default 60 deg), the unit of
     ``ClosedLoopConfig.camera_fov`` and of the scenario setting ``camera_fov``.
 mount_offset : (3,) float
     Camera centre in body axes, metres.
@@ -102,6 +102,8 @@ mount_euler : (3,) float
            py::arg("fov") = Camera::kDefaultFov,
            py::arg("mount_offset") = py::make_tuple(0.0, 0.0, 0.0),
            py::arg("mount_euler") = py::make_tuple(0.0, 0.0, 0.0))
+      .def_readonly_static("MIN_FOV", &Camera::kMinFov, "rad (1 deg)")
+      .def_readonly_static("MAX_FOV", &Camera::kMaxFov, "rad (150 deg)")
       .def_property_readonly("width", &Camera::width)
       .def_property_readonly("height", &Camera::height)
       .def_property_readonly("shape", [](const Camera& c) { return py::make_tuple(c.height(), c.width()); },

@@ -219,6 +219,9 @@ void bind_closed_loop(py::module_& m) {
   py::enum_<SnapshotLostAction>(m, "SnapshotLostAction", "What follows a lost snapshot.")
       .value("hold_velocity", SnapshotLostAction::HoldVelocity)
       .value("resnapshot", SnapshotLostAction::Resnapshot);
+  py::enum_<VisionLostAction>(m, "VisionLostAction", "What follows a vision loss (max_vision_gap).")
+      .value("stop", VisionLostAction::Stop)
+      .value("continue", VisionLostAction::Continue);
   py::enum_<SnapshotTrigger>(m, "SnapshotTrigger", "When the snapshot is taken.")
       .value("never", SnapshotTrigger::Never)
       .value("time", SnapshotTrigger::Time)
@@ -342,7 +345,9 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("controller", &C::controller)
       .def_readwrite("controller_trim_from_model", &C::controller_trim_from_model)
       .def_readwrite("max_vision_gap", &C::max_vision_gap,
-                     "s: a vision-fed loop with no valid flow or snapshot this long stops (0: never)")
+                     "s (> 0): a vision-fed loop with no valid flow or snapshot this long has lost vision")
+      .def_readwrite("vision_lost_action", &C::vision_lost_action,
+                     "stop (the run ends) or continue (flies on; the final status reports the loss)")
       .def_readwrite("min_height", &C::min_height, "m")
       .def_readwrite("max_attitude", &C::max_attitude, "rad")
       .def_readwrite("max_distance", &C::max_distance, "m")
@@ -364,6 +369,11 @@ void bind_closed_loop(py::module_& m) {
       .def_property_readonly("running", &ClosedLoop::running, "run() or step_frame() is in progress (on any thread)")
       .def_property_readonly("status", &ClosedLoop::status)
       .def_property_readonly("diverged", &ClosedLoop::diverged)
+      .def_property_readonly("vision_losses", &ClosedLoop::vision_losses,
+                             "gaps without a valid flow or snapshot that outlasted max_vision_gap")
+      .def_property_readonly("vision_lost_at", &ClosedLoop::vision_lost_at, "s: when the first began (NaN: none)")
+      .def_property_readonly("vision_lost_time", &ClosedLoop::vision_lost_time,
+                             "s without a vision estimate in them (from each gap's last valid frame)")
       .def_property_readonly("time", &ClosedLoop::time)
       .def_property_readonly("frame", &ClosedLoop::frame)
       .def_property_readonly("snapshot_time", &ClosedLoop::snapshot_time)

@@ -72,6 +72,12 @@ void HelicopterParams::validate() const {
   require_non_negative(ground_damping, "ground_damping");
   require_non_negative(ground_friction, "ground_friction");
   require_non_negative(ground_friction_coefficient, "ground_friction_coefficient");
+  if (blades > kMaxBlades) fail("blades must be in 1..", kMaxBlades, ", got ", blades);
+  for_each_range([this](const char* name, double HelicopterParams::*member, double lo, double hi, const char* unit) {
+    const double value = this->*member;
+    if (!(value >= lo && value <= hi))
+      fail(name, " must be in [", lo, ", ", hi, "]", *unit ? " " : "", unit, ", got ", value);
+  });
   if (drivetrain == Drivetrain::DcMotor) {
     // The winding resistance must come out positive: the rotor's own aerodynamic damping
     // already gives the time constant I_r / (dQ/dOmega); the motor can only make it shorter.

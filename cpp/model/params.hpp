@@ -91,8 +91,51 @@ struct HelicopterParams {
   double ground_friction = 4.0;         // N s/m viscous friction, all four points together
   double ground_friction_coefficient = 0.5;  // Coulomb cap mu
 
-  // Throws std::invalid_argument naming the first bad field and its value.
+  // Throws std::invalid_argument naming the first bad field and its value, also for a value
+  // outside the field's plausible range (for_each_range).
   void validate() const;
+
+  // The plausible range [min, max] of every physical parameter: wide enough for any rotorcraft
+  // from a 1 g flapper to a 1 t helicopter on Earth, Mars or Titan, narrow enough that a typo
+  // (1e300, a value in the wrong unit by many orders) is refused by name at validation instead
+  // of failing later (trim_hover, NaN states). f(name, member pointer, min, max, unit). The
+  // limits that may be +inf (off) are not listed here; blades is in 1..kMaxBlades.
+  static constexpr int kMaxBlades = 8;
+  template <typename F>
+  static void for_each_range(F&& f) {
+    using P = HelicopterParams;
+    f("mass", &P::mass, 1e-3, 1e3, "kg");
+    f("ixx", &P::ixx, 1e-9, 1e4, "kg m^2");
+    f("iyy", &P::iyy, 1e-9, 1e4, "kg m^2");
+    f("izz", &P::izz, 1e-9, 1e4, "kg m^2");
+    f("blade_flap_inertia", &P::blade_flap_inertia, 1e-10, 1e4, "kg m^2");
+    f("rotor_radius", &P::rotor_radius, 0.01, 10.0, "m");
+    f("blade_chord", &P::blade_chord, 1e-3, 2.0, "m");
+    f("lift_slope", &P::lift_slope, 0.1, 10.0, "1/rad (thin airfoil theory: 2 pi)");
+    f("profile_drag", &P::profile_drag, 0.0, 0.2, "");
+    f("hub_height", &P::hub_height, -5.0, 5.0, "m");
+    f("hub_stiffness", &P::hub_stiffness, 0.0, 1e7, "N m/rad");
+    f("flap_lon_gain", &P::flap_lon_gain, -10.0, 10.0, "rad/rad");
+    f("flap_lat_gain", &P::flap_lat_gain, -10.0, 10.0, "rad/rad");
+    f("rotor_speed_tau", &P::rotor_speed_tau, 1e-4, 10.0, "s");
+    f("rotor_inertia", &P::rotor_inertia, 1e-10, 1e4, "kg m^2");
+    f("motor_constant", &P::motor_constant, 1e-5, 10.0, "N m/A");
+    f("battery_voltage", &P::battery_voltage, 0.1, 1000.0, "V");
+    f("tail_arm", &P::tail_arm, 1e-3, 20.0, "m");
+    f("tail_height", &P::tail_height, -5.0, 5.0, "m");
+    f("tail_rotor_tau", &P::tail_rotor_tau, 1e-4, 10.0, "s");
+    f("servo_tau", &P::servo_tau, 1e-4, 10.0, "s");
+    f("servo_delay", &P::servo_delay, 0.0, 10.0, "s");
+    f("gravity", &P::gravity, 0.0, 30.0, "m/s^2 (0: free-body tests; Earth 9.81, Mars 3.7)");
+    f("air_density", &P::air_density, 1e-3, 10.0, "kg/m^3 (sea level 1.225, Mars 0.02, Titan 5.4)");
+    f("skid_height", &P::skid_height, 0.0, 5.0, "m");
+    f("skid_half_length", &P::skid_half_length, 0.0, 5.0, "m");
+    f("skid_half_width", &P::skid_half_width, 0.0, 5.0, "m");
+    f("ground_stiffness", &P::ground_stiffness, 0.0, 1e9, "N/m");
+    f("ground_damping", &P::ground_damping, 0.0, 1e8, "N s/m");
+    f("ground_friction", &P::ground_friction, 0.0, 1e8, "N s/m");
+    f("ground_friction_coefficient", &P::ground_friction_coefficient, 0.0, 10.0, "");
+  }
 
   // Every field with its name and unit, in order: f(name, member pointer, doc). The one list
   // behind the Python bindings' properties, to_dict, __eq__, pickle and keyword construction.

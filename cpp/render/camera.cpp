@@ -12,8 +12,9 @@ constexpr int kMaxImageSide = 16384;  // llvmpipe's largest framebuffer
 }  // namespace
 
 void Camera::validate_fov(double fov, const char* name) {
-  if (!std::isfinite(fov) || fov <= 0.0 || fov >= M_PI)
-    fail(name, " must be in (0, pi) rad (0 to 180 deg, the horizontal field of view), got ", fov, " rad");
+  if (!(fov >= kMinFov && fov <= kMaxFov))
+    fail(name, " must be in [", kMinFov, ", ", kMaxFov, "] rad (1 to 150 deg, the horizontal field of view), got ",
+         fov, " rad (", fov * 180.0 / M_PI, " deg)");
 }
 
 Camera::Camera(int width, int height, double fov, const Eigen::Vector3d& mount_offset_body,

@@ -21,13 +21,18 @@ struct CameraPose {
 
 class Camera {
  public:
-  // fov is the horizontal field of view in radians, 0 < fov < pi. mount_offset_body is the
+  // fov is the horizontal field of view in radians, in [kMinFov, kMaxFov] (1 to 150 deg). mount_offset_body is the
   // camera centre in body axes (m); mount_euler the camera's (roll, pitch, yaw) relative to
   // the body (3-2-1, rad).
   static constexpr int kDefaultWidth = 400;             // px (SPEC section 5)
   static constexpr int kDefaultHeight = 400;            // px
   static constexpr double kDefaultFov = 1.0471975511965976;  // rad (60 deg, horizontal)
-  // Throws unless 0 < fov < pi (rad); `name` names the setting in the message.
+  // The horizontal field of view a camera may have: 1 to 150 deg, in rad. Narrower, the
+  // ground texture is magnified to a blur of one texel; wider, the pinhole's edges stretch
+  // (tan(fov/2) grows without bound: 179.99 deg renders black).
+  static constexpr double kMinFov = 0.017453292519943295;  // rad (1 deg)
+  static constexpr double kMaxFov = 2.6179938779914944;    // rad (150 deg)
+  // Throws unless kMinFov <= fov <= kMaxFov (rad); `name` names the setting in the message.
   static void validate_fov(double fov, const char* name);
 
   Camera(int width = kDefaultWidth, int height = kDefaultHeight, double fov = kDefaultFov,

@@ -197,6 +197,88 @@ void ClosedLoop::stop(const std::string& why) {
 }
 
 namespace {
+// At most this many gray levels between the darkest and the brightest pixel: no texture to
+// measure (a flat or 1 x 1 ground texture, or a ground so far below that it averages out).
+constexpr int kUniformImageLevels = 2;
+
+std::string format_seconds(double t) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.3f", t);
+  return text;
+}
+}  // namespace
+
+int ClosedLoop::vision_losses() const {
+  std::lock_guard<std::mutex> lock(shared_);
+  return vision_losses_;
+}
+double ClosedLoop::vision_lost_at() const {
+  std::lock_guard<std::mutex> lock(shared_);
+  return vision_lost_at_;
+}
+double ClosedLoop::vision_lost_time() const {
+  std::lock_guard<std::mutex> lock(shared_);
+  return vision_lost_time_;
+}
+
+std::string ClosedLoop::vision_loss_cause() const {
+  if (measurement_.frame_dropped) return "no camera frames (a dropout)";
+  const std::vector<std::uint8_t>& image = camera_->image();
+  if (!image.empty()) {
+    const auto [lo, hi] = std::minmax_element(image.begin(), image.end());
+    if (*hi - *lo <= kUniformImageLevels)
+      return "no texture (a uniform image, gray levels " + std::to_string(*lo) + " to " + std::to_string(*hi) + ")";
+  }
+  return has_snapshot() ? "no valid flow and no valid snapshot registration" : "no valid flow (no snapshot yet)";
+}
+
+std::string ClosedLoop::vision_loss_summary() const {
+  return "vision lost at t = " + format_seconds(vision_lost_at_) + " s: " + vision_lost_cause_ + "; " +
+         format_seconds(vision_lost_time_) + " s without a vision estimate in " + std::to_string(vision_losses_) +
+         (vision_losses_ == 1 ? " loss" : " losses") + " (vision_lost_action = continue)";
+}
+
+bool ClosedLoop::check_vision(double t) {
+  if (!camera_ || mission_->horizontal_source() != HorizontalSource::Vision) {
+    last_vision_time_ = t;  // the gap counts vision-fed frames only
+    in_vision_loss_ = false;
+    vision_gap_ = kMissing;
+    return true;
+  }
+  if (measurement_.flow_valid || measurement_.snapshot_valid) {
+    last_vision_time_ = t;
+    in_vision_loss_ = false;
+    vision_gap_ = 0.0;
+    return true;
+  }
+  vision_gap_ = t - last_vision_time_;
+  if (in_vision_loss_) {
+    std::lock_guard<std::mutex> lock(shared_);
+    vision_lost_time_ += 1.0 / config_.frame_rate;
+    return true;
+  }
+  if (!(vision_gap_ > config_.max_vision_gap + 1e-9)) return true;
+  // A new loss: the frames since the last valid one count.
+  const std::string cause = vision_loss_cause();
+  in_vision_loss_ = true;
+  {
+    std::lock_guard<std::mutex> lock(shared_);
+    ++vision_losses_;
+    vision_lost_time_ += vision_gap_;
+    if (vision_losses_ == 1) {
+      vision_lost_at_ = t;
+      vision_lost_cause_ = cause;
+    }
+  }
+  if (config_.vision_lost_action == VisionLostAction::Continue) return true;
+  char why[96];
+  std::snprintf(why, sizeof(why), "no valid flow or snapshot measurement since t = %.3f s (max_vision_gap = %g s)",
+                last_vision_time_, config_.max_vision_gap);
+  stop("vision lost at t = " + format_seconds(t) + " s: " + cause + "; " + why);
+  return false;
+}
+
+namespace {
 // Holds `busy` for a run on this thread, or throws if another thread holds it.
 class RunGuard {
  public:
@@ -234,7 +316,8 @@ int ClosedLoop::run_frames(int n_frames) {
   }
   if (!diverged_ && frame_ >= total_frames_) {
     std::lock_guard<std::mutex> lock(shared_);
-    status_ = "ok";
+    // A run that flew on after losing vision (vision_lost_action = Continue) says so.
+    status_ = vision_losses_ > 0 ? "ok; " + vision_loss_summary() : std::string("ok");
   }
   timing_.wall += seconds_since(start);
   return done;
@@ -297,20 +380,8 @@ void ClosedLoop::process_frame() {
     estimation_->frame_dropped();
   }
 
-  // A vision-fed loop that has seen nothing valid for too long stops, readably.
-  if (camera_ && mission_->horizontal_source() == HorizontalSource::Vision) {
-    if (measurement_.flow_valid || measurement_.snapshot_valid) {
-      last_vision_time_ = t;
-    } else if (config_.max_vision_gap > 0.0 && t - last_vision_time_ > config_.max_vision_gap + 1e-9) {
-      char why[160];
-      std::snprintf(why, sizeof(why),
-                    "vision lost at t = %.3f s: no valid flow or snapshot measurement since t = %.3f s "
-                    "(max_vision_gap = %g s)",
-                    t, last_vision_time_, config_.max_vision_gap);
-      stop(why);
-      return;
-    }
-  }
+  // A vision-fed loop that has seen nothing valid for too long stops, readably (or flies on).
+  if (!check_vision(t)) return;
 
   // 6-7. Outer loop and telemetry.
   Clock::time_point t0 = Clock::now();
@@ -418,6 +489,7 @@ void ClosedLoop::record_camera(double t) {
   r.snapshot_correlation = m.snapshot_correlation;
   r.snapshot_lock = snapshot && !m.frame_dropped ? static_cast<double>(m.snapshot_lock) : kMissing;
   r.frame_dropped = m.frame_dropped ? 1.0 : 0.0;
+  r.vision_gap = vision_gap_;
   if (is_vision_height(config_.height_source)) {
     r.height_estimate = estimation_->height();
     r.vertical_velocity_estimate = estimation_->climb_rate();

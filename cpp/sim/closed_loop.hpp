@@ -75,6 +75,11 @@ class ClosedLoop {
   // "ok", "running", or the reason of the stop.
   std::string status() const;
   bool diverged() const { return diverged_; }
+  // Vision losses so far (gaps beyond max_vision_gap): how many, when the first began (s, NaN
+  // if none), and the seconds without a vision estimate in them (from each gap's last valid frame).
+  int vision_losses() const;
+  double vision_lost_at() const;
+  double vision_lost_time() const;
 
   // Commands between run() calls (take effect at the next frame).
   void take_snapshot();
@@ -137,6 +142,10 @@ class ClosedLoop {
   void record_state();
   bool step_dynamics(double t_frame);
   void stop(const std::string& why);
+  // Tracks the gap without vision; returns false if the run stops for it (vision_lost_action).
+  bool check_vision(double t);
+  std::string vision_loss_cause() const;  // why this frame has no valid measurement
+  std::string vision_loss_summary() const;  // "vision lost at t = ... s (cause); ..."
 
   ClosedLoopConfig config_;  // first: the stages keep references to it
   int steps_per_frame_ = 20;
@@ -157,7 +166,15 @@ class ClosedLoop {
   std::unique_ptr<ControllerStage> controller_;
 
   VisionMeasurement measurement_;  // this (or the last) frame's
+  // Vision losses (max_vision_gap, vision_lost_action). The gap is counted over vision-fed
+  // frames only; the start of the run counts as a known estimate (the initial condition).
   double last_vision_time_ = 0.0;  // s: the last frame with a valid flow or snapshot measurement
+  double vision_gap_ = kMissing;   // s since then, this frame (telemetry vision_gap; NaN: not vision-fed)
+  bool in_vision_loss_ = false;    // the current gap has outlasted max_vision_gap
+  int vision_losses_ = 0;          // gaps that outlasted it
+  double vision_lost_at_ = kMissing;  // s: the frame at which the first one did
+  double vision_lost_time_ = 0.0;  // s without a vision estimate in all of them (from the last valid frame)
+  std::string vision_lost_cause_;  // of the first
   std::vector<Eigen::Vector3d> frame_winds_;
   double snapshot_time_;
 

@@ -91,7 +91,11 @@ void ClosedLoopConfig::validate() const {
   require_positive(height_target, "height_target");
   require_non_negative(climb_rate, "climb_rate");
   controller.validate();
-  require_non_negative(max_vision_gap, "max_vision_gap");
+  if (!(std::isfinite(max_vision_gap) && max_vision_gap > 0.0))
+    fail("max_vision_gap must be positive and finite (s), got ", max_vision_gap,
+         " (to fly on after a vision loss, set vision_lost_action = continue)");
+  if (vision_lost_action != VisionLostAction::Stop && vision_lost_action != VisionLostAction::Continue)
+    fail("vision_lost_action must be stop or continue, got ", static_cast<int>(vision_lost_action));
   require_non_negative(min_height, "min_height");
   if (!(initial_height > min_height))
     fail("initial_height (", initial_height, ") must be above min_height (", min_height, ")");

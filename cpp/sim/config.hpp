@@ -41,6 +41,13 @@ enum class SnapshotLostAction {
   Resnapshot,    // this frame becomes the snapshot; its offset is the last trusted position
                  // estimate carried on by the velocity estimate since
 };
+// What follows a vision loss (a vision-fed horizontal loop with no valid flow or snapshot
+// measurement for longer than max_vision_gap).
+enum class VisionLostAction {
+  Stop,      // the run ends: "vision lost at t = ...: <cause>; ..."
+  Continue,  // the run flies on (the estimators on the IMU); at its end the status says
+             // "ok; vision lost at t = ... s (<cause>) ..." and summary() has vision_lost_time
+};
 enum class SnapshotTrigger {
   Never,            // only events or take_snapshot()
   Time,             // first frame with t >= snapshot_time
@@ -164,9 +171,11 @@ struct ClosedLoopConfig {
 
   // Divergence: the run stops with a readable status.
   // A vision-fed horizontal loop with neither a valid flow nor a valid snapshot measurement
-  // for longer than this (s) stops: "vision lost at t = ...". 0: never (the loss then shows in
-  // the telemetry's flow_valid / snapshot_valid and in summary()).
+  // for longer than this (s, > 0) has lost vision: the run stops ("vision lost at t = ...")
+  // or, with vision_lost_action = Continue, flies on and reports the loss in its final status
+  // (telemetry vision_gap: s since the last valid measurement).
   double max_vision_gap = 0.5;
+  VisionLostAction vision_lost_action = VisionLostAction::Stop;
   double min_height = 0.02;     // m: ground contact below this
   double max_attitude = 1.0;    // rad: |roll| or |pitch| beyond this
   double max_distance = 20.0;   // m from the start, horizontally (fly-away)

@@ -30,6 +30,8 @@ struct CameraRecord {
   double snapshot_correlation = kMissing;                 // the lock check's correlation
   double snapshot_lock = kMissing;                        // LockState; NaN: no snapshot or dropped
   double frame_dropped = 0.0;                             // 1: no image this frame
+  double vision_gap = kMissing;                           // s since the last valid flow or snapshot
+                                                          // (0: this frame; NaN: not vision-fed)
   double height_estimate = kMissing;                      // m (vision height sources)
   double vertical_velocity_estimate = kMissing;           // m/s up
   double loom = kMissing;                                 // 1/s (> 0 climbing)
@@ -63,6 +65,7 @@ struct CameraRecord {
     f("snapshot_correlation", snapshot_correlation);
     f("snapshot_lock", snapshot_lock);
     f("frame_dropped", frame_dropped);
+    f("vision_gap", vision_gap);
     f("height_estimate", height_estimate);
     f("vertical_velocity_estimate", vertical_velocity_estimate);
     f("loom", loom);

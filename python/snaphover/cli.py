@@ -2,22 +2,58 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
+import pathlib
 import sys
-from typing import Optional, Sequence
+import tempfile
+from typing import Any, Dict, List, Optional, Sequence
+
+EXIT_STATUS_HELP = ("exit status: 0 the run completed and is ok; 1 it completed but is not ok (it diverged, or "
+                    "vision was lost); 2 a usage error (a bad option, setting, seed or file; one line on stderr)")
+
+
+# --- user errors: one line on stderr, exit status 2 -------------------------------------------
+class UsageError(Exception):
+    """A mistake in what the user asked for (a bad value, an unknown key, a missing file, an
+    unwritable --out). :func:`main` prints ``snaphover <command>: error: <message>`` on stderr,
+    one line, and returns 2; no traceback. Raise it from any subcommand."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with its errors on one line ("snaphover run: error: ...") and exit status 2."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {_one_line(message)} (see {self.prog} --help)\n")
+
+
+def _one_line(message: Any) -> str:
+    return " ".join(str(message).split())
 
 
 # --- snaphover run (closed-loop scenarios, issue 7) ------------------------------------------
+#: The files ``snaphover run`` writes into --out (besides the figures, plotting.FIGURE_NAMES as
+#: <name>.png): what it refuses to overwrite without --force, and what --force removes.
+RUN_FILES = ("telemetry.npz", "summary.json")
+
+
 def _add_run(subparsers) -> None:
     p = subparsers.add_parser(
         "run",
         help="run a closed-loop scenario of the paper and write telemetry, summary and figures",
         description="Run snapshot-2d, snapshot-3d or takeoff; writes DIR/telemetry.npz, "
         "DIR/summary.json (strict JSON: a missing metric is null; metrics are documented in "
-        "SimResult.summary) and DIR/*.png.",
+        "SimResult.summary) and DIR/*.png, each atomically (a temporary file, then renamed). "
+        "DIR is checked before the simulation; a DIR holding another run's results is refused "
+        "unless --force.",
+        epilog=EXIT_STATUS_HELP,
     )
     p.add_argument("scenario", choices=["snapshot-2d", "snapshot-3d", "takeoff"])
-    p.add_argument("--seed", type=int, default=0, help="random seed (wind, IMU noise); default 0")
+    p.add_argument("--seed", type=_seed_argument, default=0,
+                   help="random seed (wind, IMU noise), an integer in [0, 2**64); default 0")
     p.add_argument("--out", default=None, help="output directory (default out/<scenario>)")
+    p.add_argument("--force", action="store_true",
+                   help="write into a directory holding an earlier run's results: its telemetry.npz, "
+                   "summary.json and figures are replaced or removed (other files are left alone)")
     p.add_argument("--set", dest="settings", action="append", default=[], metavar="KEY=VALUE",
                    help="override a setting, e.g. --set duration=5 --set wind.w20=3 (repeatable)")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
@@ -25,48 +61,133 @@ def _add_run(subparsers) -> None:
     p.set_defaults(func=_cmd_run)
 
 
-def _cmd_run(args) -> int:
-    import pathlib
+def _seed_argument(text: str) -> int:
+    from .settings import check_seed
 
-    from . import plotting, scenarios
+    try:
+        return check_seed(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def parse_settings(items: Sequence[str]) -> Dict[str, Any]:
+    """``--set KEY=VALUE`` items as a dict of settings (values parsed as Python literals where
+    they are one); a malformed item is a :class:`UsageError`."""
+    from .settings import _parse_value
+
+    overrides: Dict[str, Any] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise UsageError(f"--set expects KEY=VALUE, got {item!r}")
+        overrides[key.strip()] = _parse_value(value.strip())
+    return overrides
+
+
+def run_output_names() -> List[str]:
+    """The names of the files ``snaphover run`` may write into --out."""
+    from . import plotting
+
+    return list(RUN_FILES) + [f"{name}.png" for name in plotting.FIGURE_NAMES]
+
+
+def run_outputs(out: pathlib.Path) -> List[pathlib.Path]:
+    """The files ``snaphover run`` owns in ``out``: those it may write, and the temporary
+    files an interrupted write may have left."""
+    from ._files import temp_pattern
+
+    names = run_output_names()
+    paths = [out / name for name in names]
+    for name in names:
+        paths.extend(sorted(out.glob(temp_pattern(name))))
+    return paths
+
+
+def prepare_output_directory(out: pathlib.Path, force: bool, owned: Sequence[str] = ()) -> None:
+    """Check, before any work, that results can be written to ``out``: it is (or can be made) a
+    directory, a file can be created in it, and it holds no earlier results (files named in
+    ``owned``) unless ``force``. Creates ``out`` if missing. Raises :class:`UsageError` saying
+    what is wrong; on failure, no directory it created is left behind."""
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {str(out)!r} exists and is not a directory")
+    if out.is_dir():
+        earlier = [name for name in owned if (out / name).exists()]
+        if earlier and not force:
+            raise UsageError(f"--out {str(out)!r} holds an earlier run's results ({', '.join(earlier[:3])}"
+                             f"{', ...' if len(earlier) > 3 else ''}); choose another directory or pass --force "
+                             "to replace them")
+    created = [p for p in [out, *out.parents] if not p.exists()]
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        # Write access as the file system sees it (os.access says yes to root everywhere, and
+        # /proc or a read-only mount only refuse the write itself).
+        with tempfile.TemporaryFile(dir=out):
+            pass
+    except OSError as exc:
+        for path in created:
+            with contextlib.suppress(OSError):
+                path.rmdir()
+        raise UsageError(f"cannot write to --out {str(out)!r}: {exc.strerror or exc}") from None
+
+
+def write_run_outputs(result, out: pathlib.Path, figures: bool) -> Dict[str, pathlib.Path]:
+    """Write telemetry.npz, summary.json and (if ``figures``) the figures into ``out``, each
+    atomically, then remove this command's files that this run did not write (an earlier run's
+    figure that does not apply, temporary files of an interrupted one). Returns what it wrote."""
+    from . import plotting
+    from ._files import atomic_write
     from .results import dumps_json
 
-    overrides = {}
-    for item in args.settings:
-        if "=" not in item:
-            raise SystemExit(f"snaphover run: --set expects KEY=VALUE, got {item!r}")
-        key, value = item.split("=", 1)
-        overrides[key.strip()] = scenarios._parse_value(value.strip())
-    try:
-        scenario = scenarios.get(args.scenario, seed=args.seed, overrides=overrides)
-        # The C++ loop checks the whole configuration when it is built: a bad value ends here,
-        # before anything is written.
-        result = scenario.run(progress=not args.quiet)
-    except ValueError as exc:
-        raise SystemExit(f"snaphover run: {exc}")
-    out = pathlib.Path(args.out or pathlib.Path("out") / args.scenario)
-    out.mkdir(parents=True, exist_ok=True)
-    result.save(out / "telemetry.npz")
+    written = {"telemetry": result.save(out / "telemetry.npz")}
     summary = result.summary()
     summary["timing"] = result.config.get("timing", {})
     # Strict JSON: a missing metric (NaN) is written as null, never as the non-standard NaN.
-    (out / "summary.json").write_text(dumps_json(summary, indent=2) + "\n")
-    figures = {} if args.no_figures else plotting.save_figures(result, out)
+    with atomic_write(out / "summary.json", "w") as handle:
+        handle.write(dumps_json(summary, indent=2) + "\n")
+    written["summary"] = out / "summary.json"
+    if figures:
+        written.update(plotting.save_figures(result, out))
+    keep = set(written.values())
+    for path in run_outputs(out):
+        if path not in keep:
+            with contextlib.suppress(FileNotFoundError):
+                path.unlink()
+    return written
+
+
+def _cmd_run(args) -> int:
+    from . import scenarios
+
+    overrides = parse_settings(args.settings)
+    # User mistakes end here, before anything is written: unknown keys and bad values (Python),
+    # missing files (texture, gains), and the C++ loop's check of the whole configuration when
+    # it is built.
+    try:
+        scenario = scenarios.get(args.scenario, seed=args.seed, overrides=overrides)
+        loop = scenario.build()
+    except (ValueError, TypeError, OSError) as exc:
+        raise UsageError(_one_line(exc)) from None
+    out = pathlib.Path(args.out or pathlib.Path("out") / args.scenario)
+    prepare_output_directory(out, args.force, run_output_names())
+    result = scenario.run(progress=not args.quiet, loop=loop)
+    written = write_run_outputs(result, out, figures=not args.no_figures)
+    summary = result.summary()
     print(f"{scenario.name}: {result.status}; {len(result.t)} frames")
     for key in ("speed_at_1s", "height_range", "height_range_after_snapshot", "heading_range_deg",
                 "snapshot_position_rms_error", "max_distance_from_snapshot", "height_estimate_rms_error",
-                "height_estimate_error_at_snapshot_relative"):
+                "height_estimate_error_at_snapshot_relative", "vision_lost_time"):
         value = summary.get(key)
-        if isinstance(value, float) and value == value:
+        if isinstance(value, float) and value == value and not (key == "vision_lost_time" and value == 0.0):
             print(f"  {key:45s} {value:.4f}")
-    print(f"wrote {out / 'telemetry.npz'}, {out / 'summary.json'}" + (f" and {len(figures)} figures" if figures else ""))
+    n_figures = len(written) - 2
+    print(f"wrote {out / 'telemetry.npz'}, {out / 'summary.json'}" + (f" and {n_figures} figures" if n_figures else ""))
     return 0 if result.ok else 1
 # --- end snaphover run ------------------------------------------------------------------------
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="snaphover", description=__doc__)
-    commands = parser.add_subparsers(dest="command", required=True)
+    parser = _Parser(prog="snaphover", description=__doc__, epilog=EXIT_STATUS_HELP)
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     _add_linearize(commands)
     _add_run(commands)
     return parser
@@ -95,8 +216,17 @@ def _run_linearize(args: argparse.Namespace) -> int:
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    args = build_parser().parse_args(argv)
-    return int(args.func(args) or 0)
+    """Run the command line; returns the exit status (0 ok, 1 a completed run that is not ok,
+    2 a usage error, reported on stderr in one line)."""
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as exc:  # --help (0) or a parse error (2, already printed)
+        return 0 if exc.code is None else exc.code if isinstance(exc.code, int) else 2
+    try:
+        return int(args.func(args) or 0)
+    except UsageError as exc:
+        print(f"snaphover {args.command}: error: {_one_line(exc)}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

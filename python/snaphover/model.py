@@ -33,7 +33,7 @@ Modelling choices beyond SPEC section 3 (all settable in HelicopterParams):
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional, Sequence, Union
+from typing import Any, Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
@@ -189,10 +189,33 @@ ControlsLike = Union[Controls, Sequence[float], np.ndarray]
 def _controls_array(controls: ControlsLike) -> np.ndarray:
     if isinstance(controls, Controls):
         return np.asarray(controls.to_array(), dtype=float)
-    arr = np.asarray(controls, dtype=float)
+    try:
+        arr = np.asarray(controls, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"controls must be numbers [d_lon, d_lat, rotor_speed, tail_thrust], got {controls!r}") from None
     if not np.isfinite(arr).all():
         raise ValueError("controls must be finite")
     return arr
+
+
+def _one_command(controls: ControlsLike, name: str = "controls") -> Controls:
+    """One command: a Controls or exactly 4 values (3 values are a mistake, not a zero tail
+    thrust)."""
+    if isinstance(controls, Controls):
+        return controls
+    arr = _controls_array(controls)
+    if arr.shape != (4,):
+        raise ValueError(f"{name} must be 4 values [d_lon, d_lat, rotor_speed, tail_thrust], got shape {arr.shape}")
+    return Controls(*arr)
+
+
+def _step_count(n: Any) -> int:
+    """A number of steps: a non-negative integer (not a bool, not 2.5)."""
+    if isinstance(n, (bool, np.bool_)) or not isinstance(n, (int, np.integer)):
+        raise ValueError(f"n must be a non-negative integer number of steps, got {n!r}")
+    if n < 0:
+        raise ValueError(f"n must be non-negative, got {n}")
+    return int(n)
 
 
 class Helicopter(_core.Helicopter):
@@ -222,15 +245,11 @@ class Helicopter(_core.Helicopter):
             state = self.resting_on_ground()
         if delay_fill is None:
             delay_fill = state.servo
-        if not isinstance(delay_fill, Controls):
-            delay_fill = Controls(*_controls_array(delay_fill))
-        super().reset(state, delay_fill)
+        super().reset(state, _one_command(delay_fill, "delay_fill"))
 
     def step(self, controls: ControlsLike, wind_ned: Sequence[float] = (0.0, 0.0, 0.0)) -> bool:  # type: ignore[override]
         """One step; returns False once the state is no longer finite."""
-        if not isinstance(controls, Controls):
-            controls = Controls(*_controls_array(controls))
-        return super().step(controls, np.asarray(wind_ned, dtype=float))
+        return super().step(_one_command(controls), np.asarray(wind_ned, dtype=float))
 
     def run(
         self,
@@ -258,9 +277,7 @@ class Helicopter(_core.Helicopter):
         return int(done)
 
     def _run_args(self, n, controls, wind_ned):
-        n = int(n)
-        if n < 0:
-            raise ValueError(f"n must be non-negative, got {n}")
+        n = _step_count(n)
         cmd = np.asarray(self.state.servo.to_array()) if controls is None else _controls_array(controls)
         wind = None if wind_ned is None else np.asarray(wind_ned, dtype=float)
         if wind is not None and not np.isfinite(wind).all():

@@ -153,8 +153,14 @@ def takeoff(result: SimResult, title: Optional[str] = None) -> Figure:
     return _finish((ax_h, ax_x), title or "Bootstrapped take-off", fig)
 
 
+#: The stems of every figure :func:`figures` may return (``snaphover run`` owns these files).
+FIGURE_NAMES = ("flow_and_snapshot", "position_and_velocity", "velocity_vs_truth", "snapshot_vs_truth",
+                "height_estimates", "takeoff")
+
+
 def figures(result: SimResult) -> Dict[str, Figure]:
-    """The paper's figures that apply to ``result``, keyed by a file-name stem."""
+    """The paper's figures that apply to ``result``, keyed by a file-name stem (one of
+    :data:`FIGURE_NAMES`)."""
     out: Dict[str, Figure] = {
         "flow_and_snapshot": flow_and_snapshot(result),
         "position_and_velocity": position_and_velocity(result),
@@ -170,12 +176,16 @@ def figures(result: SimResult) -> Dict[str, Figure]:
 
 
 def save_figures(result: SimResult, directory: PathLike, dpi: int = 110) -> Dict[str, pathlib.Path]:
-    """Write :func:`figures` as ``directory/<name>.png``; returns the paths written."""
+    """Write :func:`figures` as ``directory/<name>.png`` (each atomically: a temporary file,
+    then renamed); returns the paths written."""
+    from ._files import atomic_write
+
     directory = pathlib.Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     paths = {}
     for name, fig in figures(result).items():
         path = directory / f"{name}.png"
-        fig.savefig(path, dpi=dpi)
+        with atomic_write(path) as handle:
+            fig.savefig(handle, format="png", dpi=dpi)
         paths[name] = path
     return paths

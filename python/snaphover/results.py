@@ -32,7 +32,7 @@ import numpy as np
 PathLike = Union[str, "pathlib.Path"]
 
 # Scalar (non-array) fields carried by every result.
-_SCALARS = ("status", "scenario", "snapshot_time", "seed")
+_SCALARS = ("status", "scenario", "snapshot_time", "seed", "vision_lost_at", "vision_lost_time")
 
 
 class SimResult(Mapping[str, np.ndarray]):
@@ -53,6 +53,11 @@ class SimResult(Mapping[str, np.ndarray]):
         Time (s) at which the snapshot was taken, NaN if none was.
     seed:
         The random seed of the run (``-1`` if unknown).
+    vision_lost_at, vision_lost_time:
+        When vision was first lost (s: the frame at which a vision-fed loop had gone without a
+        valid flow or snapshot measurement for longer than ``max_vision_gap``; NaN if never)
+        and the seconds without a vision estimate in all losses (from each one's last valid
+        frame; 0 if vision was never lost; NaN if unknown or the run is not vision-fed).
     config:
         JSON-serialisable settings of the run, saved alongside the arrays.
     """
@@ -66,6 +71,8 @@ class SimResult(Mapping[str, np.ndarray]):
         snapshot_time: float = math.nan,
         seed: int = -1,
         config: Optional[Mapping[str, Any]] = None,
+        vision_lost_at: float = math.nan,
+        vision_lost_time: float = math.nan,
     ) -> None:
         data: Dict[str, np.ndarray] = {}
         for name, value in arrays.items():
@@ -89,6 +96,8 @@ class SimResult(Mapping[str, np.ndarray]):
         self.scenario = str(scenario)
         self.snapshot_time = float(snapshot_time)
         self.seed = int(seed)
+        self.vision_lost_at = float(vision_lost_at)
+        self.vision_lost_time = float(vision_lost_time)
         self.config: Dict[str, Any] = dict(config or {})
 
     # Mapping protocol ---------------------------------------------------------------------
@@ -121,7 +130,9 @@ class SimResult(Mapping[str, np.ndarray]):
 
     @property
     def ok(self) -> bool:
-        """True if the run reached its planned end."""
+        """True if the run reached its planned end with vision throughout: False for a run that
+        stopped early and for one that flew on after losing vision (status
+        ``"ok; vision lost at t = ..."``, ``vision_lost_action = "continue"``)."""
         return self.status == "ok"
 
     # Persistence -------------------------------------------------------------------------
@@ -129,23 +140,33 @@ class SimResult(Mapping[str, np.ndarray]):
         """Write all arrays, the scalars and the config to one ``.npz`` file (compressed).
 
         The config is stored as strict JSON (:func:`dumps_json`: NaN and inf become ``null``,
-        so they load back as None).
+        so they load back as None). The file is written atomically (a temporary file beside
+        it, then renamed): an interrupted save never leaves a half-written file.
 
         Returns the path written (``.npz`` is appended if missing, as NumPy does)."""
         path = pathlib.Path(path)
         if path.suffix != ".npz":
             path = path.with_name(path.name + ".npz")
         path.parent.mkdir(parents=True, exist_ok=True)
+        from ._files import atomic_write
+
+        # Atomically: an interrupted save leaves the old file (or none), never half a new one.
+        with atomic_write(path) as handle:
+            self._write_npz(handle)
+        return path
+
+    def _write_npz(self, handle) -> None:
         np.savez_compressed(
-            path,
+            handle,
             status=np.array(self.status),
             scenario=np.array(self.scenario),
             snapshot_time=np.array(self.snapshot_time),
             seed=np.array(self.seed),
+            vision_lost_at=np.array(self.vision_lost_at),
+            vision_lost_time=np.array(self.vision_lost_time),
             config_json=np.array(dumps_json(self.config)),
             **self._arrays,
         )
-        return path
 
     @classmethod
     def load(cls, path: PathLike) -> "SimResult":
@@ -167,6 +188,9 @@ class SimResult(Mapping[str, np.ndarray]):
                     scenario=str(npz["scenario"]),
                     snapshot_time=float(npz["snapshot_time"]),
                     seed=int(npz["seed"]),
+                    # (absent in files written before issue 17: unknown)
+                    vision_lost_at=float(npz["vision_lost_at"]) if "vision_lost_at" in npz.files else math.nan,
+                    vision_lost_time=float(npz["vision_lost_time"]) if "vision_lost_time" in npz.files else math.nan,
                     config=json.loads(str(npz["config_json"])) if "config_json" in npz.files else {},
                 )
         except ValueError as err:
@@ -301,6 +325,12 @@ class SimResult(Mapping[str, np.ndarray]):
           ``scenario``, ``status`` (``"ok"`` or why the run stopped), ``seed``;
           ``duration`` (s, time of the last frame); ``frames`` (count);
           ``snapshot_time`` (s, NaN if none was taken).
+        Vision loss (a vision-fed loop without a valid flow or snapshot measurement for longer
+        than ``max_vision_gap``; the run stops, or flies on with ``vision_lost_action =
+        "continue"``):
+          ``vision_lost_at`` (s, the frame at which vision was first lost; NaN if never);
+          ``vision_lost_time`` (s without a vision estimate in all losses, from each one's last
+          valid frame; 0 if never lost; NaN if the run is not vision-fed or it is unknown).
         Speed (true horizontal ground speed, m/s):
           ``initial_speed`` (frame 0); ``speed_at_1s`` (interpolated at t = 1 s, NaN if the run
           is shorter); ``time_speed_below_1`` (s, first frame time with speed < 1 m/s, NaN if
@@ -349,6 +379,8 @@ class SimResult(Mapping[str, np.ndarray]):
             "duration": float(t[-1]) if len(t) else 0.0,
             "frames": int(len(t)),
             "snapshot_time": self.snapshot_time,
+            "vision_lost_at": self.vision_lost_at,
+            "vision_lost_time": self.vision_lost_time,
         }
         if not len(t):
             return out

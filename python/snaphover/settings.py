@@ -32,8 +32,9 @@ MAX_SEED = 2**64 - 1
 def check_seed(value: Any) -> int:
     """``value`` as a seed, or ValueError: an integer (not a bool, not a float) in [0, 2^64)."""
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        if isinstance(value, str) and value.strip().lstrip("+").isdigit():
-            value = int(value)
+        text = value.strip() if isinstance(value, str) else ""
+        if text.lstrip("+-").isdigit():  # a command line's "-1" is the integer -1 (out of range)
+            value = int(text)
         else:
             raise ValueError(f"seed must be an integer in [0, 2**64), got {value!r}")
     value = int(value)
@@ -71,6 +72,25 @@ def _load_texture(path: Union[str, pathlib.Path],
     if not path.is_file():
         raise ValueError(f"texture file {str(path)!r} does not exist")
     return np.asarray(_core.Ground.from_image(str(path), metres_per_texel=metres_per_texel).texture)
+
+
+def _count(value: Any, key: str) -> int:
+    """``value`` as an integer setting (a count, a size in px): an int, not a bool or a float
+    (2.5 frames is a mistake, not 2)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"{key} must be an integer, got {value!r}")
+    return int(value)
+
+
+def _number(value: Any, key: str) -> float:
+    """``value`` as a real setting: an int or a float, not a bool (``duration=True`` is a
+    mistake, not 1 s)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{key} must be a number, got {value!r}")
+    try:
+        return float(value)
+    except OverflowError:
+        raise ValueError(f"{key} must be a finite number, got an integer of {int(value).bit_length()} bits") from None
 
 
 def _parse_value(text: str) -> Any:
@@ -158,9 +178,9 @@ class Scenario:
                 c.texture = array
                 self.texture_source = f"array {array.shape}"
         elif key == "resolution":
-            c.camera_width = c.camera_height = int(value)
+            c.camera_width = c.camera_height = _count(value, key)
         elif key == "fov_deg":
-            c.camera_fov = math.radians(float(value))
+            c.camera_fov = math.radians(_number(value, key))
         elif key in ("i2a_mode", "flow.mode", "snapshot.mode"):
             if value not in ("paper", "accurate"):
                 raise ValueError(f"{key} must be 'paper' or 'accurate', got {value!r}")
@@ -203,11 +223,13 @@ class Scenario:
             if value.shape != current.shape:
                 raise ValueError(f"{key} must have shape {current.shape}, got {value.shape}")
         elif isinstance(current, bool):
-            if not isinstance(value, (bool, int, np.bool_)):
-                raise ValueError(f"{key} must be true or false, got {value!r}")
+            if not (isinstance(value, (bool, np.bool_)) or (isinstance(value, (int, np.integer)) and value in (0, 1))):
+                raise ValueError(f"{key} must be true or false (or 1 or 0), got {value!r}")
             value = bool(value)
-        elif isinstance(current, (int, float)) and not isinstance(value, (int, float, np.number)):
-            raise ValueError(f"{key} must be a number, got {value!r}")
+        elif isinstance(current, int):
+            value = _count(value, key)
+        elif isinstance(current, float):
+            value = _number(value, key)
         try:
             setattr(target, leaf, value)
         except TypeError as exc:
@@ -232,12 +254,18 @@ class Scenario:
         return _core.ClosedLoop(c)
 
     def run(self, progress: bool = False, chunk_frames: int = 25,
-            callback: Optional[Callable[["_core.ClosedLoop"], None]] = None) -> SimResult:
+            callback: Optional[Callable[["_core.ClosedLoop"], None]] = None,
+            loop: Optional["_core.ClosedLoop"] = None) -> SimResult:
         """Run to the end (or to divergence) and return the telemetry.
 
         progress: show a tqdm bar (camera frames). callback: called with the loop after every
-        chunk of ``chunk_frames`` frames (e.g. to switch modes from Python)."""
-        loop = self.build()
+        chunk of ``chunk_frames`` frames (e.g. to switch modes from Python). loop: one that
+        :meth:`build` made and nothing has run yet (e.g. to check the settings before preparing
+        an output); default: build one."""
+        if loop is None:
+            loop = self.build()
+        elif loop.frame != 0:
+            raise ValueError("Scenario.run(loop=...) needs a loop that has not run yet (from build())")
         self.loop = loop
         total = loop.config.total_frames
         bar = None
@@ -264,8 +292,13 @@ def result_from_loop(loop: "_core.ClosedLoop", scenario: str, seed: int, config:
     arrays = loop.telemetry()
     config = dict(config)
     config["timing"] = dict(loop.timing)
+    # The loss counters apply where the horizontal loop was vision-fed (telemetry vision_gap
+    # finite somewhere); a run that stopped on its first frame has no row but still lost it.
+    gap = arrays.get("vision_gap")
+    vision_fed = loop.vision_losses > 0 or (gap is not None and bool(np.isfinite(gap).any()))
     return SimResult(arrays, status=loop.status, scenario=scenario, snapshot_time=loop.snapshot_time,
-                     seed=seed, config=config)
+                     seed=seed, config=config, vision_lost_at=loop.vision_lost_at,
+                     vision_lost_time=loop.vision_lost_time if vision_fed else math.nan)
 
 
 def _controller_config(value: Any) -> "_core.ControllerConfig":
