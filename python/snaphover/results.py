@@ -17,7 +17,9 @@ and m/s; Euler angles (roll, pitch, yaw) in rad; ``height_estimate`` and
 where a quantity is not estimated (before the snapshot, or in a scenario without it).
 
 ``status`` is ``"ok"`` for a run that reached its end, otherwise a readable reason (for example
-``"ground contact at t = 2.340 s (height -0.001 m)"``).
+``"ground contact at t = 2.340 s (height -0.001 m)"``, ``"vision lost at t = 0.520 s: no
+texture ..."``); a run that flew on after losing vision (``vision_lost_action="continue"``)
+ends ``"ok; vision lost at t = ... s: <cause>; ... s without a vision estimate in 1 loss ..."``.
 """
 from __future__ import annotations
 

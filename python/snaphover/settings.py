@@ -9,7 +9,10 @@ these shortcuts: ``seed``; ``w20`` (``wind.w20``); ``alpha``/``beta`` (height fi
 ``texture`` (an image path or a uint8 array); ``resolution`` (square camera size, px);
 ``fov_deg`` (``camera_fov`` in degrees); ``i2a_mode`` / ``flow.mode`` / ``snapshot.mode``
 (``"paper"`` or ``"accurate"``); ``gains`` (a :class:`ControllerConfig`, a JSON path or a
-dict). Enumerations take their names as strings (``height_source="snapshot"``).
+dict). Enumerations take their names as strings (``height_source="snapshot"``,
+``vision_lost_action="continue"``). A real setting takes an int or a float, never a bool
+(``duration=True`` is refused); a count or size takes an integer only (``flow.patch=2.5`` is
+refused, not truncated); a switch takes a bool (or 0 / 1).
 """
 from __future__ import annotations
 
