@@ -180,6 +180,28 @@ def test_force_replaces_this_command_s_files_and_leaves_others(tmp_path):
     assert sorted(p.name for p in out.iterdir()) == ["notes.txt", "summary.json", "telemetry.npz"]
 
 
+def test_an_interrupted_forced_run_never_mixes_two_runs(tmp_path, monkeypatch, capsys):
+    # Ctrl-C after the new telemetry is written: the earlier run's summary must not stay beside it.
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "summary.json").write_text('{"earlier": true}')
+    (out / "flow_and_snapshot.png").write_bytes(b"earlier figure")
+    from snaphover import _files
+
+    real = _files.atomic_write
+
+    def interrupted(path, mode="wb"):
+        if pathlib.Path(path).name == "summary.json":
+            raise KeyboardInterrupt
+        return real(path, mode)
+
+    monkeypatch.setattr(_files, "atomic_write", interrupted)
+    assert _run(out, "--force") == 130
+    assert "interrupted" in capsys.readouterr().err
+    assert sorted(p.name for p in out.iterdir()) == ["telemetry.npz"]
+    assert sh.SimResult.load(out / "telemetry.npz").scenario == "snapshot-2d"
+
+
 def test_an_empty_or_unrelated_directory_is_fine(tmp_path):
     out = tmp_path / "run"
     out.mkdir()

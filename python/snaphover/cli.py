@@ -9,7 +9,8 @@ import tempfile
 from typing import Any, Dict, List, Optional, Sequence
 
 EXIT_STATUS_HELP = ("exit status: 0 the run completed and is ok; 1 it completed but is not ok (it diverged, or "
-                    "vision was lost); 2 a usage error (a bad option, setting, seed or file; one line on stderr)")
+                    "vision was lost); 2 a usage error (a bad option, setting, seed or file; one line on stderr); "
+                    "130 interrupted (Ctrl-C; no file is left half-written)")
 
 
 # --- user errors: one line on stderr, exit status 2 -------------------------------------------
@@ -53,7 +54,8 @@ def _add_run(subparsers) -> None:
     p.add_argument("--out", default=None, help="output directory (default out/<scenario>)")
     p.add_argument("--force", action="store_true",
                    help="write into a directory holding an earlier run's results: its telemetry.npz, "
-                   "summary.json and figures are replaced or removed (other files are left alone)")
+                   "summary.json and figures are removed before the new ones are written (other files "
+                   "are left alone)")
     p.add_argument("--set", dest="settings", action="append", default=[], metavar="KEY=VALUE",
                    help="override a setting, e.g. --set duration=5 --set wind.w20=3 (repeatable)")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
@@ -132,12 +134,17 @@ def prepare_output_directory(out: pathlib.Path, force: bool, owned: Sequence[str
 
 def write_run_outputs(result, out: pathlib.Path, figures: bool) -> Dict[str, pathlib.Path]:
     """Write telemetry.npz, summary.json and (if ``figures``) the figures into ``out``, each
-    atomically, then remove this command's files that this run did not write (an earlier run's
-    figure that does not apply, temporary files of an interrupted one). Returns what it wrote."""
+    atomically, after removing every file of this command's that is there (an earlier run's,
+    which :func:`prepare_output_directory` let through with --force, and temporary files of an
+    interrupted one): an interruption leaves some of this run's files, never a mix of two runs.
+    Returns what it wrote."""
     from . import plotting
     from ._files import atomic_write
     from .results import dumps_json
 
+    for path in run_outputs(out):
+        with contextlib.suppress(FileNotFoundError):
+            path.unlink()
     written = {"telemetry": result.save(out / "telemetry.npz")}
     summary = result.summary()
     summary["timing"] = result.config.get("timing", {})
@@ -147,11 +154,6 @@ def write_run_outputs(result, out: pathlib.Path, figures: bool) -> Dict[str, pat
     written["summary"] = out / "summary.json"
     if figures:
         written.update(plotting.save_figures(result, out))
-    keep = set(written.values())
-    for path in run_outputs(out):
-        if path not in keep:
-            with contextlib.suppress(FileNotFoundError):
-                path.unlink()
     return written
 
 
@@ -160,12 +162,12 @@ def _cmd_run(args) -> int:
 
     overrides = parse_settings(args.settings)
     # User mistakes end here, before anything is written: unknown keys and bad values (Python),
-    # missing files (texture, gains), and the C++ loop's check of the whole configuration when
-    # it is built.
+    # missing files (texture, gains), the C++ loop's check of the whole configuration when it
+    # is built, and a vehicle that has no hover trim (RuntimeError from trim_hover).
     try:
         scenario = scenarios.get(args.scenario, seed=args.seed, overrides=overrides)
         loop = scenario.build()
-    except (ValueError, TypeError, OSError) as exc:
+    except (ValueError, TypeError, OSError, RuntimeError) as exc:
         raise UsageError(_one_line(exc)) from None
     out = pathlib.Path(args.out or pathlib.Path("out") / args.scenario)
     prepare_output_directory(out, args.force, run_output_names())
@@ -227,6 +229,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except UsageError as exc:
         print(f"snaphover {args.command}: error: {_one_line(exc)}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # Ctrl-C: every file is whole (old or new), say so in one line
+        print(f"snaphover {args.command}: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":
