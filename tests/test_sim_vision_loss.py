@@ -104,3 +104,15 @@ def test_max_vision_gap_must_be_positive(gap):
 def test_vision_lost_action_takes_its_names_only():
     with pytest.raises(ValueError, match="vision_lost_action must be one of"):
         scenarios.snapshot_2d(vision_lost_action="ignore")
+
+
+@pytest.mark.parametrize("settings, cause", [
+    ({"flow.min_gradient": 1e12}, "no valid flow (no snapshot yet)"),
+    ({"flow.min_gradient": 1e12, "snapshot.min_gradient": 1e12, "snapshot_time": 0.0},
+     "no valid flow and no valid snapshot registration"),
+])
+def test_a_textured_ground_that_gives_no_measurement_says_which_failed(settings, cause):
+    # Grass, but validity thresholds no gradient can pass: the image has texture, so the cause
+    # is the measurement, not "no texture". Catches: every loss blamed on the texture.
+    r = scenarios.snapshot_2d(duration=1.0, **settings).run()
+    assert r.status.startswith(f"vision lost at t = 0.520 s: {cause};"), r.status

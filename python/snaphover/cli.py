@@ -188,7 +188,8 @@ def _cmd_run(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="snaphover", description=__doc__, epilog=EXIT_STATUS_HELP)
+    parser = _Parser(prog="snaphover", description=__doc__,
+                     epilog="exit status 2: a usage error, reported in one line on stderr (see each command's --help)")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     _add_linearize(commands)
     _add_run(commands)
