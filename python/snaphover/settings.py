@@ -310,7 +310,12 @@ def _controller_config(value: Any) -> "_core.ControllerConfig":
     if isinstance(value, _core.ControllerConfig):
         return value
     if isinstance(value, (str, pathlib.Path)):
-        return control.ControllerConfig.load(value)
+        if not pathlib.Path(value).is_file():
+            raise ValueError(f"gains file {str(value)!r} does not exist")
+        try:
+            return control.ControllerConfig.load(value)
+        except ValueError as exc:
+            raise ValueError(f"gains file {str(value)!r}: {exc}") from None
     if isinstance(value, Mapping):
         return control.ControllerConfig.from_dict(value)
     raise ValueError(f"gains must be a ControllerConfig, a JSON path or a dict, got {type(value).__name__}")
