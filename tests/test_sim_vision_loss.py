@@ -116,3 +116,10 @@ def test_a_textured_ground_that_gives_no_measurement_says_which_failed(settings,
     # is the measurement, not "no texture". Catches: every loss blamed on the texture.
     r = scenarios.snapshot_2d(duration=1.0, **settings).run()
     assert r.status.startswith(f"vision lost at t = 0.520 s: {cause};"), r.status
+
+
+def test_from_a_million_metres_up_the_ground_has_no_texture():
+    # The third case: the mipmapped ground averages to one gray level. Catches: a
+    # uniform image reported as a failed measurement instead of "no texture".
+    r = scenarios.snapshot_2d(duration=1.0, initial_height=1e6, height_target=1e6, assumed_height=1e6).run()
+    assert r.status.startswith("vision lost at t = 0.520 s: no texture (a uniform image"), r.status
