@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <stdexcept>
 
 #include "common/check.hpp"
@@ -271,10 +272,11 @@ bool ClosedLoop::check_vision(double t) {
     }
   }
   if (config_.vision_lost_action == VisionLostAction::Continue) return true;
-  char why[96];
-  std::snprintf(why, sizeof(why), "no valid flow or snapshot measurement since t = %.3f s (max_vision_gap = %g s)",
-                last_vision_time_, config_.max_vision_gap);
-  stop("vision lost at t = " + format_seconds(t) + " s: " + cause + "; " + why);
+  std::ostringstream why;
+  why << "vision lost at t = " << format_seconds(t) << " s: " << cause
+      << "; no valid flow or snapshot measurement since t = " << format_seconds(last_vision_time_)
+      << " s (max_vision_gap = " << config_.max_vision_gap << " s)";
+  stop(why.str());
   return false;
 }
 
