@@ -14,6 +14,7 @@ from . import tuning  # control (issue 6)
 
 from .results import SimResult  # closed loop (issue 7)
 from . import plotting, scenarios  # closed loop (issue 7)
+from .sweeps import sweep  # sweeps (issue 15; pandas, dask imported only when a sweep runs)
 from .wind import Dryden, Rng, Vibration  # disturbances (issue 5)
 from .render import Camera, Ground, Renderer  # renderer (issue 3)
 from .vision import (I2A, FlowField, PreparedImage, Shift, Similarity, Snapshot, flow_px_to_rad_s,  # vision (issue 4)
@@ -29,6 +30,7 @@ __all__ = ["__version__"]
 __all__ += ["CONTINUOUS_STATE_NAMES", "INPUT_NAMES", "STATE_NAMES", "Controls", "Helicopter", "HelicopterParams",
             "HelicopterState", "LinearModel", "Linearization", "StateHistory", "Trim"]  # flight dynamics (issue 2)
 __all__ += ["SimResult", "plotting", "scenarios"]  # closed loop (issue 7)
+__all__ += ["sweep"]  # sweeps (issue 15)
 __all__ += ["control", "tuning", "AttitudeCommand", "CascadedController", "ControllerConfig", "ControllerTrim", "Pid", "PidGains"]
 __all__ += ["Dryden", "Rng", "Vibration"]  # disturbances (issue 5)
 __all__ += ["Camera", "Ground", "Renderer"]  # renderer (issue 3)

@@ -1,0 +1,138 @@
+#!/usr/bin/env python3
+"""The robustness picture (issue 15, part 3): the 2D and 3D snapshot scenarios over seeds.
+
+Four sweeps, run in this order (each resumable, so an interrupted run picks up where it
+stopped when started again with the same ``--work``):
+
+1. ``2d-wind``: ``snapshot-2d`` at W20 = 0, 2.5, 5, 7.5 m/s (our configuration: accurate I2A,
+   derotation on), seeds 0..N-1;
+2. ``3d-wind``: the same for ``snapshot-3d``;
+3. ``2d-modes``: ``snapshot-2d`` at W20 = 2.5 m/s with the paper's single-step I2A
+   (``i2a_mode = "paper"``), without derotation (``derotate = False``), and with both (the
+   paper's own configuration); our configuration at 2.5 m/s is row 1's;
+4. ``3d-modes``: the same for ``snapshot-3d``.
+
+Each run's row and telemetry go to ``--work`` (default ``out/robustness``, not in the repo);
+the table of every run (the settings, seed, the hold and estimate metrics, status) is written
+to ``docs/data/robustness.parquet`` (small, in the repo: ``notebooks/09_robustness.ipynb``
+reads it and re-runs a few of its rows to check they reproduce bit for bit) and the figures
+to ``docs/images/robustness_*.png`` (README, "Robustness").
+
+Usage::
+
+    python3 scripts/robustness_sweep.py                          # 50 seeds, one worker
+    python3 scripts/robustness_sweep.py --seeds 0:100 --workers 2
+    python3 scripts/robustness_sweep.py --scheduler tcp://host:8786
+    python3 scripts/robustness_sweep.py --parts 2d-wind --seeds 0:2 --table /tmp/t.parquet \\
+        --figures /tmp/fig                                       # a smoke test
+    python3 scripts/robustness_sweep.py --figures-only           # redraw from the table
+"""
+from __future__ import annotations
+
+import argparse
+import pathlib
+import sys
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+
+#: W20 (m/s) of the wind sweeps; the mode comparisons at MODES_W20.
+WIND_LEVELS = (0.0, 2.5, 5.0, 7.5)
+MODES_W20 = 2.5
+#: Our configuration (the scenarios' default) and the paper's options.
+OURS = {"i2a_mode": "accurate", "derotate": True}
+MODE_ROWS = (
+    {"i2a_mode": "paper", "derotate": True},
+    {"i2a_mode": "accurate", "derotate": False},
+    {"i2a_mode": "paper", "derotate": False},
+)
+SCENARIO_OF = {"2d": "snapshot-2d", "3d": "snapshot-3d"}
+PARTS = ("2d-wind", "3d-wind", "2d-modes", "3d-modes")
+#: The columns kept in the repo's table (the full rows stay in --work).
+KEPT_METRICS = (
+    "max_distance_from_snapshot", "final_distance_from_snapshot", "snapshot_position_rms_error",
+    "snapshot_position_max_error", "snapshot_position_finite_fraction", "snapshot_lost_frames",
+    "height_range", "height_range_after_snapshot", "heading_range_deg", "speed_at_1s",
+    "height_estimate_rms_error", "vertical_velocity_estimate_rms_error", "height_estimate_finite_fraction",
+    "summary.duration",
+)
+
+
+def part_grid(part: str):
+    """(scenario name, explicit grid rows) of one part."""
+    dim, kind = part.split("-")
+    if kind == "wind":
+        rows = [{"wind.w20": w, **OURS} for w in WIND_LEVELS]
+    else:
+        rows = [{"wind.w20": MODES_W20, **r} for r in MODE_ROWS]
+    return SCENARIO_OF[dim], rows
+
+
+def small_table(tables):
+    """The repo's table: the kept columns of every part's rows, with the part's name."""
+    import pandas as pd
+
+    frames = []
+    for part, table in tables.items():
+        t = table.copy()
+        t.insert(0, "part", part)
+        keep = ["part", "scenario", "wind.w20", "i2a_mode", "derotate", "seed",
+                *[m for m in KEPT_METRICS if m in t], "status", "completed", "error", "wall_time", "key"]
+        frames.append(t[keep])
+    return pd.concat(frames, ignore_index=True)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--seeds", default="0:50", help="seeds, 'A:B' or a comma list (default 0:50)")
+    p.add_argument("--parts", default=",".join(PARTS), help=f"comma list of {', '.join(PARTS)}")
+    p.add_argument("--workers", type=int, default=1, help="local worker processes (default 1)")
+    p.add_argument("--scheduler", default=None, help="a Dask scheduler address, e.g. tcp://host:8786")
+    p.add_argument("--work", default=str(REPO / "out" / "robustness"), help="rows and telemetry of every run")
+    p.add_argument("--no-telemetry", action="store_true", help="keep only the rows in --work")
+    p.add_argument("--table", default=str(REPO / "docs" / "data" / "robustness.parquet"))
+    p.add_argument("--figures", default=str(REPO / "docs" / "images"))
+    p.add_argument("--duration", type=float, default=None, help="override every run's duration (smoke tests only)")
+    p.add_argument("--figures-only", action="store_true", help="redraw the figures from --table")
+    args = p.parse_args(argv)
+
+    import pandas as pd
+
+    from snaphover import sweeps
+
+    table_path = pathlib.Path(args.table)
+    if not args.figures_only:
+        parts = [s.strip() for s in args.parts.split(",") if s.strip()]
+        unknown = sorted(set(parts) - set(PARTS))
+        if unknown:
+            p.error(f"unknown parts {unknown}; choose from {PARTS}")
+        client = None
+        if args.scheduler:
+            from distributed import Client
+
+            client = Client(args.scheduler)
+        tables = {}
+        for part in parts:
+            name, rows = part_grid(part)
+            tables[part] = sweeps.sweep(name, seeds=args.seeds, grid=rows, executor=client, workers=args.workers,
+                                        settings=None if args.duration is None else {"duration": args.duration},
+                                        out=pathlib.Path(args.work) / part, save_telemetry=not args.no_telemetry)
+            print(f"{part}: {len(tables[part])} runs, {int(tables[part]['completed'].sum())} completed "
+                  f"({tables[part].attrs['executed']} run now, {tables[part].attrs['skipped']} already done)",
+                  file=sys.stderr)
+            table_path.parent.mkdir(parents=True, exist_ok=True)
+            merged = small_table(tables)
+            if table_path.exists():   # the parts not run now stay as they were
+                old = pd.read_parquet(table_path)
+                merged = pd.concat([old[~old["part"].isin(list(tables))], merged], ignore_index=True)
+            merged.to_parquet(table_path, index=False)   # after every part: usable early
+        if client is not None:
+            client.close()
+    table = pd.read_parquet(table_path)
+    for path in robustness_figures(table, pathlib.Path(args.figures)):
+        print(f"wrote {path}", file=sys.stderr)
+    print(robustness_text(table))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
