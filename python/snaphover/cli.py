@@ -69,7 +69,15 @@ def build_parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True)
     _add_linearize(commands)
     _add_run(commands)
+    _add_sweep(commands)
     return parser
+
+
+def _add_sweep(commands) -> None:
+    # snaphover sweep (issue 15): the parser and the command live with the sweeps.
+    from .sweeps import add_sweep_parser
+
+    add_sweep_parser(commands)
 
 
 def _add_linearize(commands: "argparse._SubParsersAction") -> None:

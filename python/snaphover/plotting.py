@@ -179,3 +179,140 @@ def save_figures(result: SimResult, directory: PathLike, dpi: int = 110) -> Dict
         fig.savefig(path, dpi=dpi)
         paths[name] = path
     return paths
+
+
+# --- sweeps (issue 15): distributions over seeds from a sh.sweep table ------------------------
+#: Axis label and unit of each SimResult.summary() metric (a sweep table's metric columns).
+METRIC_LABELS: Dict[str, tuple] = {
+    "max_distance_from_snapshot": ("max distance from the snapshot point", "m"),
+    "final_distance_from_snapshot": ("final distance from the snapshot point", "m"),
+    "snapshot_position_rms_error": ("snapshot position estimate error, rms", "m"),
+    "snapshot_position_max_error": ("snapshot position estimate error, max", "m"),
+    "height_range": ("height range", "m"),
+    "height_range_after_snapshot": ("height range after the snapshot", "m"),
+    "height_at_snapshot": ("height at the snapshot", "m"),
+    "final_height": ("final height", "m"),
+    "heading_range_deg": ("heading range", "deg"),
+    "initial_speed": ("initial speed", "m/s"),
+    "speed_at_1s": ("speed at t = 1 s", "m/s"),
+    "final_speed": ("final speed", "m/s"),
+    "time_speed_below_1": ("time to speed < 1 m/s", "s"),
+    "height_estimate_rms_error": ("height estimate error, rms", "m"),
+    "vertical_velocity_estimate_rms_error": ("climb rate estimate error, rms", "m/s"),
+    "height_estimate_error_at_snapshot": ("height estimate error at the snapshot", "m"),
+    "height_estimate_error_at_snapshot_relative": ("relative height estimate error at the snapshot", "-"),
+    "scale_height": ("scale height", "m"),
+    "snapshot_lost_frames": ("frames with the snapshot lost", "frames"),
+    "snapshot_reacquisitions": ("snapshot re-acquisitions", "frames"),
+    "snapshot_time": ("snapshot time", "s"),
+    "duration": ("duration", "s"),
+    "summary.duration": ("time of the last frame", "s"),
+    "frames": ("frames", "frames"),
+    "wall_time": ("wall time per run", "s"),
+}
+#: The metrics :func:`sweep_figures` draws by default (those the table has values for).
+SWEEP_METRICS = ("max_distance_from_snapshot", "snapshot_position_rms_error", "height_range_after_snapshot",
+                 "heading_range_deg", "speed_at_1s", "height_estimate_rms_error",
+                 "vertical_velocity_estimate_rms_error", "height_estimate_error_at_snapshot_relative")
+
+
+def metric_label(metric: str) -> str:
+    """``"label (unit)"`` of a summary metric (``<estimate>_finite_fraction``: a fraction, -)."""
+    if metric in METRIC_LABELS:
+        label, unit = METRIC_LABELS[metric]
+    elif metric.endswith("_finite_fraction"):
+        label, unit = f"{metric[: -len('_finite_fraction')].replace('_', ' ')}: finite fraction", "-"
+    else:
+        label, unit = metric.replace("_", " "), "-"
+    return f"{label} ({unit})"
+
+
+def _groups(table, by: Sequence[str]):
+    """[(label, rows)] of the table grouped by the settings ``by``, in the table's order."""
+    if not by:
+        return [("all runs", table)]
+    groups = []
+    for values, rows in table.groupby(list(by), sort=False, dropna=False):
+        values = values if isinstance(values, tuple) else (values,)
+        label = "\n".join(f"{k} = {v}" for k, v in zip(by, values)) if len(by) > 1 else f"{values[0]}"
+        groups.append((label, rows))
+    return groups
+
+
+def _xlabel(by: Sequence[str]) -> str:
+    if len(by) == 1:
+        key = by[0]
+        return {"wind.w20": "W20 (m/s)", "w20": "W20 (m/s)"}.get(key, key)
+    return ", ".join(by) if by else ""
+
+
+def sweep_distribution(table, metric: str, by: Sequence[str] = (), ax=None, title: Optional[str] = None) -> Figure:
+    """A box plot (with the runs as dots) of ``metric`` over the runs of each value of the
+    settings ``by`` (one box per combination). Missing values (NaN: a run that stopped, an
+    estimate that was lost) are not drawn; each box is labelled with how many there are."""
+    fig = None
+    if ax is None:
+        fig = Figure(figsize=(max(5.0, 1.3 * max(1, len(_groups(table, by))) + 2), 3.6), layout="constrained")
+        ax = fig.subplots()
+    groups = _groups(table, by)
+    data, labels = [], []
+    for label, rows in groups:
+        values = np.asarray(rows[metric], dtype=float) if metric in rows else np.full(len(rows), np.nan)
+        finite = values[np.isfinite(values)]
+        data.append(finite)
+        missing = len(values) - len(finite)
+        labels.append(f"{label}\nn = {len(finite)}" + (f", {missing} missing" if missing else ""))
+    positions = np.arange(1, len(data) + 1)
+    drawn = [d if len(d) else np.array([np.nan]) for d in data]
+    ax.boxplot(drawn, positions=positions, widths=0.5, showfliers=False)
+    rng = np.random.default_rng(0)   # fixed jitter: the same table draws the same figure
+    for x, d in zip(positions, data):
+        ax.plot(x + rng.uniform(-0.15, 0.15, len(d)), d, ".", ms=3, alpha=0.5, color="C0")
+    ax.set_xticks(positions)
+    ax.set_xticklabels(labels, fontsize="small")
+    ax.set_xlabel(_xlabel(by))
+    ax.set_ylabel(metric_label(metric))
+    ax.grid(True, axis="y", lw=0.4, alpha=0.6)
+    if title:
+        ax.set_title(title, fontsize="medium")
+    return fig if fig is not None else ax.figure
+
+
+def sweep_completion(table, by: Sequence[str] = (), ax=None, title: Optional[str] = None) -> Figure:
+    """The fraction of runs that completed (``status == "ok"``) for each value of ``by``."""
+    fig = None
+    if ax is None:
+        fig = Figure(figsize=(max(5.0, 1.3 * max(1, len(_groups(table, by))) + 2), 3.2), layout="constrained")
+        ax = fig.subplots()
+    groups = _groups(table, by)
+    fractions = [float(np.mean(rows["completed"])) if len(rows) else math.nan for _, rows in groups]
+    positions = np.arange(1, len(groups) + 1)
+    ax.bar(positions, fractions, width=0.5, color="C2")
+    for x, (label, rows), f in zip(positions, groups, fractions):
+        ax.annotate(f"{int(rows['completed'].sum())}/{len(rows)}", (x, f), ha="center", va="bottom", fontsize="small")
+    ax.set_xticks(positions)
+    ax.set_xticklabels([g[0] for g in groups], fontsize="small")
+    ax.set_ylim(0, 1.12)
+    ax.set_xlabel(_xlabel(by))
+    ax.set_ylabel("runs completed (fraction)")
+    ax.grid(True, axis="y", lw=0.4, alpha=0.6)
+    ax.set_title(title or "Runs that completed (status ok)", fontsize="medium")
+    return fig if fig is not None else ax.figure
+
+
+def sweep_figures(table, by: Optional[Sequence[str]] = None, metrics: Optional[Sequence[str]] = None,
+                  title: str = "") -> Dict[str, Figure]:
+    """Figures of a sweep table: ``completed`` (fraction of runs that completed per grid value)
+    and one box plot per metric (default: the :data:`SWEEP_METRICS` with at least one value),
+    against the grid settings ``by`` (default: the setting columns that vary)."""
+    from .sweeps import setting_columns
+
+    if by is None:
+        by = [c for c in setting_columns(table) if table[c].nunique(dropna=False) > 1]
+    if metrics is None:
+        metrics = [m for m in SWEEP_METRICS if m in table and np.isfinite(np.asarray(table[m], dtype=float)).any()]
+    prefix = f"{title}: " if title else ""
+    out: Dict[str, Figure] = {"completed": sweep_completion(table, by, title=f"{prefix}runs that completed")}
+    for metric in metrics:
+        out[metric] = sweep_distribution(table, metric, by, title=f"{prefix}{metric_label(metric)}")
+    return out

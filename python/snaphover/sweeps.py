@@ -56,8 +56,8 @@ import time
 import traceback
 from typing import Any, Callable, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 
-__all__ = ["sweep", "RunSpec", "run_key", "run_spec", "expand_grid", "parse_seeds", "SWEEP_COLUMNS",
-           "RESULTS_FILE"]
+__all__ = ["sweep", "RunSpec", "run_key", "run_spec", "expand_grid", "parse_seeds", "setting_columns",
+           "check_out_dir", "SWEEP_COLUMNS", "RESULTS_FILE"]
 
 #: The table's file inside ``out``.
 RESULTS_FILE = "results.parquet"
@@ -207,10 +207,13 @@ def _scenario_source(scenario: Any) -> Tuple[ScenarioRef, Dict[str, Any]]:
         if scenario.name not in scenarios.SCENARIOS:
             raise ValueError(f"scenario {scenario.name!r} is not in snaphover.scenarios.SCENARIOS; pass a "
                              "module-level factory f(seed=, overrides=) instead, so the workers can build it")
+        if scenario.config.texture.size and not pathlib.Path(scenario.texture_source).is_file():
+            raise ValueError(f"this {scenario.name} scenario has a texture array ({scenario.texture_source}), which "
+                             "cannot be sent to the workers as a setting; save it as an image and pass texture=PATH")
         mine = _flatten(scenario.settings())
         fresh = _flatten(scenarios.get(scenario.name, seed=scenario.seed).settings())
-        diff = {k: v for k, v in mine.items() if k not in ("seed",) and fresh.get(k, _MISSING) != v}
-        rebuilt = _flatten(scenarios.get(scenario.name, seed=scenario.seed, overrides=_try_set(diff)).settings())
+        diff = _try_set({k: v for k, v in mine.items() if k not in ("seed",) and fresh.get(k, _MISSING) != v})
+        rebuilt = _flatten(scenarios.get(scenario.name, seed=scenario.seed, overrides=diff).settings())
         wrong = sorted(k for k in mine if k != "seed" and rebuilt.get(k, _MISSING) != mine[k])
         if wrong:
             raise ValueError(f"this {scenario.name} scenario differs from the library one in settings that cannot be "
@@ -235,7 +238,8 @@ def _flatten(settings: Mapping[str, Any], prefix: str = "") -> Dict[str, Any]:
 
 
 def _try_set(diff: Mapping[str, Any]) -> Dict[str, Any]:
-    """The entries of ``diff`` that Scenario.set takes (the others are caught by the comparison)."""
+    """The entries of ``diff`` that Scenario.set takes (the others, e.g. derived read-only
+    values such as ``total_frames``, are checked by the comparison of the rebuilt scenario)."""
     from . import scenarios
 
     ok = {}
@@ -375,6 +379,37 @@ def _drain(pool: concurrent.futures.Executor, specs: Sequence[RunSpec], keep: bo
             future.cancel()
 
 
+def _check_config(config) -> None:
+    import copy
+
+    import numpy as np
+
+    config = copy.copy(config)
+    if config.texture.size == 0:   # the shipped texture is loaded by the worker; any stands in here
+        config.texture = np.zeros((2, 2), np.uint8)
+    config.validate()
+
+
+def check_out_dir(out: pathlib.Path) -> None:
+    """ValueError unless ``out`` is new, empty, or a sweep's directory (it has ``runs/`` or
+    ``results.parquet``): a sweep adds to its own directory, never into someone else's files."""
+    if not out.exists():
+        return
+    if not out.is_dir():
+        raise ValueError(f"out={str(out)!r} exists and is not a directory")
+    if any(out.iterdir()) and not (_runs_dir(out).is_dir() or (out / RESULTS_FILE).is_file()):
+        raise ValueError(f"out={str(out)!r} is a non-empty directory that is not a sweep's (no runs/ or "
+                         f"{RESULTS_FILE}); choose a new or empty directory")
+
+
+def setting_columns(table) -> List[str]:
+    """The setting columns of a sweep table (those between ``scenario`` and ``seed``)."""
+    columns = list(table.columns)
+    if "scenario" not in columns or "seed" not in columns:
+        raise ValueError("not a sweep table: it has no 'scenario' and 'seed' columns")
+    return columns[columns.index("scenario") + 1: columns.index("seed")]
+
+
 def _runs_dir(out: pathlib.Path) -> pathlib.Path:
     return out / "runs"
 
@@ -481,11 +516,24 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
     if len(set(order)) != len(order):
         raise ValueError("the grid has duplicate rows (two runs with the same settings and seed)")
 
+    # A misspelt key or a bad value in a grid row fails here, before any run: Scenario.set
+    # checks the key and type, ClosedLoopConfig.validate the ranges (what is only found while
+    # running becomes that run's row).
+    seen = set()
+    for spec in specs:
+        if spec.settings not in seen:
+            seen.add(spec.settings)
+            try:
+                _check_config(spec.build().config)
+            except (ValueError, TypeError, AttributeError) as exc:   # (AttributeError: a read-only value)
+                raise ValueError(f"settings {dict(spec.settings)}: {type(exc).__name__}: {exc}") from exc
+            except Exception:  # noqa: BLE001 - not a settings error (a user factory that fails): its runs say so
+                pass
+
     out_dir = pathlib.Path(out) if out is not None else None
     done: Dict[str, Dict[str, Any]] = {}
     if out_dir is not None:
-        if out_dir.exists() and not out_dir.is_dir():
-            raise ValueError(f"out={str(out_dir)!r} exists and is not a directory")
+        check_out_dir(out_dir)
         out_dir.mkdir(parents=True, exist_ok=True)
         done = {k: v for k, v in _load_done(out_dir).items() if k in set(order)}
     todo = [s for s in specs if s.key not in done]
@@ -520,3 +568,110 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
     table.attrs["executed"] = len(todo)
     table.attrs["skipped"] = len(done)
     return table
+
+
+# --- the command line: ``snaphover sweep`` (registered by snaphover.cli) ---------------------------
+def parse_grid_values(text: str) -> List[Any]:
+    """The values of one ``--set KEY=V1,V2,...``: a Python literal tuple gives its items
+    (``0,2.5,5``; ``[1,0,0],[0,1,0]``), another literal one value (``5``, ``[1,0,0]``), and
+    text that is no literal is split at commas (``paper,accurate``), each item parsed alone."""
+    import ast
+
+    from .settings import _parse_value
+
+    try:
+        value = ast.literal_eval(text)
+    except (ValueError, SyntaxError):
+        return [_parse_value(item.strip()) for item in text.split(",") if item.strip()]
+    return list(value) if isinstance(value, tuple) else [value]
+
+
+def add_sweep_parser(commands) -> None:
+    """Register ``snaphover sweep`` on an argparse sub-parsers object."""
+    p = commands.add_parser(
+        "sweep",
+        help="run a scenario over seeds and a grid of settings (local processes or a Dask cluster)",
+        description="Run a scenario for every seed and every combination of the --set values; writes "
+        "DIR/results.parquet (one row per run: settings, seed, every summary metric, status, error, wall "
+        "time, worker), DIR/runs/ (each run's row and telemetry) and DIR/figures/*.png (each metric's "
+        "distribution against the grid values, the fraction of runs completed). Running it again with the "
+        "same DIR skips the runs already there.",
+    )
+    p.add_argument("scenario", choices=["snapshot-2d", "snapshot-3d", "takeoff"])
+    p.add_argument("--seeds", default="0:10", help="seeds: 'A:B' (A..B-1) or a comma list (default 0:10)")
+    p.add_argument("--set", dest="grid", action="append", default=[], metavar="KEY=V1,V2,...",
+                   help="a grid axis (the product of all is run), e.g. --set wind.w20=0,2.5,5,7.5; one value "
+                   "sets it for every run (repeatable)")
+    p.add_argument("--workers", type=int, default=None, help="local worker processes (default: one per CPU)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="a Dask scheduler, e.g. tcp://host:8786 (its workers need snaphover installed)")
+    p.add_argument("--out", default=None, help="output directory (default out/sweep-<scenario>)")
+    p.add_argument("--metrics", default=None, help="comma list of metrics to plot (default: the main ones)")
+    p.add_argument("--no-telemetry", action="store_true", help="do not save each run's telemetry")
+    p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=cli_sweep)
+
+
+def cli_sweep(args) -> int:
+    """``snaphover sweep``: exit status 0 if every run ran (a diverged run is a result), 1 if
+    any raised (its row says why)."""
+    grid: Dict[str, List[Any]] = {}
+    for item in args.grid:
+        if "=" not in item:
+            raise SystemExit(f"snaphover sweep: --set expects KEY=V1,V2,..., got {item!r}")
+        key, text = item.split("=", 1)
+        key = key.strip()
+        if key in grid:
+            raise SystemExit(f"snaphover sweep: --set {key} given twice")
+        values = parse_grid_values(text.strip())
+        if not values:
+            raise SystemExit(f"snaphover sweep: --set {key} has no values")
+        grid[key] = values
+    if args.workers is not None and args.workers < 1:
+        raise SystemExit(f"snaphover sweep: --workers must be at least 1, got {args.workers}")
+    out = pathlib.Path(args.out or pathlib.Path("out") / f"sweep-{args.scenario}")
+    client = None
+    try:
+        seeds = parse_seeds(args.seeds)
+        check_out_dir(out)
+        if args.scheduler:
+            try:
+                from distributed import Client
+            except ImportError:
+                raise SystemExit("snaphover sweep: --scheduler needs dask.distributed (pip install 'snaphover[sweep]')")
+            try:
+                client = Client(args.scheduler, timeout="10s")
+            except (OSError, TimeoutError) as exc:
+                raise SystemExit(f"snaphover sweep: cannot reach the scheduler {args.scheduler}: {exc}")
+        table = sweep(args.scenario, seeds=seeds, grid=grid or None, executor=client, workers=args.workers,
+                      out=out, save_telemetry=not args.no_telemetry, progress=not args.quiet)
+    except ValueError as exc:
+        raise SystemExit(f"snaphover sweep: {exc}")
+    except ImportError as exc:
+        raise SystemExit(f"snaphover sweep: {exc} (pip install 'snaphover[sweep]')")
+    finally:
+        if client is not None:
+            client.close()
+    written = [out / RESULTS_FILE]
+    if not args.no_figures:
+        from . import plotting
+
+        metrics = None if args.metrics is None else [m.strip() for m in args.metrics.split(",") if m.strip()]
+        unknown = [m for m in metrics or () if m not in table]
+        if unknown:
+            raise SystemExit(f"snaphover sweep: no metric {', '.join(unknown)} in the table")
+        figures_dir = out / "figures"
+        figures_dir.mkdir(exist_ok=True)
+        for name, fig in plotting.sweep_figures(table, metrics=metrics,
+                                                title=args.scenario).items():
+            path = figures_dir / f"{name}.png"
+            fig.savefig(path, dpi=110)
+            written.append(path)
+    errors = int((table["status"] == "error").sum())
+    print(f"{args.scenario}: {len(table)} runs ({table.attrs['executed']} run now, {table.attrs['skipped']} "
+          f"already in {out}); {int(table['completed'].sum())} completed, {errors} raised")
+    for message, count in table.loc[table["status"] == "error", "error"].value_counts().head(3).items():
+        print(f"  {count} x {message}")
+    print(f"wrote {written[0]}" + (f" and {len(written) - 1} figures in {out / 'figures'}" if len(written) > 1 else ""))
+    return 1 if errors else 0
