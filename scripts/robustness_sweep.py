@@ -6,11 +6,11 @@ stopped when started again with the same ``--work``):
 
 1. ``2d-wind``: ``snapshot-2d`` at W20 = 0, 2.5, 5, 7.5 m/s (our configuration: accurate I2A,
    derotation on), seeds 0..N-1;
-2. ``3d-wind``: the same for ``snapshot-3d``;
-3. ``2d-modes``: ``snapshot-2d`` at W20 = 2.5 m/s with the paper's single-step I2A
+2. ``2d-modes``: ``snapshot-2d`` at W20 = 2.5 m/s with the paper's single-step I2A
    (``i2a_mode = "paper"``), without derotation (``derotate = False``), and with both (the
-   paper's own configuration); our configuration at 2.5 m/s is row 1's;
-4. ``3d-modes``: the same for ``snapshot-3d``.
+   paper's own configuration); our configuration at 2.5 m/s is in part 1;
+3. ``3d-wind``: part 1 for ``snapshot-3d``;
+4. ``3d-modes``: part 2 for ``snapshot-3d``.
 
 Each run's row and telemetry go to ``--work`` (default ``out/robustness``, not in the repo);
 the table of every run (the settings, seed, the hold and estimate metrics, status) is written
@@ -46,7 +46,7 @@ MODE_ROWS = (
     {"i2a_mode": "paper", "derotate": False},
 )
 SCENARIO_OF = {"2d": "snapshot-2d", "3d": "snapshot-3d"}
-PARTS = ("2d-wind", "3d-wind", "2d-modes", "3d-modes")
+PARTS = ("2d-wind", "2d-modes", "3d-wind", "3d-modes")
 #: The columns kept in the repo's table (the full rows stay in --work).
 KEPT_METRICS = (
     "max_distance_from_snapshot", "final_distance_from_snapshot", "snapshot_position_rms_error",
@@ -84,6 +84,7 @@ def small_table(tables):
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--seeds", default="0:50", help="seeds, 'A:B' or a comma list (default 0:50)")
+    p.add_argument("--mode-seeds", default=None, help="seeds of the mode comparisons (default: --seeds)")
     p.add_argument("--parts", default=",".join(PARTS), help=f"comma list of {', '.join(PARTS)}")
     p.add_argument("--workers", type=int, default=1, help="local worker processes (default 1)")
     p.add_argument("--scheduler", default=None, help="a Dask scheduler address, e.g. tcp://host:8786")
@@ -113,7 +114,8 @@ def main(argv=None) -> int:
         tables = {}
         for part in parts:
             name, rows = part_grid(part)
-            tables[part] = sweeps.sweep(name, seeds=args.seeds, grid=rows, executor=client, workers=args.workers,
+            seeds = args.mode_seeds if (args.mode_seeds and part.endswith("-modes")) else args.seeds
+            tables[part] = sweeps.sweep(name, seeds=seeds, grid=rows, executor=client, workers=args.workers,
                                         settings=None if args.duration is None else {"duration": args.duration},
                                         out=pathlib.Path(args.work) / part, save_telemetry=not args.no_telemetry)
             print(f"{part}: {len(tables[part])} runs, {int(tables[part]['completed'].sum())} completed "

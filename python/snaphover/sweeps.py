@@ -57,7 +57,7 @@ import traceback
 from typing import Any, Callable, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 
 __all__ = ["sweep", "RunSpec", "run_key", "run_spec", "expand_grid", "parse_seeds", "setting_columns",
-           "check_out_dir", "SWEEP_COLUMNS", "RESULTS_FILE"]
+           "check_out_dir", "local_pool", "SWEEP_COLUMNS", "RESULTS_FILE"]
 
 #: The table's file inside ``out``.
 RESULTS_FILE = "results.parquet"
@@ -350,10 +350,7 @@ def _iter_results(specs: Sequence[RunSpec], executor: Any, workers: Optional[int
             future.release()
         return
     if executor is None:
-        n = min(workers or os.cpu_count() or 1, len(specs))
-        context = multiprocessing.get_context("spawn")
-        with concurrent.futures.ProcessPoolExecutor(max_workers=n, mp_context=context, initializer=_init_worker,
-                                                    initargs=(llvmpipe_threads(n),)) as pool:
+        with local_pool(min(workers or os.cpu_count() or 1, len(specs))) as pool:
             yield from _drain(pool, specs, keep)
         return
     if isinstance(executor, concurrent.futures.Executor):
@@ -361,6 +358,17 @@ def _iter_results(specs: Sequence[RunSpec], executor: Any, workers: Optional[int
         return
     raise ValueError("executor must be None (local processes), 'sequential', a dask.distributed.Client or a "
                      f"concurrent.futures.Executor, got {type(executor).__name__}")
+
+
+def local_pool(workers: Optional[int] = None) -> concurrent.futures.ProcessPoolExecutor:
+    """The local executor of :func:`sweep`: ``workers`` (default one per CPU) processes started
+    by ``spawn``, each with ``LP_NUM_THREADS`` set to its share of the CPUs before its first GL
+    context. Reuse one for many sweeps (``executor=pool``) to start the processes once."""
+    n = workers or os.cpu_count() or 1
+    if n < 1:
+        raise ValueError(f"workers must be at least 1, got {n}")
+    return concurrent.futures.ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
+                                                  initializer=_init_worker, initargs=(llvmpipe_threads(n),))
 
 
 def _drain(pool: concurrent.futures.Executor, specs: Sequence[RunSpec], keep: bool):
@@ -502,7 +510,9 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
     :meth:`SimResult.summary` metric (NaN where missing, and for a run that raised),
     ``status`` (``"ok"``, the simulator's reason for stopping, or ``"error"``), ``completed``
     (status is ``"ok"``), ``error`` (the exception, empty if none), ``wall_time`` (s, in the
-    worker), ``worker``, ``key`` (:func:`run_key`). Rows are in grid order, then seed order.
+    worker), ``worker``, ``key`` (:func:`run_key`). Rows are in grid order, then seed order;
+    the runs are submitted seed by seed, so an interrupted sweep has covered the whole grid
+    for its first seeds.
     """
     import pandas as pd   # noqa: F401 - fail here, before any run, if the extra is missing
 
@@ -521,8 +531,9 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
     # running becomes that run's row).
     seen = set()
     for spec in specs:
-        if spec.settings not in seen:
-            seen.add(spec.settings)
+        settings_id = run_key(name, dict(spec.settings), 0)
+        if settings_id not in seen:
+            seen.add(settings_id)
             try:
                 _check_config(spec.build().config)
             except (ValueError, TypeError, AttributeError) as exc:   # (AttributeError: a read-only value)
@@ -536,7 +547,11 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
         check_out_dir(out_dir)
         out_dir.mkdir(parents=True, exist_ok=True)
         done = {k: v for k, v in _load_done(out_dir).items() if k in set(order)}
-    todo = [s for s in specs if s.key not in done]
+    # Submitted seed by seed (every grid row of seed 0, then of seed 1, ...): a sweep stopped
+    # early has all grid rows for its first seeds, not all seeds of its first rows.
+    n_seeds = len(seed_list)
+    todo = [specs[i * n_seeds + j] for j in range(n_seeds) for i in range(len(rows_of_grid))
+            if specs[i * n_seeds + j].key not in done]
     keep = out_dir is not None and save_telemetry
 
     rows: List[Dict[str, Any]] = list(done.values())

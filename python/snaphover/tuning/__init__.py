@@ -48,7 +48,9 @@ them); their tuned gains are only their ``inner_*`` gains.
 The package, by concern: :mod:`.channels` (which PIDs a channel tunes, starting gains, bounds),
 :mod:`.plants` (the linear plant: the model's linearisation, or the paper's on request),
 :mod:`.loop` (the lifted discrete loop), :mod:`.objectives` (ITAE, damping floor, the nonlinear
-evaluation) and :mod:`.search` (Nelder-Mead and its result).
+evaluation) and :mod:`.search` (Nelder-Mead and its result); :mod:`.simulation`
+(:func:`tune_scenario`) tunes any settings on the whole vision-in-the-loop simulation, each
+candidate a sweep over the same seeds.
 """
 from __future__ import annotations
 
@@ -59,6 +61,7 @@ from .objectives import (DAMPING_PENALTY, NONLINEAR_STEP, UNSTABLE_COST, damping
                          nonlinear_step_response)
 from .plants import channel_model
 from .search import TuningResult, _apply, _parse_x0, _pid_dict, _vector, tune_itae
+from .simulation import ScenarioTuningResult, score_table, tune_scenario
 
 __all__ = [
     "CHANNELS",
@@ -71,6 +74,8 @@ __all__ = [
     "loop_spec",
     "itae_cost",
     "tune_itae",
+    "tune_scenario",
+    "ScenarioTuningResult",
     "nonlinear_step_response",
     "NONLINEAR_STEP",
 ]
