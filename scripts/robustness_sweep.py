@@ -81,6 +81,141 @@ def small_table(tables):
     return pd.concat(frames, ignore_index=True)
 
 
+#: SPEC section 8's acceptance in gusts (for every seed 0-9 at W20 = 5 m/s), drawn on the figures.
+SPEC_BOUNDS = {
+    ("snapshot-2d", "max_distance_from_snapshot"): 0.08,
+    ("snapshot-2d", "snapshot_position_rms_error"): 0.01,
+    ("snapshot-3d", "height_estimate_rms_error"): 0.02,
+}
+#: What each figure row shows, per scenario: the hold and the estimate error.
+FIGURE_METRICS = {
+    "snapshot-2d": ("max_distance_from_snapshot", "snapshot_position_rms_error", "height_range_after_snapshot"),
+    "snapshot-3d": ("max_distance_from_snapshot", "height_estimate_rms_error", "snapshot_position_rms_error"),
+}
+
+
+def config_label(i2a_mode: str, derotate: bool) -> str:
+    """A short name of a vision configuration."""
+    return {("accurate", True): "ours\n(accurate I2A,\nderotation)",
+            ("paper", True): "paper I2A,\nderotation",
+            ("accurate", False): "accurate I2A,\nno derotation",
+            ("paper", False): "paper's own\n(paper I2A,\nno derotation)"}[(i2a_mode, bool(derotate))]
+
+
+def mode_rows(table, scenario: str):
+    """The rows at MODES_W20 of one scenario, ours (from its wind part) and the paper's options,
+    with a ``configuration`` column, on the seeds every configuration has."""
+    t = table[(table["scenario"] == scenario) & (table["wind.w20"] == MODES_W20)].copy()
+    t["configuration"] = [config_label(m, d) for m, d in zip(t["i2a_mode"], t["derotate"])]
+    order = [config_label(OURS["i2a_mode"], OURS["derotate"])] + [config_label(r["i2a_mode"], r["derotate"])
+                                                                  for r in MODE_ROWS]
+    common = set.intersection(*[set(t.loc[t["configuration"] == c, "seed"]) for c in order if (t["configuration"] == c).any()]) \
+        if len(t) else set()
+    t = t[t["seed"].isin(common)]
+    t["configuration"] = t["configuration"].astype("category").cat.set_categories(order)
+    return t.sort_values(["configuration", "seed"])
+
+
+def _bound(ax, scenario: str, metric: str) -> None:
+    bound = SPEC_BOUNDS.get((scenario, metric))
+    if bound is not None:
+        ax.axhline(bound, color="C3", ls="--", lw=0.9, label=f"SPEC 8 bound ({bound * 100:g} cm)")
+        ax.legend(loc="upper left", fontsize="small")
+
+
+def robustness_figures(table, directory: pathlib.Path):
+    """``robustness_wind.png`` (hold, estimate error and completion against W20, 2D and 3D) and
+    ``robustness_modes.png`` (the paper's I2A and derotation options at MODES_W20)."""
+    from matplotlib.figure import Figure
+
+    from snaphover import plotting
+
+    directory.mkdir(parents=True, exist_ok=True)
+    written = []
+    wind = table[table["part"].str.endswith("-wind")]
+    scenarios = [s for s in ("snapshot-2d", "snapshot-3d") if (wind["scenario"] == s).any()]
+    if scenarios:
+        fig = Figure(figsize=(6.0 * len(scenarios), 12.5), layout="constrained")
+        axes = fig.subplots(4, len(scenarios), squeeze=False)
+        for col, scenario in enumerate(scenarios):
+            t = wind[wind["scenario"] == scenario]
+            seeds = t["seed"].nunique()
+            for row, metric in enumerate(FIGURE_METRICS[scenario]):
+                ax = axes[row, col]
+                plotting.sweep_distribution(t, metric, ["wind.w20"], ax=ax,
+                                            title=f"{scenario}, {seeds} seeds" if row == 0 else None)
+                if row < 2:
+                    ax.set_yscale("log")   # calm air's millimetres beside 7.5 m/s's decimetres
+                _bound(ax, scenario, metric)
+            plotting.sweep_completion(t, ["wind.w20"], ax=axes[3, col], title="runs that completed (status ok)")
+        path = directory / "robustness_wind.png"
+        fig.savefig(path, dpi=100)
+        written.append(path)
+    modes = [s for s in ("snapshot-2d", "snapshot-3d") if (table["part"] == f"{s[-2:]}-modes").any()]
+    if modes:
+        fig = Figure(figsize=(7.0 * len(modes), 9.5), layout="constrained")
+        axes = fig.subplots(3, len(modes), squeeze=False)
+        for col, scenario in enumerate(modes):
+            t = mode_rows(table, scenario)
+            seeds = t["seed"].nunique()
+            for row, metric in enumerate(FIGURE_METRICS[scenario][:2]):
+                ax = axes[row, col]
+                plotting.sweep_distribution(t, metric, ["configuration"], ax=ax,
+                                            title=f"{scenario}, W20 = {MODES_W20} m/s, {seeds} seeds" if row == 0 else None)
+                ax.set_yscale("log")
+                _bound(ax, scenario, metric)
+                ax.set_xlabel("")
+            plotting.sweep_completion(t, ["configuration"], ax=axes[2, col], title="runs that completed (status ok)")
+            axes[2, col].set_xlabel("")
+        path = directory / "robustness_modes.png"
+        fig.savefig(path, dpi=100)
+        written.append(path)
+    return written
+
+
+def _stats(values) -> str:
+    import numpy as np
+
+    v = np.asarray(values, dtype=float)
+    finite = v[np.isfinite(v)]
+    if not len(finite):
+        return "missing"
+    text = f"{np.median(finite) * 100:.1f} / {np.percentile(finite, 90) * 100:.1f} / {finite.max() * 100:.1f}"
+    return text + (f" ({len(v) - len(finite)} missing)" if len(finite) < len(v) else "")
+
+
+def robustness_text(table) -> str:
+    """Markdown tables: per scenario and W20 (and per configuration at MODES_W20) the runs
+    completed, and median / 90th percentile / worst (cm) of the hold and estimate errors."""
+    lines = []
+    wind = table[table["part"].str.endswith("-wind")]
+    for scenario in ("snapshot-2d", "snapshot-3d"):
+        t = wind[wind["scenario"] == scenario]
+        if not len(t):
+            continue
+        metrics = FIGURE_METRICS[scenario][:2]
+        lines += [f"\n{scenario} ({t['seed'].nunique()} seeds; cm: median / 90th percentile / worst, "
+                  "over the runs that have the value)\n",
+                  "| W20 (m/s) | completed | " + " | ".join(metrics) + " | snapshot lost (runs) |",
+                  "|---:|---:|" + "---:|" * len(metrics) + "---:|"]
+        for w20, rows in t.groupby("wind.w20"):
+            lost = int((rows["snapshot_lost_frames"].fillna(0) > 0).sum())
+            lines.append(f"| {w20:g} | {int(rows['completed'].sum())}/{len(rows)} | "
+                         + " | ".join(_stats(rows[m]) for m in metrics) + f" | {lost} |")
+    for scenario in ("snapshot-2d", "snapshot-3d"):
+        if not (table["part"] == f"{scenario[-2:]}-modes").any():
+            continue
+        t = mode_rows(table, scenario)
+        metrics = FIGURE_METRICS[scenario][:2]
+        lines += [f"\n{scenario} at W20 = {MODES_W20} m/s ({t['seed'].nunique()} seeds)\n",
+                  "| configuration | completed | " + " | ".join(metrics) + " |",
+                  "|---|---:|" + "---:|" * len(metrics)]
+        for config, rows in t.groupby("configuration", observed=True):
+            lines.append(f"| {config.replace(chr(10), ' ')} | {int(rows['completed'].sum())}/{len(rows)} | "
+                         + " | ".join(_stats(rows[m]) for m in metrics) + " |")
+    return "\n".join(lines)
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--seeds", default="0:50", help="seeds, 'A:B' or a comma list (default 0:50)")
