@@ -14,9 +14,10 @@ stopped when started again with the same ``--work``):
 
 Each run's row and telemetry go to ``--work`` (default ``out/robustness``, not in the repo);
 the table of every run (the settings, seed, the hold and estimate metrics, status) is written
-to ``docs/data/robustness.parquet`` (small, in the repo: ``notebooks/09_robustness.ipynb``
-reads it and re-runs a few of its rows to check they reproduce bit for bit) and the figures
-to ``docs/images/robustness_*.png`` (README, "Robustness").
+to ``python/snaphover/data/robustness.parquet`` (small; package data, so that
+``notebooks/09_robustness.ipynb`` finds it wherever it runs, through
+``snaphover.sweeps.robustness_table()``; the notebook re-runs a few of its rows to check they
+reproduce bit for bit) and the figures to ``docs/images/robustness_*.png`` (README, "Robustness").
 
 Usage::
 
@@ -225,7 +226,8 @@ def main(argv=None) -> int:
     p.add_argument("--scheduler", default=None, help="a Dask scheduler address, e.g. tcp://host:8786")
     p.add_argument("--work", default=str(REPO / "out" / "robustness"), help="rows and telemetry of every run")
     p.add_argument("--no-telemetry", action="store_true", help="keep only the rows in --work")
-    p.add_argument("--table", default=str(REPO / "docs" / "data" / "robustness.parquet"))
+    p.add_argument("--table", default=str(REPO / "python" / "snaphover" / "data" / "robustness.parquet"),
+                   help="the table of every run (default: the package's data/robustness.parquet)")
     p.add_argument("--figures", default=str(REPO / "docs" / "images"))
     p.add_argument("--duration", type=float, default=None, help="override every run's duration (smoke tests only)")
     p.add_argument("--figures-only", action="store_true", help="redraw the figures from --table")

@@ -16,7 +16,7 @@ Deterministic: the same seeds and budget give the same search and result on any 
 Usage::
 
     python3 scripts/tune_on_loop.py                     # seeds 0-7, held out 100-115, 24 evaluations
-    python3 scripts/tune_on_loop.py --workers 2 --json docs/data/tune_on_loop.json
+    python3 scripts/tune_on_loop.py --workers 2 --json out/tune_on_loop.json
     python3 scripts/tune_on_loop.py --scheduler tcp://host:8786 --max-evaluations 60
 """
 from __future__ import annotations
@@ -39,8 +39,9 @@ def main(argv=None) -> int:
     p.add_argument("--max-evaluations", type=int, default=24)
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--scheduler", default=None, help="a Dask scheduler address")
-    p.add_argument("--json", default=str(REPO / "docs" / "data" / "tune_on_loop.json"),
-                   help="where to write the result (default docs/data/tune_on_loop.json)")
+    p.add_argument("--json", default=str(REPO / "python" / "snaphover" / "data" / "tune_on_loop.json"),
+                   help="where to write the result (default: the package's data/tune_on_loop.json, "
+                   "which notebook 04 reads)")
     args = p.parse_args(argv)
 
     from snaphover import tuning

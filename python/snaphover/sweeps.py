@@ -585,6 +585,18 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
     return table
 
 
+def robustness_table():
+    """The robustness sweep's table shipped with the package (``data/robustness.parquet``,
+    written by ``scripts/robustness_sweep.py``; ``notebooks/09_robustness.ipynb``)."""
+    import io
+    from importlib import resources
+
+    import pandas as pd
+
+    data = resources.files("snaphover").joinpath("data", "robustness.parquet").read_bytes()
+    return pd.read_parquet(io.BytesIO(data))
+
+
 # --- the command line: ``snaphover sweep`` (registered by snaphover.cli) ---------------------------
 def parse_grid_values(text: str) -> List[Any]:
     """The values of one ``--set KEY=V1,V2,...``: a Python literal tuple gives its items
