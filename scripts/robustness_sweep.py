@@ -154,20 +154,23 @@ def robustness_figures(table, directory: pathlib.Path):
         written.append(path)
     modes = [s for s in ("snapshot-2d", "snapshot-3d") if (table["part"] == f"{s[-2:]}-modes").any()]
     if modes:
-        fig = Figure(figsize=(7.0 * len(modes), 9.5), layout="constrained")
-        axes = fig.subplots(3, len(modes), squeeze=False)
+        fig = Figure(figsize=(7.0 * len(modes), 12.5), layout="constrained")
+        axes = fig.subplots(4, len(modes), squeeze=False)
         for col, scenario in enumerate(modes):
             t = mode_rows(table, scenario)
             seeds = t["seed"].nunique()
-            for row, metric in enumerate(FIGURE_METRICS[scenario][:2]):
+            # (the error metrics are missing for a run with any lost frame: the finite fraction
+            # says how much of the snapshot estimate exists)
+            for row, metric in enumerate((*FIGURE_METRICS[scenario][:2], "snapshot_position_finite_fraction")):
                 ax = axes[row, col]
                 plotting.sweep_distribution(t, metric, ["configuration"], ax=ax,
                                             title=f"{scenario}, W20 = {MODES_W20} m/s, {seeds} seeds" if row == 0 else None)
-                ax.set_yscale("log")
+                if row < 2:
+                    ax.set_yscale("log")
                 _bound(ax, scenario, metric)
                 ax.set_xlabel("")
-            plotting.sweep_completion(t, ["configuration"], ax=axes[2, col], title="runs that completed (status ok)")
-            axes[2, col].set_xlabel("")
+            plotting.sweep_completion(t, ["configuration"], ax=axes[3, col], title="runs that completed (status ok)")
+            axes[3, col].set_xlabel("")
         path = directory / "robustness_modes.png"
         fig.savefig(path, dpi=100)
         written.append(path)
@@ -209,11 +212,12 @@ def robustness_text(table) -> str:
         t = mode_rows(table, scenario)
         metrics = FIGURE_METRICS[scenario][:2]
         lines += [f"\n{scenario} at W20 = {MODES_W20} m/s ({t['seed'].nunique()} seeds)\n",
-                  "| configuration | completed | " + " | ".join(metrics) + " |",
-                  "|---|---:|" + "---:|" * len(metrics)]
+                  "| configuration | completed | " + " | ".join(metrics) + " | snapshot estimate exists (frames, median) |",
+                  "|---|---:|" + "---:|" * len(metrics) + "---:|"]
         for config, rows in t.groupby("configuration", observed=True):
             lines.append(f"| {config.replace(chr(10), ' ')} | {int(rows['completed'].sum())}/{len(rows)} | "
-                         + " | ".join(_stats(rows[m]) for m in metrics) + " |")
+                         + " | ".join(_stats(rows[m]) for m in metrics)
+                         + f" | {100 * rows['snapshot_position_finite_fraction'].median():.0f} % |")
     return "\n".join(lines)
 
 

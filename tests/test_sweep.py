@@ -219,3 +219,16 @@ def test_cli_writes_table_and_figures(tmp_path, capsys):
     with pytest.raises(SystemExit, match="KEY=V1"):
         cli.main(["sweep", "snapshot-2d", "--set", "duration", "--out", str(tmp_path / "bad"), "--quiet"])
     assert not (tmp_path / "bad").exists()
+
+
+def test_cli_scheduler_address(tmp_path, capsys):
+    # Catches --scheduler not reaching the Dask path (the rows say which worker ran them).
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, protocol="tcp", host="127.0.0.1",
+                                  dashboard_address=None) as cluster:
+        code = cli.main(["sweep", "snapshot-2d", "--seeds", "0:2", "--set", "duration=0.3", "--scheduler",
+                         cluster.scheduler_address, "--out", str(tmp_path / "dask"), "--quiet", "--no-figures"])
+    assert code == 0
+    table = pd.read_parquet(tmp_path / "dask" / "results.parquet")
+    assert len(table) == 2 and table["completed"].all()
+    assert all(w.startswith("tcp://127.0.0.1:") for w in table["worker"])

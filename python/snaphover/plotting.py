@@ -254,7 +254,7 @@ def sweep_distribution(table, metric: str, by: Sequence[str] = (), ax=None, titl
     if ax is None:
         fig = Figure(figsize=(max(5.0, 1.3 * max(1, len(_groups(table, by))) + 2), 3.6), layout="constrained")
         ax = fig.subplots()
-    groups = _groups(table, by)
+    groups = _groups(table, by) if len(table) else []
     data, labels = [], []
     for label, rows in groups:
         values = np.asarray(rows[metric], dtype=float) if metric in rows else np.full(len(rows), np.nan)
@@ -264,7 +264,10 @@ def sweep_distribution(table, metric: str, by: Sequence[str] = (), ax=None, titl
         labels.append(f"{label}\nn = {len(finite)}" + (f", {missing} missing" if missing else ""))
     positions = np.arange(1, len(data) + 1)
     drawn = [d if len(d) else np.array([np.nan]) for d in data]
-    ax.boxplot(drawn, positions=positions, widths=0.5, showfliers=False)
+    if len(drawn):
+        ax.boxplot(drawn, positions=positions, widths=0.5, showfliers=False)
+    else:
+        ax.text(0.5, 0.5, "no runs", transform=ax.transAxes, ha="center")
     rng = np.random.default_rng(0)   # fixed jitter: the same table draws the same figure
     for x, d in zip(positions, data):
         ax.plot(x + rng.uniform(-0.15, 0.15, len(d)), d, ".", ms=3, alpha=0.5, color="C0")
@@ -284,7 +287,7 @@ def sweep_completion(table, by: Sequence[str] = (), ax=None, title: Optional[str
     if ax is None:
         fig = Figure(figsize=(max(5.0, 1.3 * max(1, len(_groups(table, by))) + 2), 3.2), layout="constrained")
         ax = fig.subplots()
-    groups = _groups(table, by)
+    groups = _groups(table, by) if len(table) else []
     fractions = [float(np.mean(rows["completed"])) if len(rows) else math.nan for _, rows in groups]
     positions = np.arange(1, len(groups) + 1)
     ax.bar(positions, fractions, width=0.5, color="C2")
