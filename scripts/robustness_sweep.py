@@ -1,0 +1,281 @@
+#!/usr/bin/env python3
+"""The robustness picture (issue 15, part 3): the 2D and 3D snapshot scenarios over seeds.
+
+Four sweeps, run in this order (each resumable, so an interrupted run picks up where it
+stopped when started again with the same ``--work``):
+
+1. ``2d-wind``: ``snapshot-2d`` at W20 = 0, 2.5, 5, 7.5 m/s (our configuration: accurate I2A,
+   derotation on), seeds 0..N-1;
+2. ``2d-modes``: ``snapshot-2d`` at W20 = 2.5 m/s with the paper's single-step I2A
+   (``i2a_mode = "paper"``), without derotation (``derotate = False``), and with both (the
+   paper's own configuration); our configuration at 2.5 m/s is in part 1;
+3. ``3d-wind``: part 1 for ``snapshot-3d``;
+4. ``3d-modes``: part 2 for ``snapshot-3d``.
+
+Each run's row and telemetry go to ``--work`` (default ``out/robustness``, not in the repo);
+the table of every run (the settings, seed, the hold and estimate metrics, status) is written
+to ``python/snaphover/data/robustness.parquet`` (small; package data, so that
+``notebooks/09_robustness.ipynb`` finds it wherever it runs, through
+``snaphover.sweeps.robustness_table()``; the notebook re-runs a few of its rows to check they
+reproduce bit for bit) and the figures to ``docs/images/robustness_*.png`` (README, "Robustness").
+
+Usage::
+
+    python3 scripts/robustness_sweep.py                          # 50 seeds, one worker
+    python3 scripts/robustness_sweep.py --seeds 0:100 --workers 2
+    python3 scripts/robustness_sweep.py --scheduler tcp://host:8786
+    python3 scripts/robustness_sweep.py --parts 2d-wind --seeds 0:2 --table /tmp/t.parquet \\
+        --figures /tmp/fig                                       # a smoke test
+    python3 scripts/robustness_sweep.py --figures-only           # redraw from the table
+"""
+from __future__ import annotations
+
+import argparse
+import pathlib
+import sys
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+
+#: W20 (m/s) of the wind sweeps; the mode comparisons at MODES_W20.
+WIND_LEVELS = (0.0, 2.5, 5.0, 7.5)
+MODES_W20 = 2.5
+#: Our configuration (the scenarios' default) and the paper's options.
+OURS = {"i2a_mode": "accurate", "derotate": True}
+MODE_ROWS = (
+    {"i2a_mode": "paper", "derotate": True},
+    {"i2a_mode": "accurate", "derotate": False},
+    {"i2a_mode": "paper", "derotate": False},
+)
+SCENARIO_OF = {"2d": "snapshot-2d", "3d": "snapshot-3d"}
+PARTS = ("2d-wind", "2d-modes", "3d-wind", "3d-modes")
+#: The columns kept in the repo's table (the full rows stay in --work).
+KEPT_METRICS = (
+    "max_distance_from_snapshot", "final_distance_from_snapshot", "snapshot_position_rms_error",
+    "snapshot_position_max_error", "snapshot_position_finite_fraction", "snapshot_lost_frames",
+    "height_range", "height_range_after_snapshot", "heading_range_deg", "speed_at_1s",
+    "height_estimate_rms_error", "vertical_velocity_estimate_rms_error", "height_estimate_finite_fraction",
+    "summary.duration",
+)
+
+
+def part_grid(part: str):
+    """(scenario name, explicit grid rows) of one part."""
+    dim, kind = part.split("-")
+    if kind == "wind":
+        rows = [{"wind.w20": w, **OURS} for w in WIND_LEVELS]
+    else:
+        rows = [{"wind.w20": MODES_W20, **r} for r in MODE_ROWS]
+    return SCENARIO_OF[dim], rows
+
+
+def small_table(tables):
+    """The repo's table: the kept columns of every part's rows, with the part's name."""
+    import pandas as pd
+
+    frames = []
+    for part, table in tables.items():
+        t = table.copy()
+        t.insert(0, "part", part)
+        keep = ["part", "scenario", "wind.w20", "i2a_mode", "derotate", "seed",
+                *[m for m in KEPT_METRICS if m in t], "status", "completed", "error", "wall_time", "key"]
+        frames.append(t[keep])
+    return pd.concat(frames, ignore_index=True)
+
+
+#: SPEC section 8's acceptance in gusts (for every seed 0-9 at W20 = 5 m/s), drawn on the figures.
+SPEC_BOUNDS = {
+    ("snapshot-2d", "max_distance_from_snapshot"): 0.08,
+    ("snapshot-2d", "snapshot_position_rms_error"): 0.01,
+    ("snapshot-3d", "height_estimate_rms_error"): 0.02,
+}
+#: What each figure row shows, per scenario: the hold and the estimate error.
+FIGURE_METRICS = {
+    "snapshot-2d": ("max_distance_from_snapshot", "snapshot_position_rms_error", "height_range_after_snapshot"),
+    "snapshot-3d": ("max_distance_from_snapshot", "height_estimate_rms_error", "snapshot_position_rms_error"),
+}
+
+
+def config_label(i2a_mode: str, derotate: bool) -> str:
+    """A short name of a vision configuration."""
+    return {("accurate", True): "ours\n(accurate I2A,\nderotation)",
+            ("paper", True): "paper I2A,\nderotation",
+            ("accurate", False): "accurate I2A,\nno derotation",
+            ("paper", False): "paper's own\n(paper I2A,\nno derotation)"}[(i2a_mode, bool(derotate))]
+
+
+def mode_rows(table, scenario: str):
+    """The rows at MODES_W20 of one scenario, ours (from its wind part) and the paper's options,
+    with a ``configuration`` column, on the seeds every configuration has."""
+    t = table[(table["scenario"] == scenario) & (table["wind.w20"] == MODES_W20)].copy()
+    t["configuration"] = [config_label(m, d) for m, d in zip(t["i2a_mode"], t["derotate"])]
+    order = [config_label(OURS["i2a_mode"], OURS["derotate"])] + [config_label(r["i2a_mode"], r["derotate"])
+                                                                  for r in MODE_ROWS]
+    common = set.intersection(*[set(t.loc[t["configuration"] == c, "seed"]) for c in order if (t["configuration"] == c).any()]) \
+        if len(t) else set()
+    t = t[t["seed"].isin(common)]
+    t["configuration"] = t["configuration"].astype("category").cat.set_categories(order)
+    return t.sort_values(["configuration", "seed"])
+
+
+def _bound(ax, scenario: str, metric: str) -> None:
+    bound = SPEC_BOUNDS.get((scenario, metric))
+    if bound is not None:
+        ax.axhline(bound, color="C3", ls="--", lw=0.9, label=f"SPEC 8 bound ({bound * 100:g} cm)")
+        ax.legend(loc="upper left", fontsize="small")
+
+
+def robustness_figures(table, directory: pathlib.Path):
+    """``robustness_wind.png`` (hold, estimate error and completion against W20, 2D and 3D) and
+    ``robustness_modes.png`` (the paper's I2A and derotation options at MODES_W20)."""
+    from matplotlib.figure import Figure
+
+    from snaphover import plotting
+
+    directory.mkdir(parents=True, exist_ok=True)
+    written = []
+    wind = table[table["part"].str.endswith("-wind")]
+    scenarios = [s for s in ("snapshot-2d", "snapshot-3d") if (wind["scenario"] == s).any()]
+    if scenarios:
+        fig = Figure(figsize=(6.0 * len(scenarios), 12.5), layout="constrained")
+        axes = fig.subplots(4, len(scenarios), squeeze=False)
+        for col, scenario in enumerate(scenarios):
+            t = wind[wind["scenario"] == scenario]
+            seeds = t["seed"].nunique()
+            for row, metric in enumerate(FIGURE_METRICS[scenario]):
+                ax = axes[row, col]
+                plotting.sweep_distribution(t, metric, ["wind.w20"], ax=ax,
+                                            title=f"{scenario}, {seeds} seeds" if row == 0 else None)
+                if row < 2:
+                    ax.set_yscale("log")   # calm air's millimetres beside 7.5 m/s's decimetres
+                _bound(ax, scenario, metric)
+            plotting.sweep_completion(t, ["wind.w20"], ax=axes[3, col], title="runs that completed (status ok)")
+        path = directory / "robustness_wind.png"
+        fig.savefig(path, dpi=100)
+        written.append(path)
+    modes = [s for s in ("snapshot-2d", "snapshot-3d") if (table["part"] == f"{s[-2:]}-modes").any()]
+    if modes:
+        fig = Figure(figsize=(7.0 * len(modes), 12.5), layout="constrained")
+        axes = fig.subplots(4, len(modes), squeeze=False)
+        for col, scenario in enumerate(modes):
+            t = mode_rows(table, scenario)
+            seeds = t["seed"].nunique()
+            # (the error metrics are missing for a run with any lost frame: the finite fraction
+            # says how much of the snapshot estimate exists)
+            for row, metric in enumerate((*FIGURE_METRICS[scenario][:2], "snapshot_position_finite_fraction")):
+                ax = axes[row, col]
+                plotting.sweep_distribution(t, metric, ["configuration"], ax=ax,
+                                            title=f"{scenario}, W20 = {MODES_W20} m/s, {seeds} seeds" if row == 0 else None)
+                if row < 2:
+                    ax.set_yscale("log")
+                _bound(ax, scenario, metric)
+                ax.set_xlabel("")
+            plotting.sweep_completion(t, ["configuration"], ax=axes[3, col], title="runs that completed (status ok)")
+            axes[3, col].set_xlabel("")
+        path = directory / "robustness_modes.png"
+        fig.savefig(path, dpi=100)
+        written.append(path)
+    return written
+
+
+def _stats(values) -> str:
+    import numpy as np
+
+    v = np.asarray(values, dtype=float)
+    finite = v[np.isfinite(v)]
+    if not len(finite):
+        return "missing"
+    text = f"{np.median(finite) * 100:.1f} / {np.percentile(finite, 90) * 100:.1f} / {finite.max() * 100:.1f}"
+    return text + (f" ({len(v) - len(finite)} missing)" if len(finite) < len(v) else "")
+
+
+def robustness_text(table) -> str:
+    """Markdown tables: per scenario and W20 (and per configuration at MODES_W20) the runs
+    completed, and median / 90th percentile / worst (cm) of the hold and estimate errors."""
+    lines = []
+    wind = table[table["part"].str.endswith("-wind")]
+    for scenario in ("snapshot-2d", "snapshot-3d"):
+        t = wind[wind["scenario"] == scenario]
+        if not len(t):
+            continue
+        metrics = FIGURE_METRICS[scenario][:2]
+        lines += [f"\n{scenario} ({t['seed'].nunique()} seeds; cm: median / 90th percentile / worst, "
+                  "over the runs that have the value)\n",
+                  "| W20 (m/s) | completed | " + " | ".join(metrics) + " | snapshot lost (runs) |",
+                  "|---:|---:|" + "---:|" * len(metrics) + "---:|"]
+        for w20, rows in t.groupby("wind.w20"):
+            lost = int((rows["snapshot_lost_frames"].fillna(0) > 0).sum())
+            lines.append(f"| {w20:g} | {int(rows['completed'].sum())}/{len(rows)} | "
+                         + " | ".join(_stats(rows[m]) for m in metrics) + f" | {lost} |")
+    for scenario in ("snapshot-2d", "snapshot-3d"):
+        if not (table["part"] == f"{scenario[-2:]}-modes").any():
+            continue
+        t = mode_rows(table, scenario)
+        metrics = FIGURE_METRICS[scenario][:2]
+        lines += [f"\n{scenario} at W20 = {MODES_W20} m/s ({t['seed'].nunique()} seeds)\n",
+                  "| configuration | completed | " + " | ".join(metrics) + " | snapshot estimate exists (frames, median) |",
+                  "|---|---:|" + "---:|" * len(metrics) + "---:|"]
+        for config, rows in t.groupby("configuration", observed=True):
+            lines.append(f"| {config.replace(chr(10), ' ')} | {int(rows['completed'].sum())}/{len(rows)} | "
+                         + " | ".join(_stats(rows[m]) for m in metrics)
+                         + f" | {100 * rows['snapshot_position_finite_fraction'].median():.0f} % |")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--seeds", default="0:50", help="seeds, 'A:B' or a comma list (default 0:50)")
+    p.add_argument("--mode-seeds", default=None, help="seeds of the mode comparisons (default: --seeds)")
+    p.add_argument("--parts", default=",".join(PARTS), help=f"comma list of {', '.join(PARTS)}")
+    p.add_argument("--workers", type=int, default=1, help="local worker processes (default 1)")
+    p.add_argument("--scheduler", default=None, help="a Dask scheduler address, e.g. tcp://host:8786")
+    p.add_argument("--work", default=str(REPO / "out" / "robustness"), help="rows and telemetry of every run")
+    p.add_argument("--no-telemetry", action="store_true", help="keep only the rows in --work")
+    p.add_argument("--table", default=str(REPO / "python" / "snaphover" / "data" / "robustness.parquet"),
+                   help="the table of every run (default: the package's data/robustness.parquet)")
+    p.add_argument("--figures", default=str(REPO / "docs" / "images"))
+    p.add_argument("--duration", type=float, default=None, help="override every run's duration (smoke tests only)")
+    p.add_argument("--figures-only", action="store_true", help="redraw the figures from --table")
+    args = p.parse_args(argv)
+
+    import pandas as pd
+
+    from snaphover import sweeps
+
+    table_path = pathlib.Path(args.table)
+    if not args.figures_only:
+        parts = [s.strip() for s in args.parts.split(",") if s.strip()]
+        unknown = sorted(set(parts) - set(PARTS))
+        if unknown:
+            p.error(f"unknown parts {unknown}; choose from {PARTS}")
+        client = None
+        if args.scheduler:
+            from distributed import Client
+
+            client = Client(args.scheduler)
+        tables = {}
+        for part in parts:
+            name, rows = part_grid(part)
+            seeds = args.mode_seeds if (args.mode_seeds and part.endswith("-modes")) else args.seeds
+            tables[part] = sweeps.sweep(name, seeds=seeds, grid=rows, executor=client, workers=args.workers,
+                                        settings=None if args.duration is None else {"duration": args.duration},
+                                        out=pathlib.Path(args.work) / part, save_telemetry=not args.no_telemetry)
+            print(f"{part}: {len(tables[part])} runs, {int(tables[part]['completed'].sum())} completed "
+                  f"({tables[part].attrs['executed']} run now, {tables[part].attrs['skipped']} already done)",
+                  file=sys.stderr)
+            table_path.parent.mkdir(parents=True, exist_ok=True)
+            merged = small_table(tables)
+            if table_path.exists():   # the parts not run now stay as they were
+                old = pd.read_parquet(table_path)
+                merged = pd.concat([old[~old["part"].isin(list(tables))], merged], ignore_index=True)
+            merged.to_parquet(table_path, index=False)   # after every part: usable early
+        if client is not None:
+            client.close()
+    table = pd.read_parquet(table_path)
+    for path in robustness_figures(table, pathlib.Path(args.figures)):
+        print(f"wrote {path}", file=sys.stderr)
+    print(robustness_text(table))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
