@@ -214,10 +214,11 @@ def test_cli_writes_table_and_figures(tmp_path, capsys):
     assert cli.main(["sweep", "snapshot-2d", "--seeds", "0:2", "--set", "wind.w20=0,5", "--set", "duration=0.8",
                      "--set", "snapshot_time=0.4", "--out", str(out), "--quiet", "--no-figures"]) == 0
     assert "(0 run now, 4 already in" in capsys.readouterr().out
-    with pytest.raises(SystemExit, match="unknown setting"):
-        cli.main(["sweep", "snapshot-2d", "--set", "wind.gust=1,2", "--out", str(tmp_path / "bad"), "--quiet"])
-    with pytest.raises(SystemExit, match="KEY=V1"):
-        cli.main(["sweep", "snapshot-2d", "--set", "duration", "--out", str(tmp_path / "bad"), "--quiet"])
+    # user mistakes: one line on stderr and exit status 2 (cli.UsageError), no traceback
+    for argv, message in ((["--set", "wind.gust=1,2"], "unknown setting"), (["--set", "duration"], "KEY=V1")):
+        assert cli.main(["sweep", "snapshot-2d", *argv, "--out", str(tmp_path / "bad"), "--quiet"]) == 2
+        err = capsys.readouterr().err
+        assert message in err and err.count("\n") == 1, err
     assert not (tmp_path / "bad").exists()
 
 

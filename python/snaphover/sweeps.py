@@ -642,21 +642,22 @@ def add_sweep_parser(commands) -> None:
 
 def cli_sweep(args) -> int:
     """``snaphover sweep``: exit status 0 if every run ran (a diverged run is a result), 1 if
-    any raised (its row says why)."""
+    any raised (its row says why), 2 for a usage error (one line on stderr: cli.UsageError)."""
+    from .cli import UsageError
     grid: Dict[str, List[Any]] = {}
     for item in args.grid:
         if "=" not in item:
-            raise SystemExit(f"snaphover sweep: --set expects KEY=V1,V2,..., got {item!r}")
+            raise UsageError(f"--set expects KEY=V1,V2,..., got {item!r}")
         key, text = item.split("=", 1)
         key = key.strip()
         if key in grid:
-            raise SystemExit(f"snaphover sweep: --set {key} given twice")
+            raise UsageError(f"--set {key} given twice")
         values = parse_grid_values(text.strip())
         if not values:
-            raise SystemExit(f"snaphover sweep: --set {key} has no values")
+            raise UsageError(f"--set {key} has no values")
         grid[key] = values
     if args.workers is not None and args.workers < 1:
-        raise SystemExit(f"snaphover sweep: --workers must be at least 1, got {args.workers}")
+        raise UsageError(f"--workers must be at least 1, got {args.workers}")
     out = pathlib.Path(args.out or pathlib.Path("out") / f"sweep-{args.scenario}")
     client = None
     try:
@@ -666,17 +667,17 @@ def cli_sweep(args) -> int:
             try:
                 from distributed import Client
             except ImportError:
-                raise SystemExit("snaphover sweep: --scheduler needs dask.distributed (pip install 'snaphover[sweep]')")
+                raise UsageError("--scheduler needs dask.distributed (pip install 'snaphover[sweep]')")
             try:
                 client = Client(args.scheduler, timeout="10s")
             except (OSError, TimeoutError) as exc:
-                raise SystemExit(f"snaphover sweep: cannot reach the scheduler {args.scheduler}: {exc}")
+                raise UsageError(f"cannot reach the scheduler {args.scheduler}: {exc}")
         table = sweep(args.scenario, seeds=seeds, grid=grid or None, executor=client, workers=args.workers,
                       out=out, save_telemetry=not args.no_telemetry, progress=not args.quiet)
     except ValueError as exc:
-        raise SystemExit(f"snaphover sweep: {exc}")
+        raise UsageError(f"{exc}")
     except ImportError as exc:
-        raise SystemExit(f"snaphover sweep: {exc} (pip install 'snaphover[sweep]')")
+        raise UsageError(f"{exc} (pip install 'snaphover[sweep]')")
     finally:
         if client is not None:
             client.close()
@@ -687,7 +688,7 @@ def cli_sweep(args) -> int:
         metrics = None if args.metrics is None else [m.strip() for m in args.metrics.split(",") if m.strip()]
         unknown = [m for m in metrics or () if m not in table]
         if unknown:
-            raise SystemExit(f"snaphover sweep: no metric {', '.join(unknown)} in the table")
+            raise UsageError(f"no metric {', '.join(unknown)} in the table")
         figures_dir = out / "figures"
         figures_dir.mkdir(exist_ok=True)
         for name, fig in plotting.sweep_figures(table, metrics=metrics,
