@@ -26,9 +26,35 @@ if(NOT OpenCV_FOUND)
   endforeach()
 endif()
 
-# OSMesa alone: linking libGL before it resolves gl* to GLVND stubs that silently do nothing.
-find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
-find_library(OSMESA_LIBRARY OSMesa REQUIRED)
+# OpenGL backends (cpp/render/gl_context.hpp): each one whose header and library are found is
+# built. Neither is linked: the renderer opens libOSMesa / libEGL at run time (RTLD_LOCAL) and
+# calls GL through the function table its loader fills, because libOSMesa and a glvnd libGL /
+# libOpenGL both export gl*, and whichever the linker puts first would take every GL call (glvnd's
+# stubs do nothing under an OSMesa context). No libGL or libOpenGL is needed.
+option(SNAPHOVER_OSMESA "Build the OSMesa backend (Debian: libosmesa6-dev)" ON)
+option(SNAPHOVER_EGL "Build the EGL backend (Debian: libegl-dev, which brings GL/gl.h)" ON)
+set(SNAPHOVER_GL_BACKENDS)
+if(SNAPHOVER_OSMESA)
+  find_path(OSMESA_INCLUDE_DIR GL/osmesa.h)
+  find_library(OSMESA_LIBRARY OSMesa)
+  if(OSMESA_INCLUDE_DIR AND OSMESA_LIBRARY)
+    list(APPEND SNAPHOVER_GL_BACKENDS osmesa)
+  endif()
+endif()
+if(SNAPHOVER_EGL)
+  find_path(EGL_INCLUDE_DIR EGL/egl.h)
+  find_path(GL_INCLUDE_DIR GL/gl.h)
+  find_library(EGL_LIBRARY EGL)
+  if(EGL_INCLUDE_DIR AND GL_INCLUDE_DIR AND EGL_LIBRARY)
+    list(APPEND SNAPHOVER_GL_BACKENDS egl)
+  endif()
+endif()
+if(NOT SNAPHOVER_GL_BACKENDS)
+  message(FATAL_ERROR "snaphover needs an OpenGL backend and found none (enabled: SNAPHOVER_OSMESA=${SNAPHOVER_OSMESA}, "
+    "SNAPHOVER_EGL=${SNAPHOVER_EGL}). Install one or both: `apt-get install libegl-dev libegl-mesa0 libgl1-mesa-dri` "
+    "(EGL, llvmpipe or a GPU) or `apt-get install libosmesa6-dev` (OSMesa; Mesa 25.1 and later no longer ship it).")
+endif()
+message(STATUS "snaphover OpenGL backends: ${SNAPHOVER_GL_BACKENDS}")
 
 # The C++ core: every source below cpp/ except the bindings. One static library, so the
 # Python module and any C++ test or benchmark link the same code.
@@ -40,10 +66,24 @@ file(GLOB_RECURSE SNAPHOVER_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/cpp/vision/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cpp/control/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cpp/sim/*.cpp)
+if(NOT osmesa IN_LIST SNAPHOVER_GL_BACKENDS)
+  list(FILTER SNAPHOVER_CORE_SOURCES EXCLUDE REGEX "/render/osmesa_context\\.cpp$")
+endif()
+if(NOT egl IN_LIST SNAPHOVER_GL_BACKENDS)
+  list(FILTER SNAPHOVER_CORE_SOURCES EXCLUDE REGEX "/render/egl_context\\.cpp$")
+endif()
 add_library(snaphover_core STATIC ${SNAPHOVER_CORE_SOURCES})
 target_include_directories(snaphover_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
-target_include_directories(snaphover_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS} ${OSMESA_INCLUDE_DIR})
-target_link_libraries(snaphover_core PUBLIC Eigen3::Eigen Threads::Threads ${OpenCV_LIBS} ${OSMESA_LIBRARY})
+target_include_directories(snaphover_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(snaphover_core PUBLIC Eigen3::Eigen Threads::Threads ${OpenCV_LIBS} ${CMAKE_DL_LIBS})
+if(osmesa IN_LIST SNAPHOVER_GL_BACKENDS)
+  target_include_directories(snaphover_core SYSTEM PUBLIC ${OSMESA_INCLUDE_DIR})
+  target_compile_definitions(snaphover_core PRIVATE SNAPHOVER_HAVE_OSMESA)
+endif()
+if(egl IN_LIST SNAPHOVER_GL_BACKENDS)
+  target_include_directories(snaphover_core SYSTEM PUBLIC ${EGL_INCLUDE_DIR} ${GL_INCLUDE_DIR})
+  target_compile_definitions(snaphover_core PRIVATE SNAPHOVER_HAVE_EGL)
+endif()
 target_compile_options(snaphover_core PRIVATE -Wall -Wextra)
 
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)

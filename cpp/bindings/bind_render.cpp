@@ -1,6 +1,7 @@
 // Python bindings of render/: Camera, Ground, Renderer. Types only; the texture search path of
 // Ground.default() lives in snaphover/render.py.
 #include <cmath>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "bindings/bindings.hpp"
 #include "common/check.hpp"
 #include "render/camera.hpp"
+#include "render/gl_context.hpp"
 #include "render/ground.hpp"
 #include "render/renderer.hpp"
 
@@ -48,6 +50,23 @@ Eigen::Vector3d vector3(const py::handle& object, const char* name) {
   if (!a || a.ndim() != 1 || a.shape(0) != 3)
     fail(name, " must be 3 numbers, got ", py::repr(object).cast<std::string>());
   return {a.at(0), a.at(1), a.at(2)};
+}
+
+std::string backend_name(const py::object& backend) {
+  if (backend.is_none()) return "";
+  if (!py::isinstance<py::str>(backend))
+    fail("backend must be a string (one of 'auto', 'osmesa', 'egl', 'egl-gpu') or None, got ",
+         py::repr(backend).cast<std::string>());
+  return backend.cast<std::string>();
+}
+
+py::dict gl_info_dict(const GlInfo& info) {
+  py::dict d;
+  d["backend"] = info.backend;
+  d["vendor"] = info.vendor;
+  d["renderer"] = info.renderer;
+  d["version"] = info.version;
+  return d;
 }
 
 }  // namespace
@@ -191,23 +210,52 @@ Build it with ``Ground.from_image``, ``Ground.from_tiles`` or ``Ground.default``
                py::repr(py::float_(g.metres_per_texel())).cast<std::string>() + ")";
       });
 
+  m.def("gl_backend_choices", &gl_backend_choices, "Every backend name: auto, osmesa, egl, egl-gpu.");
+  m.def("gl_backends_built", &gl_backends_built, "The backends compiled into this build (osmesa, egl).");
+  m.def("resolve_gl_backend", &resolve_gl_backend, py::arg("backend"),
+        "The backend name a request means ('' = $SNAPHOVER_GL, else auto); ValueError for an unknown one.");
+  m.def(
+      "gl_info",
+      [](const std::string& backend) {
+        GlInfo info;
+        {
+          py::gil_scoped_release release;
+          info = gl_info(backend);
+        }
+        return gl_info_dict(info);
+      },
+      py::arg("backend") = "", "backend, vendor, renderer and version of a context of that backend ('' = default).");
+
   py::class_<Renderer>(m, "Renderer", R"doc(
-Offscreen OpenGL (OSMesa llvmpipe) view of a Ground through a Camera.
+Offscreen OpenGL view of a Ground through a Camera (llvmpipe through EGL or OSMesa, or a GPU).
 
 Creates one GL context and uploads the mipmapped texture once (about 0.1 s): create it once
-and reuse it. Several renderers may live in one process; each can be used from any thread,
-one call at a time. Rendering (and construction) release the GIL. With multiprocessing,
-create renderers inside the worker processes: llvmpipe's threads do not survive a fork.
+and reuse it. Several renderers may live in one process, of either backend; each can be used
+from any thread, one call at a time. Rendering (and construction) release the GIL. With
+multiprocessing, create renderers inside the worker processes: llvmpipe's threads do not
+survive a fork.
+
+backend: ``"auto"`` (EGL where a context can be made, else OSMesa), ``"egl"`` (llvmpipe:
+EGL's software device or surfaceless platform), ``"egl-gpu"`` (the first hardware EGL
+device), ``"osmesa"``; None (or ""): the ``SNAPHOVER_GL`` environment variable, else ``"auto"``.
+ValueError for another name; RuntimeError naming the library to install when the backend
+cannot start.
 )doc")
-      .def(py::init<const Camera&, const Ground&>(), py::arg("camera"), py::arg("ground"),
-           py::call_guard<py::gil_scoped_release>())
+      .def(py::init([](const Camera& camera, const Ground& ground, const py::object& backend) {
+             const std::string name = backend_name(backend);
+             py::gil_scoped_release release;
+             return std::make_unique<Renderer>(camera, ground, name);
+           }),
+           py::arg("camera"), py::arg("ground"), py::arg("backend") = py::none())
       .def_property_readonly("camera", &Renderer::camera)
       .def_property_readonly("metres_per_texel", &Renderer::metres_per_texel)
       .def("__repr__", [](const Renderer& r) {
         return "Renderer(" + std::to_string(r.camera().width()) + " x " + std::to_string(r.camera().height()) +
                ", backend='" + r.backend() + "')";
       })
-      .def_property_readonly("backend", &Renderer::backend)
+      .def_property_readonly("backend", &Renderer::backend, "The backend in use: 'osmesa', 'egl' or 'egl-gpu'.")
+      .def_property_readonly("gl_info", [](const Renderer& r) { return gl_info_dict(r.gl_info()); },
+                             "backend, vendor, renderer and version of this renderer's context.")
       .def_property_readonly("shape", [](const Renderer& r) {
         return py::make_tuple(r.camera().height(), r.camera().width());
       })

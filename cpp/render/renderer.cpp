@@ -1,9 +1,5 @@
 #include "render/renderer.hpp"
 
-#define GL_GLEXT_PROTOTYPES 1
-#include <GL/gl.h>
-#include <GL/glext.h>
-
 #include <unistd.h>
 
 #include <array>
@@ -29,8 +25,8 @@ class CurrentContext {
   GlContext& context_;
 };
 
-void check_gl(const char* where) {
-  const GLenum error = glGetError();
+void check_gl(const GlFunctions& gl, const char* where) {
+  const GLenum error = gl.GetError();
   if (error != GL_NO_ERROR)
     throw std::runtime_error(std::string("OpenGL error 0x") + std::to_string(error) + " in " + where);
 }
@@ -64,58 +60,59 @@ void Renderer::check_process() const {
                              "multiprocessing 'spawn' / 'forkserver' start method, or LP_NUM_THREADS=0");
 }
 
-Renderer::Renderer(const Camera& camera, const Ground& ground)
+Renderer::Renderer(const Camera& camera, const Ground& ground, const std::string& backend)
     : camera_(camera),
       metres_per_texel_(ground.metres_per_texel()),
       tile_north_(ground.tile_north()),
       tile_east_(ground.tile_east()),
-      context_(create_gl_context(camera.width(), camera.height())),
+      context_(create_gl_context(camera.width(), camera.height(), backend)),
       owner_pid_(long(::getpid())) {
   const Texture& texture = ground.texture();
   texture.validate();
   CurrentContext current(*context_);
-  glDisable(GL_DITHER);
-  glDisable(GL_DEPTH_TEST);
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_BLEND);
-  glDisable(GL_LIGHTING);
-  glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-  glViewport(0, 0, camera_.width(), camera_.height());
+  const GlFunctions& gl = context_->gl();
+  gl.Disable(GL_DITHER);
+  gl.Disable(GL_DEPTH_TEST);
+  gl.Disable(GL_CULL_FACE);
+  gl.Disable(GL_BLEND);
+  gl.Disable(GL_LIGHTING);
+  gl.ClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+  gl.Viewport(0, 0, camera_.width(), camera_.height());
 
   GLint max_texture_size = 0;
-  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture_size);
+  gl.GetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture_size);
   if (texture.width > max_texture_size || texture.height > max_texture_size)
     fail("texture of ", texture.height, " x ", texture.width, " texels exceeds this GL's maximum side of ",
          max_texture_size);
-  glGenTextures(1, &texture_id_);
-  glBindTexture(GL_TEXTURE_2D, texture_id_);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl.GenTextures(1, &texture_id_);
+  gl.BindTexture(GL_TEXTURE_2D, texture_id_);
+  gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
   // Stored as RGBA8 whatever the source: llvmpipe's native texel layout, which sampled about
   // 10 % faster than L8 here (gray sources give R = G = B, so gray output is unchanged).
   std::vector<std::uint8_t> rgba(std::size_t(texture.width) * texture.height * 4, 255);
   for (std::size_t i = 0, n = std::size_t(texture.width) * texture.height; i < n; ++i)
     for (int k = 0; k < 3; ++k) rgba[4 * i + k] = texture.texels[i * texture.channels + (texture.channels == 1 ? 0 : k)];
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, texture.width, texture.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, texture.width, texture.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
                rgba.data());
-  glGenerateMipmap(GL_TEXTURE_2D);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_MIRRORED_REPEAT);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_MIRRORED_REPEAT);
-  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
-  glEnable(GL_TEXTURE_2D);
+  gl.GenerateMipmap(GL_TEXTURE_2D);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_MIRRORED_REPEAT);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_MIRRORED_REPEAT);
+  gl.TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
+  gl.Enable(GL_TEXTURE_2D);
 
-  glMatrixMode(GL_MODELVIEW);
-  glLoadIdentity();
-  glEnableClientState(GL_VERTEX_ARRAY);
-  glEnableClientState(GL_TEXTURE_COORD_ARRAY);
-  glVertexPointer(3, GL_FLOAT, 0, positions_);
-  glTexCoordPointer(2, GL_FLOAT, 0, texcoords_);
-  check_gl("Renderer setup");
+  gl.MatrixMode(GL_MODELVIEW);
+  gl.LoadIdentity();
+  gl.EnableClientState(GL_VERTEX_ARRAY);
+  gl.EnableClientState(GL_TEXTURE_COORD_ARRAY);
+  gl.VertexPointer(3, GL_FLOAT, 0, positions_);
+  gl.TexCoordPointer(2, GL_FLOAT, 0, texcoords_);
+  check_gl(gl, "Renderer setup");
   // One throw-away frame compiles llvmpipe's shaders now (~10 ms) rather than in the first
   // frame of a run, so every frame costs the same.
   draw(Eigen::Vector3d(0.0, 0.0, -1.0), Eigen::Vector3d::Zero());
-  check_gl("Renderer warm-up frame");
+  check_gl(gl, "Renderer warm-up frame");
 }
 
 Renderer::~Renderer() {
@@ -126,7 +123,7 @@ Renderer::~Renderer() {
   }
   try {
     CurrentContext current(*context_);
-    glDeleteTextures(1, &texture_id_);
+    context_->gl().DeleteTextures(1, &texture_id_);
   } catch (...) {
     // The context is destroyed next anyway; never throw from a destructor.
   }
@@ -194,6 +191,10 @@ const std::uint8_t* Renderer::draw(const Eigen::Vector3d& position_ned, const Ei
   projection(2, 2) = (far_gl + near_gl) / (far_gl - near_gl);
   projection(2, 3) = -2.0 * far_gl * near_gl / (far_gl - near_gl);
   projection(3, 2) = 1.0;
+  // A framebuffer object is rasterised without the y inversion Mesa gives window-system buffers
+  // (OSMesa's): drawn with the usual GL camera (clip y up), it sees the same window
+  // coordinates, so both backends give the same pixels; its context reverses the rows back.
+  if (context_->flips_rows()) projection.row(1) *= -1.0;
   Eigen::Matrix4d world_to_camera = Eigen::Matrix4d::Identity();
   world_to_camera.topLeftCorner<3, 3>() = r.transpose();
   const Eigen::Matrix4d clip_from_world = projection * world_to_camera;  // column-major, as GL wants
@@ -208,10 +209,11 @@ const std::uint8_t* Renderer::draw(const Eigen::Vector3d& position_ned, const Ei
         covers_image = false;
     }
 
-  glMatrixMode(GL_PROJECTION);
-  glLoadMatrixd(clip_from_world.data());
-  if (!covers_image) glClear(GL_COLOR_BUFFER_BIT);
-  if (n >= 3) glDrawArrays(GL_TRIANGLE_FAN, 0, n);
+  const GlFunctions& gl = context_->gl();
+  gl.MatrixMode(GL_PROJECTION);
+  gl.LoadMatrixd(clip_from_world.data());
+  if (!covers_image) gl.Clear(GL_COLOR_BUFFER_BIT);
+  if (n >= 3) gl.DrawArrays(GL_TRIANGLE_FAN, 0, n);
   return context_->finish_frame();
 }
 

@@ -22,7 +22,10 @@ namespace snaphover {
 
 class Renderer {
  public:
-  Renderer(const Camera& camera, const Ground& ground);
+  // backend: a GL backend name (gl_context.hpp: "auto", "osmesa", "egl", "egl-gpu"; "" =
+  // $SNAPHOVER_GL, else auto). Throws std::invalid_argument for an unknown name and
+  // std::runtime_error when the backend cannot start.
+  Renderer(const Camera& camera, const Ground& ground, const std::string& backend = "");
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -37,7 +40,8 @@ class Renderer {
 
   const Camera& camera() const { return camera_; }
   double metres_per_texel() const { return metres_per_texel_; }
-  std::string backend() const { return context_->backend(); }
+  const std::string& backend() const { return context_->backend(); }
+  const GlInfo& gl_info() const { return context_->info(); }
 
  private:
   // Throws std::runtime_error in a forked child (its GL context lives in the parent).
