@@ -18,6 +18,15 @@ from snaphover import _core
 
 F60 = 200.0 / math.tan(math.radians(30.0))  # focal length of the default camera, px
 
+# Every renderer test runs on every backend of this build (CI builds both): a backend that is
+# built but cannot start fails here rather than being skipped.
+BACKENDS = list(_core.gl_backends_built())
+
+
+@pytest.fixture(scope="module", params=BACKENDS)
+def backend(request):
+    return request.param
+
 
 @pytest.fixture(scope="module")
 def camera():
@@ -25,8 +34,10 @@ def camera():
 
 
 @pytest.fixture(scope="module")
-def grass_renderer(camera):
-    return sh.Renderer(camera, sh.Ground.default())
+def grass_renderer(camera, backend):
+    renderer = sh.Renderer(camera, sh.Ground.default(), backend=backend)
+    assert renderer.backend == backend
+    return renderer
 
 
 # ----- Camera ------------------------------------------------------------------------------
@@ -106,9 +117,9 @@ def _marker_ground():
     return sh.Ground.from_image(texture, metres_per_texel=mpt), centre, 4 * mpt
 
 
-def test_marker_lands_where_project_says(camera):
+def test_marker_lands_where_project_says(camera, backend):
     ground, marker, size = _marker_ground()
-    renderer = sh.Renderer(camera, ground)
+    renderer = sh.Renderer(camera, ground, backend=backend)
     rng = np.random.default_rng(20240601)
     errors = []
     for _ in range(20):
@@ -214,11 +225,11 @@ def test_mipmaps_reduce_aliasing_at_height(camera, grass_renderer):
     print(f"rms vs supersampled: render {rms_render:.2f}, point-sampled {rms_point:.2f}")
 
 
-def test_no_seam_at_tile_borders(camera):
+def test_no_seam_at_tile_borders(camera, backend):
     """A ramp texture mirrored into a triangle wave: continuous, so no step at the borders."""
     ramp = np.tile(np.arange(0, 256, 4, dtype=np.uint8), (64, 1))  # 64 x 64, 0..252 east
     mpt = 0.004
-    renderer = sh.Renderer(camera, sh.Ground.from_image(ramp, metres_per_texel=mpt))
+    renderer = sh.Renderer(camera, sh.Ground.from_image(ramp, metres_per_texel=mpt), backend=backend)
     # Level camera at 0.5 m over the border y = 64 texels: 1 px = 0.36 mm, 4 gray levels per texel.
     image = renderer.render(position=(-0.1, 64 * mpt, -0.5), euler=(0, 0, 0)).astype(int)
     steps = np.abs(np.diff(image, axis=1))
@@ -229,11 +240,11 @@ def test_no_seam_at_tile_borders(camera):
     assert image[:, 200].mean() > 240
 
 
-def test_gray_is_exact_channel_average(camera):
+def test_gray_is_exact_channel_average(camera, backend):
     rng = np.random.default_rng(5)
     colour = ndimage.gaussian_filter(rng.integers(0, 256, (256, 256, 3)).astype(float), (2, 2, 0))
     colour = np.clip((colour - colour.mean()) * 6 + 128, 0, 255).astype(np.uint8)
-    renderer = sh.Renderer(camera, sh.Ground.from_image(colour))
+    renderer = sh.Renderer(camera, sh.Ground.from_image(colour), backend=backend)
     pose = dict(position=(0.1, 0.2, -0.7), euler=(0.1, -0.05, 0.3))
     rgb = renderer.render(rgb=True, **pose)
     gray = renderer.render(**pose)
@@ -256,7 +267,7 @@ def test_horizon_view_is_black_above_the_horizon(camera, grass_renderer):
     assert (image[int(horizon_row) + 30:] > 0).mean() > 0.99
 
 
-def test_from_tiles_lays_a_row_major_grid(camera):
+def test_from_tiles_lays_a_row_major_grid(camera, backend):
     rng = np.random.default_rng(1)
     tiles = [rng.integers(0, 256, (16, 24), dtype=np.uint8) for _ in range(6)]
     ground = sh.Ground.from_tiles(tiles, grid=(2, 3), metres_per_texel=0.01)
@@ -264,8 +275,8 @@ def test_from_tiles_lays_a_row_major_grid(camera):
     np.testing.assert_array_equal(ground.texture, expected)
     assert ground.tile_size == pytest.approx((0.32, 0.72))
     np.testing.assert_array_equal(sh.Ground.from_tiles(np.stack(tiles), grid=(2, 3)).texture, expected)
-    a = sh.Renderer(camera, ground).render((0.1, 0.2, -1), (0, 0, 0))
-    b = sh.Renderer(camera, sh.Ground.from_image(expected, 0.01)).render((0.1, 0.2, -1), (0, 0, 0))
+    a = sh.Renderer(camera, ground, backend=backend).render((0.1, 0.2, -1), (0, 0, 0))
+    b = sh.Renderer(camera, sh.Ground.from_image(expected, 0.01), backend=backend).render((0.1, 0.2, -1), (0, 0, 0))
     np.testing.assert_array_equal(a, b)
 
 
@@ -288,11 +299,11 @@ def test_out_is_filled_and_returned(grass_renderer):
     assert grass_renderer.render((0, 0, -1), (0, 0, 0), out=out3, rgb=True) is out3
 
 
-def test_several_renderers_and_threads(camera):
+def test_several_renderers_and_threads(camera, backend):
     small = sh.Camera(160, 120, fov=np.radians(70.0))
     grass = sh.Ground.default()
-    renderers = [sh.Renderer(camera, grass), sh.Renderer(small, grass),
-                 sh.Renderer(camera, sh.Ground.from_image(np.flipud(grass.texture).copy()))]
+    renderers = [sh.Renderer(camera, grass, backend=backend), sh.Renderer(small, grass, backend=backend),
+                 sh.Renderer(camera, sh.Ground.from_image(np.flipud(grass.texture).copy()), backend=backend)]
     poses = [((0.01 * k, -0.02 * k, -0.5 - 0.05 * k), (0.01 * k, -0.01 * k, 0.1 * k)) for k in range(8)]
     serial = [[r.render(p, e) for p, e in poses] for r in renderers]
     assert not np.array_equal(serial[0][0], serial[2][0])
@@ -388,7 +399,7 @@ def test_bad_project_points(camera):
         camera.project(np.zeros((4, 2)), (0, 0, -1), (0, 0, 0))
 
 
-def test_render_releases_the_gil():
+def test_render_releases_the_gil(backend):
     """While one thread is inside a long render, Python code in another thread keeps running.
 
     The switch interval is raised to 1 s so that the interpreter never preempts the rendering
@@ -396,7 +407,7 @@ def test_render_releases_the_gil():
     released the GIL."""
     import sys
 
-    big = sh.Renderer(sh.Camera(2000, 2000), sh.Ground.default())
+    big = sh.Renderer(sh.Camera(2000, 2000), sh.Ground.default(), backend=backend)
     big.render((0, 0, -1), (0, 0, 0))  # compile the shaders outside the measurement
     started = threading.Event()
 
@@ -419,14 +430,16 @@ def test_render_releases_the_gil():
     assert spins > 1000
 
 
+@pytest.mark.skipif("osmesa" not in BACKENDS, reason="OSMesa not in this build")
 def test_context_failure_names_library_and_package(tmp_path):
-    """Mesa crashes on an unknown GALLIUM_DRIVER; the renderer refuses it with an install hint."""
+    """Mesa's OSMesa crashes on an unknown GALLIUM_DRIVER; the renderer refuses it with an
+    install hint. (The EGL backend's failures: tests/test_gl_backends.py.)"""
     import os
     import subprocess
     import sys
 
     code = "import snaphover as sh\nsh.Renderer(sh.Camera(8, 8), sh.Ground.from_image(__import__('numpy').zeros((4, 4), 'uint8')))"
-    result = subprocess.run([sys.executable, "-c", code], env=dict(os.environ, GALLIUM_DRIVER="no_such_driver"),
+    result = subprocess.run([sys.executable, "-c", code], env=dict(os.environ, GALLIUM_DRIVER="no_such_driver", SNAPHOVER_GL="osmesa"),
                             capture_output=True, text=True, timeout=60)
     assert result.returncode == 1, result.stderr  # an exception, not a segfault
     assert "RuntimeError" in result.stderr
@@ -468,14 +481,14 @@ print("parent", np.array_equal(a, r.render((0, 0, -1), (0, 0, 0))))
 
 @pytest.mark.skipif(not hasattr(__import__("os"), "fork"), reason="needs fork()")
 @pytest.mark.parametrize("threads, child", [("2", "refused True"), ("0", "rendered True")])
-def test_forked_child_gets_an_error_not_a_hang(threads, child):
+def test_forked_child_gets_an_error_not_a_hang(threads, child, backend):
     """llvmpipe's rasteriser threads stay in the parent: a child must refuse to render (with
     threads) instead of waiting forever; without threads it renders the same image."""
     import os
     import subprocess
     import sys
 
-    result = subprocess.run([sys.executable, "-c", FORK_SCRIPT], env=dict(os.environ, LP_NUM_THREADS=threads),
+    result = subprocess.run([sys.executable, "-c", FORK_SCRIPT], env=dict(os.environ, LP_NUM_THREADS=threads, SNAPHOVER_GL=backend),
                             capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
     assert result.stdout.split("\n")[:3] == [child, child, "parent True"], result.stdout
@@ -491,7 +504,7 @@ print(sum(n.startswith("llvmpipe") for n in names))
 
 @pytest.mark.skipif(not __import__("os").path.isdir("/proc/self/task"), reason="needs Linux /proc")
 @pytest.mark.parametrize("setting", [None, "1", "0"])
-def test_rasteriser_threads_default_two_per_cpu_unless_set(setting):
+def test_rasteriser_threads_default_two_per_cpu_unless_set(setting, backend):
     """Unset, snaphover asks llvmpipe for two rasteriser threads per CPU (the closed loop's
     vision shares the CPUs with them); a user's LP_NUM_THREADS is kept."""
     import os
@@ -499,6 +512,7 @@ def test_rasteriser_threads_default_two_per_cpu_unless_set(setting):
     import sys
 
     env = {k: v for k, v in os.environ.items() if k != "LP_NUM_THREADS"}
+    env["SNAPHOVER_GL"] = backend
     if setting is not None:
         env["LP_NUM_THREADS"] = setting
     result = subprocess.run([sys.executable, "-c", THREADS_SCRIPT], env=env, capture_output=True, text=True,

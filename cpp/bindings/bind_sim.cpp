@@ -255,6 +255,12 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("seed", &ImuParams::seed)
       .def("validate", &ImuParams::validate);
 
+  py::class_<RenderSettings>(m, "RenderSettings", "How the camera's images are rendered.")
+      .def(py::init<>())
+      .def_readwrite("backend", &RenderSettings::backend,
+                     "'auto', 'osmesa', 'egl' or 'egl-gpu'; '' (default): $SNAPHOVER_GL, else auto")
+      .def("__repr__", [](const RenderSettings& r) { return "RenderSettings(backend='" + r.backend + "')"; });
+
   using C = ClosedLoopConfig;
   py::class_<C>(m, "ClosedLoopConfig", "Everything one closed-loop run needs (see cpp/sim/closed_loop.hpp).")
       .def(py::init<>())
@@ -297,6 +303,7 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("camera_width", &C::camera_width, "px")
       .def_readwrite("camera_height", &C::camera_height, "px")
       .def_readwrite("camera_fov", &C::camera_fov, "horizontal field of view, rad")
+      .def_readwrite("render", &C::render, "how the images are rendered (RenderSettings: backend)")
       .def_property(
           "texture",
           [](const C& c) {
@@ -350,6 +357,9 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("record_dynamics", &C::record_dynamics)
       .def_readwrite("record_states", &C::record_states,
                      "record the full helicopter state (Helicopter.record rows) at every step")
+      .def_readwrite("record_frames", &C::record_frames,
+                     "keep the camera image of every n-th frame in the telemetry (image_t, image_frame, "
+                     "image_pixels); 0: none")
       .def("validate", &C::validate)
       .def("__copy__", [](const C& c) { return C(c); })
       .def("__deepcopy__", [](const C& c, py::dict) { return C(c); }, py::arg("memo"))
@@ -419,8 +429,19 @@ void bind_closed_loop(py::module_& m) {
         s.copy_telemetry(&camera, &dynamics);  // consistent even while run() goes on in another thread
         table_to_dict(camera, out);
         table_to_dict(dynamics, out);
+        if (s.config().record_frames > 0) {
+          const ClosedLoop::RecordedImages images = s.recorded_images();
+          const auto n = static_cast<py::ssize_t>(images.t.size());
+          const py::ssize_t rows = s.config().camera_height, cols = s.config().camera_width;
+          py::array_t<std::uint8_t> pixels({n, rows, cols});
+          if (!images.pixels.empty()) std::memcpy(pixels.mutable_data(), images.pixels.data(), images.pixels.size());
+          out["image_t"] = py::array_t<double>(n, images.t.data());
+          out["image_frame"] = py::array_t<int>(n, images.frame.data());
+          out["image_pixels"] = pixels;
+        }
         return out;
-      }, "All telemetry channels as {name: ndarray}: camera rate, and dyn_* at the dynamics rate.")
+      }, "All telemetry channels as {name: ndarray}: camera rate, dyn_* at the dynamics rate, and with "
+         "config.record_frames the kept images: image_t (s), image_frame, image_pixels (n, rows, cols) uint8.")
       .def_property_readonly("timing", [](const ClosedLoop& s) {
         if (s.running()) throw std::runtime_error("ClosedLoop is busy: timing is read after run() returns");
         const ClosedLoopTiming& t = s.timing();

@@ -119,6 +119,11 @@ std::string ClosedLoop::status() const {
   return status_;
 }
 
+ClosedLoop::RecordedImages ClosedLoop::recorded_images() const {
+  std::lock_guard<std::mutex> lock(shared_);
+  return recorded_;
+}
+
 void ClosedLoop::copy_telemetry(TelemetryTable* camera, TelemetryTable* dynamics) const {
   std::lock_guard<std::mutex> lock(shared_);
   if (camera) *camera = cam_;
@@ -279,6 +284,13 @@ void ClosedLoop::process_frame() {
     timing_.render_wait += cost.wait;
     timing_.predict += cost.predict;
     if (cost.serial) ++timing_.serial_renders;
+    if (config_.record_frames > 0 && frame_ % config_.record_frames == 0) {
+      const std::vector<std::uint8_t>& image = camera_->image();
+      std::lock_guard<std::mutex> lock(shared_);
+      recorded_.t.push_back(t);
+      recorded_.frame.push_back(frame_);
+      recorded_.pixels.insert(recorded_.pixels.end(), image.begin(), image.end());
+    }
     // 2. Prepared once for flow and snapshot.
     const Clock::time_point t0 = Clock::now();
     vision_->prepare(camera_->image());

@@ -125,6 +125,14 @@ class ClosedLoop {
   double focal_px() const { return focal_px_; }
   // The latest camera frame (rows x cols intensities), empty without a camera.
   const std::vector<std::uint8_t>& image() const;
+  // The images kept by config.record_frames (consistent copies, safe during a run): their
+  // times (s), frame numbers and pixels (count x rows x cols, row-major).
+  struct RecordedImages {
+    std::vector<double> t;
+    std::vector<int> frame;
+    std::vector<std::uint8_t> pixels;
+  };
+  RecordedImages recorded_images() const;
 
  private:
   int run_frames(int n_frames);  // run() without the busy check
@@ -169,6 +177,7 @@ class ClosedLoop {
   mutable std::mutex shared_;        // guards the telemetry tables and status_ across threads
   TelemetryTable cam_, dyn_;
   std::vector<double> state_history_;
+  RecordedImages recorded_;  // guarded by shared_
   long steps_done_ = 0;
   ClosedLoopTiming timing_;
   ExternalEstimate external_;                  // the user's estimate (External sources)

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "common/check.hpp"
+#include "render/gl_context.hpp"
 
 namespace snaphover {
 
@@ -48,10 +49,20 @@ void ClosedLoopConfig::validate() const {
   validate_wind_series(wind_series);
   if (vibration_enabled) vibration.validate();
   imu.validate();
+  if (record_frames < 0) fail("record_frames must be >= 0 (every n-th frame; 0: none), got ", record_frames);
   if (camera_enabled) {
     if (camera_width < 16 || camera_height < 16)
       fail("camera size must be at least 16 x 16, got ", camera_width, " x ", camera_height);
     Camera::validate_fov(camera_fov, "camera_fov");
+    if (render.backend.empty()) {
+      resolve_gl_backend("");  // an unknown $SNAPHOVER_GL is refused by name
+    } else {
+      try {
+        resolve_gl_backend(render.backend);
+      } catch (const std::invalid_argument& e) {
+        fail("render.", e.what());  // "render.backend must be one of ..."
+      }
+    }
     texture.validate();
     require_positive(metres_per_texel, "metres_per_texel");
     flow.validate();

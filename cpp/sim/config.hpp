@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "control/cascaded.hpp"
@@ -65,6 +66,13 @@ struct Event {
 
 // A wind series, NED m/s, one row per dynamics step (or one row: constant).
 using WindSeries = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+// How the camera's images are rendered (render/gl_context.hpp).
+struct RenderSettings {
+  // "auto", "osmesa", "egl" or "egl-gpu"; "" (default): $SNAPHOVER_GL, else auto (EGL where a
+  // context can be made, else OSMesa; both give the same pixels with llvmpipe).
+  std::string backend;
+};
 // Throws unless every value of the series is finite (the row count is checked against the run
 // by ClosedLoopConfig::validate).
 void validate_wind_series(const WindSeries& series);
@@ -104,6 +112,7 @@ struct ClosedLoopConfig {
   double camera_fov = Camera::kDefaultFov;  // horizontal, rad (as Camera's fov)
   Texture texture;                         // empty: a texture must be given when the camera is on
   double metres_per_texel = Ground::kDefaultMetresPerTexel;
+  RenderSettings render;
 
   // Vision (vision/).
   I2AParams flow = I2AParams::paper();      // frame-to-frame optic flow and loom
@@ -177,6 +186,9 @@ struct ClosedLoopConfig {
   // The helicopter's full recorded state (Helicopter::record, kNumRecorded doubles a row):
   // the initial state, then one row after every dynamics step.
   bool record_states = false;
+  // Keep the camera image of every n-th frame (frames 0, n, 2n, ...) for videos and
+  // inspection: 0 (default) keeps none. Each costs width * height bytes.
+  int record_frames = 0;
 
   void validate() const;
   // The wind settings the run uses: wind with height <= 0 set to initial_height and span <= 0

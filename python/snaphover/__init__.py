@@ -1,6 +1,6 @@
 """snaphover: vision-only hover of a 100 g flybarless helicopter.
 
-A nonlinear Revolutor H-610 model, an OSMesa camera over textured ground, Srinivasan's Image
+A nonlinear Revolutor H-610 model, an OpenGL camera (EGL or OSMesa) over textured ground, Srinivasan's Image
 Interpolation Algorithm (I2A) for optic flow and snapshot displacement, and cascaded PID
 control, in a C++ core driven from Python.
 """
@@ -15,7 +15,7 @@ from . import tuning  # control (issue 6)
 from .results import SimResult  # closed loop (issue 7)
 from . import plotting, scenarios  # closed loop (issue 7)
 from .wind import Dryden, Rng, Vibration  # disturbances (issue 5)
-from .render import Camera, Ground, Renderer  # renderer (issue 3)
+from .render import Camera, Ground, Renderer, gl_info  # renderer (issue 3; backends issue 16)
 from .vision import (I2A, FlowField, PreparedImage, Shift, Similarity, Snapshot, flow_px_to_rad_s,  # vision (issue 4)
                      height_ratio, image_to_body, loom, px_to_m, px_to_rad, rad_to_m,
                      scale_change)
@@ -31,7 +31,7 @@ __all__ += ["CONTINUOUS_STATE_NAMES", "INPUT_NAMES", "STATE_NAMES", "Controls", 
 __all__ += ["SimResult", "plotting", "scenarios"]  # closed loop (issue 7)
 __all__ += ["control", "tuning", "AttitudeCommand", "CascadedController", "ControllerConfig", "ControllerTrim", "Pid", "PidGains"]
 __all__ += ["Dryden", "Rng", "Vibration"]  # disturbances (issue 5)
-__all__ += ["Camera", "Ground", "Renderer"]  # renderer (issue 3)
+__all__ += ["Camera", "Ground", "Renderer", "gl_info"]  # renderer (issue 3; backends issue 16)
 __all__ += ["I2A", "FlowField", "PreparedImage", "Shift", "Similarity", "Snapshot", "flow_px_to_rad_s",  # vision (issue 4)
             "height_ratio", "image_to_body", "loom", "px_to_m", "px_to_rad", "rad_to_m",
             "scale_change"]

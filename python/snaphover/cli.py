@@ -22,6 +22,9 @@ def _add_run(subparsers) -> None:
                    help="override a setting, e.g. --set duration=5 --set wind.w20=3 (repeatable)")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--video", action="store_true",
+                   help="also write DIR/camera.mp4, the camera's view with flow and snapshot overlays "
+                   "(keeps every 2nd frame unless --set record_frames=N; needs snaphover[video])")
     p.set_defaults(func=_cmd_run)
 
 
@@ -39,12 +42,17 @@ def _cmd_run(args) -> int:
         overrides[key.strip()] = scenarios._parse_value(value.strip())
     try:
         scenario = scenarios.get(args.scenario, seed=args.seed, overrides=overrides)
+        out = pathlib.Path(args.out or pathlib.Path("out") / args.scenario)
+        if args.video:  # checked before the run: the extra is installed, the images are kept
+            out.mkdir(parents=True, exist_ok=True)
+            plotting.check_video_path(out / "camera.mp4", overwrite=True)
+            if scenario.config.record_frames == 0:
+                scenario.set("record_frames", 2)
         # The C++ loop checks the whole configuration when it is built: a bad value ends here,
         # before anything is written.
         result = scenario.run(progress=not args.quiet)
-    except ValueError as exc:
+    except (ValueError, ImportError) as exc:
         raise SystemExit(f"snaphover run: {exc}")
-    out = pathlib.Path(args.out or pathlib.Path("out") / args.scenario)
     out.mkdir(parents=True, exist_ok=True)
     result.save(out / "telemetry.npz")
     summary = result.summary()
@@ -52,6 +60,8 @@ def _cmd_run(args) -> int:
     # Strict JSON: a missing metric (NaN) is written as null, never as the non-standard NaN.
     (out / "summary.json").write_text(dumps_json(summary, indent=2) + "\n")
     figures = {} if args.no_figures else plotting.save_figures(result, out)
+    if args.video:
+        plotting.camera_video(result, out / "camera.mp4", overwrite=True, progress=not args.quiet)
     print(f"{scenario.name}: {result.status}; {len(result.t)} frames")
     for key in ("speed_at_1s", "height_range", "height_range_after_snapshot", "heading_range_deg",
                 "snapshot_position_rms_error", "max_distance_from_snapshot", "height_estimate_rms_error",
@@ -59,7 +69,8 @@ def _cmd_run(args) -> int:
         value = summary.get(key)
         if isinstance(value, float) and value == value:
             print(f"  {key:45s} {value:.4f}")
-    print(f"wrote {out / 'telemetry.npz'}, {out / 'summary.json'}" + (f" and {len(figures)} figures" if figures else ""))
+    print(f"wrote {out / 'telemetry.npz'}, {out / 'summary.json'}" + (f" and {len(figures)} figures" if figures else "")
+          + (f"; {out / 'camera.mp4'}" if args.video else ""))
     return 0 if result.ok else 1
 # --- end snaphover run ------------------------------------------------------------------------
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 import pathlib
-from typing import Dict, Optional, Sequence, Union
+from typing import Dict, Iterator, Optional, Sequence, Union
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -179,3 +179,204 @@ def save_figures(result: SimResult, directory: PathLike, dpi: int = 110) -> Dict
         fig.savefig(path, dpi=dpi)
         paths[name] = path
     return paths
+
+
+# ----- Camera videos (issue 16) -------------------------------------------------------------
+
+#: What camera_video can draw over the camera's view.
+VIDEO_OVERLAYS = ("flow", "snapshot")
+#: The file types camera_video writes (by the path's extension).
+VIDEO_FORMATS = (".mp4", ".gif")
+
+
+def check_video_path(path: PathLike, overwrite: bool = False) -> pathlib.Path:
+    """``path`` as a video destination, or ValueError (an extension other than .mp4 / .gif, a
+    folder that does not exist), FileExistsError (the file exists and ``overwrite`` is False),
+    ImportError (the ``video`` extra is not installed). Nothing is written."""
+    path = pathlib.Path(path)
+    if path.suffix.lower() not in VIDEO_FORMATS:
+        raise ValueError(f"video path {str(path)!r} must end in one of {', '.join(VIDEO_FORMATS)} "
+                         f"(MP4 through ffmpeg, or GIF), got {path.suffix or 'no extension'!r}")
+    parent = path.parent if str(path.parent) else pathlib.Path(".")
+    if not parent.is_dir():
+        raise ValueError(f"video path {str(path)!r}: the folder {str(parent)!r} does not exist")
+    if path.is_dir():
+        raise ValueError(f"video path {str(path)!r} is a folder")
+    if path.exists() and not overwrite:
+        raise FileExistsError(f"{str(path)!r} exists; pass overwrite=True to replace it")
+    _video_modules(path.suffix.lower())
+    return path
+
+
+def _video_modules(suffix: str):
+    try:
+        import imageio.v2 as imageio_v2
+        import imageio.v3 as imageio_v3
+        if suffix == ".mp4":
+            import imageio_ffmpeg  # noqa: F401  (ships the ffmpeg binary imageio's FFMPEG writer runs)
+    except ImportError as exc:
+        raise ImportError(f"camera videos need imageio and imageio-ffmpeg: pip install 'snaphover[video]' "
+                          f"({exc})") from None
+    return imageio_v2, imageio_v3
+
+
+def _check_overlay(overlay: Sequence[str]) -> tuple:
+    if isinstance(overlay, str):
+        overlay = (overlay,)
+    overlay = tuple(overlay)
+    unknown = [o for o in overlay if o not in VIDEO_OVERLAYS]
+    if unknown:
+        raise ValueError(f"overlay must be a subset of {VIDEO_OVERLAYS}, got {unknown}")
+    return overlay
+
+
+def camera_frames(result: SimResult, overlay: Sequence[str] = ("flow", "snapshot"), *, flow_gain: float = 20.0,
+                  width_px: int = 480, multiple_of: int = 1) -> Iterator[np.ndarray]:
+    """The frames of :func:`camera_video` as RGB uint8 arrays (height, width_px, 3), one per
+    kept image, drawn as they are asked for (e.g. to show them in a notebook).
+
+    ``multiple_of``: round both sides to a multiple of it (16 for H.264). Arguments are checked
+    as in :func:`camera_video`, before the first frame."""
+    overlay = _check_overlay(overlay)
+    if "image_pixels" not in result or len(result["image_pixels"]) == 0:
+        raise ValueError("the result keeps no camera images: run with record_frames = n > 0 "
+                         "(every n-th frame; e.g. --set record_frames=2, or snaphover run --video)")
+    if not (isinstance(flow_gain, (int, float)) and math.isfinite(flow_gain) and flow_gain > 0):
+        raise ValueError(f"flow_gain must be a positive number, got {flow_gain!r}")
+    if not (isinstance(width_px, (int, np.integer)) and 64 <= width_px <= 4096):
+        raise ValueError(f"width_px must be an integer in [64, 4096], got {width_px!r}")
+    return _camera_frames(result, overlay, float(flow_gain), int(width_px), int(multiple_of))
+
+
+def _camera_frames(result: SimResult, overlay: tuple, flow_gain: float, width_px: int,
+                   multiple_of: int) -> Iterator[np.ndarray]:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.patches import Polygon
+
+    images = np.asarray(result["image_pixels"])
+    image_t = np.asarray(result["image_t"], float)
+    rows = np.asarray(result["image_frame"], int)
+    h, w = images.shape[1:3]
+    t = np.asarray(result["t"], float)
+    position = np.asarray(result["position"], float)
+    fig_w_in = 6.0
+    strip_in = 1.6
+    width = multiple_of * max(1, round(width_px / multiple_of))
+    dpi = width / fig_w_in
+    height = multiple_of * max(1, round((fig_w_in * h / w + strip_in) * dpi / multiple_of))
+    fig_h_in = height / dpi
+    fig = Figure(figsize=(fig_w_in, fig_h_in), dpi=dpi)
+    FigureCanvasAgg(fig)
+    image_frac = (fig_w_in * h / w) / fig_h_in
+    ax_img = fig.add_axes((0.0, 1.0 - image_frac, 1.0, image_frac))
+    strip = 1.0 - image_frac
+    ax_pos = fig.add_axes((0.11, 0.3 * strip, 0.86, 0.62 * strip))
+    shown = ax_img.imshow(images[0], cmap="gray", vmin=0, vmax=255, interpolation="antialiased",
+                          extent=(0, w, h, 0), aspect="auto")
+    ax_img.set_axis_off()
+    centre = np.array([w / 2.0, h / 2.0])
+    flow_arrow = ax_img.annotate("", xy=centre, xytext=centre, arrowprops=dict(arrowstyle="->", color="cyan", lw=2))
+    snap_arrow = ax_img.annotate("", xy=centre, xytext=centre, arrowprops=dict(arrowstyle="->", color="yellow", lw=2))
+    outline = Polygon(np.zeros((4, 2)), closed=True, fill=False, edgecolor="yellow", lw=1.5, ls="--")
+    ax_img.add_patch(outline)
+    label = ax_img.text(0.01, 0.99, "", transform=ax_img.transAxes, va="top", ha="left", color="white",
+                        fontsize=9, family="monospace", bbox=dict(facecolor="black", alpha=0.5, lw=0))
+    legend = []
+    if "flow" in overlay:
+        legend.append(f"cyan: flow x{flow_gain:g}")
+    if "snapshot" in overlay:
+        legend.append("yellow: snapshot")
+    if legend:
+        ax_img.text(0.99, 0.99, "\n".join(legend), transform=ax_img.transAxes, va="top", ha="right",
+                    color="white", fontsize=8, bbox=dict(facecolor="black", alpha=0.5, lw=0))
+    ax_pos.plot(t, position[:, 0], lw=1, label="north x")
+    ax_pos.plot(t, position[:, 1], lw=1, label="east y")
+    ax_pos.set_xlim(t[0] if len(t) else 0.0, t[-1] if len(t) > 1 else 1.0)
+    ax_pos.set_xlabel("time (s)", fontsize=8, labelpad=1)
+    ax_pos.set_ylabel("position (m)", fontsize=8)
+    ax_pos.tick_params(labelsize=7)
+    ax_pos.legend(fontsize=7, loc="upper left", ncol=2, frameon=False)
+    cursor = ax_pos.axvline(image_t[0], color="k", lw=1)
+
+    flow = np.asarray(result["flow_px"], float)
+    flow_valid = np.asarray(result["flow_valid"], float) > 0.5
+    snap = np.asarray(result["snapshot_displacement_px"], float)
+    snap_valid = np.asarray(result["snapshot_valid"], float) > 0.5
+    scale = np.asarray(result["scale_change"], float) if "scale_change" in result else np.full(len(t), np.nan)
+    corners = np.array([[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]])
+    for i in range(len(images)):
+        k = rows[i]
+        shown.set_data(images[i])
+        show_flow = "flow" in overlay and flow_valid[k] and np.all(np.isfinite(flow[k]))
+        flow_arrow.set_visible(bool(show_flow))
+        if show_flow:
+            flow_arrow.xy = tuple(centre + flow_gain * flow[k])
+        show_snap = "snapshot" in overlay and snap_valid[k] and np.all(np.isfinite(snap[k]))
+        snap_arrow.set_visible(bool(show_snap))
+        outline.set_visible(bool(show_snap))
+        if show_snap:
+            snap_arrow.xy = tuple(centre + snap[k])
+            s = scale[k] if np.isfinite(scale[k]) else 0.0
+            outline.set_xy(centre + (1.0 + s) * (corners - centre) + snap[k])
+        label.set_text(f"t = {image_t[i]:6.2f} s  h = {-position[k, 2]:.2f} m")
+        cursor.set_xdata([image_t[i], image_t[i]])
+        fig.canvas.draw()
+        yield np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+
+
+def camera_video(result: SimResult, path: PathLike, overlay: Sequence[str] = ("flow", "snapshot"), *,
+                 fps: Optional[float] = None, flow_gain: float = 20.0, width_px: int = 480,
+                 overwrite: bool = False, progress: bool = False) -> pathlib.Path:
+    """Write a video of what the camera saw: MP4 (H.264 through the ffmpeg that imageio-ffmpeg
+    ships) or GIF, by the extension of ``path``.
+
+    Each video frame shows the camera image (gray, forward up) and, per ``overlay``:
+
+    * ``"flow"``: the frame's mean optic flow ``flow_px`` (content px per frame, derotated),
+      an arrow from the image centre drawn ``flow_gain`` times longer (cyan);
+    * ``"snapshot"``: the displacement of the content since the snapshot
+      (``snapshot_displacement_px``), an arrow from the centre at true length, and the
+      snapshot's outline where its content lies now (shifted by the displacement and scaled by
+      ``1 + scale_change`` about the centre where that is measured) (yellow);
+
+    and under it a strip of the true position (north, east, m) against time with a cursor at
+    the frame's time. Overlays appear only in frames whose measurement is valid.
+
+    The result must keep camera images: run with ``ClosedLoopConfig.record_frames = n``
+    (setting ``record_frames``; ``snaphover run --video`` sets it). ``fps``: frames per second
+    of the video (default: real time, ``frame_rate / n``). ``width_px``: the video's width
+    (height follows; MP4 sizes are rounded to multiples of 16). Needs the ``video`` extra
+    (``pip install 'snaphover[video]'``). Bad arguments raise before anything is drawn or
+    written: ValueError (no images, an extension other than .mp4 / .gif, a missing folder, an
+    unknown overlay), FileExistsError (the file exists and ``overwrite`` is False). The file
+    appears only when complete. Returns the path.
+    """
+    path = check_video_path(path, overwrite=overwrite)
+    suffix = path.suffix.lower()
+    frames = camera_frames(result, overlay, flow_gain=flow_gain, width_px=width_px,
+                           multiple_of=16 if suffix == ".mp4" else 1)
+    image_t = np.asarray(result["image_t"], float)
+    if fps is None:
+        fps = 1.0 / float(np.median(np.diff(image_t))) if len(image_t) > 1 else 1.0
+    if not (isinstance(fps, (int, float)) and math.isfinite(fps) and 0 < fps <= 1000):
+        raise ValueError(f"fps must be in (0, 1000], got {fps!r}")
+    imageio_v2, imageio_v3 = _video_modules(suffix)
+    if progress:
+        from tqdm.auto import tqdm
+
+        frames = tqdm(frames, total=len(image_t), desc="video", unit="frame", leave=False)
+    tmp = path.with_name(path.stem + ".partial" + path.suffix)  # the target is replaced only when complete
+    try:
+        if suffix == ".mp4":
+            with imageio_v2.get_writer(tmp, format="FFMPEG", mode="I", fps=float(fps), codec="libx264",
+                                       quality=7, pixelformat="yuv420p", macro_block_size=16) as writer:
+                for frame in frames:
+                    writer.append_data(frame)
+        else:
+            imageio_v3.imwrite(tmp, np.stack(list(frames)), plugin="pillow", extension=".gif",
+                               duration=1000.0 / float(fps), loop=0)
+        tmp.replace(path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return path

@@ -1,8 +1,15 @@
 """The downward camera's view of an endless textured ground (SPEC section 5).
 
 ``Camera`` (pinhole model and ``project``), ``Ground`` (a texture laid like a map, mirrored
-into an endless field) and ``Renderer`` (an offscreen OSMesa/llvmpipe context per renderer)
-are implemented in C++; this module adds the shipped default texture and small helpers.
+into an endless field) and ``Renderer`` (an offscreen OpenGL context per renderer) are
+implemented in C++; this module adds the shipped default texture and small helpers.
+
+OpenGL backends: ``"egl"`` (EGL without a window: llvmpipe through the device platform's
+software device or the surfaceless platform), ``"egl-gpu"`` (the first hardware EGL device),
+``"osmesa"`` (Mesa's off-screen renderer; Mesa 25.1 removed it) and ``"auto"`` (egl where a
+context can be made, else osmesa). ``Renderer(camera, ground, backend=...)`` chooses one; without
+it the ``SNAPHOVER_GL`` environment variable does, else auto. With llvmpipe both give the same
+pixels. :func:`gl_info` says what a backend gets.
 
 Conventions: world NED with the ground at z = 0; body x forward, y right, z down; Euler
 (roll, pitch, yaw) 3-2-1 in radians. Image row 0 is body forward (top), columns grow to the
@@ -12,13 +19,45 @@ from __future__ import annotations
 
 import importlib.resources
 import pathlib
-from typing import Optional
+from typing import Dict, List, Optional
 
 import numpy as np
 
+from . import _core
 from ._core import Camera, Ground, Renderer
 
-__all__ = ["Camera", "Ground", "Renderer", "default_texture_path", "ground_to_image_homography"]
+__all__ = ["Camera", "Ground", "Renderer", "default_texture_path", "ground_to_image_homography", "gl_info",
+           "gl_backends", "GL_BACKEND_CHOICES"]
+
+#: Every backend name ``Renderer(backend=...)``, ``SNAPHOVER_GL`` and ``render.backend`` accept.
+GL_BACKEND_CHOICES: List[str] = list(_core.gl_backend_choices())
+
+
+def gl_info(backend: Optional[str] = None) -> Dict[str, str]:
+    """What a renderer of ``backend`` gets: ``{"backend", "vendor", "renderer", "version"}``.
+
+    ``backend`` as for :class:`Renderer` (None: ``SNAPHOVER_GL``, else ``"auto"``). Makes and
+    destroys one small context. ValueError for an unknown name; RuntimeError naming the library
+    to install when the backend cannot start. A renderer's own: ``Renderer.gl_info``.
+    """
+    if backend is not None and not isinstance(backend, str):
+        raise ValueError(f"backend must be one of {GL_BACKEND_CHOICES} or None, got {backend!r}")
+    return dict(_core.gl_info(backend or ""))
+
+
+def gl_backends() -> List[str]:
+    """The backends that can start here, in auto's order of preference (a subset of "egl",
+    "osmesa"; each is tried with a small context)."""
+    working = []
+    for name in ("egl", "osmesa"):
+        if name not in _core.gl_backends_built():
+            continue
+        try:
+            _core.gl_info(name)
+        except RuntimeError:
+            continue
+        working.append(name)
+    return working
 
 
 def default_texture_path() -> pathlib.Path:

@@ -9,7 +9,11 @@ A result holds two time bases:
   ``snapshot_displacement_px``, ``height_estimate``, ``vertical_velocity_estimate``, ``loom``,
   ``rotor_speed``, ...;
 * **dynamics rate** (one row per integration step, 1 kHz by default): the same truth under the
-  ``dyn_`` prefix (``dyn_t``, ``dyn_position``, ``dyn_velocity``, ``dyn_euler``, ...).
+  ``dyn_`` prefix (``dyn_t``, ``dyn_position``, ``dyn_velocity``, ``dyn_euler``, ...);
+* **kept images** (only with ``ClosedLoopConfig.record_frames`` = n > 0: every n-th frame)
+  under the ``image_`` prefix: ``image_t`` (s), ``image_frame`` (frame number, the row of the
+  camera-rate arrays) and ``image_pixels`` (count, rows, cols) uint8, the camera's view
+  (:func:`snaphover.plotting.camera_video` makes a video of them).
 
 Conventions (SPEC section 1): positions and velocities are NED (x north, y east, z down) in m
 and m/s; Euler angles (roll, pitch, yaw) in rad; ``height_estimate`` and
@@ -30,6 +34,10 @@ from typing import Any, Dict, Iterator, List, Mapping, Optional, Union
 import numpy as np
 
 PathLike = Union[str, "pathlib.Path"]
+
+# The time bases: (base array, prefix of the arrays on it). Arrays without a prefix of another
+# base are at the camera rate.
+_TIME_BASES = (("t", ""), ("dyn_t", "dyn_"), ("image_t", "image_"))
 
 # Scalar (non-array) fields carried by every result.
 _SCALARS = ("status", "scenario", "snapshot_time", "seed")
@@ -74,12 +82,14 @@ class SimResult(Mapping[str, np.ndarray]):
             array = np.asarray(value)
             array.setflags(write=False)
             data[name] = array
-        for base, prefix in (("t", ""), ("dyn_t", "dyn_")):
+        prefixes = [prefix for _, prefix in _TIME_BASES if prefix]
+        for base, prefix in _TIME_BASES:
             if base not in data:
                 continue
             n = len(data[base])
             for name, array in data.items():
-                in_base = name.startswith("dyn_") if prefix else not name.startswith("dyn_")
+                in_base = (name.startswith(prefix) if prefix
+                           else not any(name.startswith(p) for p in prefixes))
                 if in_base and array.ndim > 0 and len(array) != n:
                     raise ValueError(
                         f"array {name!r} has {len(array)} rows, expected {n} (the length of {base!r})"

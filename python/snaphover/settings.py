@@ -9,7 +9,9 @@ these shortcuts: ``seed``; ``w20`` (``wind.w20``); ``alpha``/``beta`` (height fi
 ``texture`` (an image path or a uint8 array); ``resolution`` (square camera size, px);
 ``fov_deg`` (``camera_fov`` in degrees); ``i2a_mode`` / ``flow.mode`` / ``snapshot.mode``
 (``"paper"`` or ``"accurate"``); ``gains`` (a :class:`ControllerConfig`, a JSON path or a
-dict). Enumerations take their names as strings (``height_source="snapshot"``).
+dict); ``render.backend`` (the OpenGL backend: ``"auto"``, ``"osmesa"``, ``"egl"``,
+``"egl-gpu"``; ``""``, the default: ``$SNAPHOVER_GL``, else auto); ``record_frames`` (keep
+every n-th camera image in the result, 0: none). Enumerations take their names as strings (``height_source="snapshot"``).
 """
 from __future__ import annotations
 
@@ -171,6 +173,15 @@ class Scenario:
                 c.snapshot = getattr(_core.I2AParams, value)()
         elif key == "gains":
             c.controller = _controller_config(value)
+        elif key == "render.backend":
+            if not isinstance(value, str):
+                raise ValueError(f"render.backend must be a string, got {value!r}")
+            if value:  # '' keeps the default: $SNAPHOVER_GL, else auto
+                try:
+                    _core.resolve_gl_backend(value)
+                except ValueError as exc:
+                    raise ValueError(f"render.{exc}") from None
+            c.render.backend = value
         else:
             self._set_path(key, value)
         return self
