@@ -56,39 +56,55 @@ if(NOT SNAPHOVER_GL_BACKENDS)
 endif()
 message(STATUS "snaphover OpenGL backends: ${SNAPHOVER_GL_BACKENDS}")
 
-# The C++ core: every source below cpp/ except the bindings. One static library, so the
+# The renderer (cpp/render/, with the backends found above) is its own library, so that it can be
+# built and tested alone (scripts/check_egl_only.sh builds it without OSMesa, with the
+# render_smoke test below).
+file(GLOB SNAPHOVER_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/render/*.cpp)
+if(NOT osmesa IN_LIST SNAPHOVER_GL_BACKENDS)
+  list(FILTER SNAPHOVER_RENDER_SOURCES EXCLUDE REGEX "/render/osmesa_context\\.cpp$")
+endif()
+if(NOT egl IN_LIST SNAPHOVER_GL_BACKENDS)
+  list(FILTER SNAPHOVER_RENDER_SOURCES EXCLUDE REGEX "/render/egl_context\\.cpp$")
+endif()
+add_library(snaphover_render STATIC ${SNAPHOVER_RENDER_SOURCES})
+target_include_directories(snaphover_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
+target_include_directories(snaphover_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(snaphover_render PUBLIC Eigen3::Eigen Threads::Threads ${OpenCV_LIBS} ${CMAKE_DL_LIBS})
+if(osmesa IN_LIST SNAPHOVER_GL_BACKENDS)
+  target_include_directories(snaphover_render SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})
+  target_compile_definitions(snaphover_render PRIVATE SNAPHOVER_HAVE_OSMESA)
+endif()
+if(egl IN_LIST SNAPHOVER_GL_BACKENDS)
+  target_include_directories(snaphover_render SYSTEM PRIVATE ${EGL_INCLUDE_DIR})
+  target_compile_definitions(snaphover_render PRIVATE SNAPHOVER_HAVE_EGL)
+endif()
+if(GL_INCLUDE_DIR)
+  target_include_directories(snaphover_render SYSTEM PUBLIC ${GL_INCLUDE_DIR})  # GL/gl.h: types, enums
+endif()
+target_compile_options(snaphover_render PRIVATE -Wall -Wextra)
+add_executable(render_smoke EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/render_smoke.cpp)
+target_link_libraries(render_smoke PRIVATE snaphover_render)
+
+# The C++ core: every other source below cpp/ except the bindings. One static library, so the
 # Python module and any C++ test or benchmark link the same code.
 file(GLOB_RECURSE SNAPHOVER_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/cpp/common/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cpp/model/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cpp/env/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/cpp/render/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cpp/vision/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cpp/control/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/cpp/sim/*.cpp)
-if(NOT osmesa IN_LIST SNAPHOVER_GL_BACKENDS)
-  list(FILTER SNAPHOVER_CORE_SOURCES EXCLUDE REGEX "/render/osmesa_context\\.cpp$")
-endif()
-if(NOT egl IN_LIST SNAPHOVER_GL_BACKENDS)
-  list(FILTER SNAPHOVER_CORE_SOURCES EXCLUDE REGEX "/render/egl_context\\.cpp$")
-endif()
 add_library(snaphover_core STATIC ${SNAPHOVER_CORE_SOURCES})
 target_include_directories(snaphover_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
-target_include_directories(snaphover_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(snaphover_core PUBLIC Eigen3::Eigen Threads::Threads ${OpenCV_LIBS} ${CMAKE_DL_LIBS})
-if(osmesa IN_LIST SNAPHOVER_GL_BACKENDS)
-  target_include_directories(snaphover_core SYSTEM PUBLIC ${OSMESA_INCLUDE_DIR})
-  target_compile_definitions(snaphover_core PRIVATE SNAPHOVER_HAVE_OSMESA)
-endif()
-if(egl IN_LIST SNAPHOVER_GL_BACKENDS)
-  target_include_directories(snaphover_core SYSTEM PUBLIC ${EGL_INCLUDE_DIR} ${GL_INCLUDE_DIR})
-  target_compile_definitions(snaphover_core PRIVATE SNAPHOVER_HAVE_EGL)
-endif()
+target_link_libraries(snaphover_core PUBLIC snaphover_render)
 target_compile_options(snaphover_core PRIVATE -Wall -Wextra)
 
-find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
-find_package(pybind11 CONFIG REQUIRED)
-file(GLOB SNAPHOVER_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bindings/*.cpp)
-pybind11_add_module(_core ${SNAPHOVER_BINDING_SOURCES})
-target_link_libraries(_core PRIVATE snaphover_core)
-install(TARGETS _core LIBRARY DESTINATION snaphover)
+option(SNAPHOVER_PYTHON "Build the Python module (off: the C++ libraries only)" ON)
+if(SNAPHOVER_PYTHON)
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  file(GLOB SNAPHOVER_BINDING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/bindings/*.cpp)
+  pybind11_add_module(_core ${SNAPHOVER_BINDING_SOURCES})
+  target_link_libraries(_core PRIVATE snaphover_core)
+  install(TARGETS _core LIBRARY DESTINATION snaphover)
+endif()

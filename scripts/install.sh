@@ -4,7 +4,12 @@
 # Usage: bash scripts/install.sh [pip-install-target]   (default: ".[test]")
 set -euo pipefail
 cd "$(dirname "$0")/.."
-packages=(build-essential libeigen3-dev libosmesa6-dev libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev)
+# OpenGL: both backends (cpp/render/gl_context.hpp). EGL: glvnd's libEGL and headers
+# (libegl-dev), Mesa's EGL vendor library (libegl-mesa0) and its llvmpipe driver
+# (libgl1-mesa-dri). OSMesa: libosmesa6-dev (Debian 12 still has it; Mesa 25.1 removed it).
+# cmake: scripts/check_egl_only.sh builds the render library without OSMesa.
+packages=(build-essential cmake libeigen3-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev
+          libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -4,6 +4,7 @@
 // name fail with the messages users see.
 //
 //   render_smoke <expected backends, comma-separated, e.g. "egl">
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -44,16 +45,18 @@ int main(int argc, char** argv) {
   for (const std::string& b : gl_backends_built()) built += (built.empty() ? "" : ",") + b;
   check(built == expected, "backends built: " + built + " (expected " + expected + ")");
 
-  // A 64 x 64 texture, black west of its middle column and white east of it, 1 cm texels: the
-  // boundary is at east y = 0.32 m. A level camera 1 m above (0.32 m east, 0.32 m south of the
-  // origin) sees y in [-0.26, 0.90] m, inside the black [-0.32, 0.32) (the mirrored copy) and
-  // the white [0.32, 0.96): image columns grow east, so the left half is black, the right white.
+  // A 64 x 64 texture of four quadrants, 1 cm texels: west (columns j < 32) adds 0, east 170;
+  // north (rows i < 32) adds 0, south 85. The boundaries are at east y = 0.32 m and north
+  // x = -0.32 m. A level camera 1 m above (-0.32, 0.32) sees +-0.58 m around it, inside the
+  // quadrants and their mirrored copies (out to 0.64 m from the boundaries). Image columns grow
+  // east and rows south, so the image's top-left quarter is 0, top-right 170, bottom-left 85
+  // and bottom-right 255: a flipped, transposed or blank (no-op GL) image fails.
   Texture texture;
   texture.width = texture.height = 64;
   texture.channels = 1;
   texture.texels.resize(64 * 64);
   for (int i = 0; i < 64; ++i)
-    for (int j = 0; j < 64; ++j) texture.texels[std::size_t(i) * 64 + j] = j < 32 ? 0 : 255;
+    for (int j = 0; j < 64; ++j) texture.texels[std::size_t(i) * 64 + j] = std::uint8_t((j < 32 ? 0 : 170) + (i < 32 ? 0 : 85));
   const Ground ground(texture, 0.01);
   const Camera camera(400, 400, 60.0 * 3.14159265358979323846 / 180.0);
   for (const std::string backend : {"egl", "auto"}) {
@@ -62,16 +65,24 @@ int main(int argc, char** argv) {
                                            renderer.gl_info().renderer + ", " + renderer.gl_info().version + ")");
     std::vector<std::uint8_t> image(400 * 400);
     renderer.render(Eigen::Vector3d(-0.32, 0.32, -1.0), Eigen::Vector3d::Zero(), image.data());
-    double left = 0.0, right = 0.0;
+    double quarter[2][2] = {{0.0, 0.0}, {0.0, 0.0}};  // [bottom][right]
+    double count[2][2] = {{0.0, 0.0}, {0.0, 0.0}};
     for (int r = 0; r < 400; ++r)
-      for (int c = 0; c < 400; ++c) {
-        if (c < 195) left += image[std::size_t(r) * 400 + c];
-        if (c >= 205) right += image[std::size_t(r) * 400 + c];
+      for (int c = 0; c < 400; ++c)
+        if (std::abs(r - 200) > 5 && std::abs(c - 200) > 5) {
+          quarter[r > 200][c > 200] += image[std::size_t(r) * 400 + c];
+          count[r > 200][c > 200] += 1.0;
+        }
+    bool ok = true;
+    std::string means;
+    for (int b = 0; b < 2; ++b)
+      for (int right = 0; right < 2; ++right) {
+        const double mean = quarter[b][right] / count[b][right], expected_mean = 170.0 * right + 85.0 * b;
+        ok = ok && std::abs(mean - expected_mean) < 1.0;
+        means += (means.empty() ? "" : ", ") + std::to_string(mean);
       }
-    left /= 400.0 * 195.0;
-    right /= 400.0 * 195.0;
-    check(left < 1.0 && right > 254.0, backend + ": west half black (mean " + std::to_string(left) +
-                                           "), east half white (mean " + std::to_string(right) + ")");
+    check(ok, backend + ": quarters (top-left, top-right, bottom-left, bottom-right) = " + means +
+                  ", expected 0, 170, 85, 255");
   }
   if (expected.find("osmesa") == std::string::npos)
     check_throws<std::runtime_error>([&] { Renderer(camera, ground, "osmesa"); }, "libosmesa6-dev",
