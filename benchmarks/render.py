@@ -4,8 +4,9 @@
 
 Speed: ms per 400 x 400 gray frame over the same 500 random hover poses (height 0.5-1.5 m,
 roll/pitch +-10 deg, any yaw) with llvmpipe on one rasteriser thread (LP_NUM_THREADS=0) and
-on two (LP_NUM_THREADS=2). llvmpipe reads LP_NUM_THREADS when the first context is created,
-so each setting runs in its own subprocess. The baseline in each subprocess is OpenCV
+on two (LP_NUM_THREADS=2), for each OpenGL backend of the build side by side (EGL and OSMesa,
+chosen with SNAPHOVER_GL; both llvmpipe here). llvmpipe reads LP_NUM_THREADS when the first
+context is created, so each setting and backend runs in its own subprocess. The baseline in each subprocess is OpenCV
 warpPerspective (bilinear, no mipmaps, mirrored border = the same endless field) of the
 texture by the ground-to-image homography, output the same size.
 
@@ -60,6 +61,7 @@ def worker(frames: int) -> dict:
     t0 = time.perf_counter()
     renderer = sh.Renderer(camera, ground)
     create_ms = 1e3 * (time.perf_counter() - t0)
+    backend = renderer.backend
     poses = hover_poses(frames)
     out = np.empty(camera.shape, np.uint8)
     t0 = time.perf_counter()
@@ -85,7 +87,7 @@ def worker(frames: int) -> dict:
                                 borderMode=cv2.BORDER_REFLECT)
         warp_best.append(1e3 * (time.perf_counter() - t0) / frames)
     return {"render_ms": min(best), "render_cpu_ms": min(cpu), "warp_ms": min(warp_best), "create_ms": create_ms,
-            "first_frame_ms": first_ms, "opencv_threads": cv2.getNumThreads()}
+            "first_frame_ms": first_ms, "opencv_threads": cv2.getNumThreads(), "backend": backend}
 
 
 def aliasing() -> dict:
@@ -129,26 +131,37 @@ def main() -> None:
         print(json.dumps(worker(args.frames)))
         return
 
-    print(f"400 x 400 gray frames, {args.frames} hover poses, best of 3 passes")
-    print(f"{'LP_NUM_THREADS':>15} {'OSMesa ms':>10} {'(cpu ms)':>9} {'warpPersp ms':>13} {'ratio':>7} {'target ms':>10}"
-          f" {'context+texture ms':>19} {'first frame ms':>15}")
-    for threads, target in ((0, 2.0), (2, 1.5)):
-        env = dict(os.environ, LP_NUM_THREADS=str(threads))
-        result = subprocess.run([sys.executable, __file__, "--worker", "--frames", str(args.frames)],
-                                env=env, check=True, capture_output=True, text=True)
-        r = json.loads(result.stdout.strip().splitlines()[-1])
-        print(f"{threads:>15} {r['render_ms']:>10.3f} {r['render_cpu_ms']:>9.3f} {r['warp_ms']:>13.3f} {r['render_ms'] / r['warp_ms']:>7.2f}"
-              f" {target:>10.1f} {r['create_ms']:>19.1f} {r['first_frame_ms']:>15.1f}")
-    print(f"(ratio = OSMesa / OpenCV warpPerspective; OpenCV uses {r['opencv_threads']} threads; cpu ms = process"
-          " CPU time per frame, all threads: on a loaded machine the one-thread figure is the better estimate)")
+    import snaphover as sh
 
-    a = aliasing()
+    backends = [b for b in ("egl", "osmesa") if b in sh._core.gl_backends_built()]
+    print(f"400 x 400 gray frames, {args.frames} hover poses, best of 3 passes; backends: {', '.join(backends)}")
+    print(f"{'LP_NUM_THREADS':>15} {'backend':>8} {'render ms':>10} {'(cpu ms)':>9} {'warpPersp ms':>13} {'ratio':>7}"
+          f" {'target ms':>10} {'context+texture ms':>19} {'first frame ms':>15}")
+    for threads, target in ((0, 2.0), (2, 1.5)):
+        ms = {}
+        for backend in backends:
+            env = dict(os.environ, LP_NUM_THREADS=str(threads), SNAPHOVER_GL=backend)
+            result = subprocess.run([sys.executable, __file__, "--worker", "--frames", str(args.frames)],
+                                    env=env, check=True, capture_output=True, text=True)
+            r = json.loads(result.stdout.strip().splitlines()[-1])
+            assert r["backend"] == backend
+            ms[backend] = r["render_ms"]
+            print(f"{threads:>15} {backend:>8} {r['render_ms']:>10.3f} {r['render_cpu_ms']:>9.3f} {r['warp_ms']:>13.3f}"
+                  f" {r['render_ms'] / r['warp_ms']:>7.2f} {target:>10.1f} {r['create_ms']:>19.1f}"
+                  f" {r['first_frame_ms']:>15.1f}")
+        if len(ms) == 2:
+            print(f"{threads:>15} {'egl/osm':>8} {ms['egl'] / ms['osmesa']:>10.2f}")
+    print(f"(ratio = render / OpenCV warpPerspective; egl/osm = EGL / OSMesa render time; OpenCV uses "
+          f"{r['opencv_threads']} threads; cpu ms = process CPU time per frame, all threads: on a loaded machine the "
+          "one-thread figure is the better estimate)")
+
+    a = aliasing()  # on the default backend (auto); with llvmpipe both give the same pixels
     e, s = a["rms_vs_reference"], a["rms_third_px_step"]
     print("\naliasing at 3 m (4.3 texels/px), 8 poses, gray levels RMS "
           f"(reference std {a['reference_std']:.1f}):")
-    print(f"  vs 4x4 supersampled reference: OSMesa mipmapped {e['render']:.2f}, warpPerspective {e['warp']:.2f}"
-          f"  -> OSMesa {'closer' if e['render'] < e['warp'] else 'NOT closer'} ({e['warp'] / e['render']:.2f}x)")
-    print(f"  change for a 1/3 px camera step: OSMesa {s['render']:.2f}, warpPerspective {s['warp']:.2f},"
+    print(f"  vs 4x4 supersampled reference: render mipmapped {e['render']:.2f}, warpPerspective {e['warp']:.2f}"
+          f"  -> render {'closer' if e['render'] < e['warp'] else 'NOT closer'} ({e['warp'] / e['render']:.2f}x)")
+    print(f"  change for a 1/3 px camera step: render {s['render']:.2f}, warpPerspective {s['warp']:.2f},"
           f" reference {s['reference']:.2f}")
 
 

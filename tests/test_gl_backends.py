@@ -125,7 +125,8 @@ def test_render_backend_setting_runs_the_closed_loop_on_that_backend_determinist
     for _ in range(2):
         scenario = sh.scenarios.get("snapshot-2d", seed=3, overrides={"duration": 4.0, "render.backend": backend})
         runs.append(scenario.run())
-        assert scenario.loop.config.render.backend == backend
+        assert scenario.loop.gl_info["backend"] == backend
+        assert runs[-1].config["gl"]["backend"] == backend
         assert runs[-1].config["render"]["backend"] == backend
     a, b = runs
     assert a.status == b.status == "ok"

@@ -472,6 +472,16 @@ void bind_closed_loop(py::module_& m) {
         return a;
       }, "The frame to be processed next (rows, cols) uint8.")
       .def_property_readonly("dynamics_steps", &ClosedLoop::dynamics_steps, "dynamics steps done")
+      .def_property_readonly("gl_info", [](const ClosedLoop& s) -> py::object {
+        const GlInfo* info = s.gl_info();
+        if (info == nullptr) return py::none();
+        py::dict d;
+        d["backend"] = info->backend;
+        d["vendor"] = info->vendor;
+        d["renderer"] = info->renderer;
+        d["version"] = info->version;
+        return std::move(d);
+      }, "The camera's OpenGL backend, vendor, renderer and version ({...}); None without a camera.")
       .def_property_readonly("state_history", [](py::object self) {
         // A read-only view (no copy) that keeps the loop alive: the rows are reserved for the
         // whole run at construction, so they never move, and rows written never change.

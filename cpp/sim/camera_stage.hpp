@@ -45,6 +45,8 @@ class CameraStage {
   // for bit, else rendered now.
   Cost capture(int frame, double t, const Helicopter& heli);
   const std::vector<std::uint8_t>& image() const { return image_; }
+  // The renderer's OpenGL backend, vendor, renderer and version.
+  const GlInfo& gl_info() const { return renderer_->gl_info(); }
 
  private:
   void render(const Helicopter& heli, double t, std::uint8_t* out);

@@ -119,6 +119,8 @@ std::string ClosedLoop::status() const {
   return status_;
 }
 
+const GlInfo* ClosedLoop::gl_info() const { return camera_ ? &camera_->gl_info() : nullptr; }
+
 ClosedLoop::RecordedImages ClosedLoop::recorded_images() const {
   std::lock_guard<std::mutex> lock(shared_);
   return recorded_;

@@ -37,6 +37,7 @@
 
 #include "common/rotation.hpp"
 #include "model/helicopter.hpp"
+#include "render/gl_context.hpp"
 #include "sim/config.hpp"
 #include "sim/frame_data.hpp"
 #include "sim/imu.hpp"
@@ -133,6 +134,8 @@ class ClosedLoop {
     std::vector<std::uint8_t> pixels;
   };
   RecordedImages recorded_images() const;
+  // The OpenGL backend the camera renders with; null without a camera.
+  const GlInfo* gl_info() const;
 
  private:
   int run_frames(int n_frames);  // run() without the busy check

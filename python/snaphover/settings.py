@@ -275,6 +275,8 @@ def result_from_loop(loop: "_core.ClosedLoop", scenario: str, seed: int, config:
     arrays = loop.telemetry()
     config = dict(config)
     config["timing"] = dict(loop.timing)
+    if loop.gl_info is not None:
+        config["gl"] = dict(loop.gl_info)  # which OpenGL made the images
     return SimResult(arrays, status=loop.status, scenario=scenario, snapshot_time=loop.snapshot_time,
                      seed=seed, config=config)
 
