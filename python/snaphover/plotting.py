@@ -259,9 +259,9 @@ def _camera_frames(result: SimResult, overlay: tuple, flow_gain: float, width_px
     h, w = images.shape[1:3]
     t = np.asarray(result["t"], float)
     position = np.asarray(result["position"], float)
-    fig_w_in = 6.0
-    strip_in = 1.6
     width = multiple_of * max(1, round(width_px / multiple_of))
+    fig_w_in = max(3.0, width / 110.0)  # text stays legible in small videos
+    strip_in = 1.5
     dpi = width / fig_w_in
     height = multiple_of * max(1, round((fig_w_in * h / w + strip_in) * dpi / multiple_of))
     fig_h_in = height / dpi
@@ -270,7 +270,7 @@ def _camera_frames(result: SimResult, overlay: tuple, flow_gain: float, width_px
     image_frac = (fig_w_in * h / w) / fig_h_in
     ax_img = fig.add_axes((0.0, 1.0 - image_frac, 1.0, image_frac))
     strip = 1.0 - image_frac
-    ax_pos = fig.add_axes((0.11, 0.3 * strip, 0.86, 0.62 * strip))
+    ax_pos = fig.add_axes((0.15, 0.3 * strip, 0.82, 0.62 * strip))
     shown = ax_img.imshow(images[0], cmap="gray", vmin=0, vmax=255, interpolation="antialiased",
                           extent=(0, w, h, 0), aspect="auto")
     ax_img.set_axis_off()
