@@ -1,7 +1,7 @@
 """Closed-loop scenarios: real-time factor and where the time goes.
 
 For each scenario (the paper set-ups, 400 x 400 camera, flow and snapshot every frame) this
-times ``ClosedLoop.run()`` alone (start-up incl. the OSMesa context and texture upload,
+times ``ClosedLoop.run()`` alone (start-up incl. the GL context and texture upload,
 and plotting, reported separately), prints the real-time factor (simulated seconds per wall
 second) and the split between rendering, vision, dynamics (incl. IMU and inner loop), the
 rest of the C++ frame (estimators, outer loop, telemetry) and Python. Baselines in the same
