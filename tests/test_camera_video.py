@@ -72,7 +72,7 @@ def test_bad_record_frames():
         _short(record_frames=-1).run()
 
 
-def _blocks(image: np.ndarray, n: int = 20) -> np.ndarray:
+def _blocks(image: np.ndarray, n: int = 16) -> np.ndarray:
     """Means of n x n blocks (a scale at which resampling and compression agree)."""
     h, w = image.shape[0] // n * n, image.shape[1] // n * n
     return image[:h, :w].reshape(n, h // n, n, w // n).mean(axis=(1, 3))
@@ -92,13 +92,15 @@ def test_camera_video_writes_every_kept_image_with_the_camera_view(recorded, tmp
     assert frames.shape[0] == len(recorded.image_pixels)
     assert frames.shape[2] == 320
     assert not (tmp_path / f"run.partial{suffix}").exists()
-    # The top of each frame is the camera image (square, the video's width). Every video frame
-    # matches its own kept image best (the neighbours, 0.5 s apart, have moved on).
+    # The top of each frame is the camera image (square, the video's width). Below the text
+    # boxes (the top 15 %), every video frame matches its own kept image best (the neighbours,
+    # 0.5 s apart, have moved on), and at the scale of 16 x 16 blocks closely (resampling and
+    # compression change only the fine texture).
     for i in (0, len(frames) // 2, len(frames) - 1):
-        top = _blocks(frames[i][:320, :, :3].astype(float).mean(axis=2)).ravel()
-        r = [np.corrcoef(top, _blocks(image.astype(float)).ravel())[0, 1] for image in recorded.image_pixels]
+        top = _blocks(frames[i][48:320, :, :3].astype(float).mean(axis=2)).ravel()
+        r = [np.corrcoef(top, _blocks(image[60:].astype(float)).ravel())[0, 1] for image in recorded.image_pixels]
         assert int(np.argmax(r)) == i
-        assert r[i] > 0.7  # labels, legend and arrows cover part of the image
+        assert r[i] > 0.85
 
 
 def test_overlays_appear_only_once_they_are_measured(recorded):
