@@ -56,6 +56,7 @@ def test_keeping_images_changes_nothing_else_and_is_off_by_default(recorded):
 
 
 def test_kept_images_survive_save_and_load(recorded, tmp_path):
+    # Catches: the image_ arrays dropped by save() or load(), or their dtype changed.
     loaded = sh.SimResult.load(recorded.save(tmp_path / "run.npz"))
     for name in ("image_t", "image_frame", "image_pixels"):
         np.testing.assert_array_equal(loaded[name], recorded[name])
@@ -152,6 +153,8 @@ def test_import_snaphover_does_not_import_the_video_extra():
 
 
 def test_cli_run_video_writes_dir_camera_mp4(tmp_path):
+    # Catches: --video not keeping images (camera_video would refuse), the video not written or
+    # written elsewhere, the kept images not saved with the telemetry.
     pytest.importorskip("imageio_ffmpeg")
     out = tmp_path / "out"
     result = subprocess.run([sys.executable, "-m", "snaphover.cli", "run", "snapshot-2d", "--set", "duration=1",

@@ -163,10 +163,5 @@ def test_egl_gpu_without_a_gpu_says_so():
     # ...and leaves the process able to render on the other backends.
     assert sh.Renderer(sh.Camera(16, 16), sh.Ground.default(), backend="egl").render((0, 0, -1), (0, 0, 0)).std() > 0
 
-
-def test_a_build_without_a_backend_says_how_to_get_it():
-    for name, package in (("osmesa", "libosmesa6-dev"), ("egl", "libegl-dev")):
-        if name in BUILT:
-            continue
-        with pytest.raises(RuntimeError, match=package):
-            sh.Renderer(sh.Camera(16, 16), sh.Ground.default(), backend=name)
+# A build without one backend (its refusal naming the package): tests/cpp/render_smoke.cpp, run by
+# scripts/check_egl_only.sh in .ci/run.

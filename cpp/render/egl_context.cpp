@@ -149,15 +149,22 @@ Display find_display(const EglApi& api, bool hardware) {
       if (!api.QueryDevicesEXT(count, devices.data(), &count)) count = 0;
       devices.resize(std::size_t(count));
     }
+    int skipped = 0;
     for (std::size_t i = 0; i < devices.size(); ++i) {
       const char* extensions = api.QueryDeviceStringEXT(devices[i], EGL_EXTENSIONS);
       const bool software = has_extension(extensions, "EGL_MESA_device_software");
-      if (software == hardware) continue;
+      if (software == hardware) {
+        ++skipped;
+        continue;
+      }
       const std::string what = "EGL device " + std::to_string(i) + (software ? " (software)" : "");
       Display d = initialise(api, EGL_PLATFORM_DEVICE_EXT, devices[i], what.c_str(), tried);
       if (d.display != EGL_NO_DISPLAY) return d;
     }
     if (devices.empty()) tried = "no EGL devices";
+    if (skipped > 0)
+      tried += std::string(tried.empty() ? "" : "; ") + std::to_string(skipped) + " of " +
+               std::to_string(devices.size()) + " EGL devices are " + (hardware ? "software" : "hardware");
   }
   if (!hardware && has_extension(client, "EGL_MESA_platform_surfaceless")) {
     Display d = initialise(api, EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, "surfaceless platform", tried);
