@@ -37,6 +37,7 @@
 
 #include "common/rotation.hpp"
 #include "model/helicopter.hpp"
+#include "render/gl_context.hpp"
 #include "sim/config.hpp"
 #include "sim/frame_data.hpp"
 #include "sim/imu.hpp"
@@ -130,6 +131,16 @@ class ClosedLoop {
   double focal_px() const { return focal_px_; }
   // The latest camera frame (rows x cols intensities), empty without a camera.
   const std::vector<std::uint8_t>& image() const;
+  // The images kept by config.record_frames (consistent copies, safe during a run): their
+  // times (s), frame numbers and pixels (count x rows x cols, row-major).
+  struct RecordedImages {
+    std::vector<double> t;
+    std::vector<int> frame;
+    std::vector<std::uint8_t> pixels;
+  };
+  RecordedImages recorded_images() const;
+  // The OpenGL backend the camera renders with; null without a camera.
+  const GlInfo* gl_info() const;
 
  private:
   int run_frames(int n_frames);  // run() without the busy check
@@ -186,6 +197,7 @@ class ClosedLoop {
   mutable std::mutex shared_;        // guards the telemetry tables and status_ across threads
   TelemetryTable cam_, dyn_;
   std::vector<double> state_history_;
+  RecordedImages recorded_;  // guarded by shared_
   long steps_done_ = 0;
   ClosedLoopTiming timing_;
   ExternalEstimate external_;                  // the user's estimate (External sources)

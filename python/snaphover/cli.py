@@ -34,7 +34,7 @@ def _one_line(message: Any) -> str:
 # --- snaphover run (closed-loop scenarios, issue 7) ------------------------------------------
 #: The files ``snaphover run`` writes into --out (besides the figures, plotting.FIGURE_NAMES as
 #: <name>.png): what it refuses to overwrite without --force, and what --force removes.
-RUN_FILES = ("telemetry.npz", "summary.json")
+RUN_FILES = ("telemetry.npz", "summary.json", "camera.mp4")
 
 
 def _add_run(subparsers) -> None:
@@ -60,6 +60,9 @@ def _add_run(subparsers) -> None:
                    help="override a setting, e.g. --set duration=5 --set wind.w20=3 (repeatable)")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--video", action="store_true",
+                   help="also write DIR/camera.mp4, the camera's view with flow and snapshot overlays "
+                   "(keeps every 2nd frame unless --set record_frames=N; needs snaphover[video])")
     p.set_defaults(func=_cmd_run)
 
 
@@ -132,8 +135,10 @@ def prepare_output_directory(out: pathlib.Path, force: bool, owned: Sequence[str
         raise UsageError(f"cannot write to --out {str(out)!r}: {exc.strerror or exc}") from None
 
 
-def write_run_outputs(result, out: pathlib.Path, figures: bool) -> Dict[str, pathlib.Path]:
-    """Write telemetry.npz, summary.json and (if ``figures``) the figures into ``out``, each
+def write_run_outputs(result, out: pathlib.Path, figures: bool, video: bool = False,
+                      progress: bool = False) -> Dict[str, pathlib.Path]:
+    """Write telemetry.npz, summary.json, (if ``figures``) the figures and (if ``video``)
+    camera.mp4 (:func:`plotting.camera_video`: the result must keep images) into ``out``, each
     atomically, after removing every file of this command's that is there (an earlier run's,
     which :func:`prepare_output_directory` let through with --force, and temporary files of an
     interrupted one): an interruption leaves some of this run's files, never a mix of two runs.
@@ -154,6 +159,8 @@ def write_run_outputs(result, out: pathlib.Path, figures: bool) -> Dict[str, pat
     written["summary"] = out / "summary.json"
     if figures:
         written.update(plotting.save_figures(result, out))
+    if video:
+        written["video"] = plotting.camera_video(result, out / "camera.mp4", overwrite=True, progress=progress)
     return written
 
 
@@ -166,13 +173,23 @@ def _cmd_run(args) -> int:
     # is built, and a vehicle that has no hover trim (RuntimeError from trim_hover).
     try:
         scenario = scenarios.get(args.scenario, seed=args.seed, overrides=overrides)
+        if args.video and scenario.config.record_frames == 0:
+            scenario.set("record_frames", 2)  # the video needs the images kept
         loop = scenario.build()
     except (ValueError, TypeError, OSError, RuntimeError) as exc:
         raise UsageError(_one_line(exc)) from None
     out = pathlib.Path(args.out or pathlib.Path("out") / args.scenario)
     prepare_output_directory(out, args.force, run_output_names())
+    if args.video:  # checked before the run: a writable name and the [video] extra
+        from . import plotting
+
+        try:
+            plotting.check_video_path(out / "camera.mp4", overwrite=True)
+        except (ValueError, ImportError) as exc:
+            raise UsageError(_one_line(exc)) from None
     result = scenario.run(progress=not args.quiet, loop=loop)
-    written = write_run_outputs(result, out, figures=not args.no_figures)
+    written = write_run_outputs(result, out, figures=not args.no_figures, video=args.video,
+                                progress=not args.quiet)
     summary = result.summary()
     print(f"{scenario.name}: {result.status}; {len(result.t)} frames")
     for key in ("speed_at_1s", "height_range", "height_range_after_snapshot", "heading_range_deg",
@@ -181,8 +198,9 @@ def _cmd_run(args) -> int:
         value = summary.get(key)
         if isinstance(value, float) and value == value and not (key == "vision_lost_time" and value == 0.0):
             print(f"  {key:45s} {value:.4f}")
-    n_figures = len(written) - 2
-    print(f"wrote {out / 'telemetry.npz'}, {out / 'summary.json'}" + (f" and {n_figures} figures" if n_figures else ""))
+    n_figures = len([key for key in written if key not in ("telemetry", "summary", "video")])
+    print(f"wrote {out / 'telemetry.npz'}, {out / 'summary.json'}" + (f" and {n_figures} figures" if n_figures else "")
+          + (f"; {out / 'camera.mp4'}" if args.video else ""))
     return 0 if result.ok else 1
 # --- end snaphover run ------------------------------------------------------------------------
 

@@ -9,10 +9,12 @@ these shortcuts: ``seed``; ``w20`` (``wind.w20``); ``alpha``/``beta`` (height fi
 ``texture`` (an image path or a uint8 array); ``resolution`` (square camera size, px);
 ``fov_deg`` (``camera_fov`` in degrees); ``i2a_mode`` / ``flow.mode`` / ``snapshot.mode``
 (``"paper"`` or ``"accurate"``); ``gains`` (a :class:`ControllerConfig`, a JSON path or a
-dict). Enumerations take their names as strings (``height_source="snapshot"``,
-``vision_lost_action="continue"``). A real setting takes an int or a float, never a bool
-(``duration=True`` is refused); a count or size takes an integer only (``flow.patch=2.5`` is
-refused, not truncated); a switch takes a bool (or 0 / 1).
+dict); ``render.backend`` (the OpenGL backend: ``"auto"``, ``"osmesa"``, ``"egl"``,
+``"egl-gpu"``; ``""``, the default: ``$SNAPHOVER_GL``, else auto); ``record_frames`` (keep
+every n-th camera image in the result, 0: none). Enumerations take their names as strings
+(``height_source="snapshot"``, ``vision_lost_action="continue"``). A real setting takes an int
+or a float, never a bool (``duration=True`` is refused); a count or size takes an integer only
+(``flow.patch=2.5`` is refused, not truncated); a switch takes a bool (or 0 / 1).
 """
 from __future__ import annotations
 
@@ -194,6 +196,15 @@ class Scenario:
                 c.snapshot = getattr(_core.I2AParams, value)()
         elif key == "gains":
             c.controller = _controller_config(value)
+        elif key == "render.backend":
+            if not isinstance(value, str):
+                raise ValueError(f"render.backend must be a string, got {value!r}")
+            if value:  # '' keeps the default: $SNAPHOVER_GL, else auto
+                try:
+                    _core.resolve_gl_backend(value)
+                except ValueError as exc:
+                    raise ValueError(f"render.{exc}") from None
+            c.render.backend = value
         else:
             self._set_path(key, value)
         return self
@@ -307,6 +318,8 @@ def result_from_loop(loop: "_core.ClosedLoop", scenario: str, seed: int, config:
     # finite somewhere); a run that stopped on its first frame has no row but still lost it.
     gap = arrays.get("vision_gap")
     vision_fed = loop.vision_losses > 0 or (gap is not None and bool(np.isfinite(gap).any()))
+    if loop.gl_info is not None:
+        config["gl"] = dict(loop.gl_info)  # which OpenGL made the images
     return SimResult(arrays, status=loop.status, scenario=scenario, snapshot_time=loop.snapshot_time,
                      seed=seed, config=config, vision_lost_at=loop.vision_lost_at,
                      vision_lost_time=loop.vision_lost_time if vision_fed else math.nan)
