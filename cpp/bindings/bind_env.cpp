@@ -21,15 +21,12 @@ void check_count(py::ssize_t n) {
   if (n < 0) fail("n must be non-negative, got ", n);
 }
 
-// n draws of `fill` (Rng::fill_uniform or fill_normal) into a new array, the GIL released.
+// n draws of `fill` (Rng::fill_uniform or fill_normal) into a new array. The GIL stays held:
+// it serialises the calls of one Rng (its thread rule; a draw costs nanoseconds).
 py::array_t<double> draw_array(Rng& rng, py::ssize_t n, void (Rng::*fill)(double*, std::size_t)) {
   check_count(n);
   py::array_t<double> out(n);
-  double* data = out.mutable_data();
-  {
-    py::gil_scoped_release release;
-    (rng.*fill)(data, static_cast<std::size_t>(n));
-  }
+  (rng.*fill)(out.mutable_data(), static_cast<std::size_t>(n));
   return out;
 }
 
@@ -103,7 +100,8 @@ void bind_env(py::module_& m) {
       .def_property_readonly("params", &Dryden::params)
       .def_property_readonly("scales", &Dryden::scales)
       .def_property_readonly("dt", &Dryden::dt)
-      .def_property_readonly("time", &Dryden::time);
+      .def_property_readonly("time", &Dryden::time)
+      .def_property_readonly("running", &Dryden::running, "a call (sample()) is in progress on another thread");
 
   py::class_<VibrationParams>(m, "VibrationParams", "Rotor vibration of the camera pose.")
       .def(py::init<>())

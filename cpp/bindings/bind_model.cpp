@@ -226,7 +226,7 @@ void bind_model(py::module_& m) {
       .def("reset", py::overload_cast<const HelicopterState&, const Controls&>(&Helicopter::reset),
            py::arg("state"), py::arg("delay_fill"))
       .def("reset", py::overload_cast<const Trim&>(&Helicopter::reset), py::arg("trim"))
-      .def("_assign", [](Helicopter& self, const Helicopter& other) { self = other; },
+      .def("_assign", &Helicopter::assign, py::arg("other"),
            "copy everything (params, state, delay line, servo, time) from another helicopter")
       .def("step", &Helicopter::step, py::arg("command"), py::arg("wind_ned") = Eigen::Vector3d::Zero(),
            "One RK4 step of dt; returns whether the state is still finite.")
@@ -257,6 +257,7 @@ void bind_model(py::module_& m) {
           },
           py::arg("n"), py::arg("controls"), py::arg("wind_ned") = py::none(), py::arg("record") = true,
           "n steps in one call (GIL released); returns (steps_done, history (steps_done + 1, 20)).")
+      .def_property_readonly("running", &Helicopter::running, "run() is in progress on another thread")
       .def_property_readonly("state", &Helicopter::state)
       .def_property_readonly("state_vector", &Helicopter::state_vector, "the 16 continuous states")
       .def("record", [](const Helicopter& h) {

@@ -227,7 +227,8 @@ void bind_vision(py::module_& m) {
       .def_property_readonly("captured", &SnapshotTracker::captured)
       .def("match", &SnapshotTracker::match, py::arg("image"), py::arg("scale_hint") = 0.0, py::arg("rotation_hint") = 0.0,
            py::call_guard<py::gil_scoped_release>())
-      .def_property_readonly("last", &SnapshotTracker::last)
+      .def_property_readonly("last", [](const SnapshotTracker& t) { return t.last(); }, "a copy of the last match")
+      .def_property_readonly("running", &SnapshotTracker::running, "match() is in progress on another thread")
       .def_property_readonly("lock", &SnapshotTracker::lock);
 
   m.def("registration_correlation",

@@ -211,33 +211,58 @@ void Dryden::draw_initial_state() {
 }
 
 void Dryden::reset() {
+  BusyGuard guard(busy_, "Dryden", "reset()");
   rng_.reseed(params_.seed);
   steps_ = 0;
   draw_initial_state();
 }
 
-Eigen::Vector3d Dryden::step_wind_axes() {
+Eigen::Vector3d Dryden::advance() {
   u_.advance(rng_);
   v_.advance(rng_);
   w_.advance(rng_);
   p_.advance(rng_);
   ++steps_;
-  return gust_wind_axes();
+  return gust_unchecked();
 }
 
-Eigen::Vector3d Dryden::step() { return to_ned(step_wind_axes()); }
+Eigen::Vector3d Dryden::step_wind_axes() {
+  BusyGuard guard(busy_, "Dryden", "step_wind_axes()");
+  return advance();
+}
 
-Eigen::Vector3d Dryden::gust_wind_axes() const {
+Eigen::Vector3d Dryden::step() {
+  BusyGuard guard(busy_, "Dryden", "step()");
+  return to_ned(advance());
+}
+
+Eigen::Vector3d Dryden::gust_unchecked() const {
   return Eigen::Vector3d(out_u_ * u_.x(0), out_v_.dot(v_.x), out_w_.dot(w_.x));
 }
 
-Eigen::Vector3d Dryden::gust_ned() const { return to_ned(gust_wind_axes()); }
-
-Eigen::Vector3d Dryden::rates_wind_axes() const {
+Eigen::Vector3d Dryden::rates_unchecked() const {
   return Eigen::Vector3d(out_p_ * p_.x(0), out_q_.dot(w_.x), out_r_.dot(v_.x));
 }
 
-Eigen::Vector3d Dryden::rates_ned() const { return to_ned(rates_wind_axes()); }
+Eigen::Vector3d Dryden::gust_wind_axes() const {
+  busy_.check("Dryden", "gust_wind_axes()");
+  return gust_unchecked();
+}
+
+Eigen::Vector3d Dryden::gust_ned() const {
+  busy_.check("Dryden", "gust_ned()");
+  return to_ned(gust_unchecked());
+}
+
+Eigen::Vector3d Dryden::rates_wind_axes() const {
+  busy_.check("Dryden", "rates_wind_axes()");
+  return rates_unchecked();
+}
+
+Eigen::Vector3d Dryden::rates_ned() const {
+  busy_.check("Dryden", "rates_ned()");
+  return to_ned(rates_unchecked());
+}
 
 Eigen::Vector3d Dryden::to_ned(const Eigen::Vector3d& g) const {
   const double c = scales_.u_axis_ne.x(), s = scales_.u_axis_ne.y();
@@ -246,12 +271,13 @@ Eigen::Vector3d Dryden::to_ned(const Eigen::Vector3d& g) const {
 
 Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Dryden::sample(Eigen::Index n, bool ned,
                                                                                       bool rates) {
+  BusyGuard guard(busy_, "Dryden", "sample()");
   if (n < 0) fail("n must be non-negative, got ", n);
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> out(n, rates ? 6 : 3);
   for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Vector3d velocity = step_wind_axes();
+    const Eigen::Vector3d velocity = advance();
     out.row(i).head<3>() = (ned ? to_ned(velocity) : velocity).transpose();
-    if (rates) out.row(i).tail<3>() = (ned ? rates_ned() : rates_wind_axes()).transpose();
+    if (rates) out.row(i).tail<3>() = (ned ? to_ned(rates_unchecked()) : rates_unchecked()).transpose();
   }
   return out;
 }

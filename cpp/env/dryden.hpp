@@ -41,6 +41,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "common/busy.hpp"
 #include "common/random.hpp"
 
 namespace snaphover {
@@ -87,6 +88,12 @@ class Dryden {
  public:
   Dryden(const DrydenParams& params, double dt);
 
+  // Thread rule (common/busy.hpp): one call at a time. sample() (called without the GIL),
+  // step(), step_wind_axes() and reset() mark the generator busy; any of them, or a read of the
+  // gust, rates or time, from another thread meanwhile throws std::runtime_error ("Dryden is
+  // busy: ...").
+  bool running() const { return busy_.busy(); }
+
   // Restart from the seed: the same series again.
   void reset();
   // Advance one dt; the new gust in NED (m/s).
@@ -107,7 +114,10 @@ class Dryden {
   const DrydenParams& params() const { return params_; }
   const DrydenScales& scales() const { return scales_; }
   double dt() const { return dt_; }
-  double time() const { return static_cast<double>(steps_) * dt_; }
+  double time() const {
+    busy_.check("Dryden", "time");
+    return static_cast<double>(steps_) * dt_;
+  }
 
  private:
   // x[k+1] = phi x[k] + noise n[k], n[k] ~ N(0, I); the initial x ~ stationary * N(0, I).
@@ -120,6 +130,10 @@ class Dryden {
   };
 
   Eigen::Vector3d to_ned(const Eigen::Vector3d& wind_axes) const;
+  // The unguarded parts (a guarded call uses them): one step, the gust and rates in wind axes.
+  Eigen::Vector3d advance();
+  Eigen::Vector3d gust_unchecked() const;
+  Eigen::Vector3d rates_unchecked() const;
   void draw_initial_state();
 
   DrydenParams params_;
@@ -133,6 +147,7 @@ class Dryden {
   Filter<3> v_, w_;
   Eigen::RowVector3d out_v_, out_w_, out_r_, out_q_;
   double out_u_ = 0.0, out_p_ = 0.0;
+  BusyFlag busy_;
 };
 
 }  // namespace snaphover

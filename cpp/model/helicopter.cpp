@@ -97,7 +97,15 @@ HelicopterState Helicopter::resting_on_ground() const {
   return s;
 }
 
+void Helicopter::assign(const Helicopter& other) {
+  if (&other == this) return;
+  BusyGuard guard(busy_, "Helicopter", "assign()");
+  other.busy_.check("Helicopter", "copying it");
+  *this = other;  // BusyFlag's assignment keeps this object's flag (held by the guard)
+}
+
 void Helicopter::reset(const HelicopterState& s, const Controls& fill) {
+  BusyGuard guard(busy_, "Helicopter", "reset()");
   auto finite3 = [](const Eigen::Vector3d& v, const char* name) {
     for (int i = 0; i < 3; ++i) require_finite(v[i], name);
   };
@@ -272,6 +280,7 @@ void Helicopter::add_ground_contact(const ContinuousState& x, const Eigen::Matri
 }
 
 bool Helicopter::on_ground() const {
+  busy_.check("Helicopter", "on_ground()");
   if (!params_.ground_contact) return false;
   // A skid point at or below the ground plane.
   const double sphi = std::sin(x_[kPhi]), cphi = std::cos(x_[kPhi]);
@@ -295,6 +304,11 @@ Eigen::Vector4d Helicopter::servo_update(const Eigen::Vector4d& delayed) const {
 }
 
 bool Helicopter::step(const Controls& command, const Eigen::Vector3d& wind_ned) {
+  BusyGuard guard(busy_, "Helicopter", "step()");
+  return advance(command, wind_ned);
+}
+
+bool Helicopter::advance(const Controls& command, const Eigen::Vector3d& wind_ned) {
   if (!std::isfinite(command.d_lon)) fail("command.d_lon must be finite, got ", command.d_lon);
   if (!std::isfinite(command.d_lat)) fail("command.d_lat must be finite, got ", command.d_lat);
   if (!std::isfinite(command.rotor_speed)) fail("command.rotor_speed must be finite, got ", command.rotor_speed);
@@ -321,7 +335,7 @@ bool Helicopter::step(const Controls& command, const Eigen::Vector3d& wind_ned) 
   servo_ = servo_next;
   wind_ = wind_ned;
   ++steps_;
-  return state_is_finite();
+  return finite_unchecked();
 }
 
 namespace {
@@ -346,6 +360,7 @@ int Helicopter::run(int n, const StepInput& commands, const StepInput& winds, do
 
 int Helicopter::run(int n, const double* commands, std::ptrdiff_t command_stride, const double* winds,
                     std::ptrdiff_t wind_stride, double* history) {
+  BusyGuard guard(busy_, "Helicopter", "run()");
   if (n < 0) fail("n must be non-negative, got ", n);
   // Check every input before moving, so bad input never leaves a half-advanced state.
   for (int k = 0; k < (command_stride ? n : std::min(n, 1)); ++k)
@@ -357,21 +372,22 @@ int Helicopter::run(int n, const double* commands, std::ptrdiff_t command_stride
       for (int i = 0; i < 3; ++i)
         if (!std::isfinite(winds[k * wind_stride * 3 + i]))
           fail("wind_ned[", k, "][", i, "] must be finite, got ", winds[k * wind_stride * 3 + i]);
-  if (history) record(history);
+  if (history) record_unchecked(history);
   for (int k = 0; k < n; ++k) {
     const double* c = commands + k * command_stride * kNumInputs;
     const Controls command{c[0], c[1], c[2], c[3]};
     const Eigen::Vector3d wind = winds ? Eigen::Vector3d(winds[k * wind_stride * 3], winds[k * wind_stride * 3 + 1],
                                                          winds[k * wind_stride * 3 + 2])
                                        : Eigen::Vector3d::Zero();
-    const bool finite = step(command, wind);
-    if (history) record(history + static_cast<std::ptrdiff_t>(k + 1) * kNumRecorded);
+    const bool finite = advance(command, wind);
+    if (history) record_unchecked(history + static_cast<std::ptrdiff_t>(k + 1) * kNumRecorded);
     if (!finite) return k + 1;
   }
   return n;
 }
 
 HelicopterState Helicopter::state() const {
+  busy_.check("Helicopter", "state");
   HelicopterState s;
   s.position = x_.segment<3>(kX);
   s.velocity = x_.segment<3>(kU);
@@ -386,15 +402,24 @@ HelicopterState Helicopter::state() const {
 }
 
 void Helicopter::record(double* row) const {
+  busy_.check("Helicopter", "record()");
+  record_unchecked(row);
+}
+
+void Helicopter::record_unchecked(double* row) const {
   for (int i = 0; i < kNumContinuous; ++i) row[i] = x_[i];
   for (int i = 0; i < kNumInputs; ++i) row[kNumContinuous + i] = servo_[i];
 }
 
-bool Helicopter::state_is_finite() const { return x_.allFinite() && servo_.allFinite(); }
+bool Helicopter::state_is_finite() const {
+  busy_.check("Helicopter", "state_is_finite()");
+  return finite_unchecked();
+}
 
 RotorOutputs Helicopter::rotor_outputs() const { return rotor_outputs(wind_); }
 
 RotorOutputs Helicopter::rotor_outputs(const Eigen::Vector3d& wind_ned) const {
+  busy_.check("Helicopter", "rotor_outputs()");
   RotorOutputs out;
   ContinuousState xdot;
   double inflow = inflow_;

@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "common/busy.hpp"
 #include "model/params.hpp"
 
 namespace snaphover {
@@ -96,6 +97,18 @@ class Helicopter {
  public:
   explicit Helicopter(const HelicopterParams& params = HelicopterParams(), double dt = kDefaultDynamicsStep);
 
+  // Thread rule (common/busy.hpp): one call at a time. run() (which the bindings call without
+  // the GIL), step(), reset() and assign() mark the helicopter busy for their length; any of
+  // them, or a read of the changing state (state(), state_vector(), record(), time(), steps(),
+  // state_is_finite(), rotor_outputs(), specific_force_body(), on_ground()), from another thread
+  // meanwhile throws std::runtime_error ("Helicopter is busy: ..."). The parameters, dt(),
+  // delay_steps(), trim_hover(), linearize() and derivatives() do not depend on the state and
+  // may be called at any time.
+  bool running() const { return busy_.busy(); }
+  // Copies everything (parameters, state, delay line, servo outputs, time) from `other`; throws
+  // busy if either is in a call on another thread.
+  void assign(const Helicopter& other);
+
   // Sets the state (servo outputs included) and fills every delay line with `delay_fill`.
   void reset(const HelicopterState& state, const Controls& delay_fill);
   void reset(const Trim& trim) { reset(trim.state, trim.controls); }
@@ -125,11 +138,20 @@ class Helicopter {
           std::ptrdiff_t wind_stride, double* history);
 
   HelicopterState state() const;
-  ContinuousState state_vector() const { return x_; }
+  ContinuousState state_vector() const {
+    busy_.check("Helicopter", "state_vector");
+    return x_;
+  }
   void record(double* row) const;  // kNumRecorded doubles
   bool state_is_finite() const;
-  double time() const { return static_cast<double>(steps_) * dt_; }
-  long long steps() const { return steps_; }
+  double time() const {
+    busy_.check("Helicopter", "time");
+    return static_cast<double>(steps_) * dt_;
+  }
+  long long steps() const {
+    busy_.check("Helicopter", "steps");
+    return steps_;
+  }
   double dt() const { return dt_; }
   int delay_steps() const { return delay_steps_; }
   const HelicopterParams& params() const { return params_; }
@@ -165,6 +187,10 @@ class Helicopter {
 
  private:
   Eigen::Vector4d servo_update(const Eigen::Vector4d& delayed) const;
+  // The unguarded parts of step(), record() and state_is_finite() (a guarded call uses them).
+  bool advance(const Controls& command, const Eigen::Vector3d& wind_ned);
+  void record_unchecked(double* row) const;
+  bool finite_unchecked() const { return x_.allFinite() && servo_.allFinite(); }
   // derivatives() with, if steady_shaft, the fuselage feeling Q_mr as in the ideal drivetrain
   // (the trim solves the steady state, where Q_m = Q_mr, with it).
   void derivatives_impl(const ContinuousState& x, const Eigen::Vector4d& u, const Eigen::Vector3d& wind_ned,
@@ -189,6 +215,7 @@ class Helicopter {
   long long steps_ = 0;
   std::vector<Eigen::Vector4d> delay_line_;  // ring buffer of commands, delay_steps_ long
   std::size_t delay_head_ = 0;
+  BusyFlag busy_;
 };
 
 // Solves the uniform momentum inflow lambda0 (SPEC section 3) for the given advance ratio,

@@ -130,6 +130,7 @@ SnapshotTracker::SnapshotTracker(const I2AParams& i2a, const LockParams& lock, b
 }
 
 void SnapshotTracker::capture(const PreparedImage& image) {
+  BusyGuard guard(busy_, "SnapshotTracker", "capture()");
   if (image.empty()) throw std::invalid_argument("SnapshotTracker::capture: empty image");
   reference_ = image;
   matches_ = 0;
@@ -162,7 +163,8 @@ bool SnapshotTracker::trusted(const PreparedImage& cur, const Similarity& fit, d
 }
 
 SnapshotMatch SnapshotTracker::match(const PreparedImage& cur, double scale_hint, double rotation_hint) {
-  if (!captured()) throw std::logic_error("SnapshotTracker::match before capture()");
+  BusyGuard guard(busy_, "SnapshotTracker", "match()");
+  if (reference_.empty()) throw std::logic_error("SnapshotTracker::match before capture()");
   require_finite(scale_hint, "scale_hint");
   if (scale_hint <= -1.0) fail("scale_hint must be above -1, got ", scale_hint);
   require_finite(rotation_hint, "rotation_hint");

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include "common/busy.hpp"
 #include "vision/i2a.hpp"
 
 namespace snaphover {
@@ -59,9 +60,20 @@ class SnapshotTracker {
   // mean anything; paper mode is accepted and is checked the same way.
   SnapshotTracker(const I2AParams& i2a, const LockParams& lock, bool similarity);
 
+  // Thread rule (common/busy.hpp): one call at a time. match() (called without the GIL) and
+  // capture() mark the tracker busy; either, or captured() / reference() / last(), from another
+  // thread meanwhile throws std::runtime_error ("SnapshotTracker is busy: ...").
+  bool running() const { return busy_.busy(); }
+
   void capture(const PreparedImage& image);  // the new snapshot; forgets the last match
-  bool captured() const { return !reference_.empty(); }
-  const PreparedImage& reference() const { return reference_; }
+  bool captured() const {
+    busy_.check("SnapshotTracker", "captured");
+    return !reference_.empty();
+  }
+  const PreparedImage& reference() const {
+    busy_.check("SnapshotTracker", "reference");
+    return reference_;
+  }
   // Registers cur against the snapshot, warm-started from the last trusted match (a cold
   // start after capture() or a loss). Throws std::logic_error before the first capture().
   // scale_hint, rotation_hint (translation mode): the image scale change and rotation (rad)
@@ -69,7 +81,10 @@ class SnapshotTracker {
   // heading change since the snapshot), so that a height or heading change does not fail a
   // correct match.
   SnapshotMatch match(const PreparedImage& cur, double scale_hint = 0.0, double rotation_hint = 0.0);
-  const SnapshotMatch& last() const { return last_; }
+  const SnapshotMatch& last() const {
+    busy_.check("SnapshotTracker", "last");
+    return last_;
+  }
   const LockParams& lock() const { return lock_; }
 
  private:
@@ -84,6 +99,7 @@ class SnapshotTracker {
   PreparedImage reference_;
   SnapshotMatch last_;
   long matches_ = 0;  // since the last capture()
+  BusyFlag busy_;
 };
 
 }  // namespace snaphover

@@ -300,8 +300,9 @@ class Snapshot:
 
     def capture(self, image: ImageLike) -> None:
         """Store ``image`` (prefiltered once) as the snapshot."""
-        self._reference = self.i2a.prepare(image)
-        self._tracker.capture(self._reference)
+        reference = self.i2a.prepare(image)
+        self._tracker.capture(reference)  # raises if busy: then nothing here changes
+        self._reference = reference
         self._last = None
         self._lost = False
         self._last_similarity = None
