@@ -20,7 +20,7 @@ from typing import Any, Callable, Dict, Mapping, Optional, Union
 
 import numpy as np
 
-from . import _core
+from . import _checks, _core
 from .results import SimResult
 
 __all__ = ["Scenario", "result_from_loop", "check_seed", "derived_seed", "MAX_SEED"]
@@ -158,9 +158,9 @@ class Scenario:
                 c.texture = array
                 self.texture_source = f"array {array.shape}"
         elif key == "resolution":
-            c.camera_width = c.camera_height = int(value)
+            c.camera_width = c.camera_height = _checks.integer(key, value)
         elif key == "fov_deg":
-            c.camera_fov = math.radians(float(value))
+            c.camera_fov = math.radians(_checks.number(key, value))
         elif key in ("i2a_mode", "flow.mode", "snapshot.mode"):
             if value not in ("paper", "accurate"):
                 raise ValueError(f"{key} must be 'paper' or 'accurate', got {value!r}")
@@ -212,6 +212,8 @@ class Scenario:
             setattr(target, leaf, value)
         except TypeError as exc:
             raise ValueError(f"cannot set {key} to {value!r}: {exc}") from None
+        except AttributeError:  # a read-only property, e.g. steps_per_frame, total_frames
+            raise ValueError(f"{key} cannot be set: it follows from other settings") from None
 
     def settings(self) -> Dict[str, Any]:
         """The whole configuration as JSON-serialisable nested dicts (texture by source)."""

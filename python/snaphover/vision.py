@@ -30,7 +30,7 @@ from typing import Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from . import _core
+from . import _checks, _core
 
 PreparedImage = _core.PreparedImage
 FlowField = _core.FlowField
@@ -177,13 +177,11 @@ class I2A:
             ("row_stride", row_stride),
             ("fine_prefilter", fine_prefilter),
         ]:
-            if isinstance(value, bool) or int(value) != value:
-                raise ValueError(f"{name} must be an integer, got {value!r}")
-            setattr(p, name, int(value))
+            setattr(p, name, _checks.integer(name, value))
         p.iterate = bool(iterate)
-        p.tolerance = float(tolerance)
-        p.min_gradient = float(min_gradient)
-        p.min_eigen_ratio = float(min_eigen_ratio)
+        p.tolerance = _checks.number("tolerance", tolerance)
+        p.min_gradient = _checks.number("min_gradient", min_gradient)
+        p.min_eigen_ratio = _checks.number("min_eigen_ratio", min_eigen_ratio)
         self._core = _core.I2ACore(p)  # validates: ValueError names the bad setting
 
     @classmethod
