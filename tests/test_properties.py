@@ -360,6 +360,16 @@ def _trim_record(trim):
     return h.record()
 
 
+@pytest.mark.parametrize("prefilter", [2901, 2902, 3000])
+def test_regression_a_large_prefilter_box_sum_does_not_wrap(prefilter):
+    # Found looking for what the properties' small images cannot reach: a uint8 box sum of
+    # 255 n^2 wrapped int32 from n = 2902 (a white image's mean came out -255). The mean of a
+    # constant image is that constant, whatever the box.
+    i2a = sh.I2A(prefilter=prefilter, patch=8, shift=4, grid=1)
+    level = i2a.prepare(np.full((prefilter + 20, prefilter + 20), 255, np.uint8)).level(0)
+    np.testing.assert_allclose(level, 255.0, rtol=1e-6)
+
+
 # ---- issue 17 item 10 (another branch) --------------------------------------------------------
 ITEM_10 = pytest.mark.xfail(strict=False, reason="issue 17 item 10, cli branch")
 

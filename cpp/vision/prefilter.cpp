@@ -292,14 +292,21 @@ PreparedImage I2A::prepare(const std::uint8_t* pixels, int rows, int cols) const
   out.prefilter = params_.prefilter;
   out.pyramid = params_.iterate ? params_.levels : 0;
   const int fine = params_.iterate ? params_.fine_prefilter : 0;
-  if (fine > 0 && params_.prefilter % fine == 0) {
+  // A uint8 box sum fits int32 while 255 n^2 <= 2^31 - 1, i.e. n <= 2901 px; a larger box
+  // (prefilter may reach 2^14 px) sums in int64 (in int32 it wrapped: negative means).
+  constexpr int kMaxInt32Box = 2901;
+  auto box = [&](int n) {
+    return n <= kMaxInt32Box ? boxcar<std::uint8_t, std::int32_t>(pixels, rows, cols, n)
+                             : boxcar<std::uint8_t, std::int64_t>(pixels, rows, cols, n);
+  };
+  if (fine > 0 && params_.prefilter % fine == 0 && params_.prefilter <= kMaxInt32Box) {
     out.levels.emplace_back();
     const int m = params_.prefilter / fine;
     if (!boxcar_pair_u16(pixels, rows, cols, fine, m, &out.fine, &out.levels[0]))
       boxcar_pair(pixels, rows, cols, fine, m, &out.fine, &out.levels[0]);
   } else {
-    out.levels.push_back(boxcar<std::uint8_t, std::int32_t>(pixels, rows, cols, params_.prefilter));
-    if (fine > 0) out.fine = boxcar<std::uint8_t, std::int32_t>(pixels, rows, cols, fine);
+    out.levels.push_back(box(params_.prefilter));
+    if (fine > 0) out.fine = box(fine);
   }
   out.fine_prefilter = fine;
   add_levels(out, params_);
