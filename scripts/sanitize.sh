@@ -68,8 +68,10 @@ built=$(date +%s)
 echo "sanitize: build $((built - start)) s"
 
 # The ASan runtime must be loaded before anything else: Python itself is not instrumented.
+# libstdc++ with it, so that ASan's __cxa_throw interceptor finds the real one at start-up
+# (else the first C++ exception of any extension, e.g. matplotlib's, aborts in a CHECK).
 export LD_PRELOAD
-LD_PRELOAD=$(gcc -print-file-name=libasan.so)
+LD_PRELOAD="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libstdc++.so)"
 # detect_leaks=0: CPython keeps its interned objects, arenas and module state alive at exit
 # and never frees them, and llvmpipe keeps its JIT memory; LeakSanitizer reports thousands of
 # such "leaks" that are not ours. Leaks of snaphover objects are checked by RSS over repeated
