@@ -8,8 +8,9 @@
 # Usage: bash scripts/sanitize.sh [pytest args...]   (default: the test files below)
 #        PYTHON=python3.11 bash scripts/sanitize.sh   (the interpreter the venv is made from)
 #
-# Tests run (chosen so that .ci/run stays far inside 30 minutes on the 2-core machine; measured:
-# see README "Reliability"): the concurrency tests (ClosedLoop, Helicopter, Renderer, I2A,
+# Tests run (chosen so that .ci/run stays inside 30 minutes on the 2-core machine; measured:
+# the first sanitized build 19 CPU-minutes, ~10 min wall when idle; these tests 4.3 min, 308
+# of them; see README "Reliability"): the concurrency tests (ClosedLoop, Helicopter, Renderer, I2A,
 # Snapshot, Dryden: tests/test_sim_threads.py, tests/test_threads_objects.py), the property
 # tests over the public API (tests/test_properties.py: every bad input goes through the C++
 # checks), and the tests that exercise each C++ concern: model (test_model.py), render
