@@ -25,7 +25,7 @@ from typing import Any, Callable, Dict, Mapping, Optional, Union
 
 import numpy as np
 
-from . import _core
+from . import _checks, _core
 from .results import SimResult
 
 __all__ = ["Scenario", "result_from_loop", "check_seed", "derived_seed", "MAX_SEED"]
@@ -77,25 +77,6 @@ def _load_texture(path: Union[str, pathlib.Path],
     if not path.is_file():
         raise ValueError(f"texture file {str(path)!r} does not exist")
     return np.asarray(_core.Ground.from_image(str(path), metres_per_texel=metres_per_texel).texture)
-
-
-def _count(value: Any, key: str) -> int:
-    """``value`` as an integer setting (a count, a size in px): an int, not a bool or a float
-    (2.5 frames is a mistake, not 2)."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise ValueError(f"{key} must be an integer, got {value!r}")
-    return int(value)
-
-
-def _number(value: Any, key: str) -> float:
-    """``value`` as a real setting: an int or a float, not a bool (``duration=True`` is a
-    mistake, not 1 s)."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ValueError(f"{key} must be a number, got {value!r}")
-    try:
-        return float(value)
-    except OverflowError:
-        raise ValueError(f"{key} must be a finite number, got an integer of {int(value).bit_length()} bits") from None
 
 
 def _parse_value(text: str) -> Any:
@@ -183,9 +164,9 @@ class Scenario:
                 c.texture = array
                 self.texture_source = f"array {array.shape}"
         elif key == "resolution":
-            c.camera_width = c.camera_height = _count(value, key)
+            c.camera_width = c.camera_height = _checks.integer(key, value)
         elif key == "fov_deg":
-            c.camera_fov = math.radians(_number(value, key))
+            c.camera_fov = math.radians(_checks.number(key, value))
         elif key in ("i2a_mode", "flow.mode", "snapshot.mode"):
             if value not in ("paper", "accurate"):
                 raise ValueError(f"{key} must be 'paper' or 'accurate', got {value!r}")
@@ -241,13 +222,15 @@ class Scenario:
                 raise ValueError(f"{key} must be true or false (or 1 or 0), got {value!r}")
             value = bool(value)
         elif isinstance(current, int):
-            value = _count(value, key)
+            value = _checks.integer(key, value)
         elif isinstance(current, float):
-            value = _number(value, key)
+            value = _checks.number(key, value)
         try:
             setattr(target, leaf, value)
         except TypeError as exc:
             raise ValueError(f"cannot set {key} to {value!r}: {exc}") from None
+        except AttributeError:  # a read-only property, e.g. steps_per_frame, total_frames
+            raise ValueError(f"{key} cannot be set: it follows from other settings") from None
 
     def settings(self) -> Dict[str, Any]:
         """The whole configuration as JSON-serialisable nested dicts (texture by source)."""
