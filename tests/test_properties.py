@@ -5,8 +5,8 @@ result that passes its own validation or a ValueError / TypeError with a message
 fixed seed (derandomize), a bounded number of examples and a deadline, so the run is the same
 every time and takes well under a minute; a watchdog ends the process with a traceback if an
 example hangs. Every bug these found is fixed where the value lives (C++), with the input kept
-as an explicit example. Inputs of issue 17's item 10 (physical ranges, done on another branch)
-are left out of the properties and kept as xfail tests at the end.
+as an explicit example. Issue 17's item 10 inputs (physical ranges, counts, command shapes) are
+in the properties too; their named cases are in tests/test_input_ranges.py.
 
 The same file runs under AddressSanitizer and UndefinedBehaviorSanitizer (scripts/sanitize.sh):
 there every input also goes through the instrumented C++.
@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 hypothesis = pytest.importorskip("hypothesis")
-from hypothesis import HealthCheck, assume, example, given, settings  # noqa: E402
+from hypothesis import HealthCheck, example, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 import snaphover as sh  # noqa: E402
@@ -61,15 +61,9 @@ PARAM_FIELDS = sorted(n for n in dir(sh.HelicopterParams()) if not n.startswith(
                       and not callable(getattr(sh.HelicopterParams(), n)))
 
 
-def bounded(x):
-    """Inputs that issue 17 item 10 (physical ranges) does not cover: |x| below 1e6."""
-    return not (isinstance(x, float) and math.isfinite(x) and abs(x) >= 1e6)
-
-
 @settings(PROPERTY, max_examples=150)
 @given(field=st.sampled_from(PARAM_FIELDS), value=values)
 def test_helicopter_params_any_field_any_value(field, value):
-    assume(bounded(value))
     p = sh.HelicopterParams()
     try:
         setattr(p, field, value)
@@ -108,7 +102,7 @@ def renderer_for(size, fov):
 
 
 @settings(PROPERTY, max_examples=40)
-@given(size=st.sampled_from([1, 48]), fov=st.sampled_from([0.05, 3.0]),
+@given(size=st.sampled_from([1, 48]), fov=st.sampled_from([0.05, 2.5]),
        position=st.lists(floats, min_size=3, max_size=3), euler=st.lists(floats, min_size=3, max_size=3))
 def test_renderer_any_pose(size, fov, position, euler):
     renderer = renderer_for(size, fov)
@@ -244,9 +238,6 @@ _BASE = scenarios.get("snapshot-2d", seed=1)
 SETTING_KEYS = sorted(set(k for k in flat_keys(_BASE.settings()) if k not in ("scenario",))
                       | {"seed", "w20", "alpha", "beta", "mean_wind", "texture", "resolution", "fov_deg",
                          "i2a_mode", "flow.mode", "snapshot.mode", "gains", "no.such.key"})
-# Physical settings of the vehicle, the camera's fov and the duration's type are issue 17 item
-# 10 (another branch): values there are left to the xfail test below.
-ITEM_10_KEYS = tuple(k for k in SETTING_KEYS if k.startswith("helicopter.")) + ("camera_fov", "fov_deg")
 
 
 def check_built_config(c):
@@ -263,8 +254,6 @@ def check_built_config(c):
 @example(key="resolution", value=float("inf"))  # was OverflowError
 @example(key="resolution", value="abc")
 def test_scenario_set_any_key_any_value(key, value):
-    assume(not key.startswith(ITEM_10_KEYS) or bounded(value))
-    assume(not (key == "duration" and isinstance(value, bool)))  # item 10: duration=True runs 1 s
     s = _BASE.copy()
     try:
         s.set(key, value)
@@ -288,7 +277,7 @@ def external_loop():
     if loop is None or loop.finished:
         s = scenarios.get("snapshot-2d", seed=1)
         s.update({"duration": 30.0, "camera_enabled": False, "horizontal_source": "external",
-                  "height_source": "external", "max_vision_gap": 0.0})
+                  "height_source": "external", "vision_lost_action": "continue"})
         loop = _LOOP["loop"] = s.build()
     return loop
 
@@ -333,8 +322,6 @@ control_rows = st.one_of(
 @given(controls=control_rows, wind=st.one_of(st.lists(floats, max_size=4), scalars),
        n=st.one_of(st.integers(-3, 40), st.sampled_from([2**31, -2**31, 10**20])), use_run=st.booleans())
 def test_helicopter_step_and_run_any_inputs(controls, wind, n, use_run):
-    # item 10 (another branch): step() with 3 values and run() with a float n are xfail below
-    assume(not (not use_run and isinstance(controls, list) and len(controls) == 3))
     h = sh.Helicopter()
     trim = h.trim_hover()
     h.reset(trim)
@@ -368,48 +355,3 @@ def test_regression_a_large_prefilter_box_sum_does_not_wrap(prefilter):
     i2a = sh.I2A(prefilter=prefilter, patch=8, shift=4, grid=1)
     level = i2a.prepare(np.full((prefilter + 20, prefilter + 20), 255, np.uint8)).level(0)
     np.testing.assert_allclose(level, 255.0, rtol=1e-6)
-
-
-# ---- issue 17 item 10 (another branch) --------------------------------------------------------
-ITEM_10 = pytest.mark.xfail(strict=False, reason="issue 17 item 10, cli branch")
-
-
-@ITEM_10
-def test_item_10_step_with_three_values_is_refused():
-    h = sh.Helicopter()
-    with pytest.raises(ValueError):
-        h.step([0.0, 0.0, 300.0])
-
-
-@ITEM_10
-def test_item_10_run_with_a_float_count_is_refused():
-    h = sh.Helicopter()
-    with pytest.raises((ValueError, TypeError)):
-        h.run(2.5)
-
-
-@ITEM_10
-@pytest.mark.parametrize("field", ["mass", "rotor_radius", "gravity", "air_density", "lift_slope"])
-def test_item_10_implausible_vehicle_is_refused_by_name(field):
-    p = sh.HelicopterParams()
-    with pytest.raises(ValueError, match=field):
-        setattr(p, field, 1e300)
-        p.validate()
-        sh.Helicopter(p).trim_hover()
-
-
-@ITEM_10
-@pytest.mark.parametrize("fov_deg", [1e-12, 179.99])
-def test_item_10_implausible_fov_is_refused(fov_deg):
-    s = _BASE.copy()
-    with pytest.raises(ValueError, match="fov"):
-        s.set("fov_deg", fov_deg)
-        s.config.validate()
-
-
-@ITEM_10
-def test_item_10_duration_true_is_refused():
-    s = _BASE.copy()
-    with pytest.raises(ValueError, match="duration"):
-        s.set("duration", True)
-        s.config.validate()
