@@ -9,6 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${1:-build/egl-only}"
 cmake=/usr/bin/cmake; [ -x "$cmake" ] || cmake=cmake
+mkdir -p "$(dirname "$build")"  # a clean clone has no build/ yet
 
 "$cmake" -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DSNAPHOVER_OSMESA=OFF -DSNAPHOVER_PYTHON=OFF > "$build.configure.log"
 grep -q "snaphover OpenGL backends: egl$" "$build.configure.log" || { cat "$build.configure.log"; echo "EGL-only configure did not select egl alone"; exit 1; }
