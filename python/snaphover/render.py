@@ -9,7 +9,7 @@ software device or the surfaceless platform), ``"egl-gpu"`` (the first hardware 
 ``"osmesa"`` (Mesa's off-screen renderer; Mesa 25.1 removed it) and ``"auto"`` (egl where a
 context can be made, else osmesa). ``Renderer(camera, ground, backend=...)`` chooses one; without
 it the ``SNAPHOVER_GL`` environment variable does, else auto. With llvmpipe both give the same
-pixels. :func:`gl_info` says what a backend gets.
+pixels on ordinary poses, though not on every pose: results are deterministic per backend. :func:`gl_info` says what a backend gets.
 
 Conventions: world NED with the ground at z = 0; body x forward, y right, z down; Euler
 (roll, pitch, yaw) 3-2-1 in radians. Image row 0 is body forward (top), columns grow to the
