@@ -25,7 +25,8 @@ displaced by exact sub-pixel Fourier shifts (vision.fourier_shift, centre 400 x 
 nothing wraps) up to 40 px, quantised to uint8; the shipped grass photograph is shifted the
 same way for comparison. They appear in the table as sets, and a summary prints I2A
 accurate's median and max error per scene kind beside grass, with the pre-issue-12 accurate
-mode (fine_prefilter=0) measured in the same process and its cost ratio.
+mode (fine_prefilter=0, row_stride=2: level 0 of the 32 px prefilter, every 2nd row) measured
+in the same process and its cost ratio.
 
     python benchmarks/vision.py --i2a-only   # I2A only, no OpenCV needed
 
@@ -132,10 +133,11 @@ def fourier_pairs(kind: str, n: int, limit: float, rng, per_scene: int = 6):
 
 def hard_scene_summary(pairs_per_kind: int, repeat: int, rng) -> None:
     """I2A accurate on the hard scenes beside the grass photo: median / max error (px), and
-    the pre-issue-12 accurate mode (fine_prefilter=0) in the same process, with the cost of
+    the pre-issue-12 accurate mode (fine_prefilter=0, row_stride=2) in the same process, with the cost of
     translation() on prepared 400 x 400 pairs and of prepare() as new / old ratios."""
     engines = {"accurate": sh.I2A.accurate().core,
-               "accurate, fine_prefilter=0 (before)": sh.I2A.accurate(fine_prefilter=0).core}
+               "before issue 12 (fine_prefilter=0, row_stride=2)":
+                   sh.I2A.accurate(fine_prefilter=0, row_stride=2).core}
     kinds = {"grass photo (Fourier)": "grass", "smooth 1/f^4, std 6": "smooth",
              "shapes (sharp edges)": "shapes"}
     data = {label: fourier_pairs(kind, pairs_per_kind, 40.0, rng) for label, kind in kinds.items()}
@@ -143,7 +145,7 @@ def hard_scene_summary(pairs_per_kind: int, repeat: int, rng) -> None:
           "(error px: median / max)")
     cost = {name: {"translation": np.inf, "prepare": np.inf, "frame": np.inf} for name in engines}
     for name, core in engines.items():
-        line = f"  {name:38s}"
+        line = f"  {name:48s}"
         for label, pairs in data.items():
             prepared = [(core.prepare(a), core.prepare(b), s) for a, b, s in pairs]
             e = np.array([np.hypot(t.dx - s[0], t.dy - s[1])

@@ -16,8 +16,16 @@ I2AParams I2AParams::paper() { return I2AParams{}; }
 I2AParams I2AParams::accurate() {
   I2AParams p;
   p.iterate = true;
-  p.row_stride = 2;
   p.fine_prefilter = 8;
+  // The fine iterations sum every 8th row, the fine boxcar's width: fine row i averages source
+  // rows i..i+7, so the sampled rows' boxes tile the source and every source row enters the
+  // sums once (at every 2nd row, the setting of level 0 before there was a fine image, each
+  // enters four times). A noise-free translation's fixed point is exact on any subset of rows;
+  // what more rows would add is averaging, and on the generated hard scenes, with and without
+  // 2 gray levels of noise, rows 8 apart are as precise as rows 2 apart (benchmarks/vision.py,
+  // 2026-12-15). The iterations are bound by memory traffic (reference rows y-1, y, y+1 and
+  // current rows y, y+1 per sampled row), which this cuts to a quarter.
+  p.row_stride = 8;
   return p;
 }
 

@@ -122,8 +122,10 @@ def _guess(guess: Optional[Sequence[float]]) -> np.ndarray:
     return g
 
 
-#: The C++ defaults (cpp/vision/i2a.hpp), the one home of every I2A number.
+#: The C++ defaults (cpp/vision/i2a.hpp), the one home of every I2A number; and what
+#: accurate mode changes of them (cpp/vision/i2a.cpp, I2AParams::accurate).
 _I2A_DEFAULTS = _core.I2AParams()
+_I2A_ACCURATE = _core.I2AParams.accurate()
 
 
 class I2A:
@@ -192,9 +194,8 @@ class I2A:
     @classmethod
     def accurate(cls, **overrides) -> "I2A":
         """Paper prefilter and grid with coarse-to-fine iterative registration."""
-        overrides.setdefault("iterate", True)
-        overrides.setdefault("row_stride", 2)
-        overrides.setdefault("fine_prefilter", 8)
+        for name in ("iterate", "row_stride", "fine_prefilter"):
+            overrides.setdefault(name, getattr(_I2A_ACCURATE, name))
         return cls(**overrides)
 
     @property
