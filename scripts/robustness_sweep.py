@@ -76,7 +76,7 @@ def small_table(tables):
     for part, table in tables.items():
         t = table.copy()
         t.insert(0, "part", part)
-        keep = ["part", "scenario", "wind.w20", "i2a_mode", "derotate", "seed",
+        keep = ["part", "scenario", "wind.w20", "i2a_mode", "derotate", "render.backend", "seed",
                 *[m for m in KEPT_METRICS if m in t], "status", "completed", "error", "wall_time", "key"]
         frames.append(t[keep])
     return pd.concat(frames, ignore_index=True)
@@ -234,6 +234,9 @@ def main(argv=None) -> int:
                    help="the table of every run (default: the package's data/robustness.parquet)")
     p.add_argument("--figures", default=str(REPO / "docs" / "images"))
     p.add_argument("--duration", type=float, default=None, help="override every run's duration (smoke tests only)")
+    p.add_argument("--backend", default="egl",
+                   help="OpenGL backend of every run, recorded in the table (default egl: what auto picks "
+                        "first; determinism holds per backend)")
     p.add_argument("--figures-only", action="store_true", help="redraw the figures from --table")
     args = p.parse_args(argv)
 
@@ -257,7 +260,8 @@ def main(argv=None) -> int:
             name, rows = part_grid(part)
             seeds = args.mode_seeds if (args.mode_seeds and part.endswith("-modes")) else args.seeds
             tables[part] = sweeps.sweep(name, seeds=seeds, grid=rows, executor=client, workers=args.workers,
-                                        settings=None if args.duration is None else {"duration": args.duration},
+                                        settings={"render.backend": args.backend,
+                                                  **({} if args.duration is None else {"duration": args.duration})},
                                         out=pathlib.Path(args.work) / part, save_telemetry=not args.no_telemetry)
             print(f"{part}: {len(tables[part])} runs, {int(tables[part]['completed'].sum())} completed "
                   f"({tables[part].attrs['executed']} run now, {tables[part].attrs['skipped']} already done)",

@@ -192,6 +192,10 @@ class I2A {
                         const Similarity& guess) const;
 
  private:
+  // Accurate mode's translation, coarse to fine down to pyramid level finest_level (on the
+  // fine image at the end when that is 0 and there is one); source px.
+  Translation coarse_to_fine(const PreparedImage& ref, const PreparedImage& cur,
+                             const Eigen::Vector2d& guess, int finest_level) const;
   bool fit_similarity(const PreparedImage& ref, const PreparedImage& cur,
                       const Eigen::Vector2d& guess, double* model,
                       const Similarity* start_from = nullptr) const;

@@ -356,8 +356,16 @@ Translation I2A::translation(const PreparedImage& ref, const PreparedImage& cur,
     }
     return out;
   }
+  return coarse_to_fine(ref, cur, guess, p.finest_level);
+}
+
+Translation I2A::coarse_to_fine(const PreparedImage& ref, const PreparedImage& cur,
+                                const Eigen::Vector2d& guess, int finest_level) const {
+  Translation out;
+  out.dx = out.dy = kNaN;
+  const I2AParams& p = params_;
   const int coarsest = static_cast<int>(ref.levels.size()) - 1;
-  const int finest = std::min(p.finest_level, coarsest);
+  const int finest = std::min(finest_level, coarsest);
   // With a fine image the pyramid hands over at level 1 (level 0 when there is no level 1):
   // the fine image replaces level 0, same source px, and only lands closer.
   const bool use_fine = p.fine_prefilter > 0 && finest == 0;
@@ -420,20 +428,22 @@ bool I2A::fit_similarity(const PreparedImage& ref, const PreparedImage& cur,
   // range (~12 %) is followed frame by frame.
   const I2AParams& p = params_;
   const double cx0 = 0.5 * ref.source_cols - ref.offset(), cy0 = 0.5 * ref.source_rows - ref.offset();
+  const int start = std::min(2, static_cast<int>(ref.levels.size()) - 1);
+  const int stop = std::min(1, start);
   if (start_from != nullptr) {
     model[0] = start_from->dx;
     model[1] = start_from->dy;
     model[2] = (1.0 + start_from->scale) * std::cos(start_from->rotation) - 1.0;
     model[3] = (1.0 + start_from->scale) * std::sin(start_from->rotation);
   } else {
-    const Translation t = translation(ref, cur, guess);
+    // The translation only has to start the fit at its first level: registered down to that
+    // level, not to full resolution (whose iterations would be thrown away).
+    const Translation t = coarse_to_fine(ref, cur, guess, start);
     model[0] = t.dx;
     model[1] = t.dy;
     model[2] = model[3] = 0.0;
     if (!t.valid) return false;
   }
-  const int start = std::min(2, static_cast<int>(ref.levels.size()) - 1);
-  const int stop = std::min(1, start);
   model[0] = std::ldexp(model[0], -start);
   model[1] = std::ldexp(model[1], -start);
   for (int level = start; level >= stop; --level) {
