@@ -98,6 +98,21 @@ def test_numpy_integer_counts_are_counts(hovering):
     assert len(hovering.run(np.int64(3))) == 4 and hovering.advance(np.int32(2)) == 2
 
 
+@pytest.mark.parametrize("n", [2.5, True, -1, 2**63])
+def test_gust_sample_counts_are_counts_too(n):
+    # one home for counts (_checks.count): the Dryden samples take what Helicopter.run takes
+    with pytest.raises(ValueError, match="n must be"):
+        sh.Dryden(w20=5.0, seed=0).sample(n, dt=0.01)
+
+
+@pytest.mark.parametrize("seed", [True, 1.0, -1, 2**64, "x"])
+def test_gust_seeds_are_checked_like_scenario_seeds(seed):
+    with pytest.raises(ValueError, match="seed must be"):
+        sh.Dryden(w20=5.0, seed=seed)
+    with pytest.raises(ValueError, match="seed must be"):
+        sh.settings.check_seed(seed)
+
+
 # ---- Scenario.set: a bool is not a number, a float is not a count ------------------------------
 @pytest.mark.parametrize("key, value, words", [
     ("duration", True, "duration must be a number, got True"),

@@ -22,6 +22,38 @@ def integer(name: str, value: Any) -> int:
     return value
 
 
+#: Seeds are unsigned 64-bit integers: 0 <= seed <= MAX_SEED.
+MAX_SEED = 2**64 - 1
+
+
+def seed(value: Any) -> int:
+    """``value`` as a seed, or ValueError: an integer (not a bool, not a float) in [0, 2^64);
+    a string of digits (a command line's) counts as its integer."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
+        text = value.strip() if isinstance(value, str) else ""
+        if text.lstrip("+-").isdigit():  # a command line's "-1" is the integer -1 (out of range)
+            value = int(text)
+        else:
+            raise ValueError(f"seed must be an integer in [0, 2**64), got {value!r}")
+    value = int(value)
+    if not 0 <= value <= MAX_SEED:
+        raise ValueError(f"seed must be in [0, 2**64), got {value}")
+    return value
+
+
+def count(name: str, value: Any) -> int:
+    """``value`` as a number of steps or samples: a non-negative integer (not a bool, not 2.0)
+    of at most 63 bits, the C++ int64 it becomes."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
+        raise ValueError(f"{name} must be a non-negative integer, got {value!r}")
+    value = int(value)
+    if value < 0:
+        raise ValueError(f"{name} must be non-negative, got {value}")
+    if value > 2**63 - 1:
+        raise ValueError(f"{name} must be an integer of at most 63 bits, got {value}")
+    return value
+
+
 def number(name: str, value: Any) -> float:
     """``value`` as a real setting: an int or a float, not a bool (``duration=True`` is a
     mistake, not 1 s). NaN and inf pass through to the C++ range checks."""

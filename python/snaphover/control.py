@@ -30,7 +30,7 @@ import numpy as np
 from importlib import resources
 from typing import Any, Dict, Mapping, Optional, Sequence, Union
 
-from . import _core
+from . import _checks, _core
 from ._core import (AttitudeCommand, CascadedController, ControllerConfig, ControllerTrim, GustFeedforward, Pid,
                     PidGains, RotorLoadModel)
 
@@ -65,11 +65,12 @@ PathLike = Union[str, "os.PathLike[str]"]
 
 
 def _number(value: Any, field: str, allow_null: bool) -> float:
+    """A gain from JSON: a number (_checks.number), or null for a limit, meaning none (inf)."""
     if value is None and allow_null:
         return math.inf
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{field} must be a number{' or null' if allow_null else ''}, got {value!r}")
-    return float(value)
+    if value is None:
+        raise ValueError(f"{field} must be a number, got None (null is only for limits)")
+    return _checks.number(field, value)
 
 
 def _gains_to_dict(gains: PidGains) -> Dict[str, Any]:

@@ -37,7 +37,7 @@ from typing import Any, Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
-from . import _core
+from . import _checks, _core
 from ._core import Controls, HelicopterParams, HelicopterState, RotorOutputs, Trim
 
 STATE_NAMES: List[str] = list(_core.STATE_NAMES)
@@ -209,15 +209,6 @@ def _one_command(controls: ControlsLike, name: str = "controls") -> Controls:
     return Controls(*arr)
 
 
-def _step_count(n: Any) -> int:
-    """A number of steps: a non-negative integer (not a bool, not 2.5)."""
-    if isinstance(n, (bool, np.bool_)) or not isinstance(n, (int, np.integer)):
-        raise ValueError(f"n must be a non-negative integer number of steps, got {n!r}")
-    if n < 0:
-        raise ValueError(f"n must be non-negative, got {n}")
-    return int(n)
-
-
 class Helicopter(_core.Helicopter):
     """The nonlinear H-610 with its state: ``Helicopter(params=None, dt=None)`` (dt: the core's
     default dynamics step, 1 ms).
@@ -277,7 +268,7 @@ class Helicopter(_core.Helicopter):
         return int(done)
 
     def _run_args(self, n, controls, wind_ned):
-        n = _step_count(n)
+        n = _checks.count("n", n)
         cmd = np.asarray(self.state.servo.to_array()) if controls is None else _controls_array(controls)
         wind = None if wind_ned is None else np.asarray(wind_ned, dtype=float)
         if wind is not None and not np.isfinite(wind).all():

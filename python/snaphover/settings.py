@@ -30,22 +30,9 @@ from .results import SimResult
 
 __all__ = ["Scenario", "result_from_loop", "check_seed", "derived_seed", "MAX_SEED"]
 
-#: Seeds are unsigned 64-bit integers: 0 <= seed <= MAX_SEED.
-MAX_SEED = 2**64 - 1
-
-
-def check_seed(value: Any) -> int:
-    """``value`` as a seed, or ValueError: an integer (not a bool, not a float) in [0, 2^64)."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        text = value.strip() if isinstance(value, str) else ""
-        if text.lstrip("+-").isdigit():  # a command line's "-1" is the integer -1 (out of range)
-            value = int(text)
-        else:
-            raise ValueError(f"seed must be an integer in [0, 2**64), got {value!r}")
-    value = int(value)
-    if not 0 <= value <= MAX_SEED:
-        raise ValueError(f"seed must be in [0, 2**64), got {value}")
-    return value
+#: Seeds are unsigned 64-bit integers (checked by _checks.seed, their one home).
+MAX_SEED = _checks.MAX_SEED
+check_seed = _checks.seed
 
 
 def derived_seed(seed: int, stream: int) -> int:

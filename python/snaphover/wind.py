@@ -13,12 +13,11 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
-import operator
 from typing import Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from . import _core
+from . import _checks, _core
 
 __all__ = ["Dryden", "Vibration", "Rng", "G", "hover_rotor_speed", "rotor_span"]
 
@@ -45,16 +44,6 @@ def rotor_span() -> float:
 Rng = _core.Rng
 
 ArrayLike = Union[float, Sequence[float], np.ndarray]
-
-
-def _seed(value: int) -> int:
-    try:
-        seed = operator.index(value)
-    except TypeError:
-        raise TypeError(f"seed must be an integer, got {value!r}") from None
-    if not 0 <= seed < 2**64:
-        raise ValueError(f"seed must be in [0, 2**64), got {seed}")
-    return seed
 
 
 @dataclasses.dataclass(frozen=True)
@@ -98,7 +87,7 @@ class Dryden:
             object.__setattr__(self, "span", rotor_span())
         for name in ("w20", "height", "airspeed", "span"):
             object.__setattr__(self, name, float(getattr(self, name)))
-        object.__setattr__(self, "seed", _seed(self.seed))
+        object.__setattr__(self, "seed", _checks.seed(self.seed))
         self.params.validate()  # ValueError naming the field
 
     # -- configuration -------------------------------------------------------------------
@@ -184,9 +173,7 @@ class Dryden:
         """
         if frame not in ("wind", "ned"):
             raise ValueError(f"frame must be 'wind' or 'ned', got {frame!r}")
-        n = operator.index(n)
-        if n < 0:
-            raise ValueError(f"n must be non-negative, got {n}")
+        n = _checks.count("n", n)
         return self.generator(dt).sample(n, frame == "ned", bool(rates))
 
 
