@@ -53,6 +53,29 @@ def test_both_backends_give_the_same_pictures_on_20_random_poses():
     assert np.mean(means) <= 0.05
 
 
+@both
+@pytest.mark.parametrize("tilt_deg", [45.0, 55.0, 63.0])
+def test_both_backends_agree_at_steep_tilts(tilt_deg):
+    # Catches: a difference in how the backends rasterise far, grazing views (the texture's
+    # mipmap level changes fastest across the image there). Measured 2026-12-15: identical
+    # pixels at 23-63 deg. (The 2D paper-mode run without derotation whose hold differs between
+    # the backends, 0.5720 vs 0.5735 m, first differs at t = 0.4 s at a 15 deg tilt, in 68 px
+    # by 1 gray level: rounding, within the bound, amplified by that loop's limit cycle.)
+    camera = sh.Camera()
+    ground = sh.Ground.default()
+    renderers = {b: sh.Renderer(camera, ground, backend=b) for b in ("osmesa", "egl")}
+    rng = np.random.default_rng(int(tilt_deg))
+    tilt = math.radians(tilt_deg)
+    for _ in range(4):
+        heading = rng.uniform(0, 2 * math.pi)
+        position = (rng.uniform(-5, 5), rng.uniform(-5, 5), -rng.uniform(0.3, 3.0))
+        euler = (tilt * math.cos(heading), tilt * math.sin(heading), rng.uniform(-math.pi, math.pi))
+        a, b = (renderers[k].render(position, euler).astype(int) for k in ("osmesa", "egl"))
+        assert a.std() > 5.0
+        diff = np.abs(a - b)
+        assert diff.max() <= 1 and diff.mean() <= 0.05
+
+
 @pytest.mark.parametrize("backend", BUILT)
 def test_renderer_and_gl_info_report_backend_vendor_renderer_version(backend):
     renderer = sh.Renderer(sh.Camera(32, 32), sh.Ground.default(), backend=backend)

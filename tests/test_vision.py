@@ -522,3 +522,14 @@ def test_paper_mode_measures_images_prepared_with_a_pyramid(paper):
     assert a.valid and (a.dx, a.dy) == (b.dx, b.dy)
     with pytest.raises(ValueError, match="prepare them with this I2A"):
         paper.translation(sh.I2A(prefilter=16).prepare(ref), paper.prepare(cur))
+
+
+def test_python_accurate_mode_is_the_cores():
+    # One home for the accurate settings (I2AParams::accurate in C++): the Python constructor
+    # reads them, so a change there cannot leave the Python I2A and the closed loop apart.
+    core = sh._core.I2AParams.accurate()
+    mine = sh.I2A.accurate().params
+    fields = [k for k in dir(core) if not k.startswith("_") and not callable(getattr(core, k))]
+    assert fields and all(getattr(mine, k) == getattr(core, k) for k in fields)
+    # the fine iterations' rows tile the source: one row per fine boxcar width
+    assert core.row_stride == core.fine_prefilter
