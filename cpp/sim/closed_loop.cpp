@@ -109,10 +109,12 @@ const std::vector<std::uint8_t>& ClosedLoop::image() const {
   return camera_ ? camera_->image() : kNoImage;
 }
 
-void ClosedLoop::check_idle(const char* what) {
-  if (running_)
+std::unique_lock<std::mutex> ClosedLoop::claim_idle(const char* what) {
+  std::unique_lock<std::mutex> lock(busy_, std::try_to_lock);
+  if (!lock.owns_lock())
     throw std::runtime_error(std::string("ClosedLoop is busy: ") + what +
                              " while run() or step_frame() runs in another thread");
+  return lock;
 }
 
 std::string ClosedLoop::status() const {
@@ -134,30 +136,30 @@ void ClosedLoop::copy_telemetry(TelemetryTable* camera, TelemetryTable* dynamics
 }
 
 void ClosedLoop::take_snapshot() {
-  check_idle("take_snapshot()");
+  const auto idle = claim_idle("take_snapshot()");
   mission_->request_snapshot();
 }
 void ClosedLoop::set_position_feedback(bool on) {
-  check_idle("set_position_feedback()");
+  const auto idle = claim_idle("set_position_feedback()");
   mission_->set_position_feedback(on);
 }
 void ClosedLoop::set_velocity_feedback(bool on) {
-  check_idle("set_velocity_feedback()");
+  const auto idle = claim_idle("set_velocity_feedback()");
   mission_->set_velocity_feedback(on);
 }
 void ClosedLoop::set_horizontal_source(HorizontalSource source) {
-  check_idle("set_horizontal_source()");
+  const auto idle = claim_idle("set_horizontal_source()");
   mission_->set_horizontal_source(source);
 }
 void ClosedLoop::set_height_target(double height) {
-  check_idle("set_height_target()");
+  const auto idle = claim_idle("set_height_target()");
   mission_->set_height_target(height);
 }
 
 void ClosedLoop::set_estimate(const std::optional<Eigen::Vector2d>& position_ne,
                               const std::optional<Eigen::Vector2d>& velocity_ne, std::optional<double> height,
                               std::optional<double> climb_rate) {
-  check_idle("set_estimate()");
+  const auto idle = claim_idle("set_estimate()");
   if (position_ne && !position_ne->allFinite()) fail("set_estimate: position_ne must be finite");
   if (velocity_ne && !velocity_ne->allFinite()) fail("set_estimate: velocity_ne must be finite");
   if (height) require_positive(*height, "set_estimate: height");
@@ -169,7 +171,7 @@ void ClosedLoop::set_estimate(const std::optional<Eigen::Vector2d>& position_ne,
 }
 
 void ClosedLoop::set_attitude_command(double roll, double pitch, double yaw, std::optional<double> height) {
-  check_idle("set_attitude_command()");
+  const auto idle = claim_idle("set_attitude_command()");
   const double limit = config_.max_attitude;
   if (!(std::abs(roll) < limit)) fail("set_attitude_command: |roll| must be below max_attitude = ", limit, " rad, got ", roll);
   if (!(std::abs(pitch) < limit))
@@ -182,7 +184,7 @@ void ClosedLoop::set_attitude_command(double roll, double pitch, double yaw, std
 }
 
 void ClosedLoop::set_controls(const Controls& u) {
-  check_idle("set_controls()");
+  const auto idle = claim_idle("set_controls()");
   const HelicopterParams& p = config_.helicopter;
   if (!u.vector().allFinite()) fail("set_controls: every command must be finite");
   if (std::abs(u.d_lon) > p.cyclic_limit || std::abs(u.d_lat) > p.cyclic_limit)

@@ -103,11 +103,11 @@ class ClosedLoop {
   void set_controls(const Controls& controls);
   // Back to the built-in outer loop / controller.
   void clear_attitude_command() {
-    check_idle("clear_attitude_command()");
+    const auto idle = claim_idle("clear_attitude_command()");
     external_attitude_.reset();
   }
   void clear_controls() {
-    check_idle("clear_controls()");
+    const auto idle = claim_idle("clear_controls()");
     external_controls_.reset();
   }
   const ExternalEstimate& external_estimate() const { return external_; }
@@ -144,7 +144,9 @@ class ClosedLoop {
 
  private:
   int run_frames(int n_frames);  // run() without the busy check
-  void check_idle(const char* what);  // throws if a run is in progress
+  // Holds the loop for a command (a setter): throws if run() or step_frame() is in progress in
+  // another thread, and keeps one from starting until the command is done (they take busy_ too).
+  [[nodiscard]] std::unique_lock<std::mutex> claim_idle(const char* what);
   void process_frame();
   void take_snapshot_now(double t);
   void measure_and_estimate(double t);
