@@ -531,5 +531,6 @@ def test_python_accurate_mode_is_the_cores():
     mine = sh.I2A.accurate().params
     fields = [k for k in dir(core) if not k.startswith("_") and not callable(getattr(core, k))]
     assert fields and all(getattr(mine, k) == getattr(core, k) for k in fields)
-    # the fine iterations' rows tile the source: one row per fine boxcar width
-    assert core.row_stride == core.fine_prefilter
+    # the fine iterations sum every row_stride-th row: half the fine boxcar's width (a full
+    # width biases sub-pixel rows estimates: tests/test_sim_features.py, the vibration test)
+    assert 2 * core.row_stride == core.fine_prefilter

@@ -17,15 +17,16 @@ I2AParams I2AParams::accurate() {
   I2AParams p;
   p.iterate = true;
   p.fine_prefilter = 8;
-  // The fine iterations sum every 8th row, the fine boxcar's width: fine row i averages source
-  // rows i..i+7, so the sampled rows' boxes tile the source and every source row enters the
-  // sums once (at every 2nd row, the setting of level 0 before there was a fine image, each
-  // enters four times). A noise-free translation's fixed point is exact on any subset of rows;
-  // what more rows would add is averaging, and on the generated hard scenes, with and without
-  // 2 gray levels of noise, rows 8 apart are as precise as rows 2 apart (benchmarks/vision.py,
-  // 2026-12-15). The iterations are bound by memory traffic (reference rows y-1, y, y+1 and
-  // current rows y, y+1 per sampled row), which this cuts to a quarter.
-  p.row_stride = 8;
+  // The fine iterations sum every 4th row, half the fine boxcar's width. A noise-free
+  // translation's fixed point is exact on any subset of rows, but the bilinear warp's error
+  // (~ a (1 - a) f_yy at a sub-pixel shift a) is cancelled by the gradient only when the sums
+  // sample f_y f_yy, whose band reaches twice the boxcar's, densely enough: at every 8th row
+  // the rows estimate of a 0.55 px vibration came out 2-5 % off (200-400 px cameras; every 4th
+  // row: -2.2 % at 200 px, within 0.3 % at 300-400 px; every 2nd: within 0.3 %). On the
+  // generated hard scenes, with and without 2 gray levels of noise, every 4th row is as
+  // precise as every 2nd (benchmarks/vision.py, 2026-12-15). The iterations are bound by memory
+  // traffic (reference rows y-1, y, y+1 and current rows y, y+1 per sampled row): 5/8 of it.
+  p.row_stride = 4;
   return p;
 }
 

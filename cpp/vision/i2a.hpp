@@ -49,7 +49,7 @@ struct I2AParams {
   // level k). The last update is applied, so the error left is far below the tolerance.
   double tolerance = 0.02;
   int refine_shift = 2;     // reference shift of the residual per-pixel solve (px)
-  int row_stride = 1;       // full-resolution iterations use every row_stride-th row (accurate: 8)
+  int row_stride = 1;       // full-resolution iterations use every row_stride-th row (accurate: 4)
   // Width of a lighter boxcar (px) on which translation() does its final full-resolution
   // iterations, instead of level 0 of the prefilter pyramid (0 = none; accurate: 8). The
   // 32 px boxcar spreads each sharp edge over 32 px, and there the quantisation of a
