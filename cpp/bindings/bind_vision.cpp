@@ -109,7 +109,7 @@ void bind_vision(py::module_& m) {
           "fine",
           [](const PreparedImage& p) -> py::object {
             if (p.fine_prefilter == 0) return py::none();
-            const ImageF& im = p.fine;
+            const ImageF im = p.fine_image();
             py::array_t<float> out({im.rows, im.cols});
             std::copy(im.data.begin(), im.data.end(), out.mutable_data());
             return std::move(out);

@@ -100,14 +100,17 @@ struct ImageBufferAllocator {
   bool operator!=(const ImageBufferAllocator<U>&) const { return false; }
 };
 
-// A single-channel float image, row-major.
-struct ImageF {
+// A single-channel image, row-major.
+template <typename T>
+struct Image {
   int rows = 0;
   int cols = 0;
-  std::vector<float, ImageBufferAllocator<float>> data;
-  const float* row(int r) const { return data.data() + static_cast<std::size_t>(r) * cols; }
-  float* row(int r) { return data.data() + static_cast<std::size_t>(r) * cols; }
+  std::vector<T, ImageBufferAllocator<T>> data;
+  const T* row(int r) const { return data.data() + static_cast<std::size_t>(r) * cols; }
+  T* row(int r) { return data.data() + static_cast<std::size_t>(r) * cols; }
 };
+using ImageF = Image<float>;
+using ImageU16 = Image<std::uint16_t>;
 
 // An image prefiltered once; reusable as the reference of the next frame's flow and against
 // the snapshot. levels[0] is the boxcar-filtered image: (rows - N + 1) x (cols - N + 1), its
@@ -121,8 +124,15 @@ struct PreparedImage {
   std::vector<ImageF> levels;
   // Accurate mode with fine_prefilter > 0: the source boxcar-filtered with that width,
   // (rows - n + 1) x (cols - n + 1), pixel (i, j) centred at (j + n/2, i + n/2).
+  // The fine image is kept one of two ways: fine_sums, the exact n x n box sums of a uint8
+  // frame (n^2 * 255 fits 16 bits up to n = 16; fine_sums / n^2 is the mean), half the memory
+  // of floats, which the fine iterations' speed is bound by; or fine, the means as floats
+  // (float frames, wider boxes). The other one is empty.
   int fine_prefilter = 0;
   ImageF fine;
+  ImageU16 fine_sums;
+  // The fine image as float means, whichever way it is kept (a copy; empty without one).
+  ImageF fine_image() const;
   bool empty() const { return levels.empty(); }
   double offset() const { return 0.5 * prefilter; }  // source coordinate of filtered index 0
 };

@@ -167,9 +167,10 @@ void boxcar_pair(const std::uint8_t* pixels, int rows, int cols, int n, int m, I
 // Horizontal first, shared by both images: each source row's n-px sliding sums by doubling
 // (s_2w[j] = s_w[j] + s_w[j + w], log2 n passes instead of a serial running sum), kept in a
 // ring of the last N + 1 rows. Then the vertical running sums of n and of N of those rows:
-// the small image is the first; the large one sums (int32) m of the second, n px apart.
+// the small image is the first, kept as those sums (PreparedImage::fine_sums); the large one
+// sums (int32) m of the second, n px apart.
 // false (nothing written) when the sums would not fit: the caller uses boxcar_pair.
-bool boxcar_pair_u16(const std::uint8_t* pixels, int rows, int cols, int n, int m, ImageF* small,
+bool boxcar_pair_u16(const std::uint8_t* pixels, int rows, int cols, int n, int m, ImageU16* small,
                      ImageF* large) {
   const int N = m * n;
   constexpr long kMax = 65535 / 255;  // largest count of pixels a uint16 sum holds
@@ -181,7 +182,6 @@ bool boxcar_pair_u16(const std::uint8_t* pixels, int rows, int cols, int n, int 
   large->rows = lr;
   large->cols = lc;
   large->data.resize(static_cast<std::size_t>(lr) * lc);
-  const float small_scale = static_cast<float>(1.0 / (static_cast<double>(n) * n));
   const float scale = static_cast<float>(1.0 / (static_cast<double>(N) * N));
   // ~30 KB for 400 columns: below malloc's mmap threshold, so no page faults per call
   const int R = N + 1;
@@ -222,16 +222,16 @@ bool boxcar_pair_u16(const std::uint8_t* pixels, int rows, int cols, int n, int 
     horizontal(std::min(rows, i + N));
     {
       std::uint16_t* __restrict v = vs;
-      float* __restrict o = small->row(i);
+      std::uint16_t* __restrict o = small->row(i);
       if (i == 0) {
-        for (int j = 0; j < sc; ++j) o[j] = static_cast<float>(v[j]) * small_scale;
+        for (int j = 0; j < sc; ++j) o[j] = v[j];
       } else {
         const std::uint16_t* __restrict add = slot(i + n - 1);
         const std::uint16_t* __restrict sub = slot(i - 1);
         for (int j = 0; j < sc; ++j) {
           const std::uint16_t x = static_cast<std::uint16_t>(v[j] + add[j] - sub[j]);
           v[j] = x;
-          o[j] = static_cast<float>(x) * small_scale;
+          o[j] = x;
         }
       }
     }
@@ -283,6 +283,18 @@ void add_levels(PreparedImage& out, const I2AParams& p) {
 }
 }  // namespace
 
+ImageF PreparedImage::fine_image() const {
+  if (fine_sums.data.empty()) return fine;
+  // n x n sums to means: n^2 is a power of 2 here (boxcar_pair_u16), so the product is exact
+  ImageF out;
+  out.rows = fine_sums.rows;
+  out.cols = fine_sums.cols;
+  out.data.resize(fine_sums.data.size());
+  const float scale = static_cast<float>(1.0 / (static_cast<double>(fine_prefilter) * fine_prefilter));
+  for (std::size_t k = 0; k < out.data.size(); ++k) out.data[k] = static_cast<float>(fine_sums.data[k]) * scale;
+  return out;
+}
+
 PreparedImage I2A::prepare(const std::uint8_t* pixels, int rows, int cols) const {
   check_image(rows, cols, params_);
   if (!pixels) fail("image pointer is null");
@@ -302,7 +314,7 @@ PreparedImage I2A::prepare(const std::uint8_t* pixels, int rows, int cols) const
   if (fine > 0 && params_.prefilter % fine == 0 && params_.prefilter <= kMaxInt32Box) {
     out.levels.emplace_back();
     const int m = params_.prefilter / fine;
-    if (!boxcar_pair_u16(pixels, rows, cols, fine, m, &out.fine, &out.levels[0]))
+    if (!boxcar_pair_u16(pixels, rows, cols, fine, m, &out.fine_sums, &out.levels[0]))
       boxcar_pair(pixels, rows, cols, fine, m, &out.fine, &out.levels[0]);
   } else {
     out.levels.push_back(box(params_.prefilter));

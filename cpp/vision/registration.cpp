@@ -74,9 +74,13 @@ struct StepResult {
 
 // One Gauss-Newton step of a global translation t at one level: warp cur by t (bilinear, the
 // weights are constant for a translation), residual e = cur(x + t) - ref(x), gradients of ref
-// by +-1 px central differences, sums over the whole overlap.
-StepResult translation_step(const ImageF& ref, const ImageF& cur, double tx, double ty,
-                            const I2AParams& p, int row_stride) {
+// by +-1 px central differences, sums over the whole overlap. unit: intensity units per pixel
+// value (1 for means, n^2 for the fine image's n x n box sums). Box sums of n = 2^k are the
+// means times 2^2k exactly, so every product and sum below is the same float times a power of
+// 2, and the step the same, bit for bit, as on the means.
+template <typename T>
+StepResult translation_step(const Image<T>& ref, const Image<T>& cur, double tx, double ty,
+                            const I2AParams& p, int row_stride, double unit = 1.0) {
   StepResult out;
   const int W = ref.cols, H = ref.rows;
   const double fx = std::floor(tx), fy = std::floor(ty);
@@ -89,20 +93,21 @@ StepResult translation_step(const ImageF& ref, const ImageF& cur, double tx, dou
   if (nx < 8 || ny < 8) return out;
   double S[5] = {0, 0, 0, 0, 0};
   for (int y = y0; y <= y1; y += row_stride) {
-    const float* r = ref.row(y) + x0;
-    const float* ru = ref.row(y - 1) + x0;
-    const float* rd = ref.row(y + 1) + x0;
-    const float* c0 = cur.row(y + iy) + x0 + ix;
-    const float* c1 = cur.row(y + iy + 1) + x0 + ix;
+    const T* r = ref.row(y) + x0;
+    const T* ru = ref.row(y - 1) + x0;
+    const T* rd = ref.row(y + 1) + x0;
+    const T* c0 = cur.row(y + iy) + x0 + ix;
+    const T* c1 = cur.row(y + iy + 1) + x0 + ix;
+    auto f = [](T v) { return static_cast<float>(v); };
     float acc[5][kLanes] = {};
     int j = 0;
     for (; j + kLanes <= nx; j += kLanes) {
       for (int l = 0; l < kLanes; ++l) {
         const int q = j + l;
-        const float w = w00 * c0[q] + w01 * c0[q + 1] + w10 * c1[q] + w11 * c1[q + 1];
-        const float e = w - r[q];
-        const float g1 = r[q - 1] - r[q + 1];
-        const float g2 = ru[q] - rd[q];
+        const float w = w00 * f(c0[q]) + w01 * f(c0[q + 1]) + w10 * f(c1[q]) + w11 * f(c1[q + 1]);
+        const float e = w - f(r[q]);
+        const float g1 = f(r[q - 1]) - f(r[q + 1]);
+        const float g2 = f(ru[q]) - f(rd[q]);
         acc[0][l] += g1 * g1;
         acc[1][l] += g1 * g2;
         acc[2][l] += g2 * g2;
@@ -111,10 +116,10 @@ StepResult translation_step(const ImageF& ref, const ImageF& cur, double tx, dou
       }
     }
     for (; j < nx; ++j) {
-      const float w = w00 * c0[j] + w01 * c0[j + 1] + w10 * c1[j] + w11 * c1[j + 1];
-      const float e = w - r[j];
-      const float g1 = r[j - 1] - r[j + 1];
-      const float g2 = ru[j] - rd[j];
+      const float w = w00 * f(c0[j]) + w01 * f(c0[j + 1]) + w10 * f(c1[j]) + w11 * f(c1[j + 1]);
+      const float e = w - f(r[j]);
+      const float g1 = f(r[j - 1]) - f(r[j + 1]);
+      const float g2 = f(ru[j]) - f(rd[j]);
       acc[0][0] += g1 * g1;
       acc[1][0] += g1 * g2;
       acc[2][0] += g2 * g2;
@@ -129,7 +134,7 @@ StepResult translation_step(const ImageF& ref, const ImageF& cur, double tx, dou
   }
   double xh, yh;
   const double npix = static_cast<double>(nx) * ((ny + row_stride - 1) / row_stride);
-  if (solve2(S[0], S[1], S[2], S[3], S[4], npix, 2.0, p, 1.0, &xh, &yh)) {
+  if (solve2(S[0], S[1], S[2], S[3], S[4], npix, 2.0 * unit, p, 1.0, &xh, &yh)) {
     out.dx = xh;
     out.dy = yh;
     out.valid = true;
@@ -379,9 +384,9 @@ Translation I2A::coarse_to_fine(const PreparedImage& ref, const PreparedImage& c
   ty = by;
   // Gauss-Newton on one image pair until the update is below tol; false if a step is invalid
   // or diverges.
-  auto iterate = [&](const ImageF& r, const ImageF& c, int stride, double tol) {
+  auto iterate = [&](const auto& r, const auto& c, int stride, double tol, double unit = 1.0) {
     for (int it = 0; it < p.max_iterations; ++it) {
-      const StepResult s = translation_step(r, c, tx, ty, p, stride);
+      const StepResult s = translation_step(r, c, tx, ty, p, stride, unit);
       ++out.iterations;
       if (!s.valid) return false;
       tx += s.dx;
@@ -406,7 +411,17 @@ Translation I2A::coarse_to_fine(const PreparedImage& ref, const PreparedImage& c
       tx *= 2.0;
       ty *= 2.0;
     }
-    if (!iterate(ref.fine, cur.fine, p.row_stride, p.tolerance)) return out;
+    // Both as box sums (uint8 frames: the closed loop's), else both as means.
+    bool ok = false;
+    if (!ref.fine_sums.data.empty() && !cur.fine_sums.data.empty()) {
+      ok = iterate(ref.fine_sums, cur.fine_sums, p.row_stride, p.tolerance,
+                   static_cast<double>(p.fine_prefilter) * p.fine_prefilter);
+    } else if (ref.fine_sums.data.empty() && cur.fine_sums.data.empty()) {
+      ok = iterate(ref.fine, cur.fine, p.row_stride, p.tolerance);
+    } else {
+      ok = iterate(ref.fine_image(), cur.fine_image(), p.row_stride, p.tolerance);
+    }
+    if (!ok) return out;
     out.dx = tx;
     out.dy = ty;
     out.valid = true;
