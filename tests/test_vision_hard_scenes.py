@@ -146,6 +146,25 @@ def test_fine_image_is_the_boxcar_mean_and_level_0_is_unchanged(dtype):
     assert sh.I2A.paper().prepare(image).fine() is None
 
 
+def test_uint8_frames_register_as_their_float_copies_bit_for_bit():
+    # A uint8 frame keeps its fine image as 16-bit box sums (64 x the means, exactly), a float
+    # frame as float means; the Gauss-Newton steps on the two are the same float operations
+    # scaled by powers of 2, so the estimates are identical, not just close. Catches the sums
+    # read with a wrong scale or arithmetic done in 16 bits (a gradient that wraps), and a
+    # mixed pair (one of each) not converted. Checked by hand: the x gradient taken as a
+    # uint16 difference (wrapping) leaves no valid estimate.
+    i2a = sh.I2A.accurate()
+    for scene in (shapes(3), smooth(3)):
+        ref = as_uint8(fourier_shift(scene, 0.0, 0.0, (N, N)))
+        for dx, dy in shifts(4, 40.0, seed=13):
+            cur = as_uint8(fourier_shift(scene, dx, dy, (N, N)))
+            sums = i2a.translation(ref, cur)
+            means = i2a.translation(ref.astype(np.float32), cur.astype(np.float32))
+            mixed = i2a.translation(i2a.prepare(ref), i2a.prepare(cur.astype(np.float32)))
+            assert sums.valid and abs(sums.dx - dx) < BOUND and abs(sums.dy - dy) < BOUND
+            assert (sums.dx, sums.dy) == (means.dx, means.dy) == (mixed.dx, mixed.dy)
+
+
 def test_fine_prefilter_is_validated_and_must_match():
     # Catches a setting that is accepted but not honoured, and a silent mix of images
     # prepared with and without the fine image.
