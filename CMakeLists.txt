@@ -50,16 +50,19 @@ if(SNAPHOVER_EGL)
   endif()
 endif()
 if(NOT SNAPHOVER_GL_BACKENDS)
-  message(FATAL_ERROR "snaphover needs an OpenGL backend and found none (enabled: SNAPHOVER_OSMESA=${SNAPHOVER_OSMESA}, "
-    "SNAPHOVER_EGL=${SNAPHOVER_EGL}). Install one or both: `apt-get install libegl-dev libegl-mesa0 libgl1-mesa-dri` "
-    "(EGL, llvmpipe or a GPU) or `apt-get install libosmesa6-dev` (OSMesa; Mesa 25.1 and later no longer ship it).")
+  message(STATUS "snaphover: no OpenGL backend found (enabled: SNAPHOVER_OSMESA=${SNAPHOVER_OSMESA}, "
+    "SNAPHOVER_EGL=${SNAPHOVER_EGL}); the cpu backend renders. For the GL backends install "
+    "`apt-get install libegl-dev libegl-mesa0 libgl1-mesa-dri` (EGL, llvmpipe or a GPU) or `apt-get install libosmesa6-dev` (OSMesa).")
 endif()
-message(STATUS "snaphover OpenGL backends: ${SNAPHOVER_GL_BACKENDS}")
+message(STATUS "snaphover render backends: cpu ${SNAPHOVER_GL_BACKENDS}")
 
-# The renderer (cpp/render/, with the backends found above) is its own library, so that it can be
-# built and tested alone (scripts/check_egl_only.sh builds it without OSMesa, with the
-# render_smoke test below).
+# The renderer (cpp/render/: the cpu backend always, the GL backends found above) is its own
+# library, so that it can be built and tested alone (scripts/check_egl_only.sh builds it without
+# OSMesa, and with no GL at all, with the render_smoke test below).
 file(GLOB SNAPHOVER_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/render/*.cpp)
+if(NOT SNAPHOVER_GL_BACKENDS)
+  list(FILTER SNAPHOVER_RENDER_SOURCES EXCLUDE REGEX "/render/(gl_context|gl_ground)\\.cpp$")
+endif()
 if(NOT osmesa IN_LIST SNAPHOVER_GL_BACKENDS)
   list(FILTER SNAPHOVER_RENDER_SOURCES EXCLUDE REGEX "/render/osmesa_context\\.cpp$")
 endif()
@@ -78,8 +81,13 @@ if(egl IN_LIST SNAPHOVER_GL_BACKENDS)
   target_include_directories(snaphover_render SYSTEM PRIVATE ${EGL_INCLUDE_DIR})
   target_compile_definitions(snaphover_render PRIVATE SNAPHOVER_HAVE_EGL)
 endif()
-if(GL_INCLUDE_DIR)
-  target_include_directories(snaphover_render SYSTEM PUBLIC ${GL_INCLUDE_DIR})  # GL/gl.h: types, enums
+if(SNAPHOVER_GL_BACKENDS)
+  target_compile_definitions(snaphover_render PRIVATE SNAPHOVER_HAVE_GL)
+  if(GL_INCLUDE_DIR)
+    target_include_directories(snaphover_render SYSTEM PRIVATE ${GL_INCLUDE_DIR})  # GL/gl.h: types, enums
+  elseif(osmesa IN_LIST SNAPHOVER_GL_BACKENDS)
+    target_include_directories(snaphover_render SYSTEM PRIVATE ${OSMESA_INCLUDE_DIR})
+  endif()
 endif()
 target_compile_options(snaphover_render PRIVATE -Wall -Wextra)
 add_executable(render_smoke EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/render_smoke.cpp)

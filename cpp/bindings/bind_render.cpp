@@ -13,8 +13,9 @@
 #include "bindings/bindings.hpp"
 #include "common/check.hpp"
 #include "render/camera.hpp"
-#include "render/gl_context.hpp"
+#include "render/backend.hpp"
 #include "render/ground.hpp"
+#include "render/rasteriser.hpp"
 #include "render/renderer.hpp"
 
 namespace py = pybind11;
@@ -55,7 +56,7 @@ Eigen::Vector3d vector3(const py::handle& object, const char* name) {
 std::string backend_name(const py::object& backend) {
   if (backend.is_none()) return "";
   if (!py::isinstance<py::str>(backend))
-    fail("backend must be a string (one of 'auto', 'osmesa', 'egl', 'egl-gpu') or None, got ",
+    fail("backend must be a string (one of 'auto', 'cpu', 'osmesa', 'egl', 'egl-gpu') or None, got ",
          py::repr(backend).cast<std::string>());
   return backend.cast<std::string>();
 }
@@ -212,8 +213,8 @@ Build it with ``Ground.from_image``, ``Ground.from_tiles`` or ``Ground.default``
                py::repr(py::float_(g.metres_per_texel())).cast<std::string>() + ")";
       });
 
-  m.def("gl_backend_choices", &gl_backend_choices, "Every backend name: auto, osmesa, egl, egl-gpu.");
-  m.def("gl_backends_built", &gl_backends_built, "The backends compiled into this build (osmesa, egl).");
+  m.def("gl_backend_choices", &gl_backend_choices, "Every backend name: auto, cpu, osmesa, egl, egl-gpu.");
+  m.def("gl_backends_built", &gl_backends_built, "The backends compiled into this build (cpu, then osmesa, egl where found).");
   m.def("resolve_gl_backend", &resolve_gl_backend, py::arg("backend"),
         "The backend name a request means ('' = $SNAPHOVER_GL, else auto); ValueError for an unknown one.");
   m.def(
@@ -229,33 +230,55 @@ Build it with ``Ground.from_image``, ``Ground.from_tiles`` or ``Ground.default``
       py::arg("backend") = "", "backend, vendor, renderer and version of a context of that backend ('' = default).");
 
   py::class_<Renderer>(m, "Renderer", R"doc(
-Offscreen OpenGL view of a Ground through a Camera (llvmpipe through EGL or OSMesa, or a GPU).
+The camera's view of a Ground: mipmapped trilinear sampling of the mirrored texture, drawn on
+the CPU or by OpenGL (llvmpipe through EGL or OSMesa, or a GPU).
 
-Creates one GL context and uploads the mipmapped texture once (about 0.1 s): create it once
-and reuse it. Several renderers may live in one process, of either backend; each can be used
-from any thread, one call at a time. Rendering (and construction) release the GIL. With
-multiprocessing, create renderers inside the worker processes: llvmpipe's threads do not
-survive a fork.
+Builds the mip pyramid once (the GL backends also make a context and upload the texture,
+about 0.1 s): create it once and reuse it. Several renderers may live in one process, of any
+backends; each can be used from any thread, one call at a time. Rendering (and construction)
+release the GIL. With multiprocessing and a GL backend, create renderers inside the worker
+processes: llvmpipe's threads do not survive a fork.
 
-backend: ``"auto"`` (EGL where a context can be made, else OSMesa), ``"egl"`` (llvmpipe:
-EGL's software device or surfaceless platform), ``"egl-gpu"`` (the first hardware EGL
-device), ``"osmesa"``; None (or ""): the ``SNAPHOVER_GL`` environment variable, else ``"auto"``.
-ValueError for another name; RuntimeError naming the library to install when the backend
-cannot start.
+backend: ``"auto"`` (a hardware EGL device where there is one, else ``"cpu"``), ``"cpu"``
+(no OpenGL: the ground sampled on the CPU, the same picture within a gray level or two),
+``"egl"`` (llvmpipe: EGL's software device or surfaceless platform), ``"egl-gpu"`` (the
+first hardware EGL device), ``"osmesa"``; None (or ""): the ``SNAPHOVER_GL`` environment
+variable, else ``"auto"``. threads: the cpu backend's threads per frame (1 to 64; any count
+gives the same image). ValueError for another name or thread count; RuntimeError naming the
+library to install when the backend cannot start.
 )doc")
-      .def(py::init([](const Camera& camera, const Ground& ground, const py::object& backend) {
+      .def(py::init([](const Camera& camera, const Ground& ground, const py::object& backend, int threads) {
              const std::string name = backend_name(backend);
              py::gil_scoped_release release;
-             return std::make_unique<Renderer>(camera, ground, name);
+             return std::make_unique<Renderer>(camera, ground, name, threads);
            }),
-           py::arg("camera"), py::arg("ground"), py::arg("backend") = py::none())
+           py::arg("camera"), py::arg("ground"), py::arg("backend") = py::none(), py::arg("threads") = 1)
+      .def_property_readonly("threads", &Renderer::threads, "The cpu backend's threads per frame.")
+      .def(
+          "mip_levels",
+          [](Renderer& r) {
+            std::vector<MipLevel> levels;
+            {
+              py::gil_scoped_release release;
+              levels = r.mip_levels();
+            }
+            py::list out;
+            for (const MipLevel& level : levels) {
+              py::array_t<std::uint8_t> a({py::ssize_t(level.height), py::ssize_t(level.width), py::ssize_t(4)});
+              std::copy(level.rgba.begin(), level.rgba.end(), a.mutable_data());
+              out.append(a);
+            }
+            return out;
+          },
+          "The texture's mip pyramid as this renderer's backend holds it: a list of uint8 (h, w, 4) RGBA levels "
+          "(GL: read back from the driver).")
       .def_property_readonly("camera", &Renderer::camera)
       .def_property_readonly("metres_per_texel", &Renderer::metres_per_texel)
       .def("__repr__", [](const Renderer& r) {
         return "Renderer(" + std::to_string(r.camera().width()) + " x " + std::to_string(r.camera().height()) +
                ", backend='" + r.backend() + "')";
       })
-      .def_property_readonly("backend", &Renderer::backend, "The backend in use: 'osmesa', 'egl' or 'egl-gpu'.")
+      .def_property_readonly("backend", &Renderer::backend, "The backend in use: 'cpu', 'osmesa', 'egl' or 'egl-gpu'.")
       .def_property_readonly("gl_info", [](const Renderer& r) { return gl_info_dict(r.gl_info()); },
                              "backend, vendor, renderer and version of this renderer's context.")
       .def_property_readonly("shape", [](const Renderer& r) {

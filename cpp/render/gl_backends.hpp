@@ -11,16 +11,12 @@
 #include <vector>
 
 #include "render/gl_context.hpp"
+#include "render/rasteriser.hpp"
 
 namespace snaphover::gl_detail {
 
-// A backend that cannot start here (its library, vendor library or device is missing); the
-// message names the library and what to install. auto moves on to the next backend on this
-// error only (not, e.g., on the fork refusal, which any backend would give).
-class BackendUnavailable : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// A backend that cannot start here (rasteriser.hpp): auto moves on to the CPU backend.
+using BackendUnavailable = render_detail::BackendUnavailable;
 
 // Each factory throws BackendUnavailable naming the library to install. Defined in
 // osmesa_context.cpp / egl_context.cpp when CMake found the backend's library, otherwise in

@@ -1,4 +1,4 @@
-// Backend selection (SNAPHOVER_GL, auto) and what the backends share.
+// What the GL backends share: their libraries, llvmpipe's threads, context creation by name.
 #include "render/gl_context.hpp"
 
 #include <dlfcn.h>
@@ -79,9 +79,9 @@ std::unique_ptr<GlContext> create_egl_context(int, int, bool) {
 
 }  // namespace gl_detail
 
-std::vector<std::string> gl_backend_choices() { return {"auto", "osmesa", "egl", "egl-gpu"}; }
+namespace render_detail {
 
-std::vector<std::string> gl_backends_built() {
+std::vector<std::string> gl_backends_compiled() {
   std::vector<std::string> built;
 #ifdef SNAPHOVER_HAVE_OSMESA
   built.push_back("osmesa");
@@ -92,50 +92,15 @@ std::vector<std::string> gl_backends_built() {
   return built;
 }
 
-std::string resolve_gl_backend(const std::string& requested) {
-  std::string name = requested;
-  std::string source = "backend";
-  if (name.empty()) {
-    const char* variable = std::getenv(kGlBackendVariable);
-    if (variable != nullptr && *variable != '\0') {
-      name = variable;
-      source = kGlBackendVariable;
-    } else {
-      name = kDefaultGlBackend;
-    }
-  }
-  const std::vector<std::string> choices = gl_backend_choices();
-  if (std::find(choices.begin(), choices.end(), name) == choices.end()) {
-    std::string list;
-    for (const std::string& c : choices) list += (list.empty() ? "'" : ", '") + c + "'";
-    throw std::invalid_argument(source + " must be one of " + list + ", got '" + name + "'");
-  }
-  return name;
-}
+RenderInfo gl_context_info(const std::string& backend) { return create_gl_context(16, 16, backend)->info(); }
+
+}  // namespace render_detail
 
 std::unique_ptr<GlContext> create_gl_context(int width, int height, const std::string& backend) {
-  const std::string name = resolve_gl_backend(backend);
-  if (name == "osmesa") return gl_detail::create_osmesa_context(width, height);
-  if (name == "egl") return gl_detail::create_egl_context(width, height, /*hardware=*/false);
-  if (name == "egl-gpu") return gl_detail::create_egl_context(width, height, /*hardware=*/true);
-  // auto: EGL where a context can be made, else OSMesa.
-  std::string egl_error;
-  try {
-    return gl_detail::create_egl_context(width, height, /*hardware=*/false);
-  } catch (const gl_detail::BackendUnavailable& e) {
-    egl_error = e.what();
-  }
-  try {
-    return gl_detail::create_osmesa_context(width, height);
-  } catch (const gl_detail::BackendUnavailable& e) {
-    throw std::runtime_error("no OpenGL backend could start (auto tries egl, then osmesa). egl: " + egl_error +
-                             ". osmesa: " + e.what());
-  }
-}
-
-GlInfo gl_info(const std::string& backend) {
-  auto context = create_gl_context(16, 16, backend);
-  return context->info();
+  if (backend == "osmesa") return gl_detail::create_osmesa_context(width, height);
+  if (backend == "egl") return gl_detail::create_egl_context(width, height, /*hardware=*/false);
+  if (backend == "egl-gpu") return gl_detail::create_egl_context(width, height, /*hardware=*/true);
+  throw std::invalid_argument("not an OpenGL backend: '" + backend + "' (expected 'osmesa', 'egl' or 'egl-gpu')");
 }
 
 }  // namespace snaphover

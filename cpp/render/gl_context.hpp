@@ -7,8 +7,8 @@
 //            (Mesa's llvmpipe) or, without one, the surfaceless platform (libEGL through glvnd
 //            plus a vendor library: Mesa's libegl-mesa0).
 //   egl-gpu  EGL on the first hardware device (a GPU with its EGL vendor library).
-// "auto" is egl where a context can be made, else osmesa. Both backends can live in one
-// process: neither links a libGL; each resolves its GL entry points through its own loader.
+// Both can live in one process: neither links a libGL; each resolves its GL entry points
+// through its own loader. (Which backend "auto" picks: backend.hpp.)
 #pragma once
 
 #include <cstdint>
@@ -16,17 +16,10 @@
 #include <string>
 #include <vector>
 
+#include "render/backend.hpp"
 #include "render/gl_functions.hpp"
 
 namespace snaphover {
-
-// What a context reports about itself: the backend name and the GL strings.
-struct GlInfo {
-  std::string backend;   // "osmesa" | "egl" | "egl-gpu"
-  std::string vendor;    // GL_VENDOR
-  std::string renderer;  // GL_RENDERER, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
-  std::string version;   // GL_VERSION
-};
 
 class GlContext {
  public:
@@ -74,26 +67,9 @@ class GlContext {
   GlInfo info_;
 };
 
-// The environment variable that chooses the backend when none is given.
-constexpr const char* kGlBackendVariable = "SNAPHOVER_GL";
-// The backend when neither the caller nor SNAPHOVER_GL chooses one.
-constexpr const char* kDefaultGlBackend = "auto";
-
-// Every name create_gl_context accepts: auto, osmesa, egl, egl-gpu.
-std::vector<std::string> gl_backend_choices();
-// The backends compiled into this build ("osmesa", "egl"; egl-gpu comes with egl).
-std::vector<std::string> gl_backends_built();
-// The backend a request names: "" = $SNAPHOVER_GL, else kDefaultGlBackend. Throws
-// std::invalid_argument for a name that is not a choice (saying where it came from).
-std::string resolve_gl_backend(const std::string& requested);
-
-// A width x height context of the requested backend (see resolve_gl_backend). Throws
-// std::invalid_argument for an unknown name, std::runtime_error naming the library to install
-// when the backend cannot start (auto: when neither can, with both reasons).
-std::unique_ptr<GlContext> create_gl_context(int width, int height, const std::string& backend = "");
-
-// The backend, vendor, renderer and version a context of that request gets (one 16 x 16
-// context, made and destroyed).
-GlInfo gl_info(const std::string& backend = "");
+// A width x height context of a GL backend: "osmesa", "egl" or "egl-gpu" (names resolved by
+// resolve_gl_backend, backend.hpp). Throws render_detail::BackendUnavailable naming the
+// library to install when the backend is not built or cannot start here.
+std::unique_ptr<GlContext> create_gl_context(int width, int height, const std::string& backend);
 
 }  // namespace snaphover

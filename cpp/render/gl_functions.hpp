@@ -42,6 +42,8 @@ namespace snaphover {
   X(GLenum, GetError, (void))                                                                                 \
   X(void, GetIntegerv, (GLenum pname, GLint * data))                                                          \
   X(const GLubyte*, GetString, (GLenum name))                                                                 \
+  X(void, GetTexImage, (GLenum target, GLint level, GLenum format, GLenum type, void* pixels))                \
+  X(void, GetTexLevelParameteriv, (GLenum target, GLint level, GLenum pname, GLint * params))                 \
   X(void, LoadIdentity, (void))                                                                               \
   X(void, LoadMatrixd, (const GLdouble* m))                                                                   \
   X(void, MatrixMode, (GLenum mode))                                                                          \

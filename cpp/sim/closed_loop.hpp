@@ -37,7 +37,7 @@
 
 #include "common/rotation.hpp"
 #include "model/helicopter.hpp"
-#include "render/gl_context.hpp"
+#include "render/backend.hpp"
 #include "sim/config.hpp"
 #include "sim/frame_data.hpp"
 #include "sim/imu.hpp"

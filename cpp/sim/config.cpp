@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "common/check.hpp"
-#include "render/gl_context.hpp"
+#include "render/backend.hpp"
 
 namespace snaphover {
 

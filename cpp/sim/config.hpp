@@ -74,7 +74,7 @@ struct Event {
 // A wind series, NED m/s, one row per dynamics step (or one row: constant).
 using WindSeries = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
-// How the camera's images are rendered (render/gl_context.hpp).
+// How the camera's images are rendered (render/backend.hpp).
 struct RenderSettings {
   // "auto", "osmesa", "egl" or "egl-gpu"; "" (default): $SNAPHOVER_GL, else auto (EGL where a
   // context can be made, else OSMesa; both give the same pixels with llvmpipe).
