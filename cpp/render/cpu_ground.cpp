@@ -10,8 +10,9 @@
 // levels floor(lambda) and the next, blended by lambda's fraction; below lambda = 0 bilinear in
 // level 0 (GL_LINEAR magnification gives the same). The mirrored tiling folds each coordinate
 // into one tile, s' = min(s mod 2, 2 - s mod 2), and every level is stored with a one-texel
-// mirrored border, so a bilinear footprint's four texels are always two adjacent pairs in
-// memory. Channels are filtered in float and rounded to nearest once (as GL's float sampling
+// mirrored border, so a bilinear footprint's four texels are always a 2 x 2 block of it. A gray
+// texture keeps each such block in one 32-bit word (a texel with its right, lower and
+// lower-right neighbours: four times the bytes, one memory read a footprint). Channels are filtered in float and rounded to nearest once (as GL's float sampling
 // and its conversion to the 8-bit framebuffer); gray = (R + G + B + 1) / 3.
 //
 // Speed: the footprint's texels are gathered eight pixels at a time with AVX2 where the CPU
@@ -43,18 +44,18 @@ constexpr int kMaxLevels = 16;  // 16384 texels a side: 15 levels
 // llvmpipe's level-of-detail logarithm (its fast log2, used unless GALLIVM_PERF asks otherwise):
 // for x = m 2^e with m in [1, 2), e + (m - 1), piecewise linear between powers of two (up to
 // 0.086 below log2; a true log2 would move the blend between levels by up to 4 % and the
-// pixels by several gray levels). x <= 0 (a degenerate footprint) gives -inf, which the clamp
-// to level 0 turns into magnification; NaN stays NaN.
+// pixels by several gray levels). Read straight from the bits, as the vector path does: 0
+// gives -127 and denormals about that (magnification after the clamp), +inf 128 (the last
+// level); NaN stays NaN (a footprint beyond the horizon; the clamp makes it level 0).
 float fast_log2(float x) {
-  if (!(x > 0.0f)) return x == 0.0f ? -std::numeric_limits<float>::infinity() : x;
-  if (x == std::numeric_limits<float>::infinity()) return x;
+  if (x != x) return x;
   std::uint32_t bits;
   std::memcpy(&bits, &x, sizeof bits);
   const int exponent = int((bits >> 23) & 0xffu) - 127;
   bits = (bits & 0x007fffffu) | 0x3f800000u;  // the mantissa, as a float in [1, 2)
   float m;
   std::memcpy(&m, &bits, sizeof m);
-  return float(exponent) + (m - 1.0f);  // denormals (exponent -127) come out near -127: magnification
+  return float(exponent) + (m - 1.0f);
 }
 
 // The per-frame homography, in float per row: s = (s_row + s_u * u) / (d_row + d_u * u) for the
@@ -72,7 +73,7 @@ struct Homography {
 
 struct Level {
   int width = 0, height = 0;  // texels (the level's own, without the border)
-  int stride = 0;             // width + 2
+  int stride = 0;             // width + 2: texels (RGBA) or 2 x 2 blocks (gray) a bordered row
   std::size_t offset = 0;     // index of the level's bordered texel (-1, -1) in the store
 };
 
@@ -94,13 +95,13 @@ class CpuGround final : public GroundRasteriser {
   Camera camera_;
   double tile_north_, tile_east_;
   int threads_;
-  int channels_;  // 1: gray store (bytes); 3: RGBA store (one 32-bit word a texel)
+  int channels_;  // 1: gray store (one 32-bit word a 2 x 2 block); 3: RGBA store (one word a texel)
   bool avx2_ = false;
   std::vector<MipLevel> mipmaps_;
   std::vector<Level> levels_;
   int last_level_ = 0;
-  std::vector<std::uint8_t> gray_;   // channels_ == 1, plus 4 bytes of padding for 32-bit reads
-  std::vector<std::uint32_t> rgba_;  // channels_ == 3
+  std::vector<std::uint32_t> gray_;  // channels_ == 1: bytes top-left, top-right, bottom-left, bottom-right
+  std::vector<std::uint32_t> rgba_;  // channels_ == 3: bytes R, G, B, 255
   alignas(32) std::int32_t level_offset_[kMaxLevels] = {};
   RenderInfo info_;
 };
@@ -135,12 +136,10 @@ CpuGround::CpuGround(const Camera& camera, const Ground& ground, int threads)
     total += std::size_t(level.stride) * (m.height + 2);
     levels_.push_back(level);
   }
-  if (total * (channels_ == 1 ? 1 : 4) > std::size_t(std::numeric_limits<std::int32_t>::max()))
+  if (total * 4 > std::size_t(std::numeric_limits<std::int32_t>::max()))
     fail("texture of ", ground.texture().height, " x ", ground.texture().width, " is too large for the cpu backend");
-  if (channels_ == 1)
-    gray_.assign(total + 4, 0);
-  else
-    rgba_.assign(total + 1, 0);
+  std::vector<std::uint32_t>& store = channels_ == 1 ? gray_ : rgba_;
+  store.assign(total, 0);
   for (std::size_t k = 0; k < mipmaps_.size(); ++k) {
     const MipLevel& m = mipmaps_[k];
     const Level& level = levels_[k];
@@ -151,11 +150,20 @@ CpuGround::CpuGround(const Camera& camera, const Ground& ground, int threads)
         const int col = std::clamp(j, 0, m.width - 1);
         const std::uint8_t* texel = &m.rgba[(std::size_t(row) * m.width + col) * 4];
         const std::size_t index = level.offset + std::size_t(i + 1) * level.stride + std::size_t(j + 1);
-        if (channels_ == 1)
-          gray_[index] = texel[0];
-        else
+        if (channels_ == 1) {
+          // This texel is the top-left of its own block, the top-right of the block to its left,
+          // and so on (blocks start at bordered rows and columns 0 .. size).
+          for (int di = 0; di < 2; ++di)
+            for (int dj = 0; dj < 2; ++dj) {
+              const int bi = i + 1 - di, bj = j + 1 - dj;  // the block's top-left, bordered
+              if (bi < 0 || bj < 0 || bi > m.height || bj > m.width) continue;
+              gray_[level.offset + std::size_t(bi) * level.stride + std::size_t(bj)] |=
+                  std::uint32_t(texel[0]) << (8 * (2 * di + dj));
+            }
+        } else {
           rgba_[index] = std::uint32_t(texel[0]) | std::uint32_t(texel[1]) << 8 | std::uint32_t(texel[2]) << 16 |
                          0xff000000u;
+        }
       }
     }
   }
@@ -275,6 +283,58 @@ namespace {
 // ---- sampling, eight pixels at a time (AVX2) ----------------------------------------------
 // The same operations as the scalar path, lane by lane.
 
+// row_coordinates' first loop, eight pixels at a time (the same operations).
+__attribute__((target("avx2"))) void row_coordinates_avx2(const Homography& h, int row, int n, float* s, float* t) {
+  const double v = row + 0.5;
+  const __m256 s_row = _mm256_set1_ps(float(h.s_v * v + h.s_1)), t_row = _mm256_set1_ps(float(h.t_v * v + h.t_1));
+  const __m256 d_row = _mm256_set1_ps(float(h.d_v * v + h.d_1));
+  const __m256 s_u = _mm256_set1_ps(float(h.s_u)), t_u = _mm256_set1_ps(float(h.t_u)), d_u = _mm256_set1_ps(float(h.d_u));
+  const __m256 one = _mm256_set1_ps(1.0f);
+  __m256 u = _mm256_setr_ps(0.5f, 1.5f, 2.5f, 3.5f, 4.5f, 5.5f, 6.5f, 7.5f);  // exact: c + 0.5
+  for (int c = 0; c < n; c += 8, u = _mm256_add_ps(u, _mm256_set1_ps(8.0f))) {
+    const __m256 inverse = _mm256_div_ps(one, _mm256_add_ps(d_row, _mm256_mul_ps(d_u, u)));
+    _mm256_storeu_ps(s + c, _mm256_mul_ps(_mm256_add_ps(s_row, _mm256_mul_ps(s_u, u)), inverse));
+    _mm256_storeu_ps(t + c, _mm256_mul_ps(_mm256_add_ps(t_row, _mm256_mul_ps(t_u, u)), inverse));
+  }
+}
+
+// Columns 2q (even) and 2q + 1 (odd) of 16 floats, in block order.
+__attribute__((target("avx2"))) inline void split(const float* p, __m256& even, __m256& odd) {
+  const __m256i order = _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7);
+  const __m256 a = _mm256_loadu_ps(p), b = _mm256_loadu_ps(p + 8);
+  even = _mm256_castsi256_ps(_mm256_permutevar8x32_epi32(_mm256_castps_si256(_mm256_shuffle_ps(a, b, 0x88)), order));
+  odd = _mm256_castsi256_ps(_mm256_permutevar8x32_epi32(_mm256_castps_si256(_mm256_shuffle_ps(a, b, 0xdd)), order));
+}
+
+// block_lod, eight blocks at a time (the same operations).
+__attribute__((target("avx2"))) void block_lod_avx2(const float* s0, const float* t0, const float* s1, const float* t1,
+                                                    int quads, float W, float H, int last_level, float* lod) {
+  const __m256 w = _mm256_set1_ps(W), h = _mm256_set1_ps(H), top = _mm256_set1_ps(float(last_level));
+  for (int q = 0; q < quads; q += 8) {
+    __m256 s0e, s0o, t0e, t0o, s1e, s1o, t1e, t1o;
+    split(s0 + 2 * q, s0e, s0o);
+    split(t0 + 2 * q, t0e, t0o);
+    split(s1 + 2 * q, s1e, s1o);
+    split(t1 + 2 * q, t1e, t1o);
+    const __m256 dudx = _mm256_mul_ps(_mm256_sub_ps(s0o, s0e), w), dvdx = _mm256_mul_ps(_mm256_sub_ps(t0o, t0e), h);
+    const __m256 dudy = _mm256_mul_ps(_mm256_sub_ps(s1e, s0e), w), dvdy = _mm256_mul_ps(_mm256_sub_ps(t1e, t0e), h);
+    const __m256 rho2 = _mm256_max_ps(_mm256_add_ps(_mm256_mul_ps(dudx, dudx), _mm256_mul_ps(dvdx, dvdx)),
+                                      _mm256_add_ps(_mm256_mul_ps(dudy, dudy), _mm256_mul_ps(dvdy, dvdy)));
+    // fast_log2: exponent + (mantissa - 1), NaN kept.
+    const __m256i bits = _mm256_castps_si256(rho2);
+    const __m256 exponent = _mm256_cvtepi32_ps(
+        _mm256_sub_epi32(_mm256_and_si256(_mm256_srli_epi32(bits, 23), _mm256_set1_epi32(0xff)), _mm256_set1_epi32(127)));
+    const __m256 mantissa = _mm256_castsi256_ps(
+        _mm256_or_si256(_mm256_and_si256(bits, _mm256_set1_epi32(0x007fffff)), _mm256_set1_epi32(0x3f800000)));
+    __m256 log2 = _mm256_add_ps(exponent, _mm256_sub_ps(mantissa, _mm256_set1_ps(1.0f)));
+    log2 = _mm256_blendv_ps(rho2, log2, _mm256_cmp_ps(rho2, rho2, _CMP_ORD_Q));
+    const __m256 lambda = _mm256_mul_ps(_mm256_set1_ps(0.5f), log2);
+    // lambda > 0 ? min(lambda, top) : 0, NaN -> 0
+    const __m256 clamped = _mm256_and_ps(_mm256_min_ps(lambda, top), _mm256_cmp_ps(lambda, _mm256_setzero_ps(), _CMP_GT_OQ));
+    _mm256_storeu_ps(lod + q, clamped);
+  }
+}
+
 struct Lanes {
   __m256i index;
   __m256 wu, wv;
@@ -287,8 +347,16 @@ __attribute__((target("avx2"))) inline __m256 fold8(__m256 s) {
   return _mm256_min_ps(s2, _mm256_sub_ps(_mm256_set1_ps(2.0f), s2));
 }
 
+// Each lane's entry of a table of 16 (two registers: entries 0-7, 8-15).
+__attribute__((target("avx2"))) inline __m256i lookup16(__m256i low, __m256i high, __m256i index) {
+  const __m256i from_high = _mm256_cmpgt_epi32(index, _mm256_set1_epi32(7));
+  return _mm256_blendv_epi8(_mm256_permutevar8x32_epi32(low, index), _mm256_permutevar8x32_epi32(high, index),
+                            from_high);
+}
+
 __attribute__((target("avx2"))) inline Lanes footprint8(__m256i level, __m256i width0, __m256i height0,
-                                                        const std::int32_t* offsets, __m256 s1, __m256 t1) {
+                                                        __m256i offsets_low, __m256i offsets_high, __m256 s1,
+                                                        __m256 t1) {
   const __m256i one = _mm256_set1_epi32(1);
   const __m256i width = _mm256_max_epi32(_mm256_srlv_epi32(width0, level), one);
   const __m256i height = _mm256_max_epi32(_mm256_srlv_epi32(height0, level), one);
@@ -299,7 +367,7 @@ __attribute__((target("avx2"))) inline Lanes footprint8(__m256i level, __m256i w
   const __m256 fu = _mm256_floor_ps(u), fv = _mm256_floor_ps(v);
   const __m256i i = _mm256_add_epi32(_mm256_cvttps_epi32(fu), one);
   const __m256i j = _mm256_add_epi32(_mm256_cvttps_epi32(fv), one);
-  const __m256i offset = _mm256_i32gather_epi32(offsets, level, 4);
+  const __m256i offset = lookup16(offsets_low, offsets_high, level);
   Lanes lanes;
   lanes.index = _mm256_add_epi32(offset, _mm256_add_epi32(_mm256_mullo_epi32(j, stride), i));
   lanes.wu = _mm256_sub_ps(u, fu);
@@ -314,16 +382,23 @@ __attribute__((target("avx2"))) inline __m256 bilinear8(__m256 a, __m256 b, __m2
   return _mm256_add_ps(top, _mm256_mul_ps(wv, _mm256_sub_ps(bottom, top)));
 }
 
-// Gray store: each gathered 32-bit word holds a texel and its right neighbour.
-__attribute__((target("avx2"))) inline __m256 sample_gray8(const std::uint8_t* store, const Lanes& f) {
+// Eight 32-bit words at the lanes' indices. Eight loads: faster than vpgatherdd where gathers
+// are microcoded (AMD Zen 2 here: 1.4x the frame), and no slower where they are not.
+__attribute__((target("avx2"))) inline __m256i gather8(const std::uint32_t* store, __m256i index) {
+  alignas(32) std::int32_t at[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(at), index);
+  return _mm256_setr_epi32(int(store[at[0]]), int(store[at[1]]), int(store[at[2]]), int(store[at[3]]),
+                           int(store[at[4]]), int(store[at[5]]), int(store[at[6]]), int(store[at[7]]));
+}
+
+// Gray store: each gathered 32-bit word holds the footprint's 2 x 2 block.
+__attribute__((target("avx2"))) inline __m256 sample_gray8(const std::uint32_t* store, const Lanes& f) {
   const __m256i mask = _mm256_set1_epi32(0xff);
-  const __m256i top = _mm256_i32gather_epi32(reinterpret_cast<const int*>(store), f.index, 1);
-  const __m256i bottom =
-      _mm256_i32gather_epi32(reinterpret_cast<const int*>(store), _mm256_add_epi32(f.index, f.stride), 1);
-  const __m256 a = _mm256_cvtepi32_ps(_mm256_and_si256(top, mask));
-  const __m256 b = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(top, 8), mask));
-  const __m256 c = _mm256_cvtepi32_ps(_mm256_and_si256(bottom, mask));
-  const __m256 d = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(bottom, 8), mask));
+  const __m256i block = gather8(store, f.index);
+  const __m256 a = _mm256_cvtepi32_ps(_mm256_and_si256(block, mask));
+  const __m256 b = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(block, 8), mask));
+  const __m256 c = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(block, 16), mask));
+  const __m256 d = _mm256_cvtepi32_ps(_mm256_srli_epi32(block, 24));
   return bilinear8(a, b, c, d, f.wu, f.wv);
 }
 
@@ -348,10 +423,12 @@ __attribute__((target("avx2"))) inline void sample_rgba8(const std::uint32_t* st
 }
 
 __attribute__((target("avx2"))) void sample_row_avx2(const float* s, const float* t, const float* lod, int n,
-                                                     int width0, int height0, int last_level,
-                                                     const std::int32_t* offsets, const std::uint8_t* gray,
+                                                     const Level* levels, int last_level,
+                                                     const std::int32_t* offsets, const std::uint32_t* gray,
                                                      const std::uint32_t* rgba, bool rgb, std::uint8_t* out) {
-  const __m256i w0 = _mm256_set1_epi32(width0), h0 = _mm256_set1_epi32(height0);
+  const __m256i w0 = _mm256_set1_epi32(levels[0].width), h0 = _mm256_set1_epi32(levels[0].height);
+  const __m256i offsets_low = _mm256_load_si256(reinterpret_cast<const __m256i*>(offsets));
+  const __m256i offsets_high = _mm256_load_si256(reinterpret_cast<const __m256i*>(offsets + 8));
   const __m256i top = _mm256_set1_epi32(last_level), one = _mm256_set1_epi32(1);
   const __m256i pairs = _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3);
   alignas(32) std::int32_t values[3][8];
@@ -361,13 +438,19 @@ __attribute__((target("avx2"))) void sample_row_avx2(const float* s, const float
     const __m256i level0 = _mm256_cvttps_epi32(lambda);  // lambda >= 0: floor
     const __m256 fraction = _mm256_sub_ps(lambda, _mm256_cvtepi32_ps(level0));
     const __m256i level1 = _mm256_min_epi32(_mm256_add_epi32(level0, one), top);
-    const Lanes f0 = footprint8(level0, w0, h0, offsets, s1, t1);
-    const Lanes f1 = footprint8(level1, w0, h0, offsets, s1, t1);
+    const Lanes f0 = footprint8(level0, w0, h0, offsets_low, offsets_high, s1, t1);
+    const Lanes f1 = footprint8(level1, w0, h0, offsets_low, offsets_high, s1, t1);
     const int count = std::min(8, n - c);
     if (gray != nullptr) {
       const __m256 v0 = sample_gray8(gray, f0), v1 = sample_gray8(gray, f1);
       const __m256 v = _mm256_add_ps(v0, _mm256_mul_ps(fraction, _mm256_sub_ps(v1, v0)));
-      _mm256_store_si256(reinterpret_cast<__m256i*>(values[0]), _mm256_cvtps_epi32(v));
+      const __m256i words = _mm256_cvtps_epi32(v);
+      if (!rgb && count == 8) {
+        const __m128i shorts = _mm_packus_epi32(_mm256_castsi256_si128(words), _mm256_extracti128_si256(words, 1));
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(out + c), _mm_packus_epi16(shorts, shorts));
+        continue;
+      }
+      _mm256_store_si256(reinterpret_cast<__m256i*>(values[0]), words);
       for (int k = 0; k < count; ++k) {
         const std::uint8_t g = std::uint8_t(values[0][k]);
         if (rgb) {
@@ -401,7 +484,7 @@ __attribute__((target("avx2"))) void sample_row_avx2(const float* s, const float
 namespace {
 
 void sample_row_scalar(const float* s, const float* t, const float* lod, int n, const std::vector<Level>& levels,
-                       int last_level, const std::int32_t* offsets, const std::uint8_t* gray,
+                       int last_level, const std::int32_t* offsets, const std::uint32_t* gray,
                        const std::uint32_t* rgba, bool rgb, std::uint8_t* out) {
   for (int c = 0; c < n; ++c) {
     const float s1 = fold(s[c]), t1 = fold(t[c]);
@@ -412,11 +495,12 @@ void sample_row_scalar(const float* s, const float* t, const float* lod, int n, 
     const Footprint f0 = footprint(levels[level0], offsets[level0], s1, t1);
     const Footprint f1 = footprint(levels[level1], offsets[level1], s1, t1);
     if (gray != nullptr) {
-      auto sample = [gray](const Footprint& f, int stride) {
-        const std::uint8_t* p = gray + f.index;
-        return bilinear(float(p[0]), float(p[1]), float(p[stride]), float(p[stride + 1]), f.wu, f.wv);
+      auto sample = [gray](const Footprint& f) {
+        const std::uint32_t block = gray[f.index];
+        return bilinear(float(block & 0xffu), float((block >> 8) & 0xffu), float((block >> 16) & 0xffu),
+                        float(block >> 24), f.wu, f.wv);
       };
-      const float v0 = sample(f0, levels[level0].stride), v1 = sample(f1, levels[level1].stride);
+      const float v0 = sample(f0), v1 = sample(f1);
       const std::uint8_t g = to_byte(v0 + fraction * (v1 - v0));
       if (rgb) {
         out[3 * c] = out[3 * c + 1] = out[3 * c + 2] = g;
@@ -446,11 +530,11 @@ void sample_row_scalar(const float* s, const float* t, const float* lod, int n, 
 void CpuGround::sample_row(const float* s, const float* t, const float* lod, const std::uint8_t* valid, bool rgb,
                            std::uint8_t* out) const {
   const int n = camera_.width();
-  const std::uint8_t* gray = channels_ == 1 ? gray_.data() : nullptr;
+  const std::uint32_t* gray = channels_ == 1 ? gray_.data() : nullptr;
   const std::uint32_t* rgba = channels_ == 1 ? nullptr : rgba_.data();
 #if defined(SNAPHOVER_CPU_X86)
   if (avx2_) {
-    sample_row_avx2(s, t, lod, n, levels_[0].width, levels_[0].height, last_level_, level_offset_, gray, rgba, rgb, out);
+    sample_row_avx2(s, t, lod, n, levels_.data(), last_level_, level_offset_, gray, rgba, rgb, out);
   } else
 #endif
   {
@@ -478,9 +562,23 @@ void CpuGround::draw_rows(const Homography& h, int row_begin, int row_end, bool 
   std::uint8_t* valid1 = h.covers_image ? nullptr : valid.data() + padded;
   const std::size_t row_bytes = std::size_t(width) * (rgb ? 3 : 1);
   for (int row = row_begin; row < row_end; row += 2) {
-    row_coordinates(h, row, 2 * quads, s0, t0, valid0);
-    row_coordinates(h, row + 1, 2 * quads, s1, t1, valid1);  // row + 1 may be one beyond the image
-    block_lod(s0, t0, s1, t1, quads, float(levels_[0].width), float(levels_[0].height), last_level_, lod);
+    // row + 1 may be one beyond the image: its coordinates only give the blocks' footprints.
+#if defined(SNAPHOVER_CPU_X86)
+    if (avx2_ && h.covers_image) {
+      row_coordinates_avx2(h, row, 2 * quads, s0, t0);
+      row_coordinates_avx2(h, row + 1, 2 * quads, s1, t1);
+    } else
+#endif
+    {
+      row_coordinates(h, row, 2 * quads, s0, t0, valid0);
+      row_coordinates(h, row + 1, 2 * quads, s1, t1, valid1);
+    }
+#if defined(SNAPHOVER_CPU_X86)
+    if (avx2_)
+      block_lod_avx2(s0, t0, s1, t1, quads, float(levels_[0].width), float(levels_[0].height), last_level_, lod);
+    else
+#endif
+      block_lod(s0, t0, s1, t1, quads, float(levels_[0].width), float(levels_[0].height), last_level_, lod);
     if (!h.covers_image) {
       // Pixels without ground are drawn black; their coordinates only fed the blocks' levels.
       for (int c = 0; c < 2 * quads; ++c) {
