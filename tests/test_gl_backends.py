@@ -1,9 +1,10 @@
-"""The OpenGL backends (issue 16): the same pictures from EGL and OSMesa, run-time selection,
-what each reports, and clear errors for unknown names and backends that cannot start.
+"""The render backends: the same pictures from EGL and OSMesa, run-time selection, what each
+reports, and clear errors for unknown names and backends that cannot start.
 
 The geometry of each backend's images is checked by tests/test_render.py, which runs on every
-backend of the build; here the backends are compared with each other and with the issue's
-bound (within 1 gray level, mean absolute difference <= 0.05 on 20 random poses).
+backend of the build; here the GL backends are compared with each other (within 1 gray level,
+mean absolute difference <= 0.05 on 20 random poses). The cpu backend against them:
+tests/test_render_cpu.py.
 """
 from __future__ import annotations
 
@@ -20,7 +21,7 @@ import snaphover as sh
 from snaphover import _core
 
 BUILT = list(_core.gl_backends_built())
-CHOICES = ["auto", "osmesa", "egl", "egl-gpu"]
+CHOICES = ["auto", "cpu", "osmesa", "egl", "egl-gpu"]
 both = pytest.mark.skipif(not {"osmesa", "egl"} <= set(BUILT), reason="needs both backends in the build")
 egl = pytest.mark.skipif("egl" not in BUILT, reason="EGL not in this build")
 
@@ -86,16 +87,22 @@ def test_renderer_and_gl_info_report_backend_vendor_renderer_version(backend):
     assert info["backend"] == backend
     assert all(isinstance(v, str) and v for v in info.values())
     assert renderer.gl_info == info
+    if backend == "cpu":
+        assert info["vendor"] == "snaphover" and "1 thread" in info["renderer"]
+        return
     # The fixed-function pipeline the renderer draws with needs GL >= 1.3 in a compatibility
     # context (the FBO of the EGL backend, 3.0).
     major, minor = (int(x) for x in info["version"].split()[0].split(".")[:2])
     assert (major, minor) >= (3, 0)
 
 
-@egl
-def test_auto_is_egl_where_a_context_can_be_made():
-    assert sh.gl_info("auto")["backend"] == "egl"
-    assert sh.Renderer(sh.Camera(16, 16), sh.Ground.default(), backend="auto").backend == "egl"
+def test_auto_is_a_hardware_egl_device_where_there_is_one_else_cpu():
+    # Catches: auto settling on llvmpipe (egl or osmesa) on a machine without a GPU, where the
+    # cpu backend draws the same picture for a fraction of the CPU time.
+    expected = "egl-gpu" if "egl-gpu" in sh.render.gl_backends() else "cpu"
+    assert sh.gl_info("auto")["backend"] == expected
+    assert sh.Renderer(sh.Camera(16, 16), sh.Ground.default(), backend="auto").backend == expected
+    assert sh.Renderer(sh.Camera(16, 16), sh.Ground.default()).backend in (expected, os.environ.get("SNAPHOVER_GL"))
 
 
 @pytest.mark.parametrize("backend", BUILT)
@@ -161,7 +168,7 @@ def test_render_backend_setting_runs_the_closed_loop_on_that_backend_determinist
 @egl
 def test_egl_without_a_vendor_library_names_what_to_install():
     # glvnd finds no EGL vendor library (as on a machine without libegl-mesa0): egl says what to
-    # install; auto falls back to OSMesa when the build has it.
+    # install; auto falls back to the cpu backend.
     code = ("import snaphover as sh\n"
             "try:\n    sh.Renderer(sh.Camera(16, 16), sh.Ground.default(), backend='egl')\n"
             "except RuntimeError as e:\n    print('RuntimeError:', e)\n"
@@ -171,10 +178,7 @@ def test_egl_without_a_vendor_library_names_what_to_install():
     assert result.returncode == 0, result.stderr
     first, second = result.stdout.splitlines()[:2]
     assert first.startswith("RuntimeError:") and "libegl-mesa0" in first and "osmesa" in first
-    if "osmesa" in BUILT:
-        assert second == "auto: osmesa"
-    else:
-        assert "no OpenGL backend could start" in second and "libegl-mesa0" in second
+    assert second == "auto: cpu"
 
 
 @egl

@@ -21,6 +21,7 @@ F60 = 200.0 / math.tan(math.radians(30.0))  # focal length of the default camera
 # Every renderer test runs on every backend of this build (CI builds both): a backend that is
 # built but cannot start fails here rather than being skipped.
 BACKENDS = list(_core.gl_backends_built())
+GL_BACKENDS = [b for b in BACKENDS if b != "cpu"]
 
 
 @pytest.fixture(scope="module", params=BACKENDS)
@@ -481,6 +482,7 @@ print("parent", np.array_equal(a, r.render((0, 0, -1), (0, 0, 0))))
 
 @pytest.mark.skipif(not hasattr(__import__("os"), "fork"), reason="needs fork()")
 @pytest.mark.parametrize("threads, child", [("2", "refused True"), ("0", "rendered True")])
+@pytest.mark.parametrize("backend", GL_BACKENDS)
 def test_forked_child_gets_an_error_not_a_hang(threads, child, backend):
     """llvmpipe's rasteriser threads stay in the parent: a child must refuse to render (with
     threads) instead of waiting forever; without threads it renders the same image."""
@@ -504,6 +506,7 @@ print(sum(n.startswith("llvmpipe") for n in names))
 
 @pytest.mark.skipif(not __import__("os").path.isdir("/proc/self/task"), reason="needs Linux /proc")
 @pytest.mark.parametrize("setting", [None, "1", "0"])
+@pytest.mark.parametrize("backend", GL_BACKENDS)
 def test_rasteriser_threads_default_two_per_cpu_unless_set(setting, backend):
     """Unset, snaphover asks llvmpipe for two rasteriser threads per CPU (the closed loop's
     vision shares the CPUs with them); a user's LP_NUM_THREADS is kept."""
@@ -521,3 +524,17 @@ def test_rasteriser_threads_default_two_per_cpu_unless_set(setting, backend):
     cpus = os.cpu_count() or 1
     expected = int(setting) if setting is not None else (min(2 * cpus, 16) if cpus >= 2 else cpus)
     assert int(result.stdout.split()[-1]) == expected
+
+
+@pytest.mark.skipif(not hasattr(__import__("os"), "fork"), reason="needs fork()")
+def test_cpu_backend_renders_in_a_forked_child():
+    # Catches: the cpu backend keeping threads across frames (they would not exist in a child).
+    import os
+    import subprocess
+    import sys
+
+    script = FORK_SCRIPT.replace("sh.Ground.default())", "sh.Ground.default(), threads=2)")
+    result = subprocess.run([sys.executable, "-c", script], env=dict(os.environ, SNAPHOVER_GL="cpu"),
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.split("\n")[:3] == ["rendered True", "rendered True", "parent True"], result.stdout

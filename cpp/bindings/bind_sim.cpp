@@ -261,8 +261,13 @@ void bind_closed_loop(py::module_& m) {
   py::class_<RenderSettings>(m, "RenderSettings", "How the camera's images are rendered.")
       .def(py::init<>())
       .def_readwrite("backend", &RenderSettings::backend,
-                     "'auto', 'osmesa', 'egl' or 'egl-gpu'; '' (default): $SNAPHOVER_GL, else auto")
-      .def("__repr__", [](const RenderSettings& r) { return "RenderSettings(backend='" + r.backend + "')"; });
+                     "'auto', 'cpu', 'osmesa', 'egl' or 'egl-gpu'; '' (default): $SNAPHOVER_GL, else auto "
+                     "(a hardware EGL device where there is one, else cpu)")
+      .def_readwrite("threads", &RenderSettings::threads,
+                     "the cpu backend's threads per frame, 1 to 64 (default 1; any count gives the same image)")
+      .def("__repr__", [](const RenderSettings& r) {
+        return "RenderSettings(backend='" + r.backend + "', threads=" + std::to_string(r.threads) + ")";
+      });
 
   using C = ClosedLoopConfig;
   py::class_<C>(m, "ClosedLoopConfig", "Everything one closed-loop run needs (see cpp/sim/closed_loop.hpp).")
@@ -306,7 +311,7 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("camera_width", &C::camera_width, "px")
       .def_readwrite("camera_height", &C::camera_height, "px")
       .def_readwrite("camera_fov", &C::camera_fov, "horizontal field of view, rad")
-      .def_readwrite("render", &C::render, "how the images are rendered (RenderSettings: backend)")
+      .def_readwrite("render", &C::render, "how the images are rendered (RenderSettings: backend, threads)")
       .def_property(
           "texture",
           [](const C& c) {

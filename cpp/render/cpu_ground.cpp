@@ -58,6 +58,11 @@ float fast_log2(float x) {
   return float(exponent) + (m - 1.0f);
 }
 
+// min and max as the SSE/AVX instructions define them (the second operand when either is NaN),
+// so that both paths treat a NaN alike.
+inline float min_ps(float a, float b) { return a < b ? a : b; }
+inline float max_ps(float a, float b) { return a > b ? a : b; }
+
 // The per-frame homography, in float per row: s = (s_row + s_u * u) / (d_row + d_u * u) for the
 // pixel centre u = c + 0.5 of a row whose terms were evaluated (in double) at v = r + 0.5.
 struct Homography {
@@ -245,7 +250,7 @@ void block_lod(const float* s0, const float* t0, const float* s1, const float* t
     const float dudy = (s1[c] - s0[c]) * W, dvdy = (t1[c] - t0[c]) * H;
     const float rho2 = std::max(dudx * dudx + dvdx * dvdx, dudy * dudy + dvdy * dvdy);
     const float lambda = 0.5f * fast_log2(rho2);
-    lod[q] = lambda > 0.0f ? std::min(lambda, top) : 0.0f;  // NaN (a block beyond the horizon) -> 0
+    lod[q] = lambda > 0.0f ? min_ps(lambda, top) : 0.0f;  // NaN (a block beyond the horizon) -> 0
   }
 }
 
@@ -256,9 +261,11 @@ struct Footprint {  // one level's bilinear footprint: the top-left texel's inde
   float wu, wv;
 };
 
-inline float fold(float s) {  // the mirrored tiling: into [0, 1] tiles
+// The mirrored tiling: s (tiles) into [0, 1]. A coordinate that is not finite (a pose so far
+// out that the float overflows) comes out 0: wrong texels, never memory outside the level.
+inline float fold(float s) {
   const float s2 = s - 2.0f * std::floor(s * 0.5f);
-  return std::min(s2, 2.0f - s2);
+  return min_ps(max_ps(min_ps(s2, 2.0f - s2), 0.0f), 1.0f);
 }
 
 inline Footprint footprint(const Level& level, std::int32_t offset, float s1, float t1) {
@@ -344,7 +351,8 @@ struct Lanes {
 __attribute__((target("avx2"))) inline __m256 fold8(__m256 s) {
   const __m256 s2 =
       _mm256_sub_ps(s, _mm256_mul_ps(_mm256_set1_ps(2.0f), _mm256_floor_ps(_mm256_mul_ps(s, _mm256_set1_ps(0.5f)))));
-  return _mm256_min_ps(s2, _mm256_sub_ps(_mm256_set1_ps(2.0f), s2));
+  const __m256 folded = _mm256_max_ps(_mm256_min_ps(s2, _mm256_sub_ps(_mm256_set1_ps(2.0f), s2)), _mm256_setzero_ps());
+  return _mm256_min_ps(folded, _mm256_set1_ps(1.0f));
 }
 
 // Each lane's entry of a table of 16 (two registers: entries 0-7, 8-15).

@@ -26,11 +26,14 @@ MipLevel half(const MipLevel& source) {
     col = std::clamp(col, 0, source.width - 1);
     return int(source.rgba[(std::size_t(row) * source.width + col) * 4 + channel]);
   };
-  // Source position of each new texel's centre (centre of texel 0 at 0): first texel and weight.
+  // Source position of each new texel's centre as llvmpipe's 8-bit path takes it: the
+  // normalised coordinate s = (k + 1/2) / to, in float, to 8 fractional bits of source texels,
+  // U = round(s from 256) - 128 (half a texel): first texel U >> 8, weight U & 255.
   auto position = [](int k, int from, int to, int& first, int& weight) {
-    const double u = (k + 0.5) * from / to - 0.5;
-    first = int(std::floor(u));
-    weight = int(std::floor((u - first) * 256.0));
+    const float s = (float(k) + 0.5f) / float(to);
+    const long fixed = std::lrint(double(s * float(from) * 256.0f)) - 128;
+    first = int(fixed >> 8);
+    weight = int(fixed & 255);
   };
   for (int i = 0; i < out.height; ++i) {
     int r0, wv;

@@ -11,7 +11,7 @@ CameraStage::CameraStage(const ClosedLoopConfig& config, const Vibration& vibrat
     : config_(config),
       camera_(config.camera_width, config.camera_height, config.camera_fov),
       renderer_(std::make_unique<Renderer>(camera_, Ground(config.texture, config.metres_per_texel),
-                                            config.render.backend)),
+                                            config.render.backend, config.render.threads)),
       vibration_(vibration),
       image_(static_cast<std::size_t>(config.camera_width) * static_cast<std::size_t>(config.camera_height), 0) {
   const int lookahead =

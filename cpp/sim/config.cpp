@@ -4,6 +4,7 @@
 
 #include "common/check.hpp"
 #include "render/backend.hpp"
+#include "render/renderer.hpp"
 
 namespace snaphover {
 
@@ -63,6 +64,8 @@ void ClosedLoopConfig::validate() const {
         fail("render.", e.what());  // "render.backend must be one of ..."
       }
     }
+    if (render.threads < 1 || render.threads > Renderer::kMaxThreads)
+      fail("render.threads must be in [1, ", Renderer::kMaxThreads, "], got ", render.threads);
     texture.validate();
     require_positive(metres_per_texel, "metres_per_texel");
     flow.validate();

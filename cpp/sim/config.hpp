@@ -76,9 +76,13 @@ using WindSeries = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 
 // How the camera's images are rendered (render/backend.hpp).
 struct RenderSettings {
-  // "auto", "osmesa", "egl" or "egl-gpu"; "" (default): $SNAPHOVER_GL, else auto (EGL where a
-  // context can be made, else OSMesa; both give the same pixels with llvmpipe).
+  // "auto", "cpu", "osmesa", "egl" or "egl-gpu"; "" (default): $SNAPHOVER_GL, else auto (a
+  // hardware EGL device where there is one, else cpu). Each backend is deterministic; they
+  // agree within a gray level or two (render/renderer.hpp).
   std::string backend;
+  // The cpu backend's threads per frame, 1 to Renderer::kMaxThreads (any count gives the same
+  // image). One by default: the loop renders on a worker beside the vision on its own thread.
+  int threads = 1;
 };
 // Throws unless every value of the series is finite (the row count is checked against the run
 // by ClosedLoopConfig::validate).

@@ -1,15 +1,17 @@
 """The downward camera's view of an endless textured ground (SPEC section 5).
 
 ``Camera`` (pinhole model and ``project``), ``Ground`` (a texture laid like a map, mirrored
-into an endless field) and ``Renderer`` (an offscreen OpenGL context per renderer) are
-implemented in C++; this module adds the shipped default texture and small helpers.
+into an endless field) and ``Renderer`` (the camera's view: mipmapped trilinear sampling of the
+ground) are implemented in C++; this module adds the shipped default texture and small helpers.
 
-OpenGL backends: ``"egl"`` (EGL without a window: llvmpipe through the device platform's
-software device or the surfaceless platform), ``"egl-gpu"`` (the first hardware EGL device),
-``"osmesa"`` (Mesa's off-screen renderer; Mesa 25.1 removed it) and ``"auto"`` (egl where a
-context can be made, else osmesa). ``Renderer(camera, ground, backend=...)`` chooses one; without
-it the ``SNAPHOVER_GL`` environment variable does, else auto. With llvmpipe both give the same
-pixels on ordinary poses, though not on every pose: results are deterministic per backend. :func:`gl_info` says what a backend gets.
+Backends: ``"cpu"`` (the ground sampled on the CPU, no OpenGL: always built), ``"egl"`` (EGL
+without a window: llvmpipe through the device platform's software device or the surfaceless
+platform), ``"egl-gpu"`` (the first hardware EGL device), ``"osmesa"`` (Mesa's off-screen
+renderer; Mesa 25.1 removed it) and ``"auto"`` (egl-gpu where there is a hardware EGL device,
+else cpu). ``Renderer(camera, ground, backend=...)`` chooses one; without it the
+``SNAPHOVER_GL`` environment variable does, else auto. The cpu backend draws llvmpipe's
+picture within one gray level (the same mip pyramid byte for byte, the same level of detail);
+results are deterministic per backend. :func:`gl_info` says what a backend gets.
 
 Conventions: world NED with the ground at z = 0; body x forward, y right, z down; Euler
 (roll, pitch, yaw) 3-2-1 in radians. Image row 0 is body forward (top), columns grow to the
@@ -46,11 +48,11 @@ def gl_info(backend: Optional[str] = None) -> Dict[str, str]:
 
 
 def gl_backends() -> List[str]:
-    """The backends that can start here, in auto's order of preference (a subset of "egl",
-    "osmesa"; each is tried with a small context)."""
-    working = []
-    for name in ("egl", "osmesa"):
-        if name not in _core.gl_backends_built():
+    """The backends that can start here: "cpu" always, then those of "egl-gpu", "egl" and
+    "osmesa" that do (each GL one is tried with a small context)."""
+    working = ["cpu"]
+    for name in ("egl-gpu", "egl", "osmesa"):
+        if name.split("-")[0] not in _core.gl_backends_built():
             continue
         try:
             _core.gl_info(name)

@@ -9,8 +9,10 @@ these shortcuts: ``seed``; ``w20`` (``wind.w20``); ``alpha``/``beta`` (height fi
 ``texture`` (an image path or a uint8 array); ``resolution`` (square camera size, px);
 ``fov_deg`` (``camera_fov`` in degrees); ``i2a_mode`` / ``flow.mode`` / ``snapshot.mode``
 (``"paper"`` or ``"accurate"``); ``gains`` (a :class:`ControllerConfig`, a JSON path or a
-dict); ``render.backend`` (the OpenGL backend: ``"auto"``, ``"osmesa"``, ``"egl"``,
-``"egl-gpu"``; ``""``, the default: ``$SNAPHOVER_GL``, else auto); ``record_frames`` (keep
+dict); ``render.backend`` (the renderer: ``"auto"``, ``"cpu"``, ``"osmesa"``, ``"egl"``,
+``"egl-gpu"``; ``""``, the default: ``$SNAPHOVER_GL``, else auto: a hardware EGL device where
+there is one, else cpu); ``render.threads`` (the cpu backend's threads per frame, default 1);
+``record_frames`` (keep
 every n-th camera image in the result, 0: none). Enumerations take their names as strings
 (``height_source="snapshot"``, ``vision_lost_action="continue"``). A real setting takes an int
 or a float, never a bool (``duration=True`` is refused); a count or size takes an integer only
