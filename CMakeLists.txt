@@ -54,7 +54,9 @@ if(NOT SNAPHOVER_GL_BACKENDS)
     "SNAPHOVER_EGL=${SNAPHOVER_EGL}); the cpu backend renders. For the GL backends install "
     "`apt-get install libegl-dev libegl-mesa0 libgl1-mesa-dri` (EGL, llvmpipe or a GPU) or `apt-get install libosmesa6-dev` (OSMesa).")
 endif()
-message(STATUS "snaphover render backends: cpu ${SNAPHOVER_GL_BACKENDS}")
+set(SNAPHOVER_RENDER_BACKENDS cpu ${SNAPHOVER_GL_BACKENDS})
+list(JOIN SNAPHOVER_RENDER_BACKENDS " " SNAPHOVER_RENDER_BACKENDS_TEXT)
+message(STATUS "snaphover render backends: ${SNAPHOVER_RENDER_BACKENDS_TEXT}")
 
 # The renderer (cpp/render/: the cpu backend always, the GL backends found above) is its own
 # library, so that it can be built and tested alone (scripts/check_egl_only.sh builds it without

@@ -1,16 +1,18 @@
 """Closed-loop scenarios: real-time factor and where the time goes.
 
 For each scenario (the paper set-ups, 400 x 400 camera, flow and snapshot every frame) this
-times ``ClosedLoop.run()`` alone (start-up incl. the GL context and texture upload,
-and plotting, reported separately), prints the real-time factor (simulated seconds per wall
-second) and the split between rendering, vision, dynamics (incl. IMU and inner loop), the
-rest of the C++ frame (estimators, outer loop, telemetry) and Python. Baselines in the same
-process: the same run with the render overlap off (serial order; results are bit-identical)
-and without the camera (truth feedback: the cost of everything but the camera).
+times ``ClosedLoop.run()`` alone (start-up incl. the renderer's set-up, and plotting, reported
+separately), prints the real-time factor (simulated seconds per wall second) and the split
+between rendering, vision, dynamics (incl. IMU and inner loop), the rest of the C++ frame
+(estimators, outer loop, telemetry) and Python. The runs, best of --repeats each, in the same
+process: the cpu backend overlapped (rendering on the loop's worker thread while the vision
+runs) and serial (results are bit-identical), llvmpipe serial (egl, else osmesa: the baseline
+every ratio is taken against, so machines of this kind compare), and without the camera (truth
+feedback: the cost of everything but the camera).
 
-Targets (issue 13): 2D >= 12x, 3D and take-off >= 10x real time on this 2-core machine.
+Targets: 2D >= 20x, 3D and take-off >= 12x real time overlapped on a 2-core machine.
 
-    python benchmarks/closed_loop.py [--repeats 3] [--scenarios snapshot-2d,snapshot-3d,takeoff]
+    python benchmarks/closed_loop.py [--repeats 5] [--scenarios snapshot-2d,snapshot-3d,takeoff] [--stepped]
 """
 from __future__ import annotations
 
@@ -34,17 +36,31 @@ def timed_run(scenario):
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--scenarios", default="snapshot-2d,snapshot-3d,takeoff")
+    parser.add_argument("--stepped", action="store_true", help="also time the 2D run stepped from Python")
     args = parser.parse_args()
+
+    import os
+    import platform
+
+    from snaphover import render
+
+    gl = next((b for b in ("egl", "osmesa") if b in render.gl_backends()), None)
+    cpu_model = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
+                     platform.processor()) if os.path.exists("/proc/cpuinfo") else platform.processor()
+    print(f"{os.cpu_count()} CPUs ({cpu_model}); best of {args.repeats}; llvmpipe baseline: {gl or 'none'}")
 
     print(f"{'scenario':<13} {'mode':<9} {'sim s':>6} {'run s':>7} {'x real':>7} {'start s':>8} "
           f"{'render':>7} {'vision':>7} {'dynamics':>8} {'other':>6} {'wait':>6} {'python':>7} {'serial':>6}  status")
     for name in args.scenarios.split(","):
         rows = {}
-        for mode, overrides in (("overlap", {}), ("serial", {"overlap_render": False}),
-                                ("no camera", {"camera_enabled": False, "horizontal_source": "truth",
-                                               "height_source": "truth"})):
+        modes = [("overlap", {"render.backend": "cpu"}),
+                 ("serial", {"render.backend": "cpu", "overlap_render": False})]
+        if gl is not None:
+            modes.append((f"{gl} ser", {"render.backend": gl, "overlap_render": False}))
+        modes.append(("no camera", {"camera_enabled": False, "horizontal_source": "truth", "height_source": "truth"}))
+        for mode, overrides in modes:
             best = None
             for _ in range(args.repeats):
                 scenario = scenarios.get(name, seed=0, overrides=overrides)
@@ -76,11 +92,11 @@ def main() -> None:
         for fig in figs.values():
             fig.canvas.draw()
         plot_time = time.perf_counter() - t0
-        if name == "snapshot-2d":
+        if name == "snapshot-2d" and args.stepped:
             # Issue 14: the same run stepped frame by frame from Python (no external input).
             best_stepped = None
             for _ in range(args.repeats):
-                loop = scenarios.get(name, seed=0).build()
+                loop = scenarios.get(name, seed=0, overrides={"render.backend": "cpu"}).build()
                 t0 = time.perf_counter()
                 while not loop.finished:
                     loop.step_frame()
@@ -93,7 +109,8 @@ def main() -> None:
             # work too: the Python side (reading the observation, set_estimate) is timed apart.
             best_estimator = None
             for _ in range(args.repeats):
-                loop = scenarios.get(name, seed=0, overrides={"horizontal_source": "external"}).build()
+                loop = scenarios.get(name, seed=0, overrides={"horizontal_source": "external",
+                                                              "render.backend": "cpu"}).build()
                 python_side = 0.0
                 t0 = time.perf_counter()
                 while not loop.finished:
@@ -108,12 +125,13 @@ def main() -> None:
             wall, python_side, frames = best_estimator
             print(f"{'':<13} stepped with a Python estimator (set_estimate per frame): {wall:.3f} s; its Python side "
                   f"{1e6 * python_side / frames:.0f} us a frame = {100 * python_side / rows['overlap']:.1f} % of run()'s wall time")
-        print(f"{'':<13} overlap speed-up over serial: {rows['serial'] / rows['overlap']:.2f}x; "
+        versus = (f"; overlapped / serial {gl}: {rows[f'{gl} ser'] / rows['overlap']:.2f}x, serial cpu / serial {gl}: "
+                  f"{rows[f'{gl} ser'] / rows['serial']:.2f}x") if gl else ""
+        print(f"{'':<13} overlap speed-up over serial: {rows['serial'] / rows['overlap']:.2f}x{versus}; "
               f"plotting {len(figs)} figures: {plot_time:.2f} s")
     print("(render time is on the worker thread when overlapped; 'wait' is the main thread "
           "waiting for it; 'serial': frames rendered on the main thread, 1 when the overlap works. "
           "Per-frame costs: divide by the frame count, 50 per simulated second.)")
-    import os
     print(f"load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}, "
           f"LP_NUM_THREADS={os.environ.get('LP_NUM_THREADS', 'unset')}")
 

@@ -1,12 +1,14 @@
-"""Renderer speed and aliasing against OpenCV's warpPerspective, in the same process.
+"""Renderer speed of every backend, and aliasing against OpenCV's warpPerspective.
 
     python benchmarks/render.py [--frames 500]
 
 Speed: ms per 400 x 400 gray frame over the same 500 random hover poses (height 0.5-1.5 m,
-roll/pitch +-10 deg, any yaw) with llvmpipe on one rasteriser thread (LP_NUM_THREADS=0) and
-on two (LP_NUM_THREADS=2), for each OpenGL backend of the build side by side (EGL and OSMesa,
-chosen with SNAPHOVER_GL; both llvmpipe here). llvmpipe reads LP_NUM_THREADS when the first
-context is created, so each setting and backend runs in its own subprocess. The baseline in each subprocess is OpenCV
+roll/pitch +-10 deg, any yaw): wall time and process CPU time (all threads). Each GL backend
+of the build (EGL, OSMesa: llvmpipe here) runs with LP_NUM_THREADS unset (snaphover's default,
+two rasteriser threads per CPU), 0 (none) and 2; llvmpipe reads it when its first context is
+created, so each setting and backend runs in its own subprocess, and the cpu backend (one
+thread, two threads) is timed in that same process on the same poses, so the ratios
+"cpu / llvmpipe" compare like with like. The baseline in each subprocess is OpenCV
 warpPerspective (bilinear, no mipmaps, mirrored border = the same endless field) of the
 texture by the ground-to-image homography, output the same size.
 
@@ -51,31 +53,37 @@ def warp(cv2, texture, m, shape):
                                borderMode=cv2.BORDER_REFLECT)
 
 
-def worker(frames: int) -> dict:
+def time_renderer(renderer, poses, out) -> dict:
+    """Best of three passes over the poses: wall and process CPU ms per frame."""
+    for p in poses[:20]:
+        renderer.render(*p, out=out)
+    wall, cpu = [], []
+    for _ in range(3):
+        t0, c0 = time.perf_counter(), time.process_time()
+        for p in poses:
+            renderer.render(*p, out=out)
+        wall.append(1e3 * (time.perf_counter() - t0) / len(poses))
+        cpu.append(1e3 * (time.process_time() - c0) / len(poses))
+    return {"wall_ms": min(wall), "cpu_ms": min(cpu)}
+
+
+def worker(frames: int, backend: str) -> dict:
     import cv2
 
     import snaphover as sh
 
     camera = sh.Camera(400, 400, fov=np.radians(60.0))
     ground = sh.Ground.default()
-    t0 = time.perf_counter()
-    renderer = sh.Renderer(camera, ground)
-    create_ms = 1e3 * (time.perf_counter() - t0)
-    backend = renderer.backend
     poses = hover_poses(frames)
     out = np.empty(camera.shape, np.uint8)
-    t0 = time.perf_counter()
-    renderer.render(*poses[0], out=out)
-    first_ms = 1e3 * (time.perf_counter() - t0)
-    for p in poses[:20]:
-        renderer.render(*p, out=out)
-    best, cpu = [], []
-    for _ in range(3):  # best of three passes over the poses
-        t0, c0 = time.perf_counter(), time.process_time()
-        for p in poses:
-            renderer.render(*p, out=out)
-        best.append(1e3 * (time.perf_counter() - t0) / frames)
-        cpu.append(1e3 * (time.process_time() - c0) / frames)
+    result = {"opencv_threads": cv2.getNumThreads()}
+    for name, threads in ((backend, 1), ("cpu", 1), ("cpu", 2)):
+        t0 = time.perf_counter()
+        renderer = sh.Renderer(camera, ground, backend=name, threads=threads)
+        create_ms = 1e3 * (time.perf_counter() - t0)
+        timing = time_renderer(renderer, poses, out)
+        timing.update(create_ms=create_ms, renderer=renderer.gl_info["renderer"])
+        result[f"{name}/{threads}"] = timing
     texture = ground.texture
     matrices = [texel_to_image(sh, camera, ground, *p) for p in poses]
     dst = np.empty(camera.shape, np.uint8)
@@ -86,8 +94,8 @@ def worker(frames: int) -> dict:
             cv2.warpPerspective(texture, m, (400, 400), dst=dst, flags=cv2.INTER_LINEAR,
                                 borderMode=cv2.BORDER_REFLECT)
         warp_best.append(1e3 * (time.perf_counter() - t0) / frames)
-    return {"render_ms": min(best), "render_cpu_ms": min(cpu), "warp_ms": min(warp_best), "create_ms": create_ms,
-            "first_frame_ms": first_ms, "opencv_threads": cv2.getNumThreads(), "backend": backend}
+    result["warp_ms"] = min(warp_best)
+    return result
 
 
 def aliasing() -> dict:
@@ -97,7 +105,7 @@ def aliasing() -> dict:
 
     camera = sh.Camera(400, 400, fov=np.radians(60.0))
     ground = sh.Ground.default()
-    renderer = sh.Renderer(camera, ground)
+    renderer = sh.Renderer(camera, ground, backend="cpu")  # the GL backends draw the same within a level
     texture = ground.texture
     rng = np.random.default_rng(3)
     err = {"render": [], "warp": []}
@@ -125,37 +133,47 @@ def aliasing() -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--frames", type=int, default=500)
-    parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--worker", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.worker:
-        print(json.dumps(worker(args.frames)))
+        print(json.dumps(worker(args.frames, args.worker)))
         return
+
+    import platform
 
     import snaphover as sh
 
     backends = [b for b in ("egl", "osmesa") if b in sh._core.gl_backends_built()]
-    print(f"400 x 400 gray frames, {args.frames} hover poses, best of 3 passes; backends: {', '.join(backends)}")
-    print(f"{'LP_NUM_THREADS':>15} {'backend':>8} {'render ms':>10} {'(cpu ms)':>9} {'warpPersp ms':>13} {'ratio':>7}"
-          f" {'target ms':>10} {'context+texture ms':>19} {'first frame ms':>15}")
-    for threads, target in ((0, 2.0), (2, 1.5)):
-        ms = {}
+    cpu_model = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
+                     platform.processor()) if os.path.exists("/proc/cpuinfo") else platform.processor()
+    print(f"400 x 400 gray frames, {args.frames} hover poses, best of 3 passes; {os.cpu_count()} CPUs ({cpu_model})")
+    print(f"{'LP_NUM_THREADS':>15} {'backend':>14} {'wall ms':>8} {'cpu ms':>8} {'cpu-1 wall / this cpu':>22}"
+          f" {'/ warpPersp':>12} {'create ms':>10}")
+    summary = []
+    for lp_threads in (None, "0", "2"):
         for backend in backends:
-            env = dict(os.environ, LP_NUM_THREADS=str(threads), SNAPHOVER_GL=backend)
-            result = subprocess.run([sys.executable, __file__, "--worker", "--frames", str(args.frames)],
+            env = {k: v for k, v in os.environ.items() if k != "LP_NUM_THREADS"}
+            env["SNAPHOVER_GL"] = backend
+            if lp_threads is not None:
+                env["LP_NUM_THREADS"] = lp_threads
+            result = subprocess.run([sys.executable, __file__, "--worker", backend, "--frames", str(args.frames)],
                                     env=env, check=True, capture_output=True, text=True)
             r = json.loads(result.stdout.strip().splitlines()[-1])
-            assert r["backend"] == backend
-            ms[backend] = r["render_ms"]
-            print(f"{threads:>15} {backend:>8} {r['render_ms']:>10.3f} {r['render_cpu_ms']:>9.3f} {r['warp_ms']:>13.3f}"
-                  f" {r['render_ms'] / r['warp_ms']:>7.2f} {target:>10.1f} {r['create_ms']:>19.1f}"
-                  f" {r['first_frame_ms']:>15.1f}")
-        if len(ms) == 2:
-            print(f"{threads:>15} {'egl/osm':>8} {ms['egl'] / ms['osmesa']:>10.2f}")
-    print(f"(ratio = render / OpenCV warpPerspective; egl/osm = EGL / OSMesa render time; OpenCV uses "
-          f"{r['opencv_threads']} threads; cpu ms = process CPU time per frame, all threads: on a loaded machine the "
-          "one-thread figure is the better estimate)")
+            one = r["cpu/1"]["wall_ms"]
+            label = "unset" if lp_threads is None else lp_threads
+            for key in (f"{backend}/1", "cpu/1", "cpu/2"):
+                t = r[key]
+                name = backend if key.startswith(backend) else key.replace("/", ", ") + " thr"
+                print(f"{label:>15} {name:>14} {t['wall_ms']:>8.3f} {t['cpu_ms']:>8.3f} {one / t['cpu_ms']:>22.2f}"
+                      f" {t['wall_ms'] / r['warp_ms']:>12.2f} {t['create_ms']:>10.1f}")
+            summary.append((label, backend, one, r[f"{backend}/1"]["cpu_ms"], r[f"{backend}/1"]["wall_ms"]))
+    print(f"(cpu-1 = the cpu backend on one thread, timed in the same process; OpenCV uses {r['opencv_threads']} "
+          "threads for warpPerspective)")
+    for label, backend, one, gl_cpu, gl_wall in summary:
+        print(f"cpu backend, one thread: {one:.3f} ms a frame (target <= 0.5 ms) = {one / gl_cpu:.2f}x {backend}'s CPU time "
+              f"(target <= 0.25x) and {one / gl_wall:.2f}x its wall time, LP_NUM_THREADS {label}")
 
-    a = aliasing()  # on the default backend (auto); with llvmpipe both give the same pixels
+    a = aliasing()
     e, s = a["rms_vs_reference"], a["rms_third_px_step"]
     print("\naliasing at 3 m (4.3 texels/px), 8 poses, gray levels RMS "
           f"(reference std {a['reference_std']:.1f}):")

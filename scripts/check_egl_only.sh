@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# A build without OSMesa (Mesa 25.1 and later no longer ship it): configures the C++ libraries
-# with -DSNAPHOVER_OSMESA=OFF in their own build directory, builds the render library and its
-# smoke test (tests/cpp/render_smoke.cpp: the build has only the egl backend, an EGL renderer
-# draws the ground where the geometry says, osmesa is refused naming libosmesa6-dev), and checks
-# that a configure with neither backend fails naming both Debian packages. About a minute;
-# run by .ci/run. Usage: bash scripts/check_egl_only.sh [build-dir]   (default build/egl-only)
+# Builds without OSMesa (Mesa 25.1 and later no longer ship it) and without any OpenGL: configures
+# the C++ libraries in their own build directories, builds the render library and its smoke test
+# (tests/cpp/render_smoke.cpp), and runs it. Without OSMesa the build has the cpu and egl
+# backends, both draw the ground where the geometry says, osmesa is refused naming
+# libosmesa6-dev. With neither GL backend the build has cpu alone, which draws, auto picks it,
+# and egl and osmesa are refused naming their packages. About two minutes; run by .ci/run.
+# Usage: bash scripts/check_egl_only.sh [build-dir]   (default build/egl-only)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${1:-build/egl-only}"
@@ -12,17 +13,14 @@ cmake=/usr/bin/cmake; [ -x "$cmake" ] || cmake=cmake
 mkdir -p "$(dirname "$build")"  # a clean clone has no build/ yet
 
 "$cmake" -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DSNAPHOVER_OSMESA=OFF -DSNAPHOVER_PYTHON=OFF > "$build.configure.log"
-grep -q "snaphover OpenGL backends: egl$" "$build.configure.log" || { cat "$build.configure.log"; echo "EGL-only configure did not select egl alone"; exit 1; }
+grep -q "snaphover render backends: cpu egl$" "$build.configure.log" || { cat "$build.configure.log"; echo "EGL-only configure did not select egl alone"; exit 1; }
 "$cmake" --build "$build" --target render_smoke -j "$(nproc)" > "$build.build.log" || { tail -50 "$build.build.log"; exit 1; }
-"$build/render_smoke" egl
+"$build/render_smoke" cpu,egl
 
-# Neither backend: configure must fail and name both packages.
+# Neither GL backend: the configure succeeds, and the cpu backend renders.
 none="$build-none"
-if "$cmake" -S . -B "$none" -DSNAPHOVER_OSMESA=OFF -DSNAPHOVER_EGL=OFF -DSNAPHOVER_PYTHON=OFF > "$none.log" 2>&1; then
-  echo "a configure with neither backend succeeded"; exit 1
-fi
-for package in libegl-dev libosmesa6-dev; do
-  grep -q "$package" "$none.log" || { cat "$none.log"; echo "the configure error does not name $package"; exit 1; }
-done
-rm -rf "$none" "$none.log"
-echo "EGL-only build: ok"
+"$cmake" -S . -B "$none" -DCMAKE_BUILD_TYPE=Release -DSNAPHOVER_OSMESA=OFF -DSNAPHOVER_EGL=OFF -DSNAPHOVER_PYTHON=OFF > "$none.configure.log"
+grep -q "snaphover render backends: cpu$" "$none.configure.log" || { cat "$none.configure.log"; echo "the GL-less configure did not select cpu alone"; exit 1; }
+"$cmake" --build "$none" --target render_smoke -j "$(nproc)" > "$none.build.log" || { tail -50 "$none.build.log"; exit 1; }
+"$none/render_smoke" cpu
+echo "EGL-only and GL-less builds: ok"

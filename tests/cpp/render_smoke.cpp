@@ -1,9 +1,10 @@
-// Smoke test of the render library alone, for a build without OSMesa (scripts/check_egl_only.sh):
-// the build reports its backends, an EGL renderer really draws (a no-op GL gives a black image)
-// and puts the ground where the pinhole geometry says, and the absent backend and an unknown
-// name fail with the messages users see.
+// Smoke test of the render library alone, for builds without OSMesa or without any OpenGL
+// (scripts/check_egl_only.sh): the build reports its backends, each renderer that should work
+// really draws (a no-op GL gives a black image) and puts the ground where the pinhole geometry
+// says, auto picks what it should, and the absent backends and an unknown name fail with the
+// messages users see.
 //
-//   render_smoke <expected backends, comma-separated, e.g. "egl">
+//   render_smoke <expected backends, comma-separated, e.g. "cpu,egl" or "cpu">
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -12,7 +13,7 @@
 #include <vector>
 
 #include "render/camera.hpp"
-#include "render/gl_context.hpp"
+#include "render/backend.hpp"
 #include "render/ground.hpp"
 #include "render/renderer.hpp"
 
@@ -40,7 +41,8 @@ void check_throws(F f, const std::string& words, const std::string& what) {
 
 int main(int argc, char** argv) {
   using namespace snaphover;
-  const std::string expected = argc > 1 ? argv[1] : "egl";
+  const std::string expected = argc > 1 ? argv[1] : "cpu,egl";
+  const bool has_egl = expected.find("egl") != std::string::npos;
   std::string built;
   for (const std::string& b : gl_backends_built()) built += (built.empty() ? "" : ",") + b;
   check(built == expected, "backends built: " + built + " (expected " + expected + ")");
@@ -59,10 +61,15 @@ int main(int argc, char** argv) {
     for (int j = 0; j < 64; ++j) texture.texels[std::size_t(i) * 64 + j] = std::uint8_t((j < 32 ? 0 : 170) + (i < 32 ? 0 : 85));
   const Ground ground(texture, 0.01);
   const Camera camera(400, 400, 60.0 * 3.14159265358979323846 / 180.0);
-  for (const std::string backend : {"egl", "auto"}) {
+  std::vector<std::string> backends = {"cpu", "auto"};
+  if (has_egl) backends.push_back("egl");
+  for (const std::string& backend : backends) {
     Renderer renderer(camera, ground, backend);
-    check(renderer.backend() == "egl", backend + " renders on " + renderer.backend() + " (" +
-                                           renderer.gl_info().renderer + ", " + renderer.gl_info().version + ")");
+    // auto: a hardware EGL device where there is one (none on the CI machine), else cpu.
+    const std::string expected_backend = backend == "auto" ? "cpu" : backend;
+    check(renderer.backend() == expected_backend, backend + " renders on " + renderer.backend() + " (" +
+                                                      renderer.gl_info().renderer + ", " +
+                                                      renderer.gl_info().version + ")");
     std::vector<std::uint8_t> image(400 * 400);
     renderer.render(Eigen::Vector3d(-0.32, 0.32, -1.0), Eigen::Vector3d::Zero(), image.data());
     double quarter[2][2] = {{0.0, 0.0}, {0.0, 0.0}};  // [bottom][right]
@@ -87,8 +94,11 @@ int main(int argc, char** argv) {
   if (expected.find("osmesa") == std::string::npos)
     check_throws<std::runtime_error>([&] { Renderer(camera, ground, "osmesa"); }, "libosmesa6-dev",
                                      "osmesa is refused with the package to install");
-  check_throws<std::invalid_argument>([&] { Renderer(camera, ground, "vulkan"); }, "'auto', 'osmesa', 'egl', 'egl-gpu'",
-                                      "an unknown backend lists the choices");
+  if (!has_egl)
+    check_throws<std::runtime_error>([&] { Renderer(camera, ground, "egl"); }, "libegl-dev",
+                                     "egl is refused with the package to install");
+  check_throws<std::invalid_argument>([&] { Renderer(camera, ground, "vulkan"); },
+                                      "'auto', 'cpu', 'osmesa', 'egl', 'egl-gpu'", "an unknown backend lists the choices");
   std::printf("%s\n", failures ? "render smoke test FAILED" : "render smoke test passed");
   return failures ? 1 : 0;
 }
