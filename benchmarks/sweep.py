@@ -1,17 +1,16 @@
-"""Sweep throughput: runs per minute of 16 short runs, sequential vs 2 local workers vs a
-2-worker Dask LocalCluster (issue 15, item 7).
+"""Sweep throughput: runs per minute, sequential vs local workers vs a Dask LocalCluster.
 
-Every executor runs the same 16 runs (snapshot-2d, 2 s each, seeds 0-15, W20 = 5 m/s) and
-must give the same table (checked here: the metric columns are compared exactly). The ratio
-against the sequential run of the same process is the result; the pool and cluster start-up
-(spawning Python processes that import snaphover, the first GL context) is included, as a user
-sees it, and also reported apart (the time to the first finished run).
+Every executor runs the same runs (snapshot-2d, 10 s each by default, seeds 0..runs-1, W20 =
+5 m/s) and must give the same table (checked here: the metric columns are compared exactly).
+The ratio against the sequential run of the same process is the result; the pool and cluster
+start-up (spawning Python processes that import snaphover) is included, as a user sees it.
 
-One run alone already keeps about 1.4 of 2 cores busy (the render on its worker thread
-overlaps the vision), so on a 2-core machine 2 workers can gain at most ~2/1.4 = 1.4x over
-sequential; on a loaded machine (other processes on the cores) less.
+The sequential runs overlap rendering (on the loop's worker thread) with the vision, as a run
+does by default: about 1.5 CPUs busy. The local workers run the way sh.sweep chooses for them
+(sweeps.render_overlap: in turn, serial, when each worker has a CPU or less), and also, for
+comparison, overlapped; the LocalCluster's workers choose the same way.
 
-    python benchmarks/sweep.py [--runs 16] [--duration 2] [--workers 2]
+    python benchmarks/sweep.py [--runs 16] [--duration 10] [--workers 2]
 """
 from __future__ import annotations
 
@@ -23,7 +22,7 @@ import time
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=16)
-    parser.add_argument("--duration", type=float, default=2.0)
+    parser.add_argument("--duration", type=float, default=10.0)
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
 
@@ -41,8 +40,14 @@ def main() -> None:
     results["sequential"] = (sh.sweep("snapshot-2d", executor="sequential", **common), time.perf_counter() - t0)
 
     t0 = time.perf_counter()
-    results[f"{args.workers} local workers"] = (sh.sweep("snapshot-2d", workers=args.workers, **common),
-                                                time.perf_counter() - t0)
+    chosen = "serial" if not sh.sweeps.render_overlap(args.workers) else "overlapped"
+    results[f"{args.workers} local, {chosen}"] = (sh.sweep("snapshot-2d", workers=args.workers, **common),
+                                                 time.perf_counter() - t0)
+    other = not sh.sweeps.render_overlap(args.workers)
+    t0 = time.perf_counter()
+    with sh.sweeps.local_pool(args.workers, overlap=other) as pool:
+        table = sh.sweep("snapshot-2d", executor=pool, **common)
+    results[f"{args.workers} local, {'overlapped' if other else 'serial'}"] = (table, time.perf_counter() - t0)
 
     t0 = time.perf_counter()
     with LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True, host="127.0.0.1",
@@ -53,14 +58,14 @@ def main() -> None:
 
     reference, base = results["sequential"]
     columns = [c for c in reference.columns if c not in ("wall_time", "worker")]
-    print(f"{'executor':<24} {'wall s':>7} {'runs/min':>9} {'x seq':>6} {'cpu s/run':>10}  same table")
+    print(f"{'executor':<26} {'wall s':>7} {'runs/min':>9} {'x seq':>6} {'cpu s/run':>10}  same table")
     for name, (table, wall) in results.items():
         same = True
         try:
             pd.testing.assert_frame_equal(table[columns], reference[columns])
         except AssertionError:
             same = False
-        print(f"{name:<24} {wall:7.1f} {60 * len(table) / wall:9.1f} {base / wall:6.2f} "
+        print(f"{name:<26} {wall:7.1f} {60 * len(table) / wall:9.1f} {base / wall:6.2f} "
               f"{table['wall_time'].mean():10.2f}  {'yes' if same else 'NO'}")
     print(f"(the LocalCluster took {started:.1f} s to start; 'cpu s/run' is the mean wall time of one run "
           "inside its worker)")

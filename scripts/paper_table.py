@@ -161,8 +161,9 @@ _SCALE = {"cm": 100.0, "cm/s": 100.0, "m/s": 1.0, "deg": 1.0, "%": 100.0, "runs"
 
 
 # Running -----------------------------------------------------------------------------------
-def build_scenario(case: str, variant: str, seed: int, duration: Optional[float] = None):
-    """The configured :class:`snaphover.scenarios.Scenario` of one run (truth shift not applied)."""
+def build_scenario(case: str, variant: str, seed: int, duration: Optional[float] = None, backend: str = ""):
+    """The configured :class:`snaphover.scenarios.Scenario` of one run (truth shift not applied);
+    backend: the render backend ("" = the default: $SNAPHOVER_GL, else auto)."""
     import snaphover as sh
 
     name, wind, _ = CASES[case]
@@ -179,6 +180,8 @@ def build_scenario(case: str, variant: str, seed: int, duration: Optional[float]
         raise RuntimeError(f"{name}: expected the rotor vibration on")
     if duration is not None:
         c.duration = float(duration)
+    if backend:
+        s.set("render.backend", backend)
     # pybind11 structs: set the copy back and check it took effect.
     params = c.helicopter
     params.drivetrain = drivetrain
@@ -231,7 +234,8 @@ def _truth_structured(s, result_from_loop) -> Tuple[Any, Dict[str, Any]]:
 
 def run_one(job: Tuple[str, str, int, Optional[float], str]) -> Dict[str, Any]:
     """Run one (case, variant, seed) and return its record (plain Python, picklable)."""
-    case, variant, seed, duration, truth_hold = job
+    case, variant, seed, duration, truth_hold, *rest = job
+    backend = rest[0] if rest else ""
     from snaphover.scenarios import result_from_loop
 
     drivetrain, feedback, _ = VARIANTS[variant]
@@ -240,8 +244,9 @@ def run_one(job: Tuple[str, str, int, Optional[float], str]) -> Dict[str, Any]:
                               "wind": CASES[case][1]}
     t0 = time.perf_counter()
     try:
-        s = build_scenario(case, variant, seed, duration)
+        s = build_scenario(case, variant, seed, duration, backend)
         record["duration_s"] = float(s.config.duration)
+        record["backend"] = backend
         if feedback == "truth" and truth_hold == "snapshot":
             result, info = _truth_structured(s, result_from_loop)
             record.update(info)
@@ -386,7 +391,8 @@ def format_cells(row: Row, cell: Dict[str, Any], feedback: str) -> Tuple[str, st
 
 
 def markdown_table(rows: Sequence[Dict[str, Any]], records: Sequence[Dict[str, Any]],
-                   variants: Sequence[str], seeds: Sequence[int], duration: Optional[float]) -> str:
+                   variants: Sequence[str], seeds: Sequence[int], duration: Optional[float],
+                   backend: str = "") -> str:
     by_key = {(r.case, r.key): r for r in ROWS}
     vision = [v for v in variants if VARIANTS[v][1] == "vision"]
     header = ["scenario", "metric", "paper reports", "acceptance (SPEC 8)"]
@@ -419,6 +425,7 @@ def markdown_table(rows: Sequence[Dict[str, Any]], records: Sequence[Dict[str, A
         "",
         f"Runs completed: {done}/{len(records)} ({seeds_text}"
         + (f"; duration overridden to {duration:g} s, for testing only" if duration is not None else "")
+        + (f"; rendered with the {backend} backend" if backend else "")
         + "). Median and worst over the seeds; worst = largest error, range, speed or distance "
           "(take-off height error: largest magnitude); a run that did not complete counts as failing "
           "and its metrics as missing. `--`: a vision estimate, not in the loop with truth feedback.",
@@ -472,6 +479,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument("--json", type=pathlib.Path, default=None, help="write all per-run metrics (strict JSON)")
     parser.add_argument("--markdown", type=pathlib.Path, default=None, help="write the Markdown table")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    parser.add_argument("--backend", default="",
+                        help="render backend of every run (cpu, egl, osmesa, ...; default: $SNAPHOVER_GL, else auto); "
+                             "results are deterministic per backend")
     args = parser.parse_args(argv)
     if args.workers < 1:
         parser.error("--workers must be at least 1")
@@ -480,14 +490,19 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
 
     from snaphover.results import dumps_json
 
-    jobs = [(case, variant, seed, args.duration, args.truth_hold)
+    if args.backend:
+        import snaphover as sh
+
+        if args.backend not in sh.render.GL_BACKEND_CHOICES:
+            parser.error(f"--backend must be one of {', '.join(sh.render.GL_BACKEND_CHOICES)}, got {args.backend!r}")
+    jobs = [(case, variant, seed, args.duration, args.truth_hold, args.backend)
             for case in args.cases for variant in args.variants for seed in args.seeds]
     t0 = time.perf_counter()
     records = run_all(jobs, workers=args.workers, progress=not args.no_progress)
     elapsed = time.perf_counter() - t0
     rows = table_rows(records, args.cases, args.variants)
     passed = overall_pass(rows, args.variants)
-    text = markdown_table(rows, records, args.variants, args.seeds, args.duration)
+    text = markdown_table(rows, records, args.variants, args.seeds, args.duration, args.backend)
     sys.stdout.write(text)
     gate = gate_variants(args.variants)
     failing = [f"{r['case']}: {r['label']}" for r in rows for v in gate if r["pass"].get(v) is False]

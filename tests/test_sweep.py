@@ -76,6 +76,16 @@ def test_local_processes_and_dask_cluster_give_the_sequential_table(sequential):
     assert all(w.startswith("tcp://127.0.0.1:") for w in dask_table["worker"])
 
 
+def test_workers_render_in_turn_when_they_have_no_cpu_to_spare():
+    # A run that overlaps keeps ~1.5 CPUs busy: the overlap pays only with 2 CPUs per worker.
+    # (That the order changes no metric is the test above: 2 workers on this machine's 2 CPUs
+    # run serial, the sequential reference overlapped.)
+    from snaphover.sweeps import render_overlap
+
+    assert render_overlap(1, cpus=2) and render_overlap(2, cpus=4) and render_overlap(1, cpus=1) is False
+    assert not render_overlap(2, cpus=2) and not render_overlap(3, cpus=4) and not render_overlap(8, cpus=2)
+
+
 _COUNT_FILE = None
 
 

@@ -56,8 +56,9 @@ namespace render_detail {
 namespace {
 [[noreturn]] void no_gl(const std::string& backend) {
   throw BackendUnavailable("the " + backend +
-                           " backend is not in this build: CMake found no OpenGL headers (Debian: libegl-dev for "
-                           "egl and egl-gpu, libosmesa6-dev for osmesa); rebuild with them, or use the cpu backend");
+                           " backend is not in this build: it was configured without OpenGL (none found, or "
+                           "SNAPHOVER_EGL and SNAPHOVER_OSMESA off; Debian: libegl-dev for egl and egl-gpu, "
+                           "libosmesa6-dev for osmesa); rebuild with them, or use the cpu backend");
 }
 }  // namespace
 

@@ -21,7 +21,9 @@ Executors:
   the ``spawn`` method (no fork of a process holding GL and thread state; as with any spawned
   pool, a script must call the sweep under ``if __name__ == "__main__":``). Each worker sets
   ``LP_NUM_THREADS`` (llvmpipe's rasteriser threads) to its share of the CPUs before it
-  creates its first GL context, so ``N`` workers do not each start two threads per CPU.
+  creates its first GL context, so ``N`` workers do not each start two threads per CPU, and
+  renders in turn with the vision instead of ahead on a second thread when it has no CPU to
+  spare (:func:`render_overlap`; the telemetry is the same either way).
 * ``executor="sequential"``: every run in this process, one after the other (debugging; the
   reference the other executors are tested against).
 * ``executor=client``: a :class:`dask.distributed.Client`, e.g. ``Client("tcp://host:8786")``
@@ -275,7 +277,12 @@ def execute(spec: RunSpec, keep_telemetry: bool = False) -> Tuple[Dict[str, Any]
     row.update(dict(spec.settings))
     result = None
     try:
-        result = spec.build().run()
+        scenario = spec.build()
+        if _WORKER_RENDER_OVERLAP is not None and "overlap_render" not in spec.settings:
+            # The worker's share of the CPUs decides the order of render and vision (the
+            # telemetry is the same bit for bit either way; only the speed differs).
+            scenario.config.overlap_render = _WORKER_RENDER_OVERLAP
+        result = scenario.run()
         summary = result.summary()
         for k, v in summary.items():
             if k not in _NOT_METRICS:
@@ -302,10 +309,27 @@ def llvmpipe_threads(workers: int, cpus: Optional[int] = None) -> int:
     return max(1, cpus // max(1, workers))
 
 
-def _init_worker(lp_threads: int) -> None:
+#: In a sweep worker: whether its runs render ahead on a second thread (None: as each run's
+#: settings say). Set by the pool's initializer from the worker's share of the CPUs.
+_WORKER_RENDER_OVERLAP: Optional[bool] = None
+
+
+def render_overlap(workers: int, cpus: Optional[int] = None) -> bool:
+    """Whether each of ``workers`` processes on ``cpus`` CPUs should overlap its runs' rendering
+    with their vision. A run that overlaps keeps about 1.5 CPUs busy, so with a CPU or more to
+    spare per worker it is the faster order; with one CPU per worker or less the second thread
+    only competes with the other workers, and rendering in turn (serial) gives the most runs per
+    minute (benchmarks/sweep.py measures both)."""
+    cpus = cpus or os.cpu_count() or 1
+    return cpus >= 2 * max(1, workers)
+
+
+def _init_worker(lp_threads: int, overlap: Optional[bool] = None) -> None:
+    global _WORKER_RENDER_OVERLAP
     # Read by Mesa when the process creates its first GL context (none exists yet in a fresh
     # spawned worker); an explicit user setting wins.
     os.environ.setdefault("LP_NUM_THREADS", str(lp_threads))
+    _WORKER_RENDER_OVERLAP = overlap
 
 
 def _dask_worker_setup(workers_per_host: Dict[str, int]) -> str:
@@ -317,8 +341,8 @@ def _dask_worker_setup(workers_per_host: Dict[str, int]) -> str:
         n = workers_per_host.get(address_host, 1)
     except (ValueError, ImportError):
         n = 1
-    _init_worker(llvmpipe_threads(n))
-    return f"{host}: LP_NUM_THREADS={os.environ['LP_NUM_THREADS']}"
+    _init_worker(llvmpipe_threads(n), render_overlap(n))
+    return f"{host}: LP_NUM_THREADS={os.environ['LP_NUM_THREADS']}, overlap_render={_WORKER_RENDER_OVERLAP}"
 
 
 # --- the client side ------------------------------------------------------------------------------
@@ -360,15 +384,19 @@ def _iter_results(specs: Sequence[RunSpec], executor: Any, workers: Optional[int
                      f"concurrent.futures.Executor, got {type(executor).__name__}")
 
 
-def local_pool(workers: Optional[int] = None) -> concurrent.futures.ProcessPoolExecutor:
+def local_pool(workers: Optional[int] = None, overlap: Optional[bool] = None) -> concurrent.futures.ProcessPoolExecutor:
     """The local executor of :func:`sweep`: ``workers`` (default one per CPU) processes started
     by ``spawn``, each with ``LP_NUM_THREADS`` set to its share of the CPUs before its first GL
-    context. Reuse one for many sweeps (``executor=pool``) to start the processes once."""
+    context. ``overlap``: whether the workers' runs render ahead on a second thread (default:
+    :func:`render_overlap` of the worker count; a run's own ``overlap_render`` setting wins).
+    Reuse one for many sweeps (``executor=pool``) to start the processes once."""
     n = workers or os.cpu_count() or 1
     if n < 1:
         raise ValueError(f"workers must be at least 1, got {n}")
+    if overlap is None:
+        overlap = render_overlap(n)
     return concurrent.futures.ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
-                                                  initializer=_init_worker, initargs=(llvmpipe_threads(n),))
+                                                  initializer=_init_worker, initargs=(llvmpipe_threads(n), overlap))
 
 
 def _drain(pool: concurrent.futures.Executor, specs: Sequence[RunSpec], keep: bool):
