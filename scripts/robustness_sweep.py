@@ -234,9 +234,9 @@ def main(argv=None) -> int:
                    help="the table of every run (default: the package's data/robustness.parquet)")
     p.add_argument("--figures", default=str(REPO / "docs" / "images"))
     p.add_argument("--duration", type=float, default=None, help="override every run's duration (smoke tests only)")
-    p.add_argument("--backend", default="egl",
-                   help="OpenGL backend of every run, recorded in the table (default egl: what auto picks "
-                        "first; determinism holds per backend)")
+    p.add_argument("--backend", default="cpu",
+                   help="render backend of every run, recorded in the table (default cpu: what auto picks "
+                        "without a GPU; determinism holds per backend)")
     p.add_argument("--figures-only", action="store_true", help="redraw the figures from --table")
     args = p.parse_args(argv)
 

@@ -14,7 +14,8 @@
 # Snapshot, Dryden: tests/test_sim_threads.py, tests/test_threads_objects.py), the property
 # tests over the public API (tests/test_properties.py: every bad input goes through the C++
 # checks), and the tests that exercise each C++ concern: model (test_model.py), render
-# (test_render.py), vision (test_vision.py, test_vision_lock.py), wind (test_wind.py), the
+# (test_render.py, test_render_cpu.py: every backend, the cpu one's vector and scalar paths),
+# vision (test_vision.py, test_vision_lock.py), wind (test_wind.py), the
 # closed loop and its stages (test_sim_stages.py, test_sim_overlap.py, test_sim_ranges.py,
 # test_sim_stepping.py, test_sim_external.py). Left out: the long closed-loop acceptance and
 # scenario files (minutes each, ~2-3x slower under ASan; the same C++ paths as test_sim_*),
@@ -38,6 +39,7 @@ DEFAULT_TESTS=(
   tests/test_properties.py
   tests/test_model.py
   tests/test_render.py
+  tests/test_render_cpu.py
   tests/test_vision.py
   tests/test_vision_lock.py
   tests/test_wind.py

@@ -1,0 +1,98 @@
+#!/usr/bin/env python3
+"""How closely the cpu backend draws OpenGL's picture: every texture of the tests, random poses.
+
+For each texture of tests/test_render_cpu.py (the shipped grass, the procedural scenes, colour,
+tiles, an odd-sized texture, the marker map, the seam ramp and the noise tiles) and each GL
+backend that starts here, the same random poses (heights 0.1-5 m, tilts up to 45 deg in any
+direction, any heading, over tile seams) are rendered by both, gray and RGB, and compared:
+the largest and the mean absolute difference (gray levels) and the share of values that differ
+by more than one level. The backend promises max <= 2 and mean <= 0.1 (the test's bounds).
+
+    python3 scripts/render_agreement.py [--poses 50] [--markdown FILE]
+"""
+from __future__ import annotations
+
+import argparse
+import datetime
+import os
+import pathlib
+import platform
+import subprocess
+import sys
+
+import numpy as np
+
+REPO = pathlib.Path(__file__).resolve().parents[1]
+
+
+def header() -> str:
+    commit = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
+                            text=True).stdout.strip() or "unknown"
+    cpu = platform.processor()
+    if os.path.exists("/proc/cpuinfo"):
+        cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
+                   cpu)
+    return (f"commit {commit}, {datetime.date.today().isoformat()}, {os.cpu_count()} CPUs ({cpu}), "
+            f"Python {platform.python_version()}")
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--poses", type=int, default=50)
+    parser.add_argument("--seed", type=int, default=24)
+    parser.add_argument("--markdown", type=pathlib.Path, default=None, help="write the table as Markdown")
+    args = parser.parse_args()
+
+    sys.path.insert(0, str(REPO / "tests"))
+    import snaphover as sh
+    from test_render_cpu import MAX_DIFFERENCE, MEAN_DIFFERENCE, TEXTURES, random_poses
+
+    gl = [b for b in ("osmesa", "egl") if b in sh.render.gl_backends()]
+    if not gl:
+        print("no OpenGL backend starts here: nothing to compare with")
+        return 1
+    camera = sh.Camera()
+    lines = ["| texture | size | against | max | mean | share > 1 level |", "|---|---|---|---:|---:|---:|"]
+    ok = True
+    for name, ground in TEXTURES.items():
+        cpu = sh.Renderer(camera, ground, backend="cpu")
+        texture = ground.texture
+        size = f"{texture.shape[0]} x {texture.shape[1]}" + (" RGB" if texture.ndim == 3 else "")
+        for backend in gl:
+            renderer = sh.Renderer(camera, ground, backend=backend)
+            worst, total, over, count = 0, 0.0, 0, 0
+            for position, euler in random_poses(ground, args.poses, seed=args.seed):
+                for rgb in (False, True):
+                    d = np.abs(cpu.render(position, euler, rgb=rgb).astype(np.int16)
+                               - renderer.render(position, euler, rgb=rgb).astype(np.int16))
+                    worst = max(worst, int(d.max()))
+                    total += float(d.sum())
+                    over += int((d > 1).sum())
+                    count += d.size
+            mean = total / count
+            ok &= worst <= MAX_DIFFERENCE and mean <= MEAN_DIFFERENCE
+            lines.append(f"| {name} | {size} | {backend} | {worst} | {mean:.4f} | {over / count:.1e} |")
+            print(lines[-1], flush=True)
+    text = "\n".join([
+        "# The cpu backend against OpenGL",
+        "",
+        f"Made by `scripts/render_agreement.py --poses {args.poses}` at {header()}.",
+        "",
+        f"{args.poses} random poses per texture (0.1-5 m, tilts up to 45 deg, any heading, over tile seams), "
+        "each rendered gray and RGB; differences in gray levels over every value of every image. "
+        f"Bounds: max <= {MAX_DIFFERENCE}, mean <= {MEAN_DIFFERENCE}.",
+        "",
+        *lines,
+        "",
+        f"All within the bounds: {'yes' if ok else 'NO'}.",
+        "",
+    ])
+    if args.markdown is not None:
+        args.markdown.parent.mkdir(parents=True, exist_ok=True)
+        args.markdown.write_text(text)
+    print(f"all within the bounds: {ok}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
