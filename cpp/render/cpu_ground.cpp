@@ -1,4 +1,4 @@
-// The CPU backend: the ground drawn without OpenGL, pixel by pixel, the way OpenGL samples it
+// The CPU backend: the ground drawn without OpenGL, pixel by pixel, the way llvmpipe samples it
 // (renderer.hpp says what every backend draws; SPEC section 5).
 //
 // The ground is a plane, so each pixel centre's ground point, in texture coordinates (s, t)
@@ -6,19 +6,23 @@
 // and D affine in the pixel position. Per 2 x 2 pixel block (as llvmpipe does: one level of
 // detail per quad) the footprint is read from the differences of (s, t) to the block's right
 // and lower neighbours, in level-0 texels: rho = max(|d(s, t)/dx|, |d(s, t)/dy|), lambda =
-// log2 rho, clamped to [0, last level]. The pixel is then the trilinear sample: bilinear in
-// levels floor(lambda) and the next, blended by lambda's fraction; below lambda = 0 bilinear in
-// level 0 (GL_LINEAR magnification gives the same). The mirrored tiling folds each coordinate
-// into one tile, s' = min(s mod 2, 2 - s mod 2), and every level is stored with a one-texel
-// mirrored border, so a bilinear footprint's four texels are always a 2 x 2 block of it. A gray
-// texture keeps each such block in one 32-bit word (a texel with its right, lower and
-// lower-right neighbours: four times the bytes, one memory read a footprint). Channels are filtered in float and rounded to nearest once (as GL's float sampling
-// and its conversion to the 8-bit framebuffer); gray = (R + G + B + 1) / 3.
+// log2 rho (llvmpipe's piecewise-linear log2), clamped to [0, last level]. The pixel is then
+// the trilinear sample: bilinear in levels floor(lambda) and the next, blended by lambda's
+// fraction; below lambda = 0 bilinear in level 0 (GL_LINEAR magnification gives the same).
 //
-// Speed: the footprint's texels are gathered eight pixels at a time with AVX2 where the CPU
-// has it (chosen at run time; no -march needed), else one pixel at a time with the same float
-// operations in the same order, so both give the same bytes. Rows are split between `threads`
-// threads, each row computed alone: any thread count gives the same image.
+// The mirrored tiling folds each coordinate into one tile, s' = min(s mod 2, 2 - s mod 2), and
+// every level is stored with a one-texel mirrored border, so a bilinear footprint's four texels
+// are always a 2 x 2 block of it. A gray texture keeps each such block in one 32-bit word (a
+// texel with its right, lower and lower-right neighbours: four times the bytes, one memory
+// read a footprint); an RGB texture one word a texel. Channels are filtered in float and
+// rounded to nearest once (as GL's float sampling and its conversion to the 8-bit framebuffer);
+// gray = (R + G + B + 1) / 3.
+//
+// Speed: eight pixels at a time with AVX2 where the CPU has it (chosen at run time; no -march
+// needed), else one at a time with the same float operations in the same order and no fused
+// multiply-add, so both give the same bytes (SNAPHOVER_CPU_SIMD=none forces the scalar path, for
+// the test that compares them). Rows are split between `threads` threads, each row computed
+// alone: any thread count gives the same image.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -26,6 +30,7 @@
 #include <limits>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "common/check.hpp"
 #include "render/rasteriser.hpp"
@@ -87,7 +92,8 @@ class CpuGround final : public GroundRasteriser {
   CpuGround(const Camera& camera, const Ground& ground, int threads);
   void draw(const CameraPose& pose, bool rgb, std::uint8_t* out) override;
   const RenderInfo& info() const override { return info_; }
-  std::vector<MipLevel> mip_levels() const override { return mipmaps_; }
+  // Read back from the store (so the tests of the pyramid also check how it is stored).
+  std::vector<MipLevel> mip_levels() const override;
 
  private:
   Homography homography(const CameraPose& pose) const;
@@ -102,7 +108,6 @@ class CpuGround final : public GroundRasteriser {
   int threads_;
   int channels_;  // 1: gray store (one 32-bit word a 2 x 2 block); 3: RGBA store (one word a texel)
   bool avx2_ = false;
-  std::vector<MipLevel> mipmaps_;
   std::vector<Level> levels_;
   int last_level_ = 0;
   std::vector<std::uint32_t> gray_;  // channels_ == 1: bytes top-left, top-right, bottom-left, bottom-right
@@ -125,14 +130,14 @@ CpuGround::CpuGround(const Camera& camera, const Ground& ground, int threads)
       tile_east_(ground.tile_east()),
       threads_(threads),
       channels_(ground.texture().channels),
-      avx2_(cpu_has_avx2()),
-      mipmaps_(build_mipmaps(ground.texture())) {
+      avx2_(cpu_has_avx2()) {
+  const std::vector<MipLevel> mipmaps = build_mipmaps(ground.texture());
   if (std::getenv("SNAPHOVER_CPU_SIMD") != nullptr && std::string(std::getenv("SNAPHOVER_CPU_SIMD")) == "none")
     avx2_ = false;  // the scalar path, for the test that both give the same bytes
-  if (mipmaps_.size() > std::size_t(kMaxLevels)) fail("texture has too many mip levels: ", mipmaps_.size());
-  last_level_ = int(mipmaps_.size()) - 1;
+  if (mipmaps.size() > std::size_t(kMaxLevels)) fail("texture has too many mip levels: ", mipmaps.size());
+  last_level_ = int(mipmaps.size()) - 1;
   std::size_t total = 0;
-  for (const MipLevel& m : mipmaps_) {
+  for (const MipLevel& m : mipmaps) {
     Level level;
     level.width = m.width;
     level.height = m.height;
@@ -145,8 +150,8 @@ CpuGround::CpuGround(const Camera& camera, const Ground& ground, int threads)
     fail("texture of ", ground.texture().height, " x ", ground.texture().width, " is too large for the cpu backend");
   std::vector<std::uint32_t>& store = channels_ == 1 ? gray_ : rgba_;
   store.assign(total, 0);
-  for (std::size_t k = 0; k < mipmaps_.size(); ++k) {
-    const MipLevel& m = mipmaps_[k];
+  for (std::size_t k = 0; k < mipmaps.size(); ++k) {
+    const MipLevel& m = mipmaps[k];
     const Level& level = levels_[k];
     level_offset_[k] = std::int32_t(level.offset);
     for (int i = -1; i <= m.height; ++i) {
@@ -177,6 +182,27 @@ CpuGround::CpuGround(const Camera& camera, const Ground& ground, int threads)
   info_.renderer = std::string("cpu (") + (avx2_ ? "avx2" : "scalar") + ", " + std::to_string(threads_) +
                    (threads_ == 1 ? " thread)" : " threads)");
   info_.version = "mipmapped trilinear, isotropic, one level of detail per 2 x 2 block";
+}
+
+std::vector<MipLevel> CpuGround::mip_levels() const {
+  std::vector<MipLevel> out;
+  for (const Level& level : levels_) {
+    MipLevel m;
+    m.width = level.width;
+    m.height = level.height;
+    m.rgba.resize(std::size_t(m.width) * m.height * 4);
+    for (int i = 0; i < m.height; ++i)
+      for (int j = 0; j < m.width; ++j) {
+        // Texel (i, j) is bordered texel (i + 1, j + 1): the top-left byte of its gray block.
+        const std::size_t index = level.offset + std::size_t(i + 1) * level.stride + std::size_t(j + 1);
+        const std::uint32_t word = channels_ == 1 ? (gray_[index] & 0xffu) * 0x010101u : rgba_[index];
+        std::uint8_t* texel = &m.rgba[(std::size_t(i) * m.width + j) * 4];
+        for (int ch = 0; ch < 3; ++ch) texel[ch] = std::uint8_t(word >> (8 * ch));
+        texel[3] = 255;
+      }
+    out.push_back(std::move(m));
+  }
+  return out;
 }
 
 Homography CpuGround::homography(const CameraPose& pose) const {
