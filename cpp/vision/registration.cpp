@@ -5,10 +5,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <vector>
 
 #include <Eigen/Dense>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "common/check.hpp"
 #include "vision/i2a_detail.hpp"
@@ -178,148 +182,196 @@ bool coarse_search(const ImageF& ref, const ImageF& cur, int cx, int cy, int rad
   return found;
 }
 
-// One row of the similarity normal equations: the terms of pixel x added to hr (upper
-// triangle of J^T J) and gr (J^T e), in order of x.
-struct SimilarityRow {
-  const float* r;   // reference row y, and the rows above and below
-  const float* ru;
-  const float* rd;
-  double Y, axr, bxr, ayr, byr;
-  int lo, hi;  // columns sampled
+// ---------------------------------------------------------------------------------------------
+// Global similarity, one Gauss-Newton step
+
+// Warp x -> x + t + a (x - c) + b R90 (x - c) (level coordinates), p = (tx, ty, a, b); residual
+// e = cur(warp(x)) - ref(x), Jacobian rows from the reference gradient (gx, gy) by +-1 px central
+// differences: J = (gx, gy, (gx X + gy Y) / norm, (gy X - gx Y) / norm), (X, Y) = x - c.
+//
+// Along one row Y is constant, so the row's contribution to J^T J and J^T e follows from 13
+// sums over the row alone: gx^2, gx gy, gy^2 times 1, X and X^2, and e gx, e gy times 1 and X
+// (similarity_row_sums). They are summed in float: a row holds at most a few hundred pixels,
+// and float keeps its sum to ~1e-6 relative, far below what moves the fixed point; the rows are
+// combined with Y in double.
+//
+// J^T J depends on the reference and the overlap only, not on the current image, so a level
+// computes it on its first iteration and keeps it (SimilaritySystem): the later iterations,
+// whose overlap differs by a fraction of a pixel, sum only J^T e. The fixed point (J^T e = 0)
+// is the same; only the Newton direction uses the first overlap's matrix.
+
+// The normal matrix of one level, factored once and reused by its later iterations.
+struct SimilaritySystem {
+  bool ready = false;
+  Eigen::LDLT<Eigen::Matrix4d> ldlt;
 };
 
-inline void similarity_pixel(const ImageF& cur, const SimilarityRow& row, int x, double cx, double norm,
-                             double* hr, double* gr) {
-  const double X = x - cx, Y = row.Y;
-  const double xs = row.axr * x + row.bxr, ys = row.ayr * x + row.byr;
-  const int xi = static_cast<int>(xs), yi = static_cast<int>(ys);
-  const double ax = xs - xi, ay = ys - yi;
-  const float* c0 = cur.row(yi) + xi;
-  const float* c1 = cur.row(yi + 1) + xi;
-  const double w = (1 - ay) * ((1 - ax) * c0[0] + ax * c0[1]) + ay * ((1 - ax) * c1[0] + ax * c1[1]);
-  const double e = w - row.r[x];
-  const double gx = 0.5 * (static_cast<double>(row.r[x + 1]) - row.r[x - 1]);
-  const double gy = 0.5 * (static_cast<double>(row.rd[x]) - row.ru[x]);
-  const double s0 = gx, s1 = gy, s2 = (gx * X + gy * Y) / norm, s3 = (gy * X - gx * Y) / norm;
-  hr[0] += s0 * s0; hr[1] += s0 * s1; hr[2] += s0 * s2; hr[3] += s0 * s3;
-  hr[4] += s1 * s1; hr[5] += s1 * s2; hr[6] += s1 * s3;
-  hr[7] += s2 * s2; hr[8] += s2 * s3;
-  hr[9] += s3 * s3;
-  gr[0] += s0 * e; gr[1] += s1 * e; gr[2] += s2 * e; gr[3] += s3 * e;
-}
+// The indices of similarity_row_sums' output.
+enum RowSum { kXX, kXY, kYY, kXXx, kXYx, kYYx, kXXxx, kXYxx, kYYxx, kEX, kEY, kEXx, kEYx, kRowSums };
 
-// Two rows at once, one per lane of a 2-double vector, over the columns both sample: each
-// lane does exactly the arithmetic of similarity_pixel for its row, in the same order of x,
-// so the sums are the same as one row at a time.
-typedef double Double2 __attribute__((vector_size(16)));
-
-void similarity_pixels2(const ImageF& cur, const SimilarityRow& a, const SimilarityRow& b, int x0, int x1,
-                        double cx, double norm, double* hra, double* gra, double* hrb, double* grb) {
-  Double2 H[10], G[4];
-  for (int k = 0; k < 10; ++k) H[k] = Double2{hra[k], hrb[k]};
-  for (int k = 0; k < 4; ++k) G[k] = Double2{gra[k], grb[k]};
-  const Double2 Y = {a.Y, b.Y}, axr = {a.axr, b.axr}, bxr = {a.bxr, b.bxr}, ayr = {a.ayr, b.ayr},
-                byr = {a.byr, b.byr};
-  const Double2 one = {1.0, 1.0}, half = {0.5, 0.5}, nrm = {norm, norm};
-  for (int x = x0; x < x1; ++x) {
-    const double xd = x;
-    const Double2 xv = {xd, xd};
-    const Double2 X = xv - Double2{cx, cx};
-    const Double2 xs = axr * xv + bxr, ys = ayr * xv + byr;
-    const int xia = static_cast<int>(xs[0]), xib = static_cast<int>(xs[1]);
-    const int yia = static_cast<int>(ys[0]), yib = static_cast<int>(ys[1]);
-    const Double2 ax = xs - Double2{double(xia), double(xib)}, ay = ys - Double2{double(yia), double(yib)};
-    const float* c0a = cur.row(yia) + xia;
-    const float* c1a = cur.row(yia + 1) + xia;
-    const float* c0b = cur.row(yib) + xib;
-    const float* c1b = cur.row(yib + 1) + xib;
-    const Double2 c00 = {c0a[0], c0b[0]}, c01 = {c0a[1], c0b[1]}, c10 = {c1a[0], c1b[0]}, c11 = {c1a[1], c1b[1]};
-    const Double2 w = (one - ay) * ((one - ax) * c00 + ax * c01) + ay * ((one - ax) * c10 + ax * c11);
-    const Double2 e = w - Double2{a.r[x], b.r[x]};
-    const Double2 gx = half * (Double2{a.r[x + 1], b.r[x + 1]} - Double2{a.r[x - 1], b.r[x - 1]});
-    const Double2 gy = half * (Double2{a.rd[x], b.rd[x]} - Double2{a.ru[x], b.ru[x]});
-    const Double2 s0 = gx, s1 = gy, s2 = (gx * X + gy * Y) / nrm, s3 = (gy * X - gx * Y) / nrm;
-    H[0] += s0 * s0; H[1] += s0 * s1; H[2] += s0 * s2; H[3] += s0 * s3;
-    H[4] += s1 * s1; H[5] += s1 * s2; H[6] += s1 * s3;
-    H[7] += s2 * s2; H[8] += s2 * s3;
-    H[9] += s3 * s3;
-    G[0] += s0 * e; G[1] += s1 * e; G[2] += s2 * e; G[3] += s3 * e;
+// Bilinear samples of cur at (ax x + bx, ay x + by), x = lo .. hi-1, into w[0 .. hi-lo-1]; every
+// sample lies in [0, cols - 1) x [0, rows - 1) (sample_range). Four at a time with SSE2 (each
+// 2 x 1 neighbour pair one 8-byte load), the rest one at a time with the same arithmetic in
+// the same order, so the result does not depend on the path.
+void warp_row(const ImageF& cur, float ax, float bx, float ay, float by, int lo, int hi, float* w) {
+  int x = lo;
+#if defined(__SSE2__)
+  const float* base = cur.data.data();
+  const int cols = cur.cols;
+  const __m128 one = _mm_set1_ps(1.0f), ax4 = _mm_set1_ps(ax), bx4 = _mm_set1_ps(bx);
+  const __m128 ay4 = _mm_set1_ps(ay), by4 = _mm_set1_ps(by), lanes = _mm_set_ps(3.0f, 2.0f, 1.0f, 0.0f);
+  auto pairs = [](const float* p, const float* q) {  // (p[0], p[1], q[0], q[1])
+    const __m128 lo2 = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p)));
+    return _mm_loadh_pi(lo2, reinterpret_cast<const __m64*>(q));
+  };
+  for (; x + 4 <= hi; x += 4) {
+    const __m128 xv = _mm_add_ps(_mm_set1_ps(static_cast<float>(x)), lanes);
+    const __m128 xs = _mm_add_ps(_mm_mul_ps(ax4, xv), bx4), ys = _mm_add_ps(_mm_mul_ps(ay4, xv), by4);
+    const __m128i xi = _mm_cvttps_epi32(xs), yi = _mm_cvttps_epi32(ys);  // floor: both >= 0
+    const __m128 fx = _mm_sub_ps(xs, _mm_cvtepi32_ps(xi)), fy = _mm_sub_ps(ys, _mm_cvtepi32_ps(yi));
+    alignas(16) int xa[4], ya[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(xa), xi);
+    _mm_store_si128(reinterpret_cast<__m128i*>(ya), yi);
+    const float* p[4];
+    for (int l = 0; l < 4; ++l) p[l] = base + static_cast<std::ptrdiff_t>(ya[l]) * cols + xa[l];
+    const __m128 t01 = pairs(p[0], p[1]), t23 = pairs(p[2], p[3]);                // row yi
+    const __m128 b01 = pairs(p[0] + cols, p[1] + cols), b23 = pairs(p[2] + cols, p[3] + cols);  // yi + 1
+    const __m128 c00 = _mm_shuffle_ps(t01, t23, _MM_SHUFFLE(2, 0, 2, 0));
+    const __m128 c01 = _mm_shuffle_ps(t01, t23, _MM_SHUFFLE(3, 1, 3, 1));
+    const __m128 c10 = _mm_shuffle_ps(b01, b23, _MM_SHUFFLE(2, 0, 2, 0));
+    const __m128 c11 = _mm_shuffle_ps(b01, b23, _MM_SHUFFLE(3, 1, 3, 1));
+    const __m128 gx = _mm_sub_ps(one, fx), gy = _mm_sub_ps(one, fy);
+    const __m128 top = _mm_add_ps(_mm_mul_ps(gx, c00), _mm_mul_ps(fx, c01));
+    const __m128 bottom = _mm_add_ps(_mm_mul_ps(gx, c10), _mm_mul_ps(fx, c11));
+    _mm_storeu_ps(w + (x - lo), _mm_add_ps(_mm_mul_ps(gy, top), _mm_mul_ps(fy, bottom)));
   }
-  for (int k = 0; k < 10; ++k) {
-    hra[k] = H[k][0];
-    hrb[k] = H[k][1];
-  }
-  for (int k = 0; k < 4; ++k) {
-    gra[k] = G[k][0];
-    grb[k] = G[k][1];
+#endif
+  for (; x < hi; ++x) {
+    const float xf = static_cast<float>(x);
+    const float xs = ax * xf + bx, ys = ay * xf + by;
+    const int xi = static_cast<int>(xs), yi = static_cast<int>(ys);
+    const float fx = xs - static_cast<float>(xi), fy = ys - static_cast<float>(yi);
+    const float* c0 = cur.row(yi) + xi;
+    const float* c1 = c0 + cur.cols;
+    w[x - lo] = (1.0f - fy) * ((1.0f - fx) * c0[0] + fx * c0[1]) + (fy * ((1.0f - fx) * c1[0] + fx * c1[1]));
   }
 }
 
-// Global similarity warp x -> x + t + a (x - c) + b R90 (x - c) (level coordinates), fitted by
-// Gauss-Newton on the whole overlap. p = (tx, ty, a, b).
+// The 13 row sums (RowSum) over columns lo .. hi-1 of reference row r (ru, rd the rows above and
+// below), w the warped current row from lo, X = x - cx; without kHessian only kEX .. kEYx.
+// kLanes independent lanes: vectorised without reassociation.
+template <bool kHessian>
+void similarity_row_sums(const float* r, const float* ru, const float* rd, const float* w, int lo, int hi,
+                         float cx, float* out) {
+  const int n = hi - lo;
+  r += lo;
+  ru += lo;
+  rd += lo;
+  const float X0 = static_cast<float>(lo) - cx;
+  float acc[kRowSums][kLanes] = {};
+  auto add = [&](int q, int l) {
+    const float X = X0 + static_cast<float>(q);
+    const float e = w[q] - r[q];
+    const float gx = 0.5f * (r[q + 1] - r[q - 1]), gy = 0.5f * (rd[q] - ru[q]);
+    const float ex = e * gx, ey = e * gy;
+    acc[kEX][l] += ex;
+    acc[kEY][l] += ey;
+    acc[kEXx][l] += ex * X;
+    acc[kEYx][l] += ey * X;
+    if (kHessian) {
+      const float xx = gx * gx, xy = gx * gy, yy = gy * gy;
+      acc[kXX][l] += xx;
+      acc[kXY][l] += xy;
+      acc[kYY][l] += yy;
+      acc[kXXx][l] += xx * X;
+      acc[kXYx][l] += xy * X;
+      acc[kYYx][l] += yy * X;
+      acc[kXXxx][l] += xx * X * X;
+      acc[kXYxx][l] += xy * X * X;
+      acc[kYYxx][l] += yy * X * X;
+    }
+  };
+  int j = 0;
+  for (; j + kLanes <= n; j += kLanes)
+    for (int l = 0; l < kLanes; ++l) add(j + l, l);
+  for (; j < n; ++j) add(j, 0);
+  for (int k = 0; k < kRowSums; ++k) {
+    float sum = 0.0f;
+    for (int l = 0; l < kLanes; ++l) sum += acc[k][l];
+    out[k] = sum;
+  }
+}
+
+// One Gauss-Newton step: delta for p. The first call of a level (sys not ready) also sums J^T J,
+// checks it (texture, aperture) and factors it into sys.
 bool similarity_step(const ImageF& ref, const ImageF& cur, double cx, double cy, const double* p,
-                     double* delta, const I2AParams& prm) {
+                     double* delta, const I2AParams& prm, SimilaritySystem* sys) {
   const int W = ref.cols, H = ref.rows;
   const double norm = 0.5 * std::max(W, H);  // keeps the 4x4 system well scaled
-  double h[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};  // upper triangle, row-major
-  double g[4] = {0, 0, 0, 0};
+  const bool hessian = !sys->ready;
+  double h[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};  // upper triangle of J^T J, row-major
+  double g[4] = {0, 0, 0, 0};                     // J^T e
   double n = 0.0;
-  auto setup = [&](int y) {
-    SimilarityRow row;
-    row.r = ref.row(y);
-    row.ru = ref.row(y - 1);
-    row.rd = ref.row(y + 1);
-    row.Y = y - cy;
-    row.axr = 1.0 + p[2];
-    row.bxr = p[0] - p[2] * cx - p[3] * row.Y;
-    row.ayr = p[3];
-    row.byr = y + p[1] + p[2] * row.Y - p[3] * cx;
-    sample_range(row.axr, row.bxr, W - 1, row.ayr, row.byr, H - 1, W - 1, &row.lo, &row.hi);
-    row.lo = std::max(row.lo, 1);
-    row.hi = std::max(row.hi, row.lo);
-    return row;
-  };
-  // Rows in pairs (the last one alone if the count is odd); each row's sums are added to the
-  // totals in order of y, as a row at a time would.
-  for (int y = 1; y < H - 1; y += 2) {
-    const bool pair = y + 1 < H - 1;
-    const SimilarityRow a = setup(y);
-    double hra[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, gra[4] = {0, 0, 0, 0};
-    double hrb[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, grb[4] = {0, 0, 0, 0};
-    if (!pair) {
-      for (int x = a.lo; x < a.hi; ++x) similarity_pixel(cur, a, x, cx, norm, hra, gra);
+  thread_local std::vector<float> warped;
+  warped.resize(W);
+  const float cxf = static_cast<float>(cx);
+  for (int y = 1; y < H - 1; ++y) {
+    const double Y = y - cy;
+    const double ax = 1.0 + p[2], bx = p[0] - p[2] * cx - p[3] * Y;
+    const double ay = p[3], by = y + p[1] + p[2] * Y - p[3] * cx;
+    int lo = 0, hi = 0;
+    sample_range(ax, bx, W - 1, ay, by, H - 1, W - 1, &lo, &hi);
+    lo = std::max(lo, 1);
+    // The warp computes its sample coordinates in float: drop an end column whose float
+    // coordinate rounds outside (they are monotonic in x, so the ends decide).
+    const float axf = static_cast<float>(ax), bxf = static_cast<float>(bx);
+    const float ayf = static_cast<float>(ay), byf = static_cast<float>(by);
+    auto inside = [&](int x) {
+      const float xs = axf * static_cast<float>(x) + bxf, ys = ayf * static_cast<float>(x) + byf;
+      return xs >= 0.0f && ys >= 0.0f && xs < static_cast<float>(W - 1) && ys < static_cast<float>(H - 1);
+    };
+    while (lo < hi && !inside(lo)) ++lo;
+    while (hi > lo && !inside(hi - 1)) --hi;
+    if (hi <= lo) continue;
+    warp_row(cur, axf, bxf, ayf, byf, lo, hi, warped.data());
+    float s[kRowSums];
+    if (hessian) {
+      similarity_row_sums<true>(ref.row(y), ref.row(y - 1), ref.row(y + 1), warped.data(), lo, hi, cxf, s);
     } else {
-      const SimilarityRow b = setup(y + 1);
-      const int common_lo = std::max(a.lo, b.lo), common_hi = std::min(a.hi, b.hi);
-      if (common_lo < common_hi) {
-        for (int x = a.lo; x < common_lo; ++x) similarity_pixel(cur, a, x, cx, norm, hra, gra);
-        for (int x = b.lo; x < common_lo; ++x) similarity_pixel(cur, b, x, cx, norm, hrb, grb);
-        similarity_pixels2(cur, a, b, common_lo, common_hi, cx, norm, hra, gra, hrb, grb);
-        for (int x = common_hi; x < a.hi; ++x) similarity_pixel(cur, a, x, cx, norm, hra, gra);
-        for (int x = common_hi; x < b.hi; ++x) similarity_pixel(cur, b, x, cx, norm, hrb, grb);
-      } else {
-        for (int x = a.lo; x < a.hi; ++x) similarity_pixel(cur, a, x, cx, norm, hra, gra);
-        for (int x = b.lo; x < b.hi; ++x) similarity_pixel(cur, b, x, cx, norm, hrb, grb);
-      }
-      n += static_cast<double>(b.hi - b.lo);
+      similarity_row_sums<false>(ref.row(y), ref.row(y - 1), ref.row(y + 1), warped.data(), lo, hi, cxf, s);
     }
-    n += static_cast<double>(a.hi - a.lo);
-    for (int k = 0; k < 10; ++k) h[k] += hra[k];
-    for (int k = 0; k < 4; ++k) g[k] += gra[k];
-    if (pair) {
-      for (int k = 0; k < 10; ++k) h[k] += hrb[k];
-      for (int k = 0; k < 4; ++k) g[k] += grb[k];
+    n += hi - lo;
+    // The row's terms with Y = (y - cy) / norm and X scaled by 1 / norm.
+    const double Yn = Y / norm, u = 1.0 / norm, u2 = u * u;
+    g[0] += s[kEX];
+    g[1] += s[kEY];
+    g[2] += u * s[kEXx] + Yn * s[kEY];
+    g[3] += u * s[kEYx] - Yn * s[kEX];
+    if (hessian) {
+      h[0] += s[kXX];
+      h[1] += s[kXY];
+      h[2] += u * s[kXXx] + Yn * s[kXY];
+      h[3] += u * s[kXYx] - Yn * s[kXX];
+      h[4] += s[kYY];
+      h[5] += u * s[kXYx] + Yn * s[kYY];
+      h[6] += u * s[kYYx] - Yn * s[kXY];
+      h[7] += u2 * s[kXXxx] + 2.0 * Yn * u * s[kXYx] + Yn * Yn * s[kYY];
+      h[8] += u2 * s[kXYxx] + Yn * u * (s[kYYx] - s[kXXx]) - Yn * Yn * s[kXY];
+      h[9] += u2 * s[kYYxx] - 2.0 * Yn * u * s[kXYx] + Yn * Yn * s[kXX];
     }
   }
   if (n < 64.0) return false;
-  Eigen::Matrix4d Hm;
-  Hm << h[0], h[1], h[2], h[3], h[1], h[4], h[5], h[6], h[2], h[5], h[7], h[8], h[3], h[6], h[8], h[9];
-  const Eigen::Vector4d gv(g[0], g[1], g[2], g[3]);
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(Hm, Eigen::EigenvaluesOnly);
-  const double lmin = eig.eigenvalues()(0), lmax = eig.eigenvalues()(3);
-  if (!(lmin >= n * prm.min_gradient * prm.min_gradient) || !(lmin >= 1e-2 * prm.min_eigen_ratio * lmax))
-    return false;
-  const Eigen::Vector4d d = -Hm.ldlt().solve(gv);
+  if (hessian) {
+    Eigen::Matrix4d Hm;
+    Hm << h[0], h[1], h[2], h[3], h[1], h[4], h[5], h[6], h[2], h[5], h[7], h[8], h[3], h[6], h[8], h[9];
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(Hm, Eigen::EigenvaluesOnly);
+    const double lmin = eig.eigenvalues()(0), lmax = eig.eigenvalues()(3);
+    if (!(lmin >= n * prm.min_gradient * prm.min_gradient) || !(lmin >= 1e-2 * prm.min_eigen_ratio * lmax))
+      return false;
+    sys->ldlt.compute(Hm);
+    sys->ready = true;
+  }
+  const Eigen::Vector4d d = -sys->ldlt.solve(Eigen::Vector4d(g[0], g[1], g[2], g[3]));
   delta[0] = d(0);
   delta[1] = d(1);
   delta[2] = d(2) / norm;
@@ -468,9 +520,10 @@ bool I2A::fit_similarity(const PreparedImage& ref, const PreparedImage& cur,
     }
     const double cx = to_level(cx0, level), cy = to_level(cy0, level);
     const double norm = 0.5 * std::max(ref.levels[level].cols, ref.levels[level].rows);
+    SimilaritySystem system;
     for (int it = 0; it < p.max_iterations; ++it) {
       double d[4];
-      if (!similarity_step(ref.levels[level], cur.levels[level], cx, cy, model, d, p)) return false;
+      if (!similarity_step(ref.levels[level], cur.levels[level], cx, cy, model, d, p, &system)) return false;
       for (int k = 0; k < 4; ++k) model[k] += d[k];
       if (std::hypot(d[0], d[1]) + norm * std::hypot(d[2], d[3]) < std::ldexp(p.tolerance, -level))
         break;
