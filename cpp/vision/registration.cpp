@@ -520,13 +520,16 @@ bool I2A::fit_similarity(const PreparedImage& ref, const PreparedImage& cur,
     }
     const double cx = to_level(cx0, level), cy = to_level(cy0, level);
     const double norm = 0.5 * std::max(ref.levels[level].cols, ref.levels[level].rows);
+    // As for the translation, a coarse level only has to land within the next level's capture
+    // range (a warm start from the last frame's fit took 3-4 iterations at level 2 to reach
+    // the final tolerance there, 2-3 with this one; level 1 takes as many either way).
+    const double tol = level == stop ? std::ldexp(p.tolerance, -level) : kCoarseTolerance;
     SimilaritySystem system;
     for (int it = 0; it < p.max_iterations; ++it) {
       double d[4];
       if (!similarity_step(ref.levels[level], cur.levels[level], cx, cy, model, d, p, &system)) return false;
       for (int k = 0; k < 4; ++k) model[k] += d[k];
-      if (std::hypot(d[0], d[1]) + norm * std::hypot(d[2], d[3]) < std::ldexp(p.tolerance, -level))
-        break;
+      if (std::hypot(d[0], d[1]) + norm * std::hypot(d[2], d[3]) < tol) break;
     }
   }
   model[0] = std::ldexp(model[0], stop);
