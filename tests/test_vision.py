@@ -137,6 +137,38 @@ def test_guess_does_not_change_the_answer_only_the_work(accurate):
     assert accurate.translation(ref, cur, guess=(60.0, 10.0)).dx == pytest.approx(31.4, abs=0.05)
 
 
+def test_tracker_motion_moves_the_warm_start_not_the_answer():
+    # SnapshotTracker.match(motion=): the content's motion since the last match (the loop passes
+    # the frame-to-frame flow) moves the warm start, which saves iterations (a cost measured by
+    # benchmarks, not here). With it, without it (NaN), or with a wrong one (6 px off) the
+    # tracked similarity lands on the same fit within the tolerance's residue, still trusted.
+    # Catches: a motion that enters the answer (added to the fit instead of its start) or the
+    # check. Checked by hand: a motion of twice, or minus, 9.8 px a frame still tracks to 0.006 px
+    # (level 2 captures that far), so the sign itself cannot be seen in the answer.
+    texture = TEXTURES["pink"]()
+    params = sh.I2A.accurate().params
+    lock = sh.vision.LockParams()
+    prep = sh.I2A.accurate().prepare
+    frames = [prep(as_uint8(similar(texture, 1.5 * k, -0.8 * k, 0.004 * k, np.radians(0.1 * k))))
+              for k in range(8)]
+    fits = {}
+    for name in ("none", "flow", "wrong"):
+        tracker = sh._core.SnapshotTracker(params, lock, True)
+        tracker.capture(frames[0])
+        out = []
+        for k in range(1, len(frames)):
+            motion = {"none": (np.nan, np.nan), "flow": (1.5, -0.8), "wrong": (7.5, -0.8)}[name]
+            m = tracker.match(frames[k], motion=motion)
+            assert m.state == sh.vision.LockState.tracking
+            out.append((m.fit.dx, m.fit.dy, m.fit.scale, m.fit.rotation))
+        fits[name] = np.array(out)
+    truth = np.array([(1.5 * k, -0.8 * k) for k in range(1, len(frames))])
+    assert np.abs(fits["none"][:, :2] - truth).max() < 0.05
+    for name in ("flow", "wrong"):
+        assert np.abs(fits[name][:, :2] - fits["none"][:, :2]).max() < 0.01
+        assert np.abs(fits[name][:, 2] - fits["none"][:, 2]).max() < 1e-4
+
+
 def numpy_i2a(ref: np.ndarray, cur: np.ndarray, N: int, D: int, P: int):
     """SPEC section 6 written out in NumPy: boxcar prefilter, shifted references, patch sums,
     2x2 solve at every pixel where the patch fits. Returns u, v and the patch centres x, y."""

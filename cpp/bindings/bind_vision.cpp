@@ -226,7 +226,10 @@ void bind_vision(py::module_& m) {
       .def("capture", &SnapshotTracker::capture, py::arg("image"))
       .def_property_readonly("captured", &SnapshotTracker::captured)
       .def("match", &SnapshotTracker::match, py::arg("image"), py::arg("scale_hint") = 0.0, py::arg("rotation_hint") = 0.0,
-           py::call_guard<py::gil_scoped_release>())
+           py::arg("motion") = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN()),
+           py::call_guard<py::gil_scoped_release>(),
+           "motion: content displacement (px) since the frame of the last match (e.g. the frame-to-frame "
+           "flow), moves the warm start; NaN = unknown")
       .def_property_readonly("last", [](const SnapshotTracker& t) { return t.last(); }, "a copy of the last match")
       .def_property_readonly("running", &SnapshotTracker::running, "match() is in progress on another thread")
       .def_property_readonly("lock", &SnapshotTracker::lock);

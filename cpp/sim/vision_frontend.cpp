@@ -49,6 +49,7 @@ VisionMeasurement VisionFrontEnd::measure(const Eigen::Vector3d& euler) {
   if (last_flow_px_.allFinite()) flow_guess_ = last_flow_px_;
 
   // Frame-to-frame flow (and loom where a vision height needs it).
+  Eigen::Vector2d motion = Eigen::Vector2d::Constant(kMissing);  // as measured, before derotation
   Clock::time_point t0 = Clock::now();
   if (has_previous_) {
     const PreparedImage& prev = share_ ? previous_ : previous_flow_;
@@ -69,6 +70,7 @@ VisionMeasurement VisionFrontEnd::measure(const Eigen::Vector3d& euler) {
       if (tr.valid) m.flow_px << tr.dx, tr.dy;
     }
     m.flow_valid = m.flow_px.allFinite();
+    motion = m.flow_px;
     if (m.flow_valid && config_.derotate) m.flow_px -= attitude_shift_px(euler, previous_euler_, f);
   }
   last_flow_px_ = m.flow_px;
@@ -81,8 +83,11 @@ VisionMeasurement VisionFrontEnd::measure(const Eigen::Vector3d& euler) {
     // that height swings far beyond the cold-start capture range are followed), checked by
     // the correlation of the registered overlap, re-acquired from zero when the check fails.
     // (Translation mode: the check assumes the last frame's scale change and the image
-    // rotation of the heading change since the snapshot, -dpsi.)
-    const SnapshotMatch match = tracker_.match(current_, last_scale_change_, -(euler[2] - snapshot_euler_[2]));
+    // rotation of the heading change since the snapshot, -dpsi.) The flow since the last frame
+    // moves the warm start: a flow is measured only when the last frame was delivered, and
+    // then it was matched too (or the snapshot is new, and the match starts from zero anyway).
+    const SnapshotMatch match =
+        tracker_.match(current_, last_scale_change_, -(euler[2] - snapshot_euler_[2]), motion);
     m.snapshot_correlation = match.correlation;
     m.snapshot_lock = match.state;
     if (match.valid()) {

@@ -162,7 +162,8 @@ bool SnapshotTracker::trusted(const PreparedImage& cur, const Similarity& fit, d
   return *correlation >= lock_.min_correlation && overlap >= lock_.min_overlap;
 }
 
-SnapshotMatch SnapshotTracker::match(const PreparedImage& cur, double scale_hint, double rotation_hint) {
+SnapshotMatch SnapshotTracker::match(const PreparedImage& cur, double scale_hint, double rotation_hint,
+                                     const Eigen::Vector2d& motion) {
   BusyGuard guard(busy_, "SnapshotTracker", "match()");
   if (reference_.empty()) throw std::logic_error("SnapshotTracker::match before capture()");
   require_finite(scale_hint, "scale_hint");
@@ -171,8 +172,14 @@ SnapshotMatch SnapshotTracker::match(const PreparedImage& cur, double scale_hint
   SnapshotMatch out;
   const bool warm = last_.valid();
   const bool was_lost = matches_ > 0 && !warm;
-  // 1. Warm start from the last trusted match (tracking); a cold start after a loss.
-  out.fit = register_pair(i2a_, cur, warm ? &last_.fit : nullptr, scale_hint, rotation_hint);
+  // 1. Warm start from the last trusted match (tracking), moved by the motion since it when
+  // that is known; a cold start after a loss.
+  Similarity start = last_.fit;
+  if (motion.allFinite()) {
+    start.dx += motion.x();
+    start.dy += motion.y();
+  }
+  out.fit = register_pair(i2a_, cur, warm ? &start : nullptr, scale_hint, rotation_hint);
   if (trusted(cur, out.fit, &out.correlation)) {
     out.state = was_lost ? LockState::Reacquired : LockState::Tracking;
   } else {

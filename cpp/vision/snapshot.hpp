@@ -79,8 +79,12 @@ class SnapshotTracker {
   // scale_hint, rotation_hint (translation mode): the image scale change and rotation (rad)
   // the check assumes (e.g. the last frame's scale change, measured otherwise, and minus the
   // heading change since the snapshot), so that a height or heading change does not fail a
-  // correct match.
-  SnapshotMatch match(const PreparedImage& cur, double scale_hint = 0.0, double rotation_hint = 0.0);
+  // correct match. motion (optional, px): the content displacement from the frame of the last
+  // match to cur, e.g. the frame-to-frame flow; the warm start is the last match moved by it,
+  // which starts the fit closer (NaN: unknown, the last match as it is). It only moves the
+  // start: the check and the re-registration from zero are the same either way.
+  SnapshotMatch match(const PreparedImage& cur, double scale_hint = 0.0, double rotation_hint = 0.0,
+                      const Eigen::Vector2d& motion = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN()));
   const SnapshotMatch& last() const {
     busy_.check("SnapshotTracker", "last");
     return last_;
