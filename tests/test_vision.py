@@ -137,6 +137,27 @@ def test_guess_does_not_change_the_answer_only_the_work(accurate):
     assert accurate.translation(ref, cur, guess=(60.0, 10.0)).dx == pytest.approx(31.4, abs=0.05)
 
 
+def test_warm_translation_from_level_2_lands_where_the_search_from_zero_does(accurate):
+    # translation_from: the closed loop's frame-to-frame flow, started from the last frame's
+    # flow at pyramid level 2 without the coarse search. From a guess a few px off it reaches
+    # the same fixed point as the registration from zero (the same fine iterations; what is
+    # left is the tolerance's residue), in fewer iterations. Catches: the guess taken in the
+    # wrong level's px, a start level that skips the fine image, a warm start that is not one.
+    texture = TEXTURES["grass"]()
+    core = accurate.core
+    ref = accurate.prepare(as_uint8(shifted(texture, 0, 0)))
+    for truth, guess in (((3.3, -1.7), (3.0, -1.0)), ((14.2, 0.6), (11.0, 2.5)), ((-0.4, 0.2), (0.0, 0.0))):
+        cur = accurate.prepare(as_uint8(shifted(texture, *truth)))
+        cold = core.translation(ref, cur)
+        warm = core.translation_from(ref, cur, guess, 2)
+        assert warm.valid and cold.valid
+        assert np.hypot(warm.dx - cold.dx, warm.dy - cold.dy) < 0.003
+        assert np.hypot(warm.dx - truth[0], warm.dy - truth[1]) < 0.05
+        assert warm.iterations < cold.iterations
+    with pytest.raises(ValueError, match="start_level"):
+        core.translation_from(ref, cur, (0.0, 0.0), -1)
+
+
 def test_tracker_motion_moves_the_warm_start_not_the_answer():
     # SnapshotTracker.match(motion=): the content's motion since the last match (the loop passes
     # the frame-to-frame flow) moves the warm start, which saves iterations (a cost measured by

@@ -177,6 +177,9 @@ void bind_vision(py::module_& m) {
           py::arg("image"))
       .def("translation", &I2A::translation, py::arg("ref"), py::arg("cur"),
            py::arg("guess") = Eigen::Vector2d::Zero(), py::call_guard<py::gil_scoped_release>())
+      .def("translation_from", &I2A::translation_from, py::arg("ref"), py::arg("cur"), py::arg("guess"),
+           py::arg("start_level"), py::call_guard<py::gil_scoped_release>(),
+           "tracking: registered from guess at pyramid level start_level, without the coarse search")
       .def("similarity",
            py::overload_cast<const PreparedImage&, const PreparedImage&, const Similarity&>(
                &I2A::similarity, py::const_),

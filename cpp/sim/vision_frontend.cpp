@@ -9,6 +9,11 @@
 namespace snaphover {
 
 namespace {
+// The frame-to-frame translation's warm start (measure()): the level it starts at, and how far
+// from its start a result is still taken (px; else it is registered again from zero).
+constexpr int kWarmFlowLevel = 2;
+constexpr double kWarmFlowReach = 4.0;
+
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 }  // namespace
@@ -65,8 +70,20 @@ VisionMeasurement VisionFrontEnd::measure(const Eigen::Vector3d& euler) {
       m.flow_px = mean_flow(field);
       m.loom_frame = loom(field);
     } else {
-      // From zero: the coarse search at the top of the pyramid finds a frame's shift.
-      const Translation tr = flow_i2a_.translation(prev, cur, Eigen::Vector2d::Zero());
+      // Warm from the last frame's flow: registered from it at pyramid level 2, without the
+      // coarse search and the two levels above (~15 % of the flow's cost). The content's
+      // motion changes little from frame to frame (below 1 px after the first frames of the
+      // 2D runs, 3.5 px at most), well inside level 2's capture range (24 px). From zero,
+      // with the coarse search at the top of the pyramid: when there is no last flow (the
+      // first pair, after a dropout), or the warm start fails or lands more than
+      // kWarmFlowReach px from its start (a jolt it may not have captured).
+      Translation tr;
+      if (last_motion_.allFinite()) {
+        tr = flow_i2a_.translation_from(prev, cur, last_motion_, kWarmFlowLevel);
+        if (tr.valid && std::hypot(tr.dx - last_motion_.x(), tr.dy - last_motion_.y()) > kWarmFlowReach)
+          tr.valid = false;
+      }
+      if (!tr.valid) tr = flow_i2a_.translation(prev, cur, Eigen::Vector2d::Zero());
       if (tr.valid) m.flow_px << tr.dx, tr.dy;
     }
     m.flow_valid = m.flow_px.allFinite();
@@ -74,6 +91,7 @@ VisionMeasurement VisionFrontEnd::measure(const Eigen::Vector3d& euler) {
     if (m.flow_valid && config_.derotate) m.flow_px -= attitude_shift_px(euler, previous_euler_, f);
   }
   last_flow_px_ = m.flow_px;
+  last_motion_ = motion;
   timing_.flow += seconds_since(t0);
 
   // Displacement (and scale change) against the snapshot.
@@ -113,6 +131,7 @@ VisionMeasurement VisionFrontEnd::dropped() {
   delivered_ = false;
   has_previous_ = false;
   last_flow_px_ = m.flow_px;
+  last_motion_ = m.flow_px;
   return m;
 }
 

@@ -60,6 +60,7 @@ class VisionFrontEnd {
   Eigen::Vector3d snapshot_euler_ = Eigen::Vector3d::Zero();
   Eigen::Vector2d last_flow_px_ = Eigen::Vector2d::Constant(kMissing);  // the last frame's flow
   Eigen::Vector2d flow_guess_ = Eigen::Vector2d::Zero();                // last finite flow
+  Eigen::Vector2d last_motion_ = Eigen::Vector2d::Constant(kMissing);  // the last flow, not derotated
   double last_scale_change_ = 0.0;  // the lock check's scale in translation mode
   int snapshot_count_ = 0;
   Timing timing_;

@@ -182,6 +182,14 @@ class I2A {
   // A textureless pair gives NaN with valid = false (not an error).
   Translation translation(const PreparedImage& ref, const PreparedImage& cur,
                           const Eigen::Vector2d& guess = Eigen::Vector2d::Zero()) const;
+  // Tracking: the same registration started from guess at pyramid level start_level, without
+  // the coarse search at the top (translation() searches +-search_radius coarsest px around its
+  // guess). For a guess within that level's capture range, e.g. the last frame's flow: with
+  // accurate mode's 32 px prefilter, from level 2 every guess up to 24 px off converged on the
+  // test textures (grass, pink, brown, band, blobs; some fail from 28-40 px). From farther it
+  // can fail or land in a wrong minimum. Paper mode: translation().
+  Translation translation_from(const PreparedImage& ref, const PreparedImage& cur,
+                               const Eigen::Vector2d& guess, int start_level) const;
 
   // Per-pixel solve sampled on the G x G grid (paper mode: single step with D; accurate mode:
   // global similarity plus the residual solved with refine_shift). dense = true returns every
@@ -203,9 +211,10 @@ class I2A {
 
  private:
   // Accurate mode's translation, coarse to fine down to pyramid level finest_level (on the
-  // fine image at the end when that is 0 and there is one); source px.
+  // fine image at the end when that is 0 and there is one); source px. start_level < 0: from
+  // the coarse search at the top around guess; else from guess at that level, no search.
   Translation coarse_to_fine(const PreparedImage& ref, const PreparedImage& cur,
-                             const Eigen::Vector2d& guess, int finest_level) const;
+                             const Eigen::Vector2d& guess, int finest_level, int start_level = -1) const;
   bool fit_similarity(const PreparedImage& ref, const PreparedImage& cur,
                       const Eigen::Vector2d& guess, double* model,
                       const Similarity* start_from = nullptr) const;

@@ -416,8 +416,18 @@ Translation I2A::translation(const PreparedImage& ref, const PreparedImage& cur,
   return coarse_to_fine(ref, cur, guess, p.finest_level);
 }
 
+Translation I2A::translation_from(const PreparedImage& ref, const PreparedImage& cur,
+                                  const Eigen::Vector2d& guess, int start_level) const {
+  check_pair(ref, cur);
+  require_finite(guess.x(), "guess dx");
+  require_finite(guess.y(), "guess dy");
+  if (start_level < 0) fail("start_level must be >= 0, got ", start_level);
+  if (!params_.iterate) return translation(ref, cur, guess);
+  return coarse_to_fine(ref, cur, guess, params_.finest_level, start_level);
+}
+
 Translation I2A::coarse_to_fine(const PreparedImage& ref, const PreparedImage& cur,
-                                const Eigen::Vector2d& guess, int finest_level) const {
+                                const Eigen::Vector2d& guess, int finest_level, int start_level) const {
   Translation out;
   out.dx = out.dy = kNaN;
   const I2AParams& p = params_;
@@ -427,13 +437,19 @@ Translation I2A::coarse_to_fine(const PreparedImage& ref, const PreparedImage& c
   // the fine image replaces level 0, same source px, and only lands closer.
   const bool use_fine = p.fine_prefilter > 0 && finest == 0;
   const int last = use_fine ? std::min(1, coarsest) : finest;
-  double tx = std::ldexp(guess.x(), -coarsest), ty = std::ldexp(guess.y(), -coarsest);
-  int bx = 0, by = 0;
-  if (!coarse_search(ref.levels[coarsest], cur.levels[coarsest], static_cast<int>(std::lround(tx)),
-                     static_cast<int>(std::lround(ty)), p.search_radius, &bx, &by))
-    return out;
-  tx = bx;
-  ty = by;
+  // The first level: the coarsest, searched around the guess; or (warm) start_level, from the
+  // guess itself.
+  const bool search = start_level < 0;
+  const int first = search ? coarsest : std::max(std::min(start_level, coarsest), last);
+  double tx = std::ldexp(guess.x(), -first), ty = std::ldexp(guess.y(), -first);
+  if (search) {
+    int bx = 0, by = 0;
+    if (!coarse_search(ref.levels[coarsest], cur.levels[coarsest], static_cast<int>(std::lround(tx)),
+                       static_cast<int>(std::lround(ty)), p.search_radius, &bx, &by))
+      return out;
+    tx = bx;
+    ty = by;
+  }
   // Gauss-Newton on one image pair until the update is below tol; false if a step is invalid
   // or diverges.
   auto iterate = [&](const auto& r, const auto& c, int stride, double tol, double unit = 1.0) {
@@ -448,8 +464,8 @@ Translation I2A::coarse_to_fine(const PreparedImage& ref, const PreparedImage& c
     }
     return true;
   };
-  for (int level = coarsest; level >= last; --level) {
-    if (level != coarsest) {
+  for (int level = first; level >= last; --level) {
+    if (level != first) {
       tx *= 2.0;
       ty *= 2.0;
     }
