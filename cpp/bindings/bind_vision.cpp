@@ -177,6 +177,9 @@ void bind_vision(py::module_& m) {
           py::arg("image"))
       .def("translation", &I2A::translation, py::arg("ref"), py::arg("cur"),
            py::arg("guess") = Eigen::Vector2d::Zero(), py::call_guard<py::gil_scoped_release>())
+      .def("translation_from", &I2A::translation_from, py::arg("ref"), py::arg("cur"), py::arg("guess"),
+           py::arg("start_level"), py::call_guard<py::gil_scoped_release>(),
+           "tracking: registered from guess at pyramid level start_level, without the coarse search")
       .def("similarity",
            py::overload_cast<const PreparedImage&, const PreparedImage&, const Similarity&>(
                &I2A::similarity, py::const_),
@@ -226,7 +229,10 @@ void bind_vision(py::module_& m) {
       .def("capture", &SnapshotTracker::capture, py::arg("image"))
       .def_property_readonly("captured", &SnapshotTracker::captured)
       .def("match", &SnapshotTracker::match, py::arg("image"), py::arg("scale_hint") = 0.0, py::arg("rotation_hint") = 0.0,
-           py::call_guard<py::gil_scoped_release>())
+           py::arg("motion") = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN()),
+           py::call_guard<py::gil_scoped_release>(),
+           "motion: content displacement (px) since the frame of the last match (e.g. the frame-to-frame "
+           "flow), moves the warm start; NaN = unknown")
       .def_property_readonly("last", [](const SnapshotTracker& t) { return t.last(); }, "a copy of the last match")
       .def_property_readonly("running", &SnapshotTracker::running, "match() is in progress on another thread")
       .def_property_readonly("lock", &SnapshotTracker::lock);

@@ -9,6 +9,11 @@
 namespace snaphover {
 
 namespace {
+// The frame-to-frame translation's warm start (measure()): the level it starts at, and how far
+// from its start a result is still taken (px; else it is registered again from zero).
+constexpr int kWarmFlowLevel = 2;
+constexpr double kWarmFlowReach = 4.0;
+
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 }  // namespace
@@ -49,6 +54,7 @@ VisionMeasurement VisionFrontEnd::measure(const Eigen::Vector3d& euler) {
   if (last_flow_px_.allFinite()) flow_guess_ = last_flow_px_;
 
   // Frame-to-frame flow (and loom where a vision height needs it).
+  Eigen::Vector2d motion = Eigen::Vector2d::Constant(kMissing);  // as measured, before derotation
   Clock::time_point t0 = Clock::now();
   if (has_previous_) {
     const PreparedImage& prev = share_ ? previous_ : previous_flow_;
@@ -64,14 +70,28 @@ VisionMeasurement VisionFrontEnd::measure(const Eigen::Vector3d& euler) {
       m.flow_px = mean_flow(field);
       m.loom_frame = loom(field);
     } else {
-      // From zero: the coarse search at the top of the pyramid finds a frame's shift.
-      const Translation tr = flow_i2a_.translation(prev, cur, Eigen::Vector2d::Zero());
+      // Warm from the last frame's flow: registered from it at pyramid level 2, without the
+      // coarse search and the two levels above (~15 % of the flow's cost). The content's
+      // motion changes little from frame to frame (below 1 px after the first frames of the
+      // 2D runs, 3.5 px at most), well inside level 2's capture range (24 px). From zero,
+      // with the coarse search at the top of the pyramid: when there is no last flow (the
+      // first pair, after a dropout), or the warm start fails or lands more than
+      // kWarmFlowReach px from its start (a jolt it may not have captured).
+      Translation tr;
+      if (last_motion_.allFinite()) {
+        tr = flow_i2a_.translation_from(prev, cur, last_motion_, kWarmFlowLevel);
+        if (tr.valid && std::hypot(tr.dx - last_motion_.x(), tr.dy - last_motion_.y()) > kWarmFlowReach)
+          tr.valid = false;
+      }
+      if (!tr.valid) tr = flow_i2a_.translation(prev, cur, Eigen::Vector2d::Zero());
       if (tr.valid) m.flow_px << tr.dx, tr.dy;
     }
     m.flow_valid = m.flow_px.allFinite();
+    motion = m.flow_px;
     if (m.flow_valid && config_.derotate) m.flow_px -= attitude_shift_px(euler, previous_euler_, f);
   }
   last_flow_px_ = m.flow_px;
+  last_motion_ = motion;
   timing_.flow += seconds_since(t0);
 
   // Displacement (and scale change) against the snapshot.
@@ -81,8 +101,11 @@ VisionMeasurement VisionFrontEnd::measure(const Eigen::Vector3d& euler) {
     // that height swings far beyond the cold-start capture range are followed), checked by
     // the correlation of the registered overlap, re-acquired from zero when the check fails.
     // (Translation mode: the check assumes the last frame's scale change and the image
-    // rotation of the heading change since the snapshot, -dpsi.)
-    const SnapshotMatch match = tracker_.match(current_, last_scale_change_, -(euler[2] - snapshot_euler_[2]));
+    // rotation of the heading change since the snapshot, -dpsi.) The flow since the last frame
+    // moves the warm start: a flow is measured only when the last frame was delivered, and
+    // then it was matched too (or the snapshot is new, and the match starts from zero anyway).
+    const SnapshotMatch match =
+        tracker_.match(current_, last_scale_change_, -(euler[2] - snapshot_euler_[2]), motion);
     m.snapshot_correlation = match.correlation;
     m.snapshot_lock = match.state;
     if (match.valid()) {
@@ -108,6 +131,7 @@ VisionMeasurement VisionFrontEnd::dropped() {
   delivered_ = false;
   has_previous_ = false;
   last_flow_px_ = m.flow_px;
+  last_motion_ = m.flow_px;
   return m;
 }
 
