@@ -264,6 +264,53 @@ def test_loom_and_scale_change_of_a_known_magnification(accurate, name, scale):
     assert sh.height_ratio(sh.scale_change(field)) == pytest.approx(1 / scale, abs=0.05 * abs(s))
 
 
+@pytest.mark.parametrize("level", [1, 2])
+@pytest.mark.parametrize("scale", [1.004, 1.02, 1 / 1.03])
+@pytest.mark.parametrize("name", ["grass", "pink", "blobs"])
+def test_flow_field_at_a_pyramid_level_of_a_known_magnification(accurate, name, scale, level):
+    # The field computed at a coarser pyramid level (the closed loop's cheap frame-to-frame
+    # flow) against the NumPy warp's known motion: content moved by (0.7, -0.4) px and magnified
+    # by `scale` about the centre, so the vector at patch centre x is (0.7, -0.4) +
+    # (scale - 1) (x - centre) and the loom -(scale - 1). Bounds: the loom within 5 % (as at
+    # full resolution) or 2e-4 (a third of the loom of a 0.3 m/s climb at 1 m in one frame);
+    # the mean of the valid vectors within 0.05 px of the mean of the expected ones (the
+    # patches at the rim go invalid when the image expands); every vector within 0.3 px.
+    # Catches: a level's vectors or centres left in its own px (off by 2^level: ~1 px here),
+    # the model's translation applied in the wrong units, a centre offset of the level.
+    texture = TEXTURES[name]()
+    ref = as_uint8(shifted(texture, 0, 0))
+    cur = as_uint8(shifted(texture, 0.7, -0.4, scale=scale))
+    full = accurate.flow_field(ref, cur)
+    field = accurate.flow_field(ref, cur, level=level)
+    G = accurate.params.grid
+    assert field.u.shape == (G, G) and field.count_valid() >= 0.7 * G * G
+    # the same grid of patch centres, in source px, as the full-resolution field's
+    assert np.abs(field.x - full.x).max() <= 2.0 ** level
+    assert np.abs(field.y - full.y).max() <= 2.0 ** level
+    s = scale - 1.0
+    assert sh.loom(field) == pytest.approx(-s, rel=0.05, abs=2e-4)
+    expected_u = 0.7 + s * (field.x - field.centre_x)
+    expected_v = -0.4 + s * (field.y - field.centre_y)
+    valid = field.valid.astype(bool)
+    mean = sh.vision.mean_flow(field)
+    assert mean == pytest.approx((expected_u[valid].mean(), expected_v[valid].mean()), abs=0.05)
+    assert np.nanmax(np.hypot(field.u - expected_u, field.v - expected_v)) < 0.3
+
+
+def test_flow_field_level_is_checked(accurate, paper):
+    image = as_uint8(shifted(TEXTURES["pink"](), 0, 0))
+    with pytest.raises(ValueError, match="level"):
+        paper.flow_field(image, image, level=1)
+    with pytest.raises(ValueError, match="level"):
+        accurate.flow_field(image, image, level=accurate.params.levels + 1)
+    with pytest.raises(ValueError, match="level"):
+        accurate.flow_field(image, image, level=-1)
+    # level 0 is the full-resolution field, bit for bit
+    cur = as_uint8(shifted(TEXTURES["pink"](), 1.3, 0.2, scale=1.01))
+    a, b = accurate.flow_field(image, cur), accurate.flow_field(image, cur, level=0)
+    assert np.array_equal(a.u, b.u, equal_nan=True) and np.array_equal(a.v, b.v, equal_nan=True)
+
+
 def test_loom_formula_is_eq_9_over_mirror_pairs():
     texture = TEXTURES["pink"]()
     i2a = sh.I2A.accurate()

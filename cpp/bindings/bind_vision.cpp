@@ -187,7 +187,8 @@ void bind_vision(py::module_& m) {
            py::arg("ref"), py::arg("cur"), py::arg("guess") = Eigen::Vector2d::Zero(),
            py::call_guard<py::gil_scoped_release>())
       .def("flow_field", &I2A::flow_field, py::arg("ref"), py::arg("cur"), py::arg("dense") = false,
-           py::arg("guess") = Eigen::Vector2d::Zero(), py::call_guard<py::gil_scoped_release>());
+           py::arg("guess") = Eigen::Vector2d::Zero(), py::arg("level") = 0,
+           py::call_guard<py::gil_scoped_release>());
 
   py::class_<LockParams>(m, "LockParams",
                          "Lock check of a snapshot registration (NCC of the registered overlap).")

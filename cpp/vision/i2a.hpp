@@ -187,8 +187,15 @@ class I2A {
   // global similarity plus the residual solved with refine_shift). dense = true returns every
   // pixel whose patch fits instead of the grid (same O(1)-per-pixel running sums). guess: as
   // for translation() (accurate mode's global fit starts from it).
+  // level (accurate mode; 0 in paper mode): the pyramid level the field is computed at. The
+  // similarity is fitted down to level + 1 (level 1 at full resolution), the residual is solved
+  // on level `level` with a patch of patch / 2^level and a reference shift of
+  // max(1, refine_shift / 2^level) px of that level, on the same G x G grid of patch positions;
+  // centres and vectors are returned in source px as at level 0. Level 2 costs ~1/12 of the
+  // full-resolution field (it has 1/16 of the pixels); on the closed loop's rendered frames its
+  // mean flow and loom are as unbiased, with ~1.5x the noise (~0.04 px, ~4e-4 per frame).
   FlowField flow_field(const PreparedImage& ref, const PreparedImage& cur, bool dense = false,
-                       const Eigen::Vector2d& guess = Eigen::Vector2d::Zero()) const;
+                       const Eigen::Vector2d& guess = Eigen::Vector2d::Zero(), int level = 0) const;
 
   // Global similarity (translation, scale change, rotation). Accurate mode: fitted by the same
   // coarse-to-fine Gauss-Newton iterations down to pyramid level 1 (no dense residual, so much
@@ -208,7 +215,7 @@ class I2A {
                              const Eigen::Vector2d& guess, int finest_level) const;
   bool fit_similarity(const PreparedImage& ref, const PreparedImage& cur,
                       const Eigen::Vector2d& guess, double* model,
-                      const Similarity* start_from = nullptr) const;
+                      const Similarity* start_from = nullptr, int stop_level = 1) const;
   static Similarity similarity_from_model(bool ok, const double* model);
   void check_pair(const PreparedImage& ref, const PreparedImage& cur) const;
   I2AParams params_;

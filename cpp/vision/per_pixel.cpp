@@ -183,13 +183,19 @@ GridSolve per_pixel_grid(const ImageF& f0, const ImageF& f, const std::vector<st
 using i2a_detail::per_pixel_grid;
 
 FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur, bool dense,
-                          const Eigen::Vector2d& guess) const {
+                          const Eigen::Vector2d& guess, int level) const {
   check_pair(ref, cur);
   const I2AParams& p = params_;
   const double offset = ref.offset();
   FlowField field;
   field.centre_x = 0.5 * ref.source_cols;
   field.centre_y = 0.5 * ref.source_rows;
+  if (!p.iterate && level != 0) fail("flow_field level must be 0 in paper mode, got ", level);
+  if (level < 0 || level >= static_cast<int>(ref.levels.size()))
+    fail("flow_field level must be in [0, ", static_cast<int>(ref.levels.size()) - 1, "] (the pyramid), got ", level);
+  // Level-k filtered coordinates -> level-0 filtered coordinates, and px of level k -> level 0.
+  const double unit = std::ldexp(1.0, level);
+  auto to_level0 = [&](double xk) { return xk * unit + 0.5 * (unit - 1.0); };
   auto fill = [&](const GridSolve& g, const double* model, double cx0, double cy0) {
     field.grid_rows = g.rows;
     field.grid_cols = g.cols;
@@ -200,16 +206,17 @@ FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur, bo
     field.v.resize(n);
     field.valid = g.valid;
     for (std::size_t k = 0; k < n; ++k) {
-      field.x[k] = g.x[k] + offset;
-      field.y[k] = g.y[k] + offset;
+      const double x0 = to_level0(g.x[k]), y0 = to_level0(g.y[k]);
+      field.x[k] = x0 + offset;
+      field.y[k] = y0 + offset;
       double mu = 0.0, mv = 0.0;
       if (model) {
-        const double X = g.x[k] - cx0, Y = g.y[k] - cy0;
+        const double X = x0 - cx0, Y = y0 - cy0;
         mu = model[0] + model[2] * X - model[3] * Y;
         mv = model[1] + model[2] * Y + model[3] * X;
       }
-      field.u[k] = g.valid[k] ? g.u[k] + mu : kNaN;
-      field.v[k] = g.valid[k] ? g.v[k] + mv : kNaN;
+      field.u[k] = g.valid[k] ? unit * g.u[k] + mu : kNaN;
+      field.v[k] = g.valid[k] ? unit * g.v[k] + mv : kNaN;
     }
   };
   if (!p.iterate) {
@@ -217,12 +224,19 @@ FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur, bo
          nullptr, 0.0, 0.0);
     return field;
   }
-  // Accurate: global similarity, then the per-patch residual at full resolution.
-  const double cx0 = field.centre_x - offset, cy0 = field.centre_y - offset;
-  const ImageF& r0 = ref.levels[0];
-  const ImageF& c0 = cur.levels[0];
+  // Accurate: global similarity fitted coarse to fine down to the level above the field's
+  // (level 1 for a full-resolution field; the coarsest level at most), then the per-patch
+  // residual solved at the field's level. The residual absorbs what the coarser fit leaves:
+  // the fit is a quarter of the residual's pixels.
+  const double cx0 = field.centre_x - offset, cy0 = field.centre_y - offset;  // level 0
+  const ImageF& r0 = ref.levels[level];
+  const ImageF& c0 = cur.levels[level];
   double model[4];
-  const bool ok = fit_similarity(ref, cur, guess, model);
+  const int coarsest = static_cast<int>(ref.levels.size()) - 1;
+  const bool ok = fit_similarity(ref, cur, guess, model, nullptr, std::min(level + 1, coarsest));
+  // The model in level-k coordinates: translation in level px about the level's centre.
+  const double cxk = (cx0 - 0.5 * (unit - 1.0)) / unit, cyk = (cy0 - 0.5 * (unit - 1.0)) / unit;
+  const double tx = model[0] / unit, ty = model[1] / unit;
   // Warp the current image by the model; the residual is solved with the small shift.
   ImageF warped;
   warped.rows = r0.rows;
@@ -232,9 +246,9 @@ FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur, bo
   if (ok) {
     for (int y = 0; y < r0.rows; ++y) {
       // Along a row the sample point is affine in x: xs = ax x + bx, ys = ay x + by.
-      const double Y = y - cy0;
-      const double ax = 1.0 + model[2], bx = model[0] - model[2] * cx0 - model[3] * Y;
-      const double ay = model[3], by = y + model[1] + model[2] * Y - model[3] * cx0;
+      const double Y = y - cyk;
+      const double ax = 1.0 + model[2], bx = tx - model[2] * cxk - model[3] * Y;
+      const double ay = model[3], by = y + ty + model[2] * Y - model[3] * cxk;
       int lo, hi;
       sample_range(ax, bx, c0.cols - 1, ay, by, c0.rows - 1, r0.cols, &lo, &hi);
       float* o = warped.row(y);
@@ -250,7 +264,13 @@ FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur, bo
       }
     }
   }
-  GridSolve g = per_pixel_grid(r0, warped, &mask, p.refine_shift, p.patch, dense ? 0 : p.grid, p);
+  // The patch (and the residual's reference shift) in px of the level.
+  const int shift = std::max(1, p.refine_shift >> level);
+  const int patch = std::max(1, p.patch >> level);
+  if (r0.rows < 2 * shift + patch || r0.cols < 2 * shift + patch)
+    fail("flow_field level ", level, " is too small for the patch (", r0.rows, " x ", r0.cols, " px, patch ", patch,
+         ", shift ", shift, ")");
+  GridSolve g = per_pixel_grid(r0, warped, &mask, shift, patch, dense ? 0 : p.grid, p);
   if (!ok) std::fill(g.valid.begin(), g.valid.end(), 0);
   fill(g, model, cx0, cy0);
   return field;

@@ -435,7 +435,7 @@ Translation I2A::coarse_to_fine(const PreparedImage& ref, const PreparedImage& c
 
 bool I2A::fit_similarity(const PreparedImage& ref, const PreparedImage& cur,
                          const Eigen::Vector2d& guess, double* model,
-                         const Similarity* start_from) const {
+                         const Similarity* start_from, int stop_level) const {
   // Global similarity, coarse to fine from the translation, fitted down to level 1 (the
   // per-patch residual at level 0 absorbs what is left; a quarter of the full-resolution cost).
   // start_from (tracking): the previous pair's full similarity instead of a translation-only
@@ -443,8 +443,9 @@ bool I2A::fit_similarity(const PreparedImage& ref, const PreparedImage& cur,
   // range (~12 %) is followed frame by frame.
   const I2AParams& p = params_;
   const double cx0 = 0.5 * ref.source_cols - ref.offset(), cy0 = 0.5 * ref.source_rows - ref.offset();
-  const int start = std::min(2, static_cast<int>(ref.levels.size()) - 1);
-  const int stop = std::min(1, start);
+  const int coarsest = static_cast<int>(ref.levels.size()) - 1;
+  const int stop = std::min(std::max(stop_level, 0), coarsest);
+  const int start = std::max(std::min(2, coarsest), stop);
   if (start_from != nullptr) {
     model[0] = start_from->dx;
     model[1] = start_from->dy;

@@ -239,14 +239,14 @@ class I2A:
         return Shift(t.dx, t.dy, t.valid, t.iterations)
 
     def flow_field(self, reference: ImageLike, current: ImageLike, dense: bool = False,
-                   guess: Optional[Sequence[float]] = None) -> FlowField:
+                   guess: Optional[Sequence[float]] = None, level: int = 0) -> FlowField:
         """Flow on the grid x grid patch centres: ``field.u``, ``field.v`` (px, NaN where
         invalid), ``field.valid``, ``field.x``, ``field.y`` (patch centres, image coordinates
         with pixel (r, c) centred at (c + 0.5, r + 0.5)). ``dense=True``: the per-pixel solve
         at every pixel whose patch fits (arrays of that size) instead of the grid. ``guess``
         as for :meth:`translation` (the accurate mode's global fit starts from it)."""
         ref, cur = self._pair(reference, current)
-        return self._core.flow_field(ref, cur, bool(dense), _guess(guess))
+        return self._core.flow_field(ref, cur, bool(dense), _guess(guess), int(level))
 
 
     def similarity(self, reference: ImageLike, current: ImageLike,
