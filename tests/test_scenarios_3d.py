@@ -89,6 +89,67 @@ def test_similarity_loom_option_gives_the_same_estimates_in_calm_air(calm):
     assert base["height_estimate_rms_error"] < 0.003
 
 
+def test_loop_loom_follows_the_true_loom(windy):
+    # The loop measures loom and flow from the frame-to-frame field at pyramid level 2 (the
+    # scenario's flow_field_level; ~1/12 of the full field's cost). Truth per frame: the camera
+    # heights' 1 - h_{k-1} / h_k (SPEC eq 9's loom per frame interval, > 0 climbing; the
+    # telemetry's loom is per second). Bounds, twice what seed 0 gives (bias 0.2e-4, rms 4e-4,
+    # correlation 0.992; the full field: 0.3e-4, 2.9e-4, 0.995), of which ~2.5e-4 rms is the
+    # geometry (eq 9 on the exact flow of a tilted, translating camera). Catches: a loom of the
+    # wrong sign or scale (a level's px taken for source px would scale it), a frame lag.
+    r = windy
+    assert r.config["flow_field_level"] == -1  # auto: level 2 for the 400 px camera
+    assert scenarios.snapshot_3d(seed=0).config.resolved_flow_field_level() == 2
+    hc = -r.camera_position[:, 2]
+    true = 1.0 - hc[:-1] / hc[1:]
+    loom = r.loom[1:] / r.config["frame_rate"]
+    assert np.isfinite(loom).all()
+    err = loom - true
+    assert abs(err.mean()) < 0.5e-4
+    assert np.sqrt(np.mean(err**2)) < 8e-4
+    assert np.corrcoef(loom, true)[0, 1] > 0.98
+
+
+def test_full_resolution_field_gives_the_same_estimates_in_calm_air(calm):
+    # flow_field_level = 0: the loop's loom and flow from the full-resolution field, the cost
+    # the level-2 field saves. Catches: a level-2 loom or flow off in scale or sign (the height
+    # estimate and the hold would part from the full field's run).
+    r = scenarios.snapshot_3d(seed=0, wind_enabled=False, duration=4.0, flow_field_level=0).run()
+    assert r.ok, r.status
+    assert calm.config["flow_field_level"] == -1 and r.config["flow_field_level"] == 0
+    # (seed 0: 0.23 mm apart, loom 2e-4 a frame at most)
+    assert np.abs(r.height_estimate - calm.height_estimate).max() < 0.001
+    assert np.nanmax(np.abs(r.loom - calm.loom)) / r.config["frame_rate"] < 5e-4
+    assert r.summary()["height_estimate_rms_error"] < 0.003
+
+
+def test_flow_field_level_setting_is_checked_and_auto_follows_the_camera():
+    assert sh._core.ClosedLoopConfig().flow_field_level == 0  # the full field unless asked
+    for bad in (-2, 5):
+        with pytest.raises(ValueError, match="flow_field_level"):
+            scenarios.snapshot_3d(seed=0, flow_field_level=bad).build()
+    # a level whose image is smaller than its patch and shifts (level 4: an 8 px patch and
+    # 1 px shifts; a 170 px camera's level 4 is 8 px, a 200 px camera's 10 px: fits)
+    with pytest.raises(ValueError, match="flow_field_level"):
+        scenarios.snapshot_3d(seed=0, resolution=170, flow_field_level=4).build()
+    scenarios.snapshot_3d(seed=0, resolution=200, flow_field_level=4).build()
+    # a paper-mode flow has no pyramid
+    s = scenarios.snapshot_3d(seed=0, flow_field_level=1)
+    s.config.flow = sh._core.I2AParams.paper()
+    with pytest.raises(ValueError, match="flow_field_level"):
+        s.build()
+    s.config.flow_field_level = -1
+    assert s.config.resolved_flow_field_level() == 0
+    # Auto: the coarsest level keeping >= 80 px a side and the 32 px prefilter >= 8 px of the
+    # level. A 200 px camera's level 2 (42 px) biases the loom by 1e-4 a frame (4 mm/s of
+    # climb rate; level 1: 0.4e-4, the full field 0.1e-4).
+    for resolution, level in [(400, 2), (200, 1), (180, 0), (800, 2)]:
+        c = scenarios.snapshot_3d(seed=0, resolution=resolution).config
+        assert c.flow_field_level == -1 and c.resolved_flow_field_level() == level, resolution
+    c = scenarios.snapshot_3d(seed=0, flow_field_level=3).config
+    assert c.resolved_flow_field_level() == 3
+
+
 def test_resnapshot_on_scale_keeps_the_height_estimate_through_a_30_percent_climb():
     # Catches: a scale registration pushed past its range (beyond ~12 % it loses lock and the
     # height estimate runs away) and a re-take that jumps the estimate. Calm air, the height

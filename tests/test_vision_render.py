@@ -94,7 +94,7 @@ def test_mean_flow_of_an_attitude_change_and_what_derotation_leaves(scene, euler
     # alike (the same grid of patches). A similarity's translation weighs the whole overlap:
     # 8-10 % left. In the closed loop that residual enters the velocity with every attitude
     # change; the similarity's doubled the velocity error, the pitch swings grew by a third, and
-    # the 3D height estimate lost SPEC 8's 2 cm on seed 3 (docs/design.md, vision/ costs).
+    # the 3D height estimate lost SPEC 8's 2 cm on seed 3 (ClosedLoopConfig::flow_similarity).
     # Bounds: the field mean within 0.12 px of the exact field's mean (0.09 px at most here,
     # of 5-7 px), the level-2 field's residual at most 7 % of f dtheta, the similarity's at
     # least 1.4 times the level-2 field's. Catches: a level-2 field whose mean weighs its

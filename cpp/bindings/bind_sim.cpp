@@ -331,6 +331,10 @@ void bind_closed_loop(py::module_& m) {
                      "register the snapshot as a tracked I2A similarity (centre shift, scale, rotation)")
       .def_readwrite("flow_similarity", &C::flow_similarity,
                      "vision heights: loom from one I2A similarity fit per frame pair instead of a flow field")
+      .def_readwrite("flow_field_level", &C::flow_field_level,
+                     "vision heights: pyramid level of the frame-to-frame flow field (0 = full resolution, -1 = auto)")
+      .def("resolved_flow_field_level", &C::resolved_flow_field_level,
+           "flow_field_level with auto (-1) resolved for this camera and flow I2A")
       .def_readwrite("horizontal_source", &C::horizontal_source)
       .def_readwrite("height_source", &C::height_source)
       .def_readwrite("scale_mode", &C::scale_mode)

@@ -23,6 +23,23 @@ int ClosedLoopConfig::steps_per_frame() const { return static_cast<int>(std::lro
 
 int ClosedLoopConfig::total_frames() const { return static_cast<int>(std::lround(duration * frame_rate)); }
 
+int ClosedLoopConfig::resolved_flow_field_level() const {
+  if (!flow.iterate) return 0;
+  if (flow_field_level != kAutoFlowFieldLevel) return flow_field_level;
+  // The coarsest level that keeps the image at least kAutoFieldMinSide px a side and the
+  // prefilter at least kAutoFieldMinBoxcar px of the level (its content smooth enough for the
+  // bilinear warp), and that fits the level's patch.
+  const int side0 = std::min(camera_width, camera_height) - flow.prefilter + 1;
+  int level = 0;
+  for (int k = 1; k <= flow.levels; ++k) {
+    const int side = side0 >> k;
+    const int patch = std::max(1, flow.patch >> k), shift = std::max(1, flow.refine_shift >> k);
+    if (side < kAutoFieldMinSide || (flow.prefilter >> k) < kAutoFieldMinBoxcar || side < patch + 2 * shift) break;
+    level = k;
+  }
+  return level;
+}
+
 void ClosedLoopConfig::validate() const {
   require_positive(duration, "duration");
   require_positive(dt, "dt");
@@ -70,6 +87,18 @@ void ClosedLoopConfig::validate() const {
     require_positive(metres_per_texel, "metres_per_texel");
     flow.validate();
     snapshot.validate();
+    const int field_levels = flow.iterate ? flow.levels : 0;
+    if (flow_field_level != kAutoFlowFieldLevel && (flow_field_level < 0 || flow_field_level > field_levels))
+      fail("flow_field_level must be in [0, ", field_levels, "] (", flow.iterate ? "flow.levels" : "0 for a paper-mode flow",
+           ") or ", kAutoFlowFieldLevel, " (auto), got ", flow_field_level);
+    if (flow_field_level > 0) {
+      const int side = (std::min(camera_width, camera_height) - flow.prefilter + 1) >> flow_field_level;
+      const int patch = std::max(1, flow.patch >> flow_field_level);
+      const int shift = std::max(1, flow.refine_shift >> flow_field_level);
+      if (side < patch + 2 * shift)
+        fail("flow_field_level ", flow_field_level, ": the level's ", side, " px image is smaller than its patch (",
+             patch, " px) and shifts need");
+    }
     snapshot_lock.validate();
     const int smallest = std::min(camera_width, camera_height);
     if (smallest < flow.min_image_size())

@@ -136,9 +136,28 @@ struct ClosedLoopConfig {
   // snapshot (several px at 10-25 % scale).
   bool use_similarity = false;
   // Where loom is needed, measure it (and the frame-to-frame flow) with one similarity fit per
-  // frame pair instead of a flow field: cheaper (~0.8 vs ~1.7 ms), but its loom (fitted at
-  // half resolution) is noisier: in the 3D gust runs the height estimate error was about 3x.
+  // frame pair instead of a flow field (~0.4 of a full-resolution field). Its loom is good
+  // enough (4e-4 per frame rms, the field's 3e-4), but its centre translation moves with an
+  // attitude change by f dtheta (1 + <x^2>/f^2) weighted over the whole overlap, 11 % beyond
+  // the f dtheta that derotation removes (a field's mean, over its patch centres: 5 %): the
+  // velocity error doubles, the pitch swings grow by a third, and the snapshot scale (whose
+  // error grows with the tilt since the snapshot) loses the 3D height acceptance (seed 3:
+  // 2.9 cm rms). See flow_field_level for the cheap measurement the scenarios use.
   bool flow_similarity = false;
+  // Where loom is needed (and flow_similarity is off): the pyramid level of the flow I2A at
+  // which the frame-to-frame flow field, whose mean flow and loom the loop measures, is
+  // computed (I2A::flow_field's level; 0 = full resolution; an accurate flow I2A may use up
+  // to flow.levels), or kAutoFlowFieldLevel (-1, the scenarios): the coarsest level whose
+  // image keeps at least kAutoFieldMinSide px a side and on which the prefilter still spans at
+  // least kAutoFieldMinBoxcar px (resolved_flow_field_level(); 400 px camera: level 2, ~1/12
+  // of the full field's cost with its acceptance; 200 px: 1; 800 px: 2). Smaller, or less
+  // smoothed, the level's loom picks up a bias (200 px at level 2: 1e-4 a frame, 4 mm/s).
+  int flow_field_level = 0;
+  static constexpr int kAutoFlowFieldLevel = -1;
+  static constexpr int kAutoFieldMinSide = 80;
+  static constexpr int kAutoFieldMinBoxcar = 8;
+  // flow_field_level with auto resolved for this camera and flow I2A (0 for a paper-mode flow).
+  int resolved_flow_field_level() const;
 
   // Estimation.
   HorizontalSource horizontal_source = HorizontalSource::Vision;

@@ -17,6 +17,7 @@ VisionFrontEnd::VisionFrontEnd(const ClosedLoopConfig& config, double focal_px)
     : config_(config),
       focal_px_(focal_px),
       need_loom_(is_vision_height(config.height_source)),
+      flow_field_level_(config.resolved_flow_field_level()),
       flow_i2a_(config.flow),
       snapshot_i2a_(config.snapshot),
       tracker_(config.snapshot, config.snapshot_lock, config.use_similarity) {
@@ -60,7 +61,7 @@ VisionMeasurement VisionFrontEnd::measure(const Eigen::Vector3d& euler) {
         m.loom_frame = -sim.scale;
       }
     } else if (need_loom_) {
-      const FlowField field = flow_i2a_.flow_field(prev, cur);
+      const FlowField field = flow_i2a_.flow_field(prev, cur, false, Eigen::Vector2d::Zero(), flow_field_level_);
       m.flow_px = mean_flow(field);
       m.loom_frame = loom(field);
     } else {

@@ -49,6 +49,7 @@ class VisionFrontEnd {
   const ClosedLoopConfig& config_;
   double focal_px_;
   bool need_loom_;
+  int flow_field_level_;  // the frame-to-frame field's pyramid level (auto resolved)
   I2A flow_i2a_, snapshot_i2a_;
   SnapshotTracker tracker_;  // the snapshot, its lock check and warm start
   // The two prepared images are the same computation when the settings agree (share_).

@@ -96,6 +96,15 @@ def _base_config() -> "_core.ClosedLoopConfig":
     c.derotate = True
     c.snapshot = _core.I2AParams.accurate()
     c.flow = _core.I2AParams.accurate()
+    # Where a vision height needs loom (3D, take-off), the frame-to-frame flow field is computed
+    # at a pyramid level (auto: level 2 for the 400 px camera; similarity fitted at level 3, the
+    # per-patch residual at level 2) instead of full resolution: ~1/12 of the cost, the same
+    # patch geometry and so the same mean-flow response to attitude changes (its velocity is
+    # what the 3D height acceptance hangs on: see ClosedLoopConfig.flow_similarity), a loom as
+    # unbiased with ~1.3x the noise. Over seeds 0-19 in W20 = 5 m/s gusts: 3D height rms worst
+    # 1.84 cm (full field 1.71), take-off height at the snapshot worst 9.2 % (full field 9.3 %).
+    # set(flow_field_level=0): the full field.
+    c.flow_field_level = -1  # auto (ClosedLoopConfig::kAutoFlowFieldLevel)
     # The snapshot registered as a similarity (the image centre's shift with the scale and
     # rotation fitted too, tracked from frame to frame) and checked for a wrong lock (the
     # default ClosedLoopConfig.snapshot_lock). The height swings of 10-25 % in gusts pull a
