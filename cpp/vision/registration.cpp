@@ -220,9 +220,9 @@ void warp_row(const ImageF& cur, float ax, float bx, float ay, float by, int lo,
   const int cols = cur.cols;
   const __m128 one = _mm_set1_ps(1.0f), ax4 = _mm_set1_ps(ax), bx4 = _mm_set1_ps(bx);
   const __m128 ay4 = _mm_set1_ps(ay), by4 = _mm_set1_ps(by), lanes = _mm_set_ps(3.0f, 2.0f, 1.0f, 0.0f);
-  auto pairs = [](const float* p, const float* q) {  // (p[0], p[1], q[0], q[1])
-    const __m128 lo2 = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p)));
-    return _mm_loadh_pi(lo2, reinterpret_cast<const __m64*>(q));
+  auto pairs = [](const float* p, const float* q) {  // (p[0], p[1], q[0], q[1]), unaligned loads
+    const __m128 low = _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)));
+    return _mm_loadh_pi(low, reinterpret_cast<const __m64*>(q));
   };
   for (; x + 4 <= hi; x += 4) {
     const __m128 xv = _mm_add_ps(_mm_set1_ps(static_cast<float>(x)), lanes);
