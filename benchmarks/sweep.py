@@ -10,7 +10,7 @@ does by default: about 1.5 CPUs busy. The local workers run the way sh.sweep cho
 (sweeps.render_overlap: in turn, serial, when each worker has a CPU or less), and also, for
 comparison, overlapped; the LocalCluster's workers choose the same way.
 
-    python benchmarks/sweep.py [--runs 16] [--duration 10] [--workers 2]
+    python benchmarks/sweep.py [--runs 48] [--duration 10] [--workers 2]
 """
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ import time
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runs", type=int, default=16)
+    parser.add_argument("--runs", type=int, default=48)
     parser.add_argument("--duration", type=float, default=10.0)
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
@@ -38,6 +38,10 @@ def main() -> None:
 
     t0 = time.perf_counter()
     results["sequential"] = (sh.sweep("snapshot-2d", executor="sequential", **common), time.perf_counter() - t0)
+    # One CPU: the runs in turn, each rendering in turn with its vision (the "x 1 CPU" column).
+    serial = dict(common, settings={**common["settings"], "overlap_render": False})
+    t0 = time.perf_counter()
+    results["sequential, serial"] = (sh.sweep("snapshot-2d", executor="sequential", **serial), time.perf_counter() - t0)
 
     t0 = time.perf_counter()
     chosen = "serial" if not sh.sweeps.render_overlap(args.workers) else "overlapped"
@@ -57,18 +61,20 @@ def main() -> None:
     results[f"{args.workers}-worker LocalCluster"] = (table, time.perf_counter() - t0)
 
     reference, base = results["sequential"]
-    columns = [c for c in reference.columns if c not in ("wall_time", "worker")]
-    print(f"{'executor':<26} {'wall s':>7} {'runs/min':>9} {'x seq':>6} {'cpu s/run':>10}  same table")
+    one_cpu = results["sequential, serial"][1]
+    columns = [c for c in reference.columns if c not in ("wall_time", "worker", "overlap_render", "key")]
+    print(f"{'executor':<26} {'wall s':>7} {'runs/min':>9} {'x seq':>6} {'x 1 CPU':>8} {'cpu s/run':>10}  same table")
     for name, (table, wall) in results.items():
         same = True
         try:
             pd.testing.assert_frame_equal(table[columns], reference[columns])
         except AssertionError:
             same = False
-        print(f"{name:<26} {wall:7.1f} {60 * len(table) / wall:9.1f} {base / wall:6.2f} "
+        print(f"{name:<26} {wall:7.1f} {60 * len(table) / wall:9.1f} {base / wall:6.2f} {one_cpu / wall:8.2f} "
               f"{table['wall_time'].mean():10.2f}  {'yes' if same else 'NO'}")
     print(f"(the LocalCluster took {started:.1f} s to start; 'cpu s/run' is the mean wall time of one run "
-          "inside its worker)")
+          "inside its worker; 'x seq': against the sequential runs as a run goes by default, overlapped, "
+          "about 1.5 CPUs busy; 'x 1 CPU': against the sequential runs in serial order, one CPU busy)")
 
 
 if __name__ == "__main__":

@@ -8,6 +8,8 @@ import pytest
 import snaphover as sh
 from snaphover import scenarios
 
+from loom_checks import check_loom_follows_the_true_loom
+
 
 @pytest.fixture(scope="module")
 def windy():
@@ -91,23 +93,13 @@ def test_similarity_loom_option_gives_the_same_estimates_in_calm_air(calm):
 
 def test_loop_loom_follows_the_true_loom(windy):
     # The loop measures loom and flow from the frame-to-frame field at pyramid level 2 (the
-    # scenario's flow_field_level; ~1/12 of the full field's cost). Truth per frame: the camera
-    # heights' 1 - h_{k-1} / h_k (SPEC eq 9's loom per frame interval, > 0 climbing; the
-    # telemetry's loom is per second). Bounds, twice what seed 0 gives (bias 0.2e-4, rms 4e-4,
-    # correlation 0.992; the full field: 0.3e-4, 2.9e-4, 0.995), of which ~2.5e-4 rms is the
-    # geometry (eq 9 on the exact flow of a tilted, translating camera). Catches: a loom of the
-    # wrong sign or scale (a level's px taken for source px would scale it), a frame lag.
-    r = windy
-    assert r.config["flow_field_level"] == -1  # auto: level 2 for the 400 px camera
+    # scenario's flow_field_level; ~1/12 of the full field's cost). Catches: a loom of the
+    # wrong sign or scale (a level's px taken for source px would scale it), a frame lag, a
+    # noisy loom (see loom_checks). Seeds 0 and 1: the gusts differ.
+    assert windy.config["flow_field_level"] == -1  # auto: level 2 for the 400 px camera
     assert scenarios.snapshot_3d(seed=0).config.resolved_flow_field_level() == 2
-    hc = -r.camera_position[:, 2]
-    true = 1.0 - hc[:-1] / hc[1:]
-    loom = r.loom[1:] / r.config["frame_rate"]
-    assert np.isfinite(loom).all()
-    err = loom - true
-    assert abs(err.mean()) < 0.5e-4
-    assert np.sqrt(np.mean(err**2)) < 8e-4
-    assert np.corrcoef(loom, true)[0, 1] > 0.98
+    check_loom_follows_the_true_loom(windy)
+    check_loom_follows_the_true_loom(scenarios.snapshot_3d(seed=1, duration=6.0).run())
 
 
 def test_full_resolution_field_gives_the_same_estimates_in_calm_air(calm):

@@ -7,6 +7,8 @@ import pytest
 
 from snaphover import scenarios
 
+from loom_checks import check_loom_follows_the_true_loom
+
 
 @pytest.fixture(scope="module")
 def takeoff():
@@ -61,20 +63,8 @@ def test_stable_hover_after_the_snapshot(takeoff):
 
 
 def test_loop_loom_follows_the_true_loom_through_the_climb(takeoff):
-    # The take-off integrates the loop's loom (the frame-to-frame field at pyramid level 2).
-    # Truth per frame: 1 - h_{k-1} / h_k of the camera. Seed 0 gives a bias of -1.5e-4 and an
-    # rms of 5.6e-4 per frame over the run, correlation 0.9975 (the full field: -1.2e-4,
-    # 4.6e-4, 0.998); the bias is eq 9's geometry near the ground (a tilted camera's flow
-    # while it moves sideways: -6 % over the climb for the exact flow field, the measured
-    # loom's -6.1 % with it). Bounds about twice those. Catches: a loom of the wrong scale or
-    # sign, a frame lag (the climb's loom is 0.02-0.04 a frame near the ground).
-    r = takeoff
-    assert r.config["flow_field_level"] == -1  # auto: level 2 for the 400 px camera
-    hc = -r.camera_position[:, 2]
-    true = 1.0 - hc[:-1] / hc[1:]
-    loom = r.loom[1:] / r.config["frame_rate"]
-    assert np.isfinite(loom).all()
-    err = loom - true
-    assert abs(err.mean()) < 3e-4
-    assert np.sqrt(np.mean(err**2)) < 1.2e-3
-    assert np.corrcoef(loom, true)[0, 1] > 0.99
+    # The take-off integrates the loop's loom (the frame-to-frame field at pyramid level 2);
+    # the climb's loom is 0.02-0.04 a frame near the ground. Catches: a loom of the wrong scale
+    # or sign, a frame lag, a noisy loom (see loom_checks).
+    assert takeoff.config["flow_field_level"] == -1  # auto: level 2 for the 400 px camera
+    check_loom_follows_the_true_loom(takeoff)
