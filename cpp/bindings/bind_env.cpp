@@ -49,11 +49,28 @@ void bind_env(py::module_& m) {
   m.def("_deterministic_log", py::vectorize(&deterministic_log),
         "The portable natural logarithm used by Rng.normal (exposed for tests).");
 
+  py::enum_<GustConvection>(m, "GustConvection", "How the gust field is convected past the vehicle.")
+      .value("fixed", GustConvection::Fixed)
+      .value("airspeed", GustConvection::Airspeed);
+
   py::class_<DrydenParams>(m, "DrydenParams", "MIL-F-8785C low-altitude Dryden turbulence settings (SI).")
       .def(py::init<>())
       .def_readwrite("w20", &DrydenParams::w20, "Wind speed at 20 ft, m/s (sigma_w = 0.1 W20).")
-      .def_readwrite("height", &DrydenParams::height, "Height above ground, m (clamped to 10 ft in the formulas).")
-      .def_readwrite("airspeed", &DrydenParams::airspeed, "Air speed, m/s (convection speed with |mean wind|).")
+      .def_readwrite("height", &DrydenParams::height,
+                     "Height above ground, m (raised to min_model_height in the formulas).")
+      .def_readwrite("airspeed", &DrydenParams::airspeed,
+                     "Air speed, m/s (convection speed with |mean wind|; with convection 'airspeed', the initial one).")
+      .def_readwrite("convection", &DrydenParams::convection,
+                     "'fixed' (at max(airspeed, |mean wind|)) or 'airspeed' (the vehicle's airspeed as it flies, at "
+                     "least airspeed_floor; the closed loop sets it every frame).")
+      .def_readwrite("airspeed_floor", &DrydenParams::airspeed_floor,
+                     "The least convection speed with convection 'airspeed', m/s.")
+      .def_readwrite("min_model_height", &DrydenParams::min_model_height,
+                     "The height below which the formulas use this one, m (MIL-F-8785C: 10 ft = 3.048 m; 0: the "
+                     "true height).")
+      .def_readwrite("vertical_gusts", &DrydenParams::vertical_gusts,
+                     "False: no vertical gust (w = 0; the rotor's inflow sees none).")
+      .def_readwrite("horizontal_gusts", &DrydenParams::horizontal_gusts, "False: no horizontal gust (u = v = 0).")
       .def_readwrite("seed", &DrydenParams::seed)
       .def_readwrite("mean_wind_ned", &DrydenParams::mean_wind_ned, "Steady wind (N, E, D), m/s.")
       .def_readwrite("span", &DrydenParams::span, "Span b of the rotational gusts, m (rotor diameter).")
@@ -61,6 +78,9 @@ void bind_env(py::module_& m) {
       .def("__repr__", [](const DrydenParams& p) {
         std::ostringstream s;
         s << "DrydenParams(w20=" << p.w20 << ", height=" << p.height << ", airspeed=" << p.airspeed
+          << ", convection='" << gust_convection_name(p.convection) << "', airspeed_floor=" << p.airspeed_floor
+          << ", min_model_height=" << p.min_model_height << ", vertical_gusts=" << (p.vertical_gusts ? "True" : "False")
+          << ", horizontal_gusts=" << (p.horizontal_gusts ? "True" : "False")
           << ", seed=" << p.seed << ", mean_wind_ned=(" << p.mean_wind_ned.x() << ", " << p.mean_wind_ned.y()
           << ", " << p.mean_wind_ned.z() << "), span=" << p.span << ")";
         return s.str();
@@ -90,6 +110,10 @@ void bind_env(py::module_& m) {
       .def("reset", &Dryden::reset)
       .def("step", &Dryden::step, "Advance dt; the gust in NED, m/s.")
       .def("step_wind_axes", &Dryden::step_wind_axes, "Advance dt; the gust (u, v, w) in wind axes, m/s.")
+      .def("set_convection_speed", &Dryden::set_convection_speed, py::arg("speed"),
+           "convection 'airspeed' only: the convection speed from the next step on, m/s (raised to "
+           "airspeed_floor); the filters are re-discretised, the field kept.")
+      .def_property_readonly("convection_speed", &Dryden::convection_speed, "The convection speed now, m/s.")
       .def("gust_ned", &Dryden::gust_ned)
       .def("gust_wind_axes", &Dryden::gust_wind_axes)
       .def("rates_ned", &Dryden::rates_ned, "The current rotational gust about NED axes, rad/s.")

@@ -102,14 +102,19 @@ void bind_stages(py::module_& parent) {
 
   using Winds = WithConfig<WindSchedule>;
   py::class_<Winds>(m, "WindSchedule", "The winds of every dynamics step, drawn frame by frame in order.")
-      .def(py::init([](const ClosedLoopConfig& config, int frames_kept) {
+      .def(py::init([](const ClosedLoopConfig& config, int frames_kept, int convection_lag) {
              config.validate();
              auto out = std::make_unique<Winds>();
              out->config = std::make_unique<ClosedLoopConfig>(config);
-             out->stage = std::make_unique<WindSchedule>(*out->config, out->config->steps_per_frame(), frames_kept);
+             out->stage = std::make_unique<WindSchedule>(*out->config, out->config->steps_per_frame(), frames_kept,
+                                                         convection_lag < 0 ? frames_kept - 1 : convection_lag);
              return out;
            }),
-           py::arg("config"), py::arg("frames_kept") = 1)
+           py::arg("config"), py::arg("frames_kept") = 1, py::arg("convection_lag") = -1)
+      .def("record_airspeed", [](Winds& w, int k, double airspeed) { w.stage->record_airspeed(k, airspeed); },
+           py::arg("k"), py::arg("airspeed"), "the airspeed (m/s) at the start of frame k, in frame order")
+      .def("convection_speed", [](const Winds& w, int k) { return w.stage->convection_speed(k); }, py::arg("k"),
+           "the convection speed (m/s) of a kept frame's gusts (NaN: none)")
       .def("draw_until", [](Winds& w, int frame_end) { w.stage->draw_until(frame_end); }, py::arg("frame_end"))
       .def("frame", [](const Winds& w, int k) { return w.stage->frame(k); }, py::arg("k"),
            "the steps_per_frame winds (NED m/s) of a drawn frame still kept");

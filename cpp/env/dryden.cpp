@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "common/check.hpp"
 #include "env/lti.hpp"
@@ -11,7 +12,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kFoot = 0.3048;           // m
-constexpr double kMinHeightFt = 10.0;      // MIL-F-8785C: use 10 ft below 10 ft
 constexpr double kMaxHeightFt = 1000.0;    // the low-altitude form holds up to 1000 ft
 constexpr double kNoiseIntensity = kPi;    // unit one-sided PSD per rad/s
 const double kSqrt3 = std::sqrt(3.0);      // sqrt is correctly rounded: the same everywhere
@@ -80,17 +80,34 @@ ContinuousModel continuous_model(const DrydenScales& s, double span) {
 
 }  // namespace
 
+const char* gust_convection_name(GustConvection c) { return c == GustConvection::Airspeed ? "airspeed" : "fixed"; }
+
+GustConvection gust_convection_from_name(const char* name) {
+  const std::string n(name);
+  if (n == "fixed") return GustConvection::Fixed;
+  if (n == "airspeed") return GustConvection::Airspeed;
+  fail("gust convection must be 'fixed' or 'airspeed', got '", n, "'");
+}
+
 void DrydenParams::validate() const {
   require_non_negative(w20, "DrydenParams.w20");
   require_non_negative(height, "DrydenParams.height");
   require_non_negative(airspeed, "DrydenParams.airspeed");
+  require_non_negative(min_model_height, "DrydenParams.min_model_height");
+  if (min_model_height > kMaxHeightFt * kFoot)
+    fail("DrydenParams.min_model_height must be at most ", kMaxHeightFt * kFoot, " m, got ", min_model_height);
+  if (!(std::max(height, min_model_height) > 0.0))
+    fail("DrydenParams: the model height max(height, min_model_height) must be positive (it is the vertical "
+         "scale length L_w), got height = ", height, " and min_model_height = ", min_model_height);
+  if (convection == GustConvection::Airspeed && (!(airspeed_floor > 0.0) || !(airspeed_floor <= 1000.0)))
+    fail("DrydenParams.airspeed_floor must be in (0, 1000] m/s (the least convection speed), got ", airspeed_floor);
   for (int i = 0; i < 3; ++i) require_finite(mean_wind_ned[i], "DrydenParams.mean_wind_ned");
   if (!(span > 0.0) || !std::isfinite(span))
     fail("DrydenParams.span must be positive and finite (the vehicle's rotor diameter 2R, m), got ", span);
   if (height > kMaxHeightFt * kFoot)
     fail("DrydenParams.height must be at most ", kMaxHeightFt * kFoot,
          " m (the MIL-F-8785C low-altitude model holds up to 1000 ft), got ", height);
-  if (!(std::max(airspeed, mean_wind_ned.norm()) > 0.0))
+  if (convection == GustConvection::Fixed && !(std::max(airspeed, mean_wind_ned.norm()) > 0.0))
     fail("DrydenParams: the convection speed max(airspeed, |mean_wind_ned|) must be positive, got airspeed = ",
          airspeed, " and |mean_wind_ned| = ", mean_wind_ned.norm());
 }
@@ -98,7 +115,7 @@ void DrydenParams::validate() const {
 DrydenScales dryden_scales(const DrydenParams& params) {
   params.validate();
   DrydenScales s;
-  const double h_ft = std::max(params.height / kFoot, kMinHeightFt);
+  const double h_ft = std::max(params.height, params.min_model_height) / kFoot;
   s.model_height = h_ft * kFoot;
   s.convection_speed = std::max(params.airspeed, params.mean_wind_ned.norm());
   const double base = 0.177 + 0.000823 * h_ft;
@@ -188,11 +205,23 @@ void discretize_into(Filter& f, const Eigen::Matrix<double, N, N>& a, const Eige
 Dryden::Dryden(const DrydenParams& params, double dt)
     : params_(params), scales_(dryden_scales(params)), dt_(dt), rng_(params.seed) {
   require_positive(dt, "dt");
-  const ContinuousModel m = continuous_model(scales_, params_.span);
-  discretize_into<Filter<1>, 1>(u_, m.a_u, m.b_u, dt);
-  discretize_into<Filter<3>, 3>(v_, m.a_v, m.b_v, dt);
-  discretize_into<Filter<3>, 3>(w_, m.a_w, m.b_w, dt);
-  discretize_into<Filter<1>, 1>(p_, m.a_p, m.b_p, dt);
+  DrydenScales model = scales_;
+  double step = dt;
+  if (params_.convection == GustConvection::Airspeed) {
+    // The filters in the distance travelled: the V = 1 m/s ones, stepped by V dt.
+    DrydenParams unit = params_;
+    unit.airspeed = 1.0;
+    unit.mean_wind_ned.setZero();
+    model = dryden_scales(unit);
+    convection_speed_ = std::max(params_.airspeed, params_.airspeed_floor);
+    step = convection_speed_ * dt;
+  } else {
+    convection_speed_ = scales_.convection_speed;
+  }
+  const ContinuousModel m = continuous_model(model, params_.span);
+  a_u_ = m.a_u, b_u_ = m.b_u, a_p_ = m.a_p, b_p_ = m.b_p;
+  a_v_ = m.a_v, b_v_ = m.b_v, a_w_ = m.a_w, b_w_ = m.b_w;
+  discretize(step);
   out_u_ = m.c_u;
   out_p_ = m.c_p;
   out_v_ = m.c_v;
@@ -200,6 +229,24 @@ Dryden::Dryden(const DrydenParams& params, double dt)
   out_r_ = m.c_r;
   out_q_ = m.c_q;
   draw_initial_state();
+}
+
+void Dryden::discretize(double step) {
+  discretize_into<Filter<1>, 1>(u_, a_u_, b_u_, step);
+  discretize_into<Filter<3>, 3>(v_, a_v_, b_v_, step);
+  discretize_into<Filter<3>, 3>(w_, a_w_, b_w_, step);
+  discretize_into<Filter<1>, 1>(p_, a_p_, b_p_, step);
+}
+
+void Dryden::set_convection_speed(double speed) {
+  BusyGuard guard(busy_, "Dryden", "set_convection_speed()");
+  if (params_.convection != GustConvection::Airspeed)
+    fail("Dryden.set_convection_speed: the convection is 'fixed' (set convection = 'airspeed' to change it)");
+  if (!(speed >= 0.0) || !(speed <= 1000.0)) fail("convection speed must be in [0, 1000] m/s, got ", speed);
+  const double v = std::max(speed, params_.airspeed_floor);
+  if (v == convection_speed_) return;
+  convection_speed_ = v;
+  discretize(v * dt_);  // the states keep their values: the same field, now crossed at v
 }
 
 // The draw order is part of the stream: u (1 normal), v (3), w (3), p (1).
@@ -237,7 +284,9 @@ Eigen::Vector3d Dryden::step() {
 }
 
 Eigen::Vector3d Dryden::gust_unchecked() const {
-  return Eigen::Vector3d(out_u_ * u_.x(0), out_v_.dot(v_.x), out_w_.dot(w_.x));
+  const bool h = params_.horizontal_gusts;
+  return Eigen::Vector3d(h ? out_u_ * u_.x(0) : 0.0, h ? out_v_.dot(v_.x) : 0.0,
+                         params_.vertical_gusts ? out_w_.dot(w_.x) : 0.0);
 }
 
 Eigen::Vector3d Dryden::rates_unchecked() const {

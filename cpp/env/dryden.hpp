@@ -1,11 +1,13 @@
 // Dryden turbulence, MIL-F-8785C low-altitude form (SPEC section 4).
 //
-// Intensities and scale lengths from the height h (in ft inside the formulas, clamped below
-// 10 ft to 10 ft) and the wind speed at 20 ft, W20:
+// Intensities and scale lengths from the height h (in ft inside the formulas, raised to
+// min_model_height, by default MIL-F-8785C's 10 ft floor) and the wind speed at 20 ft, W20:
 //   L_w = h,  L_u = L_v = h / (0.177 + 0.000823 h)^1.2,
 //   sigma_w = 0.1 W20,  sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)^0.4.
 // Frozen turbulence convected past the vehicle at V = max(airspeed, |mean wind|) (in hover the
-// mean wind carries the field past the vehicle). One-sided spectra per rad/s of omega:
+// mean wind carries the field past the vehicle), or, with convection = Airspeed, at a speed the
+// caller sets as it goes (set_convection_speed: the vehicle's airspeed, at least
+// airspeed_floor), as a Dryden block fed the airspeed every step does. One-sided spectra per rad/s of omega:
 //   Phi_u = sigma_u^2 (2 L_u / (pi V)) / (1 + (L_u omega / V)^2)
 //   Phi_v = sigma_v^2 (L_v / (pi V)) (1 + 3 (L_v omega / V)^2) / (1 + (L_v omega / V)^2)^2
 // (Phi_w likewise), i.e. Phi = |H(j omega)|^2 for
@@ -21,6 +23,16 @@
 // covariance, or P - phi P phi^T for steps longer than the filter's time constants; env/lti.hpp),
 // so the sampled series has the Dryden autocovariance at the sample instants for
 // any dt; the initial state is drawn from the stationary distribution (no start-up transient).
+//
+// A convection speed that changes: the field is frozen in space (Taylor), so the filters are the
+// V = 1 m/s ones in the distance travelled xi (T = L / (1 m/s) is L in metres, the noise white
+// per metre) and each step advances xi by V dt: exactly the Dryden spectrum at any constant V,
+// and a smooth change of V only changes how fast the vehicle moves through the same field.
+// The filters are re-discretised when V changes (per frame in the closed loop).
+//
+// Where the gusts act: vertical_gusts / horizontal_gusts false give a zero w, resp. zero u and
+// v, from step() and sample() (and so in the closed loop's wind); the stream of the others is
+// unchanged, bit for bit.
 //
 // Axes: (u, v, w) are the longitudinal, lateral and vertical gusts of the wind axes: u along
 // the horizontal mean wind, or along north when there is none; v 90 deg to the right of u
@@ -46,10 +58,25 @@
 
 namespace snaphover {
 
+// How the gust field is convected past the vehicle.
+enum class GustConvection {
+  Fixed,     // at V = max(airspeed, |mean wind|), fixed for the run (MIL-F-8785C's frozen field)
+  Airspeed,  // at the vehicle's airspeed as it flies, at least airspeed_floor (set_convection_speed)
+};
+const char* gust_convection_name(GustConvection c);  // "fixed", "airspeed"
+GustConvection gust_convection_from_name(const char* name);
+
 struct DrydenParams {
   double w20 = 5.0;       // wind speed at 20 ft (6.1 m) above ground, m/s; sets sigma_w = 0.1 W20
-  double height = 1.0;    // height above ground, m (0 .. 304.8 m; below 10 ft the model uses 10 ft)
-  double airspeed = 5.0;  // vehicle air speed used as convection speed, m/s
+  double height = 1.0;    // height above ground, m (0 .. 304.8 m; below min_model_height the model uses that)
+  double airspeed = 5.0;  // vehicle air speed used as convection speed, m/s (Airspeed: the initial one)
+  GustConvection convection = GustConvection::Fixed;
+  double airspeed_floor = 0.5;  // m/s, the least convection speed with convection = Airspeed
+  // The height below which the formulas use this one, m: MIL-F-8785C's 10 ft (3.048 m). 0: the
+  // true height (which must then be positive).
+  double min_model_height = 3.048;
+  bool vertical_gusts = true;    // false: w = 0 (no vertical gust through the rotor disc)
+  bool horizontal_gusts = true;  // false: u = v = 0
   std::uint64_t seed = 0;
   Eigen::Vector3d mean_wind_ned = Eigen::Vector3d::Zero();  // steady wind, m/s (added by the loop)
   // b of the rotational gusts, m: the rotor diameter 2R of the vehicle the gusts act on. 0: not
@@ -98,6 +125,10 @@ class Dryden {
   void reset();
   // Advance one dt; the new gust in NED (m/s).
   Eigen::Vector3d step();
+  // convection = Airspeed only: the convection speed from the next step on, m/s (raised to
+  // airspeed_floor; finite, at most 1000 m/s). Re-discretises the filters when it changes.
+  void set_convection_speed(double speed);
+  double convection_speed() const { return convection_speed_; }
   // Advance one dt; the new gust as (u, v, w) in wind axes (m/s).
   Eigen::Vector3d step_wind_axes();
   // The current gust without advancing (wind axes / NED).
@@ -133,18 +164,24 @@ class Dryden {
   // The unguarded parts (a guarded call uses them): one step, the gust and rates in wind axes.
   Eigen::Vector3d advance();
   Eigen::Vector3d gust_unchecked() const;
+  void discretize(double step);  // the filters for one step of `step` (s, or m of xi)
   Eigen::Vector3d rates_unchecked() const;
   void draw_initial_state();
 
   DrydenParams params_;
   DrydenScales scales_;
   double dt_;
+  double convection_speed_ = 0.0;  // V now, m/s
   std::int64_t steps_ = 0;
   Rng rng_;
   // u and p: one lag each; v and w: two lags (the Dryden filter) plus the lag that turns them
   // into r_g and q_g. Outputs are linear in the states.
   Filter<1> u_, p_;
   Filter<3> v_, w_;
+  // The continuous filters (re-discretised when the convection speed changes).
+  Eigen::Matrix<double, 1, 1> a_u_, b_u_, a_p_, b_p_;
+  Eigen::Matrix3d a_v_, a_w_;
+  Eigen::Vector3d b_v_, b_w_;
   Eigen::RowVector3d out_v_, out_w_, out_r_, out_q_;
   double out_u_ = 0.0, out_p_ = 0.0;
   BusyFlag busy_;

@@ -321,6 +321,7 @@ bool Helicopter::advance(const Controls& command, const Eigen::Vector3d& wind_ne
     delayed = delay_line_[delay_head_];
     delay_line_[delay_head_] = cmd;
     if (++delay_head_ == delay_line_.size()) delay_head_ = 0;
+    if (!params_.delay_rotor_and_tail) delayed.tail<2>() = cmd.tail<2>();
   }
   const Eigen::Vector4d servo_next = servo_update(delayed);
   const Eigen::Vector4d servo_mid = 0.5 * (servo_ + servo_next);

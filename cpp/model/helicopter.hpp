@@ -154,6 +154,9 @@ class Helicopter {
   }
   double dt() const { return dt_; }
   int delay_steps() const { return delay_steps_; }
+  // The delay every channel has, steps: what a prediction of the state may rely on (0 when the
+  // rotor-speed and tail channels skip the delay).
+  int common_delay_steps() const { return params_.delay_rotor_and_tail ? delay_steps_ : 0; }
   const HelicopterParams& params() const { return params_; }
   const RotorConstants& constants() const { return constants_; }
 

@@ -63,6 +63,9 @@ struct HelicopterParams {
   // Servo on every channel: exp(-Td s)/(tau_a s + 1) (paper), then rate and position limits.
   double servo_tau = 0.029;             // tau_a, s
   double servo_delay = 0.040;           // Td, s (a whole number of dynamics steps)
+  // Whether the rotor-speed and tail-thrust commands pass through Td too (the cyclic always
+  // does): the paper states Td for its servos, not for the motor ESCs.
+  bool delay_rotor_and_tail = true;
   // Limits on the servo outputs (our defaults; +inf switches a limit off).
   double cyclic_limit = 0.2;            // |d_lon|, |d_lat| <= this, rad at the rotor (11.5 deg)
   double cyclic_rate_limit = 10.0;      // rad/s
@@ -168,6 +171,8 @@ struct HelicopterParams {
     f("tail_rotor_tau", &HelicopterParams::tail_rotor_tau, "tail-thrust lag, s (assumed)");
     f("servo_tau", &HelicopterParams::servo_tau, "servo lag tau_a, s");
     f("servo_delay", &HelicopterParams::servo_delay, "transport delay Td, s (a whole number of dynamics steps)");
+    f("delay_rotor_and_tail", &HelicopterParams::delay_rotor_and_tail,
+      "False: the rotor-speed and tail-thrust commands skip the delay Td (the cyclic keeps it)");
     f("cyclic_limit", &HelicopterParams::cyclic_limit, "|cyclic| limit at the rotor, rad");
     f("cyclic_rate_limit", &HelicopterParams::cyclic_rate_limit, "cyclic servo rate limit, rad/s");
     f("rotor_speed_min", &HelicopterParams::rotor_speed_min, "rad/s");

@@ -62,7 +62,7 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
 
   int lookahead = 0;
   if (c.camera_enabled) {
-    camera_ = std::make_unique<CameraStage>(c, Vibration(c.vibration, trim_.state.rotor_speed), heli_.delay_steps(),
+    camera_ = std::make_unique<CameraStage>(c, Vibration(c.vibration, trim_.state.rotor_speed), heli_.common_delay_steps(),
                                             steps_per_frame_);
     focal_px_ = camera_->focal_px();
     lookahead = camera_->lookahead();
@@ -70,7 +70,12 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
   }
   estimation_ = std::make_unique<Estimation>(c, focal_px_);
   // The winds of the frames rendered ahead are drawn ahead (kept until their frame is run).
-  winds_ = std::make_unique<WindSchedule>(c, steps_per_frame_, std::max(lookahead, 1));
+  // Gusts convected at the airspeed lag it by the most frames the delay lets the loop draw
+  // ahead, overlapped or not (the same stream either way).
+  const int convection_lag =
+      std::max(RenderAhead::lookahead_frames(heli_.common_delay_steps(), steps_per_frame_, CameraStage::kMaxLookahead),
+               1) - 1;
+  winds_ = std::make_unique<WindSchedule>(c, steps_per_frame_, std::max(lookahead, 1), convection_lag);
   frame_winds_.assign(static_cast<std::size_t>(steps_per_frame_), c.wind.mean_wind_ned);
 
   // Room for the rows of up to ten simulated minutes up front; a longer run grows the tables
@@ -364,6 +369,11 @@ void ClosedLoop::process_frame() {
   // 1. Camera. The winds as far ahead as the frames rendered ahead need; then those frames
   // queued, and this frame's image taken (rendered ahead, or now).
   const int lookahead = camera_ ? camera_->lookahead() : 0;
+  {
+    const ContinuousState x = heli_.state_vector();
+    const Eigen::Vector3d velocity = body_to_ned(x.segment<3>(kPhi)) * x.segment<3>(kU);
+    winds_->record_airspeed(frame_, (velocity - config_.wind.mean_wind_ned).norm());
+  }
   winds_->draw_until(std::min(frame_ + std::max(lookahead, 1), total_frames_));
   frame_winds_ = winds_->frame(frame_);
   if (camera_) {
@@ -521,6 +531,7 @@ void ClosedLoop::record_camera(double t) {
   r.attitude_command = Eigen::Vector2d(a.roll, a.pitch);
   r.command = command_.vector();
   r.wind = frame_winds_[0];
+  r.gust_convection_speed = winds_->convection_speed(frame_);
   r.height_reference = mission_->height_reference();
   r.position_feedback = mission_->position_feedback() ? 1.0 : 0.0;
   r.velocity_feedback = mission_->velocity_feedback() ? 1.0 : 0.0;

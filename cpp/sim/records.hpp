@@ -42,6 +42,7 @@ struct CameraRecord {
   V2 attitude_command = V2::Constant(kMissing);           // roll, pitch rad (outer loop)
   Eigen::Vector4d command = Eigen::Vector4d::Constant(kMissing);  // the last servo command
   V3 wind = V3::Constant(kMissing);                       // NED m/s at the frame's first step
+  double gust_convection_speed = kMissing;                // m/s the gusts pass at (NaN: no gusts)
   double height_reference = kMissing;                     // m
   double position_feedback = kMissing;                    // 1: on
   double velocity_feedback = kMissing;                    // 1: on
@@ -76,6 +77,7 @@ struct CameraRecord {
     f("attitude_command", attitude_command);
     f("command", command);
     f("wind", wind);
+    f("gust_convection_speed", gust_convection_speed);
     f("height_reference", height_reference);
     f("position_feedback", position_feedback);
     f("velocity_feedback", velocity_feedback);

@@ -54,10 +54,20 @@ class Dryden:
     ----------
     w20 : wind speed at 20 ft (6.1 m), m/s. The paper's "5 m/s mean wind at ground height"
         is ``w20=5``. Sets ``sigma_w = 0.1 * w20``.
-    height : height above ground, m. The formulas use feet and clamp heights below 10 ft
-        (3.05 m) to 10 ft; valid up to 1000 ft (304.8 m).
+    height : height above ground, m. The formulas use feet and raise heights below
+        ``min_model_height`` to it; valid up to 1000 ft (304.8 m).
     airspeed : the vehicle's air speed, m/s. The frozen turbulence field is convected past the
         vehicle at ``V = max(airspeed, |mean_wind|)`` (in hover the mean wind does the carrying).
+    convection : ``"fixed"`` (the default: V as above, for the whole run) or ``"airspeed"``: V
+        follows the vehicle's airspeed as it flies, at least ``airspeed_floor`` (the closed loop
+        sets it each frame from the airspeed one frame earlier; a generator takes
+        ``set_convection_speed``). The field is frozen in space: its filters are the V = 1 m/s
+        ones in the distance flown, so at any constant V the spectrum is Dryden's at V.
+    airspeed_floor : the least convection speed with ``convection="airspeed"``, m/s (> 0).
+    min_model_height : the formulas' height floor, m: MIL-F-8785C's 10 ft (3.048 m) by default,
+        0 for the true height. Scale lengths and intensities both follow it.
+    vertical_gusts, horizontal_gusts : False switches the vertical gust w (through the rotor
+        disc), resp. the horizontal gusts u, v, off; the others are unchanged, bit for bit.
     seed : seed of the core's generator; the same seed gives the same series, bit for bit.
     mean_wind : steady wind (north, east, down), m/s. Not part of the gust: the closed loop adds
         it. Its horizontal direction sets the u axis (north when it is zero).
@@ -77,6 +87,11 @@ class Dryden:
     seed: int = _DRYDEN.seed
     mean_wind: Tuple[float, float, float] = tuple(float(x) for x in _DRYDEN.mean_wind_ned)
     span: Optional[float] = None
+    convection: str = _DRYDEN.convection.name
+    airspeed_floor: float = _DRYDEN.airspeed_floor
+    min_model_height: float = _DRYDEN.min_model_height
+    vertical_gusts: bool = _DRYDEN.vertical_gusts
+    horizontal_gusts: bool = _DRYDEN.horizontal_gusts
 
     def __post_init__(self) -> None:
         mean = np.asarray(self.mean_wind, dtype=float)
@@ -85,8 +100,15 @@ class Dryden:
         object.__setattr__(self, "mean_wind", tuple(float(x) for x in mean))
         if self.span is None:
             object.__setattr__(self, "span", rotor_span())
-        for name in ("w20", "height", "airspeed", "span"):
-            object.__setattr__(self, name, float(getattr(self, name)))
+        for name in ("w20", "height", "airspeed", "span", "airspeed_floor", "min_model_height"):
+            object.__setattr__(self, name, _checks.number(name, getattr(self, name)))
+        if self.convection not in _core.GustConvection.__members__:
+            raise ValueError(f"convection must be one of {sorted(_core.GustConvection.__members__)}, "
+                             f"got {self.convection!r}")
+        for name in ("vertical_gusts", "horizontal_gusts"):
+            if not isinstance(getattr(self, name), (bool, np.bool_)):
+                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, bool(getattr(self, name)))
         object.__setattr__(self, "seed", _checks.seed(self.seed))
         self.params.validate()  # ValueError naming the field
 
@@ -98,6 +120,9 @@ class Dryden:
         p.w20, p.height, p.airspeed, p.seed = self.w20, self.height, self.airspeed, self.seed
         p.mean_wind_ned = np.asarray(self.mean_wind, dtype=float)
         p.span = self.span
+        p.convection = _core.GustConvection.__members__[self.convection]
+        p.airspeed_floor, p.min_model_height = self.airspeed_floor, self.min_model_height
+        p.vertical_gusts, p.horizontal_gusts = self.vertical_gusts, self.horizontal_gusts
         return p
 
     def replace(self, **changes) -> "Dryden":
@@ -131,12 +156,13 @@ class Dryden:
 
     @property
     def convection_speed(self) -> float:
-        """V = max(airspeed, |mean_wind|), m/s."""
+        """V = max(airspeed, |mean_wind|), m/s (with ``convection="airspeed"``, the initial V is
+        max(airspeed, airspeed_floor): the generator's ``convection_speed``)."""
         return float(self.scales.convection_speed)
 
     @property
     def model_height(self) -> float:
-        """The height the formulas use (the given height, at least 10 ft), m."""
+        """The height the formulas use (the given height, at least ``min_model_height``), m."""
         return float(self.scales.model_height)
 
     def psd(self, f: ArrayLike) -> np.ndarray:
