@@ -4,13 +4,15 @@
 Runs the paper's three experiments in Dryden W20 = 5 m/s gusts (their default) -- the 2D
 snapshot (``snapshot-2d``), the 3D snapshot hover (``snapshot-3d``) and the bootstrapped
 take-off (``takeoff``) -- plus the 2D run in calm air (``snapshot-2d-calm``: the same scenario
-with ``wind_enabled = False``; vibration stays on), each for every seed and in three variants:
+with ``wind_enabled = False``; vibration stays on), each for every seed and in four variants:
 
 * ``dc_motor/vision``: the default drivetrain (SPEC 3.1), the vision loop of the scenario;
 * ``ideal/vision``: the previous, infinitely stiff drivetrain (``drivetrain = "ideal"``);
 * ``dc_motor/truth``: the default drivetrain with the outer loop's horizontal position and
   velocity from truth (``horizontal_source = truth``), and in 3D and take-off the height too
-  (``height_source = truth``), on the same seeds and gusts.
+  (``height_source = truth``), on the same seeds and gusts;
+* ``paper/vision``: the vision loop under ``conditions = "paper"`` (the gust conditions under
+  which the model gives the paper's gust swings: scripts/paper_gusts.py).
 
 Usage::
 
@@ -85,7 +87,10 @@ VARIANTS: Dict[str, Tuple[str, str, str]] = {
     "dc_motor/vision": ("dc_motor", "vision", "dc_motor vision"),
     "ideal/vision": ("ideal", "vision", "ideal vision"),
     "dc_motor/truth": ("dc_motor", "truth", "dc_motor truth fb"),
+    "paper/vision": ("dc_motor", "vision", "paper conditions vision"),
 }
+# Variants flown under named conditions (settings CONDITIONS): the others under "spec".
+VARIANT_CONDITIONS: Dict[str, str] = {"paper/vision": "paper"}
 GATE_VARIANT = "dc_motor/vision"
 
 
@@ -169,6 +174,8 @@ def build_scenario(case: str, variant: str, seed: int, duration: Optional[float]
     name, wind, _ = CASES[case]
     drivetrain, feedback, _ = VARIANTS[variant]
     s = sh.scenarios.get(name, seed)
+    if variant in VARIANT_CONDITIONS:
+        s.set("conditions", VARIANT_CONDITIONS[variant])
     c = s.config
     if wind:
         if not c.wind_enabled or c.wind.w20 != W20:
@@ -398,7 +405,7 @@ def markdown_table(rows: Sequence[Dict[str, Any]], records: Sequence[Dict[str, A
     header = ["scenario", "metric", "paper reports", "acceptance (SPEC 8)"]
     for v in variants:
         header += [f"{VARIANTS[v][2]} median", f"{VARIANTS[v][2]} worst"]
-    header.append("pass (" + " / ".join(VARIANTS[v][0] for v in vision) + ")")
+    header.append("pass (" + " / ".join(v.split("/")[0] for v in vision) + ")")
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     previous_case = None
     for r in rows:

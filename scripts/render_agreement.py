@@ -22,18 +22,9 @@ import sys
 
 import numpy as np
 
+from results_header import header
+
 REPO = pathlib.Path(__file__).resolve().parents[1]
-
-
-def header() -> str:
-    commit = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
-                            text=True).stdout.strip() or "unknown"
-    cpu = platform.processor()
-    if os.path.exists("/proc/cpuinfo"):
-        cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
-                   cpu)
-    return (f"commit {commit}, {datetime.date.today().isoformat()}, {os.cpu_count()} CPUs ({cpu}), "
-            f"Python {platform.python_version()}")
 
 
 def main() -> int:

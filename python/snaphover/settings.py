@@ -13,7 +13,9 @@ dict); ``render.backend`` (the renderer: ``"auto"``, ``"cpu"``, ``"osmesa"``, ``
 ``"egl-gpu"``; ``""``, the default: ``$SNAPHOVER_GL``, else auto: a hardware EGL device where
 there is one, else cpu); ``render.threads`` (the cpu backend's threads per frame, default 1);
 ``record_frames`` (keep
-every n-th camera image in the result, 0: none). Enumerations take their names as strings
+every n-th camera image in the result, 0: none); ``conditions`` (``"spec"``, the default physics,
+or ``"paper"``: the gust conditions under which this model gives the paper's gust swings, an
+inference about the paper's unpublished model; see :data:`CONDITIONS`). Enumerations take their names as strings
 (``height_source="snapshot"``, ``vision_lost_action="continue"``). A real setting takes an int
 or a float, never a bool (``duration=True`` is refused); a count or size takes an integer only
 (``flow.patch=2.5`` is refused, not truncated); a switch takes a bool (or 0 / 1).
@@ -30,7 +32,8 @@ import numpy as np
 from . import _checks, _core
 from .results import SimResult
 
-__all__ = ["Scenario", "result_from_loop", "check_seed", "derived_seed", "MAX_SEED"]
+__all__ = ["Scenario", "result_from_loop", "check_seed", "derived_seed", "MAX_SEED", "CONDITIONS",
+           "conditions_settings"]
 
 #: Seeds are unsigned 64-bit integers (checked by _checks.seed, their one home).
 MAX_SEED = _checks.MAX_SEED
@@ -45,6 +48,32 @@ def derived_seed(seed: int, stream: int) -> int:
     z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & mask
     z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & mask
     return z ^ (z >> 31)
+
+#: Named sets of conditions for ``Scenario.set("conditions", name)``:
+#:
+#: * ``"spec"``: the model as specified (changes nothing; the default);
+#: * ``"paper"``: gusts convected at the vehicle's airspeed (floor 0.5 m/s), no vertical gust
+#:   through the rotor disc, no delay on the rotor-speed and tail channels, and the height and
+#:   yaw loops retuned by ITAE for that vehicle: the combination under which the 2D run's gust
+#:   swings come out as the paper's (docs/results/paper_gusts.md; data/paper_conditions.json,
+#:   written by scripts/paper_gusts.py). An inference about the paper's unpublished model, not a
+#:   statement of it.
+CONDITIONS = ("spec", "paper")
+PAPER_CONDITIONS_FILE = "paper_conditions.json"
+
+
+def conditions_settings(name: str) -> Dict[str, Any]:
+    """The settings a named set of :data:`CONDITIONS` applies, as dotted keys."""
+    if name not in CONDITIONS:
+        raise ValueError(f"conditions must be one of {list(CONDITIONS)}, got {name!r}")
+    if name == "spec":
+        return {}
+    import json
+    from importlib import resources
+
+    text = resources.files("snaphover").joinpath("data", PAPER_CONDITIONS_FILE).read_text(encoding="utf-8")
+    return dict(json.loads(text)["settings"])
+
 
 _ALIASES = {
     "w20": "wind.w20",
@@ -166,6 +195,9 @@ class Scenario:
                 c.snapshot = getattr(_core.I2AParams, value)()
         elif key == "gains":
             c.controller = _controller_config(value)
+        elif key == "conditions":
+            for k, v in conditions_settings(value).items():
+                self.set(k, v)
         elif key == "render.backend":
             if not isinstance(value, str):
                 raise ValueError(f"render.backend must be a string, got {value!r}")

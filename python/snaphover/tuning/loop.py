@@ -81,13 +81,19 @@ def loop_spec(
     base: Optional[ControllerConfig] = None,
     outer_latency: int = 0,
     objective: str = "reference",
+    params=None,
 ) -> LoopSpec:
     """Validates the settings and builds the channel's :class:`LoopSpec` (the derivative
     filter constants come from ``base``, default the shipped configuration). ``servo_tau`` and
     ``delay`` default to the vehicle's (``HelicopterParams``), ``dt`` and ``outer_period`` to the
-    closed loop's dynamics step and frame period (``ClosedLoopConfig``)."""
+    closed loop's dynamics step and frame period (``ClosedLoopConfig``). ``params``: the vehicle
+    (default the default one): its linearisation, servo lag and delay (0 on the height and yaw
+    channels when its ``delay_rotor_and_tail`` is off)."""
     _check_channel(channel)
     defaults = _vehicle_defaults()
+    if params is not None:
+        undelayed = channel in SINGLE_CHANNELS and not params.delay_rotor_and_tail
+        defaults = dict(defaults, servo_tau=params.servo_tau, delay=0.0 if undelayed else params.servo_delay)
     servo_tau = defaults["servo_tau"] if servo_tau is None else servo_tau
     delay = defaults["delay"] if delay is None else delay
     dt = defaults["dt"] if dt is None else dt
@@ -115,7 +121,7 @@ def loop_spec(
         raise ValueError(f"horizon ({horizon}) must cover at least two outer periods")
     base = ControllerConfig.default() if base is None else base
     names = pid_names(channel)
-    a, b, used = channel_model(channel, source)
+    a, b, used = channel_model(channel, source, params)
     return LoopSpec(
         channel, a, b, used, float(servo_tau), float(delay), float(dt), float(outer_period),
         float(horizon), getattr(base, names[0]).tau_d, getattr(base, names[-1]).tau_d if len(names) > 1 else 0.0,

@@ -10,8 +10,11 @@ import numpy as np
 
 from .channels import _CASCADES, SINGLE_CHANNELS, _check_channel
 
-def channel_model(channel: str, source: str = "model") -> Tuple[np.ndarray, np.ndarray, str]:
+def channel_model(channel: str, source: str = "model", params=None) -> Tuple[np.ndarray, np.ndarray, str]:
     """The channel's linear hover model ``(A, B, source_used)``.
+
+    ``params``: the vehicle (a :class:`~snaphover.HelicopterParams`; default the default
+    vehicle), linearised about its own hover trim at the default height.
 
     ``source="model"`` (default) takes it from the nonlinear model's own linearisation about the
     hover trim (``snaphover.Helicopter().linearize(trim)``); ``"paper"`` uses paper eq 7/8
@@ -29,7 +32,9 @@ def channel_model(channel: str, source: str = "model") -> Tuple[np.ndarray, np.n
 
         block = paper_models()[channel]
         return np.array(block.A, dtype=float), np.array(block.B, dtype=float).reshape(4), "paper"
-    a, b = _linearized_channel(channel)
+    if params is not None and source == "paper":
+        raise ValueError("params applies to source='model' only (the paper's matrices are one vehicle's)")
+    a, b = _linearized_channel(channel, params)
     return a, b, "model"
 
 
@@ -38,6 +43,15 @@ def _hover_linearization():
     from ..model import Helicopter
 
     heli = Helicopter()
+    return heli.linearize(heli.trim_hover())
+
+
+def _linearization_of(params):
+    if params is None:
+        return _hover_linearization()
+    from ..model import Helicopter
+
+    heli = Helicopter(params)
     return heli.linearize(heli.trim_hover())
 
 
@@ -51,13 +65,13 @@ _SINGLE_BLOCKS_DC = {"height": (("w", "rotor_speed"), "rotor_speed"),
                      "yaw": (("r", "tail_thrust", "rotor_speed"), "tail_thrust")}
 
 
-def _linearized_channel(channel: str) -> Tuple[np.ndarray, np.ndarray]:
-    lin = _hover_linearization()
+def _linearized_channel(channel: str, params=None) -> Tuple[np.ndarray, np.ndarray]:
+    lin = _linearization_of(params)
     if channel in _CASCADES:
         block = lin.lateral if channel == "lateral" else lin.longitudinal
         return np.array(block.A, dtype=float), np.array(block.B, dtype=float).reshape(4)
     full_a, full_b = np.array(lin.A, dtype=float), np.array(lin.B, dtype=float)
-    dc_motor = _hover_drivetrain() == "dc_motor"
+    dc_motor = (_hover_drivetrain() if params is None else str(params.drivetrain)) == "dc_motor"
     if dc_motor:
         omega, r = lin.states.index("rotor_speed"), lin.states.index("r")
         if channel == "height":

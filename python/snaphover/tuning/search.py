@@ -156,6 +156,7 @@ def tune_itae(
     evaluate: str = "linear",
     step_size: Optional[float] = None,
     objective: str = "reference",
+    params=None,
 ) -> TuningResult:
     """Tunes the inner attitude and outer position PIDs of one channel for minimum ITAE.
 
@@ -189,6 +190,8 @@ def tune_itae(
         (height and yaw): ITAE of the deviation after a unit step of the output's acceleration
         entering at the plant, i.e. disturbance rejection (scaled as :data:`DISTURBANCE` says);
         .step_response() stays the reference step, .disturbance_response() gives this one.
+    params: the vehicle to tune for (a :class:`~snaphover.HelicopterParams`, default the default
+        vehicle): its own linearisation about its hover trim, servo lag and delay.
 
     The search is deterministic (Nelder–Mead, fixed initial simplex).
     """
@@ -217,11 +220,13 @@ def tune_itae(
     base = ControllerConfig.default() if base is None else base
     spec = loop_spec(channel, source=source, servo_tau=servo_tau, delay=delay, dt=dt,
                      outer_period=outer_period, horizon=horizon, base=base, outer_latency=outer_latency,
-                     objective=objective)
+                     objective=objective, params=params)
     mats = _LoopMatrices(spec)
     t0 = time.perf_counter()
     if evaluate not in ("linear", "nonlinear"):
         raise ValueError(f"evaluate must be 'linear' or 'nonlinear', got {evaluate!r}")
+    if evaluate == "nonlinear" and params is not None:
+        raise ValueError("params is modelled by the linear evaluation only (the nonlinear step flies the default vehicle)")
     if evaluate == "nonlinear" and spec.disturbance:
         raise ValueError("objective='disturbance' is evaluated on the linear loop only")
     if evaluate == "nonlinear" and outer_latency:
