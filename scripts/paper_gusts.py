@@ -125,8 +125,10 @@ def page(summary, seeds: str, figure_name: str, answer: str) -> str:
                      f"{cell(row, 'max_distance_from_snapshot', 100)} | "
                      f"{cell(row, 'snapshot_position_rms_error', 100)} | {row['completed']}/{row['runs']} |")
     lines += ["", "Each cell: median / worst. The hold error is the largest distance from the snapshot point "
-              "after it is taken; the snapshot rms error is that of the vision estimate (n/a with truth "
-              "feedback, which has none).", "", "## The answer", "", answer, ""]
+              "after it is taken; the snapshot rms error is that of the vision estimate. Both are n/a with "
+              "truth feedback, which holds its start point from t = 0 and has no vision estimate; every cell "
+              "is n/a where a run stopped (its numbers cover part of a run, and a missing sample is not a "
+              "smaller number).", "", "## The answer", "", answer, ""]
     return "\n".join(lines)
 
 
