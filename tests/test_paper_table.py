@@ -28,9 +28,9 @@ def test_table_rows_and_strict_json(tmp_path, capsys):
     printed = capsys.readouterr()
     assert code in (0, 1)
     data = _strict(out_json.read_text())
-    # Every run (4 cases x 3 variants x 1 seed) is recorded, in job order, with its metrics.
+    # Every run (4 cases x 4 variants x 1 seed) is recorded, in job order, with its metrics.
     assert data["seeds"] == [0] and data["duration_override"] == 2.0
-    assert data["total"] == len(data["runs"]) == 12
+    assert data["total"] == len(data["runs"]) == 16
     assert [(r["case"], r["variant"]) for r in data["runs"]] == [
         (c, v) for c in paper_table.CASES for v in paper_table.VARIANTS]
     assert data["completed"] == sum(r["completed"] for r in data["runs"])
@@ -48,9 +48,10 @@ def test_table_rows_and_strict_json(tmp_path, capsys):
     lines = [l for l in printed.out.splitlines() if l.startswith("|")]
     header = [c.strip() for c in lines[0].strip("|").split("|")]
     assert header[:4] == ["scenario", "metric", "paper reports", "acceptance (SPEC 8)"]
-    assert header[4:10] == ["dc_motor vision median", "dc_motor vision worst", "ideal vision median",
-                            "ideal vision worst", "dc_motor truth fb median", "dc_motor truth fb worst"]
-    assert header[10].startswith("pass")
+    assert header[4:12] == ["dc_motor vision median", "dc_motor vision worst", "ideal vision median",
+                            "ideal vision worst", "dc_motor truth fb median", "dc_motor truth fb worst",
+                            "paper conditions vision median", "paper conditions vision worst"]
+    assert header[12].startswith("pass")
     body = lines[2:]
     assert len(body) == len(paper_table.ROWS) == len(data["rows"])
     assert [(r["case"], r["metric"]) for r in data["rows"]] == [(r.case, r.key) for r in paper_table.ROWS]
@@ -59,12 +60,12 @@ def test_table_rows_and_strict_json(tmp_path, capsys):
         assert len(cells) == len(header)
         assert cells[1].startswith(row.label)
         if row.acceptance:
-            assert cells[3] == row.acceptance and cells[10]
+            assert cells[3] == row.acceptance and cells[12]
         else:
-            assert cells[10] == ""
+            assert cells[12] == ""
     snapshot_rms = body[[r.key for r in paper_table.ROWS].index("snapshot_position_rms_error")]
     assert "missing (1)" in snapshot_rms and "**FAIL**" in snapshot_rms
-    assert f"Runs completed: {data['completed']}/12" in printed.out
+    assert f"Runs completed: {data['completed']}/16" in printed.out
     assert "duration overridden to 2 s" in printed.out
     assert out_md.read_text() in printed.out
     assert "paper table" in printed.err  # the tqdm bar

@@ -91,3 +91,17 @@ def test_a_changed_vehicle_climbs_without_yawing():
     swing = math.degrees(np.ptp(np.unwrap(with_ff.euler[:, 2])))
     bare = math.degrees(np.ptp(np.unwrap(without.euler[:, 2]))) if without.ok else math.inf
     assert swing < 0.25 * bare, (swing, bare)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_the_height_filter_takes_gravity_from_the_vehicle(seed):
+    # The 3D loop's height filter integrates the accelerometer's specific force plus gravity
+    # (eq 11-12): it must be the vehicle's. On a 3.71 m/s^2 planet the height estimate holds
+    # SPEC 8's 2 cm rms as on Earth (in calm air: in gusts the lighter-loaded rotor swings the
+    # height twice as much, and the estimate's error grows with the swing). Catches a filter on
+    # standard gravity (then the estimate is off by metres: 6.1 m/s^2 integrated twice).
+    for gravity in (9.81, 3.71):
+        r = scenarios.snapshot_3d(seed=seed, overrides={"helicopter.gravity": gravity, "duration": 6.0,
+                                                        "wind_enabled": False}).run()
+        assert r.ok, r.status
+        assert r.summary()["height_estimate_rms_error"] < 0.02, gravity

@@ -20,21 +20,18 @@ void bind_estimators(py::module_& m) {
   py::class_<HeightFilterParams>(m, "HeightFilterParams",
                                  "Settings of the 3D snapshot height filter (SPEC eq 11-15).")
       .def(py::init<>())
-      .def(py::init([](double alpha, double beta, double gravity, bool loom_scale_by_estimate) {
+      .def(py::init([](double alpha, double beta, bool loom_scale_by_estimate) {
              HeightFilterParams p;
              p.alpha = alpha;
              p.beta = beta;
-             p.gravity = gravity;
              p.loom_scale_by_estimate = loom_scale_by_estimate;
              p.validate();
              return p;
            }),
            py::arg("alpha") = HeightFilterParams{}.alpha, py::arg("beta") = HeightFilterParams{}.beta,
-           py::arg("gravity") = HeightFilterParams{}.gravity,
            py::arg("loom_scale_by_estimate") = HeightFilterParams{}.loom_scale_by_estimate)
       .def_readwrite("alpha", &HeightFilterParams::alpha, "eq 14 weight of the loom climb rate")
       .def_readwrite("beta", &HeightFilterParams::beta, "eq 15 weight of the snapshot range")
-      .def_readwrite("gravity", &HeightFilterParams::gravity, "m/s^2")
       .def_readwrite("loom_scale_by_estimate", &HeightFilterParams::loom_scale_by_estimate,
                      "scale the loom by the current height estimate instead of Z0")
       .def("validate", &HeightFilterParams::validate)
@@ -73,7 +70,9 @@ void bind_estimators(py::module_& m) {
                                    "Height Z (m, up) and climb rate w (m/s, up) from the vertical "
                                    "accelerometer, frame-to-frame loom and the snapshot scale change "
                                    "(SPEC eq 11-15).")
-      .def(py::init<const HeightFilterParams&>(), py::arg("params") = HeightFilterParams{})
+      .def(py::init<const HeightFilterParams&, double>(), py::arg("params") = HeightFilterParams{},
+           py::arg("gravity") = kStandardGravity, "gravity: the vehicle's, m/s^2")
+      .def_property_readonly("gravity", &SnapshotHeightFilter::gravity, "the vehicle's gravity, m/s^2")
       .def("reset", &SnapshotHeightFilter::reset, py::arg("z0"), py::arg("climb_rate") = 0.0,
            "Start at the snapshot with the scale height z0 (m).")
       .def("predict", &SnapshotHeightFilter::predict, py::arg("specific_force_down"), py::arg("dt"),

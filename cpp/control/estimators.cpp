@@ -9,11 +9,12 @@ namespace snaphover {
 void HeightFilterParams::validate() const {
   if (!(alpha >= 0.0 && alpha <= 1.0)) fail("HeightFilterParams.alpha must be in [0, 1], got ", alpha);
   if (!(beta >= 0.0 && beta <= 1.0)) fail("HeightFilterParams.beta must be in [0, 1], got ", beta);
-  require_positive(gravity, "HeightFilterParams.gravity");
 }
 
-SnapshotHeightFilter::SnapshotHeightFilter(const HeightFilterParams& params) : params_(params) {
+SnapshotHeightFilter::SnapshotHeightFilter(const HeightFilterParams& params, double gravity)
+    : params_(params), gravity_(gravity) {
   params_.validate();
+  require_positive(gravity, "SnapshotHeightFilter gravity");
 }
 
 void SnapshotHeightFilter::reset(double z0, double climb_rate) {
@@ -29,7 +30,7 @@ void SnapshotHeightFilter::predict(double specific_force_down, double dt) {
   if (!initialised_) return;
   // Eq 12 uses the previous climb rate, eq 11 then advances it.
   const double previous_rate = climb_rate_;
-  climb_rate_ -= (specific_force_down + params_.gravity) * dt;
+  climb_rate_ -= (specific_force_down + gravity_) * dt;
   height_ += previous_rate * dt;
 }
 

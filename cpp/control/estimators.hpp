@@ -20,7 +20,6 @@ namespace snaphover {
 struct HeightFilterParams {
   double alpha = 0.1;   // eq 14: weight of the loom climb-rate measurement, [0, 1]
   double beta = 0.1;    // eq 15: weight of the snapshot range measurement, [0, 1]
-  double gravity = kStandardGravity;
   // Eq 14 scales the loom by the snapshot height Z0 (the paper). When true, by the current
   // height estimate instead (w = L Z holds for any height; an option beyond the paper).
   bool loom_scale_by_estimate = false;
@@ -32,7 +31,9 @@ struct HeightFilterParams {
 // from the snapshot scale change.
 class SnapshotHeightFilter {
  public:
-  explicit SnapshotHeightFilter(const HeightFilterParams& params = {});
+  // gravity: the vehicle's (m/s^2, > 0); the accelerometer's specific force plus gravity is
+  // the acceleration the filter integrates.
+  explicit SnapshotHeightFilter(const HeightFilterParams& params = {}, double gravity = kStandardGravity);
 
   // Start at the snapshot: Z0 = the height that sets the scale (also the initial estimate).
   void reset(double z0, double climb_rate = 0.0);
@@ -54,9 +55,11 @@ class SnapshotHeightFilter {
   double z0() const { return z0_; }
   bool initialised() const { return initialised_; }
   const HeightFilterParams& params() const { return params_; }
+  double gravity() const { return gravity_; }
 
  private:
   HeightFilterParams params_;
+  double gravity_;
   double z0_ = 0.0, height_ = 0.0, climb_rate_ = 0.0;
   bool initialised_ = false;
 };

@@ -11,14 +11,14 @@ Estimation::Estimation(const ClosedLoopConfig& c, double focal_px)
     : config_(c),
       focal_px_(focal_px),
       z0_(c.assumed_height),
-      filter_(c.height_filter),
+      filter_(c.height_filter, c.helicopter.gravity),
       velocity_filter_(c.velocity_filter) {
   if (c.height_source == HeightSource::Snapshot) {
     filter_.reset(c.assumed_height, 0.0);
   } else if (c.height_source == HeightSource::Bootstrap) {
     HeightFilterParams p = c.height_filter;
     p.loom_scale_by_estimate = true;  // no Z0 before the snapshot: w = L Z with the estimate
-    filter_ = SnapshotHeightFilter(p);
+    filter_ = SnapshotHeightFilter(p, c.helicopter.gravity);
     filter_.reset(c.initial_height, 0.0);  // the known camera height on the ground
     integrator_.reset(c.initial_height);
   }
@@ -39,7 +39,7 @@ void Estimation::snapshot_taken(double t) {
   if (config_.height_source == HeightSource::Bootstrap) {
     z0_ = integrator_.height();  // the integrated height becomes the scale from now on
     const double climb = filter_.climb_rate();
-    filter_ = SnapshotHeightFilter(config_.height_filter);
+    filter_ = SnapshotHeightFilter(config_.height_filter, config_.helicopter.gravity);
     filter_.reset(z0_, climb);
   }
 }

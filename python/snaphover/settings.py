@@ -195,6 +195,9 @@ class Scenario:
                 c.snapshot = getattr(_core.I2AParams, value)()
         elif key == "gains":
             c.controller = _controller_config(value)
+        elif key == "height_filter.gravity":
+            raise ValueError("height_filter.gravity is no longer a setting: the height filter uses the vehicle's "
+                             "gravity, helicopter.gravity")
         elif key == "conditions":
             for k, v in conditions_settings(value).items():
                 self.set(k, v)
