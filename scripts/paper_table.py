@@ -196,10 +196,10 @@ def build_scenario(case: str, variant: str, seed: int, duration: Optional[float]
     if c.helicopter.drivetrain != drivetrain:
         raise RuntimeError(f"drivetrain {drivetrain!r} did not take effect (got {c.helicopter.drivetrain!r})")
     if feedback == "truth":
-        c.horizontal_source = sh._core.HorizontalSource.truth
+        c.horizontal_source = sh.HorizontalSource.truth
         if name != "snapshot-2d":
-            c.height_source = sh._core.HeightSource.truth
-        if c.horizontal_source != sh._core.HorizontalSource.truth:
+            c.height_source = sh.HeightSource.truth
+        if c.horizontal_source != sh.HorizontalSource.truth:
             raise RuntimeError("horizontal_source = truth did not take effect")
     return s
 
@@ -211,7 +211,7 @@ def _truth_structured(s, result_from_loop) -> Tuple[Any, Dict[str, Any]]:
 
     c = s.config
     events = list(c.events)
-    events.append(sh._core.Event(0.0, sh._core.EventKind.position_feedback, 0.0))
+    events.append(sh.Event(0.0, sh.EventKind.position_feedback, 0.0))
     c.events = events
     # Pass 1: until the snapshot (or the end).
     loop = s.build()

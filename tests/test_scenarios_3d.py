@@ -116,7 +116,7 @@ def test_full_resolution_field_gives_the_same_estimates_in_calm_air(calm):
 
 
 def test_flow_field_level_setting_is_checked_and_auto_follows_the_camera():
-    assert sh._core.ClosedLoopConfig().flow_field_level == 0  # the full field unless asked
+    assert sh.ClosedLoopConfig().flow_field_level == 0  # the full field unless asked
     for bad in (-2, 5):
         with pytest.raises(ValueError, match="flow_field_level"):
             scenarios.snapshot_3d(seed=0, flow_field_level=bad).build()
@@ -151,7 +151,7 @@ def test_resnapshot_on_scale_keeps_the_height_estimate_through_a_30_percent_clim
     # error on as the new Z0). Checked by hand: resnapshot_scale = 0 loses the estimate
     # (0.83 m rms, and the loop diverges; fails).
     s = scenarios.snapshot_3d(seed=0, wind_enabled=False, duration=4.0, climb_rate=0.3)
-    s.config.events = [sh._core.Event(0.5, sh._core.EventKind.height_reference, 1.3)]
+    s.config.events = [sh.Event(0.5, sh.EventKind.height_reference, 1.3)]
     r = s.run()
     assert r.ok, r.status
     assert r.height[-1] == pytest.approx(1.3, abs=0.02)

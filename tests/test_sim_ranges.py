@@ -66,5 +66,5 @@ def test_a_run_whose_vision_never_works_stops_readably(texture):
 def test_a_short_camera_dropout_does_not_stop_the_run():
     # 0.3 s of dropped frames are within the default 0.5 s: the run goes on.
     s = scenarios.snapshot_2d(seed=0, duration=5.0)
-    s.config.events = [sh._core.Event(4.0, sh._core.EventKind.camera_dropout, 0.3)]
+    s.config.events = [sh.Event(4.0, sh.EventKind.camera_dropout, 0.3)]
     assert s.run().ok

@@ -14,7 +14,7 @@ LOST = 2.0  # telemetry value of LockState.lost
 
 
 def _dropout(start: float, seconds: float):
-    return [sh._core.Event(start, sh._core.EventKind.camera_dropout, seconds)]
+    return [sh.Event(start, sh.EventKind.camera_dropout, seconds)]
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2, 3])
@@ -50,7 +50,7 @@ def _drift_away(action: str):
     # out and the snapshot is lost within the first half metre or so.
     s = scenarios.snapshot_2d(seed=0, wind_enabled=False, duration=4.0, snapshot_time=0.04,
                               position_feedback_after_snapshot=False)
-    s.config.snapshot_lost_action = getattr(sh._core.SnapshotLostAction, action)
+    s.config.snapshot_lost_action = getattr(sh.SnapshotLostAction, action)
     return s.run()
 
 

@@ -26,7 +26,7 @@ PERIOD = 1.0 / 50.0
 
 
 def _dropout(start: float, seconds: float):
-    return [sh._core.Event(start, sh._core.EventKind.camera_dropout, seconds)]
+    return [sh.Event(start, sh.EventKind.camera_dropout, seconds)]
 
 
 @pytest.mark.parametrize("texture", [FLAT, np.full((1, 1), 100, np.uint8)], ids=["flat", "1x1"])

@@ -182,7 +182,7 @@ def test_a_modified_scenario_is_sent_as_its_settings(sequential):
     with pytest.raises(ValueError, match="texture array"):
         sh.sweep(s, seeds=[1], executor="sequential", progress=False)
     s = sh.scenarios.snapshot_2d()   # events are no dotted-key setting
-    s.config.events = [sh._core.Event(1.0, sh._core.EventKind.take_snapshot)]
+    s.config.events = [sh.Event(1.0, sh.EventKind.take_snapshot)]
     with pytest.raises(ValueError, match="cannot be sent as dotted keys"):
         sh.sweep(s, seeds=[1], executor="sequential", progress=False)
 
