@@ -1,4 +1,4 @@
-"""The Gymnasium environment snaphover/SnapshotHover-v0 (issue 14, part 3)."""
+"""The Gymnasium environment snaphover/SnapshotHover-v0."""
 from __future__ import annotations
 
 import subprocess
@@ -111,3 +111,57 @@ def test_async_vector_env_with_two_workers_matches_sequential_stepping():
                     np.testing.assert_array_equal(obs[key][i], sequential[i][k][0][key])
     finally:
         vec.close()
+
+
+# Calm air from rest at the hover point: what the actions do is then all that moves the vehicle.
+CALM = {"duration": 3.0, "wind_enabled": False, "initial_velocity_ned": [0.0, 0.0, 0.0], "vibration_enabled": False}
+
+
+def velocity_after(env, action, seconds):
+    env.reset(seed=0)
+    loop = env.unwrapped._loop
+    for _ in range(int(round(seconds * 50))):
+        env.step(np.asarray(action, dtype=np.float32))
+    return np.asarray(loop.telemetry()["velocity"][-1])
+
+
+def test_attitude_actions_move_the_vehicle_as_documented():
+    # Heading 0 (body x north): a positive pitch (nose up) accelerates it backwards, south; a
+    # positive roll (bank right) to its right, east. Against the zero action over 1 s.
+    # Catches an action of the wrong sign or axis.
+    env = make(action="attitude", observation=("estimate",), overrides=CALM)
+    still = velocity_after(env, [0.0, 0.0], 1.0)
+    pitched = velocity_after(env, [0.0, 0.5], 1.0) - still
+    rolled = velocity_after(env, [0.5, 0.0], 1.0) - still
+    assert pitched[0] < -0.2 and abs(pitched[1]) < 0.3 * abs(pitched[0])
+    assert rolled[1] > 0.2 and abs(rolled[0]) < 0.3 * abs(rolled[1])
+    env.close()
+
+
+def test_a_velocity_set_point_is_flown():
+    # +0.5 m/s north (max_speed 1 m/s: action 0.5) from rest: near 0.5 m/s north, ~0 east after
+    # 2 s. Catches a set-point of the wrong sign or axis, or one the loop does not fly.
+    env = make(action="velocity", observation=("estimate",), overrides=CALM)
+    v = velocity_after(env, [0.5, 0.0], 2.0)
+    assert abs(v[0] - 0.5) < 0.15 and abs(v[1]) < 0.1
+    env.close()
+
+
+def test_the_reward_rises_as_the_vehicle_nears_the_hover_point():
+    # Started 30 cm above the hover height, the height loop brings it down within ~1 s (then,
+    # with no position loop under a zero attitude action, it drifts): over that second the
+    # distance falls and the reward (minus the distance, minus the action penalty) rises with
+    # it. Catches a reward of the wrong sign or measured from the wrong point.
+    env = make(action="attitude", observation=("estimate",), overrides={**CALM, "initial_height": 1.3})
+    env.reset(seed=0)
+    rewards, distances = [], []
+    for _ in range(50):
+        _, reward, _, _, _ = env.step(np.zeros(2, np.float32))
+        truth = env.unwrapped._last.truth
+        rewards.append(reward)
+        distances.append(np.hypot(np.hypot(*truth["position"][:2]), -truth["position"][2] - 1.0))
+    rewards, distances = np.array(rewards), np.array(distances)
+    assert distances[-1] < distances[0] - 0.1
+    assert rewards[-1] > rewards[0] + 0.1
+    np.testing.assert_allclose(rewards, -distances, atol=1e-9)  # zero action: no penalty
+    env.close()

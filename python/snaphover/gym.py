@@ -15,7 +15,9 @@ Options (``gymnasium.make(..., **options)``):
 * ``scenario``: ``"snapshot-2d"`` (default), ``"snapshot-3d"`` or ``"takeoff"``; ``seed`` of
   ``reset`` seeds its gusts and IMU; ``overrides`` any scenario settings (dotted keys).
 * ``action``: ``"attitude"`` (roll and pitch offsets from the hover trim, rad, within
-  +-``max_tilt``; heading and height held at their references), ``"velocity"`` (a north/east
+  +-``max_tilt``; heading and height held at their references; body axes as everywhere: a
+  positive roll banks right and accelerates the vehicle to its right, a positive pitch raises
+  the nose and accelerates it backwards), ``"velocity"`` (a north/east
   velocity set-point, m/s within +-``max_speed``, flown by the built-in outer loop on its own
   velocity estimate) or ``"raw"`` (servo commands as offsets from the trim, scaled to [-1, 1];
   the resulting command is kept inside the servo limits where the trim is off-centre).
@@ -110,6 +112,13 @@ class SnapshotHoverEnv(gymnasium.Env):
 
     # -- Gymnasium API -----------------------------------------------------------------------
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        """Start an episode: a new closed loop of the scenario, run for its first frame.
+
+        ``seed`` seeds the run (its gusts and IMU; the same seed gives the same episode bit for
+        bit); without one, the env's generator draws it. ``options`` is unused. Returns the
+        first frame's observation and ``info`` with the time ``t`` (s), the loop's ``status``
+        and the run's ``seed``.
+        """
         super().reset(seed=seed)
         run_seed = int(self.np_random.integers(0, 2**31 - 1)) if seed is None else int(seed)
         scenario = self._scenario(run_seed)
@@ -124,6 +133,15 @@ class SnapshotHoverEnv(gymnasium.Env):
         return self._observation(self._last), {"t": self._last.t, "status": self._last.status, "seed": run_seed}
 
     def step(self, action):
+        """Apply ``action`` (in the action space, [-1, 1] per component; see the module doc for
+        what each kind means) from this frame on, and run one camera frame (20 ms).
+
+        Returns ``(observation, reward, terminated, truncated, info)``: the reward is minus the
+        body's distance (m) from the hover point minus ``action_penalty`` times the action's
+        squared norm; ``terminated`` when the run diverged, ``truncated`` at the scenario's
+        duration; ``info`` has ``t`` (s) and ``status``. Raises ``ValueError`` for an action
+        that is not finite or lies outside [-1, 1], ``RuntimeError`` before ``reset``.
+        """
         if self._loop is None:
             raise RuntimeError("call reset() before step()")
         a = np.asarray(action, dtype=float).reshape(self.action_space.shape)
@@ -144,6 +162,8 @@ class SnapshotHoverEnv(gymnasium.Env):
         return self._observation(self._last), reward, terminated, truncated, info
 
     def render(self):
+        """With ``render_mode="rgb_array"``: the camera's RGB view of the current frame,
+        (rows, cols, 3) uint8 at the camera's full size; otherwise None."""
         if self.render_mode != "rgb_array" or self._loop is None:
             return None
         if self._renderer is None:
