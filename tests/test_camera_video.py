@@ -1,4 +1,4 @@
-"""Kept camera images (ClosedLoopConfig.record_frames) and camera videos (issue 16, item 4).
+"""Kept camera images (ClosedLoopConfig.record_frames) and camera videos.
 
 The kept images are checked against a second method (the images step_frame() hands out for the
 same frames); the videos by reading them back (frame count, size, and the camera image inside).

@@ -1,5 +1,5 @@
 """`snaphover run` never loses or muddles results and never answers a user's mistake with a
-traceback (issue 17, items 6, 7 and 8).
+traceback.
 
 Before: every mistake ended in a traceback or ``SystemExit(message)`` (exit status 1, the
 status of a run that diverged); ``--out`` was checked only after the whole simulation; a second

@@ -1,5 +1,5 @@
 """The shipped (tuned) gains in the closed loop's truth-feedback mode (sim::ClosedLoop without a
-camera, cpp/sim/): issue 6's nonlinear acceptance in the loop the scenarios run, and agreement
+camera, cpp/sim/): the nonlinear acceptance of the gains in the loop the scenarios run, and agreement
 of that loop (also behind snaphover.control.fly_truth) with an independent step-by-step Python
 implementation of the same multi-rate plumbing (model and controller bindings only)."""
 from __future__ import annotations

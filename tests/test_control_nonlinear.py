@@ -1,6 +1,6 @@
 """Acceptance of the shipped (tuned) gains on the nonlinear helicopter with truth feedback:
 the full model with the 40 ms delay, servo lags and limits, flown by the C++ controller in one
-C++ call (snaphover.control.fly_truth). Issue 6: return from a 0.1 m offset to within 1 cm in
+C++ call (snaphover.control.fly_truth): return from a 0.1 m offset to within 1 cm in
 5 s, and hold a 1 m hover against Dryden turbulence W20 = 5 m/s."""
 from __future__ import annotations
 

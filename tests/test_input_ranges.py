@@ -1,4 +1,4 @@
-"""Inputs that used to be accepted and should not be (issue 17, item 10).
+"""Inputs that used to be accepted and should not be.
 
 Before: ``Helicopter.step([0, 0, 300])`` took 3 values and set the tail thrust to 0,
 ``h.run(2.5)`` ran 2 steps, ``duration=True`` ran 1 s, ``HelicopterParams`` took 1e300 for mass,

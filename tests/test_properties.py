@@ -1,12 +1,12 @@
-"""Property tests over the public API (issue 17, item 12), with hypothesis.
+"""Property tests over the public API, with hypothesis.
 
 Whatever the input (constructors, settings, images, commands): no crash, no hang, and either a
 result that passes its own validation or a ValueError / TypeError with a message. Each test has a
 fixed seed (derandomize), a bounded number of examples and a deadline, so the run is the same
 every time and takes well under a minute; a watchdog ends the process with a traceback if an
 example hangs. Every bug these found is fixed where the value lives (C++), with the input kept
-as an explicit example. Issue 17's item 10 inputs (physical ranges, counts, command shapes) are
-in the properties too; their named cases are in tests/test_input_ranges.py.
+as an explicit example. The bad inputs of tests/test_input_ranges.py (physical ranges, counts, command shapes) are
+in the properties too, there as named cases.
 
 The same file runs under AddressSanitizer and UndefinedBehaviorSanitizer (scripts/sanitize.sh):
 there every input also goes through the instrumented C++.

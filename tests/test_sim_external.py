@@ -1,4 +1,4 @@
-"""Your own parts in the loop (issue 14, part 2): set_estimate, set_attitude_command, set_controls.
+"""Your own parts in the loop: set_estimate, set_attitude_command, set_controls.
 
 Each input replaces one stage from the next frame on and holds until replaced. The checks are
 physical (signs of the response, a hover held or lost) and structural (the render-ahead overlap

@@ -1,4 +1,4 @@
-"""Closed-loop features that had no test of their own (issue 11): the speed-below snapshot
+"""Closed-loop features that had no test of their own: the speed-below snapshot
 trigger, the height-estimate scale, IMU biases in the loop, the yaw-reference, horizontal-source
 and velocity-feedback events, trim and hold in a mean wind, the vibrated render, derotation, the
 paper's exact configuration, the velocity estimate and the re-snapshot with a vision height.
@@ -8,7 +8,7 @@ section 6 conversions, f * angle), the steady state of the control law with the 
 gains, the estimators' equations run on their own (the bound filter classes), the servo delay
 (nothing a command changes can show before Td), or SPEC section 8. The comment above each
 closed-loop test names the breakage it catches; each was checked by hand by breaking the feature
-through the config (see the report of issue 11).
+through the config.
 
 Runs are short (1-6 s) and use a 200 px camera where the feature allows; without a camera a run
 costs milliseconds. Most use calm air: there nothing is random, so one run is the whole story;
@@ -474,9 +474,9 @@ def test_vision_loop_holds_the_snapshot_point_in_a_mean_wind():
     assert np.abs(r.height - 1.0).max() < 0.01
 
 
-# Catches: a gust observer whose zero point is the calm hover rather than the trim (fixed in
-# issue 11: a steady wind then read as a permanent gust, turning the heading ~0.7 deg (yaw) and
-# moving the height ~6 cm (height) in 2 m/s); checked by hand before the fix: both failed.
+# Catches: a gust observer whose zero point is the calm hover rather than the trim (a steady
+# wind is then read as a permanent gust, turning the heading ~0.7 deg (yaw) and moving the
+# height ~6 cm (height) in 2 m/s); checked by hand with that observer: both failed.
 @pytest.mark.parametrize("feedforward", ["yaw", "height"])
 def test_gust_feedforward_leaves_a_mean_wind_trim_alone(feedforward):
     # As test_truth_loop_started_in_a_mean_wind_stays_put with one gust feedforward on: an

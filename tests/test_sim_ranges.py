@@ -1,4 +1,4 @@
-"""Integer settings have ranges that make sense, checked before use (issue 17, item 3).
+"""Integer settings have ranges that make sense, checked before use.
 
 Before: ``duration=85899346.92`` ran 50 frames and said "ok" (the frame count wrapped), 4.3e7 gave
 a negative count, ``search_radius=2**31-1`` hung, ``refine_shift=2**30`` returned a result marked
@@ -47,9 +47,9 @@ def test_paper_i2a_integer_settings_are_bounded(settings, words):
 
 @pytest.mark.parametrize("texture", ["flat", "tiny"])
 def test_a_run_whose_vision_never_works_stops_readably(texture):
-    # Issue 17, item 4. Before: over a textureless ground the flow and snapshot were NaN in
-    # every frame, the vehicle drifted away and the status said "ok". Now a vision-fed loop
-    # with no valid measurement for max_vision_gap (0.5 s) stops, saying so.
+    # Over a textureless ground the flow and snapshot are NaN in every frame: a vision-fed loop
+    # with no valid measurement for max_vision_gap (0.5 s) stops, saying so. Catches a loop
+    # that drifts away blind while its status says "ok".
     import numpy as np
 
     image = np.full((512, 512), 100, np.uint8) if texture == "flat" else np.full((1, 1), 100, np.uint8)

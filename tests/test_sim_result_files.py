@@ -1,4 +1,4 @@
-"""SimResult.load on damaged files raises ValueError naming the file (issue 17, item 9).
+"""SimResult.load on damaged files raises ValueError naming the file.
 
 Before: BadZipFile, EOFError, KeyError or JSONDecodeError, depending on the damage.
 """

@@ -1,4 +1,4 @@
-"""Seeds (issue 17, item 8): unsigned 64-bit, checked, and the component seeds derived by a mix.
+"""Seeds: unsigned 64-bit, checked, and the component seeds derived by a mix.
 
 Before: seed -1 and seeds >= 2^64 gave a pybind11 traceback, and the IMU seed seed + 1_000_003
 could never work near 2^64.

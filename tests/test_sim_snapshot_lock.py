@@ -1,4 +1,4 @@
-"""The closed loop with the snapshot's lock check (issue 12): dropped camera frames, a lost
+"""The closed loop with the snapshot's lock check: dropped camera frames, a lost
 snapshot, and what follows it (``snapshot_lost_action``)."""
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Frame-by-frame stepping (issue 14, part 1): ``ClosedLoop.step_frame()``.
+"""Frame-by-frame stepping: ``ClosedLoop.step_frame()``.
 
 Stepping is the same loop as ``run()``: the telemetry must be identical bit for bit, and what a
 frame returns must be what the loop recorded for it (the image the vision saw, the IMU samples

@@ -1,4 +1,4 @@
-"""Thread rules of ClosedLoop (issue 17, items 1, 2 and 13).
+"""Thread rules of ClosedLoop.
 
 run() and step_frame() run on one thread at a time: a second call, or a command, while one runs
 raises RuntimeError ("busy"); telemetry() may be read from any thread during a run and is a

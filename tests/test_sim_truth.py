@@ -1,5 +1,5 @@
 """The closed loop with truth feedback (no camera): the multi-rate plumbing, the tuned gains on
-the nonlinear model (issue 6's nonlinear acceptance), events, divergence statuses, seeds."""
+the nonlinear model, events, divergence statuses, seeds."""
 from __future__ import annotations
 
 import numpy as np

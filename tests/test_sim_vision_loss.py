@@ -1,4 +1,4 @@
-"""A run that loses vision says so, with the cause, whether it stops or flies on (issue 17, item 4).
+"""A run that loses vision says so, with the cause, whether it stops or flies on.
 
 Before: with ``max_vision_gap = 0`` (the only way to fly on) a run over a textureless ground
 ended "ok" and nothing in ``summary()`` said that vision never worked; the stop message gave no

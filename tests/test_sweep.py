@@ -1,4 +1,4 @@
-"""sh.sweep (issue 15): one row per run on every executor, failed runs as rows, resume, the CLI."""
+"""sh.sweep: one row per run on every executor, failed runs as rows, resume, the CLI."""
 from __future__ import annotations
 
 import json

@@ -1,4 +1,4 @@
-"""Thread rules of the objects whose long calls release the GIL (issue 17, items 2 and 13).
+"""Thread rules of the objects whose long calls release the GIL.
 
 - Helicopter, SnapshotTracker (vision.Snapshot), the Dryden generator: one call at a time. While
   a long call (run / match / sample) runs in one thread, any call that changes the object, or
@@ -56,7 +56,7 @@ def test_helicopter_calls_during_run_raise_busy_and_leave_the_run_intact():
     # Breakage caught: without the guard, step()/reset()/_assign() during run() (which runs
     # without the GIL) change the state under the running thread (another result, a wrong step
     # count), and _assign from a helicopter with another dt reallocates the delay line run() is
-    # writing (heap-use-after-free; seen before the fix).
+    # writing (heap-use-after-free without the busy guard; seen by hand).
     n = 100_000
     h, trim = trimmed_helicopter()
     done = []
@@ -178,7 +178,7 @@ def test_one_i2a_in_many_threads_gives_the_sequential_results():
 
 def test_snapshot_capture_or_match_during_a_match_raises_busy():
     # Breakage caught: capture() during a match (which runs without the GIL) replaced the
-    # snapshot the match was reading: heap-use-after-free, a crash (seen before the fix); two
+    # snapshot the match was reading: heap-use-after-free, a crash (seen by hand without the guard); two
     # matches at once raced on the warm start.
     source = texture(size=1600)
     i2a = sh.I2A.accurate()

@@ -1,4 +1,4 @@
-"""tune_scenario (issue 15, part 4): Nelder-Mead on the vision-in-the-loop simulation, each
+"""tune_scenario: Nelder-Mead on the vision-in-the-loop simulation, each
 candidate a sweep over the same seeds."""
 from __future__ import annotations
 

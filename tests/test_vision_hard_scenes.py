@@ -1,4 +1,4 @@
-"""Accurate-mode translation on hard ground (issue 12, part 2): smooth low-contrast fields and
+"""Accurate-mode translation on hard ground: smooth low-contrast fields and
 piecewise-flat scenes with sharp edges, displaced by exact sub-pixel (Fourier) shifts.
 
 Scenes come from snaphover.vision.procedural_texture ("smooth": power spectrum 1/f^4,

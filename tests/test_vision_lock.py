@@ -1,4 +1,4 @@
-"""The snapshot's lock check (issue 12): a registration that lands in a wrong minimum is
+"""The snapshot's lock check: a registration that lands in a wrong minimum is
 detected from the registration itself (the correlation of the registered overlap), re-acquired
 from zero, or reported lost as NaN, never returned as a confident wrong answer."""
 from __future__ import annotations

@@ -1,4 +1,4 @@
-// The thread rule of objects whose long calls release the GIL (issue 17, item 2): one call at a
+// The thread rule of objects whose long calls release the GIL: one call at a
 // time per object. A call made while another thread is inside a guarded call of the same object
 // throws std::runtime_error ("Helicopter is busy: step() while run() runs in another thread"),
 // which pybind11 raises as RuntimeError, instead of racing on the object's state. This is the

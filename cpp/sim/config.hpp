@@ -184,7 +184,7 @@ struct ClosedLoopConfig {
   // (0: never): the height has moved by about that fraction since the snapshot, and the
   // scale registration of a larger change is no longer reliable (3D: it loses lock near 12 %).
   double resnapshot_scale = 0.0;
-  // Lock check of every snapshot registration and what follows a loss (issue 12).
+  // Lock check of every snapshot registration and what follows a loss.
   LockParams snapshot_lock;
   SnapshotLostAction snapshot_lost_action = SnapshotLostAction::HoldVelocity;
   std::vector<Event> events;

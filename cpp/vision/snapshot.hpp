@@ -1,4 +1,4 @@
-// Registration against a stored snapshot that knows when it is lost (issue 12).
+// Registration against a stored snapshot that knows when it is lost.
 //
 // Tracking warm-starts each frame from the last trusted match, which is fast and follows large
 // scale changes, but a frame far from that start (dropped frames, a hard gust) can land in a

@@ -31,7 +31,7 @@ def _one_line(message: Any) -> str:
     return " ".join(str(message).split())
 
 
-# --- snaphover run (closed-loop scenarios, issue 7) ------------------------------------------
+# --- snaphover run (closed-loop scenarios) ----------------------------------------------------
 #: The files ``snaphover run`` writes into --out (besides the figures, plotting.FIGURE_NAMES as
 #: <name>.png): what it refuses to overwrite without --force, and what --force removes.
 RUN_FILES = ("telemetry.npz", "summary.json", "camera.mp4")
@@ -216,7 +216,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _add_sweep(commands) -> None:
-    # snaphover sweep (issue 15): the parser and the command live with the sweeps.
+    # snaphover sweep: the parser and the command live with the sweeps.
     from .sweeps import add_sweep_parser
 
     add_sweep_parser(commands)

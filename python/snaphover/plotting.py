@@ -191,7 +191,7 @@ def save_figures(result: SimResult, directory: PathLike, dpi: int = 110) -> Dict
     return paths
 
 
-# --- sweeps (issue 15): distributions over seeds from a sh.sweep table ------------------------
+# --- sweeps: distributions over seeds from a sh.sweep table ------------------------
 #: Axis label and unit of each SimResult.summary() metric (a sweep table's metric columns).
 METRIC_LABELS: Dict[str, tuple] = {
     "max_distance_from_snapshot": ("max distance from the snapshot point", "m"),
@@ -331,7 +331,7 @@ def sweep_figures(table, by: Optional[Sequence[str]] = None, metrics: Optional[S
     return out
 
 
-# ----- Camera videos (issue 16) -------------------------------------------------------------
+# ----- Camera videos -------------------------------------------------------------
 
 #: What camera_video can draw over the camera's view.
 VIDEO_OVERLAYS = ("flow", "snapshot")

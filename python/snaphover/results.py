@@ -200,7 +200,7 @@ class SimResult(Mapping[str, np.ndarray]):
                     scenario=str(npz["scenario"]),
                     snapshot_time=float(npz["snapshot_time"]),
                     seed=int(npz["seed"]),
-                    # (absent in files written before issue 17: unknown)
+                    # (absent in files of older versions: unknown)
                     vision_lost_at=float(npz["vision_lost_at"]) if "vision_lost_at" in npz.files else math.nan,
                     vision_lost_time=float(npz["vision_lost_time"]) if "vision_lost_time" in npz.files else math.nan,
                     config=json.loads(str(npz["config_json"])) if "config_json" in npz.files else {},
@@ -367,7 +367,7 @@ class SimResult(Mapping[str, np.ndarray]):
           ``height_estimate_error_at_snapshot_relative`` (-, that divided by the true height);
           ``scale_height`` (m, the height that scales flow and snapshot, at frame k; present
           only when recorded and a snapshot was taken).
-        Snapshot lock (issue 12; NaN without a snapshot or without lock telemetry):
+        Snapshot lock (NaN without a snapshot or without lock telemetry):
           ``snapshot_lost_frames`` (frames k..n-1 whose registration failed its lock check with
           nothing re-acquired: their estimate is NaN) and ``snapshot_reacquisitions`` (frames
           re-acquired from zero); :meth:`snapshot_events` lists when.
@@ -427,7 +427,7 @@ class SimResult(Mapping[str, np.ndarray]):
                 out["snapshot_position_rms_error"] = _strict_rms(e)
                 out["snapshot_position_max_error"] = _strict_max(e)
 
-        # The lock check (issue 12): frames after the snapshot whose registration was lost, and
+        # The lock check: frames after the snapshot whose registration was lost, and
         # re-acquisitions; NaN without a snapshot or lock telemetry.
         out["snapshot_lost_frames"] = nan
         out["snapshot_reacquisitions"] = nan

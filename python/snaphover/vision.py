@@ -480,7 +480,7 @@ def procedural_texture(kind: str = "pink", size: int = 640, seed: int = 0) -> np
 
     kind: ``"pink"`` (power spectrum 1/f, fine detail), ``"brown"`` (1/f^2, smooth),
     ``"band"`` (band-pass noise around 1/40 cycles/px), ``"blobs"`` (sum of random Gaussian
-    blobs of radii 3-30 px), and two hard scenes for sub-pixel registration (issue 12):
+    blobs of radii 3-30 px), and two hard scenes for sub-pixel registration:
     ``"smooth"`` (power spectrum 1/f^4: almost all of its variance in wavelengths of a
     hundred px and more; rescale it to a low contrast to mimic featureless ground) and
     ``"shapes"`` (piecewise flat: random convex polygons and discs of constant gray levels
