@@ -43,6 +43,7 @@ import numpy as np
 import scipy.optimize
 
 import snaphover as sh
+from snaphover.tuning.loop import _LoopMatrices, _poles  # internals under test
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 OUTPUT = ROOT / "python" / "snaphover" / "data" / "scenario_gains.json"
@@ -124,10 +125,10 @@ def linear_damping(config: sh.ControllerConfig) -> dict:
     out = {}
     for channel in ("yaw", "height"):
         spec = tuning.loop_spec(channel, base=config)
-        mats = tuning._LoopMatrices(spec)
+        mats = _LoopMatrices(spec)
         g = getattr(config, channel)
         phi, _, _, _ = mats.lifted([g.kp, g.ki, g.kd])
-        poles, _ = tuning._poles(phi, spec.outer_period)
+        poles, _ = _poles(phi, spec.outer_period)
         out[channel] = -math.inf if poles.real.max() >= 0 else float(tuning.damping_ratios(poles).min())
     return out
 

@@ -35,3 +35,55 @@ def test_user_facing_text_does_not_reach_into_core():
     offenders = [str(f.relative_to(root)) for f in files if "sh._core" in f.read_text() or
                  "snaphover._core import" in f.read_text() or "from snaphover import _core" in f.read_text()]
     assert offenders == []
+
+
+def _import_graph():
+    """snaphover's modules and the snaphover modules each imports, at module level or inside
+    functions (any import statement, read with ast)."""
+    import ast
+    import pathlib
+
+    root = pathlib.Path(sh.__file__).resolve().parent
+    modules = {}
+    for path in root.rglob("*.py"):
+        parts = path.relative_to(root.parent).with_suffix("").parts
+        name = ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+        modules[name] = path
+    graph = {name: set() for name in modules}
+    for name, path in modules.items():
+        package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
+        for node in ast.walk(ast.parse(path.read_text())):
+            targets = []
+            if isinstance(node, ast.Import):
+                targets = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                base = node.module or ""
+                if node.level:
+                    up = package.split(".")[: len(package.split(".")) - node.level + 1]
+                    base = ".".join(up + ([node.module] if node.module else []))
+                subs = [f"{base}.{a.name}" for a in node.names]
+                # "from . import x" imports the submodule x; "from .m import f" imports m.
+                targets = subs if all(s in modules or s.endswith("._core") for s in subs) else [base]
+            graph[name].update(t for t in targets if t in modules and t != name)
+    return graph
+
+
+def test_no_module_imports_one_that_imports_it_back():
+    # Any cycle, however long (a depth-first search over the import statements): the library
+    # never imports its command line, plotting never the sweeps that plot, and so on.
+    graph = _import_graph()
+    assert len(graph) > 20 and "snaphover.sweeps" in graph["snaphover.cli"]
+    state: dict = {}
+
+    def visit(node, path):
+        state[node] = "open"
+        for nxt in sorted(graph[node]):
+            if state.get(nxt) == "open":
+                raise AssertionError("import cycle: " + " -> ".join(path[path.index(nxt):] + [nxt]))
+            if nxt not in state:
+                visit(nxt, path + [nxt])
+        state[node] = "done"
+
+    for start in sorted(graph):
+        if start not in state:
+            visit(start, [start])

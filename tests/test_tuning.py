@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 
 import snaphover as sh
+from snaphover.tuning.loop import _LoopMatrices, _simulate  # internals under test
+from snaphover.tuning.search import _parse_x0, _vector  # internals under test
 from snaphover import tuning
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
@@ -76,9 +78,9 @@ def _unlimited(config: sh.ControllerConfig) -> sh.ControllerConfig:
 def test_tuning_simulation_equals_the_cpp_controller(channel, latency, monkeypatch):
     """The tuning mirrors the C++ PID law: stepping the C++ CascadedController on the same
     linear model gives the same response to rounding (limits off, paper matrices)."""
-    gains = tuning._parse_x0(channel, {"inner_kp": 0.1, "outer_kd": 0.5})
+    gains = _parse_x0(channel, {"inner_kp": 0.1, "outer_kd": 0.5})
     spec = tuning.loop_spec(channel, source="paper", horizon=4.0, outer_latency=latency)
-    t, y, _ = tuning._simulate(spec, tuning._LoopMatrices(spec), gains)
+    t, y, _ = _simulate(spec, _LoopMatrices(spec), gains)
     config = _unlimited(sh.ControllerConfig())
     inner, outer, _ = tuning.CHANNELS[channel]
     for name, (kp, ki, kd) in ((inner, gains[:3]), (outer, gains[3:])):
@@ -133,9 +135,9 @@ def _single_loop_cpp(channel: str, gains, seconds: float) -> np.ndarray:
 
 @pytest.mark.parametrize("channel", ["height", "yaw"])
 def test_single_loop_tuning_simulation_equals_the_cpp_controller(channel):
-    gains = tuning._parse_x0(channel, None)
+    gains = _parse_x0(channel, None)
     spec = tuning.loop_spec(channel, horizon=4.0)
-    t, y, _ = tuning._simulate(spec, tuning._LoopMatrices(spec), gains)
+    t, y, _ = _simulate(spec, _LoopMatrices(spec), gains)
     y_cpp = _single_loop_cpp(channel, gains, 4.0)
     np.testing.assert_allclose(y[1:], y_cpp[:-1], rtol=0, atol=1e-10)
     assert 0.8 < y[-1] < 1.3  # and the signs close the loop the right way (start gains: slow)
@@ -143,8 +145,8 @@ def test_single_loop_tuning_simulation_equals_the_cpp_controller(channel):
 
 def test_unstable_candidate_has_a_large_sloped_cost_and_its_poles_predict_the_growth():
     spec = tuning.loop_spec("lateral", source="paper", horizon=3.0)
-    mats = tuning._LoopMatrices(spec)
-    base = tuning._parse_x0("lateral", None)
+    mats = _LoopMatrices(spec)
+    base = _parse_x0("lateral", None)
     costs = []
     for kd in (0.02, 0.03):  # too much rate feedback for the 40 ms delay
         g = base.copy()
@@ -156,7 +158,7 @@ def test_unstable_candidate_has_a_large_sloped_cost_and_its_poles_predict_the_gr
     assert costs[1][0] > costs[0][0]  # sloped: more unstable costs more
     # The simulated response grows at the rate of the most unstable pole.
     _, g, worst = costs[0]
-    t, y, _ = tuning._simulate(spec, mats, g)
+    t, y, _ = _simulate(spec, mats, g)
     env = np.log(np.abs(y - 1.0) + 1e-300)
     late = t > 1.5
     # Upper envelope slope over the last 1.5 s.
@@ -213,9 +215,9 @@ def test_linear_loop_predicts_the_nonlinear_small_step(channel):
     """The tuning's linear loop and the nonlinear helicopter under the C++ controller agree on
     a small step with the shipped gains (the model is linearised about this hover)."""
     config = sh.ControllerConfig.default()
-    gains = tuning._vector(channel, {n: getattr(config, n) for n in tuning.pid_names(channel)})
+    gains = _vector(channel, {n: getattr(config, n) for n in tuning.pid_names(channel)})
     spec = tuning.loop_spec(channel, horizon=4.0)
-    t, y_lin, _ = tuning._simulate(spec, tuning._LoopMatrices(spec), gains)
+    t, y_lin, _ = _simulate(spec, _LoopMatrices(spec), gains)
     t_nl, y_nl, finite = tuning.nonlinear_step_response(channel, config, 0.02, 4.0)
     assert finite
     assert np.abs(y_nl - y_lin).max() < 0.03  # measured 0.002-0.018

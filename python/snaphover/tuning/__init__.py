@@ -55,12 +55,12 @@ candidate a sweep over the same seeds.
 from __future__ import annotations
 
 from .channels import (ALL_CHANNELS, BOUND_REASONS, CHANNELS, DEFAULT_BOUNDS, GAIN_ORDER, INITIAL_GAINS,
-                       SINGLE_CHANNELS, bounds_that_bind, gain_names, pid_names)
-from .loop import DISTURBANCE, OBJECTIVES, LoopSpec, _LoopMatrices, _poles, _simulate, loop_spec, pid_rows
+                       SINGLE_CHANNELS, gain_names, pid_names)
+from .loop import DISTURBANCE, OBJECTIVES, LoopSpec, loop_spec, pid_rows
 from .objectives import (DAMPING_PENALTY, NONLINEAR_STEP, UNSTABLE_COST, damping_ratios, itae, itae_cost,
                          nonlinear_step_response)
 from .plants import channel_model
-from .search import TuningResult, _apply, _parse_x0, _pid_dict, _vector, tune_itae
+from .search import TuningResult, bounds_that_bind, tune_itae
 from .simulation import ScenarioTuningResult, score_table, tune_scenario
 
 __all__ = [

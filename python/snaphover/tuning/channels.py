@@ -2,10 +2,7 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Dict, Tuple
-
-if TYPE_CHECKING:
-    from .search import TuningResult
+from typing import Dict, Tuple
 
 #: cascaded channel -> (inner PID name, outer PID name, sign of the attitude command per unit
 #: outer output)
@@ -65,20 +62,6 @@ BOUND_REASONS: Dict[str, str] = {
     "height.inner_kp": "height kp cap (150 (rad/s)/m): a stiffer height loop swings the heading more "
                        "(rotor torque and the drivetrain's spin-up reaction); see DEFAULT_BOUNDS",
 }
-
-
-def bounds_that_bind(result: "TuningResult", rtol: float = 1e-6) -> Dict[str, str]:
-    """The gains of a tuning result that sit on a default bound, with the reason that bound binds
-    (``BOUND_REASONS``; "no reason recorded" means the bound should be widened)."""
-    bounds = DEFAULT_BOUNDS[result.channel]
-    out: Dict[str, str] = {}
-    for name, value in zip(gain_names(result.channel), result.gain_vector):
-        low, high = bounds[name]
-        if math.isclose(value, low, rel_tol=rtol) or math.isclose(value, high, rel_tol=rtol):
-            side = "lower" if math.isclose(value, low, rel_tol=rtol) else "upper"
-            reason = BOUND_REASONS.get(f"{result.channel}.{name}", BOUND_REASONS.get(name, "no reason recorded"))
-            out[name] = f"{side} bound {low if side == 'lower' else high:g}: {reason}"
-    return out
 
 
 def gain_names(channel: str) -> Tuple[str, ...]:

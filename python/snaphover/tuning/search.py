@@ -11,7 +11,7 @@ import numpy as np
 import scipy.optimize
 
 from ..control import ControllerConfig, PidGains
-from .channels import DEFAULT_BOUNDS, INITIAL_GAINS, _check_channel, gain_names, pid_names
+from .channels import BOUND_REASONS, DEFAULT_BOUNDS, INITIAL_GAINS, _check_channel, gain_names, pid_names
 from .loop import LoopSpec, _LoopMatrices, _poles, _simulate, loop_spec
 from .objectives import NONLINEAR_STEP, UNSTABLE_COST, damping_ratios, itae, itae_cost, nonlinear_step_response
 
@@ -308,3 +308,17 @@ def tune_itae(
         success=bool(res.success),
         message=str(res.message),
     )
+
+
+def bounds_that_bind(result: TuningResult, rtol: float = 1e-6) -> Dict[str, str]:
+    """The gains of a tuning result that sit on a default bound, with the reason that bound binds
+    (``BOUND_REASONS``; "no reason recorded" means the bound should be widened)."""
+    bounds = DEFAULT_BOUNDS[result.channel]
+    out: Dict[str, str] = {}
+    for name, value in zip(gain_names(result.channel), result.gain_vector):
+        low, high = bounds[name]
+        if math.isclose(value, low, rel_tol=rtol) or math.isclose(value, high, rel_tol=rtol):
+            side = "lower" if math.isclose(value, low, rel_tol=rtol) else "upper"
+            reason = BOUND_REASONS.get(f"{result.channel}.{name}", BOUND_REASONS.get(name, "no reason recorded"))
+            out[name] = f"{side} bound {low if side == 'lower' else high:g}: {reason}"
+    return out
