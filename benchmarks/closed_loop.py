@@ -19,8 +19,6 @@ from __future__ import annotations
 import argparse
 import time
 
-import numpy as np
-
 from snaphover import plotting, scenarios
 
 
@@ -80,7 +78,7 @@ def main() -> None:
         # The per-stage split of the overlapped run, ms per frame (the stages of sim/closed_loop.hpp).
         t = best_overlap.timing
         frames = max(t["frames"], 1)
-        ms = lambda key: 1e3 * t[key] / frames  # noqa: E731
+        ms = lambda key, t=t, frames=frames: 1e3 * t[key] / frames  # noqa: E731
         print(f"{'':<13} per frame, overlapped: render {ms('render'):.2f} ms (worker), wait {ms('render_wait'):.2f}; "
               f"vision {ms('vision'):.2f} = prepare {ms('vision_prepare'):.2f} + flow "
               f"{ms('vision_flow'):.2f} + snapshot {ms('vision_snapshot'):.2f}; estimation {ms('estimation'):.3f}; "

@@ -36,12 +36,23 @@ import argparse
 import math
 import pathlib
 import sys
-from typing import Any, Dict, List, Tuple
+from typing import Any
+
+from results_header import REPO, header
 
 import snaphover as sh
-from results_header import REPO, header
-from snaphover.gust_study import (COMBINED, FEEDBACK, METRICS, PAPER_CONDITIONS, RETUNED, SINGLE, TABLE_FILE,
-                                  figure, retuned_gains, summarise)
+from snaphover.gust_study import (
+    COMBINED,
+    FEEDBACK,
+    METRICS,
+    PAPER_CONDITIONS,
+    RETUNED,
+    SINGLE,
+    TABLE_FILE,
+    figure,
+    retuned_gains,
+    summarise,
+)
 
 CONDITIONS_FILE = REPO / "python" / "snaphover" / "data" / "paper_conditions.json"
 

@@ -13,15 +13,10 @@ by more than one level. The backend promises max <= 2 and mean <= 0.1 (the test'
 from __future__ import annotations
 
 import argparse
-import datetime
-import os
 import pathlib
-import platform
-import subprocess
 import sys
 
 import numpy as np
-
 from results_header import header
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
@@ -35,8 +30,9 @@ def main() -> int:
     args = parser.parse_args()
 
     sys.path.insert(0, str(REPO / "tests"))
-    import snaphover as sh
     from test_render_cpu import MAX_DIFFERENCE, MEAN_DIFFERENCE, TEXTURES, random_poses
+
+    import snaphover as sh
 
     gl = [b for b in ("osmesa", "egl") if b in sh.render.gl_backends()]
     if not gl:

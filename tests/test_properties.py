@@ -25,7 +25,7 @@ from hypothesis import HealthCheck, example, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 import snaphover as sh  # noqa: E402
-from snaphover import _core, scenarios  # noqa: E402
+from snaphover import scenarios  # noqa: E402
 
 WATCHDOG_S = 300  # a whole test past this is a hang: the process dies with every thread's traceback
 

@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from loom_checks import check_loom_follows_the_true_loom
 
 import snaphover as sh
 from snaphover import scenarios
-
-from loom_checks import check_loom_follows_the_true_loom
 
 
 @pytest.fixture(scope="module")

@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from loom_checks import check_loom_follows_the_true_loom
 
 from snaphover import scenarios
-
-from loom_checks import check_loom_follows_the_true_loom
 
 
 @pytest.fixture(scope="module")

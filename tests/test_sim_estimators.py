@@ -6,7 +6,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import snaphover as sh
 import snaphover._core as core
 
 G = 9.81

@@ -72,7 +72,7 @@ def test_bad_input_is_rejected():
     with pytest.raises(ValueError, match="reserved"):
         SimResult({"t": np.zeros(4), "status": np.zeros(4)})
     with pytest.raises(AttributeError, match="no field 'nope'"):
-        synthetic().nope
+        _ = synthetic().nope
 
 
 def test_figures_have_labelled_axes(tmp_path):

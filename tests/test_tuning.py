@@ -4,16 +4,16 @@ controller, and bad input."""
 from __future__ import annotations
 
 import math
-import sys
 import pathlib
+import sys
 
 import numpy as np
 import pytest
 
 import snaphover as sh
+from snaphover import tuning
 from snaphover.tuning.loop import _LoopMatrices, _simulate  # internals under test
 from snaphover.tuning.search import _parse_x0, _vector  # internals under test
-from snaphover import tuning
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import test_control  # noqa: E402  (reuses its C++-controller-on-the-linear-model loop)

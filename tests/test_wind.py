@@ -51,7 +51,7 @@ def test_convection_speed_is_max_of_airspeed_and_mean_wind():
 def test_analytic_psd_integrates_to_variance():
     d = sh.Dryden(w20=5.0, height=2.0, airspeed=3.0)
     for axis in range(3):
-        total, _ = integrate.quad(lambda f: d.psd(f)[axis], 0, np.inf, limit=400)
+        total, _ = integrate.quad(lambda f, axis=axis: d.psd(f)[axis], 0, np.inf, limit=400)
         assert total == pytest.approx(d.sigma[axis] ** 2, rel=1e-6)
 
 
@@ -268,7 +268,7 @@ def test_rate_spectra_follow_the_standard_and_integrate_to_sigma():
     f = np.logspace(-3, 2, 200)
     np.testing.assert_allclose(d.psd_rates(f), mil_rate_psd_per_hz(d, f), rtol=1e-12)
     for axis in range(3):
-        total, _ = integrate.quad(lambda x: d.psd_rates(x)[axis], 0, np.inf, limit=500)
+        total, _ = integrate.quad(lambda x, axis=axis: d.psd_rates(x)[axis], 0, np.inf, limit=500)
         assert math.sqrt(total) == pytest.approx(d.sigma_rates[axis], rel=1e-6)
 
 

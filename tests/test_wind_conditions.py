@@ -142,7 +142,7 @@ def servo_response(delay_rotor_and_tail):
     command.d_lon, command.d_lat = trim.controls.d_lon + 0.01, trim.controls.d_lat + 0.01
     command.rotor_speed, command.tail_thrust = trim.controls.rotor_speed + 10.0, trim.controls.tail_thrust + 0.01
     moved = []
-    for k in range(60):
+    for _ in range(60):
         heli.step(command, np.zeros(3))
         out, fill = heli.state.servo, trim.controls
         servo = np.array([out.d_lon - fill.d_lon, out.d_lat - fill.d_lat, out.rotor_speed - fill.rotor_speed,

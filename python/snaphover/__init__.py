@@ -13,7 +13,7 @@ the compiled module behind them: its other names are internals.
 """
 from __future__ import annotations
 
-from . import _core
+from . import _core as _core  # the compiled core: its other names are internals
 from ._core import __version__
 
 # The closed loop and its configuration (C++ types, used as they are).

@@ -270,17 +270,17 @@ def cli_sweep(args) -> int:
             try:
                 from distributed import Client
             except ImportError:
-                raise UsageError("--scheduler needs dask.distributed (pip install 'snaphover[sweep]')")
+                raise UsageError("--scheduler needs dask.distributed (pip install 'snaphover[sweep]')") from None
             try:
                 client = Client(args.scheduler, timeout="10s")
             except (OSError, TimeoutError) as exc:
-                raise UsageError(f"cannot reach the scheduler {args.scheduler}: {exc}")
+                raise UsageError(f"cannot reach the scheduler {args.scheduler}: {exc}") from None
         table = sweep(args.scenario, seeds=seeds, grid=grid or None, executor=client, workers=args.workers,
                       out=out, save_telemetry=not args.no_telemetry, progress=not args.quiet)
     except ValueError as exc:
-        raise UsageError(f"{exc}")
+        raise UsageError(f"{exc}") from None
     except ImportError as exc:
-        raise UsageError(f"{exc} (pip install 'snaphover[sweep]')")
+        raise UsageError(f"{exc} (pip install 'snaphover[sweep]')") from None
     finally:
         if client is not None:
             client.close()

@@ -25,14 +25,22 @@ from __future__ import annotations
 import json
 import math
 import os
-
-import numpy as np
 from importlib import resources
 from typing import Any, Dict, Mapping, Optional, Sequence, Union
 
+import numpy as np
+
 from . import _checks, _core
-from ._core import (AttitudeCommand, CascadedController, ControllerConfig, ControllerTrim, GustFeedforward, Pid,
-                    PidGains, RotorLoadModel)
+from ._core import (
+    AttitudeCommand,
+    CascadedController,
+    ControllerConfig,
+    ControllerTrim,
+    GustFeedforward,
+    Pid,
+    PidGains,
+    RotorLoadModel,
+)
 
 __all__ = [
     "AttitudeCommand",

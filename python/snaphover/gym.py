@@ -36,9 +36,8 @@ from __future__ import annotations
 import math
 from typing import Any, Dict, Mapping, Optional, Sequence, Tuple
 
-import numpy as np
-
 import gymnasium
+import numpy as np
 from gymnasium import spaces
 
 from . import _core, scenarios

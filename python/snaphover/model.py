@@ -32,8 +32,8 @@ Modelling choices beyond SPEC section 3 (all settable in HelicopterParams):
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional, Sequence, Union
+from dataclasses import dataclass
+from typing import Dict, List, Optional, Sequence, Union
 
 import numpy as np
 

@@ -301,7 +301,7 @@ def sweep_completion(table, by: Sequence[str] = (), ax=None, title: Optional[str
     fractions = [float(np.mean(rows["completed"])) if len(rows) else math.nan for _, rows in groups]
     positions = np.arange(1, len(groups) + 1)
     ax.bar(positions, fractions, width=0.5, color="C2")
-    for x, (label, rows), f in zip(positions, groups, fractions):
+    for x, (_, rows), f in zip(positions, groups, fractions):
         ax.annotate(f"{int(rows['completed'].sum())}/{len(rows)}", (x, f), ha="center", va="bottom", fontsize="small")
     ax.set_xticks(positions)
     ax.set_xticklabels([g[0] for g in groups], fontsize="small")

@@ -28,9 +28,9 @@ ends ``"ok; vision lost at t = ... s: <cause>; ... s without a vision estimate i
 from __future__ import annotations
 
 import json
-import zipfile
 import math
 import pathlib
+import zipfile
 from typing import Any, Dict, Iterator, List, Mapping, Optional, Union
 
 import numpy as np

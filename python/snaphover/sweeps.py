@@ -542,7 +542,7 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
     the runs are submitted seed by seed, so an interrupted sweep has covered the whole grid
     for its first seeds.
     """
-    import pandas as pd   # noqa: F401 - fail here, before any run, if the extra is missing
+    import pandas as pd  # noqa: F401 - fail here, before any run, if the extra is missing
 
     name, base = _scenario_source(scenario)
     fixed = {**base, **dict(settings or {})}

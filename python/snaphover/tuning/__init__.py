@@ -54,28 +54,38 @@ candidate a sweep over the same seeds.
 """
 from __future__ import annotations
 
-from .channels import (ALL_CHANNELS, BOUND_REASONS, CHANNELS, DEFAULT_BOUNDS, GAIN_ORDER, INITIAL_GAINS,
-                       SINGLE_CHANNELS, gain_names, pid_names)
+from .channels import (
+                       ALL_CHANNELS,
+                       BOUND_REASONS,
+                       CHANNELS,
+                       DEFAULT_BOUNDS,
+                       GAIN_ORDER,
+                       INITIAL_GAINS,
+                       SINGLE_CHANNELS,
+                       gain_names,
+                       pid_names,
+)
 from .loop import DISTURBANCE, OBJECTIVES, LoopSpec, loop_spec, pid_rows
-from .objectives import (DAMPING_PENALTY, NONLINEAR_STEP, UNSTABLE_COST, damping_ratios, itae, itae_cost,
-                         nonlinear_step_response)
+from .objectives import (
+                       DAMPING_PENALTY,
+                       NONLINEAR_STEP,
+                       UNSTABLE_COST,
+                       damping_ratios,
+                       itae,
+                       itae_cost,
+                       nonlinear_step_response,
+)
 from .plants import channel_model
 from .search import TuningResult, bounds_that_bind, tune_itae
 from .simulation import ScenarioTuningResult, score_table, tune_scenario
 
 __all__ = [
-    "CHANNELS",
-    "INITIAL_GAINS",
-    "DEFAULT_BOUNDS",
-    "GAIN_ORDER",
-    "LoopSpec",
-    "TuningResult",
-    "channel_model",
-    "loop_spec",
-    "itae_cost",
-    "tune_itae",
-    "tune_scenario",
-    "ScenarioTuningResult",
+    "ALL_CHANNELS", "BOUND_REASONS", "CHANNELS", "DEFAULT_BOUNDS", "GAIN_ORDER", "INITIAL_GAINS", "SINGLE_CHANNELS",
+    "gain_names", "pid_names",
+    "DISTURBANCE", "OBJECTIVES", "LoopSpec", "loop_spec", "pid_rows",
+    "DAMPING_PENALTY", "NONLINEAR_STEP", "UNSTABLE_COST", "damping_ratios", "itae", "itae_cost",
     "nonlinear_step_response",
-    "NONLINEAR_STEP",
+    "channel_model",
+    "TuningResult", "bounds_that_bind", "tune_itae",
+    "ScenarioTuningResult", "score_table", "tune_scenario",
 ]

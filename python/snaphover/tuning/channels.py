@@ -1,7 +1,6 @@
 """The tuned channels: which PIDs each tunes, the starting gains, and the search bounds."""
 from __future__ import annotations
 
-import math
 from typing import Dict, Tuple
 
 #: cascaded channel -> (inner PID name, outer PID name, sign of the attitude command per unit

@@ -10,6 +10,7 @@ import numpy as np
 
 from .channels import _CASCADES, SINGLE_CHANNELS, _check_channel
 
+
 def channel_model(channel: str, source: str = "model", params=None) -> Tuple[np.ndarray, np.ndarray, str]:
     """The channel's linear hover model ``(A, B, source_used)``.
 

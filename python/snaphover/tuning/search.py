@@ -15,6 +15,7 @@ from .channels import BOUND_REASONS, DEFAULT_BOUNDS, INITIAL_GAINS, _check_chann
 from .loop import LoopSpec, _LoopMatrices, _poles, _simulate, loop_spec
 from .objectives import NONLINEAR_STEP, UNSTABLE_COST, damping_ratios, itae, itae_cost, nonlinear_step_response
 
+
 @dataclasses.dataclass
 class TuningResult:
     """Outcome of :func:`tune_itae`."""

@@ -25,7 +25,6 @@ where every run flies, never rewarded for a lost estimate.
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
