@@ -72,6 +72,8 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from snaphover import acceptance
+
 W20 = 5.0  # m/s, the scenarios' default; checked in every gust run
 
 # Cases: id -> (scenario name, wind on, label in the table).
@@ -118,13 +120,13 @@ ROWS: List[Row] = [
     Row("snapshot-2d", "height_range_after_snapshot", "height range after the snapshot", "~2 cm", "", "cm"),
     Row("snapshot-2d", "heading_range_deg", "heading range", "< 4 deg", "", "deg"),
     Row("snapshot-2d", "snapshot_position_rms_error", "snapshot estimate error, rms",
-        "tracks truth within a few cm", "<= 1 cm rms", "cm", 2, limit=0.01, estimate=True),
+        "tracks truth within a few cm", "<= 1 cm rms", "cm", 2, limit=acceptance.SNAPSHOT_RMS_2D, estimate=True),
     Row("snapshot-2d", "max_distance_from_snapshot", "max distance from the snapshot point", "",
-        "<= 8 cm", "cm", limit=0.08),
+        "<= 8 cm", "cm", limit=acceptance.HOLD),
     Row("snapshot-2d", "completed", "runs completed", "", "all", "runs"),
     # 3D in gusts.
     Row("snapshot-3d", "height_estimate_rms_error", "height estimate error, rms", "follows truth",
-        "<= 2 cm rms", "cm", 2, limit=0.02, estimate=True),
+        "<= 2 cm rms", "cm", 2, limit=acceptance.HEIGHT_RMS_3D, estimate=True),
     Row("snapshot-3d", "vertical_velocity_estimate_rms_error", "climb-rate estimate error, rms",
         "follows truth", "", "cm/s", 1, estimate=True),
     Row("snapshot-3d", "snapshot_position_rms_error", "snapshot estimate error, rms", "", "", "cm", 2,
@@ -136,7 +138,8 @@ ROWS: List[Row] = [
     Row("snapshot-3d", "completed", "runs completed", "", "all", "runs"),
     # Take-off in gusts.
     Row("takeoff", "height_estimate_error_at_snapshot_relative", "height estimate error at the snapshot",
-        "usable at snapshot time", "within 10 %", "%", 1, worst="absmax", limit=0.10, estimate=True),
+        "usable at snapshot time", "within 10 %", "%", 1, worst="absmax", limit=acceptance.TAKEOFF_HEIGHT_ERROR,
+        estimate=True),
     Row("takeoff", "height_estimate_rms_error", "height estimate error, rms, whole run", "", "", "cm", 2,
         estimate=True),
     Row("takeoff", "snapshot_position_rms_error", "snapshot estimate error, rms", "", "", "cm", 2,
@@ -148,13 +151,13 @@ ROWS: List[Row] = [
     Row("takeoff", "completed", "runs completed", "", "all", "runs"),
     # 2D in calm air: the paper's numbers are acceptance.
     Row("snapshot-2d-calm", "speed_at_1s", "speed at t = 1 s, from 2 m/s", "< 1 m/s within 1 s",
-        "< 1 m/s", "m/s", 2, limit=1.0, strict=True),
+        "< 1 m/s", "m/s", 2, limit=acceptance.CALM_SPEED_AT_1S, strict=True),
     Row("snapshot-2d-calm", "height_range", "height range, whole run", "~10 cm", "<= 10 cm", "cm",
-        limit=0.10),
+        limit=acceptance.CALM_HEIGHT_RANGE),
     Row("snapshot-2d-calm", "height_range_after_snapshot", "height range after the snapshot", "~2 cm",
-        "<= 2 cm", "cm", limit=0.02),
+        "<= 2 cm", "cm", limit=acceptance.CALM_HEIGHT_RANGE_AFTER),
     Row("snapshot-2d-calm", "heading_range_deg", "heading range", "< 4 deg", "< 4 deg", "deg",
-        limit=4.0, strict=True),
+        limit=acceptance.CALM_HEADING_RANGE_DEG, strict=True),
     Row("snapshot-2d-calm", "snapshot_position_rms_error", "snapshot estimate error, rms",
         "tracks truth within a few cm", "", "cm", 2, estimate=True),
     Row("snapshot-2d-calm", "max_distance_from_snapshot", "max distance from the snapshot point", "", "",

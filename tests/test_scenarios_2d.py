@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import snaphover as sh
-from snaphover import scenarios
+from snaphover import acceptance, scenarios
 
 
 @pytest.fixture(scope="module")
@@ -126,4 +126,4 @@ def test_realistic_imu_noise_keeps_the_hover():
     assert r.ok, r.status
     s = r.summary()
     assert s["snapshot_position_rms_error"] <= 0.01
-    assert s["max_distance_from_snapshot"] <= 0.08
+    assert s["max_distance_from_snapshot"] <= acceptance.HOLD

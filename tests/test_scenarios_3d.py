@@ -7,7 +7,7 @@ import pytest
 from loom_checks import check_loom_follows_the_true_loom
 
 import snaphover as sh
-from snaphover import scenarios
+from snaphover import acceptance, scenarios
 
 
 @pytest.fixture(scope="module")
@@ -45,7 +45,7 @@ def test_horizontal_position_held(windy):
     # few cm"; SPEC 8's 2D bound: 8 cm from the point). The 3D estimate's error itself is
     # reported, not bounded: its scale is the vision height, whose error it inherits.
     s = windy.summary()
-    assert s["max_distance_from_snapshot"] <= 0.08
+    assert s["max_distance_from_snapshot"] <= acceptance.HOLD
 
 
 def test_calm_air_estimates_are_millimetre_accurate(calm):

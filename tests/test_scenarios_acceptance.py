@@ -17,7 +17,7 @@ import math
 import numpy as np
 import pytest
 
-from snaphover import scenarios
+from snaphover import acceptance, scenarios
 
 SEEDS = (0, 1, 2, 3)
 
@@ -49,8 +49,8 @@ def test_2d_snapshot_estimate_within_1cm_rms_and_vehicle_within_8cm(seed):
     # y kp = 0 drift 22 cm from the snapshot point; both fail.
     s = run("snapshot-2d", seed).summary()
     assert s["snapshot_position_finite_fraction"] == 1.0
-    assert s["snapshot_position_rms_error"] <= 0.01          # SPEC 8: within 1 cm rms of truth
-    assert s["max_distance_from_snapshot"] <= 0.08           # SPEC 8: within 8 cm of the snapshot point
+    assert s["snapshot_position_rms_error"] <= acceptance.SNAPSHOT_RMS_2D          # SPEC 8: within 1 cm rms of truth
+    assert s["max_distance_from_snapshot"] <= acceptance.HOLD           # SPEC 8: within 8 cm of the snapshot point
 
 
 @pytest.mark.parametrize("seed", SEEDS)
@@ -79,7 +79,7 @@ def test_2d_calm_air_reproduces_the_paper():
     assert s["height_range"] <= 0.125
     assert s["height_range_after_snapshot"] <= 0.025
     assert s["heading_range_deg"] < 4.0
-    assert s["snapshot_position_rms_error"] <= 0.01
+    assert s["snapshot_position_rms_error"] <= acceptance.SNAPSHOT_RMS_2D
 
 
 # ---- 3D -----------------------------------------------------------------------------------
@@ -96,7 +96,7 @@ def test_3d_height_estimate_within_2cm_rms_and_follows_the_climb_rate(seed):
     r = run("snapshot-3d", seed)
     s = r.summary()
     assert s["height_estimate_finite_fraction"] == 1.0
-    assert s["height_estimate_rms_error"] <= 0.02             # SPEC 8: within 2 cm rms
+    assert s["height_estimate_rms_error"] <= acceptance.HEIGHT_RMS_3D             # SPEC 8: within 2 cm rms
     climb = -r.velocity[:, 2]
     assert s["vertical_velocity_estimate_rms_error"] < 0.5 * math.sqrt(np.mean(climb**2))
 
@@ -110,4 +110,4 @@ def test_takeoff_height_within_10_percent_at_the_snapshot(seed):
     r = run("takeoff", seed)
     s = r.summary()
     assert math.isfinite(r.snapshot_time)
-    assert abs(s["height_estimate_error_at_snapshot_relative"]) <= 0.10   # SPEC 8: within 10 %
+    assert abs(s["height_estimate_error_at_snapshot_relative"]) <= acceptance.TAKEOFF_HEIGHT_ERROR   # SPEC 8: within 10 %

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from loom_checks import check_loom_follows_the_true_loom
 
-from snaphover import scenarios
+from snaphover import acceptance, scenarios
 
 
 @pytest.fixture(scope="module")
@@ -53,7 +53,7 @@ def test_stable_hover_after_the_snapshot(takeoff):
     r = takeoff
     k = r.snapshot_index()
     s = r.summary()
-    assert s["max_distance_from_snapshot"] <= 0.08
+    assert s["max_distance_from_snapshot"] <= acceptance.HOLD
     assert s["snapshot_position_rms_error"] <= 0.011
     after = r.height[k:]
     assert 0.5 < after.min() and after.max() < 1.5  # it stays at its ~1 m hover

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import snaphover as sh
-from snaphover import _core, scenarios
+from snaphover import _core, acceptance, scenarios
 
 
 def truth(**kw):
@@ -104,7 +104,7 @@ def test_scenario_gains_hold_1m_hover_against_dryden_w20_5(seed):
     # The height and heading swings themselves are reported (scripts/paper_table.py, README).
     r = truth(seed=seed, duration=10.0, wind_enabled=True, w20=5.0).run()
     assert r.ok, r.status
-    assert np.hypot(r.position[:, 0], r.position[:, 1]).max() <= 0.08
+    assert np.hypot(r.position[:, 0], r.position[:, 1]).max() <= acceptance.HOLD
     assert np.abs(r.height - 1.0).max() < 0.5
     free = truth(seed=seed, duration=10.0, wind_enabled=True, w20=5.0)
     free.config.controller.yaw = sh.PidGains(kp=0.0, ki=0.0, kd=0.0)
