@@ -46,6 +46,8 @@ void bind_env(py::module_& m) {
       .def("normal", [](Rng& r) { return r.normal(); }, "Standard normal.")
       .def("normal", [](Rng& r, py::ssize_t n) { return draw_array(r, n, &Rng::fill_normal); },
            py::arg("n"), "n standard normals.");
+  m.def("derived_seed", &derived_seed, py::arg("seed"), py::arg("stream"),
+        "A component's seed from a run's seed and a stream number (one splitmix64 step).");
   m.def("_deterministic_log", py::vectorize(&deterministic_log),
         "The portable natural logarithm used by Rng.normal (exposed for tests).");
 

@@ -123,12 +123,8 @@ void bind_stages(py::module_& parent) {
         py::arg("steps_per_frame"), py::arg("max_frames"), "frames the servo delay lets the loop render ahead");
   m.def(
       "check_render_ahead",
-      [](int lookahead, int delay_steps, int steps_per_frame) {
-        RenderAhead ahead(lookahead, delay_steps, steps_per_frame, 50.0, 16,
-                          [](const Helicopter&, double, std::uint8_t*) {});
-      },
-      py::arg("lookahead"), py::arg("delay_steps"), py::arg("steps_per_frame"),
-      "constructs a RenderAhead: raises unless lookahead * steps_per_frame <= delay_steps");
+      &RenderAhead::check_invariant, py::arg("lookahead"), py::arg("delay_steps"), py::arg("steps_per_frame"),
+      "the render-ahead invariant: raises unless lookahead >= 1 and lookahead * steps_per_frame <= delay_steps");
 }
 
 }  // namespace snaphover::bindings

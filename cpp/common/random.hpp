@@ -33,6 +33,13 @@ inline std::uint64_t splitmix64(std::uint64_t& state) {
   return z ^ (z >> 31);
 }
 
+// A component's seed from a run's: one splitmix64 step of seed + stream * golden gamma, so
+// that every (seed, stream) gives its own stream (seed + k would wrap into another run's).
+inline std::uint64_t derived_seed(std::uint64_t seed, std::uint64_t stream) {
+  std::uint64_t state = seed + stream * 0x9E3779B97F4A7C15ull;
+  return splitmix64(state);
+}
+
 // Natural logarithm of a positive finite double from exact IEEE operations only:
 // x = m 2^e with m in [sqrt(1/2), sqrt(2)), log m = 2 atanh(s) with s = (m - 1)/(m + 1),
 // |s| <= 0.1716, summed to s^25 (truncation < 1e-18), ln 2 split in fdlibm's hi/lo parts.

@@ -20,19 +20,22 @@ int RenderAhead::lookahead_frames(int delay_steps, int steps_per_frame, int max_
   return std::min(delay_steps / steps_per_frame, max_frames);
 }
 
-RenderAhead::RenderAhead(int lookahead, int delay_steps, int steps_per_frame, double frame_rate,
-                         std::size_t pixels, RenderFunction render)
-    : lookahead_(lookahead),
-      steps_per_frame_(steps_per_frame),
-      frame_rate_(frame_rate),
-      render_(std::move(render)),
-      slots_(static_cast<std::size_t>(std::max(lookahead, 1)) + 1) {
+void RenderAhead::check_invariant(int lookahead, int delay_steps, int steps_per_frame) {
   if (lookahead < 1) fail("RenderAhead: lookahead must be at least one frame, got ", lookahead);
   // The invariant the overlap rests on: the poses rendered ahead are decided already.
   if (static_cast<long>(lookahead) * steps_per_frame > delay_steps)
     fail("RenderAhead: rendering ", lookahead, " frames of ", steps_per_frame,
          " steps ahead needs a command delay of at least ", static_cast<long>(lookahead) * steps_per_frame,
          " steps, the servo delay is ", delay_steps);
+}
+
+RenderAhead::RenderAhead(int lookahead, int delay_steps, int steps_per_frame, double frame_rate,
+                         std::size_t pixels, RenderFunction render)
+    : lookahead_((check_invariant(lookahead, delay_steps, steps_per_frame), lookahead)),
+      steps_per_frame_(steps_per_frame),
+      frame_rate_(frame_rate),
+      render_(std::move(render)),
+      slots_(static_cast<std::size_t>(std::max(lookahead, 1)) + 1) {
   for (Slot& s : slots_) s.image.assign(pixels, 0);
   thread_ = std::thread([this] { work(); });
 }

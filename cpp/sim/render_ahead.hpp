@@ -32,6 +32,9 @@ class RenderAhead {
   // The frames that can be rendered ahead: delay_steps / steps_per_frame whole frames, at
   // most max_frames.
   static int lookahead_frames(int delay_steps, int steps_per_frame, int max_frames);
+  // The invariant the overlap rests on (lookahead >= 1 frames whose poses the delay decides:
+  // lookahead * steps_per_frame <= delay_steps); throws std::invalid_argument naming it.
+  static void check_invariant(int lookahead, int delay_steps, int steps_per_frame);
 
   // lookahead >= 1 frames ahead; throws if lookahead * steps_per_frame > delay_steps.
   RenderAhead(int lookahead, int delay_steps, int steps_per_frame, double frame_rate, std::size_t pixels,

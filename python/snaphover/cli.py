@@ -8,6 +8,8 @@ import sys
 import tempfile
 from typing import Any, Dict, List, Optional, Sequence
 
+from . import scenarios
+
 EXIT_STATUS_HELP = ("exit status: 0 the run completed and is ok; 1 it completed but is not ok (it diverged, or "
                     "vision was lost); 2 a usage error (a bad option, setting, seed or file; one line on stderr); "
                     "130 interrupted (Ctrl-C; no file is left half-written)")
@@ -48,7 +50,7 @@ def _add_run(subparsers) -> None:
         "unless --force.",
         epilog=EXIT_STATUS_HELP,
     )
-    p.add_argument("scenario", choices=["snapshot-2d", "snapshot-3d", "takeoff"])
+    p.add_argument("scenario", choices=sorted(scenarios.SCENARIOS))
     p.add_argument("--seed", type=_seed_argument, default=0,
                    help="random seed (wind, IMU noise), an integer in [0, 2**64); default 0")
     p.add_argument("--out", default=None, help="output directory (default out/<scenario>)")
@@ -165,8 +167,6 @@ def write_run_outputs(result, out: pathlib.Path, figures: bool, video: bool = Fa
 
 
 def _cmd_run(args) -> int:
-    from . import scenarios
-
     overrides = parse_settings(args.settings)
     # User mistakes end here, before anything is written: unknown keys and bad values (Python),
     # missing files (texture, gains), the C++ loop's check of the whole configuration when it
@@ -226,7 +226,7 @@ def _add_sweep(commands) -> None:
         "distribution against the grid values, the fraction of runs completed). Running it again with the "
         "same DIR skips the runs already there.",
     )
-    p.add_argument("scenario", choices=["snapshot-2d", "snapshot-3d", "takeoff"])
+    p.add_argument("scenario", choices=sorted(scenarios.SCENARIOS))
     p.add_argument("--seeds", default="0:10", help="seeds: 'A:B' (A..B-1) or a comma list (default 0:10)")
     p.add_argument("--set", dest="grid", action="append", default=[], metavar="KEY=V1,V2,...",
                    help="a grid axis (the product of all is run), e.g. --set wind.w20=0,2.5,5,7.5; one value "

@@ -43,11 +43,8 @@ check_seed = _checks.seed
 def derived_seed(seed: int, stream: int) -> int:
     """A component's seed from the run's (SplitMix64 of seed and stream): distinct streams for
     every seed in [0, 2^64), none of them wrapping into another run's."""
-    mask = MAX_SEED
-    z = (seed + (stream + 1) * 0x9E3779B97F4A7C15) & mask
-    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & mask
-    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & mask
-    return z ^ (z >> 31)
+    return int(_core.derived_seed(check_seed(seed), check_seed(stream)))
+
 
 #: Named sets of conditions for ``Scenario.set("conditions", name)``:
 #:
