@@ -8,6 +8,7 @@
 #include <string>
 
 #include "common/check.hpp"
+#include "common/rotation.hpp"
 
 namespace snaphover {
 
@@ -158,10 +159,7 @@ void Helicopter::derivatives_impl(const ContinuousState& x, const Eigen::Vector4
   const double sth = std::sin(x[kTheta]), cth = std::cos(x[kTheta]);
   const double spsi = std::sin(x[kPsi]), cpsi = std::cos(x[kPsi]);
   // Body -> NED, R = Rz(psi) Ry(theta) Rx(phi).
-  Eigen::Matrix3d R;
-  R << cth * cpsi, sphi * sth * cpsi - cphi * spsi, cphi * sth * cpsi + sphi * spsi,
-      cth * spsi, sphi * sth * spsi + cphi * cpsi, cphi * sth * spsi - sphi * cpsi,
-      -sth, sphi * cth, cphi * cth;
+  const Eigen::Matrix3d R = body_to_ned(x.segment<3>(kPhi));
   const Eigen::Vector3d vel(x[kU], x[kV], x[kW]);
   const Eigen::Vector3d air = vel - R.transpose() * wind_ned;  // air-relative, body axes
   const double p = x[kP], q = x[kQ], r = x[kR];

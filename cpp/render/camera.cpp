@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "common/check.hpp"
+#include "common/rotation.hpp"
 
 namespace snaphover {
 
@@ -28,17 +29,6 @@ Camera::Camera(int width, int height, double fov, const Eigen::Vector3d& mount_o
   require_finite3(mount_euler, "mount_euler");
   focal_px_ = 0.5 * width_ / std::tan(0.5 * fov_);
   camera_to_body_ = body_to_ned(mount_euler_);
-}
-
-Eigen::Matrix3d Camera::body_to_ned(const Eigen::Vector3d& euler) {
-  const double cr = std::cos(euler.x()), sr = std::sin(euler.x());
-  const double cp = std::cos(euler.y()), sp = std::sin(euler.y());
-  const double cy = std::cos(euler.z()), sy = std::sin(euler.z());
-  Eigen::Matrix3d r;
-  r << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-       sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-       -sp, cp * sr, cp * cr;
-  return r;
 }
 
 CameraPose Camera::pose(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler) const {

@@ -48,9 +48,6 @@ class Camera {
   const Eigen::Vector3d& mount_offset_body() const { return mount_offset_body_; }
   const Eigen::Vector3d& mount_euler() const { return mount_euler_; }
 
-  // Body-to-NED rotation for Euler angles (roll, pitch, yaw), 3-2-1: Rz(yaw) Ry(pitch) Rx(roll).
-  static Eigen::Matrix3d body_to_ned(const Eigen::Vector3d& euler);
-
   // Where the camera is for a body pose; throws std::invalid_argument on non-finite input.
   CameraPose pose(const Eigen::Vector3d& position_ned, const Eigen::Vector3d& euler) const;
 
