@@ -8,6 +8,7 @@
 
 #include "bindings/bindings.hpp"
 #include "common/check.hpp"
+#include "common/constants.hpp"
 #include "common/random.hpp"
 #include "env/dryden.hpp"
 #include "env/vibration.hpp"
@@ -46,6 +47,7 @@ void bind_env(py::module_& m) {
       .def("normal", [](Rng& r) { return r.normal(); }, "Standard normal.")
       .def("normal", [](Rng& r, py::ssize_t n) { return draw_array(r, n, &Rng::fill_normal); },
            py::arg("n"), "n standard normals.");
+  m.attr("HOVER_HEIGHT") = kHoverHeight;
   m.def("derived_seed", &derived_seed, py::arg("seed"), py::arg("stream"),
         "A component's seed from a run's seed and a stream number (one splitmix64 step).");
   m.def("_deterministic_log", py::vectorize(&deterministic_log),

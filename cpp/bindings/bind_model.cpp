@@ -292,7 +292,7 @@ void bind_model(py::module_& m) {
            "thrust, torque, inflow, C_T, ... at the current state in the last step's wind")
       .def("rotor_outputs", py::overload_cast<const Eigen::Vector3d&>(&Helicopter::rotor_outputs, py::const_),
            py::arg("wind_ned"), "the same in the wind wind_ned (NED, m/s)")
-      .def("trim_hover", &Helicopter::trim_hover, py::arg("height") = 1.0, py::arg("yaw") = 0.0,
+      .def("trim_hover", &Helicopter::trim_hover, py::arg("height") = kHoverHeight, py::arg("yaw") = 0.0,
            py::arg("wind_ned") = Eigen::Vector3d::Zero())
       .def("_linearize", &Helicopter::linearize, py::arg("trim"))
       .def(

@@ -6,4 +6,8 @@ namespace snaphover {
 // Standard gravity as the paper and SPEC use it (the paper's matrices are printed with 9.81).
 inline constexpr double kStandardGravity = 9.81;  // m/s^2
 
+// The paper's hover height: the default of every height the model, the loop and the scenarios
+// start at, hold or assume.
+inline constexpr double kHoverHeight = 1.0;  // m
+
 }  // namespace snaphover

@@ -175,7 +175,7 @@ class Helicopter {
 
   // Hover trim: zero ground velocity and rates at the given height and yaw, in a steady wind.
   // Solves for rotor speed, tail thrust, roll, pitch, flapping and cyclic (Newton).
-  Trim trim_hover(double height = 1.0, double yaw = 0.0,
+  Trim trim_hover(double height = kHoverHeight, double yaw = 0.0,
                   const Eigen::Vector3d& wind_ned = Eigen::Vector3d::Zero()) const;
   // Central-difference Jacobians of the continuous dynamics at the trim.
   Linearization linearize(const Trim& trim) const;

@@ -161,7 +161,7 @@ class ClosedLoop {
   std::string vision_loss_summary() const;  // "vision lost at t = ... s (cause); ..."
 
   ClosedLoopConfig config_;  // first: the stages keep references to it
-  int steps_per_frame_ = 20;
+  int steps_per_frame_;  // config_.steps_per_frame()
   int total_frames_ = 0;
   Helicopter heli_;
   Trim trim_;

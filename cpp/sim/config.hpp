@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/constants.hpp"
 #include "control/cascaded.hpp"
 #include "control/estimators.hpp"
 #include "env/dryden.hpp"
@@ -99,7 +100,7 @@ struct ClosedLoopConfig {
   // Vehicle and initial condition: hover trim at initial_height and initial_yaw, then the
   // NED ground velocity replaced by initial_velocity_ned.
   HelicopterParams helicopter;
-  double initial_height = 1.0;  // m
+  double initial_height = kHoverHeight;  // m
   double initial_yaw = 0.0;     // rad
   Eigen::Vector3d initial_velocity_ned = Eigen::Vector3d::Zero();
   Eigen::Vector2d initial_position_ne = Eigen::Vector2d::Zero();
@@ -163,7 +164,7 @@ struct ClosedLoopConfig {
   HorizontalSource horizontal_source = HorizontalSource::Vision;
   HeightSource height_source = HeightSource::Truth;
   ScaleMode scale_mode = ScaleMode::Fixed;
-  double assumed_height = 1.0;  // m: the fixed scale (2D) and Z0 of the 3D snapshot
+  double assumed_height = kHoverHeight;  // m: the fixed scale (2D) and Z0 of the 3D snapshot
   HeightFilterParams height_filter;
   // IMU-aided flow velocity for the outer loop (control/estimators.hpp; gain 0: the raw flow
   // velocity, as in the paper).
@@ -192,7 +193,7 @@ struct ClosedLoopConfig {
   // References: the height reference starts at initial_height and moves to height_target at
   // climb_rate (m/s; 0: jumps). Position reference: the snapshot point (vision) or the
   // NED origin (truth; initial_position_ne offsets the start from it).
-  double height_target = 1.0;
+  double height_target = kHoverHeight;  // m
   double climb_rate = 0.0;
 
   // Control: the controller's trim is set from the model's hover trim unless told otherwise

@@ -8,7 +8,7 @@ import sys
 import tempfile
 from typing import Any, Dict, List, Optional, Sequence
 
-from . import scenarios
+from . import _core, scenarios
 
 EXIT_STATUS_HELP = ("exit status: 0 the run completed and is ok; 1 it completed but is not ok (it diverged, or "
                     "vision was lost); 2 a usage error (a bad option, setting, seed or file; one line on stderr); "
@@ -317,7 +317,8 @@ def _add_linearize(commands: "argparse._SubParsersAction") -> None:
         "compare with the paper's eq 7 and 8.",
     )
     p.add_argument("--json", action="store_true", help="print the report as JSON")
-    p.add_argument("--height", type=float, default=1.0, help="hover height in m (default 1)")
+    p.add_argument("--height", type=float, default=_core.HOVER_HEIGHT,
+                   help=f"hover height in m (default {_core.HOVER_HEIGHT:g})")
     p.set_defaults(func=_run_linearize)
 
 

@@ -284,7 +284,7 @@ def fly_truth(
     duration: float = 5.0,
     *,
     offset_ned: Sequence[float] = (0.0, 0.0, 0.0),
-    height: float = 1.0,
+    height: float = _core.HOVER_HEIGHT,
     yaw: float = 0.0,
     yaw_offset: float = 0.0,
     wind=None,

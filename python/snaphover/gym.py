@@ -91,7 +91,7 @@ class SnapshotHoverEnv(gymnasium.Env):
 
         probe = self._scenario(0)
         config = probe.config
-        self._steps_per_frame = round(1.0 / (config.dt * config.frame_rate))
+        self._steps_per_frame = int(config.steps_per_frame)
         self._height_target = config.height_target
         self._start_ne = np.asarray(config.initial_position_ne, dtype=float)
         parts: Dict[str, spaces.Space] = {}

@@ -314,7 +314,7 @@ class Helicopter(_core.Helicopter):
 
 
 # ---- the `snaphover linearize` report ----------------------------------------------------
-def hover_report(params: Optional[HelicopterParams] = None, height: float = 1.0) -> Dict[str, object]:
+def hover_report(params: Optional[HelicopterParams] = None, height: float = _core.HOVER_HEIGHT) -> Dict[str, object]:
     """Trim in hover, linearise, and compare the decoupled models with paper eq 7/8.
 
     Returns a JSON-ready dict: the trim, each decoupled model (states, input, A, B,

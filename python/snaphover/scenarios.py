@@ -137,7 +137,7 @@ def snapshot_2d(seed: int = 0, overrides: Optional[Mapping[str, Any]] = None, **
     attitude or loom compensation); height and heading are held from truth sensors."""
     c = _base_config()
     c.duration = 10.0
-    c.initial_height = 1.0
+    c.initial_height = _core.HOVER_HEIGHT
     c.initial_velocity_ned = np.array([2.0, 0.0, 0.0])
     c.wind_enabled = True
     c.wind.w20 = 5.0
@@ -145,8 +145,8 @@ def snapshot_2d(seed: int = 0, overrides: Optional[Mapping[str, Any]] = None, **
     c.horizontal_source = _core.HorizontalSource.vision
     c.height_source = _core.HeightSource.truth
     c.scale_mode = _core.ScaleMode.fixed
-    c.assumed_height = 1.0
-    c.height_target = 1.0
+    c.assumed_height = _core.HOVER_HEIGHT
+    c.height_target = _core.HOVER_HEIGHT
     c.velocity_feedback_time = 0.0
     c.snapshot_trigger = _core.SnapshotTrigger.time
     c.snapshot_time = 3.0
@@ -164,15 +164,15 @@ def snapshot_3d(seed: int = 0, overrides: Optional[Mapping[str, Any]] = None, **
     vibration as in 2D."""
     c = _base_config()
     c.duration = 10.0
-    c.initial_height = 1.0
+    c.initial_height = _core.HOVER_HEIGHT
     c.wind_enabled = True
     c.wind.w20 = 5.0
     c.vibration_enabled = True
     c.horizontal_source = _core.HorizontalSource.vision
     c.height_source = _core.HeightSource.snapshot
     c.scale_mode = _core.ScaleMode.fixed
-    c.assumed_height = 1.0
-    c.height_target = 1.0
+    c.assumed_height = _core.HOVER_HEIGHT
+    c.height_target = _core.HOVER_HEIGHT
     # The paper's alpha = beta = 0.1. (With the paper's single-step flow the loom is twice too
     # large and alpha = 0.1 diverged; the accurate flow of _base_config is unbiased.)
     c.height_filter.alpha = 0.1
@@ -203,7 +203,7 @@ def bootstrapped_takeoff(seed: int = 0, overrides: Optional[Mapping[str, Any]] =
     c.horizontal_source = _core.HorizontalSource.vision
     c.height_source = _core.HeightSource.bootstrap
     c.scale_mode = _core.ScaleMode.fixed
-    c.height_target = 1.0
+    c.height_target = _core.HOVER_HEIGHT
     c.climb_rate = 0.3
     c.velocity_feedback_time = 0.0
     c.snapshot_trigger = _core.SnapshotTrigger.takeoff_complete
