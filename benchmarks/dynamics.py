@@ -1,6 +1,6 @@
 """Nonlinear H-610 model: RK4 steps per second at 1 kHz with the controls held, one core.
 
-Target (issue 2): >= 1,000,000 steps/s. For orientation, on the same kind of machine JSBSim's
+Target: >= 1,000,000 steps/s. For orientation, on the same kind of machine JSBSim's
 ah1s helicopter at a 1 ms step runs about 80,000 steps/s and RotorPy about 700.
 
 Baselines run in this process: the same C++ model stepped one call per step from Python

@@ -19,7 +19,7 @@ whole isolated job (prefilter/convert both images + estimate):
   cv2.setNumThreads(1) keeps OpenCV on this thread, so the flag applies and it uses one core.
 - OpenCV DISOpticalFlow FAST and MEDIUM presets; translation = median of the dense flow.
 
-Hard scenes (issue 12): "smooth 1/f^4" (procedural_texture "smooth", std 6 gray levels
+Hard scenes: "smooth 1/f^4" (procedural_texture "smooth", std 6 gray levels
 around 128) and "shapes" (piecewise-flat polygons and discs with sharp edges), 512 px tiles
 displaced by exact sub-pixel Fourier shifts (vision.fourier_shift, centre 400 x 400 window,
 nothing wraps) up to 40 px, quantised to uint8; the shipped grass photograph is shifted the
@@ -136,7 +136,7 @@ def hard_scene_summary(pairs_per_kind: int, repeat: int, rng) -> None:
     the pre-issue-12 accurate mode (fine_prefilter=0, row_stride=2) in the same process, with the cost of
     translation() on prepared 400 x 400 pairs and of prepare() as new / old ratios."""
     engines = {"accurate": sh.I2A.accurate().core,
-               "before issue 12 (fine_prefilter=0, row_stride=2)":
+               "the earlier accurate mode (fine_prefilter=0, row_stride=2)":
                    sh.I2A.accurate(fine_prefilter=0, row_stride=2).core}
     kinds = {"grass photo (Fourier)": "grass", "smooth 1/f^4, std 6": "smooth",
              "shapes (sharp edges)": "shapes"}
@@ -298,7 +298,7 @@ def lock_summary(frames: int, repeat: int, jumps: int, rng) -> None:
     for _ in range(max(3, repeat)):   # the two take turns; min over repeats
         a = min(a, plain())
         b = min(b, checked())
-    print(f"\nLock check (issue 12), tracking {frames} rendered grass frames, prepared: warm translation "
+    print(f"\nLock check, tracking {frames} rendered grass frames, prepared: warm translation "
           f"{1e3 * a:.3f} ms, with the check {1e3 * b:.3f} ms per frame: the check costs "
           f"{1e3 * (b - a):.3f} ms ({b / a:.2f}x)")
 

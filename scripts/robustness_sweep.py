@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The robustness picture (issue 15, part 3): the 2D and 3D snapshot scenarios over seeds.
+"""The robustness picture: the 2D and 3D snapshot scenarios over seeds.
 
 Four sweeps, run in this order (each resumable, so an interrupted run picks up where it
 stopped when started again with the same ``--work``):

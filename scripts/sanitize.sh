@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The sanitizer job (issue 17, item 11): builds the extension with AddressSanitizer and
+# The sanitizer job: builds the extension with AddressSanitizer and
 # UndefinedBehaviorSanitizer (float-cast-overflow included) into its own venv and build folder
 # (build/sanitize-venv, build/sanitize: the normal install is not touched), then runs the
 # C++-heavy tests and the concurrency tests under it. Fails on any sanitizer report, on a test
@@ -78,7 +78,7 @@ LD_PRELOAD="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libstdc++.
 # detect_leaks=0: CPython keeps its interned objects, arenas and module state alive at exit
 # and never frees them, and llvmpipe keeps its JIT memory; LeakSanitizer reports thousands of
 # such "leaks" that are not ours. Leaks of snaphover objects are checked by RSS over repeated
-# runs (issue 17's probe), not here.
+# runs (a separate probe), not here.
 export ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:abort_on_error=1:strict_string_checks=1:check_initialization_order=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 

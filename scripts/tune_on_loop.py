@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Tune the 2D snapshot hold's position gains on the vision-in-the-loop simulation (issue 15, part 4).
+"""Tune the 2D snapshot hold's position gains on the vision-in-the-loop simulation.
 
 The scenarios' horizontal position PIDs (x and y: kp, ki, kd, one value shared by both axes)
 come from the linear model (``scripts/tune_gains.py``: ITAE on the linearisation, then
