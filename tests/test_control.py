@@ -319,3 +319,19 @@ def test_yaw_torque_feedforward_balances_the_main_rotor_torque(offset):
     error = out.tail_thrust - balancing
     linear_error = trim.controls.tail_thrust + config.trim.tail_per_rotor_speed * offset - balancing
     assert abs(error) < 0.1 * abs(linear_error) and abs(error) < 0.02 * abs(change)
+
+
+def test_field_lists_are_the_core_structs_own():
+    # control.py's JSON round trip visits the fields the C++ visitors list; every data field of
+    # the bound struct is among them, so a field added in C++ cannot be left out of the JSON.
+    from snaphover import _core, control
+
+    def data_fields(obj):
+        return {n for n in dir(obj) if not n.startswith("_") and not callable(getattr(obj, n))}
+
+    assert set(control.GAIN_FIELDS) == data_fields(_core.PidGains())
+    assert set(control.TRIM_FIELDS) == data_fields(_core.ControllerTrim())
+    assert set(control.GUST_FIELDS) == data_fields(_core.GustFeedforward())
+    config = _core.ControllerConfig()
+    assert all(isinstance(getattr(config, n), _core.PidGains) for n in control.PID_NAMES)
+    assert {n for n in data_fields(config) if isinstance(getattr(config, n), _core.PidGains)} == set(control.PID_NAMES)

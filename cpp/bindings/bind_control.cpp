@@ -31,6 +31,14 @@ void gain_property(py::class_<PidGains>& cls, const char* name, bool limit, cons
       doc);
 }
 
+// The names a struct's for_each_field visits, in order.
+template <typename T>
+py::tuple field_names() {
+  py::list out;
+  T::for_each_field([&out](const char* name, auto) { out.append(name); });
+  return py::tuple(out);
+}
+
 }  // namespace
 
 void bind_control(py::module_& m) {
@@ -54,6 +62,7 @@ void bind_control(py::module_& m) {
                                            "bound on |ki * integral| (output units; inf: none)");
   gain_property<&PidGains::output_limit>(gains, "output_limit", true,
                                          "symmetric output limit (output units; inf: none)");
+  gains.def_static("fields", &field_names<PidGains>, "The field names, in order.");
   gains.def("validate", [](const PidGains& g) { g.validate("PidGains"); })
       .def("__repr__", [](const PidGains& g) {
         return py::str("PidGains(kp={!r}, ki={!r}, kd={!r}, tau_d={!r}, integral_limit={!r}, output_limit={!r})")
@@ -96,6 +105,7 @@ void bind_control(py::module_& m) {
       .def_readwrite("measured_rotor_speed", &ControllerTrim::measured_rotor_speed,
                      "the rotor speed at the trim, rad/s (0: the command); the gust observer's zero point")
       .def("validate", &ControllerTrim::validate)
+      .def_static("fields", &field_names<ControllerTrim>, "The field names, in order.")
       .def_static(
           "_from_model",
           [](const HelicopterParams& params, const Trim& trim,
@@ -115,6 +125,7 @@ void bind_control(py::module_& m) {
                               "speed give the main rotor's gust torque and thrust (cpp/control/rotor_load.hpp), cancelled "
                               "by tail thrust and rotor speed, each through (1 + lead s)/(1 + lag s).")
       .def(py::init<>())
+      .def_static("fields", &field_names<GustFeedforward>, "The field names, in order.")
       .def_readwrite("yaw", &GustFeedforward::yaw, "tail thrust += gust torque / tail arm")
       .def_readwrite("height", &GustFeedforward::height, "rotor speed -= gust thrust / (dT/dOmega)")
       .def_readwrite("yaw_lead", &GustFeedforward::yaw_lead, "lead of the tail correction, s")
@@ -141,6 +152,14 @@ void bind_control(py::module_& m) {
 
   py::class_<ControllerConfig>(m, "ControllerConfig", "All gains and limits of the cascaded controller (JSON round trip in snaphover.control).")
       .def(py::init<>(), "The C++ built-in defaults (equal to the shipped tuned gains).")
+      .def_static(
+          "pid_names",
+          [] {
+            py::list out;
+            ControllerConfig::for_each_pid([&out](const char* name, auto) { out.append(name); });
+            return py::tuple(out);
+          },
+          "The six PIDs' names, in order.")
       .def_readwrite("roll", &ControllerConfig::roll, "roll error (rad) -> d_lat (rad)")
       .def_readwrite("pitch", &ControllerConfig::pitch, "pitch error (rad) -> d_lon (rad)")
       .def_readwrite("x", &ControllerConfig::x, "forward error (m) -> -pitch command (rad)")

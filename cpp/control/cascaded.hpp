@@ -75,6 +75,22 @@ struct ControllerTrim {
   /// from model to controller: the closed loop and Python's ControllerTrim.from_trim use it.
   static ControllerTrim from_model(const HelicopterParams& params, const Trim& trim,
                                    const Linearization& linearization);
+
+  /// f(name, member) for every field, in order: the one list of them (bindings, JSON).
+  template <typename F>
+  static void for_each_field(F&& f) {
+    f("roll", &ControllerTrim::roll);
+    f("pitch", &ControllerTrim::pitch);
+    f("d_lon", &ControllerTrim::d_lon);
+    f("d_lat", &ControllerTrim::d_lat);
+    f("rotor_speed", &ControllerTrim::rotor_speed);
+    f("tail_thrust", &ControllerTrim::tail_thrust);
+    f("tail_per_rotor_speed", &ControllerTrim::tail_per_rotor_speed);
+    f("tail_feedforward_tau", &ControllerTrim::tail_feedforward_tau);
+    f("tail_feedforward_lead", &ControllerTrim::tail_feedforward_lead);
+    f("tail_feedforward_inertia", &ControllerTrim::tail_feedforward_inertia);
+    f("measured_rotor_speed", &ControllerTrim::measured_rotor_speed);
+  }
 };
 
 /// All gains and limits of the cascaded controller. Units of each PID: output units per unit
@@ -88,6 +104,16 @@ struct ControllerConfig {
   PidGains yaw;     ///< heading error (rad) -> -tail-thrust offset (N); D input -r
   ControllerTrim trim;
   GustFeedforward gust;  ///< rotor-load gust feedforward (off here; on in the scenarios)
+  /// f(name, member) for each of the six PIDs, in order.
+  template <typename F>
+  static void for_each_pid(F&& f) {
+    f("roll", &ControllerConfig::roll);
+    f("pitch", &ControllerConfig::pitch);
+    f("x", &ControllerConfig::x);
+    f("y", &ControllerConfig::y);
+    f("height", &ControllerConfig::height);
+    f("yaw", &ControllerConfig::yaw);
+  }
   /// First-order lag on the rotor-speed command, s (0: none). With the dc_motor drivetrain the
   /// fuselage feels the motor's reaction at once when the voltage changes, but the tail thrust
   /// that balances it arrives only through the tail-motor lag, so the yaw feedforward has to lead

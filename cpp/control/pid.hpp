@@ -32,6 +32,17 @@ struct PidGains {
   /// Throws std::invalid_argument naming the field (prefixed by `name`) if any value is
   /// NaN or negative (kp, ki, kd, tau_d finite; the two limits may be +infinity).
   void validate(const char* name = "PidGains") const;
+
+  /// f(name, member) for every field, in order: the one list of them (bindings, JSON).
+  template <typename F>
+  static void for_each_field(F&& f) {
+    f("kp", &PidGains::kp);
+    f("ki", &PidGains::ki);
+    f("kd", &PidGains::kd);
+    f("tau_d", &PidGains::tau_d);
+    f("integral_limit", &PidGains::integral_limit);
+    f("output_limit", &PidGains::output_limit);
+  }
 };
 
 class Pid {

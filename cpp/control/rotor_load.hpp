@@ -63,6 +63,17 @@ struct GustFeedforward {
   double height_lead = 0.1;   ///< s, lead of the rotor-speed correction
   double height_lag = 0.03;   ///< s, lag of the rotor-speed correction (> 0)
   void validate() const;
+
+  /// f(name, member) for every field, in order (two switches, then four times).
+  template <typename F>
+  static void for_each_field(F&& f) {
+    f("yaw", &GustFeedforward::yaw);
+    f("height", &GustFeedforward::height);
+    f("yaw_lead", &GustFeedforward::yaw_lead);
+    f("yaw_lag", &GustFeedforward::yaw_lag);
+    f("height_lead", &GustFeedforward::height_lead);
+    f("height_lag", &GustFeedforward::height_lag);
+  }
 };
 
 /// The filtered, led corrections of GustFeedforward, updated at the IMU rate.

@@ -60,11 +60,11 @@ __all__ = [
     "fly_truth",
 ]
 
-PID_NAMES = ("roll", "pitch", "x", "y", "height", "yaw")
-GAIN_FIELDS = ("kp", "ki", "kd", "tau_d", "integral_limit", "output_limit")
-TRIM_FIELDS = ("roll", "pitch", "d_lon", "d_lat", "rotor_speed", "tail_thrust", "tail_per_rotor_speed",
-               "tail_feedforward_tau", "tail_feedforward_lead", "tail_feedforward_inertia", "measured_rotor_speed")
-GUST_FIELDS = ("yaw", "height", "yaw_lead", "yaw_lag", "height_lead", "height_lag")
+# The field lists are the C++ structs' own (their for_each_field visitors).
+PID_NAMES = tuple(_core.ControllerConfig.pid_names())
+GAIN_FIELDS = tuple(_core.PidGains.fields())
+TRIM_FIELDS = tuple(_core.ControllerTrim.fields())
+GUST_FIELDS = tuple(_core.GustFeedforward.fields())
 _GUST_SWITCHES = ("yaw", "height")
 _LIMIT_FIELDS = ("integral_limit", "output_limit")
 DEFAULT_GAINS_FILE = "controller_gains.json"
