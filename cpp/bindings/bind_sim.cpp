@@ -461,27 +461,12 @@ void bind_closed_loop(py::module_& m) {
       }, "All telemetry channels as {name: ndarray}: camera rate, dyn_* at the dynamics rate, and with "
          "config.record_frames the kept images: image_t (s), image_frame, image_pixels (n, rows, cols) uint8.")
       .def_property_readonly("timing", [](const ClosedLoop& s) {
-        if (s.running()) throw std::runtime_error("ClosedLoop is busy: timing is read after run() returns");
         const ClosedLoopTiming& t = s.timing();
         py::dict d;
-        d["render"] = t.render;
-        d["vision"] = t.vision;
-        d["vision_prepare"] = t.vision_prepare;
-        d["vision_flow"] = t.vision_flow;
-        d["vision_snapshot"] = t.vision_snapshot;
-        d["estimation"] = t.estimation;
-        d["telemetry"] = t.telemetry;
-        d["dynamics"] = t.dynamics;
-        d["other"] = t.other;
-        d["render_wait"] = t.render_wait;
-        d["predict"] = t.predict;
-        d["serial_renders"] = t.serial_renders;
-        d["wall"] = t.wall;
-        d["frames"] = t.frames;
+        ClosedLoopTiming::for_each_field([&d, &t](const char* name, auto member) { d[name] = t.*member; });
         return d;
       }, "Wall-clock split of the time spent in run() (s).")
       .def_property_readonly("image", [](const ClosedLoop& s) {
-        if (s.running()) throw std::runtime_error("ClosedLoop is busy: image is read after run() returns");
         const auto& img = s.image();
         const auto& c = s.config();
         if (img.empty()) return py::array_t<std::uint8_t>(0);
@@ -503,8 +488,6 @@ void bind_closed_loop(py::module_& m) {
       .def_property_readonly("state_history", [](py::object self) {
         // A read-only view (no copy) that keeps the loop alive: the rows are reserved for the
         // whole run at construction, so they never move, and rows written never change.
-        if (self.cast<const ClosedLoop&>().running())
-          throw std::runtime_error("ClosedLoop is busy: state_history is read after run() returns");
         const auto& h = self.cast<const ClosedLoop&>().state_history();
         const auto rows = static_cast<py::ssize_t>(h.size() / kNumRecorded);
         py::array_t<double> a({rows, static_cast<py::ssize_t>(kNumRecorded)}, h.data(), self);

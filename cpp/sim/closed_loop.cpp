@@ -109,7 +109,22 @@ bool ClosedLoop::finished() const { return diverged_ || frame_ >= total_frames_;
 
 bool ClosedLoop::has_snapshot() const { return vision_ && vision_->has_snapshot(); }
 
+void ClosedLoop::check_not_running(const char* what) const {
+  if (running_) throw std::runtime_error(std::string("ClosedLoop is busy: ") + what + " is read after run() returns");
+}
+
+const ClosedLoopTiming& ClosedLoop::timing() const {
+  check_not_running("timing");
+  return timing_;
+}
+
+const std::vector<double>& ClosedLoop::state_history() const {
+  check_not_running("state_history");
+  return state_history_;
+}
+
 const std::vector<std::uint8_t>& ClosedLoop::image() const {
+  check_not_running("image");
   static const std::vector<std::uint8_t> kNoImage;
   return camera_ ? camera_->image() : kNoImage;
 }

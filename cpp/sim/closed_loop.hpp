@@ -124,9 +124,11 @@ class ClosedLoop {
   // The tables themselves: not while a run is in progress on another thread.
   const TelemetryTable& camera_telemetry() const { return cam_; }
   const TelemetryTable& dynamics_telemetry() const { return dyn_; }
-  const ClosedLoopTiming& timing() const { return timing_; }
+  // The thread rule of the three readers below: not while run() or step_frame() is in progress
+  // (std::runtime_error "ClosedLoop is busy: ..."): they are written as the run goes.
+  const ClosedLoopTiming& timing() const;
   // Rows of Helicopter::record (kNumRecorded doubles each) when config.record_states is set.
-  const std::vector<double>& state_history() const { return state_history_; }
+  const std::vector<double>& state_history() const;
   long dynamics_steps() const { return steps_done_; }
   double focal_px() const { return focal_px_; }
   // The latest camera frame (rows x cols intensities), empty without a camera.
@@ -147,6 +149,7 @@ class ClosedLoop {
   // Holds the loop for a command (a setter): throws if run() or step_frame() is in progress in
   // another thread, and keeps one from starting until the command is done (they take busy_ too).
   [[nodiscard]] std::unique_lock<std::mutex> claim_idle(const char* what);
+  void check_not_running(const char* what) const;  // throws "ClosedLoop is busy: <what> ..."
   void process_frame();
   void take_snapshot_now(double t);
   void measure_and_estimate(double t);

@@ -247,6 +247,25 @@ struct ClosedLoopTiming {
   double predict = 0.0;      // worker: advancing the helicopter copies (overlap)
   long frames = 0;
   long serial_renders = 0;   // frames rendered on the loop's thread (the first, fallbacks)
+
+  // f(name, member) for every field, in order: the one list of them.
+  template <typename F>
+  static void for_each_field(F&& f) {
+    f("render", &ClosedLoopTiming::render);
+    f("vision", &ClosedLoopTiming::vision);
+    f("vision_prepare", &ClosedLoopTiming::vision_prepare);
+    f("vision_flow", &ClosedLoopTiming::vision_flow);
+    f("vision_snapshot", &ClosedLoopTiming::vision_snapshot);
+    f("dynamics", &ClosedLoopTiming::dynamics);
+    f("other", &ClosedLoopTiming::other);
+    f("estimation", &ClosedLoopTiming::estimation);
+    f("telemetry", &ClosedLoopTiming::telemetry);
+    f("wall", &ClosedLoopTiming::wall);
+    f("render_wait", &ClosedLoopTiming::render_wait);
+    f("predict", &ClosedLoopTiming::predict);
+    f("frames", &ClosedLoopTiming::frames);
+    f("serial_renders", &ClosedLoopTiming::serial_renders);
+  }
 };
 
 }  // namespace snaphover
