@@ -91,7 +91,7 @@ def main() -> None:
             fig.canvas.draw()
         plot_time = time.perf_counter() - t0
         if name == "snapshot-2d" and args.stepped:
-            # Issue 14: the same run stepped frame by frame from Python (no external input).
+            # The same run stepped frame by frame from Python (no external input).
             best_stepped = None
             for _ in range(args.repeats):
                 loop = scenarios.get(name, seed=0, overrides={"render.backend": "cpu"}).build()

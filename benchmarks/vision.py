@@ -21,7 +21,7 @@ whole isolated job (prefilter/convert both images + estimate):
 
 Hard scenes: "smooth 1/f^4" (procedural_texture "smooth", std 6 gray levels
 around 128) and "shapes" (piecewise-flat polygons and discs with sharp edges), 512 px tiles
-displaced by exact sub-pixel Fourier shifts (vision.fourier_shift, centre 400 x 400 window,
+displaced by exact sub-pixel Fourier shifts (testing.fourier_shift, centre 400 x 400 window,
 nothing wraps) up to 40 px, quantised to uint8; the shipped grass photograph is shifted the
 same way for comparison. They appear in the table as sets, and a summary prints I2A
 accurate's median and max error per scene kind beside grass, with the pre-issue-12 accurate
@@ -44,7 +44,7 @@ import numpy as np
 
 import snaphover as sh
 from snaphover.render import default_texture_path
-from snaphover.vision import fourier_shift, procedural_texture, warp_bilinear
+from snaphover.testing import fourier_shift, procedural_texture, warp_bilinear
 
 N = 400
 
@@ -267,7 +267,7 @@ def _lock_ground(kind: str):
 
 
 def lock_summary(frames: int, repeat: int, jumps: int, rng) -> None:
-    """Issue 12: the lock check's cost on the tracking path, and what becomes of jumps."""
+    """The lock check's cost on the tracking path, and what becomes of jumps."""
     from snaphover import vision
 
     camera = sh.Camera(N, N)

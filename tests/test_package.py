@@ -87,3 +87,12 @@ def test_no_module_imports_one_that_imports_it_back():
     for start in sorted(graph):
         if start not in state:
             visit(start, [start])
+
+
+def test_test_imagery_lives_in_testing_and_the_old_names_warn():
+    import pytest
+
+    image = sh.testing.procedural_texture("pink", size=64, seed=3)
+    with pytest.warns(DeprecationWarning, match="snaphover.testing.procedural_texture"):
+        old = sh.vision.procedural_texture("pink", size=64, seed=3)
+    assert (old == image).all()

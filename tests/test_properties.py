@@ -124,7 +124,7 @@ def image_pair():
     """A 96 x 96 textured pair shifted by (2, 1) px."""
     global _PAIR
     if _PAIR is None:
-        t = sh.vision.procedural_texture("pink", size=128, seed=5).astype(np.uint8)
+        t = sh.testing.procedural_texture("pink", size=128, seed=5).astype(np.uint8)
         _PAIR = (t[10:106, 10:106], t[11:107, 8:104])
     return _PAIR
 
@@ -176,7 +176,7 @@ def make_image(shape, dtype, fill, seed=0):
     rng = np.random.default_rng(seed)
     n = int(np.prod(shape)) if len(shape) else 1
     if fill == "texture" and len(shape) == 2 and shape[0] <= 128 and shape[1] <= 128:
-        base = sh.vision.procedural_texture("pink", size=128, seed=seed)[:shape[0], :shape[1]]
+        base = sh.testing.procedural_texture("pink", size=128, seed=seed)[:shape[0], :shape[1]]
     else:
         base = rng.uniform(0, 255, size=n).reshape(shape) if n else np.zeros(shape)
     special = {"zero": 0.0, "nan": np.nan, "inf": np.inf, "huge": 1e300, "negative": -1e3}

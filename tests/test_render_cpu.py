@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 import snaphover as sh
-from snaphover import vision
+from snaphover import testing
 
 GL = [b for b in ("osmesa", "egl") if b in sh.render.gl_backends()]
 needs_gl = pytest.mark.skipif(not GL, reason="no OpenGL backend starts here")
@@ -29,7 +29,7 @@ MEAN_DIFFERENCE = 0.1  # gray levels, mean over every pixel of every pose
 
 
 def _gray(kind: str, size: int = 640, seed: int = 0) -> np.ndarray:
-    return np.clip(np.round(vision.procedural_texture(kind, size=size, seed=seed)), 0, 255).astype(np.uint8)
+    return np.clip(np.round(testing.procedural_texture(kind, size=size, seed=seed)), 0, 255).astype(np.uint8)
 
 
 def _textures():

@@ -39,7 +39,7 @@ def wait_until_running(obj, worker, timeout=60.0):
 
 def texture(seed=3, size=512):
     """Pink-noise texture (uint8): structure for I2A at every scale."""
-    return sh.vision.procedural_texture("pink", size=size, seed=seed).astype(np.uint8)
+    return sh.testing.procedural_texture("pink", size=size, seed=seed).astype(np.uint8)
 
 
 # ---- Helicopter ---------------------------------------------------------------------------

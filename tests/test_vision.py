@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import snaphover as sh
-from snaphover.vision import procedural_texture
+from snaphover.testing import procedural_texture
 
 N = 400  # image size used throughout (the paper's camera)
 
@@ -485,9 +485,9 @@ def test_image_to_ned_turns_the_body_displacement_by_the_heading():
 
 def test_mean_flow_is_the_mean_of_the_valid_vectors():
     # A second method: NumPy's mean over the field's valid mask.
-    texture = sh.vision.procedural_texture("pink", 480, seed=3)
-    ref = np.clip(sh.vision.fourier_shift(texture, 0.0, 0.0, (300, 300)), 0, 255).astype(np.uint8)
-    cur = np.clip(sh.vision.fourier_shift(texture, 2.3, -1.1, (300, 300)), 0, 255).astype(np.uint8)
+    texture = sh.testing.procedural_texture("pink", 480, seed=3)
+    ref = np.clip(sh.testing.fourier_shift(texture, 0.0, 0.0, (300, 300)), 0, 255).astype(np.uint8)
+    cur = np.clip(sh.testing.fourier_shift(texture, 2.3, -1.1, (300, 300)), 0, 255).astype(np.uint8)
     field = sh.I2A.accurate().flow_field(ref, cur)
     valid = np.asarray(field.valid, dtype=bool)
     assert valid.any()

@@ -1,9 +1,9 @@
 """Accurate-mode translation on hard ground: smooth low-contrast fields and
 piecewise-flat scenes with sharp edges, displaced by exact sub-pixel (Fourier) shifts.
 
-Scenes come from snaphover.vision.procedural_texture ("smooth": power spectrum 1/f^4,
+Scenes come from snaphover.testing.procedural_texture ("smooth": power spectrum 1/f^4,
 rescaled here to a std of 6 gray levels around 128; "shapes": random polygons and discs of
-constant gray levels), 512 x 512 and periodic. vision.fourier_shift displaces the whole tile
+constant gray levels), 512 x 512 and periodic. testing.fourier_shift displaces the whole tile
 by a phase ramp and crops the centre 400 x 400 window (56 px margin, so for shifts up to
 40 px nothing wrapped enters it); the result is quantised to uint8 like a camera frame.
 Shifts: up to 40 px in random directions, several seeds. The bound is the issue's 0.05 px,
@@ -16,7 +16,7 @@ import pytest
 
 import snaphover as sh
 from snaphover.render import default_texture_path
-from snaphover.vision import fourier_shift, procedural_texture
+from snaphover.testing import fourier_shift, procedural_texture
 
 N = 400
 TILE = 512

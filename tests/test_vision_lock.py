@@ -10,7 +10,7 @@ import pytest
 
 import snaphover as sh
 from snaphover import vision
-from snaphover.vision import procedural_texture
+from snaphover.testing import procedural_texture
 
 START = np.array([0.3, 0.2, -1.0])
 LEVEL = np.zeros(3)

@@ -36,7 +36,7 @@ from .vision import (I2A, FlowField, PreparedImage, Shift, Similarity, Snapshot,
                      image_to_body, loom, px_to_m, px_to_rad, rad_to_m, scale_change)
 
 # Scenarios, results and sweeps (pandas and dask are imported only when a sweep runs).
-from . import acceptance, gust_study, plotting, scenarios, sweeps
+from . import acceptance, gust_study, plotting, scenarios, sweeps, testing
 from .results import SimResult
 from .settings import CONDITIONS, Scenario
 from .sweeps import RunSpec, local_pool, sweep
@@ -58,6 +58,6 @@ __all__ = [
     "I2A", "FlowField", "PreparedImage", "Shift", "Similarity", "Snapshot", "flow_px_to_rad_s", "height_ratio",
     "image_to_body", "loom", "px_to_m", "px_to_rad", "rad_to_m", "scale_change",
     # scenarios, results, sweeps
-    "acceptance", "gust_study", "plotting", "scenarios", "sweeps", "SimResult", "CONDITIONS", "Scenario", "RunSpec",
+    "acceptance", "gust_study", "plotting", "scenarios", "sweeps", "testing", "SimResult", "CONDITIONS", "Scenario", "RunSpec",
     "local_pool", "sweep",
 ]
