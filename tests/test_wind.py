@@ -43,9 +43,9 @@ def test_paper_scenario_numbers():
 
 
 def test_convection_speed_is_max_of_airspeed_and_mean_wind():
-    assert sh.Dryden(airspeed=2.0, mean_wind=(6.0, 8.0, 0.0)).convection_speed == pytest.approx(10.0)
-    assert sh.Dryden(airspeed=12.0, mean_wind=(6.0, 8.0, 0.0)).convection_speed == 12.0
-    assert sh.Dryden(airspeed=0.0, mean_wind=(0.0, 3.0, 0.0)).convection_speed == 3.0
+    assert sh.Dryden(airspeed=2.0, mean_wind_ned=(6.0, 8.0, 0.0)).convection_speed == pytest.approx(10.0)
+    assert sh.Dryden(airspeed=12.0, mean_wind_ned=(6.0, 8.0, 0.0)).convection_speed == 12.0
+    assert sh.Dryden(airspeed=0.0, mean_wind_ned=(0.0, 3.0, 0.0)).convection_speed == 3.0
 
 
 def test_analytic_psd_integrates_to_variance():
@@ -128,7 +128,7 @@ def test_same_seed_identical_different_seeds_uncorrelated():
 def test_ned_frame_follows_mean_wind_direction():
     still = sh.Dryden(seed=5)
     np.testing.assert_array_equal(still.sample(100, 0.01, frame="ned"), still.sample(100, 0.01))
-    east = sh.Dryden(seed=5, mean_wind=(0.0, 4.0, 0.0), airspeed=0.0)
+    east = sh.Dryden(seed=5, mean_wind_ned=(0.0, 4.0, 0.0), airspeed=0.0)
     wind, ned = east.sample(500, 0.01), east.sample(500, 0.01, frame="ned")
     np.testing.assert_allclose(ned[:, 1], wind[:, 0], atol=1e-15)  # u along east
     np.testing.assert_allclose(ned[:, 0], -wind[:, 1], atol=1e-15)  # v to its right: south
@@ -142,8 +142,8 @@ def test_zero_w20_gives_no_gusts():
 
 
 def test_fields_are_readable_and_configure_the_core():
-    d = sh.Dryden(w20=3.0, height=2.0, airspeed=1.5, seed=9, mean_wind=(1, 2, 0))
-    assert (d.w20, d.height, d.airspeed, d.seed, d.mean_wind) == (3.0, 2.0, 1.5, 9, (1.0, 2.0, 0.0))
+    d = sh.Dryden(w20=3.0, height=2.0, airspeed=1.5, seed=9, mean_wind_ned=(1, 2, 0))
+    assert (d.w20, d.height, d.airspeed, d.seed, d.mean_wind_ned) == (3.0, 2.0, 1.5, 9, (1.0, 2.0, 0.0))
     p = d.params
     assert (p.w20, p.height, p.airspeed, p.seed) == (3.0, 2.0, 1.5, 9)
     np.testing.assert_array_equal(p.mean_wind_ned, [1, 2, 0])
@@ -161,7 +161,7 @@ def test_fields_are_readable_and_configure_the_core():
         ({"airspeed": float("nan")}, "airspeed"),
         ({"airspeed": -2.0}, "airspeed"),
         ({"airspeed": 0.0}, "convection speed"),
-        ({"mean_wind": (0.0, float("inf"), 0.0)}, "mean_wind"),
+        ({"mean_wind_ned": (0.0, float("inf"), 0.0)}, "mean_wind_ned"),
         ({"seed": -1}, "seed"),
     ],
 )
@@ -298,3 +298,13 @@ def test_bad_span_raises():
     for span in (0.0, -1.0, float("nan")):
         with pytest.raises(ValueError, match="span"):
             sh.Dryden(span=span)
+
+
+def test_the_old_mean_wind_name_warns_and_still_works():
+    with pytest.warns(DeprecationWarning, match="mean_wind_ned"):
+        d = sh.Dryden(mean_wind=(1.0, 2.0, 0.0))
+    assert d.mean_wind_ned == (1.0, 2.0, 0.0)
+    with pytest.warns(DeprecationWarning, match="mean_wind_ned"):
+        assert d.mean_wind == (1.0, 2.0, 0.0)
+    with pytest.raises(TypeError, match="not both"):
+        sh.Dryden(mean_wind=(1.0, 0.0, 0.0), mean_wind_ned=(1.0, 0.0, 0.0))

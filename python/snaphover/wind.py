@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import warnings
 from typing import Optional, Sequence, Tuple, Union
 
 import numpy as np
@@ -56,7 +57,7 @@ class Dryden:
     height : height above ground, m. The formulas use feet and raise heights below
         ``min_model_height`` to it; valid up to 1000 ft (304.8 m).
     airspeed : the vehicle's air speed, m/s. The frozen turbulence field is convected past the
-        vehicle at ``V = max(airspeed, |mean_wind|)`` (in hover the mean wind does the carrying).
+        vehicle at ``V = max(airspeed, |mean_wind_ned|)`` (in hover the mean wind does the carrying).
     convection : ``"fixed"`` (the default: V as above, for the whole run) or ``"airspeed"``: V
         follows the vehicle's airspeed as it flies, at least ``airspeed_floor`` (the closed loop
         sets it each frame from the airspeed one frame earlier; a generator takes
@@ -68,7 +69,8 @@ class Dryden:
     vertical_gusts, horizontal_gusts : False switches the vertical gust w (through the rotor
         disc), resp. the horizontal gusts u, v, off; the others are unchanged, bit for bit.
     seed : seed of the core's generator; the same seed gives the same series, bit for bit.
-    mean_wind : steady wind (north, east, down), m/s. Not part of the gust: the closed loop adds
+    mean_wind_ned : steady wind (north, east, down), m/s (``mean_wind=`` is its deprecated
+        name). Not part of the gust: the closed loop adds
         it. Its horizontal direction sets the u axis (north when it is zero).
     span : the span b of the rotational gusts, m (default ``None``: the default vehicle's
         rotor diameter 2R, :func:`rotor_span`; the closed loop uses its own vehicle's).
@@ -84,7 +86,7 @@ class Dryden:
     height: float = _DRYDEN.height
     airspeed: float = _DRYDEN.airspeed
     seed: int = _DRYDEN.seed
-    mean_wind: Tuple[float, float, float] = tuple(float(x) for x in _DRYDEN.mean_wind_ned)
+    mean_wind_ned: Tuple[float, float, float] = tuple(float(x) for x in _DRYDEN.mean_wind_ned)
     span: Optional[float] = None
     convection: str = _DRYDEN.convection.name
     airspeed_floor: float = _DRYDEN.airspeed_floor
@@ -93,10 +95,10 @@ class Dryden:
     horizontal_gusts: bool = _DRYDEN.horizontal_gusts
 
     def __post_init__(self) -> None:
-        mean = np.asarray(self.mean_wind, dtype=float)
+        mean = np.asarray(self.mean_wind_ned, dtype=float)
         if mean.shape != (3,):
-            raise ValueError(f"mean_wind must have 3 components (north, east, down), got shape {mean.shape}")
-        object.__setattr__(self, "mean_wind", tuple(float(x) for x in mean))
+            raise ValueError(f"mean_wind_ned must have 3 components (north, east, down), got shape {mean.shape}")
+        object.__setattr__(self, "mean_wind_ned", tuple(float(x) for x in mean))
         if self.span is None:
             object.__setattr__(self, "span", rotor_span())
         for name in ("w20", "height", "airspeed", "span", "airspeed_floor", "min_model_height"):
@@ -111,13 +113,19 @@ class Dryden:
         object.__setattr__(self, "seed", _checks.seed(self.seed))
         self.params.validate()  # ValueError naming the field
 
+    @property
+    def mean_wind(self) -> Tuple[float, float, float]:
+        """Deprecated name of :attr:`mean_wind_ned`."""
+        warnings.warn("Dryden.mean_wind is deprecated: use Dryden.mean_wind_ned", DeprecationWarning, stacklevel=2)
+        return self.mean_wind_ned
+
     # -- configuration -------------------------------------------------------------------
     @property
     def params(self) -> _core.DrydenParams:
         """The C++ ``DrydenParams`` (a fresh copy) the closed loop is configured with."""
         p = _core.DrydenParams()
         p.w20, p.height, p.airspeed, p.seed = self.w20, self.height, self.airspeed, self.seed
-        p.mean_wind_ned = np.asarray(self.mean_wind, dtype=float)
+        p.mean_wind_ned = np.asarray(self.mean_wind_ned, dtype=float)
         p.span = self.span
         p.convection = _core.GustConvection.__members__[self.convection]
         p.airspeed_floor, p.min_model_height = self.airspeed_floor, self.min_model_height
@@ -155,7 +163,7 @@ class Dryden:
 
     @property
     def convection_speed(self) -> float:
-        """V = max(airspeed, |mean_wind|), m/s (with ``convection="airspeed"``, the initial V is
+        """V = max(airspeed, |mean_wind_ned|), m/s (with ``convection="airspeed"``, the initial V is
         max(airspeed, airspeed_floor): the generator's ``convection_speed``)."""
         return float(self.scales.convection_speed)
 
@@ -200,6 +208,23 @@ class Dryden:
             raise ValueError(f"frame must be 'wind' or 'ned', got {frame!r}")
         n = _checks.count("n", n)
         return self.generator(dt).sample(n, frame == "ned", bool(rates))
+
+
+_dryden_init = Dryden.__init__
+
+
+@functools.wraps(_dryden_init)
+def _dryden_init_accepting_old_names(self, *args, mean_wind=None, **kwargs):
+    # mean_wind= is the deprecated name of mean_wind_ned= (one release).
+    if mean_wind is not None:
+        if "mean_wind_ned" in kwargs:
+            raise TypeError("Dryden: give mean_wind_ned, not both it and its deprecated name mean_wind")
+        warnings.warn("Dryden(mean_wind=) is deprecated: use mean_wind_ned=", DeprecationWarning, stacklevel=2)
+        kwargs["mean_wind_ned"] = mean_wind
+    _dryden_init(self, *args, **kwargs)
+
+
+Dryden.__init__ = _dryden_init_accepting_old_names
 
 
 @dataclasses.dataclass(frozen=True)
