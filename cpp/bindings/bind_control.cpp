@@ -1,5 +1,6 @@
-// Bindings for control/: PID, the cascaded controller and its configuration. The JSON
-// round trip and the shipped defaults live in python/snaphover/control.py.
+// Bindings for control/: PID, the cascaded controller and its configuration, with the
+// configuration's plain-data form: to_dict / from_dict (the structs' own field lists, through
+// their for_each_field visitors), JSON text and files (Python's json), pickling and copies.
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
@@ -9,6 +10,14 @@
 #include "model/helicopter.hpp"
 
 #include <pybind11/numpy.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <type_traits>
+#include <vector>
 
 namespace py = pybind11;
 
@@ -39,6 +48,203 @@ py::tuple field_names() {
   return py::tuple(out);
 }
 
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// PidGains fields that may be +inf (no limit): JSON stores them as null.
+bool is_limit_field(const std::string& field) { return field == "integral_limit" || field == "output_limit"; }
+
+// A number from plain data: an int or a float, not a bool; None only for a limit (meaning none).
+double number_from(py::handle value, const std::string& field, bool allow_null) {
+  if (value.is_none()) {
+    if (allow_null) return kInf;
+    throw py::value_error(field + " must be a number, got None (null is only for limits)");
+  }
+  static const py::object real = py::module_::import("numbers").attr("Real");
+  if (py::isinstance<py::bool_>(value) || !py::isinstance(value, real))
+    throw py::value_error(field + " must be a number, got " + py::repr(value).cast<std::string>());
+  try {
+    return py::float_(py::reinterpret_borrow<py::object>(value)).cast<double>();
+  } catch (py::error_already_set& err) {
+    if (!err.matches(PyExc_OverflowError)) throw;
+    throw py::value_error(field + " must be a finite number, got an integer of " +
+                          py::str(value.attr("bit_length")()).cast<std::string>() + " bits");
+  }
+}
+
+// The sorted key names of `data` that are not in `known`, or an empty list.
+py::list unknown_keys(const py::dict& data, const std::vector<std::string>& known) {
+  py::list out;
+  for (auto item : data) {
+    const std::string key = py::str(item.first).cast<std::string>();
+    if (std::find(known.begin(), known.end(), key) == known.end()) out.append(py::str(item.first));
+  }
+  out.attr("sort")();
+  return out;
+}
+
+template <typename T>
+std::vector<std::string> field_list() {
+  std::vector<std::string> out;
+  T::for_each_field([&out](const char* name, auto) { out.emplace_back(name); });
+  return out;
+}
+
+std::string tuple_repr(const std::vector<std::string>& names) {
+  py::list items;
+  for (const auto& n : names) items.append(n);
+  return py::repr(py::tuple(items)).cast<std::string>();
+}
+
+py::dict as_mapping(py::handle data, const std::string& what, const char* expected) {
+  static const py::object mapping = py::module_::import("collections.abc").attr("Mapping");
+  if (!py::isinstance(data, mapping))
+    throw py::value_error(what + " must be " + expected + ", got " + py::repr(data).cast<std::string>());
+  return py::dict(py::reinterpret_borrow<py::object>(data));
+}
+
+py::dict gains_to_dict(const PidGains& g) {
+  py::dict d;
+  PidGains::for_each_field([&](const char* name, double PidGains::*member) {
+    const double v = g.*member;
+    if (is_limit_field(name) && std::isinf(v))
+      d[name] = py::none();
+    else
+      d[name] = v;
+  });
+  return d;
+}
+
+// `base` with the fields in `data` set; `prefix` names it in messages ("ControllerConfig.roll").
+PidGains gains_from_dict(py::handle data_in, const std::string& prefix, PidGains base = PidGains{}) {
+  const py::dict data = as_mapping(data_in, prefix, "a mapping of gains");
+  const auto fields = field_list<PidGains>();
+  const py::list unknown = unknown_keys(data, fields);
+  if (py::len(unknown) > 0)
+    throw py::value_error(prefix + ": unknown field(s) " + py::repr(unknown).cast<std::string>() + "; expected " +
+                          tuple_repr(fields));
+  PidGains::for_each_field([&](const char* name, double PidGains::*member) {
+    if (data.contains(name)) base.*member = number_from(data[name], prefix + "." + name, is_limit_field(name));
+  });
+  base.validate(prefix.c_str());
+  return base;
+}
+
+// A section struct (ControllerTrim, GustFeedforward) to and from plain data: numbers, and
+// true/false for its bool fields.
+template <typename T>
+py::dict section_to_dict(const T& section) {
+  py::dict d;
+  T::for_each_field([&](const char* name, auto member) { d[name] = section.*member; });
+  return d;
+}
+
+template <typename T>
+T section_from_dict(py::handle data_in, const std::string& prefix, T section) {
+  const py::dict data = as_mapping(data_in, prefix, "a mapping");
+  const auto fields = field_list<T>();
+  const py::list unknown = unknown_keys(data, fields);
+  if (py::len(unknown) > 0)
+    throw py::value_error(prefix + ": unknown field(s) " + py::repr(unknown).cast<std::string>() + "; expected " +
+                          tuple_repr(fields));
+  T::for_each_field([&](const char* name, auto member) {
+    if (!data.contains(name)) return;
+    py::object value = data[name];
+    using Field = std::remove_reference_t<decltype(section.*member)>;
+    if constexpr (std::is_same_v<Field, bool>) {
+      if (!py::isinstance<py::bool_>(value))
+        throw py::value_error(prefix + "." + name + " must be true or false, got " +
+                              py::repr(value).cast<std::string>());
+      section.*member = value.cast<bool>();
+    } else {
+      section.*member = number_from(value, prefix + "." + name, false);
+    }
+  });
+  return section;
+}
+
+py::dict config_to_dict(const ControllerConfig& c) {
+  py::dict d;
+  ControllerConfig::for_each_pid([&](const char* name, PidGains ControllerConfig::*member) {
+    d[name] = gains_to_dict(c.*member);
+  });
+  d["trim"] = section_to_dict(c.trim);
+  d["gust"] = section_to_dict(c.gust);
+  d["rotor_command_lag"] = c.rotor_command_lag;
+  return d;
+}
+
+// Missing PIDs or fields keep the built-in defaults; "comment" and "provenance" are notes.
+ControllerConfig config_from_dict(py::handle data_in) {
+  static const py::object mapping = py::module_::import("collections.abc").attr("Mapping");
+  if (!py::isinstance(data_in, mapping))
+    throw py::value_error("ControllerConfig data must be a mapping, got " +
+                          py::str(py::type::of(data_in).attr("__name__")).cast<std::string>());
+  const py::dict data(py::reinterpret_borrow<py::object>(data_in));
+  std::vector<std::string> sections;
+  ControllerConfig::for_each_pid([&](const char* name, auto) { sections.emplace_back(name); });
+  sections.insert(sections.end(), {"trim", "gust", "rotor_command_lag"});
+  std::vector<std::string> known = sections;
+  known.insert(known.end(), {"comment", "provenance"});
+  const py::list unknown = unknown_keys(data, known);
+  if (py::len(unknown) > 0)
+    throw py::value_error("ControllerConfig: unknown key(s) " + py::repr(unknown).cast<std::string>() +
+                          "; expected " + tuple_repr(sections));
+  ControllerConfig config;
+  ControllerConfig::for_each_pid([&](const char* name, PidGains ControllerConfig::*member) {
+    if (data.contains(name))
+      config.*member = gains_from_dict(data[name], std::string("ControllerConfig.") + name, config.*member);
+  });
+  if (data.contains("trim")) config.trim = section_from_dict(data["trim"], "ControllerConfig.trim", config.trim);
+  if (data.contains("gust")) config.gust = section_from_dict(data["gust"], "ControllerConfig.gust", config.gust);
+  if (data.contains("rotor_command_lag"))
+    config.rotor_command_lag = number_from(data["rotor_command_lag"], "ControllerConfig.rotor_command_lag", false);
+  config.validate();
+  return config;
+}
+
+std::string config_to_json(const ControllerConfig& c, int indent) {
+  return py::module_::import("json")
+      .attr("dumps")(config_to_dict(c), py::arg("indent") = indent, py::arg("allow_nan") = false)
+      .cast<std::string>();
+}
+
+ControllerConfig config_from_json(const std::string& text) {
+  py::module_ json = py::module_::import("json");
+  py::object data;
+  try {
+    data = json.attr("loads")(text, py::arg("parse_constant") = py::module_::import("builtins").attr("float"));
+  } catch (py::error_already_set& err) {
+    if (!err.matches(json.attr("JSONDecodeError"))) throw;
+    throw py::value_error("ControllerConfig JSON is malformed: " + py::str(err.value()).cast<std::string>());
+  }
+  return config_from_dict(data);
+}
+
+// The model's controller trim: `linearization` (anything with A and B, e.g.
+// Helicopter.linearize(trim)) or, when None, the linearisation of `params` about `trim`.
+ControllerTrim trim_from_model(const Trim& trim, py::object linearization, std::optional<HelicopterParams> params) {
+  const HelicopterParams p = params.value_or(HelicopterParams{});
+  Linearization lin;
+  if (linearization.is_none()) {
+    lin = Helicopter(p).linearize(trim);
+  } else {
+    lin.A = linearization.attr("A").cast<Eigen::Matrix<double, kNumContinuous, kNumContinuous>>();
+    lin.B = linearization.attr("B").cast<Eigen::Matrix<double, kNumContinuous, kNumInputs>>();
+  }
+  return ControllerTrim::from_model(p, trim, lin);
+}
+
+template <typename T>
+std::string fields_repr(const char* type, const T& value) {
+  std::string out = std::string(type) + "(";
+  bool first = true;
+  T::for_each_field([&](const char* name, auto member) {
+    out += (first ? "" : ", ") + std::string(name) + "=" + static_cast<std::string>(py::repr(py::cast(value.*member)));
+    first = false;
+  });
+  return out + ")";
+}
 }  // namespace
 
 void bind_control(py::module_& m) {
@@ -64,11 +270,18 @@ void bind_control(py::module_& m) {
                                          "symmetric output limit (output units; inf: none)");
   gains.def_static("fields", &field_names<PidGains>, "The field names, in order.");
   gains.def("validate", [](const PidGains& g) { g.validate("PidGains"); })
-      .def("__repr__", [](const PidGains& g) {
-        return py::str("PidGains(kp={!r}, ki={!r}, kd={!r}, tau_d={!r}, integral_limit={!r}, output_limit={!r})")
-            .format(g.kp, g.ki, g.kd, g.tau_d, g.integral_limit, g.output_limit)
-            .cast<std::string>();
-      });
+      .def("__repr__", [](const PidGains& g) { return fields_repr("PidGains", g); })
+      .def("to_dict", &gains_to_dict, "The gains as plain JSON-ready data (an infinite limit as None).")
+      .def(
+          "__eq__",
+          [](const PidGains& a, py::object other) -> py::object {
+            if (!py::isinstance<PidGains>(other)) return py::reinterpret_borrow<py::object>(Py_NotImplemented);
+            return py::bool_(gains_to_dict(a).equal(gains_to_dict(other.cast<PidGains>())));
+          },
+          py::is_operator())
+      .def(py::pickle([](const PidGains& g) { return gains_to_dict(g); },
+                      [](const py::dict& d) { return gains_from_dict(d, "PidGains"); }));
+  gains.attr("__hash__") = py::none();  // mutable, compared by value
 
   py::class_<Pid>(m, "Pid", "Discrete PID with filtered derivative, conditional-integration and clamping "
                             "anti-windup, and output limits (see cpp/control/pid.hpp for the law).")
@@ -106,19 +319,17 @@ void bind_control(py::module_& m) {
                      "the rotor speed at the trim, rad/s (0: the command); the gust observer's zero point")
       .def("validate", &ControllerTrim::validate)
       .def_static("fields", &field_names<ControllerTrim>, "The field names, in order.")
-      .def_static(
-          "_from_model",
-          [](const HelicopterParams& params, const Trim& trim,
-             const Eigen::Matrix<double, kNumContinuous, kNumContinuous>& A,
-             const Eigen::Matrix<double, kNumContinuous, kNumInputs>& B) {
-            Linearization lin;
-            lin.A = A;
-            lin.B = B;
-            return ControllerTrim::from_model(params, trim, lin);
-          },
-          py::arg("params"), py::arg("trim"), py::arg("A"), py::arg("B"),
-          "ControllerTrim::from_model (the closed loop's mapping) on the full 16-state Jacobians about trim; "
-          "Python: ControllerTrim.from_trim.");
+      .def("__repr__", [](const ControllerTrim& t) { return fields_repr("ControllerTrim", t); })
+      .def_static("from_trim", &trim_from_model, py::arg("trim"), py::arg("linearization") = py::none(),
+                  py::arg("params") = py::none(),
+                  "The controller's operating point from a model trim (Helicopter.trim_hover()) and the yaw "
+                  "feedforward that fits the model's drivetrain: the closed loop's own mapping "
+                  "(ControllerTrim::from_model): the trim's attitude, cyclic, rotor-speed and tail-thrust commands; "
+                  "tail_per_rotor_speed, the steady tail thrust per rad/s of rotor-speed command, from the "
+                  "linearisation; the lead-lag (1 + tail_rotor_tau s)/(1 + rotor_speed_tau s); and for the dc_motor "
+                  "drivetrain the spin-up reaction tail_feedforward_inertia = rotor_inertia / tail_arm.\n\n"
+                  "params: the model's HelicopterParams (None: the default vehicle); linearization: anything with "
+                  "the 16-state A and B, e.g. Helicopter(params).linearize(trim) (None: computed).");
 
   py::class_<GustFeedforward>(m, "GustFeedforward",
                               "Rotor-load gust feedforward (beyond the paper): the accelerometer's thrust and the rotor "
@@ -133,12 +344,7 @@ void bind_control(py::module_& m) {
       .def_readwrite("height_lead", &GustFeedforward::height_lead, "lead of the rotor-speed correction, s")
       .def_readwrite("height_lag", &GustFeedforward::height_lag, "lag of the rotor-speed correction, s (> 0)")
       .def("validate", &GustFeedforward::validate)
-      .def("__repr__", [](const GustFeedforward& g) {
-        return py::str("GustFeedforward(yaw={!r}, height={!r}, yaw_lead={!r}, yaw_lag={!r}, height_lead={!r}, "
-                       "height_lag={!r})")
-            .format(g.yaw, g.height, g.yaw_lead, g.yaw_lag, g.height_lead, g.height_lag)
-            .cast<std::string>();
-      });
+      .def("__repr__", [](const GustFeedforward& g) { return fields_repr("GustFeedforward", g); });
 
   py::class_<RotorLoadModel>(m, "RotorLoadModel",
                              "Hover rotor relations of one helicopter (uniform inflow, mu = 0): C_T from the "
@@ -150,8 +356,10 @@ void bind_control(py::module_& m) {
       .def("torque", &RotorLoadModel::torque, py::arg("torque_coefficient"), py::arg("rotor_speed"))
       .def("thrust", &RotorLoadModel::thrust, py::arg("thrust_coefficient"), py::arg("rotor_speed"));
 
-  py::class_<ControllerConfig>(m, "ControllerConfig", "All gains and limits of the cascaded controller (JSON round trip in snaphover.control).")
-      .def(py::init<>(), "The C++ built-in defaults (equal to the shipped tuned gains).")
+  py::class_<ControllerConfig> config_class(m, "ControllerConfig",
+                                           "All gains and limits of the cascaded controller, with their plain-data "
+                                           "(to_dict), JSON and file forms.");
+  config_class.def(py::init<>(), "The C++ built-in defaults (equal to the shipped tuned gains).")
       .def_static(
           "pid_names",
           [] {
@@ -171,7 +379,94 @@ void bind_control(py::module_& m) {
       .def_readwrite("rotor_command_lag", &ControllerConfig::rotor_command_lag,
                      "first-order lag on the rotor-speed command, s (0: none); the yaw feedforward's lead is "
                      "reduced by it (cpp/control/cascaded.hpp)")
-      .def("validate", &ControllerConfig::validate);
+      .def("validate", &ControllerConfig::validate)
+      .def("__repr__",
+           [](const ControllerConfig& c) {
+             std::string out = "ControllerConfig(";
+             bool first = true;
+             ControllerConfig::for_each_pid([&](const char* name, PidGains ControllerConfig::*member) {
+               out += (first ? "" : ", ") + std::string(name) + "=" + fields_repr("PidGains", c.*member);
+               first = false;
+             });
+             return out + ")";
+           })
+      .def(
+          "__eq__",
+          [](const ControllerConfig& a, py::object other) -> py::object {
+            if (!py::isinstance<ControllerConfig>(other))
+              return py::reinterpret_borrow<py::object>(Py_NotImplemented);
+            return py::bool_(config_to_dict(a).equal(config_to_dict(other.cast<ControllerConfig>())));
+          },
+          py::is_operator())
+      .def("to_dict", &config_to_dict, "The configuration as plain JSON-ready data (infinite limits as None).")
+      .def_static("from_dict", &config_from_dict, py::arg("data"),
+                  "A configuration from to_dict() data. Missing PIDs or fields keep the built-in defaults; unknown "
+                  "keys, NaN or negative gains and limits raise ValueError naming the field.")
+      .def("to_json", &config_to_json, py::arg("indent") = 2,
+           "The configuration as JSON text (strict JSON: infinite limits are null).")
+      .def_static("from_json", &config_from_json, py::arg("text"), "Parses to_json() text.")
+      .def(
+          "save",
+          [](const ControllerConfig& c, const py::object& path) {
+            py::object handle = py::module_::import("builtins").attr("open")(path, "w", py::arg("encoding") = "utf-8");
+            py::object closer = handle.attr("__exit__");
+            handle.attr("__enter__")();
+            try {
+              handle.attr("write")(config_to_json(c, 2) + "\n");
+            } catch (...) {
+              closer(py::none(), py::none(), py::none());
+              throw;
+            }
+            closer(py::none(), py::none(), py::none());
+          },
+          py::arg("path"), "Writes to_json() to path (str or os.PathLike).")
+      .def_static(
+          "load",
+          [](const py::object& path) {
+            py::object handle = py::module_::import("builtins").attr("open")(path, py::arg("encoding") = "utf-8");
+            std::string text;
+            try {
+              text = handle.attr("read")().cast<std::string>();
+            } catch (...) {
+              handle.attr("close")();
+              throw;
+            }
+            handle.attr("close")();
+            return config_from_json(text);
+          },
+          py::arg("path"), "Reads a configuration written by save().")
+      .def_static(
+          "default",
+          [] {
+            py::object data = py::module_::import("importlib.resources").attr("files")("snaphover");
+            return config_from_json(data.attr("joinpath")("data", "controller_gains.json")
+                                        .attr("read_text")(py::arg("encoding") = "utf-8")
+                                        .cast<std::string>());
+          },
+          "The shipped (ITAE-tuned) gains, snaphover/data/controller_gains.json.")
+      .def("copy", [](const ControllerConfig& c) { return c; }, "A copy.")
+      .def("__copy__", [](const ControllerConfig& c) { return c; })
+      .def("__deepcopy__", [](const ControllerConfig& c, py::dict) { return c; }, py::arg("memo"))
+      .def("with_trim",
+           [](const ControllerConfig& c, const ControllerTrim& trim) {
+             ControllerConfig out = c;
+             out.trim = trim;
+             return out;
+           },
+           py::arg("trim"), "A copy whose outputs are offsets about trim.")
+      .def("with_trim",
+           [](const ControllerConfig& c, const Trim& trim, py::object linearization,
+              std::optional<HelicopterParams> params) {
+             ControllerConfig out = c;
+             out.trim = trim_from_model(trim, std::move(linearization), std::move(params));
+             return out;
+           },
+           py::arg("trim"), py::arg("linearization") = py::none(), py::arg("params") = py::none(),
+           "A copy whose outputs are offsets about the model trim (ControllerTrim.from_trim(trim, linearization, "
+           "params)).")
+      .def(py::pickle([](const ControllerConfig& c) { return config_to_dict(c); },
+                      [](const py::dict& d) { return config_from_dict(d); }));
+  config_class.attr("__hash__") = py::none();  // mutable, compared by value
 
   py::class_<AttitudeCommand>(m, "AttitudeCommand")
       .def(py::init([](double roll, double pitch) { return AttitudeCommand{roll, pitch}; }),
@@ -185,8 +480,9 @@ void bind_control(py::module_& m) {
   py::class_<CascadedController>(m, "CascadedController",
                                  "Cascaded PID hover controller: outer position/velocity loop at the camera "
                                  "rate, inner attitude, height and yaw loops at the dynamics rate.")
-      .def(py::init<const ControllerConfig&, const RotorLoadModel&>(), py::arg("config") = ControllerConfig{},
-           py::arg("rotor") = RotorLoadModel{})
+      .def(py::init<const ControllerConfig&, const RotorLoadModel&>(),
+           py::arg_v("config", ControllerConfig{}, "ControllerConfig()"),
+           py::arg_v("rotor", RotorLoadModel{}, "RotorLoadModel()"))
       .def("observe_rotor_load", &CascadedController::observe_rotor_load, py::arg("specific_force_z"),
            py::arg("rotor_speed"), py::arg("climb_rate"), py::arg("dt"),
            "Accelerometer body-z specific force (m/s^2), rotor speed (rad/s), climb rate (m/s up) for the gust "
