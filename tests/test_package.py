@@ -1,5 +1,7 @@
 import importlib.resources
 
+import numpy as np
+
 import snaphover as sh
 
 
@@ -96,3 +98,22 @@ def test_test_imagery_lives_in_testing_and_the_old_names_warn():
     with pytest.warns(DeprecationWarning, match="snaphover.testing.procedural_texture"):
         old = sh.vision.procedural_texture("pink", size=64, seed=3)
     assert (old == image).all()
+
+
+def test_renamed_names_warn_and_still_work():
+    import pytest
+
+    with pytest.warns(DeprecationWarning, match="snaphover.vision.Translation"):
+        old = sh.Shift
+    assert old is sh.Translation
+    with pytest.warns(DeprecationWarning, match="snaphover.vision.Translation"):
+        assert sh.vision.Shift is sh.vision.Translation
+    with pytest.raises(AttributeError):
+        sh.NoSuchName  # noqa: B018 (the attribute access is the test)
+
+
+def test_image_to_body_takes_focal_length_then_height_as_the_core_does():
+    # (+columns, +rows) px at f = 100 px from h = 2 m: body (rows h / f, -cols h / f).
+    assert sh.image_to_body(10.0, 5.0, 100.0, 2.0) == (0.1, -0.2)
+    body = sh._core.image_to_body(np.array([[10.0, 5.0]]), focal_px=100.0, height=2.0)
+    assert body.tolist() == [[0.1, -0.2]]

@@ -205,7 +205,7 @@ def test_i2a_and_snapshot_any_image(shape, dtype, fill, accurate, second_shape):
         except (ValueError, TypeError) as e:
             refused(e)
             continue
-        if isinstance(out, sh.Shift):
+        if isinstance(out, sh.Translation):
             check_shift(out)
         elif isinstance(out, sh.Similarity):
             if out.valid:

@@ -500,10 +500,10 @@ def test_mean_flow_is_the_mean_of_the_valid_vectors():
 # Bad input and degenerate images
 
 
-def test_shift_unpacks_and_pickles():
+def test_translation_unpacks_and_pickles():
     import pickle
 
-    shift = sh.Shift(1.5, -2.0, valid=False, iterations=3)
+    shift = sh.Translation(1.5, -2.0, valid=False, iterations=3)
     dx, dy = shift
     assert (dx, dy) == (1.5, -2.0) and (shift.dx, shift.dy) == (1.5, -2.0)
     back = pickle.loads(pickle.dumps(shift))

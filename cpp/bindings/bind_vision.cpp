@@ -258,10 +258,10 @@ void bind_vision(py::module_& m) {
         "from euler_ref to euler (derotation)");
   m.def("mean_flow", &mean_flow, py::arg("field"), "mean (u, v) of the valid vectors (px); NaN if none");
   m.def("image_to_body", py::overload_cast<const DisplacementArray&, double, double>(&image_to_body), py::arg("px"),
-        py::arg("height"), py::arg("focal_px"),
+        py::arg("focal_px"), py::arg("height"),
         "n x 2 content displacements (+columns, +rows) px -> n x 2 body (x, y) m of a level camera");
   m.def("image_to_ned", py::overload_cast<const DisplacementArray&, double, double, double>(&image_to_ned),
-        py::arg("px"), py::arg("height"), py::arg("focal_px"), py::arg("yaw"),
+        py::arg("px"), py::arg("focal_px"), py::arg("height"), py::arg("yaw"),
         "n x 2 content displacements (+columns, +rows) px -> n x 2 (north, east) m at heading yaw");
 }
 

@@ -74,11 +74,11 @@ void Estimation::correct(const VisionMeasurement& m, const Eigen::Vector3d& eule
 
   // Pixels to metres at the scale height, turned to NED by the IMU heading.
   const double h = scale_height(has_snapshot, true_height);
-  estimate_.flow_velocity = m.flow_valid ? Eigen::Vector2d(image_to_ned(m.flow_px, h, focal_px_, euler[2]) * fps)
+  estimate_.flow_velocity = m.flow_valid ? Eigen::Vector2d(image_to_ned(m.flow_px, focal_px_, h, euler[2]) * fps)
                                          : Eigen::Vector2d::Constant(kMissing);
   if (config_.velocity_filter.enabled() && m.flow_valid) velocity_filter_.correct(estimate_.flow_velocity);
   estimate_.snapshot_position = m.snapshot_valid
-                                    ? Eigen::Vector2d(snapshot_offset_ne_ + image_to_ned(m.snapshot_px, h, focal_px_, euler[2]))
+                                    ? Eigen::Vector2d(snapshot_offset_ne_ + image_to_ned(m.snapshot_px, focal_px_, h, euler[2]))
                                     : Eigen::Vector2d::Constant(kMissing);
   if (m.snapshot_valid) {
     last_trusted_position_ = estimate_.snapshot_position;

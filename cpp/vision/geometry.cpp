@@ -15,27 +15,27 @@ Eigen::Vector2d attitude_shift_px(const Eigen::Vector3d& euler, const Eigen::Vec
   return now - Eigen::Vector2d(c * then[0] + s * then[1], -s * then[0] + c * then[1]);
 }
 
-Eigen::Vector2d image_to_body(const Eigen::Vector2d& px, double height, double focal_px) {
+Eigen::Vector2d image_to_body(const Eigen::Vector2d& px, double focal_px, double height) {
   return {px[1] * height / focal_px, -px[0] * height / focal_px};
 }
 
-Eigen::Vector2d image_to_ned(const Eigen::Vector2d& px, double height, double focal_px, double yaw) {
-  const Eigen::Vector2d b = image_to_body(px, height, focal_px);
+Eigen::Vector2d image_to_ned(const Eigen::Vector2d& px, double focal_px, double height, double yaw) {
+  const Eigen::Vector2d b = image_to_body(px, focal_px, height);
   const double c = std::cos(yaw), s = std::sin(yaw);
   return {c * b[0] - s * b[1], s * b[0] + c * b[1]};
 }
 
-DisplacementArray image_to_body(const DisplacementArray& px, double height, double focal_px) {
+DisplacementArray image_to_body(const DisplacementArray& px, double focal_px, double height) {
   DisplacementArray out(px.rows(), 2);
   for (Eigen::Index i = 0; i < px.rows(); ++i)
-    out.row(i) = image_to_body(Eigen::Vector2d(px.row(i).transpose()), height, focal_px).transpose();
+    out.row(i) = image_to_body(Eigen::Vector2d(px.row(i).transpose()), focal_px, height).transpose();
   return out;
 }
 
-DisplacementArray image_to_ned(const DisplacementArray& px, double height, double focal_px, double yaw) {
+DisplacementArray image_to_ned(const DisplacementArray& px, double focal_px, double height, double yaw) {
   DisplacementArray out(px.rows(), 2);
   for (Eigen::Index i = 0; i < px.rows(); ++i)
-    out.row(i) = image_to_ned(Eigen::Vector2d(px.row(i).transpose()), height, focal_px, yaw).transpose();
+    out.row(i) = image_to_ned(Eigen::Vector2d(px.row(i).transpose()), focal_px, height, yaw).transpose();
   return out;
 }
 

@@ -25,13 +25,13 @@ Eigen::Vector2d attitude_shift_px(const Eigen::Vector3d& euler, const Eigen::Vec
 // A content displacement px = (+columns, +rows) seen from height h (m) with focal length f
 // (px) is the body displacement (dx_b, dy_b) = (px_rows h / f, -px_cols h / f) (m); the
 // content moves opposite to the camera across it.
-Eigen::Vector2d image_to_body(const Eigen::Vector2d& px, double height, double focal_px);
+Eigen::Vector2d image_to_body(const Eigen::Vector2d& px, double focal_px, double height);
 // The same displacement in NED (north, east) for a heading yaw (rad).
-Eigen::Vector2d image_to_ned(const Eigen::Vector2d& px, double height, double focal_px, double yaw);
+Eigen::Vector2d image_to_ned(const Eigen::Vector2d& px, double focal_px, double height, double yaw);
 
 // Row by row over n displacements (n x 2: +columns, +rows) -> n x 2 (body x, y or north, east).
 using DisplacementArray = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
-DisplacementArray image_to_body(const DisplacementArray& px, double height, double focal_px);
-DisplacementArray image_to_ned(const DisplacementArray& px, double height, double focal_px, double yaw);
+DisplacementArray image_to_body(const DisplacementArray& px, double focal_px, double height);
+DisplacementArray image_to_ned(const DisplacementArray& px, double focal_px, double height, double yaw);
 
 }  // namespace snaphover

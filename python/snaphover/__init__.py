@@ -32,8 +32,8 @@ from .control import AttitudeCommand, CascadedController, ControllerConfig, Cont
 # Disturbances, camera and vision.
 from .wind import Dryden, Rng, Vibration
 from .render import Camera, Ground, Renderer, gl_info
-from .vision import (I2A, FlowField, PreparedImage, Shift, Similarity, Snapshot, flow_px_to_rad_s, height_ratio,
-                     image_to_body, loom, px_to_m, px_to_rad, rad_to_m, scale_change)
+from .vision import (I2A, FlowField, PreparedImage, Similarity, Snapshot, flow_px_to_rad_s, height_ratio,
+                     image_to_body, loom, px_to_m, px_to_rad, rad_to_m, scale_change, Translation)
 
 # Scenarios, results and sweeps (pandas and dask are imported only when a sweep runs).
 from . import acceptance, gust_study, plotting, scenarios, sweeps, testing
@@ -55,9 +55,18 @@ __all__ = [
     "PidGains",
     # disturbances, camera, vision
     "Dryden", "Rng", "Vibration", "Camera", "Ground", "Renderer", "gl_info",
-    "I2A", "FlowField", "PreparedImage", "Shift", "Similarity", "Snapshot", "flow_px_to_rad_s", "height_ratio",
+    "I2A", "FlowField", "PreparedImage", "Translation", "Similarity", "Snapshot", "flow_px_to_rad_s", "height_ratio",
     "image_to_body", "loom", "px_to_m", "px_to_rad", "rad_to_m", "scale_change",
     # scenarios, results, sweeps
     "acceptance", "gust_study", "plotting", "scenarios", "sweeps", "testing", "SimResult", "CONDITIONS", "Scenario", "RunSpec",
     "local_pool", "sweep",
 ]
+
+
+def __getattr__(name: str) -> object:
+    # Names renamed in this release keep working, with a warning naming the new one.
+    if name == "Shift":
+        from . import vision
+
+        return vision.__getattr__(name)
+    raise AttributeError(f"module 'snaphover' has no attribute {name!r}")

@@ -45,7 +45,7 @@ ImageLike = Union[np.ndarray, "_core.PreparedImage"]
 __all__ = [
     "I2A",
     "I2AParams",
-    "Shift",
+    "Translation",
     "Snapshot",
     "FlowField",
     "PreparedImage",
@@ -68,7 +68,7 @@ __all__ = [
 ]
 
 
-class Shift(tuple):
+class Translation(tuple):
     """``(dx, dy)`` in pixels that also carries ``valid`` and ``iterations``.
 
     Unpacks like a plain pair: ``dx, dy = i2a.translation(a, b)``. An invalid estimate
@@ -78,7 +78,7 @@ class Shift(tuple):
     valid: bool
     iterations: int
 
-    def __new__(cls, dx: float, dy: float, valid: bool = True, iterations: int = 0) -> "Shift":
+    def __new__(cls, dx: float, dy: float, valid: bool = True, iterations: int = 0) -> "Translation":
         obj = super().__new__(cls, (float(dx), float(dy)))
         obj.valid = bool(valid)
         obj.iterations = int(iterations)
@@ -96,7 +96,7 @@ class Shift(tuple):
         return (self[0], self[1], self.valid, self.iterations)
 
     def __repr__(self) -> str:
-        return f"Shift(dx={self[0]:.4f}, dy={self[1]:.4f}, valid={self.valid})"
+        return f"Translation(dx={self[0]:.4f}, dy={self[1]:.4f}, valid={self.valid})"
 
 
 def _check_image(image: np.ndarray, name: str) -> np.ndarray:
@@ -225,15 +225,15 @@ class I2A:
         return ref, cur
 
     def translation(self, reference: ImageLike, current: ImageLike,
-                    guess: Optional[Sequence[float]] = None) -> Shift:
+                    guess: Optional[Sequence[float]] = None) -> Translation:
         """Mean content displacement ``(dx, dy)`` in px from ``reference`` to ``current``.
 
         ``guess`` (accurate mode) centres the coarse search and starts the iterations, e.g. the
-        previous frame's estimate when tracking. Returns a :class:`Shift`.
+        previous frame's estimate when tracking. Returns a :class:`Translation`.
         """
         ref, cur = self._pair(reference, current)
         t = self._core.translation(ref, cur, _guess(guess))
-        return Shift(t.dx, t.dy, t.valid, t.iterations)
+        return Translation(t.dx, t.dy, t.valid, t.iterations)
 
     def flow_field(self, reference: ImageLike, current: ImageLike, dense: bool = False,
                    guess: Optional[Sequence[float]] = None, level: int = 0) -> FlowField:
@@ -304,7 +304,7 @@ class Snapshot:
         self._last_similarity = None
 
     def displacement(self, image: ImageLike, guess: Optional[Sequence[float]] = None,
-                     warm_start: bool = True) -> Shift:
+                     warm_start: bool = True) -> Translation:
         """Content displacement (px) of ``image`` relative to the snapshot.
 
         Tracking (no ``guess``, ``warm_start``): started from the last trusted result and
@@ -318,7 +318,7 @@ class Snapshot:
             match = self._tracker.match(self.i2a.prepare(image))
             self._last = (match.fit.dx, match.fit.dy) if match.valid else None
             self._lost = not match.valid
-            return Shift(match.fit.dx, match.fit.dy, match.valid)
+            return Translation(match.fit.dx, match.fit.dy, match.valid)
         shift = self.i2a.translation(self._reference, image, guess)
         self._last = (shift.dx, shift.dy) if shift.valid else None
         return shift
@@ -441,7 +441,7 @@ def image_to_body(dx_px, dy_px, focal_px: float, height: float):
     Arrays broadcast; the conversion is the closed loop's own (cpp/vision/geometry.hpp)."""
     cols, rows = np.broadcast_arrays(np.asarray(dx_px, dtype=float), np.asarray(dy_px, dtype=float))
     px = np.column_stack([cols.ravel(), rows.ravel()])
-    body = _core.image_to_body(px, _positive(height, "height"), _positive(focal_px, "focal_px"))
+    body = _core.image_to_body(px, _positive(focal_px, "focal_px"), _positive(height, "height"))
     return _shaped(body[:, 0], cols.shape), _shaped(body[:, 1], cols.shape)
 
 
@@ -453,7 +453,7 @@ def image_to_ned(dx_px, dy_px, focal_px: float, height: float, yaw: float):
         raise ValueError(f"yaw must be finite, got {yaw}")
     cols, rows = np.broadcast_arrays(np.asarray(dx_px, dtype=float), np.asarray(dy_px, dtype=float))
     px = np.column_stack([cols.ravel(), rows.ravel()])
-    ned = _core.image_to_ned(px, _positive(height, "height"), _positive(focal_px, "focal_px"), yaw)
+    ned = _core.image_to_ned(px, _positive(focal_px, "focal_px"), _positive(height, "height"), yaw)
     return _shaped(ned[:, 0], cols.shape), _shaped(ned[:, 1], cols.shape)
 
 
@@ -489,3 +489,17 @@ def _moved(name: str):
 procedural_texture = _moved("procedural_texture")
 fourier_shift = _moved("fourier_shift")
 warp_bilinear = _moved("warp_bilinear")
+
+
+# Renamed: the registration result is a Translation, as in the core.
+_RENAMED = {"Shift": "Translation"}
+
+
+def __getattr__(name: str):
+    if name in _RENAMED:
+        import warnings
+
+        warnings.warn(f"snaphover.vision.{name} is deprecated: use snaphover.vision.{_RENAMED[name]}",
+                      DeprecationWarning, stacklevel=2)
+        return globals()[_RENAMED[name]]
+    raise AttributeError(f"module 'snaphover.vision' has no attribute {name!r}")

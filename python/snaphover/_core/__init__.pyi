@@ -3338,11 +3338,11 @@ def height_ratio(scale_change: typing.SupportsFloat | typing.SupportsIndex) -> f
     """
     h / h_snap = 1 / (1 + s) for a level pinhole camera
     """
-def image_to_body(px: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 2]"], height: typing.SupportsFloat | typing.SupportsIndex, focal_px: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
+def image_to_body(px: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 2]"], focal_px: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
     """
     n x 2 content displacements (+columns, +rows) px -> n x 2 body (x, y) m of a level camera
     """
-def image_to_ned(px: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 2]"], height: typing.SupportsFloat | typing.SupportsIndex, focal_px: typing.SupportsFloat | typing.SupportsIndex, yaw: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
+def image_to_ned(px: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 2]"], focal_px: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, yaw: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 2]"]:
     """
     n x 2 content displacements (+columns, +rows) px -> n x 2 (north, east) m at heading yaw
     """
