@@ -108,6 +108,15 @@ add_library(snaphover_core STATIC ${SNAPHOVER_CORE_SOURCES})
 target_include_directories(snaphover_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
 target_link_libraries(snaphover_core PUBLIC snaphover_render)
 target_compile_options(snaphover_core PRIVATE -Wall -Wextra)
+# The version has one home, pyproject.toml: read it here for builds outside scikit-build too.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/pyproject.toml SNAPHOVER_PYPROJECT)
+string(REGEX MATCH "\nversion = \"([^\"]+)\"" _ "${SNAPHOVER_PYPROJECT}")
+if(NOT CMAKE_MATCH_1)
+  message(FATAL_ERROR "no version = \"...\" line in pyproject.toml")
+endif()
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/common/version.cpp APPEND PROPERTY
+             COMPILE_DEFINITIONS SNAPHOVER_VERSION="${CMAKE_MATCH_1}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pyproject.toml)
 
 option(SNAPHOVER_PYTHON "Build the Python module (off: the C++ libraries only)" ON)
 if(SNAPHOVER_PYTHON)

@@ -2,7 +2,7 @@
 #include "common/version.hpp"
 
 PYBIND11_MODULE(_core, m) {
-  m.doc() = "snaphover C++ core: helicopter dynamics, turbulence, offscreen OpenGL camera (EGL or OSMesa), I2A vision, control";
+  m.doc() = "snaphover C++ core: helicopter dynamics, turbulence, the camera and its renderers (CPU, EGL, OSMesa), I2A vision, control, the closed loop";
   m.attr("__version__") = snaphover::version();
   // Order matters where one concern's types appear in another's signatures.
   snaphover::bindings::bind_model(m);

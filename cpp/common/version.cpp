@@ -1,5 +1,6 @@
 #include "common/version.hpp"
 
 namespace snaphover {
-const char* version() { return "0.1.0"; }
+// SNAPHOVER_VERSION comes from pyproject.toml (CMakeLists.txt).
+const char* version() { return SNAPHOVER_VERSION; }
 }  // namespace snaphover
