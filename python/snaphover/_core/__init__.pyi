@@ -1,5 +1,5 @@
 """
-snaphover C++ core: helicopter dynamics, turbulence, offscreen OpenGL camera (EGL or OSMesa), I2A vision, control
+snaphover C++ core: helicopter dynamics, turbulence, the camera and its renderers (CPU, EGL, OSMesa), I2A vision, control, the closed loop
 """
 from __future__ import annotations
 import collections.abc
@@ -3375,4 +3375,4 @@ HOVER_HEIGHT: float = 1.0
 INPUT_NAMES: list = ['d_lon', 'd_lat', 'rotor_speed', 'tail_thrust']
 STANDARD_GRAVITY: float = 9.81
 STATE_NAMES: list = ['x', 'y', 'z', 'u', 'v', 'w', 'phi', 'theta', 'psi', 'p', 'q', 'r', 'a', 'b', 'rotor_speed', 'tail_thrust', 'servo_d_lon', 'servo_d_lat', 'servo_rotor_speed', 'servo_tail_thrust']
-__version__: str = '0.1.0'
+__version__: str = '0.2.0'
