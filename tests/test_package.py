@@ -117,3 +117,30 @@ def test_image_to_body_takes_focal_length_then_height_as_the_core_does():
     assert sh.image_to_body(10.0, 5.0, 100.0, 2.0) == (0.1, -0.2)
     body = sh._core.image_to_body(np.array([[10.0, 5.0]]), focal_px=100.0, height=2.0)
     assert body.tolist() == [[0.1, -0.2]]
+
+
+def test_event_kind_height_target_and_its_old_name():
+    # The event sets the target; the reference (telemetry height_reference) moves to it.
+    old = sh.EventKind.__members__["height_reference"]
+    assert old == sh.EventKind.height_target and old.name == "height_target"
+
+
+def test_no_method_is_patched_onto_a_bound_class():
+    # Methods of the C++ types are defined in the bindings: a Python function found on a bound
+    # class was patched onto it after import (it would be missing from the stubs).
+    import inspect
+    import types
+
+    patched = []
+    for name, cls in inspect.getmembers(sh._core, inspect.isclass):
+        for attr, value in vars(cls).items():
+            function = value.__func__ if isinstance(value, (staticmethod, classmethod)) else value
+            if isinstance(function, types.FunctionType):
+                patched.append(f"{name}.{attr}")
+    assert patched == []
+
+
+def test_ground_default_is_the_shipped_texture():
+    ground = sh.Ground.default()
+    assert ground.texture.shape == (512, 512) and ground.metres_per_texel == sh.Ground.DEFAULT_METRES_PER_TEXEL
+    assert sh.Ground.default(0.004).metres_per_texel == 0.004

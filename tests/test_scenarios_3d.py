@@ -150,7 +150,7 @@ def test_resnapshot_on_scale_keeps_the_height_estimate_through_a_30_percent_clim
     # error on as the new Z0). Checked by hand: resnapshot_scale = 0 loses the estimate
     # (0.83 m rms, and the loop diverges; fails).
     s = scenarios.snapshot_3d(seed=0, wind_enabled=False, duration=4.0, climb_rate=0.3)
-    s.config.events = [sh.Event(0.5, sh.EventKind.height_reference, 1.3)]
+    s.config.events = [sh.Event(0.5, sh.EventKind.height_target, 1.3)]
     r = s.run()
     assert r.ok, r.status
     assert r.height[-1] == pytest.approx(1.3, abs=0.02)

@@ -44,7 +44,7 @@ def _height_step(params, from_model: bool, feedforward: bool = True):
         controller.trim.tail_feedforward_inertia = 0.0
     s.config.controller = controller
     s.config.climb_rate = 0.5  # the reference ramps to the new height at 0.5 m/s
-    s.config.events = [sh.Event(0.5, sh.EventKind.height_reference, 1.2)]
+    s.config.events = [sh.Event(0.5, sh.EventKind.height_target, 1.2)]
     return s.run()
 
 

@@ -42,9 +42,9 @@ def test_rates_and_shapes_of_the_telemetry():
     assert np.linalg.norm(f, axis=1) == pytest.approx(9.81, rel=1e-3)
 
 
-def test_height_reference_event_and_climb_ramp():
+def test_height_target_event_and_climb_ramp():
     s = truth(duration=10.0, climb_rate=0.25)
-    s.config.events = [_core.Event(1.0, _core.EventKind.height_reference, 1.5)]
+    s.config.events = [_core.Event(1.0, _core.EventKind.height_target, 1.5)]
     r = s.run()
     assert r.ok, r.status
     ref = r.height_reference
@@ -62,7 +62,7 @@ def test_divergence_gives_a_readable_status():
     # down with the scenario gains' 150 rad/s height authority trips the attitude limit first:
     # the rotor's spin-down reaction yaws the fuselage faster than the tail answers.)
     s = truth(duration=5.0, climb_rate=0.5)
-    s.config.events = [_core.Event(0.5, _core.EventKind.height_reference, 0.001)]
+    s.config.events = [_core.Event(0.5, _core.EventKind.height_target, 0.001)]
     r = s.run()
     assert not r.ok and r.status.startswith("ground contact at t = ")
     assert r.t[-1] < 5.0 and r.height[-1] > 0.0

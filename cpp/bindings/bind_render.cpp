@@ -193,6 +193,16 @@ Build it with ``Ground.from_image``, ``Ground.from_tiles`` or ``Ground.default``
           },
           py::arg("tiles"), py::arg("grid") = std::make_pair(6, 6), py::arg("metres_per_texel") = Ground::kDefaultMetresPerTexel,
           "Ground from equal uint8 tiles laid row-major in a (rows, cols) grid (the paper: 6 x 6 of 256 x 256).")
+      .def_static(
+          "default",
+          [](double metres_per_texel) {
+            // The shipped grass photograph, in the package's data folder (CC0, data/ATTRIBUTION.md).
+            const py::object path =
+                py::module_::import("importlib.resources").attr("files")("snaphover").attr("joinpath")("data", "grass.png");
+            return Ground::from_file(py::str(path).cast<std::string>(), metres_per_texel);
+          },
+          py::arg("metres_per_texel") = Ground::kDefaultMetresPerTexel,
+          "The shipped grass photograph (512 x 512 gray, CC0) as ground, 2 mm per texel by default.")
       .def_readonly_static("DEFAULT_METRES_PER_TEXEL", &Ground::kDefaultMetresPerTexel, "m (SPEC section 5)")
       .def_property_readonly("metres_per_texel", &Ground::metres_per_texel)
       .def_property_readonly("tile_size", [](const Ground& g) { return py::make_tuple(g.tile_north(), g.tile_east()); },

@@ -231,7 +231,9 @@ void bind_closed_loop(py::module_& m) {
       .value("position_feedback", EventKind::PositionFeedback)
       .value("velocity_feedback", EventKind::VelocityFeedback)
       .value("horizontal_source", EventKind::HorizontalSource)
-      .value("height_reference", EventKind::HeightReference)
+      .value("height_target", EventKind::HeightTarget, "a new target height (m); the reference moves to it")
+      // The old name of height_target, kept for one release: the name a member reports is the first.
+      .value("height_reference", EventKind::HeightTarget, "deprecated: height_target")
       .value("yaw_reference", EventKind::YawReference)
       .value("camera_dropout", EventKind::CameraDropout);
 

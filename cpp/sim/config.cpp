@@ -126,7 +126,7 @@ void ClosedLoopConfig::validate() const {
     if (!std::isfinite(events[i].time) || events[i].time < 0.0)
       fail("events[", i, "].time must be finite and non-negative, got ", events[i].time);
     require_finite(events[i].value, "event value");
-    if (events[i].kind == EventKind::HeightReference && !(events[i].value > 0.0))
+    if (events[i].kind == EventKind::HeightTarget && !(events[i].value > 0.0))
       fail("events[", i, "]: a height reference must be positive, got ", events[i].value);
     if (events[i].kind == EventKind::CameraDropout && !(events[i].value >= 0.0))
       fail("events[", i, "]: a camera dropout lasts a non-negative time (s), got ", events[i].value);

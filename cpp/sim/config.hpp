@@ -61,7 +61,7 @@ enum class EventKind {
   PositionFeedback,   // value != 0: on
   VelocityFeedback,   // value != 0: on
   HorizontalSource,   // 0: truth, 1: vision
-  HeightReference,    // new target height (m); the reference moves to it at climb_rate
+  HeightTarget,       // new target height (m); the height reference moves to it at climb_rate
   YawReference,       // rad
   CameraDropout,      // value: seconds of dropped camera frames from the event time (no vision;
                       // the estimators predict on the IMU; the frame after sees the jump)

@@ -56,7 +56,7 @@ bool Mission::begin_frame(double t, bool has_snapshot, bool flow_valid, const Ei
       case EventKind::HorizontalSource:
         set_horizontal_source(e.value != 0.0 ? HorizontalSource::Vision : HorizontalSource::Truth);
         break;
-      case EventKind::HeightReference: set_height_target(e.value); break;
+      case EventKind::HeightTarget: set_height_target(e.value); break;
       case EventKind::YawReference: yaw_reference_ = e.value; break;
       case EventKind::CameraDropout: dropout_until_ = std::max(dropout_until_, e.time + e.value); break;
     }

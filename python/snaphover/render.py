@@ -67,16 +67,6 @@ def default_texture_path() -> pathlib.Path:
     return pathlib.Path(str(importlib.resources.files("snaphover") / "data" / "grass.png"))
 
 
-def _default_ground(metres_per_texel: Optional[float] = None) -> Ground:
-    """The shipped grass photograph as ground, 2 mm per texel by default (SPEC section 5)."""
-    if metres_per_texel is None:
-        return Ground.from_image(default_texture_path())
-    return Ground.from_image(default_texture_path(), metres_per_texel=metres_per_texel)
-
-
-Ground.default = staticmethod(_default_ground)
-
-
 def ground_to_image_homography(camera: Camera, position, euler) -> np.ndarray:
     """3 x 3 homography mapping ground (north x, east y, 1) in metres to image (col, row, 1).
 

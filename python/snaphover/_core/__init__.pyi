@@ -1144,9 +1144,9 @@ class Ground:
     """
     DEFAULT_METRES_PER_TEXEL: typing.ClassVar[float] = 0.002
     @staticmethod
-    def default(metres_per_texel: float | None = None) -> Ground:
+    def default(metres_per_texel: typing.SupportsFloat | typing.SupportsIndex = 0.002) -> Ground:
         """
-        The shipped grass photograph as ground, 2 mm per texel by default (SPEC section 5).
+        The shipped grass photograph (512 x 512 gray, CC0) as ground, 2 mm per texel by default.
         """
     @staticmethod
     def from_image(image: typing.Any, metres_per_texel: typing.SupportsFloat | typing.SupportsIndex = 0.002) -> Ground:
@@ -2671,7 +2671,9 @@ class EventKind:
     
       horizontal_source
     
-      height_reference
+      height_target : a new target height (m); the reference moves to it
+    
+      height_reference : deprecated: height_target
     
       yaw_reference
     
@@ -2680,6 +2682,7 @@ class EventKind:
     __members__: typing.ClassVar[dict[str, EventKind]]
     camera_dropout: typing.ClassVar[EventKind]
     height_reference: typing.ClassVar[EventKind]
+    height_target: typing.ClassVar[EventKind]
     horizontal_source: typing.ClassVar[EventKind]
     position_feedback: typing.ClassVar[EventKind]
     take_snapshot: typing.ClassVar[EventKind]
