@@ -3,7 +3,7 @@ ValueError naming it. (Ranges that belong to a quantity are checked in C++, wher
 from __future__ import annotations
 
 import numbers
-from typing import Any
+from typing import Any, SupportsInt, cast
 
 import numpy as np
 
@@ -16,10 +16,10 @@ def integer(name: str, value: Any) -> int:
     float (2.5 frames is a mistake, not 2; 2.0 is refused too, as a sign of one)."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
         raise ValueError(f"{name} must be an integer, got {value!r}")
-    value = int(value)
-    if not _INT_MIN <= value <= _INT_MAX:
-        raise ValueError(f"{name} must be an integer of at most 31 bits, got {value}")
-    return value
+    result = int(value)
+    if not _INT_MIN <= result <= _INT_MAX:
+        raise ValueError(f"{name} must be an integer of at most 31 bits, got {result}")
+    return result
 
 
 #: Seeds are unsigned 64-bit integers: 0 <= seed <= MAX_SEED.
@@ -35,10 +35,10 @@ def seed(value: Any) -> int:
             value = int(text)
         else:
             raise ValueError(f"seed must be an integer in [0, 2**64), got {value!r}")
-    value = int(value)
-    if not 0 <= value <= MAX_SEED:
-        raise ValueError(f"seed must be in [0, 2**64), got {value}")
-    return value
+    result = int(value)
+    if not 0 <= result <= MAX_SEED:
+        raise ValueError(f"seed must be in [0, 2**64), got {result}")
+    return result
 
 
 def count(name: str, value: Any) -> int:
@@ -46,12 +46,12 @@ def count(name: str, value: Any) -> int:
     of at most 63 bits, the C++ int64 it becomes."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
         raise ValueError(f"{name} must be a non-negative integer, got {value!r}")
-    value = int(value)
-    if value < 0:
-        raise ValueError(f"{name} must be non-negative, got {value}")
-    if value > 2**63 - 1:
-        raise ValueError(f"{name} must be an integer of at most 63 bits, got {value}")
-    return value
+    result = int(value)
+    if result < 0:
+        raise ValueError(f"{name} must be non-negative, got {result}")
+    if result > 2**63 - 1:
+        raise ValueError(f"{name} must be an integer of at most 63 bits, got {result}")
+    return result
 
 
 def number(name: str, value: Any) -> float:
@@ -62,4 +62,6 @@ def number(name: str, value: Any) -> float:
     try:
         return float(value)
     except OverflowError:
-        raise ValueError(f"{name} must be a finite number, got an integer of {int(value).bit_length()} bits") from None
+        # Only an integer (or a ratio of them) overflows a float: it converts with int().
+        bits = int(cast(SupportsInt, value)).bit_length()
+        raise ValueError(f"{name} must be a finite number, got an integer of {bits} bits") from None

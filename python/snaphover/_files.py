@@ -5,7 +5,7 @@ import contextlib
 import os
 import pathlib
 import tempfile
-from typing import IO, Iterator, Union
+from typing import IO, Any, Iterator, Union
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -27,7 +27,7 @@ def _default_file_mode() -> int:
 
 
 @contextlib.contextmanager
-def atomic_write(path: PathLike, mode: str = "wb") -> Iterator[IO]:
+def atomic_write(path: PathLike, mode: str = "wb") -> Iterator[IO[Any]]:
     """Open a temporary file beside ``path`` for writing; on a clean exit it is flushed to disk
     and renamed onto ``path`` (``os.replace``: readers see the old file or the new one, never a
     part); on an exception it is removed and ``path`` is left as it was."""

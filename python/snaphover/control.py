@@ -24,9 +24,10 @@ JSON stores an unlimited (infinite) limit as ``null``.
 from __future__ import annotations
 
 import math
-from typing import Optional, Sequence
+from typing import TYPE_CHECKING, Optional, Sequence
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _core
 from ._core import (
@@ -39,6 +40,9 @@ from ._core import (
     PidGains,
     RotorLoadModel,
 )
+
+if TYPE_CHECKING:  # model imports this module
+    from .model import HelicopterParams, StateHistory
 
 __all__ = [
     "AttitudeCommand",
@@ -75,14 +79,14 @@ def fly_truth(
     height: float = _core.HOVER_HEIGHT,
     yaw: float = 0.0,
     yaw_offset: float = 0.0,
-    wind=None,
+    wind: Optional[npt.ArrayLike] = None,
     w20: Optional[float] = None,
     seed: int = 0,
     outer_period: Optional[float] = None,
     position_feedback: bool = True,
-    params=None,
+    params: Optional[HelicopterParams] = None,
     dt: Optional[float] = None,
-):
+) -> StateHistory:
     """Flies the nonlinear helicopter under the cascaded controller with truth feedback
     (no camera): the closed loop ``sim::ClosedLoop`` in its truth mode (camera off, truth
     height and horizontal position, no IMU noise, no vibration), the whole run one C++ call.

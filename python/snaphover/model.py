@@ -33,7 +33,7 @@ Modelling choices beyond SPEC section 3 (all settable in HelicopterParams):
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Dict, List, Optional, Sequence, Union
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -152,6 +152,9 @@ class StateHistory:
     stopped early at a non-finite state (then ``steps_done < steps_requested``).
     """
 
+    #: Why the run stopped: set on the histories of :func:`~snaphover.control.fly_truth` only.
+    status: str
+
     def __init__(self, t: np.ndarray, data: np.ndarray, steps_requested: int):
         self.t = t
         self.data = data
@@ -172,7 +175,7 @@ class StateHistory:
         raise AttributeError(name)
 
     def __len__(self) -> int:
-        return self.data.shape[0]
+        return int(self.data.shape[0])
 
     def to_dict(self) -> Dict[str, np.ndarray]:
         out = {"t": self.t}
@@ -267,7 +270,12 @@ class Helicopter(_core.Helicopter):
         done, _ = self._run(*self._run_args(n, controls, wind_ned), False)
         return int(done)
 
-    def _run_args(self, n, controls, wind_ned):
+    def _run_args(
+        self,
+        n: int,
+        controls: Optional[ControlsLike],
+        wind_ned: Optional[Union[Sequence[float], np.ndarray]],
+    ) -> Tuple[int, np.ndarray, Optional[np.ndarray]]:
         n = _checks.count("n", n)
         cmd = np.asarray(self.state.servo.to_array()) if controls is None else _controls_array(controls)
         wind = None if wind_ned is None else np.asarray(wind_ned, dtype=float)
@@ -283,7 +291,7 @@ class Helicopter(_core.Helicopter):
 
     __copy__ = copy
 
-    def __deepcopy__(self, memo) -> "Helicopter":
+    def __deepcopy__(self, memo: Dict[int, Any]) -> "Helicopter":
         return self.copy()
 
     def __getitem__(self, name: str) -> float:
@@ -314,7 +322,7 @@ class Helicopter(_core.Helicopter):
 
 
 # ---- the `snaphover linearize` report ----------------------------------------------------
-def hover_report(params: Optional[HelicopterParams] = None, height: float = _core.HOVER_HEIGHT) -> Dict[str, object]:
+def hover_report(params: Optional[HelicopterParams] = None, height: float = _core.HOVER_HEIGHT) -> Dict[str, Any]:
     """Trim in hover, linearise, and compare the decoupled models with paper eq 7/8.
 
     Returns a JSON-ready dict: the trim, each decoupled model (states, input, A, B,
@@ -324,7 +332,7 @@ def hover_report(params: Optional[HelicopterParams] = None, height: float = _cor
     trim = heli.trim_hover(height=height)
     lin = heli.linearize(trim)
     paper = paper_models()
-    report: Dict[str, object] = {
+    report: Dict[str, Any] = {
         "trim": {
             "height_m": height,
             "rotor_speed_rad_s": trim.rotor_speed,
@@ -352,7 +360,7 @@ def hover_report(params: Optional[HelicopterParams] = None, height: float = _cor
     return report
 
 
-def format_hover_report(report: Dict[str, object]) -> str:
+def format_hover_report(report: Mapping[str, Any]) -> str:
     """Human-readable text of :func:`hover_report`."""
     t = report["trim"]
     lines = [

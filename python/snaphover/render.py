@@ -24,6 +24,7 @@ import pathlib
 from typing import Dict, List, Optional
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _core
 from ._core import Camera, Ground, Renderer
@@ -74,10 +75,10 @@ def _default_ground(metres_per_texel: Optional[float] = None) -> Ground:
     return Ground.from_image(default_texture_path(), metres_per_texel=metres_per_texel)
 
 
-Ground.default = staticmethod(_default_ground)
+Ground.default = staticmethod(_default_ground)  # type: ignore[method-assign]  # patched onto the bound class
 
 
-def ground_to_image_homography(camera: Camera, position, euler) -> np.ndarray:
+def ground_to_image_homography(camera: Camera, position: npt.ArrayLike, euler: npt.ArrayLike) -> np.ndarray:
     """3 x 3 homography mapping ground (north x, east y, 1) in metres to image (col, row, 1).
 
     The pinhole model of ``Camera.project`` (mounting included) restricted to the plane z = 0,
@@ -94,4 +95,5 @@ def ground_to_image_homography(camera: Camera, position, euler) -> np.ndarray:
         rows.append([0, 0, 0, x, y, 1, -v * x, -v * y, -v])
     _, _, vt = np.linalg.svd(np.asarray(rows))
     h = vt[-1].reshape(3, 3)
-    return h / h[2, 2]
+    homography: np.ndarray = h / h[2, 2]
+    return homography

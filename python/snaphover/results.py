@@ -31,7 +31,7 @@ import json
 import math
 import pathlib
 import zipfile
-from typing import Any, Dict, Iterator, List, Mapping, Optional, Union
+from typing import IO, Any, Dict, Iterator, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
@@ -124,12 +124,12 @@ class SimResult(Mapping[str, np.ndarray]):
 
     def __getattr__(self, name: str) -> np.ndarray:
         # Only called when normal lookup fails, so methods and scalars take precedence.
-        arrays = self.__dict__.get("_arrays")
+        arrays: Optional[Dict[str, np.ndarray]] = self.__dict__.get("_arrays")
         if arrays is not None and name in arrays:
             return arrays[name]
         raise AttributeError(f"SimResult has no field {name!r}; fields: {sorted(arrays or ())}")
 
-    def __dir__(self):
+    def __dir__(self) -> List[str]:
         return sorted(set(super().__dir__()) | set(self._arrays))
 
     def __repr__(self) -> str:
@@ -167,7 +167,7 @@ class SimResult(Mapping[str, np.ndarray]):
             self._write_npz(handle)
         return path
 
-    def _write_npz(self, handle) -> None:
+    def _write_npz(self, handle: IO[bytes]) -> None:
         np.savez_compressed(
             handle,
             status=np.array(self.status),
@@ -177,7 +177,7 @@ class SimResult(Mapping[str, np.ndarray]):
             vision_lost_at=np.array(self.vision_lost_at),
             vision_lost_time=np.array(self.vision_lost_time),
             config_json=np.array(dumps_json(self.config)),
-            **self._arrays,
+            **self._arrays,  # type: ignore[arg-type]  # numpy's stub: a key could be its allow_pickle (bool)
         )
 
     @classmethod
@@ -221,7 +221,8 @@ class SimResult(Mapping[str, np.ndarray]):
     def horizontal_speed(self) -> np.ndarray:
         """True horizontal ground speed (m/s) at camera rate."""
         v = self._arrays["velocity"]
-        return np.hypot(v[:, 0], v[:, 1])
+        speed: np.ndarray = np.hypot(v[:, 0], v[:, 1])
+        return speed
 
     def snapshot_index(self) -> Optional[int]:
         """Index of the frame at which the snapshot was taken (None if none was)."""
@@ -461,7 +462,7 @@ class SimResult(Mapping[str, np.ndarray]):
 # was taken), "camera" (config camera_enabled), "vision_height" (config height_source is not
 # "truth"), "bootstrap" (config height_source is "bootstrap"). snapshot_displacement_px has the
 # NaN pattern of snapshot_position (the same measurement in pixels) and is not scored separately.
-ESTIMATE_WINDOWS: Dict[str, tuple] = {
+ESTIMATE_WINDOWS: Dict[str, Tuple[str, str]] = {
     "snapshot_position": ("snapshot", "snapshot"),
     "flow_velocity": ("second_frame", "camera"),
     "velocity_estimate": ("second_frame", "camera"),

@@ -255,7 +255,7 @@ class Scenario:
 
     def settings(self) -> Dict[str, Any]:
         """The whole configuration as JSON-serialisable nested dicts (texture by source)."""
-        out = _jsonable(self.config)
+        out: Dict[str, Any] = _jsonable(self.config)
         out["texture"] = self.texture_source
         out["seed"] = self.seed
         out["scenario"] = self.name

@@ -72,7 +72,8 @@ def procedural_texture(kind: str = "pink", size: int = 640, seed: int = 0) -> np
         spectrum = amplitude * (rng.normal(size=(size, size)) + 1j * rng.normal(size=(size, size)))
         image = np.fft.ifft2(spectrum).real
     image = image - image.min()
-    return 255.0 * image / max(image.max(), 1e-300)
+    scaled: np.ndarray = 255.0 * image / max(image.max(), 1e-300)
+    return scaled
 
 
 def _shapes(size: int, rng: np.random.Generator) -> np.ndarray:
@@ -145,5 +146,6 @@ def warp_bilinear(texture: np.ndarray, dx: float, dy: float, shape: Tuple[int, i
     ar = rr - ri
     ac = cs - ci
     t = texture
-    return ((1 - ar) * ((1 - ac) * t[ri, ci] + ac * t[ri, ci + 1])
-            + ar * ((1 - ac) * t[ri + 1, ci] + ac * t[ri + 1, ci + 1]))
+    warped: np.ndarray = ((1 - ar) * ((1 - ac) * t[ri, ci] + ac * t[ri, ci + 1])
+                          + ar * ((1 - ac) * t[ri + 1, ci] + ac * t[ri + 1, ci + 1]))
+    return warped

@@ -26,9 +26,10 @@ Example::
 from __future__ import annotations
 
 import math
-from typing import Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Optional, Sequence, Tuple, Union, cast
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _checks, _core
 
@@ -41,6 +42,8 @@ SnapshotMatch = _core.SnapshotMatch
 I2AParams = _core.I2AParams
 
 ImageLike = Union[np.ndarray, "_core.PreparedImage"]
+#: What the unit conversions return: a float for a scalar input (a NumPy scalar), else an array.
+FloatOrArray = Union[float, np.ndarray]
 
 __all__ = [
     "I2A",
@@ -68,7 +71,7 @@ __all__ = [
 ]
 
 
-class Shift(tuple):
+class Shift(Tuple[float, float]):
     """``(dx, dy)`` in pixels that also carries ``valid`` and ``iterations``.
 
     Unpacks like a plain pair: ``dx, dy = i2a.translation(a, b)``. An invalid estimate
@@ -92,7 +95,7 @@ class Shift(tuple):
     def dy(self) -> float:
         return self[1]
 
-    def __getnewargs__(self):  # pickle and copy keep valid and iterations
+    def __getnewargs__(self) -> Tuple[float, float, bool, int]:  # pickle and copy keep valid and iterations
         return (self[0], self[1], self.valid, self.iterations)
 
     def __repr__(self) -> str:
@@ -184,12 +187,12 @@ class I2A:
         self._core = _core.I2ACore(p)  # validates: ValueError names the bad setting
 
     @classmethod
-    def paper(cls, **overrides) -> "I2A":
+    def paper(cls, **overrides: Any) -> "I2A":
         """Exactly the paper's snapshot settings, single step."""
         return cls(**overrides)
 
     @classmethod
-    def accurate(cls, **overrides) -> "I2A":
+    def accurate(cls, **overrides: Any) -> "I2A":
         """Paper prefilter and grid with coarse-to-fine iterative registration."""
         for name in ("iterate", "row_stride", "fine_prefilter"):
             overrides.setdefault(name, getattr(_I2A_ACCURATE, name))
@@ -216,7 +219,7 @@ class I2A:
             return image
         return self._core.prepare(_check_image(image, name))
 
-    def _pair(self, reference: ImageLike, current: ImageLike):
+    def _pair(self, reference: ImageLike, current: ImageLike) -> Tuple[PreparedImage, PreparedImage]:
         ref = self.prepare(reference, "reference")
         cur = self.prepare(current, "current")
         if ref.shape != cur.shape:
@@ -287,12 +290,12 @@ class Snapshot:
 
     @property
     def reference(self) -> PreparedImage:
-        self._require()
-        return self._reference
+        return self._require()
 
-    def _require(self) -> None:
+    def _require(self) -> PreparedImage:
         if self._reference is None:
             raise ValueError("no snapshot captured yet: call capture(image) first")
+        return self._reference
 
     def capture(self, image: ImageLike) -> None:
         """Store ``image`` (prefiltered once) as the snapshot."""
@@ -313,13 +316,13 @@ class Snapshot:
         result is ``(nan, nan)``, ``valid = False`` and :attr:`lost` is True (the next call
         starts from zero). :attr:`last_match` has the correlation and the lock state. With a
         ``guess`` or ``warm_start=False``: one registration from there, unchecked."""
-        self._require()
+        reference = self._require()
         if guess is None and warm_start:
             match = self._tracker.match(self.i2a.prepare(image))
             self._last = (match.fit.dx, match.fit.dy) if match.valid else None
             self._lost = not match.valid
             return Shift(match.fit.dx, match.fit.dy, match.valid)
-        shift = self.i2a.translation(self._reference, image, guess)
+        shift = self.i2a.translation(reference, image, guess)
         self._last = (shift.dx, shift.dy) if shift.valid else None
         return shift
 
@@ -336,18 +339,18 @@ class Snapshot:
 
     def flow_field(self, image: ImageLike) -> FlowField:
         """Snapshot-to-current flow field (started from the last displacement)."""
-        self._require()
-        return self.i2a.flow_field(self._reference, image, guess=self._last)
+        reference = self._require()
+        return self.i2a.flow_field(reference, image, guess=self._last)
 
     def similarity(self, image: ImageLike) -> Similarity:
         """Global similarity of ``image`` against the snapshot (see :meth:`I2A.similarity`),
         started from the last similarity when there is one (tracking a sequence), else from
         the last displacement."""
-        self._require()
+        reference = self._require()
         if self._last_similarity is not None:
-            sim = self.i2a.similarity(self._reference, image, guess=self._last_similarity)
+            sim = self.i2a.similarity(reference, image, guess=self._last_similarity)
         else:
-            sim = self.i2a.similarity(self._reference, image, guess=self._last)
+            sim = self.i2a.similarity(reference, image, guess=self._last)
         self._last_similarity = sim if sim.valid else None
         return sim
 
@@ -388,7 +391,7 @@ def registration_correlation(reference: PreparedImage, current: PreparedImage, f
     ``Similarity(dx, dy)``), and the overlap as a fraction of the level's image. A correct
     registration of the same ground correlates near 1, a wrong one like unrelated texture
     (the lock check of :class:`Snapshot`). NaN if the overlap is empty or textureless."""
-    return tuple(_core.registration_correlation(reference, current, fit, int(level)))
+    return cast(Tuple[float, float], tuple(_core.registration_correlation(reference, current, fit, int(level))))
 
 
 def attitude_shift_px(euler: Sequence[float], euler_ref: Sequence[float], focal_px: float) -> np.ndarray:
@@ -413,28 +416,31 @@ def _positive(value: float, name: str) -> float:
     return value
 
 
-def px_to_rad(px, focal_px: float):
+def px_to_rad(px: npt.ArrayLike, focal_px: float) -> FloatOrArray:
     """Image displacement (px) -> angle (rad) for a camera of focal length ``focal_px``
     (small-angle, at the image centre)."""
-    return np.asarray(px, dtype=float) / _positive(focal_px, "focal_px")
+    rad: FloatOrArray = np.asarray(px, dtype=float) / _positive(focal_px, "focal_px")
+    return rad
 
 
-def rad_to_m(rad, height: float):
+def rad_to_m(rad: npt.ArrayLike, height: float) -> FloatOrArray:
     """Angle (rad) -> ground distance (m) at ``height`` (m)."""
-    return np.asarray(rad, dtype=float) * _positive(height, "height")
+    metres: FloatOrArray = np.asarray(rad, dtype=float) * _positive(height, "height")
+    return metres
 
 
-def px_to_m(px, focal_px: float, height: float):
+def px_to_m(px: npt.ArrayLike, focal_px: float, height: float) -> FloatOrArray:
     """Image displacement (px) -> ground distance (m) at ``height``: px * h / f."""
     return rad_to_m(px_to_rad(px, focal_px), height)
 
 
-def flow_px_to_rad_s(px_per_frame, focal_px: float, frame_rate: float):
+def flow_px_to_rad_s(px_per_frame: npt.ArrayLike, focal_px: float, frame_rate: float) -> FloatOrArray:
     """Optic flow px/frame -> rad/s."""
     return px_to_rad(px_per_frame, focal_px) * _positive(frame_rate, "frame_rate")
 
 
-def image_to_body(dx_px, dy_px, focal_px: float, height: float):
+def image_to_body(dx_px: npt.ArrayLike, dy_px: npt.ArrayLike, focal_px: float,
+                  height: float) -> Tuple[FloatOrArray, FloatOrArray]:
     """Content displacement (columns, rows) in px -> camera translation (m) in body axes
     (x forward, y right) for a level downward camera: the ground content moves by
     ``(-f dy_b / h, +f dx_b / h)``, so ``dx_b = +rows h / f`` and ``dy_b = -cols h / f``.
@@ -445,7 +451,8 @@ def image_to_body(dx_px, dy_px, focal_px: float, height: float):
     return _shaped(body[:, 0], cols.shape), _shaped(body[:, 1], cols.shape)
 
 
-def image_to_ned(dx_px, dy_px, focal_px: float, height: float, yaw: float):
+def image_to_ned(dx_px: npt.ArrayLike, dy_px: npt.ArrayLike, focal_px: float, height: float,
+                 yaw: float) -> Tuple[FloatOrArray, FloatOrArray]:
     """As :func:`image_to_body`, turned to (north, east) by the heading ``yaw`` (rad): what the
     closed loop does with every flow and snapshot displacement."""
     yaw = float(yaw)
@@ -457,12 +464,12 @@ def image_to_ned(dx_px, dy_px, focal_px: float, height: float, yaw: float):
     return _shaped(ned[:, 0], cols.shape), _shaped(ned[:, 1], cols.shape)
 
 
-def _shaped(values: np.ndarray, shape: tuple):
+def _shaped(values: np.ndarray, shape: Tuple[int, ...]) -> FloatOrArray:
     """values in the broadcast input shape; a float for scalar inputs."""
     return float(values[0]) if shape == () else values.reshape(shape)
 
 
-def mean_flow(field) -> np.ndarray:
+def mean_flow(field: FlowField) -> np.ndarray:
     """Mean ``(u, v)`` (px) of the valid vectors of a :class:`FlowField`; NaN if none is valid
     (the closed loop's frame-to-frame flow with a flow field)."""
     return np.asarray(_core.mean_flow(field))
@@ -471,8 +478,8 @@ def mean_flow(field) -> np.ndarray:
 # ---------------------------------------------------------------------------------------------
 # Test imagery moved to snaphover.testing; these names keep working for one release.
 
-def _moved(name: str):
-    def forward(*args, **kwargs):
+def _moved(name: str) -> Callable[..., Any]:
+    def forward(*args: Any, **kwargs: Any) -> Any:
         import warnings
 
         from . import testing

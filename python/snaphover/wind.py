@@ -13,7 +13,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import warnings
-from typing import Optional, Sequence, Tuple, Union
+from typing import Any, Optional, Sequence, Tuple, Union, cast
 
 import numpy as np
 
@@ -86,7 +86,8 @@ class Dryden:
     height: float = _DRYDEN.height
     airspeed: float = _DRYDEN.airspeed
     seed: int = _DRYDEN.seed
-    mean_wind_ned: Tuple[float, float, float] = tuple(float(x) for x in _DRYDEN.mean_wind_ned)
+    mean_wind_ned: Tuple[float, float, float] = cast(Tuple[float, float, float],
+                                                     tuple(float(x) for x in _DRYDEN.mean_wind_ned))
     span: Optional[float] = None
     convection: str = _DRYDEN.convection.name
     airspeed_floor: float = _DRYDEN.airspeed_floor
@@ -126,13 +127,13 @@ class Dryden:
         p = _core.DrydenParams()
         p.w20, p.height, p.airspeed, p.seed = self.w20, self.height, self.airspeed, self.seed
         p.mean_wind_ned = np.asarray(self.mean_wind_ned, dtype=float)
-        p.span = self.span
+        p.span = cast(float, self.span)  # __post_init__ replaced None by the rotor span
         p.convection = _core.GustConvection.__members__[self.convection]
         p.airspeed_floor, p.min_model_height = self.airspeed_floor, self.min_model_height
         p.vertical_gusts, p.horizontal_gusts = self.vertical_gusts, self.horizontal_gusts
         return p
 
-    def replace(self, **changes) -> "Dryden":
+    def replace(self, **changes: Any) -> "Dryden":
         """A copy with some fields changed, e.g. ``d.replace(seed=1)``."""
         return dataclasses.replace(self, **changes)
 
@@ -214,7 +215,7 @@ _dryden_init = Dryden.__init__
 
 
 @functools.wraps(_dryden_init)
-def _dryden_init_accepting_old_names(self, *args, mean_wind=None, **kwargs):
+def _dryden_init_accepting_old_names(self: Dryden, *args: Any, mean_wind: Any = None, **kwargs: Any) -> None:
     # mean_wind= is the deprecated name of mean_wind_ned= (one release).
     if mean_wind is not None:
         if "mean_wind_ned" in kwargs:
@@ -224,7 +225,7 @@ def _dryden_init_accepting_old_names(self, *args, mean_wind=None, **kwargs):
     _dryden_init(self, *args, **kwargs)
 
 
-Dryden.__init__ = _dryden_init_accepting_old_names
+Dryden.__init__ = _dryden_init_accepting_old_names  # type: ignore[method-assign]  # adds the deprecated keyword
 
 
 @dataclasses.dataclass(frozen=True)
@@ -291,5 +292,5 @@ class Vibration:
         t = np.asarray(t, dtype=float)
         if not np.all(np.isfinite(t)):
             raise ValueError("t must be finite")
-        out = getattr(self.model(rotor_speed), method)(t.ravel())
+        out: np.ndarray = getattr(self.model(rotor_speed), method)(t.ravel())
         return out.reshape(t.shape + (3,))
