@@ -6,9 +6,12 @@ import contextlib
 import pathlib
 import sys
 import tempfile
-from typing import Any, Dict, List, Optional, Sequence
+from typing import TYPE_CHECKING, Any, Dict, List, NoReturn, Optional, Sequence
 
 from . import _core, scenarios
+
+if TYPE_CHECKING:  # imported where used
+    from .results import SimResult
 
 EXIT_STATUS_HELP = ("exit status: 0 the run completed and is ok; 1 it completed but is not ok (it diverged, or "
                     "vision was lost); 2 a usage error (a bad option, setting, seed or file; one line on stderr); "
@@ -25,7 +28,7 @@ class UsageError(Exception):
 class _Parser(argparse.ArgumentParser):
     """argparse with its errors on one line ("snaphover run: error: ...") and exit status 2."""
 
-    def error(self, message: str):  # type: ignore[override]
+    def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {_one_line(message)} (see {self.prog} --help)\n")
 
 
@@ -39,7 +42,7 @@ def _one_line(message: Any) -> str:
 RUN_FILES = ("telemetry.npz", "summary.json", "camera.mp4")
 
 
-def _add_run(subparsers) -> None:
+def _add_run(subparsers: argparse._SubParsersAction[_Parser]) -> None:
     p = subparsers.add_parser(
         "run",
         help="run a closed-loop scenario of the paper and write telemetry, summary and figures",
@@ -137,7 +140,7 @@ def prepare_output_directory(out: pathlib.Path, force: bool, owned: Sequence[str
         raise UsageError(f"cannot write to --out {str(out)!r}: {exc.strerror or exc}") from None
 
 
-def write_run_outputs(result, out: pathlib.Path, figures: bool, video: bool = False,
+def write_run_outputs(result: SimResult, out: pathlib.Path, figures: bool, video: bool = False,
                       progress: bool = False) -> Dict[str, pathlib.Path]:
     """Write telemetry.npz, summary.json, (if ``figures``) the figures and (if ``video``)
     camera.mp4 (:func:`plotting.camera_video`: the result must keep images) into ``out``, each
@@ -166,7 +169,7 @@ def write_run_outputs(result, out: pathlib.Path, figures: bool, video: bool = Fa
     return written
 
 
-def _cmd_run(args) -> int:
+def _cmd_run(args: argparse.Namespace) -> int:
     overrides = parse_settings(args.settings)
     # User mistakes end here, before anything is written: unknown keys and bad values (Python),
     # missing files (texture, gains), the C++ loop's check of the whole configuration when it
@@ -215,7 +218,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _add_sweep(commands) -> None:
+def _add_sweep(commands: argparse._SubParsersAction[_Parser]) -> None:
     """Register ``snaphover sweep`` on an argparse sub-parsers object."""
     p = commands.add_parser(
         "sweep",
@@ -242,7 +245,7 @@ def _add_sweep(commands) -> None:
     p.set_defaults(func=cli_sweep)
 
 
-def cli_sweep(args) -> int:
+def cli_sweep(args: argparse.Namespace) -> int:
     """``snaphover sweep``: exit status 0 if every run ran (a diverged run is a result), 1 if
     any raised (its row says why), 2 for a usage error (one line on stderr: cli.UsageError)."""
     from .sweeps import RESULTS_FILE, check_out_dir, parse_grid_values, parse_seeds, sweep
@@ -308,7 +311,7 @@ def cli_sweep(args) -> int:
     return 1 if errors else 0
 
 
-def _add_linearize(commands: "argparse._SubParsersAction") -> None:
+def _add_linearize(commands: argparse._SubParsersAction[_Parser]) -> None:
     p = commands.add_parser(
         "linearize",
         help="trim the H-610 in hover and print the decoupled models of paper eq 7/8 with eigenvalues",

@@ -10,11 +10,15 @@ scenario; :func:`retuned_gains` retunes a variant's height and yaw loops for its
 from __future__ import annotations
 
 import math
-from typing import Any, Dict, List, Optional, Tuple
+from typing import TYPE_CHECKING, Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
 from . import _core
+
+if TYPE_CHECKING:  # pandas (the sweep extra's) and matplotlib are imported where used
+    import pandas as pd
+    from matplotlib.figure import Figure
 
 __all__ = ["PAPER", "SINGLE", "COMBINED", "PAPER_CONDITIONS", "FEEDBACK", "METRICS", "RETUNED", "variants",
            "retuned_gains", "study_table", "summarise", "figure"]
@@ -96,7 +100,7 @@ def variants() -> Dict[str, Dict[str, Any]]:
     return {name: dict(settings) for _, name, settings in SINGLE + COMBINED}
 
 
-def study_table():
+def study_table() -> pd.DataFrame:
     """The study's table, one row per run (package data written by ``scripts/paper_gusts.py``):
     factor, variant, feedback, seed, status, the metrics of :data:`METRICS` and the retuned
     gains. Needs pandas."""
@@ -109,7 +113,7 @@ def study_table():
     return pd.read_parquet(io.BytesIO(data))
 
 
-def summarise(table) -> "Any":
+def summarise(table: pd.DataFrame) -> pd.DataFrame:
     """Median and worst of every metric per variant and feedback: NaN where any run is missing
     the metric or did not complete (a missing sample is not a smaller number)."""
     import pandas as pd
@@ -132,7 +136,7 @@ def summarise(table) -> "Any":
     return pd.DataFrame(rows)
 
 
-def figure(summary, path: Optional[str] = None):
+def figure(summary: pd.DataFrame, path: Optional[str] = None) -> Figure:
     """Swing against each variant: the height range over the run, after the snapshot, and the
     heading range; median (marker) and worst (bar end) per feedback, the paper's numbers dashed.
     Saved to ``path`` if given; returns the figure."""

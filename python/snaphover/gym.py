@@ -34,13 +34,17 @@ scenario's duration. Missing measurements (NaN) appear as 0 with their validity 
 from __future__ import annotations
 
 import math
-from typing import Any, Dict, Mapping, Optional, Sequence, Tuple
+from typing import TYPE_CHECKING, Any, Dict, Mapping, Optional, Sequence, Tuple, cast
 
 import gymnasium
 import numpy as np
+import numpy.typing as npt
 from gymnasium import spaces
 
 from . import _core, scenarios
+
+if TYPE_CHECKING:
+    from .settings import Scenario
 
 __all__ = ["SnapshotHoverEnv", "ENV_ID", "register_envs"]
 
@@ -49,7 +53,7 @@ OBSERVATION_KEYS = ("image", "imu", "vision", "estimate")
 ACTIONS = ("attitude", "velocity", "raw")
 
 
-def _finite(values, n: int) -> Tuple[np.ndarray, np.ndarray]:
+def _finite(values: npt.ArrayLike, n: int) -> Tuple[np.ndarray, np.ndarray]:
     """(values with NaN as 0, 1 where finite) as float32."""
     v = np.asarray(values, dtype=float).reshape(n)
     ok = np.isfinite(v)
@@ -94,7 +98,7 @@ class SnapshotHoverEnv(gymnasium.Env):
         self._steps_per_frame = int(config.steps_per_frame)
         self._height_target = config.height_target
         self._start_ne = np.asarray(config.initial_position_ne, dtype=float)
-        parts: Dict[str, spaces.Space] = {}
+        parts: Dict[str, spaces.Space[Any]] = {}
         if "image" in observation:
             parts["image"] = spaces.Box(0, 255, (rows, cols), np.uint8)
         if "imu" in observation:  # accel (3), gyro (3), attitude (3) per dynamics step
@@ -107,10 +111,11 @@ class SnapshotHoverEnv(gymnasium.Env):
         self.action_space = spaces.Box(-1.0, 1.0, (4,) if action == "raw" else (2,), np.float32)
         self._loop: Optional[_core.ClosedLoop] = None
         self._last: Optional[_core.FrameObservation] = None
-        self._renderer = None
+        self._renderer: Optional[_core.Renderer] = None
 
     # -- Gymnasium API -----------------------------------------------------------------------
-    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+    def reset(self, *, seed: Optional[int] = None,
+              options: Optional[Dict[str, Any]] = None) -> Tuple[Dict[str, np.ndarray], Dict[str, Any]]:
         """Start an episode: a new closed loop of the scenario, run for its first frame.
 
         ``seed`` seeds the run (its gusts and IMU; the same seed gives the same episode bit for
@@ -131,7 +136,7 @@ class SnapshotHoverEnv(gymnasium.Env):
         self._last = self._loop.step_frame()
         return self._observation(self._last), {"t": self._last.t, "status": self._last.status, "seed": run_seed}
 
-    def step(self, action):
+    def step(self, action: npt.ArrayLike) -> Tuple[Dict[str, np.ndarray], float, bool, bool, Dict[str, Any]]:
         """Apply ``action`` (in the action space, [-1, 1] per component; see the module doc for
         what each kind means) from this frame on, and run one camera frame (20 ms).
 
@@ -160,7 +165,7 @@ class SnapshotHoverEnv(gymnasium.Env):
         info = {"t": self._last.t, "status": self._last.status}
         return self._observation(self._last), reward, terminated, truncated, info
 
-    def render(self):
+    def render(self) -> Optional[np.ndarray]:
         """With ``render_mode="rgb_array"``: the camera's RGB view of the current frame,
         (rows, cols, 3) uint8 at the camera's full size; otherwise None."""
         if self.render_mode != "rgb_array" or self._loop is None:
@@ -171,7 +176,7 @@ class SnapshotHoverEnv(gymnasium.Env):
             self._renderer = _core.Renderer(camera, _core.Ground.from_image(np.asarray(c.texture),
                                                                            metres_per_texel=c.metres_per_texel))
         tel = self._loop.telemetry()
-        k = self._last.frame
+        k = cast(_core.FrameObservation, self._last).frame  # reset() set it with the loop
         return self._renderer.render(tel["camera_position"][k], tel["euler"][k], rgb=True)
 
     def close(self) -> None:
@@ -179,18 +184,18 @@ class SnapshotHoverEnv(gymnasium.Env):
         self._renderer = None
 
     # -- internals ---------------------------------------------------------------------------
-    def _scenario(self, seed: int):
+    def _scenario(self, seed: int) -> Scenario:
         return scenarios.get(self.scenario_name, seed=seed, overrides=self.overrides)
 
     def _apply(self, a: np.ndarray) -> None:
-        loop = self._loop
+        loop = cast(_core.ClosedLoop, self._loop)  # step() checked it
         if self.action_kind == "attitude":
             roll, pitch = self._trim_euler[0] + self.max_tilt * a[0], self._trim_euler[1] + self.max_tilt * a[1]
             loop.set_attitude_command(roll, pitch, float(self._trim_euler[2]), self._height_target)
         elif self.action_kind == "velocity":
             # The built-in outer loop damps the velocity it is given: give it the estimate's
             # difference from the set-point (position feedback off), and it flies the set-point.
-            estimate = self._last.estimate["velocity"]
+            estimate = cast(_core.FrameObservation, self._last).estimate["velocity"]  # set with the loop
             velocity = np.where(np.isfinite(estimate), estimate, 0.0) - self.max_speed * a
             loop.set_estimate(velocity_ne=velocity)
         else:

@@ -20,29 +20,34 @@ from __future__ import annotations
 
 import math
 import pathlib
-from typing import Dict, Iterator, Optional, Sequence, Union
+import types
+from typing import TYPE_CHECKING, Dict, Iterator, List, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
-from matplotlib.figure import Figure
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure, SubFigure
 
 from .results import SimResult
+
+if TYPE_CHECKING:  # pandas is the sweep extra's
+    import pandas as pd
 
 PathLike = Union[str, "pathlib.Path"]
 _AXIS_NAMES = ("X (north)", "Y (east)")
 
 
-def _figure(rows: int, cols: int = 1, height: float = 2.4) -> tuple:
+def _figure(rows: int, cols: int = 1, height: float = 2.4) -> Tuple[Figure, np.ndarray]:
     fig = Figure(figsize=(7.0, 0.6 + height * rows), layout="constrained")
     axes = fig.subplots(rows, cols, sharex=True, squeeze=False)
     return fig, axes[:, 0] if cols == 1 else axes
 
 
-def _mark_snapshot(ax, result: SimResult) -> None:
+def _mark_snapshot(ax: Axes, result: SimResult) -> None:
     if math.isfinite(result.snapshot_time):
         ax.axvline(result.snapshot_time, color="0.5", lw=0.8, ls=":", label="snapshot")
 
 
-def _finish(axes: Sequence, title: str, fig: Figure) -> Figure:
+def _finish(axes: Union[Sequence[Axes], np.ndarray], title: str, fig: Figure) -> Figure:
     for ax in axes:
         ax.grid(True, lw=0.4, alpha=0.6)
         if ax.get_legend_handles_labels()[0]:
@@ -193,7 +198,7 @@ def save_figures(result: SimResult, directory: PathLike, dpi: int = 110) -> Dict
 
 # --- sweeps: distributions over seeds from a sh.sweep table ------------------------
 #: Axis label and unit of each SimResult.summary() metric (a sweep table's metric columns).
-METRIC_LABELS: Dict[str, tuple] = {
+METRIC_LABELS: Dict[str, Tuple[str, str]] = {
     "max_distance_from_snapshot": ("max distance from the snapshot point", "m"),
     "final_distance_from_snapshot": ("final distance from the snapshot point", "m"),
     "snapshot_position_rms_error": ("snapshot position estimate error, rms", "m"),
@@ -237,7 +242,7 @@ def metric_label(metric: str) -> str:
     return f"{label} ({unit})"
 
 
-def _groups(table, by: Sequence[str]):
+def _groups(table: pd.DataFrame, by: Sequence[str]) -> List[Tuple[str, pd.DataFrame]]:
     """[(label, rows)] of the table grouped by the settings ``by``, in the table's order."""
     if not by:
         return [("all runs", table)]
@@ -256,7 +261,15 @@ def _xlabel(by: Sequence[str]) -> str:
     return ", ".join(by) if by else ""
 
 
-def sweep_distribution(table, metric: str, by: Sequence[str] = (), ax=None, title: Optional[str] = None) -> Figure:
+# With ax, the figures return ax's figure, which is a SubFigure for the axes of one.
+@overload
+def sweep_distribution(table: pd.DataFrame, metric: str, by: Sequence[str] = (), ax: None = None,
+                       title: Optional[str] = None) -> Figure: ...
+@overload
+def sweep_distribution(table: pd.DataFrame, metric: str, by: Sequence[str] = (), ax: Optional[Axes] = None,
+                       title: Optional[str] = None) -> Union[Figure, SubFigure]: ...
+def sweep_distribution(table: pd.DataFrame, metric: str, by: Sequence[str] = (), ax: Optional[Axes] = None,
+                       title: Optional[str] = None) -> Union[Figure, SubFigure]:
     """A box plot (with the runs as dots) of ``metric`` over the runs of each value of the
     settings ``by`` (one box per combination). Missing values (NaN: a run that stopped, an
     estimate that was lost) are not drawn; each box is labelled with how many there are."""
@@ -291,7 +304,14 @@ def sweep_distribution(table, metric: str, by: Sequence[str] = (), ax=None, titl
     return fig if fig is not None else ax.figure
 
 
-def sweep_completion(table, by: Sequence[str] = (), ax=None, title: Optional[str] = None) -> Figure:
+@overload
+def sweep_completion(table: pd.DataFrame, by: Sequence[str] = (), ax: None = None,
+                     title: Optional[str] = None) -> Figure: ...
+@overload
+def sweep_completion(table: pd.DataFrame, by: Sequence[str] = (), ax: Optional[Axes] = None,
+                     title: Optional[str] = None) -> Union[Figure, SubFigure]: ...
+def sweep_completion(table: pd.DataFrame, by: Sequence[str] = (), ax: Optional[Axes] = None,
+                     title: Optional[str] = None) -> Union[Figure, SubFigure]:
     """The fraction of runs that completed (``status == "ok"``) for each value of ``by``."""
     fig = None
     if ax is None:
@@ -313,7 +333,7 @@ def sweep_completion(table, by: Sequence[str] = (), ax=None, title: Optional[str
     return fig if fig is not None else ax.figure
 
 
-def sweep_figures(table, by: Optional[Sequence[str]] = None, metrics: Optional[Sequence[str]] = None,
+def sweep_figures(table: pd.DataFrame, by: Optional[Sequence[str]] = None, metrics: Optional[Sequence[str]] = None,
                   title: str = "") -> Dict[str, Figure]:
     """Figures of a sweep table: ``completed`` (fraction of runs that completed per grid value)
     and one box plot per metric (default: the :data:`SWEEP_METRICS` with at least one value),
@@ -358,7 +378,7 @@ def check_video_path(path: PathLike, overwrite: bool = False) -> pathlib.Path:
     return path
 
 
-def _video_modules(suffix: str):
+def _video_modules(suffix: str) -> Tuple[types.ModuleType, types.ModuleType]:
     try:
         import imageio.v2 as imageio_v2
         import imageio.v3 as imageio_v3
@@ -370,7 +390,7 @@ def _video_modules(suffix: str):
     return imageio_v2, imageio_v3
 
 
-def _check_overlay(overlay: Sequence[str]) -> tuple:
+def _check_overlay(overlay: Sequence[str]) -> Tuple[str, ...]:
     if isinstance(overlay, str):
         overlay = (overlay,)
     overlay = tuple(overlay)
@@ -398,7 +418,7 @@ def camera_frames(result: SimResult, overlay: Sequence[str] = ("flow", "snapshot
     return _camera_frames(result, overlay, float(flow_gain), int(width_px), int(multiple_of))
 
 
-def _camera_frames(result: SimResult, overlay: tuple, flow_gain: float, width_px: int,
+def _camera_frames(result: SimResult, overlay: Tuple[str, ...], flow_gain: float, width_px: int,
                    multiple_of: int) -> Iterator[np.ndarray]:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.patches import Polygon
@@ -416,7 +436,7 @@ def _camera_frames(result: SimResult, overlay: tuple, flow_gain: float, width_px
     height = multiple_of * max(1, round((fig_w_in * h / w + strip_in) * dpi / multiple_of))
     fig_h_in = height / dpi
     fig = Figure(figsize=(fig_w_in, fig_h_in), dpi=dpi)
-    FigureCanvasAgg(fig)
+    canvas = FigureCanvasAgg(fig)  # fig.canvas from here on
     image_frac = (fig_w_in * h / w) / fig_h_in
     ax_img = fig.add_axes((0.0, 1.0 - image_frac, 1.0, image_frac))
     strip = 1.0 - image_frac
@@ -425,8 +445,11 @@ def _camera_frames(result: SimResult, overlay: tuple, flow_gain: float, width_px
                           extent=(0, w, h, 0), aspect="auto")
     ax_img.set_axis_off()
     centre = np.array([w / 2.0, h / 2.0])
-    flow_arrow = ax_img.annotate("", xy=centre, xytext=centre, arrowprops=dict(arrowstyle="->", color="cyan", lw=2))
-    snap_arrow = ax_img.annotate("", xy=centre, xytext=centre, arrowprops=dict(arrowstyle="->", color="yellow", lw=2))
+    # (matplotlib's stub asks for tuples where any pair of numbers works, the centre array included)
+    flow_arrow = ax_img.annotate("", xy=centre, xytext=centre,  # type: ignore[arg-type]
+                                 arrowprops=dict(arrowstyle="->", color="cyan", lw=2))
+    snap_arrow = ax_img.annotate("", xy=centre, xytext=centre,  # type: ignore[arg-type]
+                                 arrowprops=dict(arrowstyle="->", color="yellow", lw=2))
     outline = Polygon(np.zeros((4, 2)), closed=True, fill=False, edgecolor="yellow", lw=1.5, ls="--")
     ax_img.add_patch(outline)
     label = ax_img.text(0.01, 0.99, "", transform=ax_img.transAxes, va="top", ha="left", color="white",
@@ -470,8 +493,8 @@ def _camera_frames(result: SimResult, overlay: tuple, flow_gain: float, width_px
             outline.set_xy(centre + (1.0 + s) * (corners - centre) + snap[k])
         label.set_text(f"t = {image_t[i]:6.2f} s  h = {-position[k, 2]:.2f} m")
         cursor.set_xdata([image_t[i], image_t[i]])
-        fig.canvas.draw()
-        yield np.asarray(fig.canvas.buffer_rgba())[..., :3].copy()
+        canvas.draw()
+        yield np.asarray(canvas.buffer_rgba())[..., :3].copy()
 
 
 def camera_video(result: SimResult, path: PathLike, overlay: Sequence[str] = ("flow", "snapshot"), *,

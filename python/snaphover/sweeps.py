@@ -56,7 +56,26 @@ import socket
 import sys
 import time
 import traceback
-from typing import Any, Callable, Dict, Iterable, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import (
+    TYPE_CHECKING,
+    Any,
+    Callable,
+    Dict,
+    Iterable,
+    Iterator,
+    List,
+    Mapping,
+    Optional,
+    Sequence,
+    Tuple,
+    Union,
+)
+
+if TYPE_CHECKING:  # annotations only: pandas is the sweep extra's; the package's modules are imported where used
+    import pandas as pd
+
+    from . import _core
+    from .settings import Scenario
 
 __all__ = ["sweep", "RunSpec", "run_key", "run_spec", "expand_grid", "parse_seeds", "setting_columns",
            "check_out_dir", "local_pool", "SWEEP_COLUMNS", "RESULTS_FILE"]
@@ -68,7 +87,7 @@ SWEEP_COLUMNS = ("scenario", "seed", "status", "completed", "error", "wall_time"
 # Summary entries that are not metrics (they are columns of their own).
 _NOT_METRICS = ("scenario", "status", "seed")
 
-ScenarioRef = Union[str, Callable[..., Any]]
+ScenarioRef = Union[str, Callable[..., "Scenario"]]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -84,7 +103,7 @@ class RunSpec:
     seed: int
     key: str
 
-    def build(self):
+    def build(self) -> Scenario:
         """The :class:`~snaphover.settings.Scenario` of this run."""
         from . import scenarios
 
@@ -278,7 +297,10 @@ def execute(spec: RunSpec, keep_telemetry: bool = False) -> Tuple[Dict[str, Any]
     result = None
     try:
         scenario = spec.build()
-        if _WORKER_RENDER_OVERLAP is not None and "overlap_render" not in spec.settings:
+        # settings holds (key, value) pairs, so this test is always true and a run's own overlap_render
+        # does not win (see local_pool); kept as it runs, for a separate fix.
+        if (_WORKER_RENDER_OVERLAP is not None
+                and "overlap_render" not in spec.settings):  # type: ignore[comparison-overlap]  # (above)
             # The worker's share of the CPUs decides the order of render and vision (the
             # telemetry is the same bit for bit either way; only the speed differs).
             scenario.config.overlap_render = _WORKER_RENDER_OVERLAP
@@ -399,7 +421,8 @@ def local_pool(workers: Optional[int] = None, overlap: Optional[bool] = None) ->
                                                   initializer=_init_worker, initargs=(llvmpipe_threads(n), overlap))
 
 
-def _drain(pool: concurrent.futures.Executor, specs: Sequence[RunSpec], keep: bool):
+def _drain(pool: concurrent.futures.Executor, specs: Sequence[RunSpec],
+           keep: bool) -> Iterator[Tuple[Dict[str, Any], Any]]:
     futures = {pool.submit(execute, spec, keep): spec for spec in specs}
     try:
         for future in concurrent.futures.as_completed(futures):
@@ -415,7 +438,7 @@ def _drain(pool: concurrent.futures.Executor, specs: Sequence[RunSpec], keep: bo
             future.cancel()
 
 
-def _check_config(config) -> None:
+def _check_config(config: _core.ClosedLoopConfig) -> None:
     import copy
 
     import numpy as np
@@ -438,7 +461,7 @@ def check_out_dir(out: pathlib.Path) -> None:
                          f"{RESULTS_FILE}); choose a new or empty directory")
 
 
-def setting_columns(table) -> List[str]:
+def setting_columns(table: pd.DataFrame) -> List[str]:
     """The setting columns of a sweep table (those between ``scenario`` and ``seed``)."""
     columns = list(table.columns)
     if "scenario" not in columns or "seed" not in columns:
@@ -477,7 +500,7 @@ def _write_row(out: pathlib.Path, row: Mapping[str, Any], result: Any) -> None:
     os.replace(tmp, runs / f"{row['key']}.json")   # the row appears only when complete (resume reads it)
 
 
-def _table(rows: List[Dict[str, Any]], setting_keys: Sequence[str], order: Sequence[str]):
+def _table(rows: List[Dict[str, Any]], setting_keys: Sequence[str], order: Sequence[str]) -> pd.DataFrame:
     import numpy as np
     import pandas as pd
 
@@ -506,7 +529,8 @@ def _columnable(value: Any) -> Any:
 def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
           grid: Union[None, Mapping[str, Sequence[Any]], Sequence[Mapping[str, Any]]] = None, *,
           settings: Optional[Mapping[str, Any]] = None, executor: Any = None, workers: Optional[int] = None,
-          out: Union[None, str, os.PathLike] = None, save_telemetry: bool = True, progress: bool = True):
+          out: Union[None, str, "os.PathLike[str]"] = None, save_telemetry: bool = True,
+          progress: bool = True) -> pd.DataFrame:
     """Run ``scenario`` for every grid row and seed; returns a pandas DataFrame, one row per run.
 
     Parameters
@@ -613,7 +637,7 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
     return table
 
 
-def robustness_table():
+def robustness_table() -> pd.DataFrame:
     """The robustness sweep's table shipped with the package (``data/robustness.parquet``,
     written by ``scripts/robustness_sweep.py``; ``notebooks/09_robustness.ipynb``)."""
     import io

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Dict, Optional, Sequence, Tuple
+from typing import TYPE_CHECKING, Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import scipy.linalg
@@ -15,6 +15,12 @@ import scipy.linalg
 from ..control import ControllerConfig
 from .channels import _CASCADES, _INNER_SIGN, CHANNELS, SINGLE_CHANNELS, _check_channel, pid_names
 from .plants import channel_model
+
+if TYPE_CHECKING:  # the model is imported where used
+    from ..model import HelicopterParams
+
+#: A gain vector in gain_names order: a sequence of numbers or an array.
+GainVector = Union[Sequence[float], np.ndarray]
 
 OBJECTIVES = ("reference", "disturbance")
 #: objective="disturbance": per single channel, (sign of the unit disturbance on the core model's
@@ -81,7 +87,7 @@ def loop_spec(
     base: Optional[ControllerConfig] = None,
     outer_latency: int = 0,
     objective: str = "reference",
-    params=None,
+    params: Optional[HelicopterParams] = None,
 ) -> LoopSpec:
     """Validates the settings and builds the channel's :class:`LoopSpec` (the derivative
     filter constants come from ``base``, default the shipped configuration). ``servo_tau`` and
@@ -209,7 +215,7 @@ class _LoopMatrices:
         out[: self.n_p] = row
         return out
 
-    def lifted(self, gains: Sequence[float]) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def lifted(self, gains: GainVector) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """``(Phi, gamma, M, m)``: X at the next outer instant = Phi X + gamma r; the outputs at
         the N dynamics steps of a period = M X + m r (X at the period's start, before the outer
         update)."""
@@ -292,7 +298,7 @@ def _poles(phi: np.ndarray, period: float) -> Tuple[np.ndarray, np.ndarray]:
     return s[order], z[order]
 
 
-def _simulate(spec: LoopSpec, mats: _LoopMatrices, gains: Sequence[float]):
+def _simulate(spec: LoopSpec, mats: _LoopMatrices, gains: GainVector) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
     phi, gamma, big_m, small_m = mats.lifted(gains)
     periods = int(math.ceil(spec.horizon / spec.outer_period - 1e-9))
     states = np.empty((periods, mats.n))

@@ -3,12 +3,12 @@ a damping floor, and the nonlinear helicopter's step response for evaluate="nonl
 from __future__ import annotations
 
 import math
-from typing import Optional, Sequence, Tuple
+from typing import Optional, Tuple
 
 import numpy as np
 
 from ..control import ControllerConfig
-from .loop import DISTURBANCE, LoopSpec, _LoopMatrices, _poles, _simulate, _vehicle_defaults
+from .loop import DISTURBANCE, GainVector, LoopSpec, _LoopMatrices, _poles, _simulate, _vehicle_defaults
 
 #: the weight of the damping floor's shortfall (see the package doc)
 DAMPING_PENALTY = 10.0
@@ -24,11 +24,12 @@ def itae(t: np.ndarray, y: np.ndarray, target: float = 1.0) -> float:
 
 def damping_ratios(poles: np.ndarray) -> np.ndarray:
     """Damping ratio ``-Re s / |s|`` of each pole."""
-    return -poles.real / np.maximum(np.abs(poles), 1e-300)
+    ratios: np.ndarray = -poles.real / np.maximum(np.abs(poles), 1e-300)
+    return ratios
 
 
 def itae_cost(
-    spec: LoopSpec, gains: Sequence[float], min_damping: float = 0.0, _mats: Optional[_LoopMatrices] = None
+    spec: LoopSpec, gains: GainVector, min_damping: float = 0.0, _mats: Optional[_LoopMatrices] = None
 ) -> Tuple[float, float, float]:
     """``(cost, itae, max Re s)`` of one gain vector (in GAIN_ORDER). Unstable: cost
     ``1e3 + 1e3 * max Re s`` and itae inf; stable: the ITAE plus the damping penalty."""

@@ -4,14 +4,18 @@ falls back to the paper's matrices silently."""
 from __future__ import annotations
 
 import functools
-from typing import Tuple
+from typing import TYPE_CHECKING, Optional, Tuple
 
 import numpy as np
 
 from .channels import _CASCADES, SINGLE_CHANNELS, _check_channel
 
+if TYPE_CHECKING:  # the model is imported where used
+    from ..model import HelicopterParams, Linearization
 
-def channel_model(channel: str, source: str = "model", params=None) -> Tuple[np.ndarray, np.ndarray, str]:
+
+def channel_model(channel: str, source: str = "model",
+                  params: Optional[HelicopterParams] = None) -> Tuple[np.ndarray, np.ndarray, str]:
     """The channel's linear hover model ``(A, B, source_used)``.
 
     ``params``: the vehicle (a :class:`~snaphover.HelicopterParams`; default the default
@@ -40,14 +44,14 @@ def channel_model(channel: str, source: str = "model", params=None) -> Tuple[np.
 
 
 @functools.lru_cache(maxsize=1)
-def _hover_linearization():
+def _hover_linearization() -> Linearization:
     from ..model import Helicopter
 
     heli = Helicopter()
     return heli.linearize(heli.trim_hover())
 
 
-def _linearization_of(params):
+def _linearization_of(params: Optional[HelicopterParams]) -> Linearization:
     if params is None:
         return _hover_linearization()
     from ..model import Helicopter
@@ -66,7 +70,7 @@ _SINGLE_BLOCKS_DC = {"height": (("w", "rotor_speed"), "rotor_speed"),
                      "yaw": (("r", "tail_thrust", "rotor_speed"), "tail_thrust")}
 
 
-def _linearized_channel(channel: str, params=None) -> Tuple[np.ndarray, np.ndarray]:
+def _linearized_channel(channel: str, params: Optional[HelicopterParams] = None) -> Tuple[np.ndarray, np.ndarray]:
     lin = _linearization_of(params)
     if channel in _CASCADES:
         block = lin.lateral if channel == "lateral" else lin.longitudinal

@@ -5,15 +5,21 @@ import dataclasses
 import math
 import time
 import warnings
-from typing import Dict, Optional, Sequence, Tuple
+from typing import TYPE_CHECKING, Dict, Mapping, Optional, Sequence, Tuple, Union, cast
 
 import numpy as np
 import scipy.optimize
 
 from ..control import ControllerConfig, PidGains
 from .channels import BOUND_REASONS, DEFAULT_BOUNDS, INITIAL_GAINS, _check_channel, gain_names, pid_names
-from .loop import LoopSpec, _LoopMatrices, _poles, _simulate, loop_spec
+from .loop import GainVector, LoopSpec, _LoopMatrices, _poles, _simulate, loop_spec
 from .objectives import NONLINEAR_STEP, UNSTABLE_COST, damping_ratios, itae, itae_cost, nonlinear_step_response
+
+if TYPE_CHECKING:  # the model is imported where used
+    from ..model import HelicopterParams
+
+#: What tune_itae's x0 may be: None, gains by name, or the numbers in gain_names order.
+_StartGains = Union[None, Mapping[str, float], Sequence[float], np.ndarray]
 
 
 @dataclasses.dataclass
@@ -57,7 +63,7 @@ class TuningResult:
         sampled at the dynamics rate over the tuning horizon."""
         gains = self.gain_vector if not initial else _vector(self.channel, self.initial_gains)
         if self.evaluate == "nonlinear":
-            config = _apply(self.channel, gains, self.base)
+            config = _apply(self.channel, gains, cast(ControllerConfig, self.base))  # tune_itae sets base
             t, y, _ = nonlinear_step_response(self.channel, config, self.step, self.spec.horizon, self.spec.outer_period)
             return t, y
         spec = dataclasses.replace(self.spec, objective="reference")
@@ -99,7 +105,7 @@ def _vector(channel: str, gains: Dict[str, PidGains]) -> np.ndarray:
     return np.array([v for name in pid_names(channel) for v in (gains[name].kp, gains[name].ki, gains[name].kd)])
 
 
-def _pid_dict(channel: str, vector: Sequence[float], base: ControllerConfig) -> Dict[str, PidGains]:
+def _pid_dict(channel: str, vector: GainVector, base: ControllerConfig) -> Dict[str, PidGains]:
     out = {}
     for i, name in enumerate(pid_names(channel)):
         g = getattr(base.copy(), name)
@@ -108,14 +114,14 @@ def _pid_dict(channel: str, vector: Sequence[float], base: ControllerConfig) -> 
     return out
 
 
-def _apply(channel: str, vector: Sequence[float], base: ControllerConfig) -> ControllerConfig:
+def _apply(channel: str, vector: GainVector, base: ControllerConfig) -> ControllerConfig:
     out = base.copy()
     for name, g in _pid_dict(channel, vector, base).items():
         setattr(out, name, g)
     return out
 
 
-def _parse_x0(channel: str, x0) -> np.ndarray:
+def _parse_x0(channel: str, x0: _StartGains) -> np.ndarray:
     names = gain_names(channel)
     if x0 is None:
         x0 = INITIAL_GAINS[channel]
@@ -137,7 +143,7 @@ def _parse_x0(channel: str, x0) -> np.ndarray:
 
 def tune_itae(
     channel: str = "lateral",
-    x0=None,
+    x0: _StartGains = None,
     *,
     maxiter: int = 1500,
     xatol: float = 1e-3,
@@ -157,7 +163,7 @@ def tune_itae(
     evaluate: str = "linear",
     step_size: Optional[float] = None,
     objective: str = "reference",
-    params=None,
+    params: Optional[HelicopterParams] = None,
 ) -> TuningResult:
     """Tunes the inner attitude and outer position PIDs of one channel for minimum ITAE.
 
@@ -245,7 +251,8 @@ def tune_itae(
         if evaluate == "linear" or not math.isfinite(itae_value):
             return cost_value, itae_value
         penalty = cost_value - itae_value  # the damping penalty of the linear loop
-        t, y, finite = nonlinear_step_response(channel, _apply(channel, gains, base), float(step_size),
+        # (step_size was set above for evaluate="nonlinear", the only case that gets here)
+        t, y, finite = nonlinear_step_response(channel, _apply(channel, gains, base), float(cast(float, step_size)),
                                                spec.horizon, spec.outer_period)
         if not finite:
             flown = len(t) / int(round(spec.horizon / spec.dt))
@@ -271,7 +278,7 @@ def tune_itae(
         from tqdm.auto import tqdm
 
         bar = tqdm(total=maxiter, desc=f"ITAE {channel}", unit="it", leave=False)
-    def callback(intermediate_result) -> None:
+    def callback(intermediate_result: scipy.optimize.OptimizeResult) -> None:
         if bar is not None:
             bar.update(1)
             bar.set_postfix(cost=f"{intermediate_result.fun:.4g}")
@@ -300,7 +307,7 @@ def tune_itae(
         initial_poles=initial_poles,
         min_damping=float(min_damping),
         evaluate=evaluate,
-        step=1.0 if evaluate == "linear" else float(step_size),
+        step=1.0 if evaluate == "linear" else float(cast(float, step_size)),  # set for "nonlinear"
         base=base,
         spec=spec,
         nit=int(res.nit),

@@ -26,9 +26,14 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import TYPE_CHECKING, Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
+
+if TYPE_CHECKING:  # pandas is the sweep extra's; the settings are imported where used
+    import pandas as pd
+
+    from ..settings import Scenario
 
 __all__ = ["tune_scenario", "ScenarioTuningResult", "FAILURE_COST"]
 
@@ -73,7 +78,7 @@ def _keys(parameter: Parameter) -> Tuple[str, ...]:
     return keys
 
 
-def _current_value(scenario, key: str) -> float:
+def _current_value(scenario: Scenario, key: str) -> float:
     target: Any = scenario.config
     path = key.replace("__", ".").split(".")
     for part in path:
@@ -85,7 +90,7 @@ def _current_value(scenario, key: str) -> float:
     return float(target)
 
 
-def score_table(table, objective: Objective, failure_cost: float = FAILURE_COST) -> float:
+def score_table(table: pd.DataFrame, objective: Objective, failure_cost: float = FAILURE_COST) -> float:
     """The score of one evaluation's sweep table (see the module docstring)."""
     if callable(objective):
         return float(objective(table))
