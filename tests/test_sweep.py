@@ -86,6 +86,24 @@ def test_workers_render_in_turn_when_they_have_no_cpu_to_spare():
     assert not render_overlap(2, cpus=2) and not render_overlap(3, cpus=4) and not render_overlap(8, cpus=2)
 
 
+def test_a_runs_own_overlap_render_wins_over_the_workers_choice(monkeypatch):
+    # Catches the worker's render order overriding the run's setting (settings are pairs).
+    seen = []
+    run = sh.Scenario.run
+
+    def recording_run(self, *args, **kwargs):
+        seen.append(self.config.overlap_render)
+        return run(self, *args, **kwargs)
+
+    monkeypatch.setattr(sh.Scenario, "run", recording_run)
+    monkeypatch.setattr(sweeps, "_WORKER_RENDER_OVERLAP", False)
+    for own in (True, None):
+        settings = {"duration": 0.1} | ({} if own is None else {"overlap_render": own})
+        row, _ = sweeps.execute(sweeps.run_spec("snapshot-2d", settings, seed=0))
+        assert row["status"] == "ok", row
+    assert seen == [True, False]
+
+
 _COUNT_FILE = None
 
 

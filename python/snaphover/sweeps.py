@@ -297,10 +297,8 @@ def execute(spec: RunSpec, keep_telemetry: bool = False) -> Tuple[Dict[str, Any]
     result = None
     try:
         scenario = spec.build()
-        # settings holds (key, value) pairs, so this test is always true and a run's own overlap_render
-        # does not win (see local_pool); kept as it runs, for a separate fix.
-        if (_WORKER_RENDER_OVERLAP is not None
-                and "overlap_render" not in spec.settings):  # type: ignore[comparison-overlap]  # (above)
+        # A run's own overlap_render setting wins over the worker's choice.
+        if _WORKER_RENDER_OVERLAP is not None and "overlap_render" not in dict(spec.settings):
             # The worker's share of the CPUs decides the order of render and vision (the
             # telemetry is the same bit for bit either way; only the speed differs).
             scenario.config.overlap_render = _WORKER_RENDER_OVERLAP
