@@ -74,7 +74,10 @@ def test_no_module_imports_one_that_imports_it_back():
     # Any cycle, however long (a depth-first search over the import statements): the library
     # never imports its command line, plotting never the sweeps that plot, and so on.
     graph = _import_graph()
-    assert len(graph) > 20 and "snaphover.sweeps" in graph["snaphover.cli"]
+    assert len(graph) > 20 and "snaphover.sweeps" in graph["snaphover.cli.sweep"]
+    # The library never imports its command line.
+    assert not [m for m, targets in graph.items() if not m.startswith("snaphover.cli")
+                and any(t.startswith("snaphover.cli") for t in targets)]
     state: dict = {}
 
     def visit(node, path):

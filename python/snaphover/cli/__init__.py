@@ -1,0 +1,43 @@
+"""The ``snaphover`` command line: ``run``, ``sweep`` and ``linearize``, one module each.
+
+The library never imports it. Every subcommand's user mistakes, a :class:`UsageError` or a
+``ValueError`` from the library, end as one line on stderr with exit status 2."""
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Optional, Sequence
+
+from . import linearize, run, sweep
+from ._usage import EXIT_STATUS_HELP, Parser, UsageError, one_line
+
+__all__ = ["EXIT_STATUS_HELP", "UsageError", "build_parser", "main"]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``snaphover`` parser with its subcommands (the docs' command-line page reads it)."""
+    parser = Parser(prog="snaphover", description=__doc__.splitlines()[0],
+                    epilog="exit status 2: a usage error, reported in one line on stderr (see each command's --help)")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
+    linearize.add_parser(commands)
+    run.add_parser(commands)
+    sweep.add_parser(commands)
+    return parser
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """Run the command line; returns the exit status (0 ok, 1 a completed run that is not ok,
+    2 a usage error, reported on stderr in one line)."""
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as exc:  # --help (0) or a parse error (2, already printed)
+        return 0 if exc.code is None else exc.code if isinstance(exc.code, int) else 2
+    try:
+        return int(args.func(args) or 0)
+    except (UsageError, ValueError) as exc:  # the user's mistake, as the library or a command saw it
+        print(f"snaphover {args.command}: error: {one_line(exc)}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:  # Ctrl-C: every file is whole (old or new), say so in one line
+        print(f"snaphover {args.command}: interrupted", file=sys.stderr)
+        return 130
+
