@@ -71,7 +71,7 @@ def test_helicopter_calls_during_run_raise_busy_and_leave_the_run_intact():
         "advance": lambda: h.advance(10, trim.controls),
         "step": lambda: h.step(trim.controls),
         "reset": lambda: h.reset(trim),
-        "_assign": lambda: h._assign(other),
+        "_assign": lambda: h.core._assign(other.core),
         "copy": lambda: h.copy(),
         "state": lambda: h.state,
         "record": lambda: h.record(),
@@ -95,7 +95,7 @@ def test_helicopter_calls_during_run_raise_busy_and_leave_the_run_intact():
     reference, _ = trimmed_helicopter()
     reference.advance(n, trim.controls)
     np.testing.assert_array_equal(h.record(), reference.record())  # the run was not disturbed
-    other._assign(h)  # idle again: copies as usual
+    other.core._assign(h.core)  # idle again: copies as usual
     np.testing.assert_array_equal(other.record(), reference.record())
 
 

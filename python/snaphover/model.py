@@ -36,6 +36,7 @@ from dataclasses import dataclass
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from . import _checks, _core
 from ._core import Controls, HelicopterParams, HelicopterState, RotorOutputs, Trim
@@ -212,38 +213,128 @@ def _one_command(controls: ControlsLike, name: str = "controls") -> Controls:
     return Controls(*arr)
 
 
-class Helicopter(_core.Helicopter):
+class Helicopter:
     """The nonlinear H-610 with its state: ``Helicopter(params=None, dt=None)`` (dt: the core's
     default dynamics step, 1 ms).
 
     It starts level at rest on its skids with the rotor stopped (with ``ground_contact`` off,
     the default, it then falls through z = 0); ``reset(trim)`` puts it in a trim.
     ``step(controls, wind_ned)`` advances one RK4 step; ``run(n, controls, wind_ned)`` advances
-    n steps in one C++ call (GIL released) and returns a :class:`StateHistory`.
+    n steps in one C++ call (GIL released) and returns a :class:`StateHistory`. It holds the
+    C++ model, :attr:`core`, and adds NumPy checks, state histories and named linearisations.
     """
 
-    def __init__(self, params: Optional[HelicopterParams] = None, dt: Optional[float] = None):
+    def __init__(self, params: Optional[HelicopterParams] = None, dt: Optional[float] = None) -> None:
         params = params if params is not None else HelicopterParams()
-        if dt is None:
-            super().__init__(params)
-        else:
-            super().__init__(params, dt)
+        self._core = _core.Helicopter(params) if dt is None else _core.Helicopter(params, dt)
+
+    @property
+    def core(self) -> _core.Helicopter:
+        """The C++ model this object drives."""
+        return self._core
+
+    # -- what the model is and where it is ----------------------------------------------------
+    @property
+    def params(self) -> HelicopterParams:
+        """A copy of the parameters."""
+        return self._core.params
+
+    @property
+    def constants(self) -> _core.RotorConstants:
+        """The rotor constants derived from the parameters."""
+        return self._core.constants
+
+    @property
+    def dt(self) -> float:
+        """The dynamics step, s."""
+        return self._core.dt
+
+    @property
+    def delay_steps(self) -> int:
+        """The servo delay in steps."""
+        return self._core.delay_steps
+
+    @property
+    def time(self) -> float:
+        """Simulated time, s."""
+        return self._core.time
+
+    @property
+    def steps(self) -> int:
+        """Steps taken since the last reset."""
+        return self._core.steps
+
+    @property
+    def running(self) -> bool:
+        """True while :meth:`run` is in progress on another thread."""
+        return self._core.running
+
+    @property
+    def state(self) -> HelicopterState:
+        """The full state (a copy)."""
+        return self._core.state
+
+    @property
+    def state_vector(self) -> NDArray[np.float64]:
+        """The 16 continuous states (:data:`CONTINUOUS_STATE_NAMES`)."""
+        return np.asarray(self._core.state_vector)
+
+    def record(self) -> NDArray[np.float64]:
+        """The current values of :data:`STATE_NAMES` (20)."""
+        return np.asarray(self._core.record())
+
+    def state_is_finite(self) -> bool:
+        return self._core.state_is_finite()
+
+    def on_ground(self) -> bool:
+        """True while a skid touches the ground (with ``ground_contact`` on)."""
+        return self._core.on_ground()
+
+    def resting_on_ground(self) -> HelicopterState:
+        """The state at rest on the skids, level, rotor stopped."""
+        return self._core.resting_on_ground()
+
+    # -- forces and trim ----------------------------------------------------------------------
+    def derivatives(self, x: ArrayLike, u: ArrayLike,
+                    wind_ned: ArrayLike = (0.0, 0.0, 0.0)) -> NDArray[np.float64]:
+        """The time derivatives of the 16 continuous states ``x`` under servo outputs ``u`` (4)
+        and wind (m/s NED)."""
+        return np.asarray(self._core.derivatives(np.asarray(x, dtype=float), np.asarray(u, dtype=float),
+                                                 np.asarray(wind_ned, dtype=float)))
+
+    def rotor_outputs(self, wind_ned: Optional[ArrayLike] = None) -> RotorOutputs:
+        """Forces, moments and rotor quantities of the current state (in ``wind_ned``, m/s)."""
+        if wind_ned is None:
+            return self._core.rotor_outputs()
+        return self._core.rotor_outputs(np.asarray(wind_ned, dtype=float))
+
+    def specific_force_body(self, wind_ned: Optional[ArrayLike] = None) -> NDArray[np.float64]:
+        """What an accelerometer at the CG reads, body axes, m/s^2."""
+        if wind_ned is None:
+            return np.asarray(self._core.specific_force_body())
+        return np.asarray(self._core.specific_force_body(np.asarray(wind_ned, dtype=float)))
+
+    def trim_hover(self, height: float = _core.HOVER_HEIGHT, yaw: float = 0.0,
+                   wind_ned: ArrayLike = (0.0, 0.0, 0.0)) -> Trim:
+        """The hover trim at ``height`` (m) and heading ``yaw`` (rad) in a steady wind (m/s NED);
+        RuntimeError if the vehicle has none."""
+        return self._core.trim_hover(height, yaw, np.asarray(wind_ned, dtype=float))
 
     def reset(self, state: Union[Trim, HelicopterState, None] = None, delay_fill: Optional[ControlsLike] = None) -> None:
         """Reset to a trim (controls fill the delay line), or to a state with `delay_fill`
         (default: the state's servo outputs), or with no argument to the ground at rest."""
         if isinstance(state, Trim):
-            super().reset(state)
+            self._core.reset(state)
             return
         if state is None:
             state = self.resting_on_ground()
         if delay_fill is None:
             delay_fill = state.servo
-        super().reset(state, _one_command(delay_fill, "delay_fill"))
+        self._core.reset(state, _one_command(delay_fill, "delay_fill"))
 
-    def step(self, controls: ControlsLike, wind_ned: Sequence[float] = (0.0, 0.0, 0.0)) -> bool:  # type: ignore[override]
+    def step(self, controls: ControlsLike, wind_ned: Sequence[float] = (0.0, 0.0, 0.0)) -> bool:
         """One step; returns False once the state is no longer finite."""
-        return super().step(_one_command(controls), np.asarray(wind_ned, dtype=float))
+        return self._core.step(_one_command(controls), np.asarray(wind_ned, dtype=float))
 
     def run(
         self,
@@ -255,7 +346,7 @@ class Helicopter(_core.Helicopter):
         array, one row per step; default: hold the current servo outputs. `wind_ned`: (3,) or
         (n, 3), m/s. Stops early (``finite`` False) if the state diverges."""
         t0 = self.time
-        done, data = self._run(*self._run_args(n, controls, wind_ned), True)
+        done, data = self._core._run(*self._run_args(n, controls, wind_ned), True)
         t = t0 + self.dt * np.arange(data.shape[0])
         return StateHistory(t, data, n)
 
@@ -267,7 +358,7 @@ class Helicopter(_core.Helicopter):
     ) -> int:
         """Like :meth:`run` but records nothing; returns the number of steps taken (fewer than
         n only if the state diverged)."""
-        done, _ = self._run(*self._run_args(n, controls, wind_ned), False)
+        done, _ = self._core._run(*self._run_args(n, controls, wind_ned), False)
         return int(done)
 
     def _run_args(
@@ -286,7 +377,7 @@ class Helicopter(_core.Helicopter):
     def copy(self) -> "Helicopter":
         """An independent copy: parameters, state, delay line, servo outputs and time."""
         other = type(self)(self.params, self.dt)
-        other._assign(self)
+        other._core._assign(self._core)
         return other
 
     __copy__ = copy
@@ -308,7 +399,7 @@ class Helicopter(_core.Helicopter):
         """Central-difference Jacobians about `trim` (default: hover trim at 1 m)."""
         if trim is None:
             trim = self.trim_hover()
-        jac = self._linearize(trim)
+        jac = self._core._linearize(trim)
         A, B = np.array(jac.A), np.array(jac.B)
         full = LinearModel(A, B, list(CONTINUOUS_STATE_NAMES), list(INPUT_NAMES))
         return Linearization(
