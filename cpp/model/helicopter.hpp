@@ -14,85 +14,25 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
 #include <cstddef>
-#include <vector>
 
 #include "common/busy.hpp"
+#include "model/actuators.hpp"
+#include "model/dynamics.hpp"
 #include "model/params.hpp"
+#include "model/rotor.hpp"
+#include "model/state.hpp"
+#include "model/trim.hpp"
 
 namespace snaphover {
 
 // The dynamics step of the closed loop and of a Helicopter made without one, s (1 kHz).
 inline constexpr double kDefaultDynamicsStep = 1e-3;
-// Where every inflow solve without a better guess starts: about the hover inflow ratio.
-inline constexpr double kInflowWarmStart = 0.05;
 
-// Commands at the servo input (or, as HelicopterState::servo, the servo outputs).
-struct Controls {
-  double d_lon = 0.0;        // longitudinal cyclic, rad at the rotor (+ tilts the TPP aft)
-  double d_lat = 0.0;        // lateral cyclic, rad at the rotor (+ tilts the TPP right)
-  double rotor_speed = 0.0;  // main-rotor speed setpoint, rad/s
-  double tail_thrust = 0.0;  // tail-rotor thrust setpoint, N along body +y
-  Eigen::Vector4d vector() const { return {d_lon, d_lat, rotor_speed, tail_thrust}; }
-  static Controls from_vector(const Eigen::Vector4d& v) { return {v[0], v[1], v[2], v[3]}; }
-};
-
-struct HelicopterState {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // NED, m
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // body (u, v, w), m/s, ground-relative
-  Eigen::Vector3d euler = Eigen::Vector3d::Zero();     // (roll phi, pitch theta, yaw psi), rad
-  Eigen::Vector3d rates = Eigen::Vector3d::Zero();     // body (p, q, r), rad/s
-  double flap_a = 0.0;       // TPP tilt aft, rad
-  double flap_b = 0.0;       // TPP tilt right, rad
-  double rotor_speed = 0.0;  // Omega, rad/s
-  double tail_thrust = 0.0;  // Y_tr, N along body +y
-  Controls servo;            // servo outputs (the controls at the rotor)
-};
-
-// Forces and moments of one evaluation (body axes), for telemetry and the accelerometer.
-struct RotorOutputs {
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();   // aerodynamic + tail force, N
-  Eigen::Vector3d moment = Eigen::Vector3d::Zero();  // about the CG, N m
-  double thrust = 0.0;        // main-rotor thrust T, N
-  double torque = 0.0;        // main-rotor aerodynamic torque Q_mr, N m
-  double shaft_torque = 0.0;  // the drivetrain's torque on the fuselage about body z, N m (the sign of Q_mr
-                              // in N = Q_mr - l_tr Y_tr): the motor's reaction Q_m (dc_motor), Q_mr (ideal)
-  double motor_voltage = 0.0; // the ESC's output V, V (NaN for the ideal drivetrain)
-  double motor_current = 0.0; // (V - k Omega) / R_m, A (NaN for the ideal drivetrain)
-  double inflow = 0.0;        // lambda0 (induced inflow ratio)
-  double thrust_coefficient = 0.0;  // C_T
-  double flap_tau = 0.0;      // tau_mr = 16/(gamma Omega), s (inf when Omega = 0)
-  double blowback = 0.0;      // Au = da/du, rad/(m/s)
-};
-
-struct Trim {
-  HelicopterState state;
-  Controls controls;          // the (steady) commands, equal to the servo outputs
-  Eigen::Vector3d wind_ned = Eigen::Vector3d::Zero();
-  double residual = 0.0;      // max |derivative| of the continuous states at the trim
-  int iterations = 0;
-};
-
-// Continuous-state layout of the Jacobians (and of Helicopter::state_vector()).
-enum StateIndex : int {
-  kX = 0, kY, kZ, kU, kV, kW, kPhi, kTheta, kPsi, kP, kQ, kR, kFlapA, kFlapB, kOmega, kTail,
-  kNumContinuous
-};
-constexpr int kNumInputs = 4;
-// The continuous states followed by the four servo outputs: one row of a state history.
-constexpr int kNumRecorded = kNumContinuous + kNumInputs;
-extern const std::array<const char*, kNumRecorded> kStateNames;
-extern const std::array<const char*, kNumInputs> kInputNames;
-
-using ContinuousState = Eigen::Matrix<double, kNumContinuous, 1>;
-
-// Jacobians of the continuous dynamics at a trim, inputs = servo outputs (controls at the rotor).
-struct Linearization {
-  Eigen::Matrix<double, kNumContinuous, kNumContinuous> A;
-  Eigen::Matrix<double, kNumContinuous, kNumInputs> B;
-};
-
+// The model composed (model/data split, as in MuJoCo): the parameters and their derived
+// constants, the free functions of the parts (rotor.hpp, drivetrain.hpp, rigid_body.hpp,
+// ground.hpp, dynamics.hpp, trim.hpp) and the actuators (actuators.hpp), with the mutable data
+// of one vehicle: its continuous state, servo outputs, delay line and time, stepped by RK4.
 class Helicopter {
  public:
   explicit Helicopter(const HelicopterParams& params = HelicopterParams(), double dt = kDefaultDynamicsStep);
@@ -153,10 +93,10 @@ class Helicopter {
     return steps_;
   }
   double dt() const { return dt_; }
-  int delay_steps() const { return delay_steps_; }
+  int delay_steps() const { return delay_line_.steps(); }
   // The delay every channel has, steps: what a prediction of the state may rely on (0 when the
   // rotor-speed and tail channels skip the delay).
-  int common_delay_steps() const { return params_.delay_rotor_and_tail ? delay_steps_ : 0; }
+  int common_delay_steps() const { return params_.delay_rotor_and_tail ? delay_line_.steps() : 0; }
   const HelicopterParams& params() const { return params_; }
   const RotorConstants& constants() const { return constants_; }
 
@@ -174,14 +114,16 @@ class Helicopter {
   RotorOutputs rotor_outputs(const Eigen::Vector3d& wind_ned) const;   // in this wind (NED, m/s)
 
   // Hover trim: zero ground velocity and rates at the given height and yaw, in a steady wind.
-  // Solves for rotor speed, tail thrust, roll, pitch, flapping and cyclic (Newton).
+  // Solves for rotor speed, tail thrust, roll, pitch, flapping and cyclic (Newton): the free
+  // trim_hover (trim.hpp) of params().
   Trim trim_hover(double height = kHoverHeight, double yaw = 0.0,
                   const Eigen::Vector3d& wind_ned = Eigen::Vector3d::Zero()) const;
-  // Central-difference Jacobians of the continuous dynamics at the trim.
+  // Central-difference Jacobians of the continuous dynamics at the trim (linearize, trim.hpp).
   Linearization linearize(const Trim& trim) const;
 
-  // The continuous dynamics xdot = f(x, u, wind) with u the servo outputs. `inflow` is the
-  // warm start of the inflow solve and receives the solution. Allocation-free.
+  // The continuous dynamics xdot = f(x, u, wind) with u the servo outputs (continuous_dynamics,
+  // dynamics.hpp). `inflow` is the warm start of the inflow solve and receives the solution.
+  // Allocation-free.
   void derivatives(const ContinuousState& x, const Eigen::Vector4d& u, const Eigen::Vector3d& wind_ned,
                    double& inflow, ContinuousState& xdot, RotorOutputs* outputs = nullptr) const;
   // The same from the standard warm start (kInflowWarmStart), returning xdot.
@@ -189,41 +131,23 @@ class Helicopter {
                               const Eigen::Vector3d& wind_ned) const;
 
  private:
-  Eigen::Vector4d servo_update(const Eigen::Vector4d& delayed) const;
   // The unguarded parts of step(), record() and state_is_finite() (a guarded call uses them).
   bool advance(const Controls& command, const Eigen::Vector3d& wind_ned);
   void record_unchecked(double* row) const;
   bool finite_unchecked() const { return x_.allFinite() && servo_.allFinite(); }
-  // derivatives() with, if steady_shaft, the fuselage feeling Q_mr as in the ideal drivetrain
-  // (the trim solves the steady state, where Q_m = Q_mr, with it).
-  void derivatives_impl(const ContinuousState& x, const Eigen::Vector4d& u, const Eigen::Vector3d& wind_ned,
-                        double& inflow, ContinuousState& xdot, RotorOutputs* outputs, bool steady_shaft) const;
-  // The ESC: rotor-speed command -> motor voltage, V = k Omega_c + R_m Q_hover(Omega_c) / k in [0, V_max].
-  double esc_voltage(double rotor_speed_command) const;
-  void add_ground_contact(const ContinuousState& x, const Eigen::Matrix3d& R, Eigen::Vector3d& force,
-                          Eigen::Vector3d& moment) const;
 
   HelicopterParams params_;
   RotorConstants constants_;
   double dt_;
-  int delay_steps_;
-  double skid_reach_;   // largest distance of a skid point from the CG
-  double servo_decay_;  // exp(-dt / tau_a)
-  Eigen::Vector4d lower_, upper_, rate_step_;  // position limits and max change per step
+  DelayLine delay_line_;
+  Servos servos_;
 
   ContinuousState x_;
   Eigen::Vector4d servo_;  // servo outputs
   Eigen::Vector3d wind_ = Eigen::Vector3d::Zero();  // last wind, for specific_force_body()
   double inflow_;          // inflow warm start
   long long steps_ = 0;
-  std::vector<Eigen::Vector4d> delay_line_;  // ring buffer of commands, delay_steps_ long
-  std::size_t delay_head_ = 0;
   BusyFlag busy_;
 };
-
-// Solves the uniform momentum inflow lambda0 (SPEC section 3) for the given advance ratio,
-// axial ratio mu_z (positive descending) and the blade-element thrust law
-// C_T = c0 + c1 (mu_z - lambda0). Newton from `guess`, safeguarded by bisection.
-double solve_inflow(double mu, double mu_z, double c0, double c1, double guess);
 
 }  // namespace snaphover

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "common/check.hpp"
-#include "model/helicopter.hpp"  // solve_inflow
+#include "model/rotor.hpp"  // calm_hover
 
 namespace snaphover {
 
@@ -106,10 +106,10 @@ RotorConstants::RotorConstants(const HelicopterParams& p) {
   thrust_scale = p.air_density * disc_area * R * R;
   // Calm hover: C_T0 from the blade-element/momentum balance at mu = mu_z = 0, then
   // C_Q0 = C_T0 lambda0 + sigma Cd0 / 8 (SPEC section 3).
-  const double c0 = a_sigma * p.blade_pitch / 6.0, c1 = 0.25 * a_sigma;
-  const double lambda0 = solve_inflow(0.0, 0.0, c0, c1, kInflowWarmStart);
-  hover_thrust_coefficient = c0 - c1 * lambda0;
-  hover_torque_coefficient = hover_thrust_coefficient * lambda0 + solidity * p.profile_drag / 8.0;
+  const CalmHover hover = calm_hover(a_sigma, p.blade_pitch);
+  hover_inflow = hover.inflow;
+  hover_thrust_coefficient = hover.thrust_coefficient;
+  hover_torque_coefficient = hover_thrust_coefficient * hover_inflow + solidity * p.profile_drag / 8.0;
   hover_rotor_speed = hover_thrust_coefficient > 0.0
                           ? std::sqrt(p.mass * p.gravity / (hover_thrust_coefficient * thrust_scale))
                           : 0.0;

@@ -1,8 +1,9 @@
 // Parameters of the Revolutor H-610 (SPEC section 2) and the constants derived from them.
 //
 // Model/data split: HelicopterParams is the user-facing, validated description of the vehicle;
-// RotorConstants holds what the hot loop needs, computed once from it. The mutable state and
-// the delay buffers live in Helicopter (helicopter.hpp).
+// RotorConstants holds what the hot loop needs, computed once from it. The data (controls,
+// state) are state.hpp; the mutable state and the delay buffers live in Helicopter
+// (helicopter.hpp).
 #pragma once
 
 #include "common/constants.hpp"
@@ -202,6 +203,7 @@ struct RotorConstants {
   double a_sigma;          // a sigma
   double thrust_scale;     // rho pi R^2 R^2: T = C_T * thrust_scale * Omega^2
   // Calm hover (uniform inflow, mu = mu_z = 0) at the rotor speed that carries the weight.
+  double hover_inflow;               // lambda0
   double hover_thrust_coefficient;   // C_T0
   double hover_torque_coefficient;   // C_Q0
   double hover_rotor_speed;          // Omega_h = sqrt(m g / (C_T0 thrust_scale)), rad/s
