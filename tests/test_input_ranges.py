@@ -47,6 +47,39 @@ def test_the_shipped_vehicle_is_well_inside_every_range():
         assert lo <= getattr(p, name) <= hi, name
 
 
+def test_a_refused_set_names_the_field_and_leaves_the_parameters_unchanged():
+    # The property setters are the core's HelicopterParams::set: the whole parameter set is
+    # validated with the new value before it is committed.
+    p = sh.HelicopterParams(mass=0.12)
+    before = p.to_dict()
+    refusals = [
+        ("mass", -1.0, r"^mass must be positive"),
+        ("blades", 0, r"^blades must be in \[1, 8\], got 0"),
+        ("drivetrain", "bogus", r"^drivetrain must be 'dc_motor' or 'ideal'"),
+        # Refused by another field's rule: the set field first, then that rule.
+        ("rotor_speed_min", 700.0, r"^rotor_speed_min = 700 refused: rotor_speed_max must exceed"),
+        ("motor_constant", 1.0, r"^motor_constant = 1 refused: battery_voltage .* must exceed the hover voltage"),
+    ]
+    for field, value, message in refusals:
+        with pytest.raises(ValueError, match=message):
+            setattr(p, field, value)
+        assert p.to_dict() == before, field
+
+
+def test_the_blades_range_is_the_core_s_table():
+    lo, hi, unit = sh.HelicopterParams.ranges()["blades"]
+    assert (lo, hi, unit) == (1, 8, "") and isinstance(lo, int) and isinstance(hi, int)
+    for good in (lo, hi):
+        assert sh.HelicopterParams(blades=good).blades == good
+    for bad in (lo - 1, hi + 1):
+        with pytest.raises(ValueError, match=rf"^blades must be in \[{lo}, {hi}\], got {bad}$"):
+            sh.HelicopterParams(blades=bad)
+        p = sh.HelicopterParams()
+        with pytest.raises(ValueError, match="blades"):
+            p.blades = bad
+        assert p.blades == 2
+
+
 # ---- camera field of view --------------------------------------------------------------------
 @pytest.mark.parametrize("fov_deg", [1e-12, 0.5, 150.5, 179.99])
 def test_a_fov_outside_1_to_150_deg_is_refused(fov_deg):

@@ -24,8 +24,8 @@ std::vector<std::string>& param_fields() {
   return names;
 }
 
-// A field whose setter validates the whole parameter set on a copy before committing, so a
-// bad value raises ValueError naming the field and leaves the object unchanged.
+// A field whose setter is HelicopterParams::set: a bad value raises ValueError naming the field
+// and leaves the object unchanged (the rule is the core's).
 template <typename T>
 void add_field(ParamsClass& cls, const char* name, T HelicopterParams::*member, const char* doc) {
   param_fields().emplace_back(name);
@@ -33,23 +33,12 @@ void add_field(ParamsClass& cls, const char* name, T HelicopterParams::*member, 
     // By name in Python: 'dc_motor' or 'ideal'.
     cls.def_property(
         name, [member](const HelicopterParams& p) { return std::string(drivetrain_name(p.*member)); },
-        [member](HelicopterParams& p, const std::string& value) {
-          HelicopterParams candidate = p;
-          candidate.*member = drivetrain_from_name(value.c_str());
-          candidate.validate();
-          p = candidate;
-        },
+        [member](HelicopterParams& p, const std::string& value) { p.set(member, drivetrain_from_name(value.c_str())); },
         doc);
   } else {
     cls.def_property(
         name, [member](const HelicopterParams& p) { return p.*member; },
-        [member](HelicopterParams& p, T value) {
-          HelicopterParams candidate = p;
-          candidate.*member = value;
-          candidate.validate();
-          p = candidate;
-        },
-        doc);
+        [member](HelicopterParams& p, T value) { p.set(member, value); }, doc);
   }
 }
 
@@ -112,9 +101,9 @@ void bind_model(py::module_& m) {
       "ranges",
       [] {
         py::dict d;
-        HelicopterParams::for_each_range([&d](const char* name, double HelicopterParams::*, double lo, double hi,
-                                              const char* unit) { d[name] = py::make_tuple(lo, hi, unit); });
-        d["blades"] = py::make_tuple(1, HelicopterParams::kMaxBlades, "");
+        HelicopterParams::for_each_range([&d](const char* name, auto, auto lo, auto hi, const char* unit) {
+          d[name] = py::make_tuple(lo, hi, unit);
+        });
         return d;
       },
       "The plausible range of each physical field, {name: (min, max, unit)}; validation refuses values outside.");

@@ -1,8 +1,10 @@
 #include "model/params.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include "common/check.hpp"
@@ -31,7 +33,6 @@ void HelicopterParams::validate() const {
   require_positive(iyy, "iyy");
   require_positive(izz, "izz");
   require_positive(blade_flap_inertia, "blade_flap_inertia");
-  if (blades < 1) fail("blades must be at least 1, got ", blades);
   require_positive(rotor_radius, "rotor_radius");
   require_positive(blade_chord, "blade_chord");
   require_positive(lift_slope, "lift_slope");
@@ -72,9 +73,8 @@ void HelicopterParams::validate() const {
   require_non_negative(ground_damping, "ground_damping");
   require_non_negative(ground_friction, "ground_friction");
   require_non_negative(ground_friction_coefficient, "ground_friction_coefficient");
-  if (blades > kMaxBlades) fail("blades must be in 1..", kMaxBlades, ", got ", blades);
-  for_each_range([this](const char* name, double HelicopterParams::*member, double lo, double hi, const char* unit) {
-    const double value = this->*member;
+  for_each_range([this](const char* name, auto member, auto lo, auto hi, const char* unit) {
+    const auto value = this->*member;
     if (!(value >= lo && value <= hi))
       fail(name, " must be in [", lo, ", ", hi, "]", *unit ? " " : "", unit, ", got ", value);
   });
@@ -96,6 +96,31 @@ void HelicopterParams::validate() const {
            " V of the dc_motor drivetrain");
   }
 }
+
+namespace params_detail {
+
+std::string value_text(double value) {
+  std::ostringstream s;
+  s << value;
+  return s.str();
+}
+
+std::string value_text(int value) { return std::to_string(value); }
+
+std::string value_text(bool value) { return value ? "true" : "false"; }
+
+std::string value_text(Drivetrain value) { return drivetrain_name(value); }
+
+void refuse_set(const char* field, const std::string& value, const std::invalid_argument& why) {
+  const std::string message = why.what();
+  const std::size_t n = std::strlen(field);
+  const bool names_field = message.compare(0, n, field) == 0 &&
+                           (message.size() == n || !(std::isalnum(static_cast<unsigned char>(message[n])) || message[n] == '_'));
+  if (names_field) throw why;
+  fail(field, " = ", value, " refused: ", message);
+}
+
+}  // namespace params_detail
 
 RotorConstants::RotorConstants(const HelicopterParams& p) {
   const double R = p.rotor_radius;

@@ -6,6 +6,10 @@
 // (helicopter.hpp).
 #pragma once
 
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
 #include "common/constants.hpp"
 
 namespace snaphover {
@@ -25,6 +29,15 @@ enum class Drivetrain {
 /// (throws std::invalid_argument listing the choices).
 const char* drivetrain_name(Drivetrain d);
 Drivetrain drivetrain_from_name(const char* name);
+
+namespace params_detail {
+// T in a position where a call does not deduce it: HelicopterParams::set takes the field's type
+// from the member pointer and converts the value to it (set(&HelicopterParams::mass, 1) works).
+template <typename T>
+struct FieldValue {
+  using type = T;
+};
+}  // namespace params_detail
 
 struct HelicopterParams {
   // Rigid body (paper Table 1; Izz assumed).
@@ -99,11 +112,25 @@ struct HelicopterParams {
   // outside the field's plausible range (for_each_range).
   void validate() const;
 
+  // Sets one field (a member listed by for_each_field) to `value` only if the whole parameter
+  // set stays valid: validates a copy with the new value and commits it only then, so a refused
+  // value leaves the parameters unchanged. Throws std::invalid_argument naming the field; when
+  // another field's rule refuses it (rotor_speed_max above rotor_speed_min, the hover voltage
+  // within battery_voltage, ...), "<field> = <value> refused: " precedes that rule's message.
+  // The setter behind the Python properties.
+  template <typename T>
+  void set(T HelicopterParams::*member, typename params_detail::FieldValue<T>::type value);
+
+  // The name of a field (as for_each_field lists it) from its member pointer; null if unlisted.
+  template <typename T>
+  static const char* field_name(T HelicopterParams::*member);
+
   // The plausible range [min, max] of every physical parameter: wide enough for any rotorcraft
   // from a 1 g flapper to a 1 t helicopter on Earth, Mars or Titan, narrow enough that a typo
   // (1e300, a value in the wrong unit by many orders) is refused by name at validation instead
-  // of failing later (trim_hover, NaN states). f(name, member pointer, min, max, unit). The
-  // limits that may be +inf (off) are not listed here; blades is in 1..kMaxBlades.
+  // of failing later (trim_hover, NaN states). f(name, member pointer, min, max, unit), min and
+  // max of the member's type (int for blades, else double). The limits that may be +inf (off)
+  // are not listed here.
   static constexpr int kMaxBlades = 8;
   template <typename F>
   static void for_each_range(F&& f) {
@@ -113,6 +140,7 @@ struct HelicopterParams {
     f("iyy", &P::iyy, 1e-9, 1e4, "kg m^2");
     f("izz", &P::izz, 1e-9, 1e4, "kg m^2");
     f("blade_flap_inertia", &P::blade_flap_inertia, 1e-10, 1e4, "kg m^2");
+    f("blades", &P::blades, 1, kMaxBlades, "");
     f("rotor_radius", &P::rotor_radius, 0.01, 10.0, "m");
     f("blade_chord", &P::blade_chord, 1e-3, 2.0, "m");
     f("lift_slope", &P::lift_slope, 0.1, 10.0, "1/rad (thin airfoil theory: 2 pi)");
@@ -194,6 +222,40 @@ struct HelicopterParams {
     f("ground_friction_coefficient", &HelicopterParams::ground_friction_coefficient, "Coulomb cap on the friction, mu");
   }
 };
+
+namespace params_detail {
+// The text of a field's value in HelicopterParams::set's message.
+std::string value_text(double value);
+std::string value_text(int value);
+std::string value_text(bool value);
+std::string value_text(Drivetrain value);
+// Rethrows `why` (validate()'s refusal of a set of `field`) as it is when it names the field,
+// else with "<field> = <value> refused: " before it.
+[[noreturn]] void refuse_set(const char* field, const std::string& value, const std::invalid_argument& why);
+}  // namespace params_detail
+
+template <typename T>
+void HelicopterParams::set(T HelicopterParams::*member, typename params_detail::FieldValue<T>::type value) {
+  HelicopterParams candidate = *this;
+  candidate.*member = value;
+  try {
+    candidate.validate();
+  } catch (const std::invalid_argument& why) {
+    const char* name = field_name(member);
+    params_detail::refuse_set(name ? name : "HelicopterParams field", params_detail::value_text(value), why);
+  }
+  *this = candidate;
+}
+
+template <typename T>
+const char* HelicopterParams::field_name(T HelicopterParams::*member) {
+  const char* found = nullptr;
+  for_each_field([&](const char* name, auto listed, const char*) {
+    if constexpr (std::is_same_v<decltype(listed), T HelicopterParams::*>)
+      if (listed == member) found = name;
+  });
+  return found;
+}
 
 // Constants derived from HelicopterParams, used by the dynamics.
 struct RotorConstants {
