@@ -98,7 +98,10 @@ def main(argv=None) -> int:
         pids[0] = "    :" + pids[0].lstrip()[0:0] + " " + pids[0].lstrip()
         pids[-1] = pids[-1][:-1] + " {"
         lines += pids
-        lines += [f"  trim.{field} = {getattr(config.trim, field)!r};" for field in sh.control.TRIM_FIELDS]
+        # The rotor speed is not written: the C++ defaults take it from the model's trim
+        # (default_controller_trim()), after the block.
+        lines += [f"  trim.{field} = {getattr(config.trim, field)!r};" for field in sh.control.TRIM_FIELDS
+                  if field != "rotor_speed"]
         path.write_text(text[:begin] + "\n".join(lines) + "\n" + text[end:], encoding="utf-8")
         print(f"wrote {path} (rebuild: bash scripts/dev-install.sh)")
     return 0

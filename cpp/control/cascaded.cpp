@@ -59,9 +59,15 @@ ControllerTrim ControllerTrim::from_model(const HelicopterParams& params, const 
   return out;
 }
 
+const Trim& default_controller_trim() {
+  static const Trim trim = trim_hover(HelicopterParams());
+  return trim;
+}
+
 // Package defaults: the ITAE-tuned gains and the default model's hover trim, written by
 // scripts/tune_gains.py (--write-cpp) together with python/snaphover/data/controller_gains.json;
-// tests/test_control.py keeps the two equal.
+// tests/test_control.py keeps the two equal. The rotor speed is the trim's own command, from
+// the model.
 ControllerConfig::ControllerConfig()
     // BEGIN TUNED DEFAULTS (scripts/tune_gains.py)
     : roll(PidGains{0.1702262512201109, 0.13859831662488264, 0.0060500789117287615, 0.0, 0.05, 0.2}),
@@ -74,13 +80,13 @@ ControllerConfig::ControllerConfig()
   trim.pitch = 0.0;
   trim.d_lon = 0.0;
   trim.d_lat = 0.0;
-  trim.rotor_speed = 301.58387882148685;
   trim.tail_thrust = 0.07115173832239331;
   trim.tail_per_rotor_speed = 0.0004718537249800318;
   trim.tail_feedforward_tau = 0.1;
   trim.tail_feedforward_lead = 0.05;
   trim.tail_feedforward_inertia = 0.00021882352941176471;
   // END TUNED DEFAULTS
+  trim.rotor_speed = default_controller_trim().controls.rotor_speed;
 }
 
 void ControllerConfig::validate() const {

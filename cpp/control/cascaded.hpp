@@ -31,7 +31,7 @@ namespace snaphover {
 
 /// The hover operating point the controller's outputs are offsets about: from the model's trim
 /// solver (ControllerTrim::from_model), or the default model's in ControllerConfig() (written by
-/// scripts/tune_gains.py). A ControllerTrim of its own holds no vehicle's numbers: zeros, which
+/// scripts/tune_gains.py; its rotor speed is default_controller_trim()'s). A ControllerTrim of its own holds no vehicle's numbers: zeros, which
 /// fail validate() until a trim is set.
 struct ControllerTrim {
   double roll = 0.0;            ///< hover roll angle, rad
@@ -92,6 +92,10 @@ struct ControllerTrim {
     f("measured_rotor_speed", &ControllerTrim::measured_rotor_speed);
   }
 };
+
+/// The model's hover trim of the default vehicle (HelicopterParams()) at kHoverHeight, yaw 0, in
+/// calm air: the operating point of the default ControllerConfig. Trimmed once, on first use.
+const Trim& default_controller_trim();
 
 /// All gains and limits of the cascaded controller. Units of each PID: output units per unit
 /// of error (see the per-field comments); the limits are the PIDs' output_limit.
