@@ -217,11 +217,31 @@ class I2A {
                         const Similarity& guess) const;
 
  private:
+  // The one choice of algorithm (params_.iterate) for a translation: the paper's single step or
+  // coarse to fine (start_level as for coarse_to_fine_translation; the single step has no guess).
+  Translation register_translation(const PreparedImage& ref, const PreparedImage& cur,
+                                   const Eigen::Vector2d& guess, int start_level) const;
+  // Paper mode's translation: the mean of the valid per-pixel solves (shift D, patch P) on the
+  // G x G grid of level 0.
+  Translation single_step_translation(const PreparedImage& ref, const PreparedImage& cur) const;
   // Accurate mode's translation, coarse to fine down to pyramid level finest_level (on the
   // fine image at the end when that is 0 and there is one); source px. start_level < 0: from
   // the coarse search at the top around guess; else from guess at that level, no search.
-  Translation coarse_to_fine(const PreparedImage& ref, const PreparedImage& cur,
-                             const Eigen::Vector2d& guess, int finest_level, int start_level = -1) const;
+  Translation coarse_to_fine_translation(const PreparedImage& ref, const PreparedImage& cur,
+                                         const Eigen::Vector2d& guess, int finest_level,
+                                         int start_level = -1) const;
+  // The one choice of algorithm for a similarity; start_from: a tracked start (coarse to fine
+  // only), or null.
+  Similarity register_similarity(const PreparedImage& ref, const PreparedImage& cur,
+                                 const Eigen::Vector2d& guess, const Similarity* start_from) const;
+  // Paper mode's similarity: least squares on the single-step grid field.
+  Similarity single_step_similarity(const PreparedImage& ref, const PreparedImage& cur) const;
+  // Accurate mode's similarity: fit_similarity from guess, or from start_from (checked) when
+  // not null.
+  Similarity coarse_to_fine_similarity(const PreparedImage& ref, const PreparedImage& cur,
+                                       const Eigen::Vector2d& guess, const Similarity* start_from) const;
+  // The coarse-to-fine similarity fit itself, down to stop_level, into model (tx, ty, a, b):
+  // also the global part of accurate mode's flow_field.
   bool fit_similarity(const PreparedImage& ref, const PreparedImage& cur,
                       const Eigen::Vector2d& guess, double* model,
                       const Similarity* start_from = nullptr, int stop_level = 1) const;

@@ -1,6 +1,12 @@
-// Registration of a whole image pair in accurate mode: a coarse exhaustive search at the top
-// of the pyramid, then Gauss-Newton coarse to fine for a translation (I2A::translation) or a
-// similarity (I2A::similarity: translation, scale, rotation).
+// Registration of a whole image pair, a translation (I2A::translation, translation_from) or a
+// similarity (I2A::similarity: translation, scale, rotation), by one of two algorithms that
+// I2AParams::iterate chooses between, in one place for each (register_translation,
+// register_similarity):
+//  - the paper's single step (single_step_translation, single_step_similarity): the per-pixel
+//    I2A solve on the G x G grid, then its mean translation or the least-squares similarity of
+//    its field;
+//  - coarse to fine (coarse_to_fine_translation, coarse_to_fine_similarity): a coarse
+//    exhaustive search at the top of the pyramid, then Gauss-Newton level by level.
 #include "vision/i2a.hpp"
 
 #include <algorithm>
@@ -392,28 +398,7 @@ Translation I2A::translation(const PreparedImage& ref, const PreparedImage& cur,
   check_pair(ref, cur);
   require_finite(guess.x(), "guess dx");
   require_finite(guess.y(), "guess dy");
-  Translation out;
-  out.dx = out.dy = kNaN;
-  const I2AParams& p = params_;
-  if (!p.iterate) {
-    const GridSolve g = per_pixel_grid(ref.levels[0], cur.levels[0], nullptr, p.shift, p.patch,
-                                       p.grid, p);
-    double su = 0.0, sv = 0.0;
-    int n = 0;
-    for (std::size_t k = 0; k < g.valid.size(); ++k)
-      if (g.valid[k]) {
-        su += g.u[k];
-        sv += g.v[k];
-        ++n;
-      }
-    if (n > 0) {
-      out.dx = su / n;
-      out.dy = sv / n;
-      out.valid = true;
-    }
-    return out;
-  }
-  return coarse_to_fine(ref, cur, guess, p.finest_level);
+  return register_translation(ref, cur, guess, -1);
 }
 
 Translation I2A::translation_from(const PreparedImage& ref, const PreparedImage& cur,
@@ -422,12 +407,39 @@ Translation I2A::translation_from(const PreparedImage& ref, const PreparedImage&
   require_finite(guess.x(), "guess dx");
   require_finite(guess.y(), "guess dy");
   if (start_level < 0) fail("start_level must be >= 0, got ", start_level);
-  if (!params_.iterate) return translation(ref, cur, guess);
-  return coarse_to_fine(ref, cur, guess, params_.finest_level, start_level);
+  return register_translation(ref, cur, guess, start_level);
 }
 
-Translation I2A::coarse_to_fine(const PreparedImage& ref, const PreparedImage& cur,
-                                const Eigen::Vector2d& guess, int finest_level, int start_level) const {
+Translation I2A::register_translation(const PreparedImage& ref, const PreparedImage& cur,
+                                      const Eigen::Vector2d& guess, int start_level) const {
+  if (!params_.iterate) return single_step_translation(ref, cur);
+  return coarse_to_fine_translation(ref, cur, guess, params_.finest_level, start_level);
+}
+
+Translation I2A::single_step_translation(const PreparedImage& ref, const PreparedImage& cur) const {
+  Translation out;
+  out.dx = out.dy = kNaN;
+  const I2AParams& p = params_;
+  const GridSolve g = per_pixel_grid(ref.levels[0], cur.levels[0], nullptr, p.shift, p.patch, p.grid, p);
+  double su = 0.0, sv = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < g.valid.size(); ++k)
+    if (g.valid[k]) {
+      su += g.u[k];
+      sv += g.v[k];
+      ++n;
+    }
+  if (n > 0) {
+    out.dx = su / n;
+    out.dy = sv / n;
+    out.valid = true;
+  }
+  return out;
+}
+
+Translation I2A::coarse_to_fine_translation(const PreparedImage& ref, const PreparedImage& cur,
+                                            const Eigen::Vector2d& guess, int finest_level,
+                                            int start_level) const {
   Translation out;
   out.dx = out.dy = kNaN;
   const I2AParams& p = params_;
@@ -522,7 +534,7 @@ bool I2A::fit_similarity(const PreparedImage& ref, const PreparedImage& cur,
   } else {
     // The translation only has to start the fit at its first level: registered down to that
     // level, not to full resolution (whose iterations would be thrown away).
-    const Translation t = coarse_to_fine(ref, cur, guess, start);
+    const Translation t = coarse_to_fine_translation(ref, cur, guess, start);
     model[0] = t.dx;
     model[1] = t.dy;
     model[2] = model[3] = 0.0;
@@ -557,16 +569,10 @@ bool I2A::fit_similarity(const PreparedImage& ref, const PreparedImage& cur,
 Similarity I2A::similarity(const PreparedImage& ref, const PreparedImage& cur,
                            const Similarity& guess) const {
   if (!guess.valid) return similarity(ref, cur, Eigen::Vector2d::Zero());
-  if (!params_.iterate) return similarity(ref, cur, Eigen::Vector2d(guess.dx, guess.dy));
   check_pair(ref, cur);
   require_finite(guess.dx, "guess dx");
   require_finite(guess.dy, "guess dy");
-  require_finite(guess.scale, "guess scale");
-  require_finite(guess.rotation, "guess rotation");
-  if (guess.scale <= -1.0) fail("guess scale must be above -1, got ", guess.scale);
-  double model[4] = {kNaN, kNaN, kNaN, kNaN};
-  const bool ok = fit_similarity(ref, cur, Eigen::Vector2d(guess.dx, guess.dy), model, &guess);
-  return similarity_from_model(ok, model);
+  return register_similarity(ref, cur, Eigen::Vector2d(guess.dx, guess.dy), &guess);
 }
 
 Similarity I2A::similarity(const PreparedImage& ref, const PreparedImage& cur,
@@ -574,33 +580,51 @@ Similarity I2A::similarity(const PreparedImage& ref, const PreparedImage& cur,
   check_pair(ref, cur);
   require_finite(guess.x(), "guess dx");
   require_finite(guess.y(), "guess dy");
+  return register_similarity(ref, cur, guess, nullptr);
+}
+
+Similarity I2A::register_similarity(const PreparedImage& ref, const PreparedImage& cur,
+                                    const Eigen::Vector2d& guess, const Similarity* start_from) const {
+  if (!params_.iterate) return single_step_similarity(ref, cur);
+  return coarse_to_fine_similarity(ref, cur, guess, start_from);
+}
+
+Similarity I2A::coarse_to_fine_similarity(const PreparedImage& ref, const PreparedImage& cur,
+                                          const Eigen::Vector2d& guess, const Similarity* start_from) const {
+  if (start_from != nullptr) {
+    require_finite(start_from->scale, "guess scale");
+    require_finite(start_from->rotation, "guess rotation");
+    if (start_from->scale <= -1.0) fail("guess scale must be above -1, got ", start_from->scale);
+  }
+  double model[4] = {kNaN, kNaN, kNaN, kNaN};
+  const bool ok = fit_similarity(ref, cur, guess, model, start_from);
+  return similarity_from_model(ok, model);
+}
+
+Similarity I2A::single_step_similarity(const PreparedImage& ref, const PreparedImage& cur) const {
+  // Least squares of the similarity on the single-step grid field.
   double model[4] = {kNaN, kNaN, kNaN, kNaN};
   bool ok = false;
-  if (params_.iterate) {
-    ok = fit_similarity(ref, cur, guess, model);
-  } else {
-    // Paper mode: least squares of the similarity on the single-step grid field.
-    const FlowField f = flow_field(ref, cur);
-    Eigen::Matrix4d H = Eigen::Matrix4d::Zero();
-    Eigen::Vector4d g = Eigen::Vector4d::Zero();
-    const double norm = 0.5 * std::max(ref.source_cols, ref.source_rows);
-    int n = 0;
-    for (std::size_t k = 0; k < f.valid.size(); ++k) {
-      if (!f.valid[k]) continue;
-      const double X = (f.x[k] - f.centre_x) / norm, Y = (f.y[k] - f.centre_y) / norm;
-      const Eigen::Vector4d ju(1.0, 0.0, X, -Y), jv(0.0, 1.0, Y, X);
-      H += ju * ju.transpose() + jv * jv.transpose();
-      g += ju * f.u[k] + jv * f.v[k];
-      ++n;
-    }
-    if (n >= 3) {
-      const Eigen::Vector4d m = H.ldlt().solve(g);
-      ok = m.allFinite();
-      model[0] = m(0);
-      model[1] = m(1);
-      model[2] = m(2) / norm;
-      model[3] = m(3) / norm;
-    }
+  const FlowField f = flow_field(ref, cur);
+  Eigen::Matrix4d H = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d g = Eigen::Vector4d::Zero();
+  const double norm = 0.5 * std::max(ref.source_cols, ref.source_rows);
+  int n = 0;
+  for (std::size_t k = 0; k < f.valid.size(); ++k) {
+    if (!f.valid[k]) continue;
+    const double X = (f.x[k] - f.centre_x) / norm, Y = (f.y[k] - f.centre_y) / norm;
+    const Eigen::Vector4d ju(1.0, 0.0, X, -Y), jv(0.0, 1.0, Y, X);
+    H += ju * ju.transpose() + jv * jv.transpose();
+    g += ju * f.u[k] + jv * f.v[k];
+    ++n;
+  }
+  if (n >= 3) {
+    const Eigen::Vector4d m = H.ldlt().solve(g);
+    ok = m.allFinite();
+    model[0] = m(0);
+    model[1] = m(1);
+    model[2] = m(2) / norm;
+    model[3] = m(3) / norm;
   }
   return similarity_from_model(ok, model);
 }
