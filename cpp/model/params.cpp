@@ -1,12 +1,14 @@
 #include "model/params.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <sstream>
 #include <string>
 
 #include "common/check.hpp"
-#include "model/helicopter.hpp"  // solve_inflow
+#include "model/rotor.hpp"  // calm_hover
 
 namespace snaphover {
 
@@ -31,7 +33,6 @@ void HelicopterParams::validate() const {
   require_positive(iyy, "iyy");
   require_positive(izz, "izz");
   require_positive(blade_flap_inertia, "blade_flap_inertia");
-  if (blades < 1) fail("blades must be at least 1, got ", blades);
   require_positive(rotor_radius, "rotor_radius");
   require_positive(blade_chord, "blade_chord");
   require_positive(lift_slope, "lift_slope");
@@ -72,9 +73,8 @@ void HelicopterParams::validate() const {
   require_non_negative(ground_damping, "ground_damping");
   require_non_negative(ground_friction, "ground_friction");
   require_non_negative(ground_friction_coefficient, "ground_friction_coefficient");
-  if (blades > kMaxBlades) fail("blades must be in 1..", kMaxBlades, ", got ", blades);
-  for_each_range([this](const char* name, double HelicopterParams::*member, double lo, double hi, const char* unit) {
-    const double value = this->*member;
+  for_each_range([this](const char* name, auto member, auto lo, auto hi, const char* unit) {
+    const auto value = this->*member;
     if (!(value >= lo && value <= hi))
       fail(name, " must be in [", lo, ", ", hi, "]", *unit ? " " : "", unit, ", got ", value);
   });
@@ -97,6 +97,31 @@ void HelicopterParams::validate() const {
   }
 }
 
+namespace params_detail {
+
+std::string value_text(double value) {
+  std::ostringstream s;
+  s << value;
+  return s.str();
+}
+
+std::string value_text(int value) { return std::to_string(value); }
+
+std::string value_text(bool value) { return value ? "true" : "false"; }
+
+std::string value_text(Drivetrain value) { return drivetrain_name(value); }
+
+void refuse_set(const char* field, const std::string& value, const std::invalid_argument& why) {
+  const std::string message = why.what();
+  const std::size_t n = std::strlen(field);
+  const bool names_field = message.compare(0, n, field) == 0 &&
+                           (message.size() == n || !(std::isalnum(static_cast<unsigned char>(message[n])) || message[n] == '_'));
+  if (names_field) throw why;
+  fail(field, " = ", value, " refused: ", message);
+}
+
+}  // namespace params_detail
+
 RotorConstants::RotorConstants(const HelicopterParams& p) {
   const double R = p.rotor_radius;
   disc_area = M_PI * R * R;
@@ -106,10 +131,10 @@ RotorConstants::RotorConstants(const HelicopterParams& p) {
   thrust_scale = p.air_density * disc_area * R * R;
   // Calm hover: C_T0 from the blade-element/momentum balance at mu = mu_z = 0, then
   // C_Q0 = C_T0 lambda0 + sigma Cd0 / 8 (SPEC section 3).
-  const double c0 = a_sigma * p.blade_pitch / 6.0, c1 = 0.25 * a_sigma;
-  const double lambda0 = solve_inflow(0.0, 0.0, c0, c1, kInflowWarmStart);
-  hover_thrust_coefficient = c0 - c1 * lambda0;
-  hover_torque_coefficient = hover_thrust_coefficient * lambda0 + solidity * p.profile_drag / 8.0;
+  const CalmHover hover = calm_hover(a_sigma, p.blade_pitch);
+  hover_inflow = hover.inflow;
+  hover_thrust_coefficient = hover.thrust_coefficient;
+  hover_torque_coefficient = hover_thrust_coefficient * hover_inflow + solidity * p.profile_drag / 8.0;
   hover_rotor_speed = hover_thrust_coefficient > 0.0
                           ? std::sqrt(p.mass * p.gravity / (hover_thrust_coefficient * thrust_scale))
                           : 0.0;
