@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <sstream>
 #include <stdexcept>
 
 #include "common/check.hpp"
@@ -15,6 +13,7 @@
 #include "sim/mission.hpp"
 #include "sim/records.hpp"
 #include "sim/vision_frontend.hpp"
+#include "sim/vision_monitor.hpp"
 #include "sim/wind_schedule.hpp"
 
 namespace snaphover {
@@ -69,6 +68,7 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
     vision_ = std::make_unique<VisionFrontEnd>(c, focal_px_);
   }
   estimation_ = std::make_unique<Estimation>(c, focal_px_);
+  vision_monitor_ = std::make_unique<VisionMonitor>(c);
   // The winds of the frames rendered ahead are drawn ahead (kept until their frame is run).
   // Gusts convected at the airspeed lag it by the most frames the delay lets the loop draw
   // ahead, overlapped or not (the same stream either way).
@@ -226,86 +226,29 @@ void ClosedLoop::stop(const std::string& why) {
   diverged_ = true;
 }
 
-namespace {
-// At most this many gray levels between the darkest and the brightest pixel: no texture to
-// measure (a flat or 1 x 1 ground texture, or a ground so far below that it averages out).
-constexpr int kUniformImageLevels = 2;
-
-std::string format_seconds(double t) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.3f", t);
-  return text;
-}
-}  // namespace
-
 int ClosedLoop::vision_losses() const {
   std::lock_guard<std::mutex> lock(shared_);
-  return vision_losses_;
+  return vision_monitor_->losses();
 }
 double ClosedLoop::vision_lost_at() const {
   std::lock_guard<std::mutex> lock(shared_);
-  return vision_lost_at_;
+  return vision_monitor_->lost_at();
 }
 double ClosedLoop::vision_lost_time() const {
   std::lock_guard<std::mutex> lock(shared_);
-  return vision_lost_time_;
-}
-
-std::string ClosedLoop::vision_loss_cause() const {
-  if (measurement_.frame_dropped) return "no camera frames (a dropout)";
-  const std::vector<std::uint8_t>& image = camera_->image();
-  if (!image.empty()) {
-    const auto [lo, hi] = std::minmax_element(image.begin(), image.end());
-    if (*hi - *lo <= kUniformImageLevels)
-      return "no texture (a uniform image, gray levels " + std::to_string(*lo) + " to " + std::to_string(*hi) + ")";
-  }
-  return has_snapshot() ? "no valid flow and no valid snapshot registration" : "no valid flow (no snapshot yet)";
-}
-
-std::string ClosedLoop::vision_loss_summary() const {
-  return "vision lost at t = " + format_seconds(vision_lost_at_) + " s: " + vision_lost_cause_ + "; " +
-         format_seconds(vision_lost_time_) + " s without a vision estimate in " + std::to_string(vision_losses_) +
-         (vision_losses_ == 1 ? " loss" : " losses") + " (vision_lost_action = continue)";
+  return vision_monitor_->lost_time();
 }
 
 bool ClosedLoop::check_vision(double t) {
-  if (!camera_ || mission_->horizontal_source() != HorizontalSource::Vision) {
-    last_vision_time_ = t;  // the gap counts vision-fed frames only
-    in_vision_loss_ = false;
-    vision_gap_ = kMissing;
-    return true;
-  }
-  if (measurement_.flow_valid || measurement_.snapshot_valid) {
-    last_vision_time_ = t;
-    in_vision_loss_ = false;
-    vision_gap_ = 0.0;
-    return true;
-  }
-  vision_gap_ = t - last_vision_time_;
-  if (in_vision_loss_) {
-    std::lock_guard<std::mutex> lock(shared_);
-    vision_lost_time_ += 1.0 / config_.frame_rate;
-    return true;
-  }
-  if (!(vision_gap_ > config_.max_vision_gap + 1e-9)) return true;
-  // A new loss: the frames since the last valid one count.
-  const std::string cause = vision_loss_cause();
-  in_vision_loss_ = true;
+  static const std::vector<std::uint8_t> kNoImage;
+  const bool vision_fed = camera_ && mission_->horizontal_source() == HorizontalSource::Vision;
+  std::string why;
   {
     std::lock_guard<std::mutex> lock(shared_);
-    ++vision_losses_;
-    vision_lost_time_ += vision_gap_;
-    if (vision_losses_ == 1) {
-      vision_lost_at_ = t;
-      vision_lost_cause_ = cause;
-    }
+    why = vision_monitor_->update(t, vision_fed, measurement_, camera_ ? camera_->image() : kNoImage, has_snapshot());
   }
-  if (config_.vision_lost_action == VisionLostAction::Continue) return true;
-  std::ostringstream why;
-  why << "vision lost at t = " << format_seconds(t) << " s: " << cause
-      << "; no valid flow or snapshot measurement since t = " << format_seconds(last_vision_time_)
-      << " s (max_vision_gap = " << config_.max_vision_gap << " s)";
-  stop(why.str());
+  if (why.empty()) return true;
+  stop(why);
   return false;
 }
 
@@ -348,7 +291,7 @@ int ClosedLoop::run_frames(int n_frames) {
   if (!diverged_ && frame_ >= total_frames_) {
     std::lock_guard<std::mutex> lock(shared_);
     // A run that flew on after losing vision (vision_lost_action = Continue) says so.
-    status_ = vision_losses_ > 0 ? "ok; " + vision_loss_summary() : std::string("ok");
+    status_ = vision_monitor_->losses() > 0 ? "ok; " + vision_monitor_->summary() : std::string("ok");
   }
   timing_.wall += seconds_since(start);
   return done;
@@ -423,10 +366,10 @@ void ClosedLoop::process_frame() {
     estimation_->frame_dropped();
   }
 
-  // A vision-fed loop that has seen nothing valid for too long stops, readably (or flies on).
+  // 6. A vision-fed loop that has seen nothing valid for too long stops, readably (or flies on).
   if (!check_vision(t)) return;
 
-  // 6-7. Outer loop and telemetry.
+  // 7-8. Outer loop and telemetry.
   Clock::time_point t0 = Clock::now();
   if (external_attitude_) {
     controller_->set_attitude_command((*external_attitude_)[0], (*external_attitude_)[1]);
@@ -441,7 +384,7 @@ void ClosedLoop::process_frame() {
 
   if (observing_) observe_frame(t);
 
-  // 8. Dynamics.
+  // 9. Dynamics.
   const Eigen::Vector3d frame_euler = imu_.euler;
   t0 = Clock::now();
   step_dynamics(t);
@@ -532,7 +475,7 @@ void ClosedLoop::record_camera(double t) {
   r.snapshot_correlation = m.snapshot_correlation;
   r.snapshot_lock = snapshot && !m.frame_dropped ? static_cast<double>(m.snapshot_lock) : kMissing;
   r.frame_dropped = m.frame_dropped ? 1.0 : 0.0;
-  r.vision_gap = vision_gap_;
+  r.vision_gap = vision_monitor_->gap();
   if (is_vision_height(config_.height_source)) {
     r.height_estimate = estimation_->height();
     r.vertical_velocity_estimate = estimation_->climb_rate();

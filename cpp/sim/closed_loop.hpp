@@ -13,10 +13,12 @@
 //                                                 derotated -> VisionMeasurement
 //     5. estimation    (sim/estimation.hpp)      camera-rate corrections, px -> m, re-take
 //                                                 of the snapshot -> Estimate
-//     6. controller    (sim/controller_stage.hpp) the outer loop -> attitude command
-//     7. telemetry     (sim/records.hpp)         one CameraRecord
+//     6. vision loss   (sim/vision_monitor.hpp)  the gap since the last valid measurement;
+//                                                 a loss stops the run or is counted
+//     7. controller    (sim/controller_stage.hpp) the outer loop -> attitude command
+//     8. telemetry     (sim/records.hpp)         one CameraRecord
 //   every dynamics step (1 kHz), steps_per_frame of them:
-//     8. IMU (sim/imu.hpp), the reference ramp (mission), the inner loop (controller), one
+//     9. IMU (sim/imu.hpp), the reference ramp (mission), the inner loop (controller), one
 //        DynamicsRecord, the estimators' prediction, one RK4 step in the step's wind
 //        (sim/wind_schedule.hpp), the divergence checks (sim/divergence.hpp).
 //
@@ -51,6 +53,7 @@ class Estimation;
 class Mission;
 class ControllerStage;
 class WindSchedule;
+class VisionMonitor;
 
 class ClosedLoop {
  public:
@@ -158,10 +161,9 @@ class ClosedLoop {
   void record_state();
   bool step_dynamics(double t_frame);
   void stop(const std::string& why);
-  // Tracks the gap without vision; returns false if the run stops for it (vision_lost_action).
+  // The vision-loss monitor on this frame; returns false if the run stops for a loss
+  // (vision_lost_action).
   bool check_vision(double t);
-  std::string vision_loss_cause() const;  // why this frame has no valid measurement
-  std::string vision_loss_summary() const;  // "vision lost at t = ... s (cause); ..."
 
   ClosedLoopConfig config_;  // first: the stages keep references to it
   int steps_per_frame_;  // config_.steps_per_frame()
@@ -180,17 +182,9 @@ class ClosedLoop {
   std::unique_ptr<Mission> mission_;
   std::unique_ptr<Estimation> estimation_;
   std::unique_ptr<ControllerStage> controller_;
+  std::unique_ptr<VisionMonitor> vision_monitor_;  // its counters guarded by shared_
 
   VisionMeasurement measurement_;  // this (or the last) frame's
-  // Vision losses (max_vision_gap, vision_lost_action). The gap is counted over vision-fed
-  // frames only; the start of the run counts as a known estimate (the initial condition).
-  double last_vision_time_ = 0.0;  // s: the last frame with a valid flow or snapshot measurement
-  double vision_gap_ = kMissing;   // s since then, this frame (telemetry vision_gap; NaN: not vision-fed)
-  bool in_vision_loss_ = false;    // the current gap has outlasted max_vision_gap
-  int vision_losses_ = 0;          // gaps that outlasted it
-  double vision_lost_at_ = kMissing;  // s: the frame at which the first one did
-  double vision_lost_time_ = 0.0;  // s without a vision estimate in all of them (from the last valid frame)
-  std::string vision_lost_cause_;  // of the first
   std::vector<Eigen::Vector3d> frame_winds_;
   double snapshot_time_;
 
