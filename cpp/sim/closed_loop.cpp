@@ -11,6 +11,7 @@
 #include "sim/divergence.hpp"
 #include "sim/estimation.hpp"
 #include "sim/mission.hpp"
+#include "sim/recorders.hpp"
 #include "sim/records.hpp"
 #include "sim/vision_frontend.hpp"
 #include "sim/vision_monitor.hpp"
@@ -77,6 +78,8 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
                1) - 1;
   winds_ = std::make_unique<WindSchedule>(c, steps_per_frame_, std::max(lookahead, 1), convection_lag);
   frame_winds_.assign(static_cast<std::size_t>(steps_per_frame_), c.wind.mean_wind_ned);
+  recorder_ = std::make_unique<TelemetryRecorder>(c, camera_.get(), vision_.get(), *estimation_, *controller_,
+                                                  *mission_, *winds_);
 
   // Room for the rows of up to ten simulated minutes up front; a longer run grows the tables
   // as it goes (a day at 1 kHz would otherwise reserve gigabytes before the first frame).
@@ -451,48 +454,8 @@ void ClosedLoop::observe_frame(double t) {
 }
 
 void ClosedLoop::record_camera(double t) {
-  const ContinuousState x = heli_.state_vector();
-  const Eigen::Vector3d euler = x.segment<3>(kPhi);
-  const Eigen::Matrix3d R = body_to_ned(euler);
-  const VisionMeasurement& m = measurement_;
-  const Estimate& e = estimation_->estimate();
-  const bool snapshot = has_snapshot();
-  CameraRecord r;
-  r.t = t;
-  r.position = x.segment<3>(kX);
-  r.velocity = R * x.segment<3>(kU);
-  r.euler = euler;
-  r.rates = x.segment<3>(kP);
-  if (camera_) r.camera_position = camera_->camera_position(x.segment<3>(kX), R, t);
-  r.flow_px = m.flow_px;
-  r.flow_velocity = e.flow_velocity;
-  r.velocity_estimate = estimation_->velocity();
-  r.flow_valid = m.flow_valid ? 1.0 : 0.0;
-  r.snapshot_px = m.snapshot_px;
-  r.snapshot_position = e.snapshot_position;
-  r.snapshot_valid = m.snapshot_valid ? 1.0 : 0.0;
-  r.snapshot_count = vision_ ? vision_->snapshot_count() : 0;
-  r.snapshot_correlation = m.snapshot_correlation;
-  r.snapshot_lock = snapshot && !m.frame_dropped ? static_cast<double>(m.snapshot_lock) : kMissing;
-  r.frame_dropped = m.frame_dropped ? 1.0 : 0.0;
-  r.vision_gap = vision_monitor_->gap();
-  if (is_vision_height(config_.height_source)) {
-    r.height_estimate = estimation_->height();
-    r.vertical_velocity_estimate = estimation_->climb_rate();
-  }
-  r.loom = m.loom_frame * config_.frame_rate;
-  r.scale_change = m.scale_change;
-  if (config_.height_source == HeightSource::Bootstrap) r.integrated_height = estimation_->integrated_height();
-  if (camera_) r.scale_height = estimation_->scale_height(snapshot, -x[kZ]);
-  r.rotor_speed = x[kOmega];
-  const AttitudeCommand& a = controller_->attitude_command();
-  r.attitude_command = Eigen::Vector2d(a.roll, a.pitch);
-  r.command = command_.vector();
-  r.wind = frame_winds_[0];
-  r.gust_convection_speed = winds_->convection_speed(frame_);
-  r.height_reference = mission_->height_reference();
-  r.position_feedback = mission_->position_feedback() ? 1.0 : 0.0;
-  r.velocity_feedback = mission_->velocity_feedback() ? 1.0 : 0.0;
+  const CameraRecord r = recorder_->camera(frame_, t, heli_.state_vector(), measurement_, vision_monitor_->gap(),
+                                           command_, frame_winds_[0]);
   std::lock_guard<std::mutex> lock(shared_);
   cam_.append(r);
 }
@@ -542,23 +505,7 @@ bool ClosedLoop::step_dynamics(double t_frame) {
                                                               climb, yaw_error, dt);
 
     if (c.record_dynamics) {
-      DynamicsRecord d;
-      d.t = t;
-      d.position = x.segment<3>(kX);
-      d.velocity = R * x.segment<3>(kU);
-      d.euler = euler;
-      d.rates = x.segment<3>(kP);
-      d.flapping = Eigen::Vector2d(x[kFlapA], x[kFlapB]);
-      d.rotor_speed = x[kOmega];
-      d.tail_thrust = x[kTail];
-      d.command = command_.vector();
-      d.servo = heli_.state().servo.vector();
-      d.wind = wind;
-      d.specific_force = force;
-      if (is_vision_height(c.height_source)) {
-        d.height_estimate = estimation_->height();
-        d.vertical_velocity_estimate = estimation_->climb_rate();
-      }
+      const DynamicsRecord d = recorder_->dynamics(t, x, command_, heli_.state().servo, wind, force);
       std::lock_guard<std::mutex> lock(shared_);
       dyn_.append(d);
     }

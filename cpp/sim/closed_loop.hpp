@@ -54,6 +54,7 @@ class Mission;
 class ControllerStage;
 class WindSchedule;
 class VisionMonitor;
+class TelemetryRecorder;
 
 class ClosedLoop {
  public:
@@ -156,7 +157,7 @@ class ClosedLoop {
   void process_frame();
   void take_snapshot_now(double t);
   void measure_and_estimate(double t);
-  void record_camera(double t);
+  void record_camera(double t);  // this frame's CameraRecord into cam_
   void observe_frame(double t);  // step_frame(): the frame's image, measurement, estimate, truth
   void record_state();
   bool step_dynamics(double t_frame);
@@ -183,6 +184,7 @@ class ClosedLoop {
   std::unique_ptr<Estimation> estimation_;
   std::unique_ptr<ControllerStage> controller_;
   std::unique_ptr<VisionMonitor> vision_monitor_;  // its counters guarded by shared_
+  std::unique_ptr<TelemetryRecorder> recorder_;    // the rows of the tables below
 
   VisionMeasurement measurement_;  // this (or the last) frame's
   std::vector<Eigen::Vector3d> frame_winds_;
