@@ -5,6 +5,9 @@
 #include <pybind11/stl.h>
 
 #include <cstring>
+#include <type_traits>
+#include <variant>
+#include <vector>
 
 #include "bindings/bindings.hpp"
 #include "common/check.hpp"
@@ -100,12 +103,19 @@ void bind_estimators(py::module_& m) {
       .def_property_readonly("frames", &LoomHeightIntegrator::frames);
 }
 
+// Each channel as an array of its element type, shaped (rows, *channel shape).
 py::dict table_to_dict(const TelemetryTable& table, py::dict out) {
-  const auto rows = static_cast<py::ssize_t>(table.rows());
   for (const auto& c : table.channels()) {
-    py::array_t<double> a = c.cols == 1 ? py::array_t<double>({rows}) : py::array_t<double>({rows, static_cast<py::ssize_t>(c.cols)});
-    if (!c.data.empty()) std::memcpy(a.mutable_data(), c.data.data(), c.data.size() * sizeof(double));
-    out[py::str(c.name)] = a;
+    std::vector<py::ssize_t> shape{static_cast<py::ssize_t>(table.rows())};
+    shape.insert(shape.end(), c.shape.begin(), c.shape.end());
+    std::visit(
+        [&](const auto& values) {
+          using T = typename std::decay_t<decltype(values)>::value_type;
+          py::array_t<T> a(shape);
+          if (!values.empty()) std::memcpy(a.mutable_data(), values.data(), values.size() * sizeof(T));
+          out[py::str(c.name)] = a;
+        },
+        c.values);
   }
   return out;
 }
@@ -443,20 +453,11 @@ void bind_closed_loop(py::module_& m) {
           "Raises RuntimeError with the status once the run has finished or diverged.")
       .def("telemetry", [](const ClosedLoop& s) {
         py::dict out;
-        TelemetryTable camera, dynamics;
-        s.copy_telemetry(&camera, &dynamics);  // consistent even while run() goes on in another thread
+        TelemetryTable camera, dynamics, images;
+        s.copy_telemetry(&camera, &dynamics, &images);  // consistent even while run() goes on in another thread
         table_to_dict(camera, out);
         table_to_dict(dynamics, out);
-        if (s.config().record_frames > 0) {
-          const ClosedLoop::RecordedImages images = s.recorded_images();
-          const auto n = static_cast<py::ssize_t>(images.t.size());
-          const py::ssize_t rows = s.config().camera_height, cols = s.config().camera_width;
-          py::array_t<std::uint8_t> pixels({n, rows, cols});
-          if (!images.pixels.empty()) std::memcpy(pixels.mutable_data(), images.pixels.data(), images.pixels.size());
-          out["image_t"] = py::array_t<double>(n, images.t.data());
-          out["image_frame"] = py::array_t<int>(n, images.frame.data());
-          out["image_pixels"] = pixels;
-        }
+        table_to_dict(images, out);
         return out;
       }, "All telemetry channels as {name: ndarray}: camera rate, dyn_* at the dynamics rate, and with "
          "config.record_frames the kept images: image_t (s), image_frame, image_pixels (n, rows, cols) uint8.")

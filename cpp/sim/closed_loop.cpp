@@ -87,6 +87,7 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
                                                             static_cast<std::size_t>(600.0 * c.frame_rate));
   cam_.add_channels(CameraRecord{});
   cam_.reserve(reserved_frames);
+  if (c.record_frames > 0) img_.add_channels(ImageRecord::of_size(c.camera_height, c.camera_width));
   if (c.record_dynamics) {
     dyn_.add_channels(DynamicsRecord{});
     dyn_.reserve(reserved_frames * static_cast<std::size_t>(steps_per_frame_));
@@ -148,14 +149,20 @@ std::string ClosedLoop::status() const {
 const GlInfo* ClosedLoop::gl_info() const { return camera_ ? &camera_->gl_info() : nullptr; }
 
 ClosedLoop::RecordedImages ClosedLoop::recorded_images() const {
+  RecordedImages out;
   std::lock_guard<std::mutex> lock(shared_);
-  return recorded_;
+  if (const TelemetryTable::Channel* c = img_.find("image_t")) out.t = std::get<std::vector<double>>(c->values);
+  if (const TelemetryTable::Channel* c = img_.find("image_frame")) out.frame = std::get<std::vector<int>>(c->values);
+  if (const TelemetryTable::Channel* c = img_.find("image_pixels"))
+    out.pixels = std::get<std::vector<std::uint8_t>>(c->values);
+  return out;
 }
 
-void ClosedLoop::copy_telemetry(TelemetryTable* camera, TelemetryTable* dynamics) const {
+void ClosedLoop::copy_telemetry(TelemetryTable* camera, TelemetryTable* dynamics, TelemetryTable* images) const {
   std::lock_guard<std::mutex> lock(shared_);
   if (camera) *camera = cam_;
   if (dynamics) *dynamics = dyn_;
+  if (images) *images = img_;
 }
 
 void ClosedLoop::take_snapshot() {
@@ -345,11 +352,9 @@ void ClosedLoop::process_frame() {
     timing_.predict += cost.predict;
     if (cost.serial) ++timing_.serial_renders;
     if (config_.record_frames > 0 && frame_ % config_.record_frames == 0) {
-      const std::vector<std::uint8_t>& image = camera_->image();
+      const ImageRecord r = recorder_->image(frame_, t, camera_->image());
       std::lock_guard<std::mutex> lock(shared_);
-      recorded_.t.push_back(t);
-      recorded_.frame.push_back(frame_);
-      recorded_.pixels.insert(recorded_.pixels.end(), image.begin(), image.end());
+      img_.append(r);
     }
     // 2. Prepared once for flow and snapshot.
     const Clock::time_point t0 = Clock::now();

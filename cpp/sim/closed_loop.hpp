@@ -123,11 +123,14 @@ class ClosedLoop {
   const ClosedLoopConfig& config() const { return config_; }
   const Trim& trim() const { return trim_; }
   const Helicopter& helicopter() const { return heli_; }
-  // Consistent copies of the camera-rate and dynamics-rate tables (safe during a run).
-  void copy_telemetry(TelemetryTable* camera, TelemetryTable* dynamics) const;
+  // Consistent copies of the camera-rate, dynamics-rate and kept-image tables (safe during a
+  // run; a null pointer skips that table). The image table has its channels only with
+  // config.record_frames > 0, the dynamics table only with config.record_dynamics.
+  void copy_telemetry(TelemetryTable* camera, TelemetryTable* dynamics, TelemetryTable* images = nullptr) const;
   // The tables themselves: not while a run is in progress on another thread.
   const TelemetryTable& camera_telemetry() const { return cam_; }
   const TelemetryTable& dynamics_telemetry() const { return dyn_; }
+  const TelemetryTable& image_telemetry() const { return img_; }
   // The thread rule of the three readers below: not while run() or step_frame() is in progress
   // (std::runtime_error "ClosedLoop is busy: ..."): they are written as the run goes.
   const ClosedLoopTiming& timing() const;
@@ -138,7 +141,8 @@ class ClosedLoop {
   // The latest camera frame (rows x cols intensities), empty without a camera.
   const std::vector<std::uint8_t>& image() const;
   // The images kept by config.record_frames (consistent copies, safe during a run): their
-  // times (s), frame numbers and pixels (count x rows x cols, row-major).
+  // times (s), frame numbers and pixels (count x rows x cols, row-major); the image table's
+  // channels image_t, image_frame and image_pixels (sim/records.hpp: ImageRecord).
   struct RecordedImages {
     std::vector<double> t;
     std::vector<int> frame;
@@ -196,9 +200,8 @@ class ClosedLoop {
   std::atomic<bool> running_{false};
   std::mutex busy_;                  // held by run() / step_frame()
   mutable std::mutex shared_;        // guards the telemetry tables and status_ across threads
-  TelemetryTable cam_, dyn_;
+  TelemetryTable cam_, dyn_, img_;
   std::vector<double> state_history_;
-  RecordedImages recorded_;  // guarded by shared_
   long steps_done_ = 0;
   ClosedLoopTiming timing_;
   ExternalEstimate external_;                  // the user's estimate (External sources)

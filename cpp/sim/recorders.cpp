@@ -92,4 +92,12 @@ DynamicsRecord TelemetryRecorder::dynamics(double t, const ContinuousState& x, c
   return d;
 }
 
+ImageRecord TelemetryRecorder::image(int frame, double t, const std::vector<std::uint8_t>& image) const {
+  ImageRecord r = ImageRecord::of_size(config_.camera_height, config_.camera_width);
+  r.t = t;
+  r.frame = frame;
+  r.pixels.pixels = image.data();
+  return r;
+}
+
 }  // namespace snaphover

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <vector>
 
 #include "model/helicopter.hpp"
 #include "sim/config.hpp"
@@ -38,6 +40,9 @@ class TelemetryRecorder {
   // where it was not evaluated).
   DynamicsRecord dynamics(double t, const ContinuousState& x, const Controls& command, const Controls& servo,
                           const Eigen::Vector3d& wind, const Eigen::Vector3d& specific_force) const;
+  // The row of a kept image (record_frames) of frame k at time t: the camera's image of the
+  // frame (camera_height x camera_width), viewed, not copied.
+  ImageRecord image(int frame, double t, const std::vector<std::uint8_t>& image) const;
 
  private:
   const ClosedLoopConfig& config_;

@@ -1,11 +1,13 @@
-// The telemetry schema of the closed loop, declared once: one struct per rate, whose visit()
-// lists every channel's name with its field (sim/telemetry.hpp turns that into the table's
-// channels and rows). A field left at NaN is a value not measured or estimated at that sample.
+// The telemetry schema of the closed loop, declared once: one struct per time base, whose
+// visit() lists every channel's name with its field (sim/telemetry.hpp turns that into the
+// table's channels and rows; the bindings hand the tables to Python as they are). A field left
+// at NaN is a value not measured or estimated at that sample. sim/recorders.hpp fills them.
 #pragma once
 
 #include <Eigen/Core>
 
 #include "sim/frame_data.hpp"
+#include "sim/telemetry.hpp"
 
 namespace snaphover {
 
@@ -118,6 +120,29 @@ struct DynamicsRecord {
     f("dyn_specific_force", specific_force);
     f("dyn_height_estimate", height_estimate);
     f("dyn_vertical_velocity_estimate", vertical_velocity_estimate);
+  }
+};
+
+// One row per kept camera image (record_frames = n: frames 0, n, 2n, ...), at t_k before the
+// vision.
+struct ImageRecord {
+  double t = kMissing;  // s
+  int frame = 0;        // the frame number: the row of the camera-rate channels
+  ImageView pixels;     // rows x cols uint8, the image the vision saw
+
+  // A row's prototype for TelemetryTable::add_channels: the images' size.
+  static ImageRecord of_size(int rows, int cols) {
+    ImageRecord r;
+    r.pixels.rows = rows;
+    r.pixels.cols = cols;
+    return r;
+  }
+
+  template <typename F>
+  void visit(F&& f) const {
+    f("image_t", t);
+    f("image_frame", frame);
+    f("image_pixels", pixels);
   }
 };
 
