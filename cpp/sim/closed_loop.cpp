@@ -9,6 +9,7 @@
 #include "sim/camera_stage.hpp"
 #include "sim/controller_stage.hpp"
 #include "sim/divergence.hpp"
+#include "sim/estimate_selection.hpp"
 #include "sim/estimation.hpp"
 #include "sim/mission.hpp"
 #include "sim/recorders.hpp"
@@ -69,6 +70,7 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
     vision_ = std::make_unique<VisionFrontEnd>(c, focal_px_);
   }
   estimation_ = std::make_unique<Estimation>(c, focal_px_);
+  selection_ = std::make_unique<EstimateSelection>(c, *estimation_, external_);
   vision_monitor_ = std::make_unique<VisionMonitor>(c);
   // The winds of the frames rendered ahead are drawn ahead (kept until their frame is run).
   // Gusts convected at the airspeed lag it by the most frames the delay lets the loop draw
@@ -382,8 +384,8 @@ void ClosedLoop::process_frame() {
   if (external_attitude_) {
     controller_->set_attitude_command((*external_attitude_)[0], (*external_attitude_)[1]);
   } else {
-    controller_->update_outer(*mission_, measurement_, *estimation_, heli_.state_vector(), imu_.euler,
-                              1.0 / config_.frame_rate, external_);
+    controller_->update_outer(selection_->horizontal(*mission_, measurement_, heli_.state_vector()), imu_.euler[2],
+                              1.0 / config_.frame_rate);
   }
   const Clock::time_point r0 = Clock::now();
   record_camera(t);
@@ -423,9 +425,7 @@ void ClosedLoop::measure_and_estimate(double t) {
 
   const Clock::time_point e0 = Clock::now();
   const bool snapshot = has_snapshot();
-  const double sensor_height =
-      config_.height_source == HeightSource::External ? external_.height : -heli_.state_vector()[kZ];
-  estimation_->correct(measurement_, euler, snapshot, sensor_height, t);
+  estimation_->correct(measurement_, euler, snapshot, selection_->sensor_height(heli_.state_vector()), t);
   // Re-take the snapshot before the overlap runs low, or when it is lost (as configured):
   // this frame becomes the snapshot.
   const Estimation::Retake why = estimation_->retake_due(measurement_, snapshot);
@@ -472,7 +472,6 @@ bool ClosedLoop::step_dynamics(double t_frame) {
     const double t = t_frame + static_cast<double>(s) * dt;
     const ContinuousState x = heli_.state_vector();
     const Eigen::Vector3d euler = x.segment<3>(kPhi);
-    const Eigen::Matrix3d R = body_to_ned(euler);
     // The accelerometer costs a rotor evaluation: only when the height filter, the gust
     // feedforward or the telemetry reads it (the noise is drawn regardless, so the stream
     // stays the same).
@@ -493,21 +492,11 @@ bool ClosedLoop::step_dynamics(double t_frame) {
     }
 
     mission_->step_reference(t, dt);
-    double height, climb;
-    if (c.height_source == HeightSource::Truth) {
-      height = -x[kZ];
-      climb = -(R * x.segment<3>(kU))[2];
-    } else if (c.height_source == HeightSource::External) {
-      height = external_.height;
-      climb = external_.climb_rate;
-    } else {
-      height = estimation_->height();
-      climb = estimation_->climb_rate();
-    }
+    const HeightFeed h = selection_->height(x);
     const double yaw_error = mission_->yaw_reference() - imu_.euler[2];
     command_ = external_controls_ ? *external_controls_
-                                  : controller_->update_inner(imu_, x[kOmega], mission_->height_reference() - height,
-                                                              climb, yaw_error, dt);
+                                  : controller_->update_inner(imu_, x[kOmega], mission_->height_reference() - h.height,
+                                                              h.climb_rate, yaw_error, dt);
 
     if (c.record_dynamics) {
       const DynamicsRecord d = recorder_->dynamics(t, x, command_, heli_.state().servo, wind, force);

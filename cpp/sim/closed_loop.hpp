@@ -50,6 +50,7 @@ namespace snaphover {
 class CameraStage;
 class VisionFrontEnd;
 class Estimation;
+class EstimateSelection;
 class Mission;
 class ControllerStage;
 class WindSchedule;
@@ -186,6 +187,7 @@ class ClosedLoop {
   std::unique_ptr<VisionFrontEnd> vision_;     // null without a camera
   std::unique_ptr<Mission> mission_;
   std::unique_ptr<Estimation> estimation_;
+  std::unique_ptr<EstimateSelection> selection_;  // which estimate feeds control (both axes)
   std::unique_ptr<ControllerStage> controller_;
   std::unique_ptr<VisionMonitor> vision_monitor_;  // its counters guarded by shared_
   std::unique_ptr<TelemetryRecorder> recorder_;    // the rows of the tables below

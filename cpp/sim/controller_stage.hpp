@@ -1,6 +1,6 @@
-// The controller stage: the cascaded PID controller (control/cascaded.hpp) fed from the
-// mission's modes and the estimates. The outer loop runs once a frame on the vision estimates
-// (or truth), the inner loop every dynamics step on the IMU.
+// The controller stage: the cascaded PID controller (control/cascaded.hpp) fed with the
+// estimates that sim/estimate_selection.hpp chooses. The outer loop runs once a frame on the
+// vision estimates (or truth, or the user's), the inner loop every dynamics step on the IMU.
 #pragma once
 
 #include <Eigen/Core>
@@ -8,10 +8,8 @@
 #include "control/cascaded.hpp"
 #include "model/helicopter.hpp"
 #include "sim/config.hpp"
-#include "sim/estimation.hpp"
-#include "sim/frame_data.hpp"
+#include "sim/estimate_selection.hpp"
 #include "sim/imu.hpp"
-#include "sim/mission.hpp"
 
 namespace snaphover {
 
@@ -23,19 +21,16 @@ class ControllerStage {
   // Immediately (the controller restarts its position integrators when it turns on).
   void set_position_feedback(bool on) { controller_.set_position_feedback(on); }
 
-  // Once a frame: position and velocity to the attitude command. Truth (external) horizontal
-  // source: the true (the user's) position against the mission's reference and the true (the
-  // user's) velocity. Vision: the
-  // snapshot position (when valid and position feedback is on) and the estimated velocity;
-  // with no velocity measurement the last command holds; velocity damping off: the trim
-  // attitude.
-  void update_outer(const Mission& mission, const VisionMeasurement& vision, const Estimation& estimation,
-                    const ContinuousState& truth, const Eigen::Vector3d& imu_euler, double dt_frame,
-                    const ExternalEstimate& external);
+  // Once a frame: the outer loop's feed (sim/estimate_selection.hpp: which estimate feeds it)
+  // to the attitude command at the heading yaw (rad, IMU): Update runs the outer loop on the
+  // feed's error and velocity, with its position feedback; Hold keeps the last command; Trim
+  // commands the trim attitude.
+  void update_outer(const HorizontalFeed& feed, double yaw, double dt_frame);
   // A user outer loop: this attitude command (rad) instead of the outer loop's.
   void set_attitude_command(double roll, double pitch) { controller_.set_attitude_command(AttitudeCommand{roll, pitch}); }
 
-  // Every dynamics step: attitude, rates, height and heading to the servo commands.
+  // Every dynamics step: attitude, rates, height and heading to the servo commands (the height
+  // error and climb rate from EstimateSelection::height).
   Controls update_inner(const ImuSample& imu, double rotor_speed, double height_error, double climb_rate,
                         double yaw_error, double dt);
 
