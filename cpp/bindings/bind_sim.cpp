@@ -295,7 +295,7 @@ void bind_closed_loop(py::module_& m) {
           "wind_series", [](const C& c) { return c.wind_series; },
           [](C& c, py::object value) {
             if (value.is_none()) {
-              c.wind_series.resize(0, 3);
+              c.set_wind_series(WindSeries(0, 3));
               return;
             }
             auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
@@ -308,8 +308,7 @@ void bind_closed_loop(py::module_& m) {
             } else {
               fail("wind_series must have shape (3,) or (n, 3), got ", std::string(py::str(a.attr("shape"))));
             }
-            validate_wind_series(series);  // a bad series leaves the config as it was
-            c.wind_series = std::move(series);
+            c.set_wind_series(std::move(series));  // a bad series leaves the config as it was
           },
           "wind added to the mean and the gusts, NED m/s: (0, 3) none, (1, 3) constant, or one row per "
           "dynamics step; set from (3,) or (n, 3), or None")

@@ -1,6 +1,7 @@
 #include "sim/config.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include "common/check.hpp"
 #include "render/backend.hpp"
@@ -10,6 +11,11 @@ namespace snaphover {
 
 void validate_wind_series(const WindSeries& series) {
   if (!series.allFinite()) fail("wind_series must be finite");
+}
+
+void ClosedLoopConfig::set_wind_series(WindSeries series) {
+  validate_wind_series(series);
+  wind_series = std::move(series);
 }
 
 DrydenParams ClosedLoopConfig::wind_params() const {

@@ -112,6 +112,9 @@ struct ClosedLoopConfig {
   // (none), one row (constant), or at least one row per dynamics step of the run
   // (total_frames() * steps_per_frame(); row i acts over step i).
   WindSeries wind_series;
+  // Sets wind_series after validate_wind_series: a series that is not finite throws and leaves
+  // the config as it was (the row count is checked by validate(), against the run).
+  void set_wind_series(WindSeries series);
   bool vibration_enabled = true;
   VibrationParams vibration;    // frequency 0: the trimmed rotor speed
   ImuParams imu;
