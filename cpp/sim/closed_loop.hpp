@@ -15,12 +15,15 @@
 //                                                 of the snapshot -> Estimate
 //     6. vision loss   (sim/vision_monitor.hpp)  the gap since the last valid measurement;
 //                                                 a loss stops the run or is counted
-//     7. controller    (sim/controller_stage.hpp) the outer loop -> attitude command
-//     8. telemetry     (sim/records.hpp)         one CameraRecord
+//     7. controller    (sim/controller_stage.hpp) the outer loop on the feed that
+//                                                 sim/estimate_selection.hpp chooses
+//                                                 -> attitude command
+//     8. telemetry     (sim/recorders.hpp)       one CameraRecord (sim/records.hpp)
 //   every dynamics step (1 kHz), steps_per_frame of them:
-//     9. IMU (sim/imu.hpp), the reference ramp (mission), the inner loop (controller), one
-//        DynamicsRecord, the estimators' prediction, one RK4 step in the step's wind
-//        (sim/wind_schedule.hpp), the divergence checks (sim/divergence.hpp).
+//     9. IMU (sim/imu.hpp), the reference ramp (mission), the inner loop (controller) on the
+//        height feed (estimate selection), one DynamicsRecord, the estimators' prediction, one
+//        RK4 step in the step's wind (sim/wind_schedule.hpp), the divergence checks
+//        (sim/divergence.hpp).
 //
 // Sign conventions: positions and velocities NED; heights and climb rates up (see
 // control/estimators.hpp); image displacements (+columns, +rows) of the image content. A body
