@@ -3,18 +3,19 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <sstream>
 #include <stdexcept>
 
 #include "common/check.hpp"
 #include "sim/camera_stage.hpp"
 #include "sim/controller_stage.hpp"
 #include "sim/divergence.hpp"
+#include "sim/estimate_selection.hpp"
 #include "sim/estimation.hpp"
 #include "sim/mission.hpp"
+#include "sim/recorders.hpp"
 #include "sim/records.hpp"
 #include "sim/vision_frontend.hpp"
+#include "sim/vision_monitor.hpp"
 #include "sim/wind_schedule.hpp"
 
 namespace snaphover {
@@ -69,6 +70,8 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
     vision_ = std::make_unique<VisionFrontEnd>(c, focal_px_);
   }
   estimation_ = std::make_unique<Estimation>(c, focal_px_);
+  selection_ = std::make_unique<EstimateSelection>(c, *estimation_, external_);
+  vision_monitor_ = std::make_unique<VisionMonitor>(c);
   // The winds of the frames rendered ahead are drawn ahead (kept until their frame is run).
   // Gusts convected at the airspeed lag it by the most frames the delay lets the loop draw
   // ahead, overlapped or not (the same stream either way).
@@ -77,6 +80,8 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
                1) - 1;
   winds_ = std::make_unique<WindSchedule>(c, steps_per_frame_, std::max(lookahead, 1), convection_lag);
   frame_winds_.assign(static_cast<std::size_t>(steps_per_frame_), c.wind.mean_wind_ned);
+  recorder_ = std::make_unique<TelemetryRecorder>(c, camera_.get(), vision_.get(), *estimation_, *controller_,
+                                                  *mission_, *winds_);
 
   // Room for the rows of up to ten simulated minutes up front; a longer run grows the tables
   // as it goes (a day at 1 kHz would otherwise reserve gigabytes before the first frame).
@@ -84,6 +89,7 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
                                                             static_cast<std::size_t>(600.0 * c.frame_rate));
   cam_.add_channels(CameraRecord{});
   cam_.reserve(reserved_frames);
+  if (c.record_frames > 0) img_.add_channels(ImageRecord::of_size(c.camera_height, c.camera_width));
   if (c.record_dynamics) {
     dyn_.add_channels(DynamicsRecord{});
     dyn_.reserve(reserved_frames * static_cast<std::size_t>(steps_per_frame_));
@@ -145,14 +151,20 @@ std::string ClosedLoop::status() const {
 const GlInfo* ClosedLoop::gl_info() const { return camera_ ? &camera_->gl_info() : nullptr; }
 
 ClosedLoop::RecordedImages ClosedLoop::recorded_images() const {
+  RecordedImages out;
   std::lock_guard<std::mutex> lock(shared_);
-  return recorded_;
+  if (const TelemetryTable::Channel* c = img_.find("image_t")) out.t = std::get<std::vector<double>>(c->values);
+  if (const TelemetryTable::Channel* c = img_.find("image_frame")) out.frame = std::get<std::vector<int>>(c->values);
+  if (const TelemetryTable::Channel* c = img_.find("image_pixels"))
+    out.pixels = std::get<std::vector<std::uint8_t>>(c->values);
+  return out;
 }
 
-void ClosedLoop::copy_telemetry(TelemetryTable* camera, TelemetryTable* dynamics) const {
+void ClosedLoop::copy_telemetry(TelemetryTable* camera, TelemetryTable* dynamics, TelemetryTable* images) const {
   std::lock_guard<std::mutex> lock(shared_);
   if (camera) *camera = cam_;
   if (dynamics) *dynamics = dyn_;
+  if (images) *images = img_;
 }
 
 void ClosedLoop::take_snapshot() {
@@ -226,86 +238,29 @@ void ClosedLoop::stop(const std::string& why) {
   diverged_ = true;
 }
 
-namespace {
-// At most this many gray levels between the darkest and the brightest pixel: no texture to
-// measure (a flat or 1 x 1 ground texture, or a ground so far below that it averages out).
-constexpr int kUniformImageLevels = 2;
-
-std::string format_seconds(double t) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.3f", t);
-  return text;
-}
-}  // namespace
-
 int ClosedLoop::vision_losses() const {
   std::lock_guard<std::mutex> lock(shared_);
-  return vision_losses_;
+  return vision_monitor_->losses();
 }
 double ClosedLoop::vision_lost_at() const {
   std::lock_guard<std::mutex> lock(shared_);
-  return vision_lost_at_;
+  return vision_monitor_->lost_at();
 }
 double ClosedLoop::vision_lost_time() const {
   std::lock_guard<std::mutex> lock(shared_);
-  return vision_lost_time_;
-}
-
-std::string ClosedLoop::vision_loss_cause() const {
-  if (measurement_.frame_dropped) return "no camera frames (a dropout)";
-  const std::vector<std::uint8_t>& image = camera_->image();
-  if (!image.empty()) {
-    const auto [lo, hi] = std::minmax_element(image.begin(), image.end());
-    if (*hi - *lo <= kUniformImageLevels)
-      return "no texture (a uniform image, gray levels " + std::to_string(*lo) + " to " + std::to_string(*hi) + ")";
-  }
-  return has_snapshot() ? "no valid flow and no valid snapshot registration" : "no valid flow (no snapshot yet)";
-}
-
-std::string ClosedLoop::vision_loss_summary() const {
-  return "vision lost at t = " + format_seconds(vision_lost_at_) + " s: " + vision_lost_cause_ + "; " +
-         format_seconds(vision_lost_time_) + " s without a vision estimate in " + std::to_string(vision_losses_) +
-         (vision_losses_ == 1 ? " loss" : " losses") + " (vision_lost_action = continue)";
+  return vision_monitor_->lost_time();
 }
 
 bool ClosedLoop::check_vision(double t) {
-  if (!camera_ || mission_->horizontal_source() != HorizontalSource::Vision) {
-    last_vision_time_ = t;  // the gap counts vision-fed frames only
-    in_vision_loss_ = false;
-    vision_gap_ = kMissing;
-    return true;
-  }
-  if (measurement_.flow_valid || measurement_.snapshot_valid) {
-    last_vision_time_ = t;
-    in_vision_loss_ = false;
-    vision_gap_ = 0.0;
-    return true;
-  }
-  vision_gap_ = t - last_vision_time_;
-  if (in_vision_loss_) {
-    std::lock_guard<std::mutex> lock(shared_);
-    vision_lost_time_ += 1.0 / config_.frame_rate;
-    return true;
-  }
-  if (!(vision_gap_ > config_.max_vision_gap + 1e-9)) return true;
-  // A new loss: the frames since the last valid one count.
-  const std::string cause = vision_loss_cause();
-  in_vision_loss_ = true;
+  static const std::vector<std::uint8_t> kNoImage;
+  const bool vision_fed = camera_ && mission_->horizontal_source() == HorizontalSource::Vision;
+  std::string why;
   {
     std::lock_guard<std::mutex> lock(shared_);
-    ++vision_losses_;
-    vision_lost_time_ += vision_gap_;
-    if (vision_losses_ == 1) {
-      vision_lost_at_ = t;
-      vision_lost_cause_ = cause;
-    }
+    why = vision_monitor_->update(t, vision_fed, measurement_, camera_ ? camera_->image() : kNoImage, has_snapshot());
   }
-  if (config_.vision_lost_action == VisionLostAction::Continue) return true;
-  std::ostringstream why;
-  why << "vision lost at t = " << format_seconds(t) << " s: " << cause
-      << "; no valid flow or snapshot measurement since t = " << format_seconds(last_vision_time_)
-      << " s (max_vision_gap = " << config_.max_vision_gap << " s)";
-  stop(why.str());
+  if (why.empty()) return true;
+  stop(why);
   return false;
 }
 
@@ -348,7 +303,7 @@ int ClosedLoop::run_frames(int n_frames) {
   if (!diverged_ && frame_ >= total_frames_) {
     std::lock_guard<std::mutex> lock(shared_);
     // A run that flew on after losing vision (vision_lost_action = Continue) says so.
-    status_ = vision_losses_ > 0 ? "ok; " + vision_loss_summary() : std::string("ok");
+    status_ = vision_monitor_->losses() > 0 ? "ok; " + vision_monitor_->summary() : std::string("ok");
   }
   timing_.wall += seconds_since(start);
   return done;
@@ -399,11 +354,9 @@ void ClosedLoop::process_frame() {
     timing_.predict += cost.predict;
     if (cost.serial) ++timing_.serial_renders;
     if (config_.record_frames > 0 && frame_ % config_.record_frames == 0) {
-      const std::vector<std::uint8_t>& image = camera_->image();
+      const ImageRecord r = recorder_->image(frame_, t, camera_->image());
       std::lock_guard<std::mutex> lock(shared_);
-      recorded_.t.push_back(t);
-      recorded_.frame.push_back(frame_);
-      recorded_.pixels.insert(recorded_.pixels.end(), image.begin(), image.end());
+      img_.append(r);
     }
     // 2. Prepared once for flow and snapshot.
     const Clock::time_point t0 = Clock::now();
@@ -423,16 +376,16 @@ void ClosedLoop::process_frame() {
     estimation_->frame_dropped();
   }
 
-  // A vision-fed loop that has seen nothing valid for too long stops, readably (or flies on).
+  // 6. A vision-fed loop that has seen nothing valid for too long stops, readably (or flies on).
   if (!check_vision(t)) return;
 
-  // 6-7. Outer loop and telemetry.
+  // 7-8. Outer loop and telemetry.
   Clock::time_point t0 = Clock::now();
   if (external_attitude_) {
     controller_->set_attitude_command((*external_attitude_)[0], (*external_attitude_)[1]);
   } else {
-    controller_->update_outer(*mission_, measurement_, *estimation_, heli_.state_vector(), imu_.euler,
-                              1.0 / config_.frame_rate, external_);
+    controller_->update_outer(selection_->horizontal(*mission_, measurement_, heli_.state_vector()), imu_.euler[2],
+                              1.0 / config_.frame_rate);
   }
   const Clock::time_point r0 = Clock::now();
   record_camera(t);
@@ -441,7 +394,7 @@ void ClosedLoop::process_frame() {
 
   if (observing_) observe_frame(t);
 
-  // 8. Dynamics.
+  // 9. Dynamics.
   const Eigen::Vector3d frame_euler = imu_.euler;
   t0 = Clock::now();
   step_dynamics(t);
@@ -472,9 +425,7 @@ void ClosedLoop::measure_and_estimate(double t) {
 
   const Clock::time_point e0 = Clock::now();
   const bool snapshot = has_snapshot();
-  const double sensor_height =
-      config_.height_source == HeightSource::External ? external_.height : -heli_.state_vector()[kZ];
-  estimation_->correct(measurement_, euler, snapshot, sensor_height, t);
+  estimation_->correct(measurement_, euler, snapshot, selection_->sensor_height(heli_.state_vector()), t);
   // Re-take the snapshot before the overlap runs low, or when it is lost (as configured):
   // this frame becomes the snapshot.
   const Estimation::Retake why = estimation_->retake_due(measurement_, snapshot);
@@ -508,48 +459,8 @@ void ClosedLoop::observe_frame(double t) {
 }
 
 void ClosedLoop::record_camera(double t) {
-  const ContinuousState x = heli_.state_vector();
-  const Eigen::Vector3d euler = x.segment<3>(kPhi);
-  const Eigen::Matrix3d R = body_to_ned(euler);
-  const VisionMeasurement& m = measurement_;
-  const Estimate& e = estimation_->estimate();
-  const bool snapshot = has_snapshot();
-  CameraRecord r;
-  r.t = t;
-  r.position = x.segment<3>(kX);
-  r.velocity = R * x.segment<3>(kU);
-  r.euler = euler;
-  r.rates = x.segment<3>(kP);
-  if (camera_) r.camera_position = camera_->camera_position(x.segment<3>(kX), R, t);
-  r.flow_px = m.flow_px;
-  r.flow_velocity = e.flow_velocity;
-  r.velocity_estimate = estimation_->velocity();
-  r.flow_valid = m.flow_valid ? 1.0 : 0.0;
-  r.snapshot_px = m.snapshot_px;
-  r.snapshot_position = e.snapshot_position;
-  r.snapshot_valid = m.snapshot_valid ? 1.0 : 0.0;
-  r.snapshot_count = vision_ ? vision_->snapshot_count() : 0;
-  r.snapshot_correlation = m.snapshot_correlation;
-  r.snapshot_lock = snapshot && !m.frame_dropped ? static_cast<double>(m.snapshot_lock) : kMissing;
-  r.frame_dropped = m.frame_dropped ? 1.0 : 0.0;
-  r.vision_gap = vision_gap_;
-  if (is_vision_height(config_.height_source)) {
-    r.height_estimate = estimation_->height();
-    r.vertical_velocity_estimate = estimation_->climb_rate();
-  }
-  r.loom = m.loom_frame * config_.frame_rate;
-  r.scale_change = m.scale_change;
-  if (config_.height_source == HeightSource::Bootstrap) r.integrated_height = estimation_->integrated_height();
-  if (camera_) r.scale_height = estimation_->scale_height(snapshot, -x[kZ]);
-  r.rotor_speed = x[kOmega];
-  const AttitudeCommand& a = controller_->attitude_command();
-  r.attitude_command = Eigen::Vector2d(a.roll, a.pitch);
-  r.command = command_.vector();
-  r.wind = frame_winds_[0];
-  r.gust_convection_speed = winds_->convection_speed(frame_);
-  r.height_reference = mission_->height_reference();
-  r.position_feedback = mission_->position_feedback() ? 1.0 : 0.0;
-  r.velocity_feedback = mission_->velocity_feedback() ? 1.0 : 0.0;
+  const CameraRecord r = recorder_->camera(frame_, t, heli_.state_vector(), measurement_, vision_monitor_->gap(),
+                                           command_, frame_winds_[0]);
   std::lock_guard<std::mutex> lock(shared_);
   cam_.append(r);
 }
@@ -561,7 +472,6 @@ bool ClosedLoop::step_dynamics(double t_frame) {
     const double t = t_frame + static_cast<double>(s) * dt;
     const ContinuousState x = heli_.state_vector();
     const Eigen::Vector3d euler = x.segment<3>(kPhi);
-    const Eigen::Matrix3d R = body_to_ned(euler);
     // The accelerometer costs a rotor evaluation: only when the height filter, the gust
     // feedforward or the telemetry reads it (the noise is drawn regardless, so the stream
     // stays the same).
@@ -582,40 +492,14 @@ bool ClosedLoop::step_dynamics(double t_frame) {
     }
 
     mission_->step_reference(t, dt);
-    double height, climb;
-    if (c.height_source == HeightSource::Truth) {
-      height = -x[kZ];
-      climb = -(R * x.segment<3>(kU))[2];
-    } else if (c.height_source == HeightSource::External) {
-      height = external_.height;
-      climb = external_.climb_rate;
-    } else {
-      height = estimation_->height();
-      climb = estimation_->climb_rate();
-    }
+    const HeightFeed h = selection_->height(x);
     const double yaw_error = mission_->yaw_reference() - imu_.euler[2];
     command_ = external_controls_ ? *external_controls_
-                                  : controller_->update_inner(imu_, x[kOmega], mission_->height_reference() - height,
-                                                              climb, yaw_error, dt);
+                                  : controller_->update_inner(imu_, x[kOmega], mission_->height_reference() - h.height,
+                                                              h.climb_rate, yaw_error, dt);
 
     if (c.record_dynamics) {
-      DynamicsRecord d;
-      d.t = t;
-      d.position = x.segment<3>(kX);
-      d.velocity = R * x.segment<3>(kU);
-      d.euler = euler;
-      d.rates = x.segment<3>(kP);
-      d.flapping = Eigen::Vector2d(x[kFlapA], x[kFlapB]);
-      d.rotor_speed = x[kOmega];
-      d.tail_thrust = x[kTail];
-      d.command = command_.vector();
-      d.servo = heli_.state().servo.vector();
-      d.wind = wind;
-      d.specific_force = force;
-      if (is_vision_height(c.height_source)) {
-        d.height_estimate = estimation_->height();
-        d.vertical_velocity_estimate = estimation_->climb_rate();
-      }
+      const DynamicsRecord d = recorder_->dynamics(t, x, command_, heli_.state().servo, wind, force);
       std::lock_guard<std::mutex> lock(shared_);
       dyn_.append(d);
     }

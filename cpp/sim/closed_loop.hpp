@@ -13,12 +13,17 @@
 //                                                 derotated -> VisionMeasurement
 //     5. estimation    (sim/estimation.hpp)      camera-rate corrections, px -> m, re-take
 //                                                 of the snapshot -> Estimate
-//     6. controller    (sim/controller_stage.hpp) the outer loop -> attitude command
-//     7. telemetry     (sim/records.hpp)         one CameraRecord
+//     6. vision loss   (sim/vision_monitor.hpp)  the gap since the last valid measurement;
+//                                                 a loss stops the run or is counted
+//     7. controller    (sim/controller_stage.hpp) the outer loop on the feed that
+//                                                 sim/estimate_selection.hpp chooses
+//                                                 -> attitude command
+//     8. telemetry     (sim/recorders.hpp)       one CameraRecord (sim/records.hpp)
 //   every dynamics step (1 kHz), steps_per_frame of them:
-//     8. IMU (sim/imu.hpp), the reference ramp (mission), the inner loop (controller), one
-//        DynamicsRecord, the estimators' prediction, one RK4 step in the step's wind
-//        (sim/wind_schedule.hpp), the divergence checks (sim/divergence.hpp).
+//     9. IMU (sim/imu.hpp), the reference ramp (mission), the inner loop (controller) on the
+//        height feed (estimate selection), one DynamicsRecord, the estimators' prediction, one
+//        RK4 step in the step's wind (sim/wind_schedule.hpp), the divergence checks
+//        (sim/divergence.hpp).
 //
 // Sign conventions: positions and velocities NED; heights and climb rates up (see
 // control/estimators.hpp); image displacements (+columns, +rows) of the image content. A body
@@ -48,9 +53,12 @@ namespace snaphover {
 class CameraStage;
 class VisionFrontEnd;
 class Estimation;
+class EstimateSelection;
 class Mission;
 class ControllerStage;
 class WindSchedule;
+class VisionMonitor;
+class TelemetryRecorder;
 
 class ClosedLoop {
  public:
@@ -119,11 +127,14 @@ class ClosedLoop {
   const ClosedLoopConfig& config() const { return config_; }
   const Trim& trim() const { return trim_; }
   const Helicopter& helicopter() const { return heli_; }
-  // Consistent copies of the camera-rate and dynamics-rate tables (safe during a run).
-  void copy_telemetry(TelemetryTable* camera, TelemetryTable* dynamics) const;
+  // Consistent copies of the camera-rate, dynamics-rate and kept-image tables (safe during a
+  // run; a null pointer skips that table). The image table has its channels only with
+  // config.record_frames > 0, the dynamics table only with config.record_dynamics.
+  void copy_telemetry(TelemetryTable* camera, TelemetryTable* dynamics, TelemetryTable* images = nullptr) const;
   // The tables themselves: not while a run is in progress on another thread.
   const TelemetryTable& camera_telemetry() const { return cam_; }
   const TelemetryTable& dynamics_telemetry() const { return dyn_; }
+  const TelemetryTable& image_telemetry() const { return img_; }
   // The thread rule of the three readers below: not while run() or step_frame() is in progress
   // (std::runtime_error "ClosedLoop is busy: ..."): they are written as the run goes.
   const ClosedLoopTiming& timing() const;
@@ -134,7 +145,8 @@ class ClosedLoop {
   // The latest camera frame (rows x cols intensities), empty without a camera.
   const std::vector<std::uint8_t>& image() const;
   // The images kept by config.record_frames (consistent copies, safe during a run): their
-  // times (s), frame numbers and pixels (count x rows x cols, row-major).
+  // times (s), frame numbers and pixels (count x rows x cols, row-major); the image table's
+  // channels image_t, image_frame and image_pixels (sim/records.hpp: ImageRecord).
   struct RecordedImages {
     std::vector<double> t;
     std::vector<int> frame;
@@ -153,15 +165,14 @@ class ClosedLoop {
   void process_frame();
   void take_snapshot_now(double t);
   void measure_and_estimate(double t);
-  void record_camera(double t);
+  void record_camera(double t);  // this frame's CameraRecord into cam_
   void observe_frame(double t);  // step_frame(): the frame's image, measurement, estimate, truth
   void record_state();
   bool step_dynamics(double t_frame);
   void stop(const std::string& why);
-  // Tracks the gap without vision; returns false if the run stops for it (vision_lost_action).
+  // The vision-loss monitor on this frame; returns false if the run stops for a loss
+  // (vision_lost_action).
   bool check_vision(double t);
-  std::string vision_loss_cause() const;  // why this frame has no valid measurement
-  std::string vision_loss_summary() const;  // "vision lost at t = ... s (cause); ..."
 
   ClosedLoopConfig config_;  // first: the stages keep references to it
   int steps_per_frame_;  // config_.steps_per_frame()
@@ -179,18 +190,12 @@ class ClosedLoop {
   std::unique_ptr<VisionFrontEnd> vision_;     // null without a camera
   std::unique_ptr<Mission> mission_;
   std::unique_ptr<Estimation> estimation_;
+  std::unique_ptr<EstimateSelection> selection_;  // which estimate feeds control (both axes)
   std::unique_ptr<ControllerStage> controller_;
+  std::unique_ptr<VisionMonitor> vision_monitor_;  // its counters guarded by shared_
+  std::unique_ptr<TelemetryRecorder> recorder_;    // the rows of the tables below
 
   VisionMeasurement measurement_;  // this (or the last) frame's
-  // Vision losses (max_vision_gap, vision_lost_action). The gap is counted over vision-fed
-  // frames only; the start of the run counts as a known estimate (the initial condition).
-  double last_vision_time_ = 0.0;  // s: the last frame with a valid flow or snapshot measurement
-  double vision_gap_ = kMissing;   // s since then, this frame (telemetry vision_gap; NaN: not vision-fed)
-  bool in_vision_loss_ = false;    // the current gap has outlasted max_vision_gap
-  int vision_losses_ = 0;          // gaps that outlasted it
-  double vision_lost_at_ = kMissing;  // s: the frame at which the first one did
-  double vision_lost_time_ = 0.0;  // s without a vision estimate in all of them (from the last valid frame)
-  std::string vision_lost_cause_;  // of the first
   std::vector<Eigen::Vector3d> frame_winds_;
   double snapshot_time_;
 
@@ -200,9 +205,8 @@ class ClosedLoop {
   std::atomic<bool> running_{false};
   std::mutex busy_;                  // held by run() / step_frame()
   mutable std::mutex shared_;        // guards the telemetry tables and status_ across threads
-  TelemetryTable cam_, dyn_;
+  TelemetryTable cam_, dyn_, img_;
   std::vector<double> state_history_;
-  RecordedImages recorded_;  // guarded by shared_
   long steps_done_ = 0;
   ClosedLoopTiming timing_;
   ExternalEstimate external_;                  // the user's estimate (External sources)
