@@ -1,6 +1,7 @@
 import importlib.resources
 
 import numpy as np
+import pytest
 
 import snaphover as sh
 
@@ -147,3 +148,21 @@ def test_ground_default_is_the_shipped_texture():
     ground = sh.Ground.default()
     assert ground.texture.shape == (512, 512) and ground.metres_per_texel == sh.Ground.DEFAULT_METRES_PER_TEXEL
     assert sh.Ground.default(0.004).metres_per_texel == 0.004
+
+
+def test_i2a_mode_is_the_settings_word_and_iterate_warns():
+    assert sh.I2A.accurate().params.mode == sh.I2AMode.accurate and sh.I2A().params.mode == sh.I2AMode.paper
+    assert sh.I2A(mode="accurate").params.mode == sh.I2AMode.accurate
+    with pytest.warns(DeprecationWarning, match="mode="):
+        assert sh.I2A(iterate=True).params.mode == sh.I2AMode.accurate
+    params = sh.I2AParams()
+    with pytest.warns(DeprecationWarning, match="I2AParams.mode"):
+        params.iterate = True
+    assert params.mode == sh.I2AMode.accurate
+    # Every field is the C++ struct's, and the keyword constructor takes each by name.
+    assert set(sh.I2A_FIELDS) == {n for n in dir(params) if not n.startswith("_")} - {
+        "iterate", "accurate", "paper", "validate", "min_image_size", "fields"}
+    with pytest.raises(TypeError, match="unexpected setting"):
+        sh.I2A(no_such_setting=1)
+    with pytest.raises(ValueError, match="mode"):
+        sh.I2A(mode="fast")

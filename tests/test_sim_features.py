@@ -637,9 +637,9 @@ def test_the_papers_exact_configuration_completes_in_calm_air():
     c = s.config
     assert c.camera_width == 400 and not c.derotate and c.velocity_filter.gain == 0.0
     paper = _core.I2AParams.paper()
-    assert (paper.prefilter, paper.patch, paper.shift, paper.grid, paper.iterate) == (32, 128, 32, 16, False)  # SPEC 6
+    assert (paper.prefilter, paper.patch, paper.shift, paper.grid, paper.mode) == (32, 128, 32, 16, sh.I2AMode.paper)  # SPEC 6
     for i2a in (c.flow, c.snapshot):
-        assert (i2a.prefilter, i2a.patch, i2a.shift, i2a.grid, i2a.iterate) == (32, 128, 32, 16, False)
+        assert (i2a.prefilter, i2a.patch, i2a.shift, i2a.grid, i2a.mode) == (32, 128, 32, 16, sh.I2AMode.paper)
     r = s.run()
     assert r.ok, r.status
     assert r.snapshot_time == pytest.approx(3.0)

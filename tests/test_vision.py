@@ -629,7 +629,7 @@ def test_python_accurate_mode_is_the_cores():
     # reads them, so a change there cannot leave the Python I2A and the closed loop apart.
     core = sh._core.I2AParams.accurate()
     mine = sh.I2A.accurate().params
-    fields = [k for k in dir(core) if not k.startswith("_") and not callable(getattr(core, k))]
+    fields = sh.I2A_FIELDS
     assert fields and all(getattr(mine, k) == getattr(core, k) for k in fields)
     # the fine iterations sum every row_stride-th row: half the fine boxcar's width (a full
     # width biases sub-pixel rows estimates: tests/test_sim_features.py, the vibration test)

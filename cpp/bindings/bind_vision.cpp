@@ -49,6 +49,12 @@ py::array_t<double> grid_array(const std::vector<double>& v, int rows, int cols)
 }  // namespace
 
 void bind_vision(py::module_& m) {
+  py::enum_<I2AMode>(m, "I2AMode",
+                     "Which registration an I2A runs: the paper's single step, or accurate mode's coarse-to-fine "
+                     "iterative registration.")
+      .value("paper", I2AMode::Paper)
+      .value("accurate", I2AMode::Accurate);
+
   py::class_<I2AParams>(m, "I2AParams",
                         "I2A settings (SPEC section 6). Defaults are the paper's snapshot settings.")
       .def(py::init<>())
@@ -60,7 +66,18 @@ void bind_vision(py::module_& m) {
                      "validity: rms gradient of the smaller eigen-direction (intensity/px)")
       .def_readwrite("min_eigen_ratio", &I2AParams::min_eigen_ratio,
                      "validity: smaller / larger eigenvalue of the gradient matrix")
-      .def_readwrite("iterate", &I2AParams::iterate, "accurate mode: coarse-to-fine iterations")
+      .def_readwrite("mode", &I2AParams::mode, "paper: single step; accurate: coarse-to-fine iterations")
+      .def_property(
+          "iterate",
+          [](const I2AParams& p) {
+            warn_renamed("I2AParams.iterate", "I2AParams.mode");
+            return p.coarse_to_fine();
+          },
+          [](I2AParams& p, bool accurate) {
+            warn_renamed("I2AParams.iterate", "I2AParams.mode");
+            p.mode = accurate ? I2AMode::Accurate : I2AMode::Paper;
+          },
+          "deprecated: mode (True is I2AMode.accurate)")
       .def_readwrite("levels", &I2AParams::levels, "pyramid levels above the prefiltered image")
       .def_readwrite("search_radius", &I2AParams::search_radius,
                      "integer search radius at the coarsest level (its px)")
@@ -73,6 +90,14 @@ void bind_vision(py::module_& m) {
                      "full-resolution iterations sum every row_stride-th row")
       .def_readwrite("fine_prefilter", &I2AParams::fine_prefilter,
                      "lighter boxcar (px) of translation()'s final iterations (0 = none)")
+      .def_static(
+          "fields",
+          [] {
+            py::list out;
+            I2AParams::for_each_field([&out](const char* name, auto) { out.append(name); });
+            return py::tuple(out);
+          },
+          "The field names, in order.")
       .def_static("paper", &I2AParams::paper)
       .def_static("accurate", &I2AParams::accurate)
       .def("validate", &I2AParams::validate)
@@ -80,7 +105,7 @@ void bind_vision(py::module_& m) {
       .def("__repr__", [](const I2AParams& p) {
         std::ostringstream s;
         s << "I2AParams(prefilter=" << p.prefilter << ", patch=" << p.patch << ", shift=" << p.shift
-          << ", grid=" << p.grid << ", iterate=" << (p.iterate ? "True" : "False") << ")";
+          << ", grid=" << p.grid << ", mode=" << (p.coarse_to_fine() ? "accurate" : "paper") << ")";
         return s.str();
       });
 

@@ -4,6 +4,8 @@
 
 #include <pybind11/pybind11.h>
 
+#include <string>
+
 #include "render/ground.hpp"
 
 namespace snaphover::bindings {
@@ -19,4 +21,11 @@ void bind_stages(pybind11::module_& m);  // the submodule _core.stages
 // texture): a uint8 (H, W), (H, W, 1) or (H, W, 3) array; anything else raises ValueError
 // naming `name`.
 Texture texture_from_array(const pybind11::handle& object, const char* name);
+
+// A renamed public name keeps working for one release: this warns (DeprecationWarning, at the
+// caller's line) that `old_name` is now `new_name`.
+inline void warn_renamed(const char* old_name, const char* new_name) {
+  const std::string message = std::string(old_name) + " is deprecated: use " + new_name;
+  if (PyErr_WarnEx(PyExc_DeprecationWarning, message.c_str(), 1) != 0) throw pybind11::error_already_set();
+}
 }  // namespace snaphover::bindings

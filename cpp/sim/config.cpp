@@ -30,7 +30,7 @@ int ClosedLoopConfig::steps_per_frame() const { return static_cast<int>(std::lro
 int ClosedLoopConfig::total_frames() const { return static_cast<int>(std::lround(duration * frame_rate)); }
 
 int ClosedLoopConfig::resolved_flow_field_level() const {
-  if (!flow.iterate) return 0;
+  if (!flow.coarse_to_fine()) return 0;
   if (flow_field_level != kAutoFlowFieldLevel) return flow_field_level;
   // The coarsest level that keeps the image at least kAutoFieldMinSide px a side and the
   // prefilter at least kAutoFieldMinBoxcar px of the level (its content smooth enough for the
@@ -93,9 +93,9 @@ void ClosedLoopConfig::validate() const {
     require_positive(metres_per_texel, "metres_per_texel");
     flow.validate();
     snapshot.validate();
-    const int field_levels = flow.iterate ? flow.levels : 0;
+    const int field_levels = flow.coarse_to_fine() ? flow.levels : 0;
     if (flow_field_level != kAutoFlowFieldLevel && (flow_field_level < 0 || flow_field_level > field_levels))
-      fail("flow_field_level must be in [0, ", field_levels, "] (", flow.iterate ? "flow.levels" : "0 for a paper-mode flow",
+      fail("flow_field_level must be in [0, ", field_levels, "] (", flow.coarse_to_fine() ? "flow.levels" : "0 for a paper-mode flow",
            ") or ", kAutoFlowFieldLevel, " (auto), got ", flow_field_level);
     if (flow_field_level > 0) {
       const int side = (std::min(camera_width, camera_height) - flow.prefilter + 1) >> flow_field_level;

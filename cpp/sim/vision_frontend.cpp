@@ -29,7 +29,7 @@ VisionFrontEnd::VisionFrontEnd(const ClosedLoopConfig& config, double focal_px)
   // A paper-mode flow reads only level 0, so with the same prefilter it also measures the
   // accurate snapshot's prepared image (one prefilter per frame, no copy).
   share_ = config.flow.prefilter == config.snapshot.prefilter &&
-           (!config.flow.iterate || (config.snapshot.iterate && config.flow.levels == config.snapshot.levels));
+           (!config.flow.coarse_to_fine() || (config.snapshot.coarse_to_fine() && config.flow.levels == config.snapshot.levels));
 }
 
 void VisionFrontEnd::prepare(const std::vector<std::uint8_t>& image) {

@@ -15,7 +15,7 @@ I2AParams I2AParams::paper() { return I2AParams{}; }
 
 I2AParams I2AParams::accurate() {
   I2AParams p;
-  p.iterate = true;
+  p.mode = I2AMode::Accurate;
   p.fine_prefilter = 8;
   // The fine iterations sum every 4th row, half the fine boxcar's width. A noise-free
   // translation's fixed point is exact on any subset of rows, but the bilinear warp's error
@@ -57,7 +57,7 @@ void I2AParams::validate() const {
 }
 
 int I2AParams::min_image_size() const {
-  const int d = iterate ? refine_shift : shift;
+  const int d = coarse_to_fine() ? refine_shift : shift;
   return prefilter - 1 + 2 * d + patch;
 }
 
@@ -80,10 +80,10 @@ void I2A::check_pair(const PreparedImage& ref, const PreparedImage& cur) const {
          ref.source_cols, " vs ", cur.source_rows, " x ", cur.source_cols);
   // Paper mode reads only level 0, so it also measures images prepared with a pyramid (the
   // closed loop's frames, prepared once for an accurate snapshot and the paper-mode flow).
-  const int pyramid = params_.iterate ? params_.levels : 0;
-  const int fine = params_.iterate ? params_.fine_prefilter : 0;
+  const int pyramid = params_.coarse_to_fine() ? params_.levels : 0;
+  const int fine = params_.coarse_to_fine() ? params_.fine_prefilter : 0;
   if (ref.prefilter != params_.prefilter || cur.prefilter != params_.prefilter ||
-      (params_.iterate && (ref.pyramid != pyramid || cur.pyramid != pyramid ||
+      (params_.coarse_to_fine() && (ref.pyramid != pyramid || cur.pyramid != pyramid ||
                            ref.fine_prefilter != fine || cur.fine_prefilter != fine)))
     fail("images were prepared with other settings (prefilter ", ref.prefilter, " / ",
          cur.prefilter, ", pyramid levels ", ref.pyramid, " / ", cur.pyramid, ", fine_prefilter ",

@@ -26,6 +26,10 @@
 
 namespace snaphover {
 
+// Which registration an I2A runs: the paper's single step, or the coarse-to-fine iterative
+// registration of accurate mode (I2AParams::accurate() also tunes row_stride and fine_prefilter).
+enum class I2AMode { Paper, Accurate };
+
 struct I2AParams {
   int prefilter = 32;  // N: width of the N x N boxcar prefilter (px); 1 = none
   int patch = 128;     // P: width of the P x P box window of the per-pixel solve (px)
@@ -37,10 +41,10 @@ struct I2AParams {
   double min_gradient = 1e-4;
   double min_eigen_ratio = 1e-3;
 
-  // Accurate mode (iterate = true). translation() registers coarse to fine; flow_field() fits a
+  // Accurate mode (mode = Accurate). translation() registers coarse to fine; flow_field() fits a
   // global similarity (translation, scale, rotation) the same way and adds the per-pixel
   // residual solved with refine_shift as the reference shift.
-  bool iterate = false;
+  I2AMode mode = I2AMode::Paper;
   int levels = 4;           // pyramid levels above the prefiltered image (each halves the size)
   int search_radius = 5;    // exhaustive integer search radius at the coarsest level (its px)
   int finest_level = 0;     // level the iterations stop at (0 = full resolution)
@@ -63,10 +67,31 @@ struct I2AParams {
   static I2AParams paper();
   // Paper prefilter and grid, iterative coarse-to-fine registration.
   static I2AParams accurate();
+  bool coarse_to_fine() const { return mode == I2AMode::Accurate; }
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
   // Smallest image (rows = cols) these settings accept.
   int min_image_size() const;
+
+  /// f(name, member) for every field, in order: the one list of them (bindings, Python).
+  template <typename F>
+  static void for_each_field(F&& f) {
+    f("prefilter", &I2AParams::prefilter);
+    f("patch", &I2AParams::patch);
+    f("shift", &I2AParams::shift);
+    f("grid", &I2AParams::grid);
+    f("min_gradient", &I2AParams::min_gradient);
+    f("min_eigen_ratio", &I2AParams::min_eigen_ratio);
+    f("mode", &I2AParams::mode);
+    f("levels", &I2AParams::levels);
+    f("search_radius", &I2AParams::search_radius);
+    f("finest_level", &I2AParams::finest_level);
+    f("max_iterations", &I2AParams::max_iterations);
+    f("tolerance", &I2AParams::tolerance);
+    f("refine_shift", &I2AParams::refine_shift);
+    f("row_stride", &I2AParams::row_stride);
+    f("fine_prefilter", &I2AParams::fine_prefilter);
+  }
 };
 
 // Image buffers come from a small cache of freed blocks of the same size: every frame's
@@ -217,7 +242,7 @@ class I2A {
                         const Similarity& guess) const;
 
  private:
-  // The one choice of algorithm (params_.iterate) for a translation: the paper's single step or
+  // The one choice of algorithm (params_.mode) for a translation: the paper's single step or
   // coarse to fine (start_level as for coarse_to_fine_translation; the single step has no guess).
   Translation register_translation(const PreparedImage& ref, const PreparedImage& cur,
                                    const Eigen::Vector2d& guess, int start_level) const;

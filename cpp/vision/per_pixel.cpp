@@ -190,7 +190,7 @@ FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur, bo
   FlowField field;
   field.centre_x = 0.5 * ref.source_cols;
   field.centre_y = 0.5 * ref.source_rows;
-  if (!p.iterate && level != 0) fail("flow_field level must be 0 in paper mode, got ", level);
+  if (!p.coarse_to_fine() && level != 0) fail("flow_field level must be 0 in paper mode, got ", level);
   if (level < 0 || level >= static_cast<int>(ref.levels.size()))
     fail("flow_field level must be in [0, ", static_cast<int>(ref.levels.size()) - 1, "] (the pyramid), got ", level);
   // Level-k filtered coordinates -> level-0 filtered coordinates, and px of level k -> level 0.
@@ -219,7 +219,7 @@ FlowField I2A::flow_field(const PreparedImage& ref, const PreparedImage& cur, bo
       field.v[k] = g.valid[k] ? unit * g.v[k] + mv : kNaN;
     }
   };
-  if (!p.iterate) {
+  if (!p.coarse_to_fine()) {
     fill(per_pixel_grid(ref.levels[0], cur.levels[0], nullptr, p.shift, p.patch, dense ? 0 : p.grid, p),
          nullptr, 0.0, 0.0);
     return field;

@@ -21,8 +21,8 @@ void check_image(int rows, int cols, const I2AParams& p) {
   const int need = p.min_image_size();
   if (rows < need || cols < need)
     fail("image of ", rows, " x ", cols, " px is too small for prefilter=", p.prefilter,
-         ", patch=", p.patch, ", ", (p.iterate ? "refine_shift=" : "shift="),
-         (p.iterate ? p.refine_shift : p.shift), ": needs at least ", need, " x ", need);
+         ", patch=", p.patch, ", ", (p.coarse_to_fine() ? "refine_shift=" : "shift="),
+         (p.coarse_to_fine() ? p.refine_shift : p.shift), ": needs at least ", need, " x ", need);
 }
 
 }  // namespace i2a_detail
@@ -274,7 +274,7 @@ ImageF half(const ImageF& in) {
 }
 
 void add_levels(PreparedImage& out, const I2AParams& p) {
-  if (!p.iterate) return;
+  if (!p.coarse_to_fine()) return;
   for (int k = 0; k < p.levels; ++k) {
     const ImageF& last = out.levels.back();
     if (last.rows / 2 < 16 || last.cols / 2 < 16) break;
@@ -302,8 +302,8 @@ PreparedImage I2A::prepare(const std::uint8_t* pixels, int rows, int cols) const
   out.source_rows = rows;
   out.source_cols = cols;
   out.prefilter = params_.prefilter;
-  out.pyramid = params_.iterate ? params_.levels : 0;
-  const int fine = params_.iterate ? params_.fine_prefilter : 0;
+  out.pyramid = params_.coarse_to_fine() ? params_.levels : 0;
+  const int fine = params_.coarse_to_fine() ? params_.fine_prefilter : 0;
   // A uint8 box sum fits int32 while 255 n^2 <= 2^31 - 1, i.e. n <= 2901 px; a larger box
   // (prefilter may reach 2^14 px) sums in int64 (in int32 it wrapped: negative means).
   constexpr int kMaxInt32Box = 2901;
@@ -336,10 +336,10 @@ PreparedImage I2A::prepare(const float* pixels, int rows, int cols) const {
   out.source_rows = rows;
   out.source_cols = cols;
   out.prefilter = params_.prefilter;
-  out.pyramid = params_.iterate ? params_.levels : 0;
+  out.pyramid = params_.coarse_to_fine() ? params_.levels : 0;
   out.levels.push_back(boxcar<float, double>(pixels, rows, cols, params_.prefilter));
   add_levels(out, params_);
-  if (params_.iterate && params_.fine_prefilter > 0) {
+  if (params_.coarse_to_fine() && params_.fine_prefilter > 0) {
     out.fine_prefilter = params_.fine_prefilter;
     out.fine = boxcar<float, double>(pixels, rows, cols, params_.fine_prefilter);
   }

@@ -1,6 +1,6 @@
 // Registration of a whole image pair, a translation (I2A::translation, translation_from) or a
 // similarity (I2A::similarity: translation, scale, rotation), by one of two algorithms that
-// I2AParams::iterate chooses between, in one place for each (register_translation,
+// I2AParams::mode chooses between, in one place for each (register_translation,
 // register_similarity):
 //  - the paper's single step (single_step_translation, single_step_similarity): the per-pixel
 //    I2A solve on the G x G grid, then its mean translation or the least-squares similarity of
@@ -412,7 +412,7 @@ Translation I2A::translation_from(const PreparedImage& ref, const PreparedImage&
 
 Translation I2A::register_translation(const PreparedImage& ref, const PreparedImage& cur,
                                       const Eigen::Vector2d& guess, int start_level) const {
-  if (!params_.iterate) return single_step_translation(ref, cur);
+  if (!params_.coarse_to_fine()) return single_step_translation(ref, cur);
   return coarse_to_fine_translation(ref, cur, guess, params_.finest_level, start_level);
 }
 
@@ -585,7 +585,7 @@ Similarity I2A::similarity(const PreparedImage& ref, const PreparedImage& cur,
 
 Similarity I2A::register_similarity(const PreparedImage& ref, const PreparedImage& cur,
                                     const Eigen::Vector2d& guess, const Similarity* start_from) const {
-  if (!params_.iterate) return single_step_similarity(ref, cur);
+  if (!params_.coarse_to_fine()) return single_step_similarity(ref, cur);
   return coarse_to_fine_similarity(ref, cur, guess, start_from);
 }
 

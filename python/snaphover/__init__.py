@@ -32,7 +32,8 @@ from .control import AttitudeCommand, CascadedController, ControllerConfig, Cont
 # Disturbances, camera and vision.
 from .wind import Dryden, Rng, Vibration
 from .render import Camera, Ground, Renderer, gl_info
-from .vision import (I2A, FlowField, PreparedImage, Similarity, Snapshot, flow_px_to_rad_s, height_ratio,
+from ._core import I2AMode, I2AParams
+from .vision import (I2A, I2A_FIELDS, FlowField, PreparedImage, Similarity, Snapshot, flow_px_to_rad_s, height_ratio,
                      image_to_body, loom, px_to_m, px_to_rad, rad_to_m, scale_change, Translation)
 
 # Scenarios, results and sweeps (pandas and dask are imported only when a sweep runs).
@@ -55,7 +56,7 @@ __all__ = [
     "PidGains",
     # disturbances, camera, vision
     "Dryden", "Rng", "Vibration", "Camera", "Ground", "Renderer", "gl_info",
-    "I2A", "FlowField", "PreparedImage", "Translation", "Similarity", "Snapshot", "flow_px_to_rad_s", "height_ratio",
+    "I2A", "I2A_FIELDS", "I2AMode", "I2AParams", "FlowField", "PreparedImage", "Translation", "Similarity", "Snapshot", "flow_px_to_rad_s", "height_ratio",
     "image_to_body", "loom", "px_to_m", "px_to_rad", "rad_to_m", "scale_change",
     # scenarios, results, sweeps
     "acceptance", "gust_study", "plotting", "scenarios", "sweeps", "testing", "SimResult", "CONDITIONS", "Scenario", "RunSpec",

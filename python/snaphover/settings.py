@@ -121,7 +121,11 @@ def _jsonable(value: Any, depth: int = 0) -> Any:
     if depth > 4:
         return repr(value)
     out = {}
-    for name in dir(value):
+    # A struct with a field list (its C++ visitor) gives those fields; others every attribute
+    # (deprecated aliases are not fields, so they are not read).
+    fields = getattr(type(value), "fields", None)
+    names = sorted(fields()) if callable(fields) else dir(value)
+    for name in names:
         if name.startswith("_") or name in ("texture",):
             continue
         try:

@@ -26,6 +26,7 @@ Example::
 from __future__ import annotations
 
 import math
+import warnings
 from typing import Any, Callable, Optional, Sequence, Tuple, Union, cast
 
 import numpy as np
@@ -47,6 +48,7 @@ FloatOrArray = Union[float, np.ndarray]
 
 __all__ = [
     "I2A",
+    "I2A_FIELDS",
     "I2AParams",
     "Translation",
     "Snapshot",
@@ -122,14 +124,30 @@ def _guess(guess: Optional[Sequence[float]]) -> np.ndarray:
     return g
 
 
-#: The C++ defaults (cpp/vision/i2a.hpp), the one home of every I2A number; and what
-#: accurate mode changes of them (cpp/vision/i2a.cpp, I2AParams::accurate).
-_I2A_DEFAULTS = _core.I2AParams()
-_I2A_ACCURATE = _core.I2AParams.accurate()
+#: The I2A's settings: the C++ struct's own list (``I2AParams::for_each_field``), whose
+#: defaults (cpp/vision/i2a.hpp) are the one home of every I2A number.
+I2A_FIELDS: Tuple[str, ...] = tuple(_core.I2AParams.fields())
+
+
+def _i2a_setting(name: str, value: Any, current: Any) -> Any:
+    """``value`` checked as the I2AParams field ``name`` whose present value is ``current``."""
+    if isinstance(current, _core.I2AMode):
+        if isinstance(value, _core.I2AMode):
+            return value
+        if isinstance(value, str) and value in _core.I2AMode.__members__:
+            return _core.I2AMode.__members__[value]
+        raise ValueError(f"mode must be one of {sorted(_core.I2AMode.__members__)}, got {value!r}")
+    if isinstance(current, int):
+        return _checks.integer(name, value)
+    return _checks.number(name, value)
 
 
 class I2A:
     """Image Interpolation Algorithm with its settings.
+
+    ``I2A(params=None, **settings)``: the settings of ``params`` (an :class:`I2AParams`;
+    default: the paper's), with any field of :class:`I2AParams` changed by name
+    (:data:`I2A_FIELDS`, each documented on :class:`I2AParams`). The main ones:
 
     Parameters
     ----------
@@ -137,66 +155,39 @@ class I2A:
     patch : box window width P of the per-pixel solve (px); paper 128.
     shift : reference shift D of the per-pixel solve (px); paper 32.
     grid : the flow field is sampled on a grid x grid of patch centres; paper 16.
-    iterate : accurate mode (coarse-to-fine iterative registration) instead of a single step.
-    levels, search_radius, finest_level, max_iterations, tolerance, refine_shift, row_stride :
-        accurate-mode settings (see :class:`I2AParams`).
-    fine_prefilter : accurate mode: width (px) of the lighter boxcar on which
-        :meth:`translation` does its final full-resolution iterations (0 = none, finish on
-        the prefilter image; :meth:`accurate` uses 8, precise on sharp-edged scenes).
-    min_gradient, min_eigen_ratio : validity thresholds of each 2x2 solve.
+    mode : ``"paper"`` (the single step) or ``"accurate"`` (coarse-to-fine iterative
+        registration); :meth:`accurate` also sets ``row_stride`` 4 and ``fine_prefilter`` 8.
+
+    An unknown name raises TypeError, a bad value ValueError naming it. ``iterate=`` (the old
+    name of ``mode``) warns and still works for one release.
     """
 
-    def __init__(
-        self,
-        prefilter: int = _I2A_DEFAULTS.prefilter,
-        patch: int = _I2A_DEFAULTS.patch,
-        shift: int = _I2A_DEFAULTS.shift,
-        grid: int = _I2A_DEFAULTS.grid,
-        *,
-        iterate: bool = _I2A_DEFAULTS.iterate,
-        levels: int = _I2A_DEFAULTS.levels,
-        search_radius: int = _I2A_DEFAULTS.search_radius,
-        finest_level: int = _I2A_DEFAULTS.finest_level,
-        max_iterations: int = _I2A_DEFAULTS.max_iterations,
-        tolerance: float = _I2A_DEFAULTS.tolerance,
-        refine_shift: int = _I2A_DEFAULTS.refine_shift,
-        row_stride: int = _I2A_DEFAULTS.row_stride,
-        fine_prefilter: int = _I2A_DEFAULTS.fine_prefilter,
-        min_gradient: float = _I2A_DEFAULTS.min_gradient,
-        min_eigen_ratio: float = _I2A_DEFAULTS.min_eigen_ratio,
-    ) -> None:
+    def __init__(self, params: Optional[_core.I2AParams] = None, **settings: Any) -> None:
         p = _core.I2AParams()
-        for name, value in [
-            ("prefilter", prefilter),
-            ("patch", patch),
-            ("shift", shift),
-            ("grid", grid),
-            ("levels", levels),
-            ("search_radius", search_radius),
-            ("finest_level", finest_level),
-            ("max_iterations", max_iterations),
-            ("refine_shift", refine_shift),
-            ("row_stride", row_stride),
-            ("fine_prefilter", fine_prefilter),
-        ]:
-            setattr(p, name, _checks.integer(name, value))
-        p.iterate = bool(iterate)
-        p.tolerance = _checks.number("tolerance", tolerance)
-        p.min_gradient = _checks.number("min_gradient", min_gradient)
-        p.min_eigen_ratio = _checks.number("min_eigen_ratio", min_eigen_ratio)
+        if params is not None:
+            for name in I2A_FIELDS:
+                setattr(p, name, getattr(params, name))
+        if "iterate" in settings:
+            if "mode" in settings:
+                raise TypeError("I2A: give mode, not both it and its deprecated name iterate")
+            warnings.warn("I2A(iterate=) is deprecated: use mode='accurate' or mode='paper'", DeprecationWarning,
+                          stacklevel=2)
+            settings["mode"] = "accurate" if settings.pop("iterate") else "paper"
+        for name, value in settings.items():
+            if name not in I2A_FIELDS:
+                raise TypeError(f"I2A got an unexpected setting {name!r}; the settings are {I2A_FIELDS}")
+            setattr(p, name, _i2a_setting(name, value, getattr(p, name)))
         self._core = _core.I2ACore(p)  # validates: ValueError names the bad setting
 
     @classmethod
     def paper(cls, **overrides: Any) -> "I2A":
         """Exactly the paper's snapshot settings, single step."""
-        return cls(**overrides)
+        return cls(_core.I2AParams.paper(), **overrides)
 
     @classmethod
     def accurate(cls, **overrides: Any) -> "I2A":
         """Paper prefilter and grid with coarse-to-fine iterative registration."""
-        for name in ("iterate", "row_stride", "fine_prefilter"):
-            overrides.setdefault(name, getattr(_I2A_ACCURATE, name))
-        return cls(**overrides)
+        return cls(_core.I2AParams.accurate(), **overrides)
 
     @property
     def params(self) -> "_core.I2AParams":
@@ -209,7 +200,7 @@ class I2A:
 
     def __repr__(self) -> str:
         p = self.params
-        mode = "accurate" if p.iterate else "single step"
+        mode = "accurate" if p.mode == _core.I2AMode.accurate else "single step"
         return (f"I2A(prefilter={p.prefilter}, patch={p.patch}, shift={p.shift}, grid={p.grid}, "
                 f"{mode})")
 

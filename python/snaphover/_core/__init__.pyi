@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import typing
 from . import stages
-__all__: list[str] = ['AttitudeCommand', 'CONTINUOUS_STATE_NAMES', 'Camera', 'CascadedController', 'ClosedLoop', 'ClosedLoopConfig', 'ControllerConfig', 'ControllerTrim', 'Controls', 'DrydenGenerator', 'DrydenParams', 'DrydenScales', 'Estimate', 'Event', 'EventKind', 'ExternalEstimate', 'FlowField', 'FlowVelocityFilter', 'FrameObservation', 'Ground', 'GustConvection', 'GustFeedforward', 'HOVER_HEIGHT', 'HeightFilterParams', 'HeightSource', 'Helicopter', 'HelicopterParams', 'HelicopterState', 'HorizontalSource', 'I2ACore', 'I2AParams', 'INPUT_NAMES', 'ImuParams', 'Linearization', 'LockParams', 'LockState', 'LoomHeightIntegrator', 'Pid', 'PidGains', 'PreparedImage', 'RenderSettings', 'Renderer', 'Rng', 'RotorConstants', 'RotorLoadModel', 'RotorOutputs', 'STANDARD_GRAVITY', 'STATE_NAMES', 'ScaleMode', 'Similarity', 'SnapshotHeightFilter', 'SnapshotLostAction', 'SnapshotMatch', 'SnapshotTracker', 'SnapshotTrigger', 'Translation', 'Trim', 'VelocityFilterParams', 'VibrationModel', 'VibrationParams', 'VisionLostAction', 'VisionMeasurement', 'attitude_shift_px', 'derived_seed', 'dryden_psd', 'dryden_rate_psd', 'dryden_scales', 'gl_backend_choices', 'gl_backends_built', 'gl_info', 'height_ratio', 'image_to_body', 'image_to_ned', 'loom', 'mean_flow', 'registration_correlation', 'resolve_gl_backend', 'scale_change', 'stages', 'wrap_angle']
+__all__: list[str] = ['AttitudeCommand', 'CONTINUOUS_STATE_NAMES', 'Camera', 'CascadedController', 'ClosedLoop', 'ClosedLoopConfig', 'ControllerConfig', 'ControllerTrim', 'Controls', 'DrydenGenerator', 'DrydenParams', 'DrydenScales', 'Estimate', 'Event', 'EventKind', 'ExternalEstimate', 'FlowField', 'FlowVelocityFilter', 'FrameObservation', 'Ground', 'GustConvection', 'GustFeedforward', 'HOVER_HEIGHT', 'HeightFilterParams', 'HeightSource', 'Helicopter', 'HelicopterParams', 'HelicopterState', 'HorizontalSource', 'I2ACore', 'I2AMode', 'I2AParams', 'INPUT_NAMES', 'ImuParams', 'Linearization', 'LockParams', 'LockState', 'LoomHeightIntegrator', 'Pid', 'PidGains', 'PreparedImage', 'RenderSettings', 'Renderer', 'Rng', 'RotorConstants', 'RotorLoadModel', 'RotorOutputs', 'STANDARD_GRAVITY', 'STATE_NAMES', 'ScaleMode', 'Similarity', 'SnapshotHeightFilter', 'SnapshotLostAction', 'SnapshotMatch', 'SnapshotTracker', 'SnapshotTrigger', 'Translation', 'Trim', 'VelocityFilterParams', 'VibrationModel', 'VibrationParams', 'VisionLostAction', 'VisionMeasurement', 'attitude_shift_px', 'derived_seed', 'dryden_psd', 'dryden_rate_psd', 'dryden_scales', 'gl_backend_choices', 'gl_backends_built', 'gl_info', 'height_ratio', 'image_to_body', 'image_to_ned', 'loom', 'mean_flow', 'registration_correlation', 'resolve_gl_backend', 'scale_change', 'stages', 'wrap_angle']
 class HelicopterParams:
     """
     Revolutor H-610 parameters (SPEC section 2). Every field is settable; a bad value raises ValueError naming the field. HelicopterParams(**fields) sets several at once.
@@ -1233,6 +1233,53 @@ class Renderer:
         """
         The cpu backend's threads per frame.
         """
+class I2AMode:
+    """
+    Which registration an I2A runs: the paper's single step, or accurate mode's coarse-to-fine iterative registration.
+    
+    Members:
+    
+      paper
+    
+      accurate
+    """
+    __members__: typing.ClassVar[dict[str, I2AMode]]
+    accurate: typing.ClassVar[I2AMode]
+    paper: typing.ClassVar[I2AMode]
+    @typing.overload
+    def __eq__(self, other: I2AMode) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: I2AMode) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
 class I2AParams:
     """
     I2A settings (SPEC section 6). Defaults are the paper's snapshot settings.
@@ -1240,6 +1287,11 @@ class I2AParams:
     @staticmethod
     def accurate() -> I2AParams:
         ...
+    @staticmethod
+    def fields() -> tuple:
+        """
+        The field names, in order.
+        """
     @staticmethod
     def paper() -> I2AParams:
         ...
@@ -1278,10 +1330,10 @@ class I2AParams:
     @property
     def iterate(self) -> bool:
         """
-        accurate mode: coarse-to-fine iterations
+        deprecated: mode (True is I2AMode.accurate)
         """
     @iterate.setter
-    def iterate(self, arg0: bool) -> None:
+    def iterate(self, arg1: bool) -> None:
         ...
     @property
     def levels(self) -> int:
@@ -1314,6 +1366,14 @@ class I2AParams:
         """
     @min_gradient.setter
     def min_gradient(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def mode(self) -> I2AMode:
+        """
+        paper: single step; accurate: coarse-to-fine iterations
+        """
+    @mode.setter
+    def mode(self, arg0: I2AMode) -> None:
         ...
     @property
     def patch(self) -> int:
