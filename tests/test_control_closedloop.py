@@ -39,11 +39,11 @@ def _reference_truth_loop(offset_ned, duration, outer_period=0.02):
     config = sh.ControllerConfig.default().with_trim(trim, heli.linearize(trim), heli.params)
     controller = sh.CascadedController(config)
     state = trim.state
-    target = np.array(state.position, dtype=float)
-    state.position = target + np.asarray(offset_ned, dtype=float)
+    target = np.array(state.position_ned, dtype=float)
+    state.position_ned = target + np.asarray(offset_ned, dtype=float)
     heli.reset(state, trim.controls)
     n, every = int(round(duration / heli.dt)), int(round(outer_period / heli.dt))
-    positions = [np.array(heli.state.position)]
+    positions = [np.array(heli.state.position_ned)]
     for k in range(n):
         s = heli.state
         phi, theta, psi = s.euler
@@ -51,13 +51,13 @@ def _reference_truth_loop(offset_ned, duration, outer_period=0.02):
         body_to_ned = np.array([[ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp],
                                 [ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp],
                                 [-st, sf * ct, cf * ct]])
-        v = body_to_ned @ np.asarray(s.velocity)
-        error = target - np.asarray(s.position)
+        v = body_to_ned @ np.asarray(s.velocity_body)
+        error = target - np.asarray(s.position_ned)
         if k % every == 0:
             controller.update_outer(error[:2], v[:2], psi, outer_period)
-        command = controller.update_inner(s.euler, s.rates, -error[2], -v[2], -psi, heli.dt)
+        command = controller.update_inner(s.euler, s.rates_body, -error[2], -v[2], -psi, heli.dt)
         assert heli.step(command)
-        positions.append(np.array(heli.state.position))
+        positions.append(np.array(heli.state.position_ned))
     return heli.dt * np.arange(n + 1), np.array(positions)
 
 

@@ -58,8 +58,8 @@ def test_both_backends_give_the_same_pictures_on_20_random_poses():
 @pytest.mark.parametrize("tilt_deg", [45.0, 55.0, 63.0])
 def test_both_backends_agree_at_steep_tilts(tilt_deg):
     # Catches: a difference in how the backends rasterise far, grazing views (the texture's
-    # mipmap level changes fastest across the image there). Measured 2026-12-15: identical
-    # pixels at 23-63 deg. (The 2D paper-mode run without derotation whose hold differs between
+    # mipmap level changes fastest across the image there). Measured: identical pixels at
+    # 23-63 deg. (The 2D paper-mode run without derotation whose hold differs between
     # the backends, 0.5720 vs 0.5735 m, first differs at t = 0.4 s at a 15 deg tilt, in 68 px
     # by 1 gray level: rounding, within the bound, amplified by that loop's limit cycle.)
     camera = sh.Camera()

@@ -1,10 +1,9 @@
-"""Inputs that used to be accepted and should not be.
-
-Before: ``Helicopter.step([0, 0, 300])`` took 3 values and set the tail thrust to 0,
-``h.run(2.5)`` ran 2 steps, ``duration=True`` ran 1 s, ``HelicopterParams`` took 1e300 for mass,
-rotor radius, gravity and air density (failing only in ``trim_hover``), ``lift_slope=1e300``
-said "blade_pitch gives no hover thrust", a camera fov of 1e-12 deg or 179.99 deg rendered black.
-Now each is refused at once with a ValueError naming the field, the value and the range.
+"""Inputs a model must refuse, each at once with a ValueError naming the field, the value and
+the range: 3 values for a 4-channel command (``Helicopter.step([0, 0, 300])`` would zero the
+tail thrust), a fractional step count (``h.run(2.5)``), a bool for a duration, 1e300 for mass,
+rotor radius, gravity or air density (which would fail only later, in ``trim_hover``),
+``lift_slope=1e300`` (a misleading "no hover thrust"), a camera fov of 1e-12 deg or 179.99 deg
+(a black image).
 """
 from __future__ import annotations
 
@@ -19,7 +18,7 @@ from snaphover import scenarios
 
 # ---- physical parameters: plausible ranges, refused by name ---------------------------------
 @pytest.mark.parametrize("field", ["mass", "rotor_radius", "gravity", "air_density", "lift_slope"])
-def test_the_issue_s_1e300_parameters_are_refused_by_name(field):
+def test_1e300_parameters_are_refused_by_name(field):
     with pytest.raises(ValueError, match=rf"{field} must be in \[.*\].*got 1e\+300"):
         sh.HelicopterParams(**{field: 1e300})
     p = sh.HelicopterParams()

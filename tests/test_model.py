@@ -96,10 +96,10 @@ def test_unstable_complex_poles_of_eq7_and_eq8_appear_in_the_nonlinear_jacobian(
 def test_trim_residual_and_hover_balance(heli, trim):
     p = heli.params
     assert trim.residual < 1e-9
-    assert np.all(np.isfinite(trim.state.position))
-    assert trim.state.position[2] == pytest.approx(-1.0)
+    assert np.all(np.isfinite(trim.state.position_ned))
+    assert trim.state.position_ned[2] == pytest.approx(-1.0)
     # Zero velocity and rates; the servo outputs equal the steady commands.
-    assert np.all(trim.state.velocity == 0) and np.all(trim.state.rates == 0)
+    assert np.all(trim.state.velocity_body == 0) and np.all(trim.state.rates_body == 0)
     assert trim.controls.rotor_speed == trim.rotor_speed
     # Yaw balance: the tail thrust cancels the main-rotor torque; the tail thrust is a side
     # force, balanced by rolling the thrust vector (no rolling moment: b = 0 with h_tr = 0).
@@ -160,7 +160,7 @@ def test_trim_in_steady_wind_holds_the_disc_against_blow_back(heli):
     au = 2 / tip * (8 * ct / (p.lift_slope * sigma) + math.sqrt(ct / 2))
     assert windy.rotor_speed < heli.trim_hover().rotor_speed
     assert windy.controls.d_lon == pytest.approx(au * 3.0, rel=1e-9)
-    assert windy.state.velocity.tolist() == [0.0, 0.0, 0.0]
+    assert windy.state.velocity_body.tolist() == [0.0, 0.0, 0.0]
 
 
 def test_specific_force_in_hover_is_minus_gravity_in_body_axes(heli, trim):
@@ -175,7 +175,7 @@ def test_specific_force_in_hover_is_minus_gravity_in_body_axes(heli, trim):
 
 def test_forces_use_air_relative_velocity(heli, trim):
     """Moving at u = -3 m/s in still air and hovering in a 3 m/s wind give the same loads."""
-    x = np.array(trim.state.position.tolist() + [0, 0, 0] + trim.euler.tolist() + [0, 0, 0] +
+    x = np.array(trim.state.position_ned.tolist() + [0, 0, 0] + trim.euler.tolist() + [0, 0, 0] +
                  [0.01, -0.02, trim.rotor_speed, trim.tail_thrust])
     u = trim.controls.to_array()
     x_moving = x.copy()
@@ -205,8 +205,8 @@ def test_torque_free_rigid_body_conserves_momentum_and_energy():
     params = sh.HelicopterParams(aerodynamics=False, gravity=0.0, ground_contact=False, drivetrain="ideal")
     h = sh.Helicopter(params)
     s = sh.HelicopterState()
-    s.rates = np.array([5.0, 0.2, 0.3])  # mostly about x (the stable minor axis): no gimbal lock
-    s.velocity = np.array([0.5, -0.2, 0.1])
+    s.rates_body = np.array([5.0, 0.2, 0.3])  # mostly about x (the stable minor axis): no gimbal lock
+    s.velocity_body = np.array([0.5, -0.2, 0.1])
     h.reset(s)
     hist = h.run(10_000)  # 10 s at 1 kHz
     I = np.array([params.ixx, params.iyy, params.izz])
@@ -233,10 +233,10 @@ def test_nonlinear_free_response_follows_the_linear_model(heli, trim, lin):
     perturbed = [lin.states.index(n) for n in ("u", "v", "w", "p", "q", "r", "phi", "theta", "a", "b")]
     dx0[perturbed] = 1e-4 * rng.choice([-1.0, 1.0], size=len(perturbed))
     s = trim.state
-    x_trim = np.concatenate([s.position, s.velocity, s.euler, s.rates, [s.flap_a, s.flap_b, s.rotor_speed, s.tail_thrust]])
+    x_trim = np.concatenate([s.position_ned, s.velocity_body, s.euler, s.rates_body, [s.flap_a, s.flap_b, s.rotor_speed, s.tail_thrust]])
     x0 = x_trim + dx0
     start = sh.HelicopterState()
-    start.position, start.velocity, start.euler, start.rates = x0[0:3], x0[3:6], x0[6:9], x0[9:12]
+    start.position_ned, start.velocity_body, start.euler, start.rates_body = x0[0:3], x0[3:6], x0[6:9], x0[9:12]
     start.flap_a, start.flap_b, start.rotor_speed, start.tail_thrust = x0[12:16]
     start.servo = trim.controls
     h.reset(start, trim.controls)
@@ -335,8 +335,8 @@ def test_run_with_control_array_equals_stepping(heli, trim):
 def test_divergence_stops_the_run_with_a_status():
     h = sh.Helicopter(sh.HelicopterParams(ground_contact=False))
     s = sh.HelicopterState()
-    s.velocity = np.array([1e300, 0.0, 0.0])
-    s.rates = np.array([0.0, 1e300, 0.0])
+    s.velocity_body = np.array([1e300, 0.0, 0.0])
+    s.rates_body = np.array([0.0, 1e300, 0.0])
     h.reset(s)
     hist = h.run(1000)
     assert not hist.finite
@@ -448,8 +448,8 @@ def test_rotor_loads_satisfy_blade_element_momentum_theory(heli, trim, speed, cl
     descent (w > 0), checked against SPEC section 3's equations evaluated here."""
     p = heli.params
     s = sh.HelicopterState()
-    s.position = np.array([0.0, 0.0, -1.0])
-    s.velocity = np.array([speed, 0.0, climb])
+    s.position_ned = np.array([0.0, 0.0, -1.0])
+    s.velocity_body = np.array([speed, 0.0, climb])
     s.rotor_speed = trim.rotor_speed
     s.servo = trim.controls
     h = sh.Helicopter(heli.params)
@@ -486,12 +486,12 @@ def test_nonlinear_free_response_follows_the_decoupled_paper_models(heli, trim, 
     model = getattr(lin, block)
     idx = [lin.states.index(n) for n in model.states]
     s = trim.state
-    x_trim = np.concatenate([s.position, s.velocity, s.euler, s.rates, [s.flap_a, s.flap_b, s.rotor_speed, s.tail_thrust]])
+    x_trim = np.concatenate([s.position_ned, s.velocity_body, s.euler, s.rates_body, [s.flap_a, s.flap_b, s.rotor_speed, s.tail_thrust]])
     dx0 = 1e-4 * np.array([1.0, -1.0, 1.0, -1.0])
     x0 = x_trim.copy()
     x0[idx] += dx0
     start = sh.HelicopterState()
-    start.position, start.velocity, start.euler, start.rates = x0[0:3], x0[3:6], x0[6:9], x0[9:12]
+    start.position_ned, start.velocity_body, start.euler, start.rates_body = x0[0:3], x0[3:6], x0[6:9], x0[9:12]
     start.flap_a, start.flap_b, start.rotor_speed, start.tail_thrust = x0[12:16]
     start.servo = trim.controls
     h = sh.Helicopter(heli.params)

@@ -98,7 +98,7 @@ def test_yaw_angular_momentum_is_conserved_without_aerodynamics_or_tail():
     params = sh.HelicopterParams(aerodynamics=False, gravity=0.0)
     heli = sh.Helicopter(params)
     state = heli.resting_on_ground()
-    state.rates = np.array([0.0, 0.0, 0.7])
+    state.rates_body = np.array([0.0, 0.0, 0.7])
     state.rotor_speed = 150.0
     heli.reset(state, sh.Controls(0.0, 0.0, 320.0, 0.0))
     hist = heli.run(10_000, sh.Controls(0.0, 0.0, 320.0, 0.0))
@@ -131,11 +131,11 @@ def _fly_rotor_step(params, offset: float, feedforward: bool, seconds: float = 1
     rows = []
     for i in range(int(round(seconds / DT))):
         s = heli.state
-        c = ctl.update_inner(s.euler, s.rates, offset if i > 0 else 0.0, 0.0, 0.0, DT)
+        c = ctl.update_inner(s.euler, s.rates_body, offset if i > 0 else 0.0, 0.0, 0.0, DT)
         heli.step(c)
         out = heli.rotor_outputs()
         s = heli.state
-        rows.append((heli.time, s.rotor_speed, s.rates[2], s.euler[2], out.torque, s.tail_thrust))
+        rows.append((heli.time, s.rotor_speed, s.rates_body[2], s.euler[2], out.torque, s.tail_thrust))
     return trim, np.array(rows)
 
 
@@ -215,7 +215,7 @@ def test_vertical_gust_steps_the_rotor_torque_at_once_and_the_body_torque_throug
         ry = np.array([[math.cos(theta), 0, math.sin(theta)], [0, 1, 0], [-math.sin(theta), 0, math.cos(theta)]])
         rz = np.array([[math.cos(psi), -math.sin(psi), 0], [math.sin(psi), math.cos(psi), 0], [0, 0, 1]])
         rot = rz @ ry @ rx  # body -> NED (SPEC section 3)
-        return rot @ (np.asarray(state.velocity) - np.array([0.0, 0.0, w_air]))
+        return rot @ (np.asarray(state.velocity_body) - np.array([0.0, 0.0, w_air]))
 
     heli.step(trim.controls, wind_for(heli.state))
     first = heli.rotor_outputs()

@@ -25,7 +25,7 @@ def test_drop_lands_and_settles_without_going_through_the_ground():
     p = GROUND
     h = sh.Helicopter(p)
     s = h.resting_on_ground()
-    s.position = np.array([0.0, 0.0, -0.3])
+    s.position_ned = np.array([0.0, 0.0, -0.3])
     s.euler = np.array([0.05, -0.03, 0.4])
     h.reset(s)
     hist = h.run(3000)

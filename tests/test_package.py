@@ -166,3 +166,14 @@ def test_i2a_mode_is_the_settings_word_and_iterate_warns():
         sh.I2A(no_such_setting=1)
     with pytest.raises(ValueError, match="mode"):
         sh.I2A(mode="fast")
+
+
+def test_state_fields_say_their_frame_and_the_old_names_warn():
+    state = sh.Helicopter().trim_hover(height=1.5).state
+    assert state.position_ned[2] == -1.5
+    for old, new in (("position", "position_ned"), ("velocity", "velocity_body"), ("rates", "rates_body")):
+        with pytest.warns(DeprecationWarning, match=f"HelicopterState.{new}"):
+            assert (getattr(state, old) == getattr(state, new)).all()
+    with pytest.warns(DeprecationWarning):
+        state.position = np.array([1.0, 2.0, -3.0])
+    assert state.position_ned.tolist() == [1.0, 2.0, -3.0]

@@ -1,6 +1,6 @@
 """SPEC section 8's acceptance for the three experiments, over several seeds.
 
-Every bound here is SPEC 8's (decided 2026-12-14) or the paper's, never a number taken from a
+Every bound here is SPEC 8's or the paper's, never a number taken from a
 run: in W20 = 5 m/s gusts, for every seed, the 2D snapshot estimate within 1 cm rms of truth and
 the vehicle within 8 cm of the snapshot point, the 3D height estimate within 2 cm rms, the
 take-off height within 10 % at the snapshot, and every run completes; in calm air the paper's

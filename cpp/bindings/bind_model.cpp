@@ -42,6 +42,23 @@ void add_field(ParamsClass& cls, const char* name, T HelicopterParams::*member, 
   }
 }
 
+// A field's old name: reads and writes it with a DeprecationWarning naming the new one.
+template <typename Class, typename T>
+void deprecated_alias(py::class_<Class>& cls, const char* old_name, const char* new_name, T Class::*member) {
+  const std::string qualified_old = std::string(cls.attr("__name__").template cast<std::string>()) + "." + old_name;
+  cls.def_property(
+      old_name,
+      [member, qualified_old, new_name](const Class& c) {
+        warn_renamed(qualified_old.c_str(), new_name);
+        return c.*member;
+      },
+      [member, qualified_old, new_name](Class& c, const T& value) {
+        warn_renamed(qualified_old.c_str(), new_name);
+        c.*member = value;
+      },
+      "deprecated: the old name, without the frame");
+}
+
 py::dict params_to_dict(const HelicopterParams& p) {
   py::object self = py::cast(p);
   py::dict d;
@@ -154,15 +171,15 @@ void bind_model(py::module_& m) {
                ", rotor_speed=" + to_repr(c.rotor_speed) + ", tail_thrust=" + to_repr(c.tail_thrust) + ")";
       });
 
-  py::class_<HelicopterState>(m, "HelicopterState",
-                              "Full state: position (NED, m), velocity (body, m/s), euler (roll, pitch, yaw; "
-                              "rad), rates (body, rad/s), flap_a, flap_b (rad), rotor_speed (rad/s), "
-                              "tail_thrust (N), servo (Controls: servo outputs).")
-      .def(py::init<>())
-      .def_readwrite("position", &HelicopterState::position)
-      .def_readwrite("velocity", &HelicopterState::velocity)
-      .def_readwrite("euler", &HelicopterState::euler)
-      .def_readwrite("rates", &HelicopterState::rates)
+  py::class_<HelicopterState> state_class(m, "HelicopterState",
+                              "Full state: position_ned (m), velocity_body (m/s), euler (roll, pitch, yaw; "
+                              "rad), rates_body (rad/s), flap_a, flap_b (rad), rotor_speed (rad/s), "
+                              "tail_thrust (N), servo (Controls: servo outputs).");
+  state_class.def(py::init<>())
+      .def_readwrite("position_ned", &HelicopterState::position_ned, "NED, m")
+      .def_readwrite("velocity_body", &HelicopterState::velocity_body, "body (u, v, w), m/s, ground-relative")
+      .def_readwrite("euler", &HelicopterState::euler, "(roll, pitch, yaw), rad")
+      .def_readwrite("rates_body", &HelicopterState::rates_body, "body (p, q, r), rad/s")
       .def_readwrite("flap_a", &HelicopterState::flap_a)
       .def_readwrite("flap_b", &HelicopterState::flap_b)
       .def_readwrite("rotor_speed", &HelicopterState::rotor_speed)
@@ -170,11 +187,15 @@ void bind_model(py::module_& m) {
       .def_readwrite("servo", &HelicopterState::servo)
       .def("__repr__", [](const HelicopterState& s) {
         auto v3 = [](const Eigen::Vector3d& v) { return "(" + to_repr(v[0]) + ", " + to_repr(v[1]) + ", " + to_repr(v[2]) + ")"; };
-        return "HelicopterState(position=" + v3(s.position) + ", velocity=" + v3(s.velocity) + ", euler=" +
-               v3(s.euler) + ", rates=" + v3(s.rates) + ", flap_a=" + to_repr(s.flap_a) + ", flap_b=" +
+        return "HelicopterState(position_ned=" + v3(s.position_ned) + ", velocity_body=" + v3(s.velocity_body) +
+               ", euler=" + v3(s.euler) + ", rates_body=" + v3(s.rates_body) + ", flap_a=" + to_repr(s.flap_a) + ", flap_b=" +
                to_repr(s.flap_b) + ", rotor_speed=" + to_repr(s.rotor_speed) + ", tail_thrust=" +
                to_repr(s.tail_thrust) + ")";
       });
+  // The old names, without the frame, kept for one release.
+  deprecated_alias(state_class, "position", "HelicopterState.position_ned", &HelicopterState::position_ned);
+  deprecated_alias(state_class, "velocity", "HelicopterState.velocity_body", &HelicopterState::velocity_body);
+  deprecated_alias(state_class, "rates", "HelicopterState.rates_body", &HelicopterState::rates_body);
 
   py::class_<RotorOutputs>(m, "RotorOutputs", "Forces (N) and moments (N m) in body axes and rotor quantities.")
       .def_readonly("force", &RotorOutputs::force)

@@ -58,7 +58,7 @@ bool skids_on_ground(const HelicopterParams& p, const ContinuousState& x) {
 HelicopterState resting_on_ground(const HelicopterParams& p) {
   HelicopterState s;
   const double sink = (p.ground_contact && p.ground_stiffness > 0.0) ? p.mass * p.gravity / p.ground_stiffness : 0.0;
-  s.position = Eigen::Vector3d(0.0, 0.0, -(p.skid_height - sink));
+  s.position_ned = Eigen::Vector3d(0.0, 0.0, -(p.skid_height - sink));
   s.servo.rotor_speed = std::max(0.0, p.rotor_speed_min);
   return s;
 }

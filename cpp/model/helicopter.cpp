@@ -41,10 +41,10 @@ void Helicopter::reset(const HelicopterState& s, const Controls& fill) {
   auto finite3 = [](const Eigen::Vector3d& v, const char* name) {
     for (int i = 0; i < 3; ++i) require_finite(v[i], name);
   };
-  finite3(s.position, "state.position");
-  finite3(s.velocity, "state.velocity");
+  finite3(s.position_ned, "state.position_ned");
+  finite3(s.velocity_body, "state.velocity_body");
   finite3(s.euler, "state.euler");
-  finite3(s.rates, "state.rates");
+  finite3(s.rates_body, "state.rates_body");
   require_finite(s.flap_a, "state.flap_a");
   require_finite(s.flap_b, "state.flap_b");
   require_non_negative(s.rotor_speed, "state.rotor_speed");
@@ -169,10 +169,10 @@ int Helicopter::run(int n, const double* commands, std::ptrdiff_t command_stride
 HelicopterState Helicopter::state() const {
   busy_.check("Helicopter", "state");
   HelicopterState s;
-  s.position = x_.segment<3>(kX);
-  s.velocity = x_.segment<3>(kU);
+  s.position_ned = x_.segment<3>(kX);
+  s.velocity_body = x_.segment<3>(kU);
   s.euler = x_.segment<3>(kPhi);
-  s.rates = x_.segment<3>(kP);
+  s.rates_body = x_.segment<3>(kP);
   s.flap_a = x_[kFlapA];
   s.flap_b = x_[kFlapB];
   s.rotor_speed = x_[kOmega];

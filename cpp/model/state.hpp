@@ -19,10 +19,10 @@ struct Controls {
 };
 
 struct HelicopterState {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // NED, m
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // body (u, v, w), m/s, ground-relative
+  Eigen::Vector3d position_ned = Eigen::Vector3d::Zero();  // NED, m
+  Eigen::Vector3d velocity_body = Eigen::Vector3d::Zero();  // body (u, v, w), m/s, ground-relative
   Eigen::Vector3d euler = Eigen::Vector3d::Zero();     // (roll phi, pitch theta, yaw psi), rad
-  Eigen::Vector3d rates = Eigen::Vector3d::Zero();     // body (p, q, r), rad/s
+  Eigen::Vector3d rates_body = Eigen::Vector3d::Zero();     // body (p, q, r), rad/s
   double flap_a = 0.0;       // TPP tilt aft, rad
   double flap_b = 0.0;       // TPP tilt right, rad
   double rotor_speed = 0.0;  // Omega, rad/s
@@ -46,7 +46,7 @@ using ContinuousState = Eigen::Matrix<double, kNumContinuous, 1>;
 // The continuous part of a state, in StateIndex order (the servo outputs are not in it).
 inline ContinuousState continuous_state(const HelicopterState& s) {
   ContinuousState x;
-  x << s.position, s.velocity, s.euler, s.rates, s.flap_a, s.flap_b, s.rotor_speed, s.tail_thrust;
+  x << s.position_ned, s.velocity_body, s.euler, s.rates_body, s.flap_a, s.flap_b, s.rotor_speed, s.tail_thrust;
   return x;
 }
 

@@ -114,7 +114,7 @@ Trim trim_hover(const HelicopterParams& params, double height, double yaw, const
   trim.residual = xdot.cwiseAbs().maxCoeff();
   if (!(trim.residual < 1e-8))
     throw std::runtime_error("trim_hover did not converge: residual " + std::to_string(trim.residual));
-  trim.state.position = x.segment<3>(kX);
+  trim.state.position_ned = x.segment<3>(kX);
   trim.state.euler = x.segment<3>(kPhi);
   trim.state.flap_a = x[kFlapA];
   trim.state.flap_b = x[kFlapB];

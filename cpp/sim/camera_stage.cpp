@@ -32,7 +32,7 @@ Eigen::Vector3d CameraStage::camera_position(const Eigen::Vector3d& position, co
 
 void CameraStage::render(const Helicopter& heli, double t, std::uint8_t* out) {
   const HelicopterState s = heli.state();
-  renderer_->render(camera_position(s.position, body_to_ned(s.euler), t), s.euler, out);
+  renderer_->render(camera_position(s.position_ned, body_to_ned(s.euler), t), s.euler, out);
 }
 
 void CameraStage::queue_ahead(int frame, int last_frame, const Helicopter& heli, const Controls& fill,

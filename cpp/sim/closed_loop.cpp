@@ -45,12 +45,12 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
   const ClosedLoopConfig& c = config_;
   trim_ = heli_.trim_hover(c.initial_height, c.initial_yaw, c.wind.mean_wind_ned);
   HelicopterState state = trim_.state;
-  state.position << c.initial_position_ne[0], c.initial_position_ne[1], -c.initial_height;
-  state.velocity = body_to_ned(state.euler).transpose() * c.initial_velocity_ned;
+  state.position_ned << c.initial_position_ne[0], c.initial_position_ne[1], -c.initial_height;
+  state.velocity_body = body_to_ned(state.euler).transpose() * c.initial_velocity_ned;
   heli_.reset(state, trim_.controls);
   command_ = trim_.controls;
   imu_.euler = state.euler;
-  imu_.rates = state.rates;
+  imu_.rates = state.rates_body;
   imu_.accel = heli_.specific_force_body();
   external_.position_ne = c.initial_position_ne;
   external_.velocity_ne.setZero();

@@ -81,7 +81,7 @@ void RenderAhead::submit(int frame, int now, const Helicopter& heli, const Contr
       const Clock::time_point r0 = Clock::now();
       s.predict_time = std::chrono::duration<double>(r0 - p0).count();
       s.predicted = predictor->state_vector();
-      if (predictor->state_is_finite() && -predictor->state().position[2] > 0.0) {
+      if (predictor->state_is_finite() && -predictor->state().position_ned[2] > 0.0) {
         render_(*predictor, t, s.image.data());
         s.rendered = true;
       }

@@ -24,7 +24,7 @@ I2AParams I2AParams::accurate() {
   // the rows estimate of a 0.55 px vibration came out 2-5 % off (200-400 px cameras; every 4th
   // row: -2.2 % at 200 px, within 0.3 % at 300-400 px; every 2nd: within 0.3 %). On the
   // generated hard scenes, with and without 2 gray levels of noise, every 4th row is as
-  // precise as every 2nd (benchmarks/vision.py, 2026-12-15). The iterations are bound by memory
+  // precise as every 2nd (benchmarks/vision.py). The iterations are bound by memory
   // traffic (reference rows y-1, y, y+1 and current rows y, y+1 per sampled row): 5/8 of it.
   p.row_stride = 4;
   return p;

@@ -465,7 +465,7 @@ class Controls:
         ...
 class HelicopterState:
     """
-    Full state: position (NED, m), velocity (body, m/s), euler (roll, pitch, yaw; rad), rates (body, rad/s), flap_a, flap_b (rad), rotor_speed (rad/s), tail_thrust (N), servo (Controls: servo outputs).
+    Full state: position_ned (m), velocity_body (m/s), euler (roll, pitch, yaw; rad), rates_body (rad/s), flap_a, flap_b (rad), rotor_speed (rad/s), tail_thrust (N), servo (Controls: servo outputs).
     """
     servo: Controls
     def __init__(self) -> None:
@@ -474,7 +474,9 @@ class HelicopterState:
         ...
     @property
     def euler(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+        """
+        (roll, pitch, yaw), rad
+        """
     @euler.setter
     def euler(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
         ...
@@ -492,15 +494,35 @@ class HelicopterState:
         ...
     @property
     def position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+        """
+        deprecated: the old name, without the frame
+        """
     @position.setter
-    def position(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+    def position(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def position_ned(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        NED, m
+        """
+    @position_ned.setter
+    def position_ned(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
         ...
     @property
     def rates(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+        """
+        deprecated: the old name, without the frame
+        """
     @rates.setter
-    def rates(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+    def rates(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def rates_body(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        body (p, q, r), rad/s
+        """
+    @rates_body.setter
+    def rates_body(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
         ...
     @property
     def rotor_speed(self) -> float:
@@ -516,9 +538,19 @@ class HelicopterState:
         ...
     @property
     def velocity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
-        ...
+        """
+        deprecated: the old name, without the frame
+        """
     @velocity.setter
-    def velocity(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+    def velocity(self, arg1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
+        ...
+    @property
+    def velocity_body(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        body (u, v, w), m/s, ground-relative
+        """
+    @velocity_body.setter
+    def velocity_body(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"]) -> None:
         ...
 class RotorOutputs:
     """
