@@ -308,3 +308,22 @@ def test_the_old_mean_wind_name_warns_and_still_works():
         assert d.mean_wind == (1.0, 2.0, 0.0)
     with pytest.raises(TypeError, match="not both"):
         sh.Dryden(mean_wind=(1.0, 0.0, 0.0), mean_wind_ned=(1.0, 0.0, 0.0))
+
+
+def test_dryden_and_vibration_hold_the_core_params_and_take_their_fields_by_name():
+    # One home for the field lists: the constructors take exactly the C++ structs' fields.
+    import inspect
+    import pickle
+
+    for cls, fields in ((sh.Dryden, sh.wind.DRYDEN_FIELDS), (sh.Vibration, sh.wind.VIBRATION_FIELDS)):
+        keywords = [p.name for p in inspect.signature(cls).parameters.values()
+                    if p.kind is p.POSITIONAL_OR_KEYWORD]
+        assert keywords == list(fields)
+    d = sh.Dryden(w20=3.0, seed=7, convection="airspeed")
+    assert d.params.w20 == 3.0 and d.params.seed == 7 and d.params.convection == sh.GustConvection.airspeed
+    assert d.replace(seed=8).seed == 8 and d.seed == 7 and d.replace() == d and hash(d.replace()) == hash(d)
+    assert pickle.loads(pickle.dumps(d)) == d
+    with pytest.raises(AttributeError):
+        d.w20 = 1.0
+    v = sh.Vibration(frequency_hz=0)
+    assert v.frequency_hz is None and pickle.loads(pickle.dumps(v)) == v and v.params.frequency_hz == 0.0

@@ -59,6 +59,14 @@ void bind_env(py::module_& m) {
 
   py::class_<DrydenParams>(m, "DrydenParams", "MIL-F-8785C low-altitude Dryden turbulence settings (SI).")
       .def(py::init<>())
+      .def_static(
+          "fields",
+          [] {
+            py::list out;
+            DrydenParams::for_each_field([&out](const char* name, auto) { out.append(name); });
+            return py::tuple(out);
+          },
+          "The field names, in order.")
       .def_readwrite("w20", &DrydenParams::w20, "Wind speed at 20 ft, m/s (sigma_w = 0.1 W20).")
       .def_readwrite("height", &DrydenParams::height,
                      "Height above ground, m (raised to min_model_height in the formulas).")
@@ -133,6 +141,14 @@ void bind_env(py::module_& m) {
 
   py::class_<VibrationParams>(m, "VibrationParams", "Rotor vibration of the camera pose.")
       .def(py::init<>())
+      .def_static(
+          "fields",
+          [] {
+            py::list out;
+            VibrationParams::for_each_field([&out](const char* name, auto) { out.append(name); });
+            return py::tuple(out);
+          },
+          "The field names, in order.")
       .def_readwrite("horizontal_accel", &VibrationParams::horizontal_accel, "m/s^2 on body x and y.")
       .def_readwrite("vertical_accel", &VibrationParams::vertical_accel, "m/s^2 on body z.")
       .def_readwrite("frequency_hz", &VibrationParams::frequency_hz, "Hz; 0 means rotor speed / (2 pi).")

@@ -84,6 +84,22 @@ struct DrydenParams {
   double span = 0.0;
 
   void validate() const;  // throws std::invalid_argument naming the field
+
+  /// f(name, member) for every field, in order: the one list of them (bindings, Python).
+  template <typename F>
+  static void for_each_field(F&& f) {
+    f("w20", &DrydenParams::w20);
+    f("height", &DrydenParams::height);
+    f("airspeed", &DrydenParams::airspeed);
+    f("seed", &DrydenParams::seed);
+    f("mean_wind_ned", &DrydenParams::mean_wind_ned);
+    f("span", &DrydenParams::span);
+    f("convection", &DrydenParams::convection);
+    f("airspeed_floor", &DrydenParams::airspeed_floor);
+    f("min_model_height", &DrydenParams::min_model_height);
+    f("vertical_gusts", &DrydenParams::vertical_gusts);
+    f("horizontal_gusts", &DrydenParams::horizontal_gusts);
+  }
 };
 
 // The model's derived numbers for one DrydenParams.

@@ -24,6 +24,16 @@ struct VibrationParams {
   double vertical_phase = 0.0;           // rad
 
   void validate() const;  // throws std::invalid_argument naming the field
+
+  /// f(name, member) for every field, in order: the one list of them (bindings, Python).
+  template <typename F>
+  static void for_each_field(F&& f) {
+    f("horizontal_accel", &VibrationParams::horizontal_accel);
+    f("vertical_accel", &VibrationParams::vertical_accel);
+    f("frequency_hz", &VibrationParams::frequency_hz);
+    f("horizontal_phase", &VibrationParams::horizontal_phase);
+    f("vertical_phase", &VibrationParams::vertical_phase);
+  }
 };
 
 class Vibration {

@@ -10,23 +10,25 @@ C++ core (``cpp/env/``), so what you sample here is exactly what the closed loop
 """
 from __future__ import annotations
 
-import dataclasses
 import functools
 import warnings
-from typing import Any, Optional, Sequence, Tuple, Union, cast
+from typing import Any, Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
 from . import _checks, _core
 
-__all__ = ["Dryden", "Vibration", "Rng", "G", "hover_rotor_speed", "rotor_span"]
+__all__ = ["Dryden", "Vibration", "DRYDEN_FIELDS", "VIBRATION_FIELDS", "Rng", "G", "hover_rotor_speed", "rotor_span"]
 
 #: Standard gravity, m/s^2 (the core's, cpp/common/constants.hpp).
 G: float = _core.STANDARD_GRAVITY
 
-# The defaults of every field below are the C++ structs' (one home for each number).
+# The defaults of every field below are the C++ structs' (one home for each number), and so
+# are the field lists.
 _DRYDEN = _core.DrydenParams()
 _VIBRATION = _core.VibrationParams()
+DRYDEN_FIELDS: Tuple[str, ...] = tuple(_core.DrydenParams.fields())
+VIBRATION_FIELDS: Tuple[str, ...] = tuple(_core.VibrationParams.fields())
 
 
 @functools.lru_cache(maxsize=1)
@@ -46,7 +48,6 @@ Rng = _core.Rng
 ArrayLike = Union[float, Sequence[float], np.ndarray]
 
 
-@dataclasses.dataclass(frozen=True)
 class Dryden:
     """Dryden turbulence, MIL-F-8785C low-altitude form (SPEC section 4).
 
@@ -82,37 +83,119 @@ class Dryden:
     convected past the vehicle along +u, as by the mean wind) and ``p`` from its own spectrum.
     """
 
-    w20: float = _DRYDEN.w20
-    height: float = _DRYDEN.height
-    airspeed: float = _DRYDEN.airspeed
-    seed: int = _DRYDEN.seed
-    mean_wind_ned: Tuple[float, float, float] = cast(Tuple[float, float, float],
-                                                     tuple(float(x) for x in _DRYDEN.mean_wind_ned))
-    span: Optional[float] = None
-    convection: str = _DRYDEN.convection.name
-    airspeed_floor: float = _DRYDEN.airspeed_floor
-    min_model_height: float = _DRYDEN.min_model_height
-    vertical_gusts: bool = _DRYDEN.vertical_gusts
-    horizontal_gusts: bool = _DRYDEN.horizontal_gusts
+    __slots__ = ("_params",)
+    _params: _core.DrydenParams
 
-    def __post_init__(self) -> None:
-        mean = np.asarray(self.mean_wind_ned, dtype=float)
+    def __init__(
+        self,
+        w20: float = _DRYDEN.w20,
+        height: float = _DRYDEN.height,
+        airspeed: float = _DRYDEN.airspeed,
+        seed: int = _DRYDEN.seed,
+        mean_wind_ned: Optional[Sequence[float]] = None,
+        span: Optional[float] = None,
+        convection: str = _DRYDEN.convection.name,
+        airspeed_floor: float = _DRYDEN.airspeed_floor,
+        min_model_height: float = _DRYDEN.min_model_height,
+        vertical_gusts: bool = _DRYDEN.vertical_gusts,
+        horizontal_gusts: bool = _DRYDEN.horizontal_gusts,
+        *,
+        mean_wind: Optional[Sequence[float]] = None,
+    ) -> None:
+        if mean_wind is not None:  # the deprecated name of mean_wind_ned (one release)
+            if mean_wind_ned is not None:
+                raise TypeError("Dryden: give mean_wind_ned, not both it and its deprecated name mean_wind")
+            warnings.warn("Dryden(mean_wind=) is deprecated: use mean_wind_ned=", DeprecationWarning, stacklevel=2)
+            mean_wind_ned = mean_wind
+        mean = np.asarray(_DRYDEN.mean_wind_ned if mean_wind_ned is None else mean_wind_ned, dtype=float)
         if mean.shape != (3,):
             raise ValueError(f"mean_wind_ned must have 3 components (north, east, down), got shape {mean.shape}")
-        object.__setattr__(self, "mean_wind_ned", tuple(float(x) for x in mean))
-        if self.span is None:
-            object.__setattr__(self, "span", rotor_span())
-        for name in ("w20", "height", "airspeed", "span", "airspeed_floor", "min_model_height"):
-            object.__setattr__(self, name, _checks.number(name, getattr(self, name)))
-        if self.convection not in _core.GustConvection.__members__:
+        if convection not in _core.GustConvection.__members__:
             raise ValueError(f"convection must be one of {sorted(_core.GustConvection.__members__)}, "
-                             f"got {self.convection!r}")
-        for name in ("vertical_gusts", "horizontal_gusts"):
-            if not isinstance(getattr(self, name), (bool, np.bool_)):
-                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
-            object.__setattr__(self, name, bool(getattr(self, name)))
-        object.__setattr__(self, "seed", _checks.seed(self.seed))
-        self.params.validate()  # ValueError naming the field
+                             f"got {convection!r}")
+        for name, flag in (("vertical_gusts", vertical_gusts), ("horizontal_gusts", horizontal_gusts)):
+            if not isinstance(flag, (bool, np.bool_)):
+                raise ValueError(f"{name} must be True or False, got {flag!r}")
+        p = _core.DrydenParams()
+        p.w20 = _checks.number("w20", w20)
+        p.height = _checks.number("height", height)
+        p.airspeed = _checks.number("airspeed", airspeed)
+        p.seed = _checks.seed(seed)
+        p.mean_wind_ned = mean
+        p.span = _checks.number("span", rotor_span() if span is None else span)
+        p.convection = _core.GustConvection.__members__[convection]
+        p.airspeed_floor = _checks.number("airspeed_floor", airspeed_floor)
+        p.min_model_height = _checks.number("min_model_height", min_model_height)
+        p.vertical_gusts, p.horizontal_gusts = bool(vertical_gusts), bool(horizontal_gusts)
+        p.validate()  # ValueError naming the field
+        object.__setattr__(self, "_params", p)
+
+    # -- the settings, read from the C++ struct (immutable here) -------------------------
+    @property
+    def w20(self) -> float:
+        return float(self._params.w20)
+
+    @property
+    def height(self) -> float:
+        return float(self._params.height)
+
+    @property
+    def airspeed(self) -> float:
+        return float(self._params.airspeed)
+
+    @property
+    def seed(self) -> int:
+        return int(self._params.seed)
+
+    @property
+    def mean_wind_ned(self) -> Tuple[float, float, float]:
+        x, y, z = (float(v) for v in self._params.mean_wind_ned)
+        return (x, y, z)
+
+    @property
+    def span(self) -> float:
+        return float(self._params.span)
+
+    @property
+    def convection(self) -> str:
+        return str(self._params.convection.name)
+
+    @property
+    def airspeed_floor(self) -> float:
+        return float(self._params.airspeed_floor)
+
+    @property
+    def min_model_height(self) -> float:
+        return float(self._params.min_model_height)
+
+    @property
+    def vertical_gusts(self) -> bool:
+        return bool(self._params.vertical_gusts)
+
+    @property
+    def horizontal_gusts(self) -> bool:
+        return bool(self._params.horizontal_gusts)
+
+    def _fields(self) -> Dict[str, Any]:
+        """The settings by name: the C++ struct's field list, as the constructor takes them."""
+        return {name: getattr(self, name) for name in DRYDEN_FIELDS}
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Dryden):
+            return NotImplemented
+        return self._fields() == other._fields()
+
+    def __hash__(self) -> int:
+        return hash(tuple(self._fields().items()))
+
+    def __repr__(self) -> str:
+        return "Dryden(" + ", ".join(f"{k}={v!r}" for k, v in self._fields().items()) + ")"
+
+    def __reduce__(self) -> Tuple[Any, ...]:
+        return (_dryden_from_fields, (tuple(self._fields().items()),))
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError(f"Dryden is immutable: use d.replace({name}=...)")
 
     @property
     def mean_wind(self) -> Tuple[float, float, float]:
@@ -125,17 +208,16 @@ class Dryden:
     def params(self) -> _core.DrydenParams:
         """The C++ ``DrydenParams`` (a fresh copy) the closed loop is configured with."""
         p = _core.DrydenParams()
-        p.w20, p.height, p.airspeed, p.seed = self.w20, self.height, self.airspeed, self.seed
-        p.mean_wind_ned = np.asarray(self.mean_wind_ned, dtype=float)
-        p.span = cast(float, self.span)  # __post_init__ replaced None by the rotor span
-        p.convection = _core.GustConvection.__members__[self.convection]
-        p.airspeed_floor, p.min_model_height = self.airspeed_floor, self.min_model_height
-        p.vertical_gusts, p.horizontal_gusts = self.vertical_gusts, self.horizontal_gusts
+        for name in DRYDEN_FIELDS:
+            setattr(p, name, getattr(self._params, name))
         return p
 
     def replace(self, **changes: Any) -> "Dryden":
         """A copy with some fields changed, e.g. ``d.replace(seed=1)``."""
-        return dataclasses.replace(self, **changes)
+        unknown = set(changes) - set(DRYDEN_FIELDS)
+        if unknown:
+            raise TypeError(f"Dryden has no field(s) {sorted(unknown)}; fields: {DRYDEN_FIELDS}")
+        return Dryden(**{**self._fields(), **changes})
 
     # -- derived numbers -----------------------------------------------------------------
     @property
@@ -211,24 +293,11 @@ class Dryden:
         return self.generator(dt).sample(n, frame == "ned", bool(rates))
 
 
-_dryden_init = Dryden.__init__
+def _dryden_from_fields(items: Tuple[Tuple[str, Any], ...]) -> Dryden:
+    """Module-level constructor for pickling."""
+    return Dryden(**dict(items))
 
 
-@functools.wraps(_dryden_init)
-def _dryden_init_accepting_old_names(self: Dryden, *args: Any, mean_wind: Any = None, **kwargs: Any) -> None:
-    # mean_wind= is the deprecated name of mean_wind_ned= (one release).
-    if mean_wind is not None:
-        if "mean_wind_ned" in kwargs:
-            raise TypeError("Dryden: give mean_wind_ned, not both it and its deprecated name mean_wind")
-        warnings.warn("Dryden(mean_wind=) is deprecated: use mean_wind_ned=", DeprecationWarning, stacklevel=2)
-        kwargs["mean_wind_ned"] = mean_wind
-    _dryden_init(self, *args, **kwargs)
-
-
-Dryden.__init__ = _dryden_init_accepting_old_names  # type: ignore[method-assign]  # adds the deprecated keyword
-
-
-@dataclasses.dataclass(frozen=True)
 class Vibration:
     """Once-per-rev rotor vibration of the camera pose (SPEC section 4).
 
@@ -244,28 +313,74 @@ class Vibration:
     :func:`hover_rotor_speed` (~301.6 rad/s, 48.0 Hz) is used.
     """
 
-    horizontal_accel: float = _VIBRATION.horizontal_accel
-    vertical_accel: float = _VIBRATION.vertical_accel
-    frequency_hz: Optional[float] = None
-    horizontal_phase: float = _VIBRATION.horizontal_phase
-    vertical_phase: float = _VIBRATION.vertical_phase
+    __slots__ = ("_params",)
+    _params: _core.VibrationParams
 
-    def __post_init__(self) -> None:
-        if self.frequency_hz is not None and float(self.frequency_hz) == 0.0:
-            object.__setattr__(self, "frequency_hz", None)
-        for name in ("horizontal_accel", "vertical_accel", "horizontal_phase", "vertical_phase"):
-            object.__setattr__(self, name, float(getattr(self, name)))
-        if self.frequency_hz is not None:
-            object.__setattr__(self, "frequency_hz", float(self.frequency_hz))
-        self.params.validate()
+    def __init__(
+        self,
+        horizontal_accel: float = _VIBRATION.horizontal_accel,
+        vertical_accel: float = _VIBRATION.vertical_accel,
+        frequency_hz: Optional[float] = None,
+        horizontal_phase: float = _VIBRATION.horizontal_phase,
+        vertical_phase: float = _VIBRATION.vertical_phase,
+    ) -> None:
+        p = _core.VibrationParams()
+        p.horizontal_accel = _checks.number("horizontal_accel", horizontal_accel)
+        p.vertical_accel = _checks.number("vertical_accel", vertical_accel)
+        p.frequency_hz = 0.0 if frequency_hz is None else _checks.number("frequency_hz", frequency_hz)
+        p.horizontal_phase = _checks.number("horizontal_phase", horizontal_phase)
+        p.vertical_phase = _checks.number("vertical_phase", vertical_phase)
+        p.validate()  # ValueError naming the field
+        object.__setattr__(self, "_params", p)
+
+    @property
+    def horizontal_accel(self) -> float:
+        return float(self._params.horizontal_accel)
+
+    @property
+    def vertical_accel(self) -> float:
+        return float(self._params.vertical_accel)
+
+    @property
+    def frequency_hz(self) -> Optional[float]:
+        """The given frequency, Hz, or None for the rotor frequency."""
+        f = float(self._params.frequency_hz)
+        return None if f == 0.0 else f
+
+    @property
+    def horizontal_phase(self) -> float:
+        return float(self._params.horizontal_phase)
+
+    @property
+    def vertical_phase(self) -> float:
+        return float(self._params.vertical_phase)
+
+    def _fields(self) -> Dict[str, Any]:
+        return {name: getattr(self, name) for name in VIBRATION_FIELDS}
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Vibration):
+            return NotImplemented
+        return self._fields() == other._fields()
+
+    def __hash__(self) -> int:
+        return hash(tuple(self._fields().items()))
+
+    def __repr__(self) -> str:
+        return "Vibration(" + ", ".join(f"{k}={v!r}" for k, v in self._fields().items()) + ")"
+
+    def __reduce__(self) -> Tuple[Any, ...]:
+        return (_vibration_from_fields, (tuple(self._fields().items()),))
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError("Vibration is immutable: make a new one")
 
     @property
     def params(self) -> _core.VibrationParams:
-        """The C++ ``VibrationParams`` (frequency_hz = 0 for "the rotor frequency")."""
+        """The C++ ``VibrationParams`` (a fresh copy; frequency_hz = 0 for "the rotor frequency")."""
         p = _core.VibrationParams()
-        p.horizontal_accel, p.vertical_accel = self.horizontal_accel, self.vertical_accel
-        p.frequency_hz = 0.0 if self.frequency_hz is None else self.frequency_hz
-        p.horizontal_phase, p.vertical_phase = self.horizontal_phase, self.vertical_phase
+        for name in VIBRATION_FIELDS:
+            setattr(p, name, getattr(self._params, name))
         return p
 
     def model(self, rotor_speed: Optional[float] = None) -> _core.VibrationModel:
@@ -294,3 +409,8 @@ class Vibration:
             raise ValueError("t must be finite")
         out: np.ndarray = getattr(self.model(rotor_speed), method)(t.ravel())
         return out.reshape(t.shape + (3,))
+
+
+def _vibration_from_fields(items: Tuple[Tuple[str, Any], ...]) -> Vibration:
+    """Module-level constructor for pickling."""
+    return Vibration(**dict(items))

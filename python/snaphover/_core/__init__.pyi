@@ -846,6 +846,11 @@ class DrydenParams:
     """
     MIL-F-8785C low-altitude Dryden turbulence settings (SI).
     """
+    @staticmethod
+    def fields() -> tuple:
+        """
+        The field names, in order.
+        """
     def __init__(self) -> None:
         ...
     def __repr__(self) -> str:
@@ -1028,6 +1033,11 @@ class VibrationParams:
     """
     Rotor vibration of the camera pose.
     """
+    @staticmethod
+    def fields() -> tuple:
+        """
+        The field names, in order.
+        """
     def __init__(self) -> None:
         ...
     def validate(self) -> None:
