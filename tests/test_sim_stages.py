@@ -221,3 +221,15 @@ def test_imu_adds_its_bias_and_seeded_noise_of_the_configured_std():
     assert np.abs(gyro.mean(axis=0)).max() < 5 * 0.05 / math.sqrt(20000)
     again = stages.ImuModel(p)
     np.testing.assert_array_equal(again.sample(euler, rates, force).rates, samples[0].rates)
+
+
+def test_a_stage_built_on_its_own_refuses_the_configuration_the_loop_would():
+    # The validation is the core's (the stages' constructors), not the bindings': C++ callers
+    # building a stage get it too.
+    good = truth_config()
+    c = truth_config()
+    c.duration = -1.0
+    for build in (lambda: stages.Mission(c), lambda: stages.Estimation(c, 300.0), lambda: stages.WindSchedule(c)):
+        with pytest.raises(ValueError, match="duration"):
+            build()
+    assert stages.WindSchedule(good, frames_kept=3) is not None  # lag: frames_kept - 1

@@ -46,7 +46,6 @@ void bind_stages(py::module_& parent) {
   using MissionStage = WithConfig<Mission>;
   py::class_<MissionStage>(m, "Mission", "Events, triggers, references and feedback modes of a run.")
       .def(py::init([](const ClosedLoopConfig& config, std::function<void(bool)> on_position_feedback) {
-             config.validate();
              auto out = std::make_unique<MissionStage>();
              out->config = std::make_unique<ClosedLoopConfig>(config);
              out->stage = std::make_unique<Mission>(*out->config, std::move(on_position_feedback));
@@ -74,7 +73,6 @@ void bind_stages(py::module_& parent) {
   using EstimationStage = WithConfig<Estimation>;
   py::class_<EstimationStage>(m, "Estimation", "The closed loop's estimators, px to m, and the re-take rule.")
       .def(py::init([](const ClosedLoopConfig& config, double focal_px) {
-             config.validate();
              auto out = std::make_unique<EstimationStage>();
              out->config = std::make_unique<ClosedLoopConfig>(config);
              out->stage = std::make_unique<Estimation>(*out->config, focal_px);
@@ -103,14 +101,13 @@ void bind_stages(py::module_& parent) {
   using Winds = WithConfig<WindSchedule>;
   py::class_<Winds>(m, "WindSchedule", "The winds of every dynamics step, drawn frame by frame in order.")
       .def(py::init([](const ClosedLoopConfig& config, int frames_kept, int convection_lag) {
-             config.validate();
              auto out = std::make_unique<Winds>();
              out->config = std::make_unique<ClosedLoopConfig>(config);
              out->stage = std::make_unique<WindSchedule>(*out->config, out->config->steps_per_frame(), frames_kept,
-                                                         convection_lag < 0 ? frames_kept - 1 : convection_lag);
+                                                         convection_lag);
              return out;
            }),
-           py::arg("config"), py::arg("frames_kept") = 1, py::arg("convection_lag") = -1)
+           py::arg("config"), py::arg("frames_kept") = 1, py::arg("convection_lag") = WindSchedule::kLagOfFramesKept)
       .def("record_airspeed", [](Winds& w, int k, double airspeed) { w.stage->record_airspeed(k, airspeed); },
            py::arg("k"), py::arg("airspeed"), "the airspeed (m/s) at the start of frame k, in frame order")
       .def("convection_speed", [](const Winds& w, int k) { return w.stage->convection_speed(k); }, py::arg("k"),

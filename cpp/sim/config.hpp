@@ -227,6 +227,12 @@ struct ClosedLoopConfig {
   int record_frames = 0;
 
   void validate() const;
+  // This configuration, validated (throws as validate()): the stages take their configuration
+  // through it, so that a stage built on its own refuses what the closed loop would.
+  const ClosedLoopConfig& validated() const {
+    validate();
+    return *this;
+  }
   // The wind settings the run uses: wind with height <= 0 set to initial_height and span <= 0
   // to the vehicle's rotor diameter 2R.
   DrydenParams wind_params() const;

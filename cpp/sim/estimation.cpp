@@ -8,7 +8,7 @@
 namespace snaphover {
 
 Estimation::Estimation(const ClosedLoopConfig& c, double focal_px)
-    : config_(c),
+    : config_(c.validated()),
       focal_px_(focal_px),
       z0_(c.assumed_height),
       filter_(c.height_filter, c.helicopter.gravity),

@@ -10,7 +10,7 @@
 namespace snaphover {
 
 Mission::Mission(const ClosedLoopConfig& c, std::function<void(bool)> on_position_feedback)
-    : config_(c),
+    : config_(c.validated()),
       on_position_feedback_(std::move(on_position_feedback)),
       event_fired_(c.events.size(), false),
       velocity_feedback_(c.velocity_feedback_time <= 0.0),

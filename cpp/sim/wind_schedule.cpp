@@ -8,13 +8,13 @@
 namespace snaphover {
 
 WindSchedule::WindSchedule(const ClosedLoopConfig& config, int steps_per_frame, int frames_kept, int convection_lag)
-    : config_(config),
+    : config_(config.validated()),
       steps_per_frame_(steps_per_frame),
       kept_(static_cast<std::size_t>(std::max(frames_kept, 1)),
             std::vector<Eigen::Vector3d>(static_cast<std::size_t>(steps_per_frame))),
       kept_convection_(kept_.size(), kMissing),
-      convection_lag_(convection_lag) {
-  if (convection_lag < 0 || convection_lag + 1 < static_cast<int>(kept_.size()))
+      convection_lag_(convection_lag == kLagOfFramesKept ? static_cast<int>(kept_.size()) - 1 : convection_lag) {
+  if (convection_lag_ < 0 || convection_lag_ + 1 < static_cast<int>(kept_.size()))
     fail("WindSchedule: convection_lag must be at least frames_kept - 1 = ", kept_.size() - 1, ", got ",
          convection_lag);
   if (config.wind_enabled) {

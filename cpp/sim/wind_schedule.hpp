@@ -23,7 +23,11 @@ class WindSchedule {
  public:
   // Keeps the winds of the last `frames_kept` frames drawn (at least 1); convection_lag >= 0
   // frames (used with convection = airspeed): at least frames_kept - 1.
-  WindSchedule(const ClosedLoopConfig& config, int steps_per_frame, int frames_kept, int convection_lag);
+  // convection_lag = kLagOfFramesKept: frames_kept - 1, the least lag that keeps the stream the
+  // same whether the frames are drawn ahead or not.
+  static constexpr int kLagOfFramesKept = -1;
+  WindSchedule(const ClosedLoopConfig& config, int steps_per_frame, int frames_kept,
+               int convection_lag = kLagOfFramesKept);
 
   // The vehicle's airspeed at the start of frame k (m/s), recorded in frame order before the
   // frame's winds are drawn. Needed only with convection = airspeed (ignored otherwise).
