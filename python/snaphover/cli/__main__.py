@@ -3,4 +3,5 @@ import sys
 
 from . import main
 
-sys.exit(main())
+if __name__ == "__main__":  # not on import (the docs' autosummary imports every module)
+    sys.exit(main())
