@@ -28,7 +28,8 @@ extensions = [
 ]
 # .rst first: autosummary writes the API pages it generates with the first suffix.
 source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
-exclude_patterns = ["_build", "results/*_answer.md"]  # *_answer.md: a fragment the results pages include
+exclude_patterns = ["_build", "results/*_answer.md"]
+templates_path = ["_templates"]  # *_answer.md: a fragment the results pages include
 
 # Notebooks: their stored outputs; the tests run them.
 nb_execution_mode = "off"
@@ -40,6 +41,14 @@ autosummary_generate = True
 autodoc_member_order = "bysource"
 numpydoc_show_class_members = False
 numpydoc_validation_checks: set = set()
+
+# Types of other packages in signatures: without network there is no intersphinx inventory to
+# link them to, so their (unlinked) names are not reported as broken references.
+nitpick_ignore_regex = [
+    ("py:.*", r"(numpy|np|pandas|pd|matplotlib|pathlib|os|dask|distributed|concurrent|argparse|typing|"
+              r"collections|gymnasium|scipy)(\..*)?"),
+    ("py:class", r"(Path|PathLike|ArrayLike|NDArray)"),
+]
 
 html_theme = "pydata_sphinx_theme"
 html_title = f"snaphover {release}"
