@@ -51,6 +51,10 @@ nitpick_ignore_regex = [
 ]
 
 html_theme = "pydata_sphinx_theme"
+# selfcheck.js marks each page with what the browser made of it (images loaded, equations
+# typeset), which scripts/check_docs_browser.py reads from headless Chromium.
+html_static_path = ["_static"]
+html_js_files = ["selfcheck.js"]
 html_title = f"snaphover {release}"
 html_theme_options = {"navigation_with_keys": False, "show_toc_level": 2}
 
