@@ -65,3 +65,8 @@ if os.environ.get("SNAPHOVER_DOCS_PUBLISH") != "1":
                            "(or SNAPHOVER_DOCS_PUBLISH=1 for the CDN)")
     # Debian's MathJax 2, read from the disk when the pages are viewed.
     mathjax_path = f"file://{_LOCAL_MATHJAX}?config=TeX-AMS-MML_HTMLorMML"
+    # MyST marks its pages tex2jax_ignore and its equations "math" (MathJax 3's way, which it
+    # configures); MathJax 2 is told the same: typeset inside the math classes only.
+    mathjax2_config = {"tex2jax": {"processClass": "tex2jax_process|mathjax_process|math|output_area",
+                                   "ignoreClass": "tex2jax_ignore|mathjax_ignore|document",
+                                   "processEscapes": True}}

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs everything snaphover needs on Debian 12 (run as root): the system libraries the C++
-# core builds against, then the package itself with its test extras.
+# core builds against and what the docs need, then the package itself with its test extras
+# (which include the docs extras).
 # Usage: bash scripts/install.sh [pip-install-target]   (default: ".[test]")
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -8,8 +9,11 @@ cd "$(dirname "$0")/.."
 # (libegl-dev), Mesa's EGL vendor library (libegl-mesa0) and its llvmpipe driver
 # (libgl1-mesa-dri). OSMesa: libosmesa6-dev (Debian 12 still has it; Mesa 25.1 removed it).
 # cmake: scripts/check_egl_only.sh builds the render library without OSMesa.
+# The docs: MathJax for the equations, read from the disk (libjs-mathjax, with its fonts), and
+# Chromium for the browser check (scripts/check_docs_browser.py).
 packages=(build-essential cmake libeigen3-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev
-          libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev)
+          libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
+          libjs-mathjax fonts-mathjax chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
