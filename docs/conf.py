@@ -61,3 +61,8 @@ if os.environ.get("SNAPHOVER_DOCS_PUBLISH") != "1":
                            "(or SNAPHOVER_DOCS_PUBLISH=1 for the CDN)")
     # Debian's MathJax 2, read from the disk when the pages are viewed.
     mathjax_path = f"file://{_LOCAL_MATHJAX}?config=TeX-AMS-MML_HTMLorMML"
+    # MyST marks each page's body mathjax_ignore (so that a stray $ in the text is not taken for
+    # math) and tells MathJax 3 to process the math spans only; MathJax 2 reads neither, so it
+    # is told the same in its own words (else it typesets nothing on a MyST page).
+    mathjax2_config = {"tex2jax": {"ignoreClass": "tex2jax_ignore|mathjax_ignore|document",
+                                   "processClass": "tex2jax_process|mathjax_process|math|output_area"}}
