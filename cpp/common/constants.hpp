@@ -3,7 +3,8 @@
 
 namespace snaphover {
 
-// Standard gravity as the paper and SPEC use it (the paper's matrices are printed with 9.81).
+// Standard gravity as the paper uses it (its matrices are printed with 9.81;
+// docs/model.md § Frames and signs).
 inline constexpr double kStandardGravity = 9.81;  // m/s^2
 
 // The paper's hover height: the default of every height the model, the loop and the scenarios

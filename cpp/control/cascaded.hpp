@@ -1,4 +1,4 @@
-// Cascaded PID hover controller (paper section 3.5; SPEC section 7).
+// Cascaded PID hover controller (paper section 3.5; docs/model.md § The control cascade).
 //
 //   outer loop, camera rate:  position error and velocity (NED) --rotate by yaw-->
 //                             heading axes (forward, right) --x, y PIDs--> pitch, roll commands
@@ -9,7 +9,7 @@
 // rate), so reference steps cause no derivative kick. Each output is an offset about the
 // hover trim in ControllerTrim.
 //
-// Sign conventions (checked against the linear models of SPEC eq 7/8 in the tests):
+// Sign conventions (checked against the linear models of paper eq 7/8 in the tests):
 //   +forward error (target ahead)  -> pitch command < 0 (nose down: u' = -g theta - g a)
 //   +right error (target to the right) -> roll command > 0 (v' = +g phi + g b)
 //   +roll error -> d_lat > 0 (b' ~ +Blat d_lat, p' = L_b b); +pitch error -> d_lon > 0
@@ -56,10 +56,11 @@ struct ControllerTrim {
   /// exactly the lead-lag above. tau = 0: no shaping (lead must be 0 too).
   double tail_feedforward_tau = 0.0;   ///< s (from_model: the vehicle's rotor_speed_tau)
   double tail_feedforward_lead = 0.0;  ///< s (from_model: the vehicle's tail_rotor_tau)
-  /// The drivetrain's reaction to spinning the rotor up (SPEC 3.1, dc_motor): the fuselage feels
-  /// Q_m = Q_mr + I_r (Omega' - r'), so holding the heading takes l_tr Y_tr = Q_mr + I_r Omega'.
-  /// Tail thrust per rad/s^2 of modelled rotor acceleration, I_r / l_tr (N s^2/rad; 0 for the
-  /// ideal drivetrain). Added as J dW/dt, led by tail_feedforward_lead like the rest.
+  /// The drivetrain's reaction to spinning the rotor up (docs/model.md § Drivetrain, dc_motor):
+  /// the fuselage feels Q_m = Q_mr + I_r (Omega' - r'), so holding the heading takes
+  /// l_tr Y_tr = Q_mr + I_r Omega'. Tail thrust per rad/s^2 of modelled rotor acceleration,
+  /// I_r / l_tr (N s^2/rad; 0 for the ideal drivetrain). Added as J dW/dt, led by
+  /// tail_feedforward_lead like the rest.
   double tail_feedforward_inertia = 0.0;
   /// The rotor speed itself at the trim, rad/s (0: the command rotor_speed). With the dc_motor
   /// drivetrain in a steady wind it differs from the command: the gust observer's zero point.

@@ -1,4 +1,5 @@
-// Vision height estimators of the 3D snapshot and the bootstrapped take-off (SPEC section 7).
+// Vision height estimators of the 3D snapshot and the bootstrapped take-off
+// (docs/model.md § Loom and the height filter).
 //
 // Sign conventions (tested in tests/test_sim_estimators.py): every quantity here is *up*.
 //   height      Z  > 0 above the ground (m),      Z = -z_ned
@@ -26,9 +27,9 @@ struct HeightFilterParams {
   void validate() const;
 };
 
-// Predictor-corrector of SPEC eq 11-15: predicted from the vertical accelerometer at the IMU
-// rate, corrected at the camera rate by frame-to-frame loom (climb rate) and by the range
-// from the snapshot scale change.
+// Predictor-corrector of paper eq 11-15 (docs/model.md § Loom and the height filter): predicted
+// from the vertical accelerometer at the IMU rate, corrected at the camera rate by frame-to-frame
+// loom (climb rate) and by the range from the snapshot scale change.
 class SnapshotHeightFilter {
  public:
   // gravity: the vehicle's (m/s^2, > 0); the accelerometer's specific force plus gravity is
@@ -45,9 +46,9 @@ class SnapshotHeightFilter {
   // Eq 15 with the range R (m), usually range_from_scale_change(z0(), s).
   void correct_height(double range);
 
-  // Eq 13 / SPEC eq 10: the height at which the image is scaled by (1 + s) against a snapshot
-  // taken at z0. Exact for a level camera over flat ground (the first-order form is
-  // z0 (1 - s)); s <= -1 has no meaning and throws.
+  // Eq 13 / paper eq 10 (docs/model.md § Loom and the height filter): the height at which the image
+  // is scaled by (1 + s) against a snapshot taken at z0. Exact for a level camera over flat ground
+  // (the first-order form is z0 (1 - s)); s <= -1 has no meaning and throws.
   static double range_from_scale_change(double z0, double s);
 
   double height() const { return height_; }

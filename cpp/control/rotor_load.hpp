@@ -1,14 +1,14 @@
 // Rotor-load observer: what the accelerometer and the rotor-speed (ESC governor) reading say
 // about the main rotor's thrust and torque, for gust feedforward (an option beyond the paper).
 //
-// Why: the fixed-pitch rotor's thrust and torque follow the air's vertical speed through the
-// disc. A vertical gust of 1 m/s changes the torque enough to yaw the 100 g helicopter at
-// ~3.4 rad/s^2, and its thrust enough to move it ~10 cm; the yaw and height loops, 40 ms of
-// delay plus servo and motor lags behind, cannot reject that by feedback alone. The thrust is
-// measured, though: the body-z specific force is -T cos(a) cos(b) / m (no fuselage drag in the
-// model; the flapping cosines are within 1e-5 of 1 and ignored), and with the rotor speed it
-// gives C_T. Blade-element/momentum theory of SPEC section 3 (uniform inflow, hover, mu = 0)
-// then ties C_T to the net inflow v = lambda - mu_z and the torque:
+// Why: the fixed-pitch rotor's thrust and torque follow the air's vertical speed through the disc.
+// A vertical gust of 1 m/s changes the torque enough to yaw the 100 g helicopter at ~3.4 rad/s^2,
+// and its thrust enough to move it ~10 cm; the yaw and height loops, 40 ms of delay plus servo and
+// motor lags behind, cannot reject that by feedback alone. The thrust is measured, though: the
+// body-z specific force is -T cos(a) cos(b) / m (no fuselage drag in the model; the flapping
+// cosines are within 1e-5 of 1 and ignored), and with the rotor speed it gives C_T.
+// Blade-element/momentum theory of docs/model.md § Rotor thrust and inflow (uniform inflow, hover,
+// mu = 0) then ties C_T to the net inflow v = lambda - mu_z and the torque:
 //   C_T = c0 - c1 v,  c0 = a sigma theta0 / 6,  c1 = a sigma / 4   =>  v = (c0 - C_T) / c1
 //   C_Q = C_T v + sigma Cd0 / 8
 // and, for a known axial speed mu_z (the vehicle's own climb, no gust), momentum theory

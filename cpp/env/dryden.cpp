@@ -30,9 +30,9 @@ double nth_root(double x, int n) {
   return r;
 }
 
-// The continuous-time realisations (SPEC section 4), states scaled so that the noise input has
-// unit gain: u and p one lag each; v and w the two-lag Dryden filter plus a third lag z of the
-// unit-gain output y1, from which r_g and q_g are (y1 - z)/T = s/(1 + T s) y1.
+// The continuous-time realisations (docs/model.md § Dryden turbulence), states scaled so that the
+// noise input has unit gain: u and p one lag each; v and w the two-lag Dryden filter plus a third
+// lag z of the unit-gain output y1, from which r_g and q_g are (y1 - z)/T = s/(1 + T s) y1.
 struct ContinuousModel {
   Eigen::Matrix<double, 1, 1> a_u, b_u, a_p, b_p;
   Eigen::Matrix3d a_v, a_w;

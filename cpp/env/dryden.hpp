@@ -1,4 +1,4 @@
-// Dryden turbulence, MIL-F-8785C low-altitude form (SPEC section 4).
+// Dryden turbulence, MIL-F-8785C low-altitude form (docs/model.md § Dryden turbulence).
 //
 // Intensities and scale lengths from the height h (in ft inside the formulas, raised to
 // min_model_height, by default MIL-F-8785C's 10 ft floor) and the wind speed at 20 ft, W20:

@@ -1,10 +1,11 @@
-// Rotor vibration of the camera (SPEC section 4): sinusoidal accelerations of 2 g horizontal
-// and 3 g vertical at the rotor frequency (once per revolution), applied only to the pose the
-// camera is rendered from, never to the dynamics.
+// Rotor vibration of the camera (docs/model.md § Rotor vibration): sinusoidal accelerations of 2 g
+// horizontal and 3 g vertical at the rotor frequency (once per revolution), applied only to the
+// pose the camera is rendered from, never to the dynamics.
 //
 // Model: a once-per-rev rotating imbalance. The horizontal acceleration is a vector of constant
-// magnitude A_h turning with the rotor (counter-clockwise seen from above, SPEC section 2, i.e.
-// negative about body z down): body x and y sinusoids of amplitude A_h in quadrature,
+// magnitude A_h turning with the rotor (counter-clockwise seen from above, i.e. negative about
+// body z down: docs/model.md § Frames and signs): body x and y sinusoids of amplitude A_h in
+// quadrature,
 //   a_x = A_h cos(w t + phi_h),  a_y = -A_h sin(w t + phi_h),  a_z = A_v cos(w t + phi_v),
 // w = 2 pi f. The displacement is the periodic solution, offset = -a / w^2, with amplitude
 // A / (2 pi f)^2 on each axis (2 g at 48 Hz: 0.21 mm; 3 g: 0.32 mm).

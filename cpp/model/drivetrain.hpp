@@ -1,5 +1,5 @@
-// The main rotor's drivetrain (SPEC section 3.1, HelicopterParams::drivetrain): the ESC, the DC
-// motor on the shaft and the rotor-speed dynamics of each drivetrain.
+// The main rotor's drivetrain (docs/model.md § Drivetrain; HelicopterParams::drivetrain): the ESC,
+// the DC motor on the shaft and the rotor-speed dynamics of each drivetrain.
 //
 // DC motor: the ESC maps the (servoed) rotor-speed command Omega_c to the voltage
 // V = k Omega_c + R_m Q_hover(Omega_c) / k in [0, battery_voltage] (the voltage that holds

@@ -1,4 +1,5 @@
-// The nonlinear Revolutor H-610 flight-dynamics model (SPEC section 3).
+// The nonlinear Revolutor H-610 flight-dynamics model (docs/model.md, § Rotor thrust and inflow to
+// § Trim and linearisation).
 //
 // Continuous states (integrated by fixed-step RK4): NED position, body velocity, Euler angles
 // (roll, pitch, yaw; 3-2-1), body rates, tip-path-plane flapping a (aft) and b (right), main

@@ -130,7 +130,7 @@ RotorConstants::RotorConstants(const HelicopterParams& p) {
   a_sigma = p.lift_slope * solidity;
   thrust_scale = p.air_density * disc_area * R * R;
   // Calm hover: C_T0 from the blade-element/momentum balance at mu = mu_z = 0, then
-  // C_Q0 = C_T0 lambda0 + sigma Cd0 / 8 (SPEC section 3).
+  // C_Q0 = C_T0 lambda0 + sigma Cd0 / 8 (docs/model.md § Rotor thrust and inflow).
   const CalmHover hover = calm_hover(a_sigma, p.blade_pitch);
   hover_inflow = hover.inflow;
   hover_thrust_coefficient = hover.thrust_coefficient;

@@ -1,4 +1,5 @@
-// Parameters of the Revolutor H-610 (SPEC section 2) and the constants derived from them.
+// Parameters of the Revolutor H-610 (docs/model.md § The H-610 and its parameters) and the
+// constants derived from them.
 //
 // Model/data split: HelicopterParams is the user-facing, validated description of the vehicle;
 // RotorConstants holds what the hot loop needs, computed once from it. The data (controls,
@@ -14,7 +15,7 @@
 
 namespace snaphover {
 
-/// How the fuselage feels the main rotor (SPEC section 3.1).
+/// How the fuselage feels the main rotor (docs/model.md § Drivetrain).
 enum class Drivetrain {
   /// A DC motor with rotor inertia and an ESC (the default): the rotor speed is a state of the
   /// shaft balance I_r (Omega' - r') = Q_m - Q_mr and the fuselage feels the motor's reaction
@@ -61,8 +62,8 @@ struct HelicopterParams {
   // hover. Ideal drivetrain: the first-order lag itself. DC motor: sets the winding resistance
   // (RotorConstants::motor_resistance) so that I_r / (k^2/R_m + dQ_mr/dOmega) equals it. Assumed.
   double rotor_speed_tau = 0.1;         // s
-  // Drivetrain (SPEC section 3.1): a DC motor on the rotor shaft (values reflected through the
-  // gear) driven by an ESC that maps the rotor-speed command to the voltage
+  // Drivetrain (docs/model.md § Drivetrain): a DC motor on the rotor shaft (values reflected
+  // through the gear) driven by an ESC that maps the rotor-speed command to the voltage
   // V = k Omega_c + R_m Q_hover(Omega_c) / k, clamped to [0, battery_voltage].
   Drivetrain drivetrain = Drivetrain::DcMotor;
   double rotor_inertia = 3.72e-5;       // I_r about the shaft, kg m^2 (assumed: b Ib, slender blades, hub neglected)
@@ -191,7 +192,8 @@ struct HelicopterParams {
     f("rotor_speed_tau", &HelicopterParams::rotor_speed_tau, "rotor-speed response, s (assumed)");
     f("drivetrain", &HelicopterParams::drivetrain,
       "'dc_motor' (default: DC motor, rotor inertia and ESC; the fuselage feels the motor's reaction, "
-      "SPEC 3.1) or 'ideal' (rotor speed a first-order lag of its command, the fuselage feels Q_mr)");
+      ":ref:`model-drivetrain`) or 'ideal' (rotor speed a first-order lag of its command, the fuselage "
+      "feels Q_mr)");
     f("rotor_inertia", &HelicopterParams::rotor_inertia, "I_r about the shaft, kg m^2 (dc_motor)");
     f("motor_constant", &HelicopterParams::motor_constant, "k, N m/A = V s/rad (dc_motor)");
     f("battery_voltage", &HelicopterParams::battery_voltage, "the ESC's voltage ceiling, V (dc_motor)");

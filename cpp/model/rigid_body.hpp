@@ -1,5 +1,5 @@
-// The rigid body (SPEC section 3): Newton-Euler equations in body axes with gravity, and the
-// kinematics of NED position and 3-2-1 Euler angles.
+// The rigid body (docs/model.md § Rigid body): Newton-Euler equations in body axes with gravity,
+// and the kinematics of NED position and 3-2-1 Euler angles.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,6 +1,6 @@
-// The rotors (SPEC section 3, paper eq 1): the main rotor's thrust and aerodynamic torque from
-// blade-element theory with uniform momentum inflow, the flapping of its tip-path plane (TPP),
-// and the loads of the main and tail rotors about the CG.
+// The rotors (docs/model.md § Rotor thrust and inflow, § Flapping; paper eq 1): the main rotor's
+// thrust and aerodynamic torque from blade-element theory with uniform momentum inflow, the
+// flapping of its tip-path plane (TPP), and the loads of the main and tail rotors about the CG.
 #pragma once
 
 #include <Eigen/Core>
@@ -12,8 +12,8 @@ namespace snaphover {
 // Where every inflow solve without a better guess starts: about the hover inflow ratio.
 inline constexpr double kInflowWarmStart = 0.05;
 
-// Solves the uniform momentum inflow lambda0 (SPEC section 3) for the given advance ratio,
-// axial ratio mu_z (positive descending) and the blade-element thrust law
+// Solves the uniform momentum inflow lambda0 (docs/model.md § Rotor thrust and inflow) for the
+// given advance ratio, axial ratio mu_z (positive descending) and the blade-element thrust law
 // C_T = c0 + c1 (mu_z - lambda0). Newton from `guess`, safeguarded by bisection.
 double solve_inflow(double mu, double mu_z, double c0, double c1, double guess);
 
@@ -47,7 +47,7 @@ MainRotor main_rotor(const HelicopterParams& p, const RotorConstants& k, const E
                      double& inflow);
 
 // The force and moment about the CG (body axes) of the main-rotor thrust along the TPP normal at
-// the hub h_mr above the CG (its lever arm h T sin, equal to SPEC's T h b to first order, plus
+// the hub h_mr above the CG (its lever arm h T sin, equal to the paper's T h b to first order, plus
 // the hub spring), the tail thrust along body +y at l_tr behind and h_tr above the CG, and
 // shaft_torque, what the drivetrain puts on the fuselage about body z.
 void rotor_loads(const HelicopterParams& p, double thrust, double flap_a, double flap_b, double tail_thrust,

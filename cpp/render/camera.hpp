@@ -1,5 +1,5 @@
-// The downward-looking pinhole camera: intrinsics, mounting on the body, and the exact
-// projection that the renderer rasterises (SPEC section 1 and 5).
+// The downward-looking pinhole camera: intrinsics, mounting on the body, and the exact projection
+// that the renderer rasterises (docs/model.md § Frames and signs, § Camera and renderer).
 //
 // Camera frame = body axes rotated by the mounting rotation: optical axis +z (down for the
 // default mounting), image up = camera +x (body forward), image right = camera +y (body right).
@@ -24,7 +24,7 @@ class Camera {
   // fov is the horizontal field of view in radians, in [kMinFov, kMaxFov] (1 to 150 deg). mount_offset_body is the
   // camera centre in body axes (m); mount_euler the camera's (roll, pitch, yaw) relative to
   // the body (3-2-1, rad).
-  static constexpr int kDefaultWidth = 400;             // px (SPEC section 5)
+  static constexpr int kDefaultWidth = 400;             // px (docs/model.md § Camera and renderer)
   static constexpr int kDefaultHeight = 400;            // px
   static constexpr double kDefaultFov = 1.0471975511965976;  // rad (60 deg, horizontal)
   // The horizontal field of view a camera may have: 1 to 150 deg, in rad. Narrower, the

@@ -1,5 +1,5 @@
 // The CPU backend: the ground drawn without OpenGL, pixel by pixel, the way llvmpipe samples it
-// (renderer.hpp says what every backend draws; SPEC section 5).
+// (renderer.hpp says what every backend draws; docs/model.md § Camera and renderer).
 //
 // The ground is a plane, so each pixel centre's ground point, in texture coordinates (s, t)
 // (tiles; s east, t south), is a homography of the pixel: s = N_s(u, v) / D(u, v) with N_s, N_t

@@ -26,7 +26,7 @@ struct Texture {
 
 class Ground {
  public:
-  static constexpr double kDefaultMetresPerTexel = 0.002;  // m (SPEC section 5)
+  static constexpr double kDefaultMetresPerTexel = 0.002;  // m (docs/model.md § Camera and renderer)
 
   explicit Ground(Texture texture, double metres_per_texel = kDefaultMetresPerTexel);
 

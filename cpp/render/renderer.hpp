@@ -1,4 +1,4 @@
-// Renders the camera's view of the endless mirrored ground (SPEC section 5).
+// Renders the camera's view of the endless mirrored ground (docs/model.md § Camera and renderer).
 //
 // Every backend draws the same picture: each pixel's centre ray meets the ground plane (a
 // homography of the pixel), the texture is sampled there from its box-filtered mip pyramid with

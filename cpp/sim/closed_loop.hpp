@@ -1,5 +1,6 @@
-// The multi-rate vision-in-the-loop closed loop (SPEC sections 7 and 8): the orchestration of
-// the stages below, with plain data between them (sim/frame_data.hpp).
+// The multi-rate vision-in-the-loop closed loop (docs/model.md § The control cascade,
+// § The scenarios and what the paper reports): the orchestration of the stages below, with
+// plain data between them (sim/frame_data.hpp).
 //
 //   every frame (50 Hz), at t_k = k / frame_rate:
 //     1. camera        (sim/camera_stage.hpp)    the image from the vibrated pose at t_k,

@@ -1,5 +1,5 @@
 // Srinivasan's Image Interpolation Algorithm (I2A) for optic flow, snapshot displacement and
-// loom (SPEC section 6), in two modes:
+// loom (docs/model.md § I2A: the paper's single step and coarse-to-fine), in two modes:
 //  - paper: boxcar prefilter, per-pixel 2x2 solve with reference shift D over a P x P box
 //    window (integral images, O(1) per pixel), G x G grid, mean translation. Single step,
 //    so biased: on a sinusoid of wavenumber k it returns D sin(k s) / sin(k D) for a shift s.

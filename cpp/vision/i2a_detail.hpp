@@ -17,7 +17,8 @@ void check_image(int rows, int cols, const I2AParams& p);
 bool solve2(double A, double B, double E, double C, double F, double npix, double grad_scale, const I2AParams& p,
             double shift, double* xh, double* yh);
 
-// The single-step I2A solved on a grid of patches (SPEC section 6).
+// The single-step I2A solved on a grid of patches
+// (docs/model.md § I2A: the paper's single step and coarse-to-fine).
 struct GridSolve {
   int rows = 0, cols = 0;
   std::vector<double> x, y, u, v;  // filtered-image coordinates of the patch centres

@@ -1,4 +1,5 @@
-// Loom and scale change from a flow field (SPEC eq 9, 10), and its mean flow.
+// Loom and scale change from a flow field (paper eq 9, 10;
+// docs/model.md § Loom and the height filter), and its mean flow.
 #include "vision/loom.hpp"
 
 #include <cmath>

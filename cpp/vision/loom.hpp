@@ -1,5 +1,6 @@
-// What a flow field says about the motion along the optical axis: loom (SPEC eq 9), the scale
-// change against a snapshot (eq 10), and the field's mean flow.
+// What a flow field says about the motion along the optical axis: loom (paper eq 9), the scale
+// change against a snapshot (eq 10), and the field's mean flow
+// (docs/model.md § Loom and the height filter).
 #pragma once
 
 #include <Eigen/Core>
@@ -8,7 +9,7 @@
 
 namespace snaphover {
 
-// Loom L = Zdot/Z per frame interval from a frame-to-frame flow field (SPEC eq 9):
+// Loom L = Zdot/Z per frame interval from a frame-to-frame flow field (paper eq 9):
 // L = -(mean u of the right half - mean u of the left half) / (2 d), with 2 d the distance
 // between the x centroids of the two halves. The halves are taken as mirror pairs of grid
 // points (same row, mirrored column, both valid) so that a rotation cancels even when some

@@ -1,5 +1,6 @@
-// The per-pixel I2A (SPEC section 6): the single-step solve on a grid of patches, and the flow
-// field of accurate mode (a global similarity plus the per-patch residual).
+// The per-pixel I2A (docs/model.md § I2A: the paper's single step and coarse-to-fine): the
+// single-step solve on a grid of patches, and the flow field of accurate mode (a global similarity
+// plus the per-patch residual).
 #include "vision/i2a.hpp"
 
 #include <algorithm>
@@ -23,7 +24,7 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---------------------------------------------------------------------------------------------
-// Per-pixel I2A on a grid (SPEC section 6)
+// Per-pixel I2A on a grid (docs/model.md § I2A: the paper's single step and coarse-to-fine)
 
 
 

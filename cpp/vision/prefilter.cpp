@@ -1,5 +1,6 @@
-// The I2A's prefilter and pyramid (SPEC section 6): the boxcar of the prefilter (and the
-// lighter fine boxcar), then 2x2-block averages, prepared once per image (I2A::prepare).
+// The I2A's prefilter and pyramid (docs/model.md § I2A: the paper's single step and coarse-to-fine):
+// the boxcar of the prefilter (and the lighter fine boxcar), then 2x2-block averages, prepared
+// once per image (I2A::prepare).
 #include "vision/i2a.hpp"
 
 #include <algorithm>
