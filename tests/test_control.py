@@ -1,5 +1,6 @@
 """The C++ PID and cascaded controller: the discrete law, anti-windup, limits, the sign
-conventions on the paper's linear models (SPEC eq 7/8), configuration JSON and bad input."""
+conventions on the paper's linear models (eq 7/8; docs/model.md § Trim and linearisation),
+configuration JSON and bad input."""
 from __future__ import annotations
 
 import collections
@@ -175,7 +176,8 @@ def test_height_and_yaw_signs():
     assert sh._core.wrap_angle(math.pi + 0.1) == pytest.approx(-math.pi + 0.1)
 
 
-# Paper eq 7/8 (SPEC section 3): x = [u q theta a] and [v p phi b], input the cyclic at the rotor.
+# Paper eq 7/8 (docs/model.md § Trim and linearisation): x = [u q theta a] and [v p phi b], input
+# the cyclic at the rotor.
 A_LON = np.array([[0, 0, -9.81, -9.81], [0, 0, 0, 834], [0, 1, 0, 0], [0.468, -1, 0, -122.4]])
 A_LAT = np.array([[0, 0, 9.81, 9.81], [0, 0, 0, 4117], [0, 1, 0, 0], [-0.468, -1, 0, -122.4]])
 B_CYC = np.array([0, 0, 0, 122.4])

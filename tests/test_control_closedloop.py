@@ -90,7 +90,7 @@ def test_shipped_gains_hold_1_m_hover_in_dryden_w20_5(seed):
     r = _truth(seed=seed, duration=20.0, wind_enabled=True, w20=5.0).run()
     assert r.ok, r.status
     horizontal = np.hypot(r.position[:, 0], r.position[:, 1])
-    assert horizontal.max() < acceptance.HOLD  # SPEC 8's hold for the vision loop; truth feedback does no worse
+    assert horizontal.max() < acceptance.HOLD  # the vision loop's acceptance bound; truth feedback does no worse
     assert np.abs(r.height - 1.0).max() < 0.5  # never half-way to the ground
     free = _truth(seed=seed, duration=20.0, wind_enabled=True, w20=5.0)
     free.config.controller.yaw = sh.PidGains(kp=0.0, ki=0.0, kd=0.0)

@@ -1,6 +1,7 @@
 """Rotor-load gust feedforward (control/rotor_load.hpp): the observer's thrust and torque
-against the helicopter model's own rotor solution and SPEC's hover numbers, and what the
-feedforward does to a vertical gust step."""
+against the helicopter model's own rotor solution and the hover numbers of
+docs/model.md § The H-610 and its parameters, and what the feedforward does to a vertical gust
+step."""
 from __future__ import annotations
 
 import json
@@ -22,7 +23,8 @@ def hover():
 
 def test_hover_thrust_coefficient_matches_spec():
     model = control.RotorLoadModel()
-    # SPEC section 2: hover C_T = 0.00298, induced velocity 2.04 m/s at 302 rad/s.
+    # docs/model.md § The H-610 and its parameters: hover C_T = 0.00298, induced velocity 2.04 m/s
+    # at 302 rad/s.
     ct = model.axial_thrust_coefficient(0.0)
     assert ct == pytest.approx(0.00298, rel=0.01)
     assert model.thrust(ct, 302.0) == pytest.approx(0.981, rel=0.01)

@@ -12,7 +12,8 @@ import scipy.optimize
 
 import snaphover as sh
 
-# Paper eq 7 and 8 (SPEC section 3), typed in here independently of the package.
+# Paper eq 7 and 8 (docs/model.md § Trim and linearisation), typed in here independently of the
+# package.
 PAPER_LON_A = np.array([[0, 0, -9.81, -9.81], [0, 0, 0, 834], [0, 1, 0, 0], [0.468, -1, 0, -122.4]])
 PAPER_LAT_A = np.array([[0, 0, 9.81, 9.81], [0, 0, 0, 4117], [0, 1, 0, 0], [-0.468, -1, 0, -122.4]])
 PAPER_B = np.array([[0], [0], [0], [122.4]])
@@ -59,9 +60,10 @@ def test_full_jacobian_shapes_and_names(lin):
     assert lin.A.shape == (16, 16) and lin.B.shape == (16, 4)
     assert lin.states[:6] == ["x", "y", "z", "u", "v", "w"]
     assert lin.inputs == ["d_lon", "d_lat", "rotor_speed", "tail_thrust"]
-    # The rotor speed responds with rotor_speed_tau = 0.1 s about the hover (SPEC 3.1). With the
-    # default DC-motor drivetrain that is the shaft balance I_r (Omega' - r') = Q_m - Q_mr, i.e.
-    # the rotor's speed relative to a fuselage held in yaw: the rows Omega - r of A and B.
+    # The rotor speed responds with rotor_speed_tau = 0.1 s about the hover (docs/model.md §
+    # Drivetrain). With the default DC-motor drivetrain that is the shaft balance I_r (Omega' - r')
+    # = Q_m - Q_mr, i.e. the rotor's speed relative to a fuselage held in yaw: the rows Omega - r of
+    # A and B.
     i, r = lin.states.index("rotor_speed"), lin.states.index("r")
     assert lin.A[i, i] - lin.A[r, i] == pytest.approx(-1 / 0.1, rel=2e-3)
     assert lin.B[i, 2] - lin.B[r, 2] == pytest.approx(1 / 0.1, rel=2e-3)
@@ -126,7 +128,7 @@ def test_trim_rotor_speed_from_momentum_theory(trim, heli):
         return a * sigma / 2 * (p.blade_pitch / 3 - math.sqrt(ct / 2) / 2) - ct
 
     ct = scipy.optimize.brentq(ct_residual, 1e-6, 0.05)
-    assert ct == pytest.approx(0.00298, rel=0.01)  # SPEC section 2
+    assert ct == pytest.approx(0.00298, rel=0.01)  # docs/model.md § The H-610 and its parameters
     thrust = p.mass * p.gravity * math.cos(trim.roll)
     area = math.pi * p.rotor_radius**2
     omega = math.sqrt(thrust / (ct * p.air_density * area)) / p.rotor_radius
@@ -151,7 +153,8 @@ def test_trim_in_steady_wind_holds_the_disc_against_blow_back(heli):
     windy = heli.trim_hover(wind_ned=(3.0, 0.0, 0.0))
     assert windy.residual < 1e-9
     assert abs(windy.flap_a) < 1e-9 and abs(windy.pitch) < 1e-9
-    # Au from SPEC's formula at the trimmed rotor speed (translational lift lowers it).
+    # Au from the blow-back formula (docs/model.md § Flapping) at the trimmed rotor speed
+    # (translational lift lowers it).
     p = heli.params
     tip = windy.rotor_speed * p.rotor_radius
     thrust = p.mass * p.gravity * math.cos(windy.roll)
@@ -300,7 +303,7 @@ def test_rotor_speed_follows_its_command_with_first_order_lag():
 def test_dc_motor_rotor_speed_settles_where_motor_and_rotor_torques_balance(heli, trim):
     # The ESC maps the command to the voltage that holds it in calm hover; in the climb the
     # higher speed causes, the rotor's torque differs from the hover's, so the speed settles
-    # where Q_m = Q_mr (SPEC 3.1) near, not at, the command.
+    # where Q_m = Q_mr (docs/model.md § Drivetrain) near, not at, the command.
     h = sh.Helicopter(heli.params)
     h.reset(trim)
     command = trim.controls.to_array()
@@ -445,7 +448,8 @@ def test_params_pickle_and_dict_round_trip():
 @pytest.mark.parametrize("speed, climb", [(0.0, 0.0), (3.0, 0.0), (8.0, 0.0), (0.0, -2.0), (0.0, 1.0), (2.0, 0.5), (0.0, 4.0)])
 def test_rotor_loads_satisfy_blade_element_momentum_theory(heli, trim, speed, climb):
     """Thrust, inflow and torque at the trim rotor speed in forward flight, climb (w < 0) and
-    descent (w > 0), checked against SPEC section 3's equations evaluated here."""
+    descent (w > 0), checked against the equations of docs/model.md § Rotor thrust and
+    inflow, evaluated here."""
     p = heli.params
     s = sh.HelicopterState()
     s.position_ned = np.array([0.0, 0.0, -1.0])

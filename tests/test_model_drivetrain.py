@@ -1,9 +1,10 @@
-"""The DC-motor drivetrain (SPEC section 3.1), checked against physics.
+"""The DC-motor drivetrain (docs/model.md § Drivetrain), checked against physics.
 
 The fuselage feels the motor's reaction Q_m, the rotor (inertia I_r, speed Omega relative to
 the fuselage) obeys I_r (Omega' - r') = Q_m - Q_mr, and the ESC turns the rotor-speed command
 into the voltage V = k Omega_c + R_m Q_hover(Omega_c) / k. Each expectation below is derived
-here from those equations and the rotor theory of SPEC section 3, independently of the C++.
+here from those equations and the rotor theory of docs/model.md § Rotor thrust and inflow,
+independently of the C++.
 """
 from __future__ import annotations
 
@@ -19,8 +20,9 @@ DT = 1e-3
 
 
 def _hover_rotor(params: sh.HelicopterParams):
-    """Independent blade-element/momentum rotor at mu = 0 (SPEC section 3): Q_mr(Omega, w_air)
-    and T(Omega, w_air), w_air the body-z air speed (positive descending)."""
+    """Independent blade-element/momentum rotor at mu = 0 (docs/model.md § Rotor thrust and
+    inflow): Q_mr(Omega, w_air) and T(Omega, w_air), w_air the body-z air speed (positive
+    descending)."""
     R, rho = params.rotor_radius, params.air_density
     sigma = params.blades * params.blade_chord / (math.pi * R)
     a_sigma = params.lift_slope * sigma
@@ -46,7 +48,8 @@ def _hover_rotor(params: sh.HelicopterParams):
 
 
 def _motor(params: sh.HelicopterParams):
-    """R_m from SPEC 3.1's time-constant rule about the weight-carrying hover, the ESC and Q_m."""
+    """R_m from the time-constant rule of docs/model.md § Drivetrain about the weight-carrying
+    hover, the ESC and Q_m."""
     torque, thrust = _hover_rotor(params)
     omega_h = scipy.optimize.brentq(lambda w: thrust(w) - params.mass * params.gravity, 50.0, 1000.0, xtol=1e-12)
     damping = 2.0 * torque(omega_h) / omega_h  # dQ_hover/dOmega (Q ~ Omega^2 at mu = mu_z = 0)
@@ -62,13 +65,13 @@ def _motor(params: sh.HelicopterParams):
     return r_m, voltage, motor_torque
 
 
-def test_motor_resistance_and_hover_current_as_spec_states():
+def test_motor_resistance_and_hover_current_as_the_model_states():
     params = sh.HelicopterParams()
     assert params.drivetrain == "dc_motor"
     r_m, voltage, _ = _motor(params)
     heli = sh.Helicopter(params)
     assert heli.constants.motor_resistance == pytest.approx(r_m, rel=1e-6)
-    assert r_m == pytest.approx(0.34, abs=0.01)  # SPEC 3.1: "about 0.34 ohm"
+    assert r_m == pytest.approx(0.34, abs=0.01)  # docs/model.md § Drivetrain: 0.343 ohm
     trim = heli.trim_hover()
     heli.reset(trim)
     out = heli.rotor_outputs()
@@ -214,7 +217,7 @@ def test_vertical_gust_steps_the_rotor_torque_at_once_and_the_body_torque_throug
         rx = np.array([[1, 0, 0], [0, math.cos(phi), -math.sin(phi)], [0, math.sin(phi), math.cos(phi)]])
         ry = np.array([[math.cos(theta), 0, math.sin(theta)], [0, 1, 0], [-math.sin(theta), 0, math.cos(theta)]])
         rz = np.array([[math.cos(psi), -math.sin(psi), 0], [math.sin(psi), math.cos(psi), 0], [0, 0, 1]])
-        rot = rz @ ry @ rx  # body -> NED (SPEC section 3)
+        rot = rz @ ry @ rx  # body -> NED (docs/model.md § Frames and signs)
         return rot @ (np.asarray(state.velocity_body) - np.array([0.0, 0.0, w_air]))
 
     heli.step(trim.controls, wind_for(heli.state))
@@ -230,7 +233,8 @@ def test_vertical_gust_steps_the_rotor_torque_at_once_and_the_body_torque_throug
         out = heli.rotor_outputs()
         series.append((heli.state.rotor_speed, out.shaft_torque, out.torque))
     omega, q_m, q_mr = np.array(series).T
-    # The steady state of SPEC 3.1's equations: k (V - k Omega) / R_m = Q_mr(Omega, w_air).
+    # The steady state of the equations of docs/model.md § Drivetrain: k (V - k Omega) / R_m =
+    # Q_mr(Omega, w_air).
     omega_ss = scipy.optimize.brentq(lambda w: motor_torque(v0, w) - torque(w, w_air), 100.0, 600.0, xtol=1e-10)
     assert (omega_ss - trim.state.rotor_speed) * w_air < 0  # more load (descending): the rotor droops
     assert omega[-1] == pytest.approx(omega_ss, rel=1e-5)

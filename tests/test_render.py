@@ -75,9 +75,10 @@ def test_project_yaw_roll_pitch_by_hand(camera):
     assert np.isnan(camera.project(np.array([[0.0, 0.0, -2.0]]), (0, 0, -h), (0, 0, 0))).all()
 
 
-def test_camera_translation_moves_content_as_spec_section_6_says(camera):
-    """SPEC 6: a body translation (dx_b, dy_b) at height h moves ground content by
-    (+cols, +rows) = (-f dy_b / h, +f dx_b / h) for a level camera; yaw rotates it."""
+def test_camera_translation_moves_content_as_the_model_page_says(camera):
+    """docs/model.md § Frames and signs: a body translation (dx_b, dy_b) at height h moves
+    ground content by (+cols, +rows) = (-f dy_b / h, +f dx_b / h) for a level camera; yaw rotates
+    it."""
     h, dx_b, dy_b, yaw = 0.9, 0.012, -0.007, 0.6
     points = np.array([[0.1, -0.2, 0.0], [-0.3, 0.25, 0.0]])
     start = np.array([1.0, 2.0, -h])

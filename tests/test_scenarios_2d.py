@@ -1,8 +1,9 @@
 """The 2D snapshot scenario (paper section 5): its timeline, estimates and geometry on one seed.
 
-SPEC 8's acceptance over several seeds is in tests/test_scenarios_acceptance.py; the height and
-heading swings in gusts are reported (scripts/paper_table.py, README), not tested against a
-number. Bounds here come from SPEC, the paper, geometry or a second method."""
+The acceptance bounds (docs/model.md § Acceptance bounds) over several seeds are in
+tests/test_scenarios_acceptance.py; the height and heading swings in gusts are reported
+(scripts/paper_table.py, README), not tested against a number. Bounds here come from the model
+page, the paper, geometry or a second method."""
 from __future__ import annotations
 
 import math
@@ -59,8 +60,8 @@ def test_flow_velocity_estimate_follows_truth(windy):
 
 
 def test_snapshot_position_is_the_displacement_in_metres(calm):
-    # Independent geometry (SPEC section 6): content (+cols, +rows) = (-f dy_b/h, +f dx_b/h),
-    # rotated by the heading into NED, at the fixed 1 m scale; derotated by the attitude
+    # Independent geometry (docs/model.md § Frames and signs): content (+cols, +rows) = (-f dy_b/h,
+    # +f dx_b/h), rotated by the heading into NED, at the fixed 1 m scale; derotated by the attitude
     # change since the snapshot (the scenario's default).
     r = calm
     k = r.snapshot_index()
@@ -120,7 +121,7 @@ def test_realistic_imu_noise_keeps_the_hover():
     # Catches: an estimator or feedforward that cannot take a real IMU's noise (the gust
     # observer and the IMU-aided flow velocity read the accelerometer every step). With
     # MEMS-grade white noise (0.07 m/s^2, 0.005 rad/s, 2 mrad per 1 kHz sample) the run must
-    # still meet SPEC 8's 2D acceptance.
+    # still meet the 2D acceptance bounds (docs/model.md § Acceptance bounds).
     r = scenarios.snapshot_2d(seed=0, **{"imu.accel_noise": 0.07, "imu.gyro_noise": 0.005,
                                          "imu.attitude_noise": 0.002}).run()
     assert r.ok, r.status

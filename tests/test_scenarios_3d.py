@@ -32,8 +32,8 @@ def test_timeline_and_fields(windy):
 
 def test_height_estimate_follows_the_true_height(windy):
     # Catches: an estimate that does not see the height move. One that merely sat at 1 m would
-    # have an rms error equal to the height's own spread; SPEC 8's 2 cm rms is in
-    # tests/test_scenarios_acceptance.py.
+    # have an rms error equal to the height's own spread; the 2 cm rms of the acceptance bounds
+    # (docs/model.md § Acceptance bounds) is in tests/test_scenarios_acceptance.py.
     s = windy.summary()
     assert s["height_estimate_rms_error"] <= 0.02
     assert np.corrcoef(windy.height_estimate, windy.height)[0, 1] > 0.85
@@ -42,7 +42,7 @@ def test_height_estimate_follows_the_true_height(windy):
 
 def test_horizontal_position_held(windy):
     # Catches: an outer loop that does not hold the snapshot point in 3D (paper: "held within a
-    # few cm"; SPEC 8's 2D bound: 8 cm from the point). The 3D estimate's error itself is
+    # few cm"; the 2D acceptance bound: 8 cm from the point). The 3D estimate's error itself is
     # reported, not bounded: its scale is the vision height, whose error it inherits.
     s = windy.summary()
     assert s["max_distance_from_snapshot"] <= acceptance.HOLD
@@ -146,7 +146,7 @@ def test_resnapshot_on_scale_keeps_the_height_estimate_through_a_30_percent_clim
     # height estimate runs away) and a re-take that jumps the estimate. Calm air, the height
     # reference climbs 1.0 -> 1.3 m at 0.3 m/s: with resnapshot_scale = 0.06 the snapshot is
     # re-taken each time |s| passes 6 % (at least 30 % / 6 % - 1 = 4 times), and the estimate
-    # follows truth within SPEC 8's 2 cm rms through every re-take (each carries the filter's
+    # follows truth within the 2 cm rms bound through every re-take (each carries the filter's
     # error on as the new Z0). Checked by hand: resnapshot_scale = 0 loses the estimate
     # (0.83 m rms, and the loop diverges; fails).
     s = scenarios.snapshot_3d(seed=0, wind_enabled=False, duration=4.0, climb_rate=0.3)

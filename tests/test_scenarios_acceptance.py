@@ -1,6 +1,7 @@
-"""SPEC section 8's acceptance for the three experiments, over several seeds.
+"""The acceptance bounds (docs/model.md § Acceptance bounds) for the three experiments, over
+several seeds.
 
-Every bound here is SPEC 8's or the paper's, never a number taken from a
+Every bound here is one of the acceptance bounds or the paper's, never a number taken from a
 run: in W20 = 5 m/s gusts, for every seed, the 2D snapshot estimate within 1 cm rms of truth and
 the vehicle within 8 cm of the snapshot point, the 3D height estimate within 2 cm rms, the
 take-off height within 10 % at the snapshot, and every run completes; in calm air the paper's
@@ -49,8 +50,8 @@ def test_2d_snapshot_estimate_within_1cm_rms_and_vehicle_within_8cm(seed):
     # y kp = 0 drift 22 cm from the snapshot point; both fail.
     s = run("snapshot-2d", seed).summary()
     assert s["snapshot_position_finite_fraction"] == 1.0
-    assert s["snapshot_position_rms_error"] <= acceptance.SNAPSHOT_RMS_2D          # SPEC 8: within 1 cm rms of truth
-    assert s["max_distance_from_snapshot"] <= acceptance.HOLD           # SPEC 8: within 8 cm of the snapshot point
+    assert s["snapshot_position_rms_error"] <= acceptance.SNAPSHOT_RMS_2D          # within 1 cm rms of truth
+    assert s["max_distance_from_snapshot"] <= acceptance.HOLD           # within 8 cm of the snapshot point
 
 
 @pytest.mark.parametrize("seed", SEEDS)
@@ -69,7 +70,7 @@ def test_2d_calm_air_reproduces_the_paper():
     # (With yaw kp = ki = 0 the heading still stays within 1.5 deg in calm air: the yaw
     # feedforward alone balances the braking's rotor-speed changes, so this test does not catch
     # that; the gust tests in test_control_closedloop.py and test_sim_truth.py do.)
-    # The paper's 2D numbers (SPEC 8: acceptance in calm air):
+    # The paper's 2D numbers (the acceptance bounds in calm air, docs/model.md § Acceptance bounds):
     # speed below 1 m/s at 1 s, height varying ~10 cm overall and ~2 cm during the snapshot
     # phase, heading < 4 deg. "~" is read as within a quarter: 12.5 cm and 2.5 cm.
     r = run("snapshot-2d", 0, calm=True)
@@ -96,7 +97,7 @@ def test_3d_height_estimate_within_2cm_rms_and_follows_the_climb_rate(seed):
     r = run("snapshot-3d", seed)
     s = r.summary()
     assert s["height_estimate_finite_fraction"] == 1.0
-    assert s["height_estimate_rms_error"] <= acceptance.HEIGHT_RMS_3D             # SPEC 8: within 2 cm rms
+    assert s["height_estimate_rms_error"] <= acceptance.HEIGHT_RMS_3D             # within 2 cm rms
     climb = -r.velocity[:, 2]
     assert s["vertical_velocity_estimate_rms_error"] < 0.5 * math.sqrt(np.mean(climb**2))
 
@@ -110,4 +111,4 @@ def test_takeoff_height_within_10_percent_at_the_snapshot(seed):
     r = run("takeoff", seed)
     s = r.summary()
     assert math.isfinite(r.snapshot_time)
-    assert abs(s["height_estimate_error_at_snapshot_relative"]) <= acceptance.TAKEOFF_HEIGHT_ERROR   # SPEC 8: within 10 %
+    assert abs(s["height_estimate_error_at_snapshot_relative"]) <= acceptance.TAKEOFF_HEIGHT_ERROR   # within 10 %

@@ -48,8 +48,8 @@ def test_height_estimate_follows_the_climb(takeoff):
 def test_stable_hover_after_the_snapshot(takeoff):
     # Catches: a hover that the integrated-height scale cannot hold (a scale off by the
     # take-off's error turns into a displacement error of the same fraction), and a rotor speed
-    # that runs away. SPEC 8's 2D bounds on the snapshot point: 8 cm, 1 cm rms (+ the 10 % scale
-    # error SPEC allows the take-off: 1.1 cm).
+    # that runs away. The 2D acceptance bounds on the snapshot point: 8 cm, 1 cm rms (+ the 10 %
+    # scale error they allow the take-off: 1.1 cm; docs/model.md § Acceptance bounds).
     r = takeoff
     k = r.snapshot_index()
     s = r.summary()

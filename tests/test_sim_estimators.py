@@ -1,4 +1,5 @@
-"""The vision height estimators (SPEC eq 11-15, bootstrap integrator) on synthetic signals
+"""The vision height estimators (paper eq 11-15, bootstrap integrator; docs/model.md § Loom and
+the height filter) on synthetic signals
 with a known height trajectory: the filter must converge to the truth, smooth loom noise and
 keep the sign conventions (everything up: height, climb rate, loom > 0 climbing)."""
 from __future__ import annotations

@@ -3,12 +3,12 @@ trigger, the height-estimate scale, IMU biases in the loop, the yaw-reference, h
 and velocity-feedback events, trim and hold in a mean wind, the vibrated render, derotation, the
 paper's exact configuration, the velocity estimate and the re-snapshot with a vision height.
 
-Every bound comes from an expectation that does not depend on today's numbers: geometry (SPEC
-section 6 conversions, f * angle), the steady state of the control law with the config's own
-gains, the estimators' equations run on their own (the bound filter classes), the servo delay
-(nothing a command changes can show before Td), or SPEC section 8. The comment above each
-closed-loop test names the breakage it catches; each was checked by hand by breaking the feature
-through the config.
+Every bound comes from an expectation that does not depend on today's numbers: geometry (the
+conversions of docs/model.md § Frames and signs, f * angle), the steady state of the control law
+with the config's own gains, the estimators' equations run on their own (the bound filter
+classes), the servo delay (nothing a command changes can show before Td), or the acceptance
+bounds (docs/model.md § Acceptance bounds). The comment above each closed-loop test names the
+breakage it catches; each was checked by hand by breaking the feature through the config.
 
 Runs are short (1-6 s) and use a 200 px camera where the feature allows; without a camera a run
 costs milliseconds. Most use calm air: there nothing is random, so one run is the whole story;
@@ -129,9 +129,10 @@ def test_speed_below_trigger_waits_for_snapshot_time_and_never_fires_above_the_t
 @pytest.mark.parametrize("mode", ["fixed", "estimate"])
 def test_scale_mode_converts_image_angles_at_the_right_height(height, mode):
     # Coast (no velocity feedback, so both modes fly the same path) at a height other than the
-    # assumed 1 m, with a snapshot at t = 0 and no position feedback. Geometry (SPEC section
-    # 6): a displacement d at height h is d / h rad; times the scale height H it reads d H / h.
-    # Fixed: H = assumed_height; estimate: H = the height (here the truth height sensor).
+    # assumed 1 m, with a snapshot at t = 0 and no position feedback. Geometry (docs/model.md §
+    # Frames and signs): a displacement d at height h is d / h rad; times the scale height H it
+    # reads d H / h. Fixed: H = assumed_height; estimate: H = the height (here the truth height
+    # sensor).
     assumed = 1.0
     s = calm_2d(duration=1.0, initial_height=height, height_target=height, assumed_height=assumed,
                 scale_mode=mode, initial_velocity_ned=[0.3, -0.15, 0.0], snapshot_time=0.0,
@@ -343,7 +344,8 @@ def test_horizontal_source_event_hands_over_to_vision_at_its_time():
     np.testing.assert_array_equal(r.position[same], base.position[same])
     assert not np.array_equal(r.position[~same], base.position[~same])
     # Truth holds the origin; vision holds the snapshot point (0.19 m away). Both to within a
-    # few cm by the end (SPEC section 8, calm air).
+    # few cm by the end (the paper's calm-air 2D run; docs/model.md § The scenarios and
+    # what the paper reports).
     k = r.snapshot_index()
     assert np.hypot(*r.position[k, :2]) > 0.15
     assert np.hypot(*base.position[-1, :2]) < 0.03
@@ -397,7 +399,7 @@ def test_velocity_feedback_event_can_turn_the_damping_off():
 # --- trim and hover in a mean wind --------------------------------------------------------
 
 def blowback(params, rotor_speed: float, thrust: float) -> float:
-    """SPEC section 2: Au = (2 / (Omega R)) (8 C_T / (a sigma) + sqrt(C_T / 2))."""
+    """docs/model.md § Flapping: Au = (2 / (Omega R)) (8 C_T / (a sigma) + sqrt(C_T / 2))."""
     R = params.rotor_radius
     sigma = params.blades * params.blade_chord / (math.pi * R)
     ct = thrust / (params.air_density * math.pi * R**2 * (rotor_speed * R) ** 2)
@@ -407,14 +409,14 @@ def blowback(params, rotor_speed: float, thrust: float) -> float:
 
 @pytest.mark.parametrize("wind", [(2.0, 0.0, 0.0), (0.0, 2.0, 0.0), (-3.0, 1.0, 0.0), (1.0, -1.0, 0.0)])
 def test_trim_in_a_mean_wind_tilts_the_rotor_command_into_the_wind(wind):
-    # SPEC section 3's forces are the rotor thrust along the TPP normal and the tail thrust:
-    # there is no fuselage drag and no rotor H-force. Holding still in a wind then needs the
-    # same force balance as in calm air: a level TPP (flapping a = b = 0, no hub moment) and
-    # the calm pitch (0). What the wind changes is the blow-back Au u_air of the flapping
-    # (eq 1): the cyclic cancels it, d_lon = -Au u_air and d_lat = +Au v_air (Alon = Blat = 1)
-    # with (u_air, v_air) the vehicle's body-axis air velocity (-wind at rest), i.e. the
-    # commanded disc tilt (-d_lon, d_lat) (aft positive d_lon, right positive d_lat) points
-    # into the wind, towards where it comes from.
+    # The forces of docs/model.md § Rotor thrust and inflow are the rotor thrust along the TPP
+    # normal and the tail thrust: there is no fuselage drag and no rotor H-force. Holding still in a
+    # wind then needs the same force balance as in calm air: a level TPP (flapping a = b = 0, no hub
+    # moment) and the calm pitch (0). What the wind changes is the blow-back Au u_air of the
+    # flapping (eq 1): the cyclic cancels it, d_lon = -Au u_air and d_lat = +Au v_air
+    # (Alon = Blat = 1) with (u_air, v_air) the vehicle's body-axis air velocity (-wind at rest), i.e. the
+    # commanded disc tilt (-d_lon, d_lat) (aft positive d_lon, right positive d_lat) points into the
+    # wind, towards where it comes from.
     heli = sh.Helicopter()
     w = np.array(wind, dtype=float)
     calm = heli.trim_hover(1.0, 0.0)
@@ -468,7 +470,7 @@ def test_vision_loop_holds_the_snapshot_point_in_a_mean_wind():
                 **{"controller.gust.yaw": False, "controller.gust.height": False})
     r = s.run()
     assert r.ok, r.status
-    # In trim from the start: only the vision's own noise moves it (SPEC section 8 calm air:
+    # In trim from the start: only the vision's own noise moves it (the paper's calm air:
     # within a few cm; millimetres expected).
     assert np.hypot(*(r.position[:, :2] - r.position[0, :2]).T).max() < 0.01
     assert np.abs(r.height - 1.0).max() < 0.01
@@ -516,18 +518,19 @@ def sinusoid_fit(t, y, frequency_hz):
 # Catches: vibration not applied to the rendered pose, applied with the wrong amplitude,
 # frequency, axis or direction. Checked by hand: vibration_enabled False in the "on" run
 # (amplitude 0), vibration.frequency_hz 10 instead of 12.5 and horizontal_accel 1 g all fail.
-def test_vibration_moves_the_rendered_view_by_the_spec_amplitude():
-    # SPEC section 4: 2 g horizontal at frequency f is a camera displacement of amplitude
-    # A / (2 pi f)^2 (here at 12.5 Hz, a quarter of the frame rate, so that the frames sample
-    # it at four phases: 3.2 mm, 0.55 px at 1 m with the 200 px camera). The snapshot
-    # displacement of the vibrated run minus that of the still one is the offset seen
-    # through the camera: content (+cols, +rows) = (-f dy_b / h, +f dx_b / h) (SPEC section 6).
-    # The horizontal offset is a rotating imbalance (env/vibration.hpp): x = -A/w^2 cos(w t),
-    # y = +A/w^2 sin(w t) at zero phase, so cols = -P sin(w t) and rows = -P cos(w t).
+def test_vibration_moves_the_rendered_view_by_the_model_amplitude():
+    # docs/model.md § Rotor vibration: 2 g horizontal at frequency f is a camera displacement of
+    # amplitude A / (2 pi f)^2 (here at 12.5 Hz, a quarter of the frame rate, so that the frames
+    # sample it at four phases: 3.2 mm, 0.55 px at 1 m with the 200 px camera). The snapshot
+    # displacement of the vibrated run minus that of the still one is the offset seen through the
+    # camera: content (+cols, +rows) = (-f dy_b / h, +f dx_b / h) (docs/model.md § Frames and
+    # signs). The horizontal offset is a rotating imbalance (env/vibration.hpp):
+    # x = -A/w^2 cos(w t), y = +A/w^2 sin(w t) at zero phase, so cols = -P sin(w t) and
+    # rows = -P cos(w t).
     freq = 12.5
     loop, on, off = vibration_pair(200, freq)
     assert loop.status == "ok", loop.status
-    amplitude_m = 2 * G / (2 * np.pi * freq) ** 2  # SPEC's 2 g
+    amplitude_m = 2 * G / (2 * np.pi * freq) ** 2  # the paper's 2 g
     height = -on["position"][:, 2].mean()
     expected_px = loop.focal_px * amplitude_m / height
     t = on["t"]
@@ -551,7 +554,7 @@ def test_vibration_moves_the_rendered_view_by_the_spec_amplitude():
 # the wrong frequency. Checked by hand: vibration_enabled False in the "on" run and
 # vibration.frequency_hz = 45 both fail.
 def test_default_once_per_rev_vibration_is_seen_aliased_at_its_amplitude():
-    # SPEC sections 2 and 4: 2 g at the rotor frequency (Omega / 2 pi, 48 Hz): 0.22 mm, a
+    # docs/model.md § Rotor vibration: 2 g at the rotor frequency (Omega / 2 pi, 48 Hz): 0.22 mm, a
     # 0.075 px view offset with the 400 px camera at 1 m. Sampled at 50 frames/s it appears at
     # the alias |f - 50| ~ 2 Hz, with the same amplitude.
     loop, on, off = vibration_pair(400, 0.0)
@@ -572,14 +575,14 @@ def test_default_once_per_rev_vibration_is_seen_aliased_at_its_amplitude():
 # wrong axis, or not applied to the snapshot. Checked by hand: derotate False in the "on" run
 # fails (residual = the whole rotation flow).
 def test_derotation_removes_the_attitude_change_flow():
-    # Truth feedback flies a 18 cm offset back (pitch and roll swing by tenths of a rad); the
-    # vision runs alongside without feeding back, so derotate on/off fly the same path.
-    # Geometry (SPEC section 6): between two frames the content moves by the translation
-    # (-f dy_b / h, +f dx_b / h) plus, for attitude changes (d roll, d pitch), f (d roll,
-    # d pitch) at the image centre (closed_loop.hpp). Averaged over the image the rotation's
-    # perspective adds up to <(r/f)^2> ~ tan^2(fov/2)/3 = 11 %, so the flow without derotation
-    # is the translation plus (1 - 1.2) f d(attitude), and with it the translation plus a
-    # remainder of at most ~20 % of f d(attitude).
+    # Truth feedback flies a 18 cm offset back (pitch and roll swing by tenths of a rad); the vision
+    # runs alongside without feeding back, so derotate on/off fly the same path. Geometry
+    # (docs/model.md § Frames and signs): between two frames the content moves by the translation
+    # (-f dy_b / h, +f dx_b / h) plus, for attitude changes (d roll, d pitch), f (d roll, d pitch)
+    # at the image centre (closed_loop.hpp). Averaged over the image the rotation's perspective adds
+    # up to <(r/f)^2> ~ tan^2(fov/2)/3 = 11 %, so the flow without derotation is the translation
+    # plus (1 - 1.2) f d(attitude), and with it the translation plus a remainder of at most ~20 % of
+    # f d(attitude).
     runs = {}
     for derotate in (True, False):
         s = scenarios.snapshot_2d(seed=0, duration=2.0, resolution=200, wind_enabled=False, vibration_enabled=False,
@@ -625,19 +628,20 @@ def test_derotation_removes_the_attitude_change_flow():
 # 0.03 (velocity_estimate != flow_velocity) fails; controller.roll.kp = 5 (an unstable roll
 # loop: attitude limit) fails.
 def test_the_papers_exact_configuration_completes_in_calm_air():
-    # The paper's 2D set-up as the paper ran it: paper-mode I2A (400 px: its 128 px patch and
-    # +-32 px shift need 223 px), no derotation, the raw flow velocity (gain 0). With our gains
-    # the attitude change enters the velocity and position feedback and the vehicle does not
-    # brake (README, "Scenario settings beyond the paper"): it limit-cycles in pitch and roll
-    # and drifts off the snapshot point, and the tilt swings move the (truth-sensed) height
-    # by more than the paper's 10 cm. So the bound is the weakest one SPEC section 8 sets for
-    # every run: it completes (no ground contact, attitude within max_attitude, no fly-away).
+    # The paper's 2D set-up as the paper ran it: paper-mode I2A (400 px: its 128 px patch and +-32
+    # px shift need 223 px), no derotation, the raw flow velocity (gain 0). With our gains the
+    # attitude change enters the velocity and position feedback and the vehicle does not brake
+    # (README, "Scenario settings beyond the paper"): it limit-cycles in pitch and roll and drifts
+    # off the snapshot point, and the tilt swings move the (truth-sensed) height by more than the
+    # paper's 10 cm. So the bound is the weakest one the acceptance bounds set for every run
+    # (docs/model.md § Acceptance bounds): it completes (no ground contact, attitude within
+    # max_attitude, no fly-away).
     s = scenarios.snapshot_2d(seed=0, duration=5.0, wind_enabled=False, i2a_mode="paper", derotate=False,
                               **{"velocity_filter.gain": 0.0})
     c = s.config
     assert c.camera_width == 400 and not c.derotate and c.velocity_filter.gain == 0.0
     paper = _core.I2AParams.paper()
-    assert (paper.prefilter, paper.patch, paper.shift, paper.grid, paper.mode) == (32, 128, 32, 16, sh.I2AMode.paper)  # SPEC 6
+    assert (paper.prefilter, paper.patch, paper.shift, paper.grid, paper.mode) == (32, 128, 32, 16, sh.I2AMode.paper)  # the paper's settings
     for i2a in (c.flow, c.snapshot):
         assert (i2a.prefilter, i2a.patch, i2a.shift, i2a.grid, i2a.mode) == (32, 128, 32, 16, sh.I2AMode.paper)
     r = s.run()

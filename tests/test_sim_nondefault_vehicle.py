@@ -11,9 +11,9 @@ import pytest
 import snaphover as sh
 from snaphover import scenarios
 
-# The issue's example: a longer tail arm and a slower rotor. Both change the yaw feedforward
-# (tail thrust per rad/s of rotor speed ~ 1 / tail_arm, its lag = rotor_speed_tau).
-# With the DC motor a 0.2 s rotor needs R_m = 0.94 ohm (SPEC 3.1's rule), and its hover alone
+# The issue's example: a longer tail arm and a slower rotor. Both change the yaw feedforward (tail
+# thrust per rad/s of rotor speed ~ 1 / tail_arm, its lag = rotor_speed_tau). With the DC motor a
+# 0.2 s rotor needs R_m = 0.94 ohm (the rule of docs/model.md § Drivetrain), and its hover alone
 # takes 4.15 V: a two-cell battery gives it the authority to climb.
 PARAMS = dict(tail_arm=0.17 * 1.3, rotor_speed_tau=0.2, battery_voltage=8.4)
 
@@ -97,7 +97,7 @@ def test_a_changed_vehicle_climbs_without_yawing():
 def test_the_height_filter_takes_gravity_from_the_vehicle(seed):
     # The 3D loop's height filter integrates the accelerometer's specific force plus gravity
     # (eq 11-12): it must be the vehicle's. On a 3.71 m/s^2 planet the height estimate holds
-    # SPEC 8's 2 cm rms as on Earth (in calm air: in gusts the lighter-loaded rotor swings the
+    # the 2 cm rms bound as on Earth (in calm air: in gusts the lighter-loaded rotor swings the
     # height twice as much, and the estimate's error grows with the swing). Catches a filter on
     # standard gravity (then the estimate is off by metres: 6.1 m/s^2 integrated twice).
     for gravity in (9.81, 3.71):

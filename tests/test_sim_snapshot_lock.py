@@ -21,7 +21,7 @@ def _dropout(start: float, seconds: float):
 def test_estimate_after_dropped_frames_is_right_again(seed):
     # 2D in W20 = 5 m/s gusts, 1.5 s of dropped camera frames from t = 5 s: the vehicle flies
     # on the IMU-aided velocity alone and moves 4-13 cm; the first frame after is a jump for the
-    # warm start. From then on the estimate must be valid and meet SPEC 8's 1 cm rms. Catches:
+    # warm start. From then on the estimate must be valid and meet the 1 cm rms bound. Catches:
     # a warm start into a wrong minimum kept (checked by hand: snapshot_lock.enabled = False,
     # seed 0: a wrong lock, 17.8 cm off for the rest of the run; fails), a dropout that does
     # not drop frames, and a loop that does not come back to the snapshot after the dropout.

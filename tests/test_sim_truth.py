@@ -98,7 +98,8 @@ def test_same_seed_same_run_and_seeds_differ():
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_scenario_gains_hold_1m_hover_against_dryden_w20_5(seed):
     # Catches: scenario gains (scripts/tune_scenario_gains.py) that do not hold the hover with
-    # perfect sensing: the horizontal hold within SPEC 8's 8 cm, never half-way to the ground,
+    # perfect sensing: the horizontal hold within the 8 cm of the acceptance bounds
+    # (docs/model.md § Acceptance bounds), never half-way to the ground,
     # and a yaw loop that removes most of the heading drift the same gusts cause without it
     # (yaw kp = ki = kd = 0, yaw gust feedforward on: the drift is the torque gusts' alone).
     # The height and heading swings themselves are reported (scripts/paper_table.py, README).

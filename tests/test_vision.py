@@ -191,7 +191,8 @@ def test_tracker_motion_moves_the_warm_start_not_the_answer():
 
 
 def numpy_i2a(ref: np.ndarray, cur: np.ndarray, N: int, D: int, P: int):
-    """SPEC section 6 written out in NumPy: boxcar prefilter, shifted references, patch sums,
+    """The paper's single-step I2A (docs/model.md § I2A: the paper's single step and
+    coarse-to-fine) written out in NumPy: boxcar prefilter, shifted references, patch sums,
     2x2 solve at every pixel where the patch fits. Returns u, v and the patch centres x, y."""
     def box(image, n):  # 'valid' n x n box sum
         c = np.pad(np.cumsum(np.cumsum(image, 0), 1), ((1, 0), (1, 0)))

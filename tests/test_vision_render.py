@@ -39,7 +39,7 @@ def test_rendered_translation_matches_camera_projection(scene, move):
     dx, dy = i2a.translation(reference, renderer.render(p1, LEVEL))
     limit = 0.05 if np.hypot(*expected) <= 16 else 0.1
     assert np.hypot(dx - expected[0], dy - expected[1]) <= limit
-    # and back to body axes: forward = +rows, right = -columns (SPEC section 6)
+    # and back to body axes: forward = +rows, right = -columns (docs/model.md § Frames and signs)
     north, east = sh.image_to_body(dx, dy, camera.focal_px, 1.0)
     assert (north, east) == pytest.approx(move, abs=0.001)
 
@@ -60,7 +60,7 @@ def test_rendered_height_change_gives_scale_change(scene, height):
 @pytest.mark.parametrize("climb", [-0.02, -0.006, 0.004, 0.015])
 def test_rendered_frame_pair_loom_and_flow_at_a_pyramid_level(scene, level, climb):
     # A level camera moving between two frames by (0.004, -0.003) m and climbing by `climb` m
-    # from 1 m: the true loom of the pair is 1 - h0 / h1 (SPEC eq 9 per frame interval, > 0
+    # from 1 m: the true loom of the pair is 1 - h0 / h1 (paper eq 9 per frame interval, > 0
     # climbing), the image scales by s = h0 / h1 - 1 about the centre, whose content moves by
     # Camera.project's prediction t: the vector at patch centre x is t + s (x - centre). The
     # closed loop's 3D and take-off scenarios measure loom and flow from the field at level 2;
@@ -94,7 +94,7 @@ def test_mean_flow_of_an_attitude_change_and_what_derotation_leaves(scene, euler
     # alike (the same grid of patches). A similarity's translation weighs the whole overlap:
     # 8-10 % left. In the closed loop that residual enters the velocity with every attitude
     # change; the similarity's doubled the velocity error, the pitch swings grew by a third, and
-    # the 3D height estimate lost SPEC 8's 2 cm on seed 3 (ClosedLoopConfig::flow_similarity).
+    # the 3D height estimate lost its 2 cm bound on seed 3 (ClosedLoopConfig::flow_similarity).
     # Bounds: the field mean within 0.12 px of the exact field's mean (0.09 px at most here,
     # of 5-7 px), the level-2 field's residual at most 7 % of f dtheta, the similarity's at
     # least 1.4 times the level-2 field's. Catches: a level-2 field whose mean weighs its
@@ -151,7 +151,7 @@ def test_derotation_turns_the_reference_tilt_with_the_heading(scene, tilt_deg, t
     # offset in the reference image is fixed on the ground and turns with the heading; the
     # plain difference f * (roll, pitch) - f * (roll0, pitch0) is zero here and leaves the
     # whole turned offset, f |tilt| |turn| (~4 px at 4 deg and 10 deg). Bound: 1 px (0.3 cm at
-    # 1 m, a third of SPEC 8's 1 cm). Catches: the turn left out or turned the wrong way.
+    # 1 m, a third of the 1 cm bound). Catches: the turn left out or turned the wrong way.
     camera, renderer = scene
     i2a = sh.I2A.accurate()
     e0 = np.radians([tilt_deg[0], tilt_deg[1], 0.0])

@@ -14,7 +14,7 @@ FT = 0.3048
 
 
 def mil_f_8785c(w20, height_m):
-    """The low-altitude formulas with libm pow, in the spec's own units (ft)."""
+    """The low-altitude formulas with libm pow, in the standard's own units (ft)."""
     h = max(height_m / FT, 10.0)
     base = 0.177 + 0.000823 * h
     l_w, l_u = h * FT, h / base**1.2 * FT
@@ -186,8 +186,9 @@ def test_negative_n_raises_and_zero_is_empty():
 
 
 def test_default_vibration_is_2g_3g_at_the_hover_rotor_speed():
-    # Standalone, the rotor frequency is the default vehicle's hover trim (SPEC section 2:
-    # T = m g at about 302 rad/s), one number with the closed loop's, not a second copy of it.
+    # Standalone, the rotor frequency is the default vehicle's hover trim (docs/model.md § The H-610
+    # and its parameters: T = m g at about 302 rad/s), one number with the closed loop's, not a
+    # second copy of it.
     v = sh.Vibration()
     trim_speed = sh.Helicopter().trim_hover().rotor_speed
     assert 300.0 < trim_speed < 303.0
