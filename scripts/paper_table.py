@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
-"""The paper comparison table (SPEC section 8) over seeds: median and worst of each metric.
+"""The paper comparison table over seeds: median and worst of each metric (docs/model.md § The
+scenarios and what the paper reports, § Acceptance bounds).
 
 Runs the paper's three experiments in Dryden W20 = 5 m/s gusts (their default) -- the 2D
 snapshot (``snapshot-2d``), the 3D snapshot hover (``snapshot-3d``) and the bootstrapped
 take-off (``takeoff``) -- plus the 2D run in calm air (``snapshot-2d-calm``: the same scenario
 with ``wind_enabled = False``; vibration stays on), each for every seed and in four variants:
 
-* ``dc_motor/vision``: the default drivetrain (SPEC 3.1), the vision loop of the scenario;
+* ``dc_motor/vision``: the default drivetrain (docs/model.md § Drivetrain), the vision loop of
+  the scenario;
 * ``ideal/vision``: the previous, infinitely stiff drivetrain (``drivetrain = "ideal"``);
 * ``dc_motor/truth``: the default drivetrain with the outer loop's horizontal position and
   velocity from truth (``horizontal_source = truth``), and in 3D and take-off the height too
@@ -28,8 +30,9 @@ every scenario's duration (for testing only: the paper's metrics need the full r
 A progress bar over the runs goes to stderr; each run is deterministic per seed, so the table
 does not depend on ``--workers``.
 
-The table has one row per (scenario, metric) and the columns: the paper's report (SPEC 8
-table), the acceptance of SPEC 8 (empty for metrics that are only reported), then the median
+The table has one row per (scenario, metric) and the columns: the paper's report (docs/model.md §
+The scenarios and what the paper reports), the acceptance bound (docs/model.md § Acceptance
+bounds; empty for metrics that are only reported), then the median
 and the worst over the seeds for each variant, and ``pass`` for the acceptance rows.
 "Worst" is the worst in the direction that matters: the largest error, range, speed or
 distance; for the signed take-off height error, the value with the largest magnitude.
@@ -103,8 +106,8 @@ class Row:
     case: str
     key: str            # SimResult.summary() key, or "completed"
     label: str
-    paper: str          # what the paper reports (SPEC 8 table), "" if nothing
-    acceptance: str     # SPEC 8 acceptance as text, "" if reported only
+    paper: str          # what the paper reports (the model page's table of the scenarios), "" if nothing
+    acceptance: str     # the acceptance bound as text (docs/model.md § Acceptance bounds), "" if reported only
     unit: str           # display unit: "cm", "cm/s", "m/s", "deg", "%", "runs"
     digits: int = 1
     worst: str = "max"  # "max": the largest is worst; "absmax": the largest magnitude
@@ -405,7 +408,7 @@ def markdown_table(rows: Sequence[Dict[str, Any]], records: Sequence[Dict[str, A
                    backend: str = "") -> str:
     by_key = {(r.case, r.key): r for r in ROWS}
     vision = [v for v in variants if VARIANTS[v][1] == "vision"]
-    header = ["scenario", "metric", "paper reports", "acceptance (SPEC 8)"]
+    header = ["scenario", "metric", "paper reports", "acceptance"]
     for v in variants:
         header += [f"{VARIANTS[v][2]} median", f"{VARIANTS[v][2]} worst"]
     header.append("pass (" + " / ".join(v.split("/")[0] for v in vision) + ")")

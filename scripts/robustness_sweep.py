@@ -34,6 +34,8 @@ import argparse
 import pathlib
 import sys
 
+from snaphover import acceptance
+
 REPO = pathlib.Path(__file__).resolve().parents[1]
 
 #: W20 (m/s) of the wind sweeps; the mode comparisons at MODES_W20.
@@ -82,11 +84,12 @@ def small_table(tables):
     return pd.concat(frames, ignore_index=True)
 
 
-#: SPEC section 8's acceptance in gusts (for every seed 0-9 at W20 = 5 m/s), drawn on the figures.
-SPEC_BOUNDS = {
-    ("snapshot-2d", "max_distance_from_snapshot"): 0.08,
-    ("snapshot-2d", "snapshot_position_rms_error"): 0.01,
-    ("snapshot-3d", "height_estimate_rms_error"): 0.02,
+#: The acceptance bounds in gusts (for every seed 0-9 at W20 = 5 m/s; docs/model.md § Acceptance
+#: bounds, snaphover.acceptance), drawn on the figures.
+ACCEPTANCE_BOUNDS = {
+    ("snapshot-2d", "max_distance_from_snapshot"): acceptance.HOLD,
+    ("snapshot-2d", "snapshot_position_rms_error"): acceptance.SNAPSHOT_RMS_2D,
+    ("snapshot-3d", "height_estimate_rms_error"): acceptance.HEIGHT_RMS_3D,
 }
 #: What each figure row shows, per scenario: the hold and the estimate error.
 FIGURE_METRICS = {
@@ -118,9 +121,9 @@ def mode_rows(table, scenario: str):
 
 
 def _bound(ax, scenario: str, metric: str) -> None:
-    bound = SPEC_BOUNDS.get((scenario, metric))
+    bound = ACCEPTANCE_BOUNDS.get((scenario, metric))
     if bound is not None:
-        ax.axhline(bound, color="C3", ls="--", lw=0.9, label=f"SPEC 8 bound ({bound * 100:g} cm)")
+        ax.axhline(bound, color="C3", ls="--", lw=0.9, label=f"acceptance bound ({bound * 100:g} cm)")
         ax.legend(loc="upper left", fontsize="small")
 
 

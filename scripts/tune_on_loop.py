@@ -6,9 +6,9 @@ come from the linear model (``scripts/tune_gains.py``: ITAE on the linearisation
 ``scripts/tune_scenario_gains.py``'s integral gain and tilt limit). Here they are tuned by
 :func:`snaphover.tuning.tune_scenario` on the full ``snapshot-2d`` scenario (camera, I2A,
 IMU-aided flow, nonlinear helicopter, W20 = 5 m/s gusts, vibration), minimising the mean over
-the tuning seeds of ``max_distance_from_snapshot`` (the hold SPEC 8 bounds by 8 cm), with
-Nelder-Mead from the linear-model gains; each candidate flies the same seeds (common random
-numbers). The start and the best candidate are then flown on held-out seeds, which the
+the tuning seeds of ``max_distance_from_snapshot`` (the hold the acceptance bounds limit to
+8 cm, docs/model.md § Acceptance bounds), with Nelder-Mead from the linear-model gains; each
+candidate flies the same seeds (common random numbers). The start and the best candidate are then flown on held-out seeds, which the
 search never saw: that comparison is the result.
 
 Deterministic: the same seeds and budget give the same search and result on any executor.

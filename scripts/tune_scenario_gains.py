@@ -13,9 +13,9 @@ The scenarios fly the shipped (ITAE, linear-model) gains with these changes on t
   The cost per run is (heading range / 4 deg)^2 + (height range / 5 cm)^2 (the paper's 4 deg
   heading; 5 cm, the height swing a gust-free height loop leaves with truth feedback, rather
   than the paper's 2 cm, which would sacrifice the heading), averaged over the seeds and two
-  plants: the default vehicle and one
-  with 30 % more yaw inertia and a 30 % slower tail motor (SPEC leaves both assumed), so the
-  gains keep a margin instead of sitting on the edge of the nominal plant. A run that diverges
+  plants: the default vehicle and one with 30 % more yaw inertia and a 30 % slower tail motor
+  (both are assumptions: docs/model.md § The H-610 and its parameters), so the gains keep a
+  margin instead of sitting on the edge of the nominal plant. A run that diverges
   costs 1e3. The search runs from START (the shipped yaw and height gains) with up to
   --maxfev evaluations (Nelder-Mead, adaptive), so a run reproduces the file. The linear yaw and height loops (snaphover.tuning's models of them) must keep a
   damping ratio of 0.3 (MIN_DAMPING): each 0.01 below it costs 1.
@@ -57,14 +57,14 @@ FIXED = {
     # Integral action on position (beyond the ITAE file, whose integral is off): a gust's slowly
     # varying mean needs a steady tilt that proportional action alone pays for with a standing
     # position error (2D seed 3: a 1.1 m/s cross-gust change moved the vehicle 9 cm from the
-    # snapshot point, past SPEC 8's 8 cm; with ki = 1.5 rad/(m s), 7.4 cm).
+    # snapshot point, past the 8 cm acceptance bound; with ki = 1.5 rad/(m s), 7.4 cm).
     "x.ki": 1.5, "x.tau_d": 0.0, "x.output_limit": 0.15,
     "y.ki": 1.5, "y.tau_d": 0.0, "y.output_limit": 0.15,
     "yaw.output_limit": 0.15, "yaw.integral_limit": 0.05,
     # The gust thrust correction goes into the rotor-speed command, whose every fast change the
-    # DC-motor drivetrain turns into a yaw reaction I_r Omega' (SPEC 3.1): with it the heading
-    # diverges in W20 = 5 m/s, so the height feedforward stays off and the height PID alone
-    # holds the height. The torque correction (tail thrust) stays on.
+    # DC-motor drivetrain turns into a yaw reaction I_r Omega' (docs/model.md § Drivetrain): with
+    # it the heading diverges in W20 = 5 m/s, so the height feedforward stays off and the height
+    # PID alone holds the height. The torque correction (tail thrust) stays on.
     "gust.yaw": True, "gust.height": False,
 }
 #: The search starts from the shipped (linear-model ITAE) yaw and height gains and a neutral

@@ -47,7 +47,7 @@ def test_table_rows_and_strict_json(tmp_path, capsys):
     # The table: one row per (scenario, metric), the columns of every variant and the verdict.
     lines = [l for l in printed.out.splitlines() if l.startswith("|")]
     header = [c.strip() for c in lines[0].strip("|").split("|")]
-    assert header[:4] == ["scenario", "metric", "paper reports", "acceptance (SPEC 8)"]
+    assert header[:4] == ["scenario", "metric", "paper reports", "acceptance"]
     assert header[4:12] == ["dc_motor vision median", "dc_motor vision worst", "ideal vision median",
                             "ideal vision worst", "dc_motor truth fb median", "dc_motor truth fb worst",
                             "paper conditions vision median", "paper conditions vision worst"]
