@@ -18,10 +18,11 @@ by the project's ITAE tuner (snaphover.tuning.tune_itae) on that variant's own l
 * the yaw inertia Izz x0.5 and x2.
 
 Each variant runs seeds 0-9 with vision feedback and with truth feedback (horizontal_source =
-truth); the default gains of the scenario ("SPEC, shipped gains") are flown once as the link
-to the README's comparison table. Reported per variant and feedback: the height range over the
-whole run and after the snapshot, the heading range, the hold error (largest distance from
-the snapshot point) and the snapshot estimate's rms error, each as median and worst.
+truth); the model as it ships with the default gains of the scenario ("baseline, shipped gains")
+is flown once as the link to the README's comparison table. Reported per variant and feedback:
+the height range over the whole run and after the snapshot, the heading range, the hold error
+(largest distance from the snapshot point) and the snapshot estimate's rms error, each as median
+and worst.
 
 Writes the table (Parquet), the figure and the results page; resumable (the runs are kept
 under --work and skipped when run again).
@@ -77,7 +78,7 @@ def run(args) -> "Any":
 
     variants = SINGLE + (COMBINED if not args.single_only else [])
     common = {"render.backend": args.backend, **({} if args.duration is None else {"duration": args.duration})}
-    jobs = [("SPEC", "SPEC, shipped gains", {}, {})]
+    jobs = [("baseline", "baseline, shipped gains", {}, {})]
     for factor, name, settings in variants:
         jobs.append((factor, name, settings, retuned_gains(settings)))
     if args.scheduler:
@@ -116,7 +117,7 @@ def page(summary, seeds: str, figure_name: str, answer: str) -> str:
              f"Made by `scripts/paper_gusts.py --seeds {seeds}` at {header()}.", "",
              "The 2D snapshot run in W20 = 5 m/s Dryden gusts, each variant flown with its height and yaw "
              "loops retuned by the ITAE tuner (disturbance rejection) on its own linearisation (the other "
-             "loops: the scenario's; \"SPEC, shipped gains\": the scenario as it ships). "
+             "loops: the scenario's; \"baseline, shipped gains\": the scenario as it ships). "
              "Median and worst over the seeds; cm and deg. The paper: height range ~10 cm over the run, "
              "~2 cm after the snapshot, heading < 4 deg.", "",
              f"![swings against each assumption]({figure_name})", "",

@@ -76,7 +76,7 @@ def test_summary_reports_missing_and_stopped_runs_as_missing():
 
 def test_study_table_ships_every_variant_and_seed():
     table = gust_study.study_table()
-    names = {"SPEC, shipped gains", *gust_study.variants()}
+    names = {"baseline, shipped gains", *gust_study.variants()}
     assert set(table["variant"]) == names
     counts = table.groupby(["variant", "feedback"]).size()
     assert (counts == 10).all() and len(counts) == 2 * len(names)

@@ -30,9 +30,11 @@ TABLE_FILE = "paper_gusts.parquet"
 #: after the snapshot, and the heading range.
 PAPER = {"height_range": 0.10, "height_range_after_snapshot": 0.02, "heading_range_deg": 4.0}
 
-#: (factor, variant, settings): the single factors, one at a time.
+#: (factor, variant, settings): the single factors, one at a time. The first, ``"baseline"``, is
+#: the model as it ships (retuned like every variant; ``scripts/paper_gusts.py`` also flies it with
+#: the scenario's own gains, as ``"baseline, shipped gains"``).
 SINGLE: List[Tuple[str, str, Dict[str, Any]]] = [
-    ("SPEC", "SPEC", {}),
+    ("baseline", "baseline", {}),
     ("convection", "V = airspeed (floor 0.5)", {"wind.convection": "airspeed"}),
     ("convection", "V = 0.5 m/s", {"wind.airspeed": 0.5}),
     ("convection", "V = 1 m/s", {"wind.airspeed": 1.0}),
