@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import pathlib
+import sys
 
 import snaphover
 
@@ -26,28 +27,44 @@ extensions = [
     "sphinx.ext.mathjax",
     "numpydoc",
 ]
-# .rst first: autosummary writes the API pages it generates with the first suffix.
+# .rst: the API pages (docs/_ext/apiref.py writes them).
 source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
-exclude_patterns = ["_build", "results/*_answer.md"]
-templates_path = ["_templates"]  # *_answer.md: a fragment the results pages include
+exclude_patterns = ["_build", "results/*_answer.md"]  # *_answer.md: a fragment the results pages include
 
 # Notebooks: their stored outputs; the tests run them.
 nb_execution_mode = "off"
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence"]
 myst_heading_anchors = 3
 
-# API reference: one page per module, generated from the docstrings.
-autosummary_generate = True
-autodoc_member_order = "bysource"
-numpydoc_show_class_members = False
-numpydoc_validation_checks: set = set()
+# API reference: one page per public module (docs/api/<module>.rst, written by _ext/apiref.py
+# when the build starts), every public name documented once, where it is defined (the compiled
+# core's classes where the package exports them); references to a name's other places (a
+# re-export, snaphover._core.X in a signature) lead there.
+sys.path.insert(0, str(pathlib.Path(__file__).parent / "_ext"))
+import apiref  # noqa: E402
 
-# Types of other packages in signatures: without network there is no intersphinx inventory to
-# link them to, so their (unlinked) names are not reported as broken references.
+API_DIR = "api"
+autosummary_generate = False  # the pages are apiref's; autosummary only draws their tables
+autodoc_member_order = "bysource"
+autodoc_typehints = "signature"
+python_use_unqualified_type_names = True
+numpydoc_show_class_members = False
+numpydoc_class_members_toctree = False
+numpydoc_validation_checks: set = set()
+# Parameter types link where they name a snaphover object (its short name, when only one
+# object has it) and stay plain text otherwise ("float, optional", "(n, 3) ndarray").
+numpydoc_xref_param_type = True
+numpydoc_xref_ignore = "all"
+numpydoc_xref_aliases = apiref.xref_aliases()
+
+# Types of other packages and of the standard library: without network there is no
+# intersphinx inventory to link them to, so their (unlinked) names are not reported.
+_THIRD_PARTY = r"numpy|np|npt|pandas|pd|matplotlib|mpl|scipy|dask|distributed|gymnasium|tqdm|imageio|pybind11_builtins"
 nitpick_ignore_regex = [
-    ("py:.*", r"(numpy|np|pandas|pd|matplotlib|pathlib|os|dask|distributed|concurrent|argparse|typing|"
-              r"collections|gymnasium|scipy)(\..*)?"),
-    ("py:class", r"(Path|PathLike|ArrayLike|NDArray)"),
+    ("py:.*", rf"({_THIRD_PARTY})(\..*)?"),
+    ("py:.*", rf"({'|'.join(sorted(sys.stdlib_module_names))})\..*"),
+    ("py:class", r"(Path|PathLike|ArrayLike|NDArray|DTypeLike|Figure|SubFigure|Axes|DataFrame|Series|Env|Space)"),
+    ("py:class", r"(typing\.)?(SupportsInt|SupportsFloat|SupportsIndex|Buffer)"),
 ]
 
 html_theme = "pydata_sphinx_theme"
@@ -61,3 +78,8 @@ if os.environ.get("SNAPHOVER_DOCS_PUBLISH") != "1":
                            "(or SNAPHOVER_DOCS_PUBLISH=1 for the CDN)")
     # Debian's MathJax 2, read from the disk when the pages are viewed.
     mathjax_path = f"file://{_LOCAL_MATHJAX}?config=TeX-AMS-MML_HTMLorMML"
+
+
+def setup(app):  # type: ignore[no-untyped-def]
+    app.connect("builder-inited", lambda app: apiref.write_pages(pathlib.Path(app.srcdir) / API_DIR))
+    apiref.connect(app)
