@@ -27,8 +27,34 @@ MAX_SEED = 2**64 - 1
 
 
 def seed(value: Any) -> int:
-    """``value`` as a seed, or ValueError: an integer (not a bool, not a float) in [0, 2^64);
-    a string of digits (a command line's) counts as its integer."""
+    """Check a seed: an integer in [0, 2**64), the unsigned 64-bit seed of the C++ generators.
+
+    Parameters
+    ----------
+    value : int or str
+        The seed: an integer (not a bool, not a float: 2.0 is refused), or a string of digits
+        (a command line's), which counts as its integer.
+
+    Returns
+    -------
+    int
+        The seed.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not such an integer or lies outside [0, 2**64).
+
+    Examples
+    --------
+    >>> from snaphover.settings import check_seed
+    >>> check_seed(7), check_seed("42")
+    (7, 42)
+    >>> check_seed(-1)
+    Traceback (most recent call last):
+    ...
+    ValueError: seed must be in [0, 2**64), got -1
+    """
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
         text = value.strip() if isinstance(value, str) else ""
         if text.lstrip("+-").isdigit():  # a command line's "-1" is the integer -1 (out of range)
