@@ -15,8 +15,8 @@ A result holds two time bases:
   camera-rate arrays) and ``image_pixels`` (count, rows, cols) uint8, the camera's view
   (:func:`snaphover.plotting.camera_video` makes a video of them).
 
-Conventions (SPEC section 1): positions and velocities are NED (x north, y east, z down) in m
-and m/s; Euler angles (roll, pitch, yaw) in rad; ``height_estimate`` and
+Conventions (:ref:`model-frames`): positions and velocities are NED (x north, y east, z down)
+in m and m/s; Euler angles (roll, pitch, yaw) in rad; ``height_estimate`` and
 ``vertical_velocity_estimate`` are *up* (height above ground, climb rate); NaN marks samples
 where a quantity is not estimated (before the snapshot, or in a scenario without it).
 
@@ -24,6 +24,15 @@ where a quantity is not estimated (before the snapshot, or in a scenario without
 ``"ground contact at t = 2.340 s (height -0.001 m)"``, ``"vision lost at t = 0.520 s: no
 texture ..."``); a run that flew on after losing vision (``vision_lost_action="continue"``)
 ends ``"ok; vision lost at t = ... s: <cause>; ... s without a vision estimate in 1 loss ..."``.
+
+Examples
+--------
+>>> import snaphover as sh
+>>> result = sh.scenarios.snapshot_2d(seed=1, duration=1.0).run()
+>>> result.position.shape, result.dyn_position.shape      # 50 Hz and 1 kHz
+((50, 3), (1000, 3))
+>>> float(result.t[1] - result.t[0])   # s
+0.02
 """
 from __future__ import annotations
 
@@ -34,6 +43,8 @@ import zipfile
 from typing import IO, Any, Dict, Iterator, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
+
+__all__ = ["SimResult", "ESTIMATE_WINDOWS", "json_safe", "dumps_json"]
 
 PathLike = Union[str, "pathlib.Path"]
 
@@ -48,28 +59,57 @@ _SCALARS = ("status", "scenario", "snapshot_time", "seed", "vision_lost_at", "vi
 class SimResult(Mapping[str, np.ndarray]):
     """Telemetry of one closed-loop run: a read-only mapping of names to NumPy arrays.
 
-    Arrays are also attributes (``result.position`` is ``result["position"]``).
+    Arrays are also attributes (``result.position`` is ``result["position"]``); the module
+    docstring lists them and their time bases. Made by
+    :meth:`Scenario.run <snaphover.settings.Scenario.run>` and
+    :meth:`~snaphover.settings.Scenario.result`; saved and loaded by :meth:`save` and
+    :meth:`load`.
 
     Parameters
     ----------
-    arrays:
-        Named arrays; every camera-rate array has ``len(arrays["t"])`` rows and every
-        ``dyn_``-prefixed array has ``len(arrays["dyn_t"])`` rows.
-    status:
+    arrays : mapping of str to array_like
+        Named arrays; every camera-rate array has ``len(arrays["t"])`` rows, every
+        ``dyn_``-prefixed one ``len(arrays["dyn_t"])`` rows and every ``image_``-prefixed one
+        ``len(arrays["image_t"])`` rows. They are made read-only.
+    status : str, optional
         ``"ok"`` or the reason the run stopped early.
-    scenario:
+    scenario : str, optional
         Name of the scenario that produced it (free text).
-    snapshot_time:
-        Time (s) at which the snapshot was taken, NaN if none was.
-    seed:
-        The random seed of the run (``-1`` if unknown).
-    vision_lost_at, vision_lost_time:
-        When vision was first lost (s: the frame at which a vision-fed loop had gone without a
-        valid flow or snapshot measurement for longer than ``max_vision_gap``; NaN if never)
-        and the seconds without a vision estimate in all losses (from each one's last valid
-        frame; 0 if vision was never lost; NaN if unknown or the run is not vision-fed).
-    config:
+    snapshot_time : float, optional
+        Time (s) at which the snapshot was taken; NaN if none was.
+    seed : int, optional
+        The run's seed (``-1`` if unknown).
+    config : mapping, optional
         JSON-serialisable settings of the run, saved alongside the arrays.
+    vision_lost_at : float, optional
+        When vision was first lost (s: the frame at which a vision-fed loop had gone without a
+        valid flow or snapshot measurement for longer than ``max_vision_gap``); NaN if never.
+    vision_lost_time : float, optional
+        The seconds without a vision estimate in all losses (from each one's last valid
+        frame); 0 if vision was never lost; NaN if unknown or the run is not vision-fed.
+
+    Attributes
+    ----------
+    status, scenario, snapshot_time, seed, vision_lost_at, vision_lost_time
+        As given.
+    config : dict
+        As given (a copy).
+
+    Raises
+    ------
+    ValueError
+        If an array has the wrong number of rows for its time base, or is named like a scalar
+        field (``status``, ``seed``, ...).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from snaphover.results import SimResult
+    >>> r = SimResult({"t": np.arange(3) * 0.02, "position": np.zeros((3, 3))}, scenario="mine")
+    >>> r
+    SimResult(scenario='mine', status='ok', frames=3, duration=0.040 s, snapshot_time=nan s, seed=-1)
+    >>> sorted(r), r.height
+    (['position', 't'], array([-0., -0., -0.]))
     """
 
     def __init__(
@@ -142,20 +182,48 @@ class SimResult(Mapping[str, np.ndarray]):
 
     @property
     def ok(self) -> bool:
-        """True if the run reached its planned end with vision throughout: False for a run that
-        stopped early and for one that flew on after losing vision (status
-        ``"ok; vision lost at t = ..."``, ``vision_lost_action = "continue"``)."""
+        """Whether the run reached its planned end with vision throughout.
+
+        False for a run that stopped early and for one that flew on after losing vision
+        (status ``"ok; vision lost at t = ..."``, ``vision_lost_action = "continue"``).
+        """
         return self.status == "ok"
 
     # Persistence -------------------------------------------------------------------------
     def save(self, path: PathLike) -> pathlib.Path:
-        """Write all arrays, the scalars and the config to one ``.npz`` file (compressed).
+        """Write all arrays, the scalars and the config to one compressed ``.npz`` file.
 
         The config is stored as strict JSON (:func:`dumps_json`: NaN and inf become ``null``,
         so they load back as None). The file is written atomically (a temporary file beside
-        it, then renamed): an interrupted save never leaves a half-written file.
+        it, then renamed): an interrupted save never leaves a half-written file. Missing
+        folders are created.
 
-        Returns the path written (``.npz`` is appended if missing, as NumPy does)."""
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The file; ``.npz`` is appended if it does not end so (as NumPy does).
+
+        Returns
+        -------
+        pathlib.Path
+            The path written.
+
+        Raises
+        ------
+        OSError
+            If the file cannot be written.
+
+        Examples
+        --------
+        >>> import pathlib, tempfile
+        >>> import snaphover as sh
+        >>> result = sh.scenarios.snapshot_2d(seed=1, duration=1.0).run()
+        >>> with tempfile.TemporaryDirectory() as folder:
+        ...     path = result.save(pathlib.Path(folder) / "run")
+        ...     loaded = sh.SimResult.load(path)
+        >>> path.name, loaded.status, loaded.seed, bool((loaded.position == result.position).all())
+        ('run.npz', 'ok', 1, True)
+        """
         path = pathlib.Path(path)
         if path.suffix != ".npz":
             path = path.with_name(path.name + ".npz")
@@ -182,9 +250,30 @@ class SimResult(Mapping[str, np.ndarray]):
 
     @classmethod
     def load(cls, path: PathLike) -> "SimResult":
-        """Read a result written by :meth:`save`. A missing file raises FileNotFoundError; a
-        file that is not such a result (damaged, truncated, another format, a missing field)
-        raises ValueError naming the file and what is wrong."""
+        """Read a result written by :meth:`save`.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The ``.npz`` file.
+
+        Returns
+        -------
+        SimResult
+            The arrays, scalars and config as saved (non-finite config numbers as None).
+
+        Raises
+        ------
+        FileNotFoundError
+            If there is no such file.
+        ValueError
+            If the file is not such a result (damaged, truncated, another format, a missing
+            field); the message names the file and what is wrong.
+
+        Examples
+        --------
+        See :meth:`save`.
+        """
         path = pathlib.Path(path)
         if not path.is_file():
             raise FileNotFoundError(f"no result file {str(path)!r}")
@@ -214,26 +303,40 @@ class SimResult(Mapping[str, np.ndarray]):
     # Analysis ------------------------------------------------------------------------------
     @property
     def height(self) -> np.ndarray:
-        """True height above ground (m, up) at camera rate: ``-position[:, 2]``."""
+        """True height above the ground (m, up) at camera rate: ``-position[:, 2]``."""
         return -self._arrays["position"][:, 2]
 
     @property
     def horizontal_speed(self) -> np.ndarray:
-        """True horizontal ground speed (m/s) at camera rate."""
+        """True horizontal ground speed (m/s, >= 0) at camera rate."""
         v = self._arrays["velocity"]
         speed: np.ndarray = np.hypot(v[:, 0], v[:, 1])
         return speed
 
     def snapshot_index(self) -> Optional[int]:
-        """Index of the frame at which the snapshot was taken (None if none was)."""
+        """The frame at which the snapshot was taken.
+
+        Returns
+        -------
+        int or None
+            Its index into the camera-rate arrays (the frame nearest :attr:`snapshot_time`);
+            None if no snapshot was taken.
+        """
         if not math.isfinite(self.snapshot_time):
             return None
         t = self._arrays["t"]
         return int(np.argmin(np.abs(t - self.snapshot_time)))
 
     def snapshot_truth(self) -> np.ndarray:
-        """True NED (x, y) of the vehicle relative to where the snapshot was taken (m), NaN
-        before the snapshot: the quantity ``snapshot_position`` estimates."""
+        """The true horizontal displacement from the snapshot point: what ``snapshot_position``
+        estimates.
+
+        Returns
+        -------
+        ndarray
+            (frames, 2): the vehicle's true NED x and y (m) relative to where it was at
+            :meth:`snapshot_index`; NaN before the snapshot (all NaN without one).
+        """
         position = self._arrays["position"]
         out = np.full((len(position), 2), np.nan)
         k = self.snapshot_index()
@@ -242,13 +345,20 @@ class SimResult(Mapping[str, np.ndarray]):
         return out
 
     def snapshot_events(self) -> List[Dict[str, Any]]:
-        """What happened to the snapshot, from the telemetry, in time order: a list of
-        ``{"t": s, "frame": k, "event": name}`` with ``name`` one of ``"taken"`` (the first
-        snapshot), ``"retaken"`` (a re-take: ``resnapshot_px``/``resnapshot_scale``, or
-        ``snapshot_lost_action = resnapshot``), ``"lost"`` (the registration failed its lock
-        check and nothing was re-acquired: the estimate is NaN from this frame) and
-        ``"reacquired"`` (a trusted match again, after a loss or a failed check). Empty if no
-        snapshot was taken."""
+        """What happened to the snapshot, from the telemetry, in time order.
+
+        :ref:`model-snapshot` describes the lock check and the re-takes.
+
+        Returns
+        -------
+        list of dict
+            ``{"t": s, "frame": k, "event": name}`` with ``name`` one of ``"taken"`` (the
+            first snapshot), ``"retaken"`` (a re-take: ``resnapshot_px`` /
+            ``resnapshot_scale``, or ``snapshot_lost_action = resnapshot``), ``"lost"`` (the
+            registration failed its lock check and nothing was re-acquired: the estimate is
+            NaN from this frame) and ``"reacquired"`` (a trusted match again, after a loss or
+            a failed check). Empty if no snapshot was taken.
+        """
         a = self._arrays
         k = self.snapshot_index()
         if k is None:
@@ -270,21 +380,49 @@ class SimResult(Mapping[str, np.ndarray]):
         return events
 
     def estimate_window(self, name: str) -> Optional[slice]:
-        """The frames (camera rate) in which the estimate ``name`` is supposed to exist, or None
-        if this run does not estimate it. The rules (see :data:`ESTIMATE_WINDOWS`):
+        """The frames (camera rate) in which an estimate is supposed to exist.
+
+        The rules (:data:`ESTIMATE_WINDOWS`):
 
         * ``snapshot_position``, ``scale_change``: from the snapshot frame
           (:meth:`snapshot_index`, inclusive) to the last frame; None if no snapshot was taken;
         * ``flow_velocity``, ``velocity_estimate``, ``loom`` (frame-to-frame quantities): from
           frame 1 (the first frame pair) to the last frame;
-        * ``height_estimate``, ``vertical_velocity_estimate``, ``integrated_height``: every frame.
+        * ``height_estimate``, ``vertical_velocity_estimate``, ``integrated_height``: every
+          frame.
 
         Whether the run estimates it at all is read from its config when the config says
         (``camera_enabled`` for the flow, ``height_source`` not ``"truth"`` for the height
-        filter, loom and scale change, ``height_source == "bootstrap"`` for ``integrated_height``);
-        a result without those config keys (e.g. built from arrays) estimates a quantity if its
-        array is present and has at least one finite sample. Windows end at the last recorded
-        frame, also for a run that stopped early (see ``status``)."""
+        filter, loom and scale change, ``height_source == "bootstrap"`` for
+        ``integrated_height``); a result without those config keys (e.g. built from arrays)
+        estimates a quantity if its array is present and has at least one finite sample.
+        Windows end at the last recorded frame, also for a run that stopped early (see
+        ``status``).
+
+        Parameters
+        ----------
+        name : str
+            A key of :data:`ESTIMATE_WINDOWS`.
+
+        Returns
+        -------
+        slice or None
+            The frames, or None if this run does not estimate ``name``.
+
+        Raises
+        ------
+        ValueError
+            If ``name`` is not a key of :data:`ESTIMATE_WINDOWS`.
+
+        Examples
+        --------
+        >>> import snaphover as sh
+        >>> result = sh.scenarios.snapshot_3d(seed=1, duration=1.0).run()
+        >>> result.estimate_window("snapshot_position"), result.estimate_window("loom")
+        (slice(2, 50, None), slice(1, 50, None))
+        >>> result.finite_fraction("snapshot_position")
+        1.0
+        """
         rule = ESTIMATE_WINDOWS.get(name)
         if rule is None:
             raise ValueError(f"no estimate window for {name!r}; known: {sorted(ESTIMATE_WINDOWS)}")
@@ -312,8 +450,25 @@ class SimResult(Mapping[str, np.ndarray]):
         return slice(first, len(a[name])) if len(a[name]) > first else None
 
     def finite_fraction(self, name: str) -> float:
-        """Fraction (0..1) of the frames in :meth:`estimate_window` whose sample of ``name`` is
-        finite (every component, for a vector); NaN if the run does not estimate it."""
+        """How much of an estimate exists: the fraction of its window's frames with a sample.
+
+        Parameters
+        ----------
+        name : str
+            A key of :data:`ESTIMATE_WINDOWS`.
+
+        Returns
+        -------
+        float
+            The fraction (0 to 1) of the frames of :meth:`estimate_window` whose sample of
+            ``name`` is finite (every component, for a vector); NaN if the run does not
+            estimate it.
+
+        Raises
+        ------
+        ValueError
+            If ``name`` is not a key of :data:`ESTIMATE_WINDOWS`.
+        """
         window = self.estimate_window(name)
         if window is None:
             return math.nan
@@ -322,65 +477,87 @@ class SimResult(Mapping[str, np.ndarray]):
         return float(np.mean(finite)) if len(finite) else math.nan
 
     def summary(self) -> Dict[str, Any]:
-        """Scalar metrics of the run (the numbers the paper reports), JSON-serialisable with
-        :func:`json_safe` (NaN becomes ``null``).
+        """Scalar metrics of the run: the numbers the paper reports, and the estimates' errors.
 
         A metric is NaN where it does not apply (no snapshot, a quantity the run does not
         estimate, a run shorter than 1 s) **and where samples are missing**: every rms, max or
-        range metric is computed over a fixed window of frames and is NaN if any sample in that
-        window is not finite. A lost estimate is reported as missing, never as a smaller
+        range metric is computed over a fixed window of frames and is NaN if any sample in
+        that window is not finite. A lost estimate is reported as missing, never as a smaller
         number; how much of it exists is the matching ``<estimate>_finite_fraction``.
 
-        Notation: camera-rate frames 0..n-1; k = :meth:`snapshot_index` (the snapshot frame);
-        "after the snapshot" = frames k..n-1 (inclusive). Truth is the recorded state.
+        Notation: camera-rate frames 0 to n-1; k = :meth:`snapshot_index` (the snapshot
+        frame); "after the snapshot" = frames k to n-1 (inclusive). Truth is the recorded
+        state. The acceptance bounds on these metrics: :ref:`model-acceptance`.
 
-        Run:
-          ``scenario``, ``status`` (``"ok"`` or why the run stopped), ``seed``;
-          ``duration`` (s, time of the last frame); ``frames`` (count);
-          ``snapshot_time`` (s, NaN if none was taken).
-        Vision loss (a vision-fed loop without a valid flow or snapshot measurement for longer
-        than ``max_vision_gap``; the run stops, or flies on with ``vision_lost_action =
-        "continue"``):
-          ``vision_lost_at`` (s, the frame at which vision was first lost; NaN if never);
-          ``vision_lost_time`` (s without a vision estimate in all losses, from each one's last
-          valid frame; 0 if never lost; NaN if the run is not vision-fed or it is unknown).
-        Speed (true horizontal ground speed, m/s):
-          ``initial_speed`` (frame 0); ``speed_at_1s`` (interpolated at t = 1 s, NaN if the run
-          is shorter); ``time_speed_below_1`` (s, first frame time with speed < 1 m/s, NaN if
-          never); ``final_speed`` (last frame).
-        Height and heading (truth):
-          ``height_range`` (m, max - min of the true height over all frames);
-          ``height_range_after_snapshot`` (m, over frames k..n-1); ``height_at_snapshot`` (m,
-          frame k); ``final_height`` (m, last frame); ``heading_range_deg`` (deg, max - min of
-          the unwrapped true yaw over all frames).
-        Horizontal hold (truth, relative to the true position at frame k):
-          ``max_distance_from_snapshot`` (m, max over frames k..n-1);
-          ``final_distance_from_snapshot`` (m, last frame).
-        Estimate errors:
-          ``snapshot_position_rms_error`` and ``snapshot_position_max_error`` (m): rms and max
-          over frames k..n-1 of the horizontal distance between ``snapshot_position`` and
-          :meth:`snapshot_truth`;
-          ``height_estimate_rms_error`` (m): rms over all frames of ``height_estimate`` minus the
-          true height;
-          ``vertical_velocity_estimate_rms_error`` (m/s): rms over all frames of
-          ``vertical_velocity_estimate`` minus the true climb rate (both up);
-          ``height_estimate_error_at_snapshot`` (m, estimate minus truth at frame k) and
-          ``height_estimate_error_at_snapshot_relative`` (-, that divided by the true height);
-          ``scale_height`` (m, the height that scales flow and snapshot, at frame k; present
-          only when recorded and a snapshot was taken).
-        Snapshot lock (NaN without a snapshot or without lock telemetry):
-          ``snapshot_lost_frames`` (frames k..n-1 whose registration failed its lock check with
-          nothing re-acquired: their estimate is NaN) and ``snapshot_reacquisitions`` (frames
-          re-acquired from zero); :meth:`snapshot_events` lists when.
-        Availability (-, 0..1, see :meth:`estimate_window` for the windows and
-        :meth:`finite_fraction`), NaN where the run does not estimate the quantity:
-          ``snapshot_position_finite_fraction`` (frames k..n-1),
-          ``flow_velocity_finite_fraction``, ``velocity_estimate_finite_fraction``,
-          ``loom_finite_fraction`` (frames 1..n-1),
-          ``scale_change_finite_fraction`` (frames k..n-1),
-          ``height_estimate_finite_fraction``, ``vertical_velocity_estimate_finite_fraction``,
-          ``integrated_height_finite_fraction`` (all frames).
-          An error metric above is finite only when its estimate's fraction is exactly 1.
+        Returns
+        -------
+        dict of str to object
+            JSON-serialisable with :func:`json_safe` (NaN becomes ``null``). Its keys:
+
+            Run
+                ``scenario``, ``status`` (``"ok"`` or why the run stopped), ``seed``;
+                ``duration`` (s, time of the last frame); ``frames`` (count);
+                ``snapshot_time`` (s, NaN if none was taken).
+            Vision loss
+                A loss is a vision-fed loop without a valid flow or snapshot measurement for
+                longer than ``max_vision_gap`` (the run stops, or flies on with
+                ``vision_lost_action = "continue"``). ``vision_lost_at`` (s, the frame at
+                which vision was first lost; NaN if never); ``vision_lost_time`` (s without a
+                vision estimate in all losses, from each one's last valid frame; 0 if never
+                lost; NaN if the run is not vision-fed or it is unknown).
+            Speed
+                True horizontal ground speed, m/s: ``initial_speed`` (frame 0);
+                ``speed_at_1s`` (interpolated at t = 1 s, NaN if the run is shorter);
+                ``time_speed_below_1`` (s, first frame time with speed < 1 m/s, NaN if
+                never); ``final_speed`` (last frame).
+            Height and heading
+                Truth: ``height_range`` (m, max - min of the true height over all frames);
+                ``height_range_after_snapshot`` (m, over frames k to n-1);
+                ``height_at_snapshot`` (m, frame k); ``final_height`` (m, last frame);
+                ``heading_range_deg`` (deg, max - min of the unwrapped true yaw over all
+                frames).
+            Horizontal hold
+                Truth, relative to the true position at frame k:
+                ``max_distance_from_snapshot`` (m, max over frames k to n-1);
+                ``final_distance_from_snapshot`` (m, last frame).
+            Estimate errors
+                ``snapshot_position_rms_error`` and ``snapshot_position_max_error`` (m): rms
+                and max over frames k to n-1 of the horizontal distance between
+                ``snapshot_position`` and :meth:`snapshot_truth`;
+                ``height_estimate_rms_error`` (m): rms over all frames of
+                ``height_estimate`` minus the true height;
+                ``vertical_velocity_estimate_rms_error`` (m/s): rms over all frames of
+                ``vertical_velocity_estimate`` minus the true climb rate (both up);
+                ``height_estimate_error_at_snapshot`` (m, estimate minus truth at frame k) and
+                ``height_estimate_error_at_snapshot_relative`` (-, that divided by the true
+                height); ``scale_height`` (m, the height that scales flow and snapshot, at
+                frame k; present only when recorded and a snapshot was taken).
+            Snapshot lock
+                NaN without a snapshot or without lock telemetry: ``snapshot_lost_frames``
+                (frames k to n-1 whose registration failed its lock check with nothing
+                re-acquired: their estimate is NaN) and ``snapshot_reacquisitions`` (frames
+                re-acquired from zero); :meth:`snapshot_events` lists when.
+            Availability
+                Fractions (0 to 1; :meth:`estimate_window` gives the windows,
+                :meth:`finite_fraction` the rule), NaN where the run does not estimate the
+                quantity: ``snapshot_position_finite_fraction`` (frames k to n-1),
+                ``flow_velocity_finite_fraction``, ``velocity_estimate_finite_fraction``,
+                ``loom_finite_fraction`` (frames 1 to n-1), ``scale_change_finite_fraction``
+                (frames k to n-1), ``height_estimate_finite_fraction``,
+                ``vertical_velocity_estimate_finite_fraction``,
+                ``integrated_height_finite_fraction`` (all frames). An error metric above is
+                finite only when its estimate's fraction is exactly 1.
+
+        Examples
+        --------
+        >>> import snaphover as sh
+        >>> summary = sh.scenarios.snapshot_3d(seed=1, duration=1.0).run().summary()
+        >>> summary["status"], summary["frames"], summary["snapshot_position_finite_fraction"]
+        ('ok', 50, 1.0)
+        >>> summary["snapshot_position_rms_error"] < 0.01     # m
+        True
+        >>> sh.results.dumps_json(summary)[:24]
+        '{"scenario": "snapshot-3'
         """
         a = self._arrays
         t = a["t"]
@@ -456,12 +633,14 @@ class SimResult(Mapping[str, np.ndarray]):
         return out
 
 
-# Estimates scored by SimResult.summary(): telemetry name -> (where its window starts, what the
-# run must do to estimate it). Starts: "snapshot" = the snapshot frame, "second_frame" = frame 1
-# (frame-to-frame quantities), "first_frame" = frame 0. Requirements: "snapshot" (a snapshot
-# was taken), "camera" (config camera_enabled), "vision_height" (config height_source is not
-# "truth"), "bootstrap" (config height_source is "bootstrap"). snapshot_displacement_px has the
-# NaN pattern of snapshot_position (the same measurement in pixels) and is not scored separately.
+#: The estimates :meth:`SimResult.summary` scores: ``{telemetry name: (where its window starts,
+#: what the run must do to estimate it)}``. Starts: ``"snapshot"`` = the snapshot frame,
+#: ``"second_frame"`` = frame 1 (frame-to-frame quantities), ``"first_frame"`` = frame 0.
+#: Requirements: ``"snapshot"`` (a snapshot was taken), ``"camera"`` (config
+#: ``camera_enabled``), ``"vision_height"`` (config ``height_source`` is not ``"truth"``),
+#: ``"bootstrap"`` (config ``height_source`` is ``"bootstrap"``). ``snapshot_displacement_px``
+#: has the NaN pattern of ``snapshot_position`` (the same measurement in pixels) and is not
+#: scored separately.
 ESTIMATE_WINDOWS: Dict[str, Tuple[str, str]] = {
     "snapshot_position": ("snapshot", "snapshot"),
     "flow_velocity": ("second_frame", "camera"),
@@ -499,10 +678,28 @@ def _strict_range(values: np.ndarray) -> float:
 
 
 def json_safe(value: Any) -> Any:
-    """``value`` as plain Python objects that strict JSON can hold: non-finite floats (NaN,
-    +-inf, also NumPy's) become ``None`` (JSON ``null``), NumPy scalars and arrays become
-    Python numbers and (nested) lists, mappings become dicts with string keys, tuples and sets
-    lists, complex numbers ``[real, imag]``; anything else its ``str()``."""
+    """A value as plain Python objects that strict JSON can hold.
+
+    Parameters
+    ----------
+    value : object
+        Anything: non-finite floats (NaN, +-inf, also NumPy's) become ``None`` (JSON
+        ``null``), NumPy scalars and arrays Python numbers and (nested) lists, mappings dicts
+        with string keys, tuples and sets lists, complex numbers ``[real, imag]``; anything
+        else its ``str()``.
+
+    Returns
+    -------
+    object
+        None, a bool, int, float, str, list or dict (of those).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from snaphover.results import json_safe
+    >>> json_safe({"a": np.float64("nan"), "b": np.arange(2), 3: (1.5, np.inf)})
+    {'a': None, 'b': [0, 1], '3': [1.5, None]}
+    """
     if value is None or isinstance(value, (bool, str)):
         return value
     if isinstance(value, np.bool_):
@@ -524,7 +721,27 @@ def json_safe(value: Any) -> Any:
 
 
 def dumps_json(value: Any, **kwargs: Any) -> str:
-    """Strict JSON text of ``value`` (through :func:`json_safe`: NaN and inf become ``null``,
-    never the non-standard ``NaN``/``Infinity`` tokens). Keyword arguments go to
-    :func:`json.dumps` (e.g. ``indent=2``)."""
+    """Strict JSON text of a value.
+
+    Through :func:`json_safe`: NaN and inf become ``null``, never the non-standard ``NaN`` /
+    ``Infinity`` tokens.
+
+    Parameters
+    ----------
+    value : object
+        Anything :func:`json_safe` takes.
+    **kwargs
+        Given to :func:`json.dumps` (e.g. ``indent=2``).
+
+    Returns
+    -------
+    str
+        The JSON text.
+
+    Examples
+    --------
+    >>> from snaphover.results import dumps_json
+    >>> dumps_json({"rms": float("nan"), "n": 3})
+    '{"rms": null, "n": 3}'
+    """
     return json.dumps(json_safe(value), allow_nan=False, **kwargs)
