@@ -28,6 +28,7 @@ import pathlib
 import pkgutil
 import re
 import types
+import typing
 from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple
 
 PACKAGE = "snaphover"
@@ -386,7 +387,9 @@ def module_page(inv: Inventory, module: str) -> str:
             elif kind == "function":
                 lines += [f".. autofunction:: {entry.canonical}", ""]
             else:
-                lines += [f".. autodata:: {entry.canonical}", ""]
+                # A type alias shows its documentation, not its typing expansion.
+                alias = typing.get_origin(value) is not None
+                lines += [f".. autodata:: {entry.canonical}"] + (["   :no-value:"] if alias else []) + [""]
     return "\n".join(lines).rstrip() + "\n"
 
 

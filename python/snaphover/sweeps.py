@@ -1,16 +1,11 @@
 """Monte Carlo and parameter sweeps: many closed-loop runs on local processes or a Dask cluster.
 
->>> import snaphover as sh
->>> table = sh.sweep("snapshot-2d", seeds=range(20), grid={"wind.w20": [0, 2.5, 5]},
-...                  settings={"duration": 5.0})                          # doctest: +SKIP
->>> table.groupby("wind.w20")["max_distance_from_snapshot"].median()      # doctest: +SKIP
-
 Each run is independent and deterministic per seed, so a sweep is a bag of tasks in the
 ``Client.map`` / ``as_completed`` shape of Dask. A task is a plain, picklable
 :class:`RunSpec` (the scenario's name or factory, a dict of settings, a seed); the worker
 builds the :class:`~snaphover.settings.Scenario` from it, runs it and returns one row (the
-settings, the seed, every :meth:`SimResult.summary` metric, the status, the wall time, the
-worker) and the telemetry. A run that raises becomes a row with ``status = "error"`` and the
+settings, the seed, every :meth:`SimResult.summary <snaphover.results.SimResult.summary>`
+metric, the status, the wall time, the worker) and the telemetry. A run that raises becomes a row with ``status = "error"`` and the
 exception in ``error``; the sweep goes on. The same settings and seed give the same metrics
 on every executor, bit for bit (the simulator is deterministic per seed; only ``wall_time``
 and ``worker`` differ).
@@ -23,7 +18,7 @@ Executors:
   ``LP_NUM_THREADS`` (llvmpipe's rasteriser threads) to its share of the CPUs before it
   creates its first GL context, so ``N`` workers do not each start two threads per CPU, and
   renders in turn with the vision instead of ahead on a second thread when it has no CPU to
-  spare (:func:`render_overlap`; the telemetry is the same either way).
+  spare (:func:`render_overlap`; the telemetry is the same either way; :func:`local_pool`).
 * ``executor="sequential"``: every run in this process, one after the other (debugging; the
   reference the other executors are tested against).
 * ``executor=client``: a :class:`dask.distributed.Client`, e.g. ``Client("tcp://host:8786")``
@@ -33,13 +28,32 @@ Executors:
 * any :class:`concurrent.futures.Executor` (it gets ``submit`` calls).
 
 With ``out=DIR`` each finished run leaves ``DIR/runs/<key>.json`` (its row) and, with
-``save_telemetry``, ``DIR/runs/<key>.npz`` (:meth:`SimResult.save`), and the whole table is
+``save_telemetry``, ``DIR/runs/<key>.npz`` (:meth:`SimResult.save
+<snaphover.results.SimResult.save>`), and the whole table is
 written to ``DIR/results.parquet``. ``key`` is a hash of the scenario, the settings and the
 seed (:func:`run_key`); a repeated call with the same ``out`` skips every run whose row is
 already there (runs that raised are retried), so an interrupted sweep resumes where it stopped.
 
 The extra ``snaphover[sweep]`` (dask[distributed], pandas, pyarrow) provides the table and the
 cluster; ``import snaphover`` does not import them (they are imported here, when a sweep runs).
+
+Examples
+--------
+Two seeds in calm air and in W20 = 5 m/s gusts, 1.1 s each, in this process:
+
+>>> import snaphover as sh
+>>> table = sh.sweep("snapshot-2d", seeds=2, grid={"wind.w20": [0.0, 5.0]}, settings={"duration": 1.1},
+...                  executor="sequential", progress=False)
+>>> table[["wind.w20", "seed", "status"]]
+   wind.w20  seed status
+0       0.0     0     ok
+1       0.0     1     ok
+2       5.0     0     ok
+3       5.0     1     ok
+>>> bool((table["speed_at_1s"] < 1.0).all())      # m/s
+True
+
+On a cluster: ``sh.sweep(..., executor=distributed.Client("tcp://host:8786"), out="sweep-2d")``.
 """
 from __future__ import annotations
 
@@ -77,26 +91,50 @@ if TYPE_CHECKING:  # annotations only: pandas is the sweep extra's; the package'
     from . import _core
     from .settings import Scenario
 
-__all__ = ["sweep", "RunSpec", "run_key", "run_spec", "expand_grid", "parse_seeds", "setting_columns",
-           "check_out_dir", "local_pool", "SWEEP_COLUMNS", "RESULTS_FILE"]
+__all__ = ["sweep", "RunSpec", "ScenarioRef", "run_key", "run_spec", "expand_grid", "parse_seeds", "parse_grid_values",
+           "setting_columns", "check_out_dir", "execute", "local_pool", "llvmpipe_threads", "render_overlap",
+           "robustness_table", "SWEEP_COLUMNS", "RESULTS_FILE"]
 
-#: The table's file inside ``out``.
+#: The table's file inside a sweep's ``out`` directory (Parquet).
 RESULTS_FILE = "results.parquet"
-#: Columns every row has besides its settings and metrics.
+#: The columns every sweep table has besides its settings and metrics.
 SWEEP_COLUMNS = ("scenario", "seed", "status", "completed", "error", "wall_time", "worker", "key")
 # Summary entries that are not metrics (they are columns of their own).
 _NOT_METRICS = ("scenario", "status", "seed")
 
+#: A scenario as a sweep's task carries it: a name of :data:`snaphover.scenarios.SCENARIOS`, or
+#: a picklable factory (a module-level function ``f(seed=..., overrides=...) -> Scenario``).
 ScenarioRef = Union[str, Callable[..., "Scenario"]]
 
 
 @dataclasses.dataclass(frozen=True)
 class RunSpec:
-    """One run of a sweep, as plain data (picklable, hashable by :attr:`key`).
+    """One run of a sweep, as plain data: picklable, and identified by its ``key``.
 
-    scenario: a scenario name of :data:`snaphover.scenarios.SCENARIOS` or a picklable factory
-    (a module-level function ``f(seed=..., overrides=...) -> Scenario``); settings: dotted keys
-    for :meth:`Scenario.set`; seed: the run's seed."""
+    Make one with :func:`run_spec`, which computes the key.
+
+    Attributes
+    ----------
+    scenario : ScenarioRef
+        A name of :data:`snaphover.scenarios.SCENARIOS`, or a picklable factory (a
+        module-level function ``f(seed=..., overrides=...) -> Scenario``).
+    settings : tuple of (str, object) pairs
+        Dotted keys for :meth:`Scenario.set <snaphover.settings.Scenario.set>` and their
+        values, sorted by key.
+    seed : int
+        The run's seed, in [0, 2**64).
+    key : str
+        :func:`run_key` of the three.
+
+    Examples
+    --------
+    >>> from snaphover.sweeps import run_spec
+    >>> spec = run_spec("snapshot-2d", {"duration": 1.0}, seed=3)
+    >>> spec
+    RunSpec(scenario='snapshot-2d', settings=(('duration', 1.0),), seed=3, key='9ec0ab4e33c0755f')
+    >>> spec.build()
+    Scenario('snapshot-2d', seed=3, duration=1.0 s, frames=50)
+    """
 
     scenario: ScenarioRef
     settings: Tuple[Tuple[str, Any], ...]
@@ -104,7 +142,18 @@ class RunSpec:
     key: str
 
     def build(self) -> Scenario:
-        """The :class:`~snaphover.settings.Scenario` of this run."""
+        """The scenario of this run: the factory's, with the settings and the seed.
+
+        Returns
+        -------
+        Scenario
+            A new :class:`~snaphover.settings.Scenario`.
+
+        Raises
+        ------
+        ValueError
+            If the scenario's name is unknown or a setting is wrong.
+        """
         from . import scenarios
 
         overrides = dict(self.settings)
@@ -137,15 +186,61 @@ def _canonical(value: Any) -> Any:
 
 
 def run_key(scenario: ScenarioRef, settings: Mapping[str, Any], seed: int) -> str:
-    """The run's identity: the first 16 hex digits of SHA-256 over the scenario, the settings
-    (sorted by key, values as JSON) and the seed. Equal runs have equal keys in every process."""
+    """A run's identity: the first 16 hex digits of SHA-256 over its scenario, settings and seed.
+
+    The settings are sorted by key, their values written as JSON (NumPy values as numbers and
+    lists), a factory by its module and qualified name. Equal runs have equal keys in every
+    process and on every machine: a sweep's ``out`` directory names its files by them.
+
+    Parameters
+    ----------
+    scenario : ScenarioRef
+        The scenario's name or factory.
+    settings : mapping of str to object
+        The run's settings by dotted key.
+    seed : int
+        The run's seed.
+
+    Returns
+    -------
+    str
+        16 lowercase hex digits.
+
+    Examples
+    --------
+    >>> from snaphover.sweeps import run_key
+    >>> run_key("snapshot-2d", {"duration": 1.0}, 3)
+    '9ec0ab4e33c0755f'
+    >>> run_key("snapshot-2d", {"duration": 1.0}, 4) != run_key("snapshot-2d", {"duration": 1.0}, 3)
+    True
+    """
     text = json.dumps({"scenario": _scenario_id(scenario), "settings": _canonical(dict(settings)),
                        "seed": int(seed)}, sort_keys=True, allow_nan=True, default=repr)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
 
 
 def run_spec(scenario: ScenarioRef, settings: Mapping[str, Any], seed: int) -> RunSpec:
-    """A :class:`RunSpec` with its :func:`run_key`."""
+    """A :class:`RunSpec` with its :func:`run_key`.
+
+    Parameters
+    ----------
+    scenario : ScenarioRef
+        The scenario's name or factory.
+    settings : mapping of str to object
+        The run's settings by dotted key (NumPy values become plain numbers and lists).
+    seed : int
+        The run's seed, in [0, 2**64).
+
+    Returns
+    -------
+    RunSpec
+        The task.
+
+    Raises
+    ------
+    ValueError
+        If ``seed`` is not an integer in [0, 2**64).
+    """
     from .settings import check_seed
 
     seed = check_seed(seed)
@@ -154,8 +249,35 @@ def run_spec(scenario: ScenarioRef, settings: Mapping[str, Any], seed: int) -> R
 
 
 def expand_grid(grid: Union[None, Mapping[str, Sequence[Any]], Sequence[Mapping[str, Any]]]) -> List[Dict[str, Any]]:
-    """The grid's rows: a mapping of key -> values gives the full product (in key order, the last
-    key fastest); a sequence of mappings is taken as the explicit rows; None is one empty row."""
+    """The rows of a sweep's grid.
+
+    Parameters
+    ----------
+    grid : mapping of str to sequence, sequence of mappings, or None
+        ``{key: values}`` gives the full product (in key order, the last key fastest); a
+        sequence of ``{key: value}`` mappings is taken as the explicit rows; None is one
+        empty row.
+
+    Returns
+    -------
+    list of dict
+        The rows, each ``{key: value}``.
+
+    Raises
+    ------
+    ValueError
+        If a grid value is not a list of values (a string counts as one value, not a list),
+        a list is empty, a row is not a mapping, or there are no rows.
+
+    Examples
+    --------
+    >>> from snaphover.sweeps import expand_grid
+    >>> expand_grid({"wind.w20": [0, 5], "i2a_mode": ["paper", "accurate"]})    # doctest: +NORMALIZE_WHITESPACE
+    [{'wind.w20': 0, 'i2a_mode': 'paper'}, {'wind.w20': 0, 'i2a_mode': 'accurate'},
+     {'wind.w20': 5, 'i2a_mode': 'paper'}, {'wind.w20': 5, 'i2a_mode': 'accurate'}]
+    >>> expand_grid(None)
+    [{}]
+    """
     if grid is None:
         return [{}]
     if isinstance(grid, Mapping):
@@ -181,8 +303,31 @@ def expand_grid(grid: Union[None, Mapping[str, Sequence[Any]], Sequence[Mapping[
 
 
 def parse_seeds(seeds: Union[int, str, Iterable[int]]) -> List[int]:
-    """Seeds from an int ``n`` (0..n-1), a ``"start:stop"`` range text or ``"1,5,9"``, or an
-    iterable of ints; each checked by :func:`~snaphover.settings.check_seed`, no duplicates."""
+    """A sweep's seeds from a count, a range text, a list text or an iterable.
+
+    Parameters
+    ----------
+    seeds : int, str or iterable of int
+        A count ``n`` >= 1 (seeds 0 to n-1), ``"start:stop"`` (start to stop-1; start
+        defaults to 0), ``"1,5,9"``, or the seeds themselves.
+
+    Returns
+    -------
+    list of int
+        The seeds, each in [0, 2**64) (:func:`~snaphover.settings.check_seed`).
+
+    Raises
+    ------
+    ValueError
+        If ``seeds`` is a bool, a count below 1, text of another form, empty, has
+        duplicates or a seed outside [0, 2**64).
+
+    Examples
+    --------
+    >>> from snaphover.sweeps import parse_seeds
+    >>> parse_seeds(3), parse_seeds("5:8"), parse_seeds("1,5,9")
+    ([0, 1, 2], [5, 6, 7], [1, 5, 9])
+    """
     from .settings import check_seed
 
     if isinstance(seeds, bool):
@@ -289,8 +434,29 @@ def _worker_name() -> str:
 
 
 def execute(spec: RunSpec, keep_telemetry: bool = False) -> Tuple[Dict[str, Any], Any]:
-    """Run one :class:`RunSpec`: ``(row, result)``; ``result`` is the :class:`SimResult` if
-    ``keep_telemetry`` (else None). Any exception becomes the row's ``error``."""
+    """Run one task of a sweep, as a worker does.
+
+    Parameters
+    ----------
+    spec : RunSpec
+        The run.
+    keep_telemetry : bool, optional
+        Return the run's :class:`~snaphover.results.SimResult` too.
+
+    Returns
+    -------
+    row : dict
+        ``scenario``, ``seed``, ``key``, the settings, every summary metric (one named like
+        a setting as ``summary.<name>``), ``status``, ``error`` (empty, or the exception as
+        ``"Type: message"``, with ``traceback``), ``completed``, ``wall_time`` (s) and
+        ``worker``.
+    result : SimResult or None
+        The telemetry if ``keep_telemetry`` and the run did not raise, else None.
+
+    Notes
+    -----
+    It never raises: a run that raises becomes a row with ``status = "error"``.
+    """
     start = time.perf_counter()
     row: Dict[str, Any] = {"scenario": _scenario_id(spec.scenario), "seed": spec.seed, "key": spec.key}
     row.update(dict(spec.settings))
@@ -323,8 +489,20 @@ def execute(spec: RunSpec, keep_telemetry: bool = False) -> Tuple[Dict[str, Any]
 
 
 def llvmpipe_threads(workers: int, cpus: Optional[int] = None) -> int:
-    """llvmpipe rasteriser threads for one of ``workers`` processes on ``cpus`` CPUs: its share,
-    at least 1."""
+    """The llvmpipe rasteriser threads of one of several worker processes: its share of the CPUs.
+
+    Parameters
+    ----------
+    workers : int
+        The number of worker processes.
+    cpus : int, optional
+        The CPUs (default: this machine's).
+
+    Returns
+    -------
+    int
+        ``cpus // workers``, at least 1.
+    """
     cpus = cpus or os.cpu_count() or 1
     return max(1, cpus // max(1, workers))
 
@@ -335,11 +513,31 @@ _WORKER_RENDER_OVERLAP: Optional[bool] = None
 
 
 def render_overlap(workers: int, cpus: Optional[int] = None) -> bool:
-    """Whether each of ``workers`` processes on ``cpus`` CPUs should overlap its runs' rendering
-    with their vision. A run that overlaps keeps about 1.5 CPUs busy, so with a CPU or more to
-    spare per worker it is the faster order; with one CPU per worker or less the second thread
-    only competes with the other workers, and rendering in turn (serial) gives the most runs per
-    minute (benchmarks/sweep.py measures both)."""
+    """Whether each of several worker processes should overlap its runs' rendering with their vision.
+
+    A run that overlaps keeps about 1.5 CPUs busy, so with a CPU or more to spare per worker
+    it is the faster order; with one CPU per worker or less the second thread only competes
+    with the other workers, and rendering in turn (serial) gives the most runs per minute
+    (``benchmarks/sweep.py`` measures both). The telemetry is the same either way.
+
+    Parameters
+    ----------
+    workers : int
+        The number of worker processes.
+    cpus : int, optional
+        The CPUs (default: this machine's).
+
+    Returns
+    -------
+    bool
+        True when there are at least two CPUs per worker.
+
+    Examples
+    --------
+    >>> from snaphover.sweeps import render_overlap
+    >>> render_overlap(1, cpus=2), render_overlap(2, cpus=2)
+    (True, False)
+    """
     cpus = cpus or os.cpu_count() or 1
     return cpus >= 2 * max(1, workers)
 
@@ -405,11 +603,31 @@ def _iter_results(specs: Sequence[RunSpec], executor: Any, workers: Optional[int
 
 
 def local_pool(workers: Optional[int] = None, overlap: Optional[bool] = None) -> concurrent.futures.ProcessPoolExecutor:
-    """The local executor of :func:`sweep`: ``workers`` (default one per CPU) processes started
-    by ``spawn``, each with ``LP_NUM_THREADS`` set to its share of the CPUs before its first GL
-    context. ``overlap``: whether the workers' runs render ahead on a second thread (default:
-    :func:`render_overlap` of the worker count; a run's own ``overlap_render`` setting wins).
-    Reuse one for many sweeps (``executor=pool``) to start the processes once."""
+    """The local executor of :func:`sweep`: worker processes started by ``spawn``.
+
+    Each worker sets ``LP_NUM_THREADS`` to its share of the CPUs (:func:`llvmpipe_threads`)
+    before its first GL context. Reuse one pool for many sweeps (``executor=pool``) to start
+    the processes once; shut it down with ``pool.shutdown()`` or a ``with`` block.
+
+    Parameters
+    ----------
+    workers : int, optional
+        The number of processes, >= 1 (default: one per CPU).
+    overlap : bool, optional
+        Whether the workers' runs render ahead on a second thread (default:
+        :func:`render_overlap` of the worker count; a run's own ``overlap_render`` setting
+        wins).
+
+    Returns
+    -------
+    concurrent.futures.ProcessPoolExecutor
+        The pool (its processes start with its first task).
+
+    Raises
+    ------
+    ValueError
+        If ``workers`` is below 1.
+    """
     n = workers or os.cpu_count() or 1
     if n < 1:
         raise ValueError(f"workers must be at least 1, got {n}")
@@ -448,8 +666,19 @@ def _check_config(config: _core.ClosedLoopConfig) -> None:
 
 
 def check_out_dir(out: pathlib.Path) -> None:
-    """ValueError unless ``out`` is new, empty, or a sweep's directory (it has ``runs/`` or
-    ``results.parquet``): a sweep adds to its own directory, never into someone else's files."""
+    """Check that a directory can take a sweep's output: a sweep adds to its own directory only.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The directory.
+
+    Raises
+    ------
+    ValueError
+        Unless ``out`` does not exist, is empty, or is a sweep's directory (it has ``runs/``
+        or :data:`RESULTS_FILE`).
+    """
     if not out.exists():
         return
     if not out.is_dir():
@@ -460,7 +689,23 @@ def check_out_dir(out: pathlib.Path) -> None:
 
 
 def setting_columns(table: pd.DataFrame) -> List[str]:
-    """The setting columns of a sweep table (those between ``scenario`` and ``seed``)."""
+    """The setting columns of a sweep table: those between ``scenario`` and ``seed``.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A table :func:`sweep` returned (or read from its Parquet file).
+
+    Returns
+    -------
+    list of str
+        The settings' dotted keys, in the table's order.
+
+    Raises
+    ------
+    ValueError
+        If the table has no ``scenario`` and ``seed`` columns.
+    """
     columns = list(table.columns)
     if "scenario" not in columns or "seed" not in columns:
         raise ValueError("not a sweep table: it has no 'scenario' and 'seed' columns")
@@ -529,40 +774,75 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
           settings: Optional[Mapping[str, Any]] = None, executor: Any = None, workers: Optional[int] = None,
           out: Union[None, str, "os.PathLike[str]"] = None, save_telemetry: bool = True,
           progress: bool = True) -> pd.DataFrame:
-    """Run ``scenario`` for every grid row and seed; returns a pandas DataFrame, one row per run.
+    """Run a scenario for every grid row and seed: a table of one row per run.
 
     Parameters
     ----------
-    scenario:
-        a scenario name (``"snapshot-2d"``), a module-level factory ``f(seed=, overrides=)``, or a
-        :class:`~snaphover.settings.Scenario` of the library (sent as its name plus the settings
-        in which it differs).
-    seeds:
-        a count ``n`` (seeds 0..n-1), ``"start:stop"``, or a list of seeds.
-    grid:
-        ``{"wind.w20": [0, 2.5, 5], "resolution": [200, 400]}`` (the full product) or a list of
-        dicts (explicit rows); any key :meth:`Scenario.set` takes.
-    settings:
-        settings applied to every run (under the grid's), e.g. ``{"duration": 5.0}``.
-    executor, workers:
-        None (a local process pool of ``workers`` processes, default one per CPU), ``"sequential"``,
-        a :class:`dask.distributed.Client`, or a :class:`concurrent.futures.Executor`.
-    out:
-        a directory: rows and telemetry per run under ``out/runs/``, the table as
-        ``out/results.parquet``; runs already there are skipped (resume).
-    save_telemetry:
-        with ``out``, also save each run's :class:`SimResult` (``out/runs/<key>.npz``, ~2.5 MB
-        for 10 s).
-    progress:
-        a tqdm bar over the runs.
+    scenario : str, callable or Scenario
+        A scenario name (``"snapshot-2d"``), a module-level factory ``f(seed=, overrides=)``
+        (:data:`ScenarioRef`), or a :class:`~snaphover.settings.Scenario` of the library (sent
+        to the workers as its name plus the settings in which it differs).
+    seeds : int, str or iterable of int, optional
+        A count ``n`` (seeds 0 to n-1), ``"start:stop"``, or the seeds
+        (:func:`parse_seeds`). Default 10.
+    grid : mapping of str to sequence, or sequence of mappings, optional
+        ``{"wind.w20": [0, 2.5, 5], "resolution": [200, 400]}`` (the full product) or a list
+        of dicts (explicit rows): any key :meth:`Scenario.set
+        <snaphover.settings.Scenario.set>` takes (:func:`expand_grid`).
+    settings : mapping of str to object, optional
+        Settings of every run (the grid's win), e.g. ``{"duration": 5.0}``.
+    executor : None, "sequential", dask.distributed.Client or concurrent.futures.Executor, optional
+        Where the runs go: None (a local process pool, :func:`local_pool`), ``"sequential"``
+        (this process, one after the other), a Dask client, or any executor (it gets
+        ``submit`` calls).
+    workers : int, optional
+        With ``executor=None``: the number of processes (default one per CPU, at most one
+        per run).
+    out : str or os.PathLike, optional
+        A directory: each run's row (and telemetry) under ``out/runs/``, the table as
+        ``out/results.parquet`` (:data:`RESULTS_FILE`); runs already there are skipped
+        (resume; runs that raised are retried).
+    save_telemetry : bool, optional
+        With ``out``, also save each run's :class:`~snaphover.results.SimResult`
+        (``out/runs/<key>.npz``, ~2.5 MB for 10 s). Default True.
+    progress : bool, optional
+        Show a tqdm bar over the runs. Default True.
 
-    Columns: ``scenario``, the settings (grid and ``settings`` keys), ``seed``, every
-    :meth:`SimResult.summary` metric (NaN where missing, and for a run that raised),
-    ``status`` (``"ok"``, the simulator's reason for stopping, or ``"error"``), ``completed``
-    (status is ``"ok"``), ``error`` (the exception, empty if none), ``wall_time`` (s, in the
-    worker), ``worker``, ``key`` (:func:`run_key`). Rows are in grid order, then seed order;
-    the runs are submitted seed by seed, so an interrupted sweep has covered the whole grid
-    for its first seeds.
+    Returns
+    -------
+    pandas.DataFrame
+        One row per run, in grid order, then seed order. Columns: ``scenario``, the settings
+        (grid and ``settings`` keys; :func:`setting_columns`), ``seed``, every
+        :meth:`SimResult.summary <snaphover.results.SimResult.summary>` metric (NaN where
+        missing, and for a run that raised), ``status`` (``"ok"``, the simulator's reason for
+        stopping, or ``"error"``), ``completed`` (status is ``"ok"``), ``error`` (the
+        exception, empty if none), ``wall_time`` (s, in the worker), ``worker``, ``key``
+        (:func:`run_key`). ``table.attrs`` has ``executed`` and ``skipped`` (the runs run now
+        and those found in ``out``).
+
+    Raises
+    ------
+    ValueError
+        Before any run: an unknown scenario, a bad seed list or grid, a setting with a bad
+        key or value (checked on every distinct row), a duplicate row, an ``out`` that is
+        not a sweep's directory, an unknown executor. A run that fails while running is its
+        row's ``error``; the sweep goes on.
+    ImportError
+        Without the ``sweep`` extra (pandas).
+
+    Notes
+    -----
+    The runs are submitted seed by seed (every grid row of seed 0, then of seed 1, ...), so
+    an interrupted sweep has covered the whole grid for its first seeds. Every executor gives
+    the same metrics for the same settings and seed, bit for bit.
+
+    Examples
+    --------
+    >>> import snaphover as sh
+    >>> table = sh.sweep("snapshot-3d", seeds=[4, 5], settings={"duration": 1.0}, executor="sequential",
+    ...                  progress=False)
+    >>> list(table["seed"]), list(table["completed"]), table.attrs["executed"]
+    ([4, 5], [True, True], 2)
     """
     import pandas as pd  # noqa: F401 - fail here, before any run, if the extra is missing
 
@@ -636,8 +916,21 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
 
 
 def robustness_table() -> pd.DataFrame:
-    """The robustness sweep's table shipped with the package (``data/robustness.parquet``,
-    written by ``scripts/robustness_sweep.py``; ``notebooks/09_robustness.ipynb``)."""
+    """The robustness sweep's table shipped with the package.
+
+    Written by ``scripts/robustness_sweep.py`` (``data/robustness.parquet``); notebook
+    ``09_robustness`` reads it.
+
+    Returns
+    -------
+    pandas.DataFrame
+        A table as :func:`sweep` returns it.
+
+    Raises
+    ------
+    ImportError
+        Without the ``sweep`` extra (pandas, pyarrow).
+    """
     import io
     from importlib import resources
 
@@ -649,9 +942,26 @@ def robustness_table() -> pd.DataFrame:
 
 # --- grid values written as text (``snaphover sweep --set KEY=V1,V2,...``) ------------------------
 def parse_grid_values(text: str) -> List[Any]:
-    """The values of one ``--set KEY=V1,V2,...``: a Python literal tuple gives its items
-    (``0,2.5,5``; ``[1,0,0],[0,1,0]``), another literal one value (``5``, ``[1,0,0]``), and
-    text that is no literal is split at commas (``paper,accurate``), each item parsed alone."""
+    """The values of one grid axis written as text, as ``snaphover sweep --set KEY=V1,V2,...`` takes it.
+
+    Parameters
+    ----------
+    text : str
+        A Python literal tuple gives its items (``0,2.5,5``; ``[1,0,0],[0,1,0]``), another
+        literal one value (``5``, ``[1,0,0]``), and text that is no literal is split at
+        commas (``paper,accurate``), each item parsed alone.
+
+    Returns
+    -------
+    list
+        The values.
+
+    Examples
+    --------
+    >>> from snaphover.sweeps import parse_grid_values
+    >>> parse_grid_values("0,2.5,5"), parse_grid_values("paper,accurate"), parse_grid_values("[1,0,0]")
+    ([0, 2.5, 5], ['paper', 'accurate'], [[1, 0, 0]])
+    """
     import ast
 
     from .settings import _parse_value
