@@ -1,13 +1,9 @@
 """A Gymnasium environment of the snapshot hover: ``snaphover/SnapshotHover-v0``.
 
->>> import gymnasium, snaphover.gym                                   # doctest: +SKIP
->>> env = gymnasium.make("snaphover/SnapshotHover-v0", action="attitude")   # doctest: +SKIP
->>> obs, info = env.reset(seed=0)                                      # doctest: +SKIP
-
 One ``step`` is one camera frame (20 ms): the action is given to the closed loop
 (``ClosedLoop.set_attitude_command`` / ``set_estimate`` / ``set_controls``) and reaches the
-rotor through the 40 ms servo delay like the built-in commands; the observation is that frame's
-:class:`~snaphover._core.FrameObservation`, reduced to the keys asked for. Needs the ``[gym]``
+rotor through the 40 ms servo delay like the built-in commands (:ref:`model-actuators`); the
+observation is that frame's :class:`~snaphover.FrameObservation`, reduced to the keys asked for. Needs the ``[gym]``
 extra (``gymnasium``); ``import snaphover`` alone does not import it.
 
 Options (``gymnasium.make(..., **options)``):
@@ -30,6 +26,25 @@ Reward: minus the distance (m) of the body from the hover point (the start's nor
 height target), minus ``action_penalty`` times the squared norm of the normalised action.
 ``terminated`` when the run diverges (ground contact, tilt, fly-away); ``truncated`` at the
 scenario's duration. Missing measurements (NaN) appear as 0 with their validity flag 0.
+
+Examples
+--------
+>>> import gymnasium
+>>> import numpy as np
+>>> import snaphover.gym
+>>> env = gymnasium.make("snaphover/SnapshotHover-v0", action="attitude", overrides={"duration": 1.0})
+>>> observation, info = env.reset(seed=0)
+>>> sorted(observation), info
+(['estimate', 'image', 'imu', 'vision'], {'t': 0.0, 'status': 'running', 'seed': 0})
+>>> steps = 0
+>>> while True:
+...     observation, reward, terminated, truncated, info = env.step(np.zeros(2, np.float32))
+...     steps += 1
+...     if terminated or truncated:
+...         break
+>>> steps, truncated, info["t"]
+(49, True, 0.98)
+>>> env.close()
 """
 from __future__ import annotations
 
@@ -48,6 +63,8 @@ if TYPE_CHECKING:
 
 __all__ = ["SnapshotHoverEnv", "ENV_ID", "register_envs"]
 
+#: The environment's Gymnasium id (registered by :func:`register_envs` when this module is
+#: imported).
 ENV_ID = "snaphover/SnapshotHover-v0"
 OBSERVATION_KEYS = ("image", "imu", "vision", "estimate")
 ACTIONS = ("attitude", "velocity", "raw")
@@ -61,8 +78,58 @@ def _finite(values: npt.ArrayLike, n: int) -> Tuple[np.ndarray, np.ndarray]:
 
 
 class SnapshotHoverEnv(gymnasium.Env):
-    """Hover over a rendered ground by vision: see the module doc for the options."""
+    """Hover over a rendered ground by vision: a scenario's closed loop, one camera frame a step.
 
+    The module docstring describes the actions, observations and reward; make one with
+    ``gymnasium.make(ENV_ID, **options)`` (:data:`ENV_ID`) or directly.
+
+    Parameters
+    ----------
+    scenario : str, optional
+        ``"snapshot-2d"`` (default), ``"snapshot-3d"`` or ``"takeoff"``
+        (:mod:`snaphover.scenarios`).
+    action : str, optional
+        ``"attitude"`` (default): roll and pitch offsets from the hover trim, +-``max_tilt``
+        at +-1; ``"velocity"``: a north/east velocity set-point, +-``max_speed`` at +-1,
+        flown by the built-in outer loop; ``"raw"``: the four servo commands as offsets from
+        the trim, scaled to [-1, 1].
+    observation : sequence of str, optional
+        A non-empty subset of ``("image", "imu", "vision", "estimate")`` (default: all).
+    image_size : (int, int), optional
+        Rows and columns of the observed image, each in [1, 4096] (default (64, 64)),
+        sampled from the camera frame (nearest pixel).
+    overrides : mapping of str to object, optional
+        Settings of the scenario by dotted key (:meth:`Scenario.set
+        <snaphover.settings.Scenario.set>`), e.g. ``{"duration": 5.0, "w20": 0.0}``.
+    max_tilt : float, optional
+        rad, > 0: the attitude offset of a unit action (default 0.15).
+    max_speed : float, optional
+        m/s, > 0: the velocity set-point of a unit action (default 1.0).
+    action_penalty : float, optional
+        >= 0: the reward's weight on the action's squared norm (default 0.01).
+    render_mode : {None, "rgb_array"}, optional
+        ``"rgb_array"``: :meth:`render` returns the camera's RGB view.
+
+    Attributes
+    ----------
+    observation_space : gymnasium.spaces.Dict
+        ``image`` (rows, cols) uint8; ``imu`` (steps per frame, 9) float32: accelerometer
+        (m/s^2), gyro (rad/s) and attitude (rad) of each dynamics step; ``vision`` (10,)
+        float32: flow (px/frame, 2), snapshot displacement (px, 2), loom (1/frame), scale
+        change, then the validity flags of flow, snapshot, loom and scale change;
+        ``estimate`` (10,) float32: snapshot position (m, 2), velocity (m/s, 2), height (m),
+        climb rate (m/s), then the validity flags of the four.
+    action_space : gymnasium.spaces.Box
+        [-1, 1]^2 (``"attitude"``, ``"velocity"``) or [-1, 1]^4 (``"raw"``), float32.
+
+    Raises
+    ------
+    ValueError
+        If an option is not one of its choices or out of its range, or a setting in
+        ``overrides`` is wrong.
+    """
+
+    #: Gymnasium's description of the environment: the render modes and the frame rate (Hz).
     metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
 
     def __init__(self, scenario: str = "snapshot-2d", action: str = "attitude",
@@ -118,10 +185,25 @@ class SnapshotHoverEnv(gymnasium.Env):
               options: Optional[Dict[str, Any]] = None) -> Tuple[Dict[str, np.ndarray], Dict[str, Any]]:
         """Start an episode: a new closed loop of the scenario, run for its first frame.
 
-        ``seed`` seeds the run (its gusts and IMU; the same seed gives the same episode bit for
-        bit); without one, the env's generator draws it. ``options`` is unused. Returns the
-        first frame's observation and ``info`` with the time ``t`` (s), the loop's ``status``
-        and the run's ``seed``.
+        Parameters
+        ----------
+        seed : int, optional
+            The run's seed, in [0, 2**64): its gusts and IMU noise; the same seed gives the
+            same episode bit for bit. Without one, the environment's generator draws it.
+        options : dict, optional
+            Unused.
+
+        Returns
+        -------
+        observation : dict of str to ndarray
+            The first frame's observation.
+        info : dict
+            ``t`` (s), the loop's ``status`` and the run's ``seed``.
+
+        Raises
+        ------
+        ValueError
+            If ``seed`` is out of range or the scenario's settings are wrong.
         """
         super().reset(seed=seed)
         run_seed = int(self.np_random.integers(0, 2**31 - 1)) if seed is None else int(seed)
@@ -137,14 +219,35 @@ class SnapshotHoverEnv(gymnasium.Env):
         return self._observation(self._last), {"t": self._last.t, "status": self._last.status, "seed": run_seed}
 
     def step(self, action: npt.ArrayLike) -> Tuple[Dict[str, np.ndarray], float, bool, bool, Dict[str, Any]]:
-        """Apply ``action`` (in the action space, [-1, 1] per component; see the module doc for
-        what each kind means) from this frame on, and run one camera frame (20 ms).
+        """Apply an action from this frame on, and run one camera frame (20 ms).
 
-        Returns ``(observation, reward, terminated, truncated, info)``: the reward is minus the
-        body's distance (m) from the hover point minus ``action_penalty`` times the action's
-        squared norm; ``terminated`` when the run diverged, ``truncated`` at the scenario's
-        duration; ``info`` has ``t`` (s) and ``status``. Raises ``ValueError`` for an action
-        that is not finite or lies outside [-1, 1], ``RuntimeError`` before ``reset``.
+        Parameters
+        ----------
+        action : array_like
+            In the action space: [-1, 1] per component (the module docstring says what each
+            kind means).
+
+        Returns
+        -------
+        observation : dict of str to ndarray
+            The new frame's observation.
+        reward : float
+            Minus the body's distance (m) from the hover point, minus ``action_penalty``
+            times the action's squared norm.
+        terminated : bool
+            The run diverged (ground contact, tilt, fly-away).
+        truncated : bool
+            The run reached the scenario's duration.
+        info : dict
+            ``t`` (s) and the loop's ``status``.
+
+        Raises
+        ------
+        ValueError
+            If the action is not finite or lies outside [-1, 1] (wrap the environment in
+            ``gymnasium.wrappers.ClipAction`` to clip it).
+        RuntimeError
+            Before :meth:`reset`.
         """
         if self._loop is None:
             raise RuntimeError("call reset() before step()")
@@ -166,20 +269,41 @@ class SnapshotHoverEnv(gymnasium.Env):
         return self._observation(self._last), reward, terminated, truncated, info
 
     def render(self) -> Optional[np.ndarray]:
-        """With ``render_mode="rgb_array"``: the camera's RGB view of the current frame,
-        (rows, cols, 3) uint8 at the camera's full size; otherwise None."""
+        """The camera's RGB view of the current frame (with ``render_mode="rgb_array"``).
+
+        Drawn with the scenario's renderer settings (``render.backend``, by default
+        ``$SNAPHOVER_GL``, else auto: :mod:`snaphover.settings`).
+
+        Returns
+        -------
+        ndarray or None
+            (rows, cols, 3) uint8 at the camera's full size; None without
+            ``render_mode="rgb_array"`` or before :meth:`reset`.
+
+        Examples
+        --------
+        >>> import gymnasium
+        >>> import snaphover.gym
+        >>> env = gymnasium.make("snaphover/SnapshotHover-v0", render_mode="rgb_array", overrides={"duration": 1.0})
+        >>> _ = env.reset(seed=1)
+        >>> env.render().shape
+        (400, 400, 3)
+        """
         if self.render_mode != "rgb_array" or self._loop is None:
             return None
         if self._renderer is None:
             c = self._loop.config
             camera = _core.Camera(c.camera_width, c.camera_height, c.camera_fov)
-            self._renderer = _core.Renderer(camera, _core.Ground.from_image(np.asarray(c.texture),
-                                                                           metres_per_texel=c.metres_per_texel))
+            ground = _core.Ground.from_image(np.asarray(c.texture), metres_per_texel=c.metres_per_texel)
+            # The loop's renderer settings (render.backend, render.threads), so that the view is
+            # drawn by the backend that drew the vision's images.
+            self._renderer = _core.Renderer(camera, ground, backend=c.render.backend, threads=c.render.threads)
         tel = self._loop.telemetry()
         k = cast(_core.FrameObservation, self._last).frame  # reset() set it with the loop
         return self._renderer.render(tel["camera_position"][k], tel["euler"][k], rgb=True)
 
     def close(self) -> None:
+        """Release the closed loop and the renderer (the environment can be reset again)."""
         self._loop = None
         self._renderer = None
 
@@ -232,7 +356,11 @@ class SnapshotHoverEnv(gymnasium.Env):
 
 
 def register_envs() -> None:
-    """Registers ``snaphover/SnapshotHover-v0`` (idempotent)."""
+    """Register :data:`ENV_ID` with Gymnasium (again: nothing happens).
+
+    Importing this module calls it; Gymnasium 0.29 also calls it through the package's
+    ``gymnasium.envs`` entry point.
+    """
     if ENV_ID not in gymnasium.registry:
         gymnasium.register(id=ENV_ID, entry_point="snaphover.gym:SnapshotHoverEnv", max_episode_steps=None)
 
