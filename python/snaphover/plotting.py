@@ -15,6 +15,18 @@ paper figure               function
 11, 13  horizontal pos.    :func:`snapshot_vs_truth` (titled accordingly)
 12  take-off               :func:`takeoff`
 =========================  =====================================================
+
+A sweep's table (:func:`snaphover.sweep`) has its own figures (:func:`sweep_figures`), and a
+run that kept its camera images a video (:func:`camera_video`).
+
+Examples
+--------
+>>> import snaphover as sh
+>>> result = sh.scenarios.snapshot_3d(seed=1, duration=1.0).run()
+>>> sorted(sh.plotting.figures(result))
+['flow_and_snapshot', 'height_estimates', 'position_and_velocity', 'snapshot_vs_truth', 'velocity_vs_truth']
+>>> sh.plotting.height_estimates(result, title="3D, 1 s").axes[0].get_ylabel()
+'Height (m)'
 """
 from __future__ import annotations
 
@@ -31,6 +43,11 @@ from .results import SimResult
 
 if TYPE_CHECKING:  # pandas is the sweep extra's
     import pandas as pd
+
+__all__ = ["flow_and_snapshot", "position_and_velocity", "snapshot_vs_truth", "velocity_vs_truth", "height_estimates",
+           "takeoff", "FIGURE_NAMES", "figures", "save_figures", "METRIC_LABELS", "SWEEP_METRICS", "metric_label",
+           "sweep_distribution", "sweep_completion", "sweep_figures", "VIDEO_OVERLAYS", "VIDEO_FORMATS",
+           "check_video_path", "camera_frames", "camera_video"]
 
 PathLike = Union[str, "pathlib.Path"]
 _AXIS_NAMES = ("X (north)", "Y (east)")
@@ -58,7 +75,23 @@ def _finish(axes: Union[Sequence[Axes], np.ndarray], title: str, fig: Figure) ->
 
 
 def flow_and_snapshot(result: SimResult, title: Optional[str] = None) -> Figure:
-    """Fig 6: frame-to-frame optic flow (px/frame) and snapshot displacement (px)."""
+    """Fig 6: frame-to-frame optic flow (px/frame) and snapshot displacement (px) against time.
+
+    The image axes: columns (x, right) and rows (y, down); :ref:`model-camera`.
+
+    Parameters
+    ----------
+    result : SimResult
+        A run's telemetry.
+    title : str, optional
+        The figure's title (default: one naming what it shows).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (made without pyplot: save it with ``fig.savefig``, or show it in a
+        notebook by leaving it as a cell's value).
+    """
     fig, (ax_flow, ax_snap) = _figure(2)
     t = result.t
     flow = result["flow_px"] if "flow_px" in result else None
@@ -76,7 +109,21 @@ def flow_and_snapshot(result: SimResult, title: Optional[str] = None) -> Figure:
 
 
 def position_and_velocity(result: SimResult, title: Optional[str] = None) -> Figure:
-    """Fig 7: true position (x, y, height) and NED velocity of the helicopter."""
+    """Fig 7: true position (north, east, height; m) and velocity (north, east, up; m/s) against time.
+
+    Parameters
+    ----------
+    result : SimResult
+        A run's telemetry.
+    title : str, optional
+        The figure's title (default: one naming what it shows).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (made without pyplot: save it with ``fig.savefig``, or show it in a
+        notebook by leaving it as a cell's value).
+    """
     fig, (ax_p, ax_v) = _figure(2)
     t = result.t
     p = result.position
@@ -95,8 +142,24 @@ def position_and_velocity(result: SimResult, title: Optional[str] = None) -> Fig
 
 
 def snapshot_vs_truth(result: SimResult, title: Optional[str] = None) -> Figure:
-    """Figs 8, 11, 13: snapshot position estimate against the true displacement from the
-    snapshot point, per horizontal axis (m)."""
+    """Figs 8, 11, 13: the snapshot position estimate against the true displacement from the snapshot point.
+
+    One axis per horizontal direction (north, east; m), from the snapshot on
+    (:meth:`SimResult.snapshot_truth <snaphover.results.SimResult.snapshot_truth>`).
+
+    Parameters
+    ----------
+    result : SimResult
+        A run's telemetry.
+    title : str, optional
+        The figure's title (default: one naming what it shows).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (made without pyplot: save it with ``fig.savefig``, or show it in a
+        notebook by leaving it as a cell's value).
+    """
     fig, axes = _figure(2)
     t = result.t
     truth = result.snapshot_truth()
@@ -111,8 +174,23 @@ def snapshot_vs_truth(result: SimResult, title: Optional[str] = None) -> Figure:
 
 
 def velocity_vs_truth(result: SimResult, title: Optional[str] = None) -> Figure:
-    """Fig 9: optic-flow velocity estimate against the true horizontal velocity (m/s); with the
-    IMU-aided velocity filter on, also the filtered estimate the outer loop used."""
+    """Fig 9: the optic-flow velocity estimate against the true horizontal velocity (m/s).
+
+    With the IMU-aided velocity filter on, also the filtered estimate the outer loop used.
+
+    Parameters
+    ----------
+    result : SimResult
+        A run's telemetry.
+    title : str, optional
+        The figure's title (default: one naming what it shows).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (made without pyplot: save it with ``fig.savefig``, or show it in a
+        notebook by leaving it as a cell's value).
+    """
     fig, axes = _figure(2)
     t = result.t
     filtered = "velocity_estimate" in result and not np.array_equal(
@@ -128,7 +206,23 @@ def velocity_vs_truth(result: SimResult, title: Optional[str] = None) -> Figure:
 
 
 def height_estimates(result: SimResult, title: Optional[str] = None) -> Figure:
-    """Figs 10, 12: height (m) and vertical speed (m/s, up) estimates against truth."""
+    """Figs 10, 12: the height (m) and vertical speed (m/s, up) estimates against truth.
+
+    :ref:`model-loom` describes the estimators.
+
+    Parameters
+    ----------
+    result : SimResult
+        A run's telemetry.
+    title : str, optional
+        The figure's title (default: one naming what it shows).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (made without pyplot: save it with ``fig.savefig``, or show it in a
+        notebook by leaving it as a cell's value).
+    """
     fig, (ax_h, ax_w) = _figure(2)
     t = result.t
     ax_h.plot(t, result.height_estimate, label="estimate")
@@ -143,7 +237,21 @@ def height_estimates(result: SimResult, title: Optional[str] = None) -> Figure:
 
 
 def takeoff(result: SimResult, title: Optional[str] = None) -> Figure:
-    """Figs 12-13 on one page: height estimate vs truth, and the horizontal position (m)."""
+    """Figs 12-13 on one page: the height estimate against truth, and the horizontal position (m).
+
+    Parameters
+    ----------
+    result : SimResult
+        A run's telemetry.
+    title : str, optional
+        The figure's title (default: one naming what it shows).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (made without pyplot: save it with ``fig.savefig``, or show it in a
+        notebook by leaving it as a cell's value).
+    """
     fig, (ax_h, ax_x) = _figure(2)
     t = result.t
     ax_h.plot(t, result.height_estimate, label="estimate")
@@ -164,8 +272,21 @@ FIGURE_NAMES = ("flow_and_snapshot", "position_and_velocity", "velocity_vs_truth
 
 
 def figures(result: SimResult) -> Dict[str, Figure]:
-    """The paper's figures that apply to ``result``, keyed by a file-name stem (one of
-    :data:`FIGURE_NAMES`)."""
+    """The paper's figures that apply to a result.
+
+    Always the flow, the position and the velocity; the snapshot's with a snapshot, the
+    height estimates' where the height is estimated, the take-off's for ``"takeoff"``.
+
+    Parameters
+    ----------
+    result : SimResult
+        A run's telemetry.
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure
+        The figures by a file-name stem (one of :data:`FIGURE_NAMES`).
+    """
     out: Dict[str, Figure] = {
         "flow_and_snapshot": flow_and_snapshot(result),
         "position_and_velocity": position_and_velocity(result),
@@ -181,8 +302,29 @@ def figures(result: SimResult) -> Dict[str, Figure]:
 
 
 def save_figures(result: SimResult, directory: PathLike, dpi: int = 110) -> Dict[str, pathlib.Path]:
-    """Write :func:`figures` as ``directory/<name>.png`` (each atomically: a temporary file,
-    then renamed); returns the paths written."""
+    """Write the :func:`figures` of a result as PNG files.
+
+    Each is written atomically (a temporary file, then renamed).
+
+    Parameters
+    ----------
+    result : SimResult
+        A run's telemetry.
+    directory : str or pathlib.Path
+        The folder (created if missing); the files are ``<name>.png``.
+    dpi : int, optional
+        Resolution (dots per inch; default 110).
+
+    Returns
+    -------
+    dict of str to pathlib.Path
+        The paths written, by name.
+
+    Raises
+    ------
+    OSError
+        If a file cannot be written.
+    """
     from ._files import atomic_write
 
     directory = pathlib.Path(directory)
@@ -197,7 +339,8 @@ def save_figures(result: SimResult, directory: PathLike, dpi: int = 110) -> Dict
 
 
 # --- sweeps: distributions over seeds from a sh.sweep table ------------------------
-#: Axis label and unit of each SimResult.summary() metric (a sweep table's metric columns).
+#: Axis label and unit of each :meth:`SimResult.summary <snaphover.results.SimResult.summary>`
+#: metric (a sweep table's metric columns): ``{metric: (label, unit)}``.
 METRIC_LABELS: Dict[str, Tuple[str, str]] = {
     "max_distance_from_snapshot": ("max distance from the snapshot point", "m"),
     "final_distance_from_snapshot": ("final distance from the snapshot point", "m"),
@@ -232,7 +375,25 @@ SWEEP_METRICS = ("max_distance_from_snapshot", "snapshot_position_rms_error", "h
 
 
 def metric_label(metric: str) -> str:
-    """``"label (unit)"`` of a summary metric (``<estimate>_finite_fraction``: a fraction, -)."""
+    """An axis label for a summary metric: ``"label (unit)"``.
+
+    Parameters
+    ----------
+    metric : str
+        A key of :data:`METRIC_LABELS`, an ``<estimate>_finite_fraction`` (a fraction, ``-``)
+        or any other name (its words, unit ``-``).
+
+    Returns
+    -------
+    str
+        The label.
+
+    Examples
+    --------
+    >>> from snaphover.plotting import metric_label
+    >>> metric_label("height_range"), metric_label("loom_finite_fraction")
+    ('height range (m)', 'loom: finite fraction (-)')
+    """
     if metric in METRIC_LABELS:
         label, unit = METRIC_LABELS[metric]
     elif metric.endswith("_finite_fraction"):
@@ -270,9 +431,30 @@ def sweep_distribution(table: pd.DataFrame, metric: str, by: Sequence[str] = (),
                        title: Optional[str] = None) -> Union[Figure, SubFigure]: ...
 def sweep_distribution(table: pd.DataFrame, metric: str, by: Sequence[str] = (), ax: Optional[Axes] = None,
                        title: Optional[str] = None) -> Union[Figure, SubFigure]:
-    """A box plot (with the runs as dots) of ``metric`` over the runs of each value of the
-    settings ``by`` (one box per combination). Missing values (NaN: a run that stopped, an
-    estimate that was lost) are not drawn; each box is labelled with how many there are."""
+    """A box plot of a metric over the runs of each value of some settings, with the runs as dots.
+
+    Missing values (NaN: a run that stopped, an estimate that was lost) are not drawn; each
+    box is labelled with how many runs it has and how many are missing.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A sweep's table (:func:`snaphover.sweep`).
+    metric : str
+        A metric column (:func:`metric_label` labels the axis).
+    by : sequence of str, optional
+        Setting columns to group the runs by (one box per combination of their values;
+        default: none, all runs in one).
+    ax : matplotlib.axes.Axes, optional
+        Draw into these axes (default: a new figure).
+    title : str, optional
+        The axes' title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure or matplotlib.figure.SubFigure
+        The new figure, or the figure of ``ax``.
+    """
     fig = None
     if ax is None:
         fig = Figure(figsize=(max(5.0, 1.3 * max(1, len(_groups(table, by))) + 2), 3.6), layout="constrained")
@@ -312,7 +494,25 @@ def sweep_completion(table: pd.DataFrame, by: Sequence[str] = (), ax: Optional[A
                      title: Optional[str] = None) -> Union[Figure, SubFigure]: ...
 def sweep_completion(table: pd.DataFrame, by: Sequence[str] = (), ax: Optional[Axes] = None,
                      title: Optional[str] = None) -> Union[Figure, SubFigure]:
-    """The fraction of runs that completed (``status == "ok"``) for each value of ``by``."""
+    """A bar chart of the fraction of runs that completed (``status == "ok"``) per value of some settings.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A sweep's table (:func:`snaphover.sweep`).
+    by : sequence of str, optional
+        Setting columns to group the runs by (one box per combination of their values;
+        default: none, all runs in one).
+    ax : matplotlib.axes.Axes, optional
+        Draw into these axes (default: a new figure).
+    title : str, optional
+        The axes' title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure or matplotlib.figure.SubFigure
+        The new figure, or the figure of ``ax``.
+    """
     fig = None
     if ax is None:
         fig = Figure(figsize=(max(5.0, 1.3 * max(1, len(_groups(table, by))) + 2), 3.2), layout="constrained")
@@ -335,9 +535,40 @@ def sweep_completion(table: pd.DataFrame, by: Sequence[str] = (), ax: Optional[A
 
 def sweep_figures(table: pd.DataFrame, by: Optional[Sequence[str]] = None, metrics: Optional[Sequence[str]] = None,
                   title: str = "") -> Dict[str, Figure]:
-    """Figures of a sweep table: ``completed`` (fraction of runs that completed per grid value)
-    and one box plot per metric (default: the :data:`SWEEP_METRICS` with at least one value),
-    against the grid settings ``by`` (default: the setting columns that vary)."""
+    """The figures of a sweep's table: the runs that completed, and one box plot per metric.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A sweep's table (:func:`snaphover.sweep`).
+    by : sequence of str, optional
+        The settings to plot against (default: the setting columns that vary).
+    metrics : sequence of str, optional
+        The metrics (default: the :data:`SWEEP_METRICS` with at least one value).
+    title : str, optional
+        A prefix of every figure's title (e.g. the scenario's name).
+
+    Returns
+    -------
+    dict of str to matplotlib.figure.Figure
+        ``completed`` (:func:`sweep_completion`) and one :func:`sweep_distribution` per
+        metric, by the metric's name.
+
+    Raises
+    ------
+    ValueError
+        If the table is no sweep table (no ``scenario`` and ``seed`` columns).
+
+    Examples
+    --------
+    >>> import pandas as pd
+    >>> from snaphover.plotting import sweep_figures
+    >>> table = pd.DataFrame({"scenario": "snapshot-2d", "wind.w20": [0.0, 0.0, 5.0, 5.0], "seed": [0, 1, 0, 1],
+    ...                       "max_distance_from_snapshot": [0.02, 0.03, 0.05, float("nan")],
+    ...                       "status": "ok", "completed": True})
+    >>> sorted(sweep_figures(table, title="2D"))
+    ['completed', 'max_distance_from_snapshot']
+    """
     from .sweeps import setting_columns
 
     if by is None:
@@ -353,16 +584,38 @@ def sweep_figures(table: pd.DataFrame, by: Optional[Sequence[str]] = None, metri
 
 # ----- Camera videos -------------------------------------------------------------
 
-#: What camera_video can draw over the camera's view.
+#: What :func:`camera_video` can draw over the camera's view.
 VIDEO_OVERLAYS = ("flow", "snapshot")
-#: The file types camera_video writes (by the path's extension).
+#: The file types :func:`camera_video` writes (by the path's extension).
 VIDEO_FORMATS = (".mp4", ".gif")
 
 
 def check_video_path(path: PathLike, overwrite: bool = False) -> pathlib.Path:
-    """``path`` as a video destination, or ValueError (an extension other than .mp4 / .gif, a
-    folder that does not exist), FileExistsError (the file exists and ``overwrite`` is False),
-    ImportError (the ``video`` extra is not installed). Nothing is written."""
+    """Check a video's destination before anything is drawn: nothing is written.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file: ``.mp4`` (H.264 through the ffmpeg that imageio-ffmpeg ships) or ``.gif``,
+        in a folder that exists.
+    overwrite : bool, optional
+        Whether an existing file may be replaced.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Raises
+    ------
+    ValueError
+        If the extension is not one of :data:`VIDEO_FORMATS`, the folder does not exist or
+        the path is a folder.
+    FileExistsError
+        If the file exists and ``overwrite`` is False.
+    ImportError
+        If the ``video`` extra (imageio, imageio-ffmpeg) is not installed.
+    """
     path = pathlib.Path(path)
     if path.suffix.lower() not in VIDEO_FORMATS:
         raise ValueError(f"video path {str(path)!r} must end in one of {', '.join(VIDEO_FORMATS)} "
@@ -402,11 +655,42 @@ def _check_overlay(overlay: Sequence[str]) -> Tuple[str, ...]:
 
 def camera_frames(result: SimResult, overlay: Sequence[str] = ("flow", "snapshot"), *, flow_gain: float = 20.0,
                   width_px: int = 480, multiple_of: int = 1) -> Iterator[np.ndarray]:
-    """The frames of :func:`camera_video` as RGB uint8 arrays (height, width_px, 3), one per
-    kept image, drawn as they are asked for (e.g. to show them in a notebook).
+    """The frames of :func:`camera_video`, drawn one by one as they are asked for.
 
-    ``multiple_of``: round both sides to a multiple of it (16 for H.264). Arguments are checked
-    as in :func:`camera_video`, before the first frame."""
+    E.g. to show them in a notebook. The arguments are checked before the first frame.
+
+    Parameters
+    ----------
+    result : SimResult
+        A run that kept camera images (``record_frames`` = n > 0).
+    overlay : sequence of str, optional
+        A subset of :data:`VIDEO_OVERLAYS` (default: both).
+    flow_gain : float, optional
+        > 0: how many times longer than the flow (px/frame) its arrow is drawn (default 20).
+    width_px : int, optional
+        The frames' width, in [64, 4096] px (default 480); the height follows.
+    multiple_of : int, optional
+        Round both sides to a multiple of it (16 for H.264; default 1).
+
+    Yields
+    ------
+    ndarray
+        (height, width, 3) uint8 RGB, one per kept image.
+
+    Raises
+    ------
+    ValueError
+        If the result keeps no images, an overlay is unknown or an argument is out of its
+        range.
+
+    Examples
+    --------
+    >>> import snaphover as sh
+    >>> result = sh.scenarios.snapshot_2d(seed=1, duration=1.0, record_frames=25).run()
+    >>> frames = list(sh.plotting.camera_frames(result, width_px=160))
+    >>> len(frames), frames[0].shape, frames[0].dtype
+    (2, (240, 160, 3), dtype('uint8'))
+    """
     overlay = _check_overlay(overlay)
     if "image_pixels" not in result or len(result["image_pixels"]) == 0:
         raise ValueError("the result keeps no camera images: run with record_frames = n > 0 "
@@ -516,13 +800,45 @@ def camera_video(result: SimResult, path: PathLike, overlay: Sequence[str] = ("f
     the frame's time. Overlays appear only in frames whose measurement is valid.
 
     The result must keep camera images: run with ``ClosedLoopConfig.record_frames = n``
-    (setting ``record_frames``; ``snaphover run --video`` sets it). ``fps``: frames per second
-    of the video (default: real time, ``frame_rate / n``). ``width_px``: the video's width
-    (height follows; MP4 sizes are rounded to multiples of 16). Needs the ``video`` extra
+    (setting ``record_frames``; ``snaphover run --video`` sets it). Needs the ``video`` extra
     (``pip install 'snaphover[video]'``). Bad arguments raise before anything is drawn or
-    written: ValueError (no images, an extension other than .mp4 / .gif, a missing folder, an
-    unknown overlay), FileExistsError (the file exists and ``overwrite`` is False). The file
-    appears only when complete. Returns the path.
+    written; the file appears only when complete.
+
+    Parameters
+    ----------
+    result : SimResult
+        A run that kept camera images.
+    path : str or pathlib.Path
+        The video: ``.mp4`` or ``.gif`` (:func:`check_video_path`).
+    overlay : sequence of str, optional
+        A subset of :data:`VIDEO_OVERLAYS` (default: both).
+    fps : float, optional
+        Frames per second of the video, in (0, 1000] (default: real time,
+        ``frame_rate / n``).
+    flow_gain : float, optional
+        > 0: how many times longer than the flow its arrow is drawn (default 20).
+    width_px : int, optional
+        The video's width, in [64, 4096] px (default 480; the height follows; MP4 sizes are
+        rounded to multiples of 16).
+    overwrite : bool, optional
+        Whether an existing file may be replaced.
+    progress : bool, optional
+        Show a tqdm bar of the frames.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+
+    Raises
+    ------
+    ValueError
+        No images, an extension other than .mp4 / .gif, a missing folder, an unknown
+        overlay, an argument out of its range.
+    FileExistsError
+        If the file exists and ``overwrite`` is False.
+    ImportError
+        Without the ``video`` extra.
     """
     path = check_video_path(path, overwrite=overwrite)
     suffix = path.suffix.lower()
