@@ -2,19 +2,32 @@
 
 A nonlinear Revolutor H-610 model, a camera over textured ground (a CPU renderer, or OpenGL
 through EGL or OSMesa), Srinivasan's Image Interpolation Algorithm (I2A) for optic flow and
-snapshot displacement, and cascaded PID control, in a C++ core driven from Python.
+snapshot displacement, and cascaded PID control, in a C++ core driven from Python. The physics
+and the conventions the code implements are the docs' *The model* page (:ref:`model-frames`
+onwards).
 
 Everything a user touches is importable from here: the scenarios and their settings
-(:class:`Scenario`, :mod:`scenarios`), the closed loop (:class:`ClosedLoop`, its
+(:class:`Scenario`, :mod:`snaphover.scenarios`), the closed loop (:class:`ClosedLoop`, its
 :class:`ClosedLoopConfig`, each frame's :class:`FrameObservation`, the mission's :class:`Event`
 and the source and action enumerations), results and sweeps (:class:`SimResult`,
-:func:`sweep`), and the parts (model, wind, renderer, vision, control). ``snaphover._core`` is
-the compiled module behind them: its other names are internals.
+:func:`sweep`), and the parts (model, wind, renderer, vision, control). The compiled core's
+classes are documented here; ``snaphover._core`` is the compiled module behind them, its other
+names are internals.
+
+Examples
+--------
+>>> import snaphover as sh
+>>> scenario = sh.scenarios.snapshot_2d(seed=1, duration=1.0)
+>>> result = scenario.run()
+>>> result.status, result.position.shape
+('ok', (50, 3))
 """
 from __future__ import annotations
 
 from . import _core as _core  # the compiled core: its other names are internals
-from ._core import __version__
+
+#: The package's version (the compiled core's, which the build stamps from pyproject.toml).
+__version__: str = _core.__version__
 
 # The closed loop and its configuration (C++ types, used as they are).
 from ._core import (ClosedLoop, ClosedLoopConfig, Estimate, Event, EventKind, ExternalEstimate, FrameObservation,

@@ -1,7 +1,21 @@
 """The ``snaphover`` command line: ``run``, ``sweep`` and ``linearize``, one module each.
 
 The library never imports it. Every subcommand's user mistakes, a :class:`UsageError` or a
-``ValueError`` from the library, end as one line on stderr with exit status 2."""
+``ValueError`` from the library, end as one line on stderr with exit status 2.
+
+Examples
+--------
+>>> import tempfile
+>>> from snaphover.cli import main
+>>> with tempfile.TemporaryDirectory() as out:                          # doctest: +ELLIPSIS
+...     status = main(["run", "snapshot-3d", "--set", "duration=1", "--out", out, "--no-figures", "--quiet"])
+snapshot-3d: ok; 50 frames
+...
+>>> status
+0
+>>> main(["run", "snapshot-3d", "--set", "duration"])    # a usage error, reported on stderr
+2
+"""
 from __future__ import annotations
 
 import argparse
@@ -11,11 +25,18 @@ from typing import Optional, Sequence
 from . import linearize, run, sweep
 from ._usage import EXIT_STATUS_HELP, Parser, UsageError, one_line
 
-__all__ = ["EXIT_STATUS_HELP", "UsageError", "build_parser", "main"]
+__all__ = ["EXIT_STATUS_HELP", "UsageError", "Parser", "build_parser", "main"]
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``snaphover`` parser with its subcommands (the docs' command-line page reads it)."""
+    """The ``snaphover`` command's parser, with its subcommands.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        A :class:`Parser` with the subcommands ``linearize``, ``run`` and ``sweep``; each
+        sets ``func``, the command to call with the parsed arguments.
+    """
     parser = Parser(prog="snaphover", description=__doc__.splitlines()[0],
                     epilog="exit status 2: a usage error, reported in one line on stderr (see each command's --help)")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
@@ -26,8 +47,20 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    """Run the command line; returns the exit status (0 ok, 1 a completed run that is not ok,
-    2 a usage error, reported on stderr in one line)."""
+    """Run the ``snaphover`` command line.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status: 0 ok (also for ``--help``); 1 a run that completed but is not ok, or
+        a sweep in which a run raised; 2 a usage error, reported on stderr in one line
+        (:data:`EXIT_STATUS_HELP`); 130 interrupted (Ctrl-C).
+    """
     try:
         args = build_parser().parse_args(argv)
     except SystemExit as exc:  # --help (0) or a parse error (2, already printed)

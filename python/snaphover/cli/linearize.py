@@ -6,8 +6,17 @@ import argparse
 from .. import _core
 from ._usage import Parser
 
+__all__ = ["add_parser", "command"]
+
 
 def add_parser(commands: argparse._SubParsersAction[Parser]) -> None:
+    """Add ``snaphover linearize`` to the command's subcommands.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The ``snaphover`` parser's subparsers (:func:`snaphover.cli.build_parser`).
+    """
     p = commands.add_parser(
         "linearize",
         help="trim the H-610 in hover and print the decoupled models of paper eq 7/8 with eigenvalues",
@@ -22,7 +31,20 @@ def add_parser(commands: argparse._SubParsersAction[Parser]) -> None:
 
 
 def command(args: argparse.Namespace) -> int:
-    """``snaphover linearize``: prints the hover report; exit status 0."""
+    """Run ``snaphover linearize``: print the hover trim, the decoupled models and their eigenvalues.
+
+    Against the paper's eq 7 and 8 (:ref:`model-trim`); as JSON with ``--json``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments (``height``, m; ``json``).
+
+    Returns
+    -------
+    int
+        The exit status, 0.
+    """
     from ..model import format_hover_report, hover_report
     from ..results import dumps_json
 

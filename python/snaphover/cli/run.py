@@ -13,12 +13,23 @@ from ._usage import EXIT_STATUS_HELP, Parser, UsageError, one_line
 if TYPE_CHECKING:  # imported where used
     from ..results import SimResult
 
-#: The files ``snaphover run`` writes into --out (besides the figures, plotting.FIGURE_NAMES as
-#: <name>.png): what it refuses to overwrite without --force, and what --force removes.
+__all__ = ["RUN_FILES", "add_parser", "parse_settings", "run_output_names", "run_outputs", "prepare_output_directory",
+           "write_run_outputs", "command"]
+
+#: The files ``snaphover run`` writes into ``--out`` besides the figures
+#: (:data:`snaphover.plotting.FIGURE_NAMES` as ``<name>.png``): what it refuses to overwrite
+#: without ``--force``, and what ``--force`` removes.
 RUN_FILES = ("telemetry.npz", "summary.json", "camera.mp4")
 
 
 def add_parser(subparsers: argparse._SubParsersAction[Parser]) -> None:
+    """Add ``snaphover run`` to the command's subcommands.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The ``snaphover`` parser's subparsers (:func:`snaphover.cli.build_parser`).
+    """
     p = subparsers.add_parser(
         "run",
         help="run a closed-loop scenario of the paper and write telemetry, summary and figures",
@@ -57,8 +68,30 @@ def _seed_argument(text: str) -> int:
 
 
 def parse_settings(items: Sequence[str]) -> Dict[str, Any]:
-    """``--set KEY=VALUE`` items as a dict of settings (values parsed as Python literals where
-    they are one); a malformed item is a :class:`UsageError`."""
+    """The ``--set KEY=VALUE`` items of a command line as settings.
+
+    Parameters
+    ----------
+    items : sequence of str
+        ``"KEY=VALUE"`` each; a value is parsed as a Python literal where it is one
+        (``5``, ``[1, 0, 0]``, ``True``), else kept as text.
+
+    Returns
+    -------
+    dict of str to object
+        ``{key: value}`` for :meth:`Scenario.update <snaphover.settings.Scenario.update>`.
+
+    Raises
+    ------
+    UsageError
+        If an item has no ``=`` or no key.
+
+    Examples
+    --------
+    >>> from snaphover.cli.run import parse_settings
+    >>> parse_settings(["duration=5", "wind.w20=2.5", "height_source=snapshot"])
+    {'duration': 5, 'wind.w20': 2.5, 'height_source': 'snapshot'}
+    """
     from ..settings import _parse_value
 
     overrides: Dict[str, Any] = {}
@@ -71,15 +104,32 @@ def parse_settings(items: Sequence[str]) -> Dict[str, Any]:
 
 
 def run_output_names() -> List[str]:
-    """The names of the files ``snaphover run`` may write into --out."""
+    """The names of the files ``snaphover run`` may write into ``--out``.
+
+    Returns
+    -------
+    list of str
+        :data:`RUN_FILES` and the figures' ``<name>.png``.
+    """
     from .. import plotting
 
     return list(RUN_FILES) + [f"{name}.png" for name in plotting.FIGURE_NAMES]
 
 
 def run_outputs(out: pathlib.Path) -> List[pathlib.Path]:
-    """The files ``snaphover run`` owns in ``out``: those it may write, and the temporary
-    files an interrupted write may have left."""
+    """The files ``snaphover run`` owns in a directory.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The output directory.
+
+    Returns
+    -------
+    list of pathlib.Path
+        Those it may write (:func:`run_output_names`), and the temporary files an
+        interrupted write may have left, whether they exist or not.
+    """
     from .._files import temp_pattern
 
     names = run_output_names()
@@ -90,10 +140,26 @@ def run_outputs(out: pathlib.Path) -> List[pathlib.Path]:
 
 
 def prepare_output_directory(out: pathlib.Path, force: bool, owned: Sequence[str] = ()) -> None:
-    """Check, before any work, that results can be written to ``out``: it is (or can be made) a
-    directory, a file can be created in it, and it holds no earlier results (files named in
-    ``owned``) unless ``force``. Creates ``out`` if missing. Raises :class:`UsageError` saying
-    what is wrong; on failure, no directory it created is left behind."""
+    """Check, before any work, that results can be written to a directory; create it if missing.
+
+    It must be (or be possible to make) a directory, a file must be creatable in it, and it
+    must hold no earlier results unless ``force``. On failure, no directory this made is
+    left behind.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The output directory.
+    force : bool
+        Whether earlier results may be there (they are replaced later).
+    owned : sequence of str, optional
+        The names of the files that are earlier results (:func:`run_output_names`).
+
+    Raises
+    ------
+    UsageError
+        Saying what is wrong.
+    """
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {str(out)!r} exists and is not a directory")
     if out.is_dir():
@@ -118,12 +184,38 @@ def prepare_output_directory(out: pathlib.Path, force: bool, owned: Sequence[str
 
 def write_run_outputs(result: SimResult, out: pathlib.Path, figures: bool, video: bool = False,
                       progress: bool = False) -> Dict[str, pathlib.Path]:
-    """Write telemetry.npz, summary.json, (if ``figures``) the figures and (if ``video``)
-    camera.mp4 (:func:`plotting.camera_video`: the result must keep images) into ``out``, each
-    atomically, after removing every file of this command's that is there (an earlier run's,
-    which :func:`prepare_output_directory` let through with --force, and temporary files of an
-    interrupted one): an interruption leaves some of this run's files, never a mix of two runs.
-    Returns what it wrote."""
+    """Write a run's files into a directory, each atomically.
+
+    ``telemetry.npz``, ``summary.json`` (strict JSON; a missing metric is ``null``), the
+    figures and ``camera.mp4``, after removing every file of this command's that is there (an
+    earlier run's, which :func:`prepare_output_directory` let through with ``--force``, and
+    temporary files of an interrupted one): an interruption leaves some of this run's files,
+    never a mix of two runs.
+
+    Parameters
+    ----------
+    result : SimResult
+        The run.
+    out : pathlib.Path
+        The output directory (it exists).
+    figures : bool
+        Whether to write the figures (:func:`snaphover.plotting.save_figures`).
+    video : bool, optional
+        Whether to write ``camera.mp4`` (:func:`snaphover.plotting.camera_video`: the
+        result must keep images).
+    progress : bool, optional
+        Show a progress bar of the video's frames.
+
+    Returns
+    -------
+    dict of str to pathlib.Path
+        What it wrote: ``telemetry``, ``summary``, the figures by name, ``video``.
+
+    Raises
+    ------
+    OSError
+        If a file cannot be written.
+    """
     from .. import plotting
     from .._files import atomic_write
     from ..results import dumps_json
@@ -146,7 +238,25 @@ def write_run_outputs(result: SimResult, out: pathlib.Path, figures: bool, video
 
 
 def command(args: argparse.Namespace) -> int:
-    """``snaphover run``: exit status 0 if the run is ok, 1 if it completed but is not ok."""
+    """Run ``snaphover run``: one scenario, its files, and its main metrics printed.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments.
+
+    Returns
+    -------
+    int
+        The exit status: 0 if the run is ok, 1 if it completed but is not ok.
+
+    Raises
+    ------
+    UsageError
+        For a usage error, before anything is written (an unknown key, a bad value, a
+        missing file, a vehicle without a hover trim, an unwritable ``--out``):
+        :func:`snaphover.cli.main` reports it in one line with exit status 2.
+    """
     overrides = parse_settings(args.settings)
     # User mistakes end here, before anything is written: unknown keys and bad values (Python),
     # missing files (texture, gains), the C++ loop's check of the whole configuration when it

@@ -8,9 +8,17 @@ from typing import Any, Dict, List
 from .. import scenarios
 from ._usage import Parser, UsageError
 
+__all__ = ["add_parser", "command"]
+
 
 def add_parser(commands: argparse._SubParsersAction[Parser]) -> None:
-    """Register ``snaphover sweep`` on an argparse sub-parsers object."""
+    """Add ``snaphover sweep`` to the command's subcommands.
+
+    Parameters
+    ----------
+    commands : argparse._SubParsersAction
+        The ``snaphover`` parser's subparsers (:func:`snaphover.cli.build_parser`).
+    """
     p = commands.add_parser(
         "sweep",
         help="run a scenario over seeds and a grid of settings (local processes or a Dask cluster)",
@@ -37,8 +45,26 @@ def add_parser(commands: argparse._SubParsersAction[Parser]) -> None:
 
 
 def command(args: argparse.Namespace) -> int:
-    """``snaphover sweep``: exit status 0 if every run ran (a diverged run is a result), 1 if
-    any raised (its row says why), 2 for a usage error (one line on stderr: cli.UsageError)."""
+    """Run ``snaphover sweep``: :func:`snaphover.sweep` with the command's options, then its figures.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments.
+
+    Returns
+    -------
+    int
+        The exit status: 0 if every run ran (a diverged run is a result), 1 if any raised
+        (its row says why).
+
+    Raises
+    ------
+    UsageError
+        For a usage error (a bad seed list, grid, metric or ``--out``, an unreachable
+        scheduler, a missing extra): :func:`snaphover.cli.main` reports it in one line with
+        exit status 2.
+    """
     from ..sweeps import RESULTS_FILE, check_out_dir, parse_grid_values, parse_seeds, sweep
 
     grid: Dict[str, List[Any]] = {}
