@@ -27,6 +27,7 @@ import inspect
 import pathlib
 import pkgutil
 import re
+import textwrap
 import types
 import typing
 from typing import Any, Dict, Iterator, List, Optional, Sequence, Tuple
@@ -82,9 +83,11 @@ def attribute_docs(module: types.ModuleType) -> Dict[str, str]:
     tree = _source_tree(module)
     if tree is None:
         return {}
-    lines = inspect.getsource(module).splitlines()
+    return _assignment_docs(tree.body, inspect.getsource(module).splitlines())
+
+
+def _assignment_docs(body: Sequence[ast.stmt], lines: Sequence[str]) -> Dict[str, str]:
     docs: Dict[str, str] = {}
-    body = tree.body
     for i, node in enumerate(body):
         if isinstance(node, ast.Assign):
             targets: Sequence[ast.expr] = node.targets
@@ -109,6 +112,19 @@ def attribute_docs(module: types.ModuleType) -> Dict[str, str]:
             if isinstance(target, ast.Name) and text:
                 docs[target.id] = text
     return docs
+
+
+def class_attribute_docs(cls: type) -> Dict[str, str]:
+    """The ``#:`` documentation of a Python class's attributes (as :func:`attribute_docs` for a
+    module); empty for a compiled class."""
+    try:
+        source = inspect.getsource(cls)
+    except (OSError, TypeError):
+        return {}
+    source = textwrap.dedent(source)
+    tree = ast.parse(source)
+    body = tree.body[0].body if tree.body and isinstance(tree.body[0], ast.ClassDef) else []
+    return _assignment_docs(body, source.splitlines())
 
 
 def public_names(module: types.ModuleType) -> List[str]:
@@ -433,11 +449,38 @@ def xref_aliases(inv: Optional[Inventory] = None) -> Dict[str, str]:
     return out
 
 
+def short_names(inv: Optional[Inventory] = None, modules: bool = False) -> Dict[str, str]:
+    """Short names that only one documented object has -> its canonical name (``SimResult`` ->
+    ``snaphover.results.SimResult``); with ``modules``, those of the public modules
+    (``plotting`` -> ``snaphover.plotting``)."""
+    inv = inv or inventory()
+    found: Dict[str, List[str]] = {}
+    if modules:
+        for module in inv.modules:
+            found.setdefault(module.rsplit(".", 1)[-1], []).append(module)
+    else:
+        for entry in inv.documented():
+            found.setdefault(entry.name, []).append(entry.canonical)
+    return {name: targets[0] for name, targets in found.items() if len(set(targets)) == 1}
+
+
+@functools.lru_cache(maxsize=None)
+def _short_names(modules: bool) -> Dict[str, str]:
+    return short_names(modules=modules)
+
+
 def _resolve(app: Any, env: Any, node: Any, contnode: Any) -> Any:
-    """``missing-reference``: a Python reference to another name of a documented object (a
-    re-export, ``snaphover._core.X``, a name relative to the current module or one of its
-    parents) resolves to the canonical one; so does a short name that only one documented
-    object ends with (as a ``.name`` reference would)."""
+    """``missing-reference``: a Python reference that Sphinx's own rules do not resolve.
+
+    * another name of a documented object (a re-export, ``snaphover._core.X`` in a
+      signature), also relative to the current module or one of its parents, resolves to the
+      canonical one;
+    * a name whose first part is a short name only one documented object has (``SimResult``,
+      ``Scenario.set``) or only one public module (``plotting.camera_video``) resolves to
+      that object (or its member).
+
+    Anything else stays unresolved (and is reported).
+    """
     if node.get("refdomain") != "py":
         return None
     inv = inventory()
@@ -445,16 +488,16 @@ def _resolve(app: Any, env: Any, node: Any, contnode: Any) -> Any:
     target = node["reftarget"].lstrip(".~")
     module = node.get("py:module") or ""
     scopes = [".".join(module.split(".")[:n]) for n in range(module.count(".") + 1, 0, -1)] if module else []
-    candidates = [target, *(f"{scope}.{target}" for scope in scopes)]
-    for candidate in candidates:
-        full = inv.canonical(candidate) or candidate
-        if full != target and full in domain.objects:
+    candidates = [inv.canonical(c) for c in [target, *(f"{scope}.{target}" for scope in scopes)]]
+    head, _, rest = target.partition(".")
+    # A module's short name only where it cannot be a word of another kind: before a dot, or
+    # in a :mod: reference (``:attr:`loop``` is no link to snaphover.tuning.loop).
+    for short in (_short_names(False), _short_names(True) if rest or node["reftype"] == "mod" else {}):
+        if head in short:
+            candidates.append(".".join(filter(None, [short[head], rest])))
+    for full in candidates:
+        if full and full != target and (full in domain.objects or full in domain.modules):
             return domain.resolve_xref(env, node["refdoc"], app.builder, node["reftype"], full, node, contnode)
-    matches = [name for name in domain.objects if name == target or name.endswith("." + target)]
-    if target.count(".") == 0 and len(matches) != 1:
-        return None
-    if len(matches) == 1:
-        return domain.resolve_xref(env, node["refdoc"], app.builder, node["reftype"], matches[0], node, contnode)
     return None
 
 

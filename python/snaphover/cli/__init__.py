@@ -22,10 +22,13 @@ import argparse
 import sys
 from typing import Optional, Sequence
 
-from . import linearize, run, sweep
-from ._usage import EXIT_STATUS_HELP, Parser, UsageError, one_line
+from . import _usage, linearize, run, sweep
+from ._usage import Parser, UsageError, one_line
 
 __all__ = ["EXIT_STATUS_HELP", "UsageError", "Parser", "build_parser", "main"]
+
+#: The exit statuses of the commands, as their ``--help`` states them.
+EXIT_STATUS_HELP = _usage.EXIT_STATUS_HELP
 
 
 def build_parser() -> argparse.ArgumentParser:
