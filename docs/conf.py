@@ -46,6 +46,9 @@ import apiref  # noqa: E402
 API_DIR = "api"
 autosummary_generate = False  # the pages are apiref's; autosummary only draws their tables
 autodoc_member_order = "bysource"
+# A class's signature from its __init__ too (the compiled classes' only one is __init__'s
+# docstring, pybind11's), its text from the class docstring (no __init__ has one of its own).
+autoclass_content = "both"
 autodoc_typehints = "signature"
 python_use_unqualified_type_names = True
 numpydoc_show_class_members = False

@@ -284,7 +284,7 @@ def shown_bases(cls: type) -> List[type]:
     """The bases a class's page names: neither ``object``, pybind11's base class nor a private
     snaphover class (a private base's members are documented on the class itself)."""
     return [b for b in cls.__bases__ if b is not object and b.__module__ != "pybind11_builtins"
-            and not is_private(b.__module__)]
+            and not is_private(b.__module__) and b is not typing.Generic]
 
 
 def enum_docs(cls: type) -> Dict[str, str]:
@@ -502,9 +502,13 @@ def _resolve(app: Any, env: Any, node: Any, contnode: Any) -> Any:
 
 
 def _bases(app: Any, name: str, obj: Any, options: Any, bases: List[type]) -> None:
-    """``autodoc-process-bases``: the :func:`shown_bases`."""
-    if inspect.isclass(obj):
-        bases[:] = [b for b in bases if b in shown_bases(obj)]
+    """``autodoc-process-bases``: the bases :func:`shown_bases` keeps."""
+    def hidden(base: Any) -> bool:
+        base = typing.get_origin(base) or base  # Mapping[str, ndarray]: Mapping
+        module = getattr(base, "__module__", "")
+        return base is object or module == "pybind11_builtins" or is_private(module)
+
+    bases[:] = [b for b in bases if not hidden(b)]
 
 
 def _enum_docstrings(app: Any, what: str, name: str, obj: Any, options: Any, lines: List[str]) -> None:
@@ -516,8 +520,20 @@ def _enum_docstrings(app: Any, what: str, name: str, obj: Any, options: Any, lin
             lines.pop()
 
 
+def _signature(app: Any, what: str, name: str, obj: Any, options: Any, signature: Optional[str],
+               annotation: Optional[str]) -> Optional[Tuple[Optional[str], Optional[str]]]:
+    """``autodoc-process-signature``: no ``self`` in the signatures pybind11 writes for the
+    compiled classes' constructors and methods (``(self: ClosedLoop, config: ...)``)."""
+    if what in ("class", "method", "exception") and signature:
+        stripped = re.sub(r"^\(self(?:: [\w.]+)?(?:, |(?=\)))", "(", signature)
+        if stripped != signature:
+            return stripped, annotation
+    return None
+
+
 def connect(app: Any) -> None:
     """Connect the reference's handlers to a Sphinx application."""
     app.connect("missing-reference", _resolve)
     app.connect("autodoc-process-bases", _bases)
     app.connect("autodoc-process-docstring", _enum_docstrings, priority=400)
+    app.connect("autodoc-process-signature", _signature)
