@@ -319,7 +319,7 @@ class SimResult(Mapping[str, np.ndarray]):
         Returns
         -------
         int or None
-            Its index into the camera-rate arrays (the frame nearest :attr:`snapshot_time`);
+            Its index into the camera-rate arrays (the frame nearest ``snapshot_time``);
             None if no snapshot was taken.
         """
         if not math.isfinite(self.snapshot_time):

@@ -236,7 +236,7 @@ class Scenario:
 
     The scenario library's factories (:mod:`snaphover.scenarios`) make the paper's
     experiments; settings change by keyword, by dotted key (:meth:`set`, :meth:`update`; the
-    keys are those of :mod:`snaphover.settings`) or on :attr:`config` directly. :meth:`run`
+    keys are those of :mod:`snaphover.settings`) or on ``config`` directly. :meth:`run`
     builds the C++ :class:`~snaphover.ClosedLoop`, runs it to its end (the C++ call releases
     the GIL) and returns its :class:`~snaphover.results.SimResult`; :meth:`build` gives the
     loop to step frame by frame yourself, and :meth:`result` its result.
@@ -315,7 +315,7 @@ class Scenario:
         Returns
         -------
         Scenario
-            The copy (without :attr:`loop`).
+            The copy (without ``loop``).
         """
         other = Scenario(self.name, copy.copy(self.config), self.seed, self.description)
         other.texture_source = self.texture_source
@@ -472,7 +472,7 @@ class Scenario:
         Returns
         -------
         dict
-            Every field of :attr:`config` (nested structs as dicts, enumerations by name,
+            Every field of ``config`` (nested structs as dicts, enumerations by name,
             arrays as lists, non-finite numbers as strings), the texture by its source, and
             ``seed`` and ``scenario``. :class:`~snaphover.results.SimResult` keeps it as its
             ``config``.
@@ -487,8 +487,8 @@ class Scenario:
     def build(self) -> "_core.ClosedLoop":
         """The C++ closed loop of this scenario, seeded, before its first frame.
 
-        The config is copied (later changes to :attr:`config` do not reach the loop); the
-        gusts get :attr:`seed` and the IMU :func:`derived_seed` of it; a camera without a
+        The config is copied (later changes to ``config`` do not reach the loop); the
+        gusts get ``seed`` and the IMU :func:`derived_seed` of it; a camera without a
         texture gets the shipped one.
 
         Returns
