@@ -1,27 +1,38 @@
 """Srinivasan's Image Interpolation Algorithm (I2A): optic flow, snapshot displacement, loom.
 
-Sign convention (SPEC section 1 and 6): a displacement ``(dx, dy)`` is the motion of image
-content from the reference image to the current image, ``+dx`` = columns to the right,
-``+dy`` = rows down, in pixels. Images are 2-D ``uint8`` or floating-point arrays (row-major,
-origin top-left).
+Sign convention (:ref:`model-frames`, :ref:`model-i2a`): a displacement ``(dx, dy)`` is the
+motion of image content from the reference image to the current image, ``+dx`` = columns to
+the right, ``+dy`` = rows down, in pixels. Images are 2-D ``uint8`` or floating-point arrays
+(row-major, origin top-left).
 
 Two modes share one engine (``cpp/vision/``):
 
-* :meth:`I2A.paper` - the paper's snapshot settings (32 x 32 boxcar prefilter, 128 x 128
+* :meth:`~snaphover.vision.I2A.paper` - the paper's snapshot settings (32 x 32 boxcar prefilter, 128 x 128
   patch, reference shift D = 32 px, 16 x 16 grid of vectors averaged), a single step. It is
   biased: on a sinusoid of wavenumber k a shift s reads ``D sin(k s) / sin(k D)``.
-* :meth:`I2A.accurate` - the same prefilter, registered coarse to fine (integer search on a
+* :meth:`~snaphover.vision.I2A.accurate` - the same prefilter, registered coarse to fine (integer search on a
   2x2-block pyramid, then Gauss-Newton iterations that warp the current image by the estimate
   and re-solve the residual with a +-1 px reference shift over the whole overlap).
 
-Example::
+Examples
+--------
+A known shift of a test texture (:mod:`snaphover.testing`), measured frame to frame and
+against a snapshot:
 
-    import snaphover as sh
-    i2a = sh.I2A.accurate()
-    dx, dy = i2a.translation(reference, current)
-    snap = sh.Snapshot(i2a)
-    snap.capture(frame0)
-    dx, dy = snap.displacement(frame)
+>>> import snaphover as sh
+>>> from snaphover import testing
+>>> texture = testing.procedural_texture("pink", size=512, seed=1)
+>>> reference = testing.fourier_shift(texture, 0.0, 0.0)
+>>> current = testing.fourier_shift(texture, 3.25, -1.5)
+>>> i2a = sh.I2A.accurate()
+>>> dx, dy = i2a.translation(reference, current)
+>>> abs(dx - 3.25) < 0.05 and abs(dy + 1.5) < 0.05
+True
+>>> snap = sh.Snapshot(i2a)
+>>> snap.capture(reference)
+>>> shift = snap.displacement(current)
+>>> shift.valid, abs(shift.dx - 3.25) < 0.05
+(True, True)
 """
 from __future__ import annotations
 
@@ -78,6 +89,20 @@ class Translation(Tuple[float, float]):
 
     Unpacks like a plain pair: ``dx, dy = i2a.translation(a, b)``. An invalid estimate
     (a textureless image, no overlap) is ``(nan, nan)`` with ``valid = False``.
+
+    Parameters
+    ----------
+    dx, dy : float
+        Content displacement, +columns and +rows, px.
+    valid : bool, default True
+        Whether the registration succeeded.
+    iterations : int, default 0
+        Gauss-Newton iterations summed over the levels (0 in paper mode).
+
+    Attributes
+    ----------
+    valid : bool
+    iterations : int
     """
 
     valid: bool
@@ -91,10 +116,12 @@ class Translation(Tuple[float, float]):
 
     @property
     def dx(self) -> float:
+        """Content displacement, +columns, px."""
         return self[0]
 
     @property
     def dy(self) -> float:
+        """Content displacement, +rows, px."""
         return self[1]
 
     def __getnewargs__(self) -> Tuple[float, float, bool, int]:  # pickle and copy keep valid and iterations
@@ -124,8 +151,8 @@ def _guess(guess: Optional[Sequence[float]]) -> np.ndarray:
     return g
 
 
-#: The I2A's settings: the C++ struct's own list (``I2AParams::for_each_field``), whose
-#: defaults (cpp/vision/i2a.hpp) are the one home of every I2A number.
+#: The I2A's settings, in order: the C++ struct's own list (``I2AParams::for_each_field``),
+#: whose defaults (cpp/vision/i2a.hpp) are the one home of every I2A number.
 I2A_FIELDS: Tuple[str, ...] = tuple(_core.I2AParams.fields())
 
 
@@ -143,23 +170,39 @@ def _i2a_setting(name: str, value: Any, current: Any) -> Any:
 
 
 class I2A:
-    """Image Interpolation Algorithm with its settings.
+    """Srinivasan's Image Interpolation Algorithm with its settings (:ref:`model-i2a`).
 
-    ``I2A(params=None, **settings)``: the settings of ``params`` (an :class:`I2AParams`;
-    default: the paper's), with any field of :class:`I2AParams` changed by name
-    (:data:`I2A_FIELDS`, each documented on :class:`I2AParams`). The main ones:
+    The settings of ``params`` (default: the paper's), with any field of
+    :class:`~snaphover.I2AParams` changed by name (:data:`~snaphover.vision.I2A_FIELDS`, each documented on
+    :class:`~snaphover.I2AParams`). ``iterate=`` (the old name of ``mode``) warns and still
+    works for one release.
 
     Parameters
     ----------
-    prefilter : boxcar prefilter width N (px); the paper uses 32.
-    patch : box window width P of the per-pixel solve (px); paper 128.
-    shift : reference shift D of the per-pixel solve (px); paper 32.
-    grid : the flow field is sampled on a grid x grid of patch centres; paper 16.
-    mode : ``"paper"`` (the single step) or ``"accurate"`` (coarse-to-fine iterative
-        registration); :meth:`accurate` also sets ``row_stride`` 4 and ``fine_prefilter`` 8.
+    params : snaphover.I2AParams, optional
+        The starting settings (default: :meth:`paper`'s).
+    **settings
+        Fields of :class:`~snaphover.I2AParams` by name. The main ones:
+        ``prefilter`` (boxcar width N, px; the paper uses 32), ``patch`` (box window width P of
+        the per-pixel solve, px; 128), ``shift`` (reference shift D, px; 32), ``grid`` (the
+        flow field is sampled on a grid x grid of patch centres; 16) and ``mode``
+        (``"paper"``, the single step, or ``"accurate"``, coarse-to-fine registration;
+        :meth:`accurate` also sets ``row_stride`` 4 and ``fine_prefilter`` 8).
 
-    An unknown name raises TypeError, a bad value ValueError naming it. ``iterate=`` (the old
-    name of ``mode``) warns and still works for one release.
+    Raises
+    ------
+    TypeError
+        For an unknown setting.
+    ValueError
+        For a bad value, naming the setting.
+
+    Examples
+    --------
+    >>> import snaphover as sh
+    >>> sh.I2A.paper()
+    I2A(prefilter=32, patch=128, shift=32, grid=16, single step)
+    >>> sh.I2A.accurate(grid=8).params.grid
+    8
     """
 
     def __init__(self, params: Optional[_core.I2AParams] = None, **settings: Any) -> None:
@@ -181,16 +224,18 @@ class I2A:
 
     @classmethod
     def paper(cls, **overrides: Any) -> "I2A":
-        """Exactly the paper's snapshot settings, single step."""
+        """Exactly the paper's snapshot settings, single step, with ``overrides`` by name."""
         return cls(_core.I2AParams.paper(), **overrides)
 
     @classmethod
     def accurate(cls, **overrides: Any) -> "I2A":
-        """Paper prefilter and grid with coarse-to-fine iterative registration."""
+        """The paper's prefilter and grid with coarse-to-fine iterative registration, with
+        ``overrides`` by name."""
         return cls(_core.I2AParams.accurate(), **overrides)
 
     @property
     def params(self) -> "_core.I2AParams":
+        """The settings, a :class:`~snaphover.I2AParams`."""
         return self._core.params
 
     @property
@@ -205,7 +250,24 @@ class I2A:
                 f"{mode})")
 
     def prepare(self, image: ImageLike, name: str = "image") -> PreparedImage:
-        """Prefilter an image once; the result can be reused as reference and current."""
+        """Prefilter an image once; the result can be reused as reference and current.
+
+        Parameters
+        ----------
+        image : numpy.ndarray or snaphover.PreparedImage
+            2-D uint8 or floating-point (rows, cols); a PreparedImage is returned as it is.
+        name : str, default "image"
+            What error messages call it.
+
+        Returns
+        -------
+        snaphover.PreparedImage
+
+        Raises
+        ------
+        ValueError
+            For an array that is not 2-D, of another dtype, or empty.
+        """
         if isinstance(image, _core.PreparedImage):
             return image
         return self._core.prepare(_check_image(image, name))
@@ -222,8 +284,23 @@ class I2A:
                     guess: Optional[Sequence[float]] = None) -> Translation:
         """Mean content displacement ``(dx, dy)`` in px from ``reference`` to ``current``.
 
-        ``guess`` (accurate mode) centres the coarse search and starts the iterations, e.g. the
-        previous frame's estimate when tracking. Returns a :class:`Translation`.
+        Parameters
+        ----------
+        reference, current : numpy.ndarray or snaphover.PreparedImage
+            Images of one shape (see :meth:`prepare`).
+        guess : sequence of float, optional
+            (dx, dy) in px (accurate mode): centres the coarse search and starts the
+            iterations, e.g. the previous frame's estimate when tracking.
+
+        Returns
+        -------
+        Translation
+            NaN with ``valid`` False for a textureless pair or no overlap.
+
+        Raises
+        ------
+        ValueError
+            For bad images, images of different shapes, or a guess that is not 2 numbers.
         """
         ref, cur = self._pair(reference, current)
         t = self._core.translation(ref, cur, _guess(guess))
@@ -231,26 +308,54 @@ class I2A:
 
     def flow_field(self, reference: ImageLike, current: ImageLike, dense: bool = False,
                    guess: Optional[Sequence[float]] = None, level: int = 0) -> FlowField:
-        """Flow on the grid x grid patch centres: ``field.u``, ``field.v`` (px, NaN where
-        invalid), ``field.valid``, ``field.x``, ``field.y`` (patch centres, image coordinates
-        with pixel (r, c) centred at (c + 0.5, r + 0.5)). ``dense=True``: the per-pixel solve
-        at every pixel whose patch fits (arrays of that size) instead of the grid. ``guess``
-        as for :meth:`translation` (the accurate mode's global fit starts from it)."""
+        """Optic flow on the grid x grid patch centres.
+
+        Parameters
+        ----------
+        reference, current : numpy.ndarray or snaphover.PreparedImage
+            Images of one shape.
+        dense : bool, default False
+            The per-pixel solve at every pixel whose patch fits (arrays of that size) instead
+            of the grid.
+        guess : sequence of float, optional
+            As for :meth:`translation` (the accurate mode's global fit starts from it).
+        level : int, default 0
+            Accurate mode: the pyramid level the field is computed at (vectors still in
+            source px); 0 in paper mode.
+
+        Returns
+        -------
+        snaphover.FlowField
+            ``u``, ``v`` (px, NaN where invalid), ``valid``, ``x``, ``y`` (patch centres,
+            image coordinates with pixel (r, c) centred at (c + 0.5, r + 0.5)).
+        """
         ref, cur = self._pair(reference, current)
         return self._core.flow_field(ref, cur, bool(dense), _guess(guess), int(level))
 
 
     def similarity(self, reference: ImageLike, current: ImageLike,
                    guess: Union[None, Sequence[float], Similarity] = None) -> Similarity:
-        """Global similarity: ``.dx, .dy`` (translation of the image centre, px), ``.scale``
-        (the scale change s, magnification - 1; ``-scale`` is the loom of a frame pair),
-        ``.rotation`` (rad, from +columns towards +rows), ``.valid``. In accurate mode much
-        cheaper than :meth:`flow_field` (no per-patch residual).
+        """Global similarity (translation, scale change, rotation) of ``current`` against
+        ``reference``; in accurate mode much cheaper than :meth:`flow_field` (no per-patch
+        residual).
 
-        ``guess``: ``(dx, dy)`` (px) to start the translation from, or, when tracking a
-        sequence, the previous frame's :class:`Similarity`: accurate mode then starts from its
-        scale and rotation too and follows scale changes far beyond the ~12 % a cold start
-        captures (an invalid one is ignored)."""
+        Parameters
+        ----------
+        reference, current : numpy.ndarray or snaphover.PreparedImage
+            Images of one shape.
+        guess : sequence of float or snaphover.Similarity, optional
+            ``(dx, dy)`` (px) to start the translation from, or, when tracking a sequence,
+            the previous frame's Similarity: accurate mode then starts from its scale and
+            rotation too and follows scale changes far beyond the ~12 % a cold start captures
+            (an invalid one is ignored).
+
+        Returns
+        -------
+        snaphover.Similarity
+            ``dx, dy`` (translation of the image centre, px), ``scale`` (the scale change s,
+            magnification - 1; ``-scale`` is the loom of a frame pair), ``rotation`` (rad,
+            from +columns towards +rows), ``valid``.
+        """
         ref, cur = self._pair(reference, current)
         if isinstance(guess, Similarity):
             return self._core.similarity(ref, cur, guess)
@@ -258,11 +363,33 @@ class I2A:
 
 
 class Snapshot:
-    """A stored reference frame; every later frame is compared with it (absolute displacement).
+    """A stored reference frame; every later frame is compared with it (:ref:`model-snapshot`).
 
-    >>> snap = Snapshot(I2A.accurate())
-    >>> snap.capture(frame0)            # doctest: +SKIP
-    >>> dx, dy = snap.displacement(frame)  # doctest: +SKIP
+    Tracking warm-starts each frame from the last trusted match and checks every match with
+    the lock check (``lock``); see :meth:`displacement`.
+
+    Parameters
+    ----------
+    i2a : I2A, optional
+        The registration (default: :meth:`~snaphover.vision.I2A.accurate`).
+    lock : snaphover.vision.LockParams, optional
+        The lock check (default: ``LockParams()``).
+
+    Raises
+    ------
+    ValueError
+        For bad lock settings, naming the field.
+
+    Examples
+    --------
+    >>> import snaphover as sh
+    >>> from snaphover import testing
+    >>> texture = testing.procedural_texture("brown", size=512, seed=2)
+    >>> snap = sh.Snapshot()
+    >>> snap.capture(testing.fourier_shift(texture, 0.0, 0.0))
+    >>> dx, dy = snap.displacement(testing.fourier_shift(texture, -4.0, 2.0))
+    >>> round(dx), round(dy), snap.last_match.state.name
+    (-4, 2, 'tracking')
     """
 
     def __init__(self, i2a: Optional[I2A] = None, lock: Optional["LockParams"] = None) -> None:
@@ -277,10 +404,12 @@ class Snapshot:
 
     @property
     def captured(self) -> bool:
+        """Whether a snapshot has been captured."""
         return self._reference is not None
 
     @property
     def reference(self) -> PreparedImage:
+        """The snapshot, prefiltered; ValueError before :meth:`capture`."""
         return self._require()
 
     def _require(self) -> PreparedImage:
@@ -289,7 +418,13 @@ class Snapshot:
         return self._reference
 
     def capture(self, image: ImageLike) -> None:
-        """Store ``image`` (prefiltered once) as the snapshot."""
+        """Store ``image`` (prefiltered once) as the snapshot; forgets the last match.
+
+        Parameters
+        ----------
+        image : numpy.ndarray or snaphover.PreparedImage
+            2-D uint8 or floating-point.
+        """
         reference = self.i2a.prepare(image)
         self._tracker.capture(reference)  # raises if busy: then nothing here changes
         self._reference = reference
@@ -302,11 +437,31 @@ class Snapshot:
         """Content displacement (px) of ``image`` relative to the snapshot.
 
         Tracking (no ``guess``, ``warm_start``): started from the last trusted result and
-        checked (``lock``, see :class:`LockParams`): a match whose registered overlap does not
-        correlate is re-registered from zero and with a wider search; if nothing passes, the
-        result is ``(nan, nan)``, ``valid = False`` and :attr:`lost` is True (the next call
-        starts from zero). :attr:`last_match` has the correlation and the lock state. With a
-        ``guess`` or ``warm_start=False``: one registration from there, unchecked."""
+        checked (``lock``, see :class:`~snaphover.vision.LockParams`): a match whose registered
+        overlap does not correlate is re-registered from zero and with a wider search; if
+        nothing passes, the result is ``(nan, nan)``, ``valid = False`` and :attr:`lost` is
+        True (the next call starts from zero). :attr:`last_match` has the correlation and the
+        lock state. With a ``guess`` or ``warm_start=False``: one registration from there,
+        unchecked.
+
+        Parameters
+        ----------
+        image : numpy.ndarray or snaphover.PreparedImage
+            Of the snapshot's shape.
+        guess : sequence of float, optional
+            (dx, dy) in px to register from (unchecked).
+        warm_start : bool, default True
+            Track from the last trusted match; False: one registration from zero, unchecked.
+
+        Returns
+        -------
+        Translation
+
+        Raises
+        ------
+        ValueError
+            Before :meth:`capture`, or for a bad image.
+        """
         reference = self._require()
         if guess is None and warm_start:
             match = self._tracker.match(self.i2a.prepare(image))
@@ -319,8 +474,9 @@ class Snapshot:
 
     @property
     def last_match(self) -> "SnapshotMatch":
-        """The last tracked match: ``fit`` (dx, dy), ``correlation``, ``state``
-        (:class:`LockState`: tracking, reacquired or lost)."""
+        """The last tracked match, a :class:`~snaphover.vision.SnapshotMatch`: ``fit`` (dx, dy),
+        ``correlation``, ``state`` (:class:`~snaphover.LockState`: tracking, reacquired or
+        lost)."""
         return self._tracker.last
 
     @property
@@ -329,14 +485,16 @@ class Snapshot:
         return self._lost
 
     def flow_field(self, image: ImageLike) -> FlowField:
-        """Snapshot-to-current flow field (started from the last displacement)."""
+        """The snapshot-to-current :class:`~snaphover.FlowField`, started from the last
+        displacement; ValueError before :meth:`capture`."""
         reference = self._require()
         return self.i2a.flow_field(reference, image, guess=self._last)
 
     def similarity(self, image: ImageLike) -> Similarity:
-        """Global similarity of ``image`` against the snapshot (see :meth:`I2A.similarity`),
-        started from the last similarity when there is one (tracking a sequence), else from
-        the last displacement."""
+        """Global :class:`~snaphover.Similarity` of ``image`` against the snapshot (see
+        :meth:`~snaphover.vision.I2A.similarity`), started from the last valid similarity when there is one
+        (tracking a sequence), else from the last displacement; ValueError before
+        :meth:`capture`."""
         reference = self._require()
         if self._last_similarity is not None:
             sim = self.i2a.similarity(reference, image, guess=self._last_similarity)
@@ -346,52 +504,128 @@ class Snapshot:
         return sim
 
     def scale_change(self, image: ImageLike) -> float:
-        """Image scale change s of ``image`` relative to the snapshot (SPEC section 6)."""
+        """Image scale change s of ``image`` relative to the snapshot (> 0: the image is
+        magnified, the camera lower; :ref:`model-loom`), from the snapshot flow field."""
         return scale_change(self.flow_field(image))
 
     def height_ratio(self, image: ImageLike) -> float:
-        """h / h_snap = 1 / (1 + s) (level camera)."""
+        """Height relative to the snapshot's, h / h_snap = 1 / (1 + s) (level camera)."""
         return height_ratio(self.scale_change(image))
 
 
 def loom(field: FlowField) -> float:
-    """Loom L = Zdot / Z per frame interval from a frame-to-frame flow field (SPEC eq 9):
+    """Loom L = Zdot / Z per frame interval from a frame-to-frame flow field (:ref:`model-loom`).
+
     ``L = -(mean u right half - mean u left half) / (2 d)``, 2 d = distance between the halves'
     centroids (px). The halves are mirror pairs of grid points (same row, mirrored column,
-    both valid), so image rotation cancels even where patches are invalid. Divide by the frame
-    interval for 1/s. NaN if no pair is valid."""
+    both valid), so image rotation cancels even where patches are invalid.
+
+    Parameters
+    ----------
+    field : snaphover.FlowField
+        Frame-to-frame flow (previous to current frame).
+
+    Returns
+    -------
+    float
+        Per frame interval (> 0 climbing); divide by the frame interval for 1/s. NaN if no
+        mirror pair is valid.
+    """
     return _core.loom(field)
 
 
 def scale_change(field: FlowField) -> float:
-    """Image scale change ``s = (u_R - u_L) / (2 d)`` of a snapshot-to-current field
-    (an image magnified by 1 + s); equals ``-loom(field)``."""
+    """Image scale change ``s = (u_R - u_L) / (2 d)`` of a snapshot-to-current field.
+
+    Parameters
+    ----------
+    field : snaphover.FlowField
+
+    Returns
+    -------
+    float
+        s for an image magnified by 1 + s (> 0: the camera is lower than at the snapshot);
+        equals ``-loom(field)``. NaN if no mirror pair is valid.
+    """
     return _core.scale_change(field)
 
 
 def height_ratio(s: float) -> float:
-    """Height relative to the snapshot height from the scale change: ``1 / (1 + s)``
-    (exact for a level pinhole camera over flat ground; first order ``1 - s``)."""
+    """Height relative to the snapshot height from the scale change: ``1 / (1 + s)``.
+
+    Exact for a level pinhole camera over flat ground; first order ``1 - s``.
+
+    Parameters
+    ----------
+    s : float
+        Scale change, > -1.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> from snaphover.vision import height_ratio
+    >>> height_ratio(0.25)      # magnified by 1.25: at 0.8 of the snapshot height
+    0.8
+    """
     return _core.height_ratio(float(s))
 
 
 def registration_correlation(reference: PreparedImage, current: PreparedImage, fit: Similarity,
                              level: int = 2) -> Tuple[float, float]:
-    """``(ncc, overlap)``: the normalised cross-correlation of the registered overlap at pyramid
-    ``level`` when ``current`` is mapped by ``fit`` (a :class:`Similarity`; a translation is
-    ``Similarity(dx, dy)``), and the overlap as a fraction of the level's image. A correct
-    registration of the same ground correlates near 1, a wrong one like unrelated texture
-    (the lock check of :class:`Snapshot`). NaN if the overlap is empty or textureless."""
+    """The lock check's numbers for one registration (:ref:`model-snapshot`).
+
+    A correct registration of the same ground correlates near 1, a wrong one like unrelated
+    texture (the lock check of :class:`~snaphover.vision.Snapshot`).
+
+    Parameters
+    ----------
+    reference, current : snaphover.PreparedImage
+        Prepared by one I2A (accurate mode, for the pyramid).
+    fit : snaphover.Similarity
+        ``current`` mapped by this; a translation is ``Similarity(dx, dy)``.
+    level : int, default 2
+        Pyramid level of the check.
+
+    Returns
+    -------
+    tuple of float
+        ``(ncc, overlap)``: the normalised cross-correlation of the registered overlap and
+        the overlap as a fraction of the level's image; NaN if the overlap is empty or
+        textureless.
+    """
     return cast(Tuple[float, float], tuple(_core.registration_correlation(reference, current, fit, int(level))))
 
 
 def attitude_shift_px(euler: Sequence[float], euler_ref: Sequence[float], focal_px: float) -> np.ndarray:
-    """Derotation: the content shift ``(+columns, +rows)`` in px at the image centre that the
-    attitude change from ``euler_ref`` (the reference image's roll, pitch, yaw, rad) to
-    ``euler`` causes in the downward camera (small tilts). A tilt moves the centre's content by
-    ``f * (roll, pitch)`` in that frame's image; the reference's offset is fixed on the ground,
-    so it is turned by the heading change before differencing. Subtract the result from a
-    measured displacement to leave the translation (the closed loop does, with ``derotate``)."""
+    """Derotation: the content shift at the image centre caused by an attitude change.
+
+    A tilt moves the centre's content by ``f * (roll, pitch)`` in that frame's image (small
+    tilts); the reference's offset is fixed on the ground, so it is turned by the heading
+    change before differencing. Subtract the result from a measured displacement to leave the
+    translation (the closed loop does, with ``derotate``).
+
+    Parameters
+    ----------
+    euler : sequence of float
+        The current image's (roll, pitch, yaw), rad.
+    euler_ref : sequence of float
+        The reference image's (roll, pitch, yaw), rad.
+    focal_px : float
+        Focal length, px (> 0).
+
+    Returns
+    -------
+    numpy.ndarray
+        (2,) shift (+columns, +rows), px.
+
+    Raises
+    ------
+    ValueError
+        For angles that are not 3 finite numbers each, or a focal length that is not positive.
+    """
     e = np.asarray(euler, dtype=float)
     e_ref = np.asarray(euler_ref, dtype=float)
     for name, v in (("euler", e), ("euler_ref", e_ref)):
@@ -408,34 +642,86 @@ def _positive(value: float, name: str) -> float:
 
 
 def px_to_rad(px: npt.ArrayLike, focal_px: float) -> FloatOrArray:
-    """Image displacement (px) -> angle (rad) for a camera of focal length ``focal_px``
-    (small-angle, at the image centre)."""
+    """Image displacement (px) to angle (rad), small-angle, at the image centre.
+
+    Parameters
+    ----------
+    px : array_like
+        Displacements, px.
+    focal_px : float
+        Focal length, px (> 0).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        rad, of the shape of ``px``.
+
+    Raises
+    ------
+    ValueError
+        For a focal length that is not positive and finite.
+    """
     rad: FloatOrArray = np.asarray(px, dtype=float) / _positive(focal_px, "focal_px")
     return rad
 
 
 def rad_to_m(rad: npt.ArrayLike, height: float) -> FloatOrArray:
-    """Angle (rad) -> ground distance (m) at ``height`` (m)."""
+    """Angle (rad) to ground distance (m) at ``height`` (m, > 0); ValueError otherwise."""
     metres: FloatOrArray = np.asarray(rad, dtype=float) * _positive(height, "height")
     return metres
 
 
 def px_to_m(px: npt.ArrayLike, focal_px: float, height: float) -> FloatOrArray:
-    """Image displacement (px) -> ground distance (m) at ``height``: px * h / f."""
+    """Image displacement (px) to ground distance (m) at ``height`` (m): px h / f.
+
+    Examples
+    --------
+    >>> from snaphover.vision import px_to_m
+    >>> float(px_to_m(10.0, focal_px=400.0, height=2.0))
+    0.05
+    """
     return rad_to_m(px_to_rad(px, focal_px), height)
 
 
 def flow_px_to_rad_s(px_per_frame: npt.ArrayLike, focal_px: float, frame_rate: float) -> FloatOrArray:
-    """Optic flow px/frame -> rad/s."""
+    """Optic flow, px per frame, to rad/s for focal length ``focal_px`` (px) and
+    ``frame_rate`` (frames/s, > 0)."""
     return px_to_rad(px_per_frame, focal_px) * _positive(frame_rate, "frame_rate")
 
 
 def image_to_body(dx_px: npt.ArrayLike, dy_px: npt.ArrayLike, focal_px: float,
                   height: float) -> Tuple[FloatOrArray, FloatOrArray]:
-    """Content displacement (columns, rows) in px -> camera translation (m) in body axes
-    (x forward, y right) for a level downward camera: the ground content moves by
-    ``(-f dy_b / h, +f dx_b / h)``, so ``dx_b = +rows h / f`` and ``dy_b = -cols h / f``.
-    Arrays broadcast; the conversion is the closed loop's own (cpp/vision/geometry.hpp)."""
+    """Content displacement (columns, rows) in px to the camera's translation (m) in body axes.
+
+    For a level downward camera the ground content moves by ``(-f dy_b / h, +f dx_b / h)``, so
+    ``dx_b = +rows h / f`` and ``dy_b = -cols h / f`` (x forward, y right). The conversion is
+    the closed loop's own (cpp/vision/geometry.hpp).
+
+    Parameters
+    ----------
+    dx_px, dy_px : array_like
+        Content displacement, +columns and +rows, px (broadcast together).
+    focal_px : float
+        Focal length, px (> 0).
+    height : float
+        Height above the ground, m (> 0).
+
+    Returns
+    -------
+    tuple
+        ``(dx_b, dy_b)``, m: floats for scalar inputs, else arrays of the broadcast shape.
+
+    Raises
+    ------
+    ValueError
+        For a focal length or height that is not positive and finite.
+
+    Examples
+    --------
+    >>> import snaphover as sh
+    >>> sh.image_to_body(10.0, 5.0, focal_px=100.0, height=2.0)
+    (0.1, -0.2)
+    """
     cols, rows = np.broadcast_arrays(np.asarray(dx_px, dtype=float), np.asarray(dy_px, dtype=float))
     px = np.column_stack([cols.ravel(), rows.ravel()])
     body = _core.image_to_body(px, _positive(focal_px, "focal_px"), _positive(height, "height"))
@@ -444,8 +730,19 @@ def image_to_body(dx_px: npt.ArrayLike, dy_px: npt.ArrayLike, focal_px: float,
 
 def image_to_ned(dx_px: npt.ArrayLike, dy_px: npt.ArrayLike, focal_px: float, height: float,
                  yaw: float) -> Tuple[FloatOrArray, FloatOrArray]:
-    """As :func:`image_to_body`, turned to (north, east) by the heading ``yaw`` (rad): what the
-    closed loop does with every flow and snapshot displacement."""
+    """As :func:`~snaphover.vision.image_to_body`, turned to (north, east) by the heading ``yaw`` (rad): what the
+    closed loop does with every flow and snapshot displacement.
+
+    Returns
+    -------
+    tuple
+        ``(north, east)``, m: floats for scalar inputs, else arrays.
+
+    Raises
+    ------
+    ValueError
+        For a yaw that is not finite, or a focal length or height that is not positive.
+    """
     yaw = float(yaw)
     if not math.isfinite(yaw):
         raise ValueError(f"yaw must be finite, got {yaw}")
@@ -461,8 +758,8 @@ def _shaped(values: np.ndarray, shape: Tuple[int, ...]) -> FloatOrArray:
 
 
 def mean_flow(field: FlowField) -> np.ndarray:
-    """Mean ``(u, v)`` (px) of the valid vectors of a :class:`FlowField`; NaN if none is valid
-    (the closed loop's frame-to-frame flow with a flow field)."""
+    """Mean ``(u, v)`` (px) of the valid vectors of a :class:`~snaphover.FlowField`, a (2,)
+    array; NaN if none is valid (the closed loop's frame-to-frame flow with a flow field)."""
     return np.asarray(_core.mean_flow(field))
 
 
