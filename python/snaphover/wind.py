@@ -1,8 +1,13 @@
 """Disturbances: Dryden turbulence (MIL-F-8785C, low altitude) and rotor vibration.
 
-Both are small, immutable configuration objects with readable fields; the numbers come from the
-C++ core (``cpp/env/``), so what you sample here is exactly what the closed loop flies through.
+Both are small, immutable configuration objects with readable fields (:ref:`model-dryden`,
+:ref:`model-vibration`); the numbers come from the C++ core (``cpp/env/``), so what you
+sample here is exactly what the closed loop flies through. The C++ settings and generators
+they hand out (:class:`~snaphover.wind.DrydenParams`, :class:`~snaphover.wind.DrydenScales`, :class:`~snaphover.wind.DrydenGenerator`,
+:class:`~snaphover.wind.VibrationParams`, :class:`~snaphover.wind.VibrationModel`) are documented here too.
 
+Examples
+--------
 >>> import snaphover as sh
 >>> gusts = sh.Dryden(w20=5.0, height=1.0, airspeed=5.0, seed=0).sample(5000, dt=0.01)
 >>> gusts.shape
@@ -17,8 +22,10 @@ from typing import Any, Dict, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _checks, _core
+from ._core import DrydenGenerator, DrydenParams, DrydenScales, VibrationModel, VibrationParams
 
-__all__ = ["Dryden", "Vibration", "DRYDEN_FIELDS", "VIBRATION_FIELDS", "Rng", "G", "hover_rotor_speed", "rotor_span"]
+__all__ = ["Dryden", "Vibration", "DRYDEN_FIELDS", "VIBRATION_FIELDS", "Rng", "G", "hover_rotor_speed", "rotor_span",
+           "DrydenParams", "DrydenScales", "DrydenGenerator", "VibrationParams", "VibrationModel"]
 
 #: Standard gravity, m/s^2 (the core's, cpp/common/constants.hpp).
 G: float = _core.STANDARD_GRAVITY
@@ -27,14 +34,16 @@ G: float = _core.STANDARD_GRAVITY
 # are the field lists.
 _DRYDEN = _core.DrydenParams()
 _VIBRATION = _core.VibrationParams()
+#: The settings of :class:`~snaphover.wind.Dryden`, in order: the C++ struct's own list.
 DRYDEN_FIELDS: Tuple[str, ...] = tuple(_core.DrydenParams.fields())
+#: The settings of :class:`~snaphover.wind.Vibration`, in order: the C++ struct's own list.
 VIBRATION_FIELDS: Tuple[str, ...] = tuple(_core.VibrationParams.fields())
 
 
 @functools.lru_cache(maxsize=1)
 def hover_rotor_speed() -> float:
     """The default vehicle's hover trim rotor speed at 1 m, rad/s (~301.6): the rotor frequency
-    a standalone :class:`Vibration` uses (the closed loop passes its own trim's)."""
+    a standalone :class:`~snaphover.wind.Vibration` uses (the closed loop passes its own trim's)."""
     return float(_core.Helicopter().trim_hover().rotor_speed)
 
 
@@ -49,38 +58,70 @@ ArrayLike = Union[float, Sequence[float], np.ndarray]
 
 
 class Dryden:
-    """Dryden turbulence, MIL-F-8785C low-altitude form (SPEC section 4).
-
-    Parameters
-    ----------
-    w20 : wind speed at 20 ft (6.1 m), m/s. The paper's "5 m/s mean wind at ground height"
-        is ``w20=5``. Sets ``sigma_w = 0.1 * w20``.
-    height : height above ground, m. The formulas use feet and raise heights below
-        ``min_model_height`` to it; valid up to 1000 ft (304.8 m).
-    airspeed : the vehicle's air speed, m/s. The frozen turbulence field is convected past the
-        vehicle at ``V = max(airspeed, |mean_wind_ned|)`` (in hover the mean wind does the carrying).
-    convection : ``"fixed"`` (the default: V as above, for the whole run) or ``"airspeed"``: V
-        follows the vehicle's airspeed as it flies, at least ``airspeed_floor`` (the closed loop
-        sets it each frame from the airspeed one frame earlier; a generator takes
-        ``set_convection_speed``). The field is frozen in space: its filters are the V = 1 m/s
-        ones in the distance flown, so at any constant V the spectrum is Dryden's at V.
-    airspeed_floor : the least convection speed with ``convection="airspeed"``, m/s (> 0).
-    min_model_height : the formulas' height floor, m: MIL-F-8785C's 10 ft (3.048 m) by default,
-        0 for the true height. Scale lengths and intensities both follow it.
-    vertical_gusts, horizontal_gusts : False switches the vertical gust w (through the rotor
-        disc), resp. the horizontal gusts u, v, off; the others are unchanged, bit for bit.
-    seed : seed of the core's generator; the same seed gives the same series, bit for bit.
-    mean_wind_ned : steady wind (north, east, down), m/s (``mean_wind=`` is its deprecated
-        name). Not part of the gust: the closed loop adds
-        it. Its horizontal direction sets the u axis (north when it is zero).
-    span : the span b of the rotational gusts, m (default ``None``: the default vehicle's
-        rotor diameter 2R, :func:`rotor_span`; the closed loop uses its own vehicle's).
+    """Dryden turbulence, MIL-F-8785C low-altitude form (:ref:`model-dryden`).
 
     Gusts are (u, v, w): longitudinal (along the mean wind, or north), lateral (90 deg to the
     right, i.e. east for u north) and vertical (down), in m/s. The rotational gusts (p, q, r)
     (``rates=True``) are the rotation rates of the air about those axes, MIL-F-8785C:
     ``H_q = +(s/V)/(1 + 4b/(pi V) s) H_w``, ``H_r = -(s/V)/(1 + 3b/(pi V) s) H_v`` (the field
     convected past the vehicle along +u, as by the mean wind) and ``p`` from its own spectrum.
+    Immutable: :meth:`replace` makes a changed copy.
+
+    Parameters
+    ----------
+    w20 : float, default 5
+        Wind speed at 20 ft (6.1 m), m/s (>= 0). The paper's "5 m/s mean wind at ground
+        height" is ``w20=5``. Sets ``sigma_w = 0.1 * w20``.
+    height : float, default 1
+        Height above ground, m, 0 to 304.8 (1000 ft). The formulas use feet and raise heights
+        below ``min_model_height`` to it.
+    airspeed : float, default 5
+        The vehicle's air speed, m/s (>= 0). The frozen turbulence field is convected past the
+        vehicle at ``V = max(airspeed, abs(mean_wind_ned))`` (in hover the mean wind does the
+        carrying).
+    seed : int, default 0
+        Seed of the core's generator, 0 to 2^64 - 1; the same seed gives the same series, bit
+        for bit.
+    mean_wind_ned : sequence of float, optional
+        Steady wind (north, east, down), m/s (default calm; ``mean_wind=`` is its deprecated
+        name). Not part of the gust: the closed loop adds it. Its horizontal direction sets
+        the u axis (north when it is zero).
+    span : float, optional
+        The span b of the rotational gusts, m (> 0; default: the default vehicle's rotor
+        diameter 2R, :func:`~snaphover.wind.rotor_span`; the closed loop uses its own vehicle's).
+    convection : {"fixed", "airspeed"}, default "fixed"
+        ``"fixed"``: V as above, for the whole run; ``"airspeed"``: V follows the vehicle's
+        airspeed as it flies, at least ``airspeed_floor`` (the closed loop sets it each frame
+        from the airspeed one frame earlier; a generator takes ``set_convection_speed``). The
+        field is frozen in space: its filters are the V = 1 m/s ones in the distance flown,
+        so at any constant V the spectrum is Dryden's at V.
+    airspeed_floor : float, default 0.5
+        The least convection speed with ``convection="airspeed"``, m/s, in (0, 1000].
+    min_model_height : float, default 3.048
+        The formulas' height floor, m: MIL-F-8785C's 10 ft, or 0 for the true height. Scale
+        lengths and intensities both follow it.
+    vertical_gusts, horizontal_gusts : bool, default True
+        False switches the vertical gust w (through the rotor disc), resp. the horizontal
+        gusts u, v, off; the others are unchanged, bit for bit.
+
+    Raises
+    ------
+    ValueError
+        For a bad value, naming the field.
+    TypeError
+        For both ``mean_wind_ned`` and ``mean_wind``.
+
+    Examples
+    --------
+    >>> import snaphover as sh
+    >>> d = sh.Dryden(w20=5.0, height=1.0, seed=3)
+    >>> round(float(d.sigma[2]), 3)            # sigma_w = 0.1 w20, m/s
+    0.5
+    >>> gusts = d.sample(1000, dt=0.02, frame="ned", rates=True)
+    >>> gusts.shape                            # (north, east, down) m/s, (p, q, r) rad/s
+    (1000, 6)
+    >>> bool((d.replace(seed=3).sample(10, 0.02) == d.sample(10, 0.02)).all())
+    True
     """
 
     __slots__ = ("_params",)
@@ -133,47 +174,58 @@ class Dryden:
     # -- the settings, read from the C++ struct (immutable here) -------------------------
     @property
     def w20(self) -> float:
+        """Wind speed at 20 ft (6.1 m), m/s."""
         return float(self._params.w20)
 
     @property
     def height(self) -> float:
+        """Height above ground, m."""
         return float(self._params.height)
 
     @property
     def airspeed(self) -> float:
+        """The vehicle's air speed, m/s."""
         return float(self._params.airspeed)
 
     @property
     def seed(self) -> int:
+        """Seed of the generator."""
         return int(self._params.seed)
 
     @property
     def mean_wind_ned(self) -> Tuple[float, float, float]:
+        """Steady wind (north, east, down), m/s."""
         x, y, z = (float(v) for v in self._params.mean_wind_ned)
         return (x, y, z)
 
     @property
     def span(self) -> float:
+        """Span b of the rotational gusts, m."""
         return float(self._params.span)
 
     @property
     def convection(self) -> str:
+        """``"fixed"`` or ``"airspeed"``."""
         return str(self._params.convection.name)
 
     @property
     def airspeed_floor(self) -> float:
+        """The least convection speed with ``convection="airspeed"``, m/s."""
         return float(self._params.airspeed_floor)
 
     @property
     def min_model_height(self) -> float:
+        """The formulas' height floor, m."""
         return float(self._params.min_model_height)
 
     @property
     def vertical_gusts(self) -> bool:
+        """Whether the vertical gust w is on."""
         return bool(self._params.vertical_gusts)
 
     @property
     def horizontal_gusts(self) -> bool:
+        """Whether the horizontal gusts u, v are on."""
         return bool(self._params.horizontal_gusts)
 
     def _fields(self) -> Dict[str, Any]:
@@ -199,21 +251,38 @@ class Dryden:
 
     @property
     def mean_wind(self) -> Tuple[float, float, float]:
-        """Deprecated name of :attr:`mean_wind_ned`."""
+        """Deprecated name of ``mean_wind_ned`` (warns)."""
         warnings.warn("Dryden.mean_wind is deprecated: use Dryden.mean_wind_ned", DeprecationWarning, stacklevel=2)
         return self.mean_wind_ned
 
     # -- configuration -------------------------------------------------------------------
     @property
     def params(self) -> _core.DrydenParams:
-        """The C++ ``DrydenParams`` (a fresh copy) the closed loop is configured with."""
+        """The C++ :class:`~snaphover.wind.DrydenParams` (a fresh copy) the closed loop is configured with."""
         p = _core.DrydenParams()
         for name in DRYDEN_FIELDS:
             setattr(p, name, getattr(self._params, name))
         return p
 
     def replace(self, **changes: Any) -> "Dryden":
-        """A copy with some fields changed, e.g. ``d.replace(seed=1)``."""
+        """A copy with some fields changed, e.g. ``d.replace(seed=1)``.
+
+        Parameters
+        ----------
+        **changes
+            Fields of :data:`~snaphover.wind.DRYDEN_FIELDS` by name.
+
+        Returns
+        -------
+        Dryden
+
+        Raises
+        ------
+        TypeError
+            For an unknown field.
+        ValueError
+            For a bad value, naming the field.
+        """
         unknown = set(changes) - set(DRYDEN_FIELDS)
         if unknown:
             raise TypeError(f"Dryden has no field(s) {sorted(unknown)}; fields: {DRYDEN_FIELDS}")
@@ -222,6 +291,7 @@ class Dryden:
     # -- derived numbers -----------------------------------------------------------------
     @property
     def scales(self) -> _core.DrydenScales:
+        """The derived :class:`~snaphover.wind.DrydenScales` (intensities, scale lengths, time constants)."""
         return _core.dryden_scales(self.params)
 
     @property
@@ -246,8 +316,8 @@ class Dryden:
 
     @property
     def convection_speed(self) -> float:
-        """V = max(airspeed, |mean_wind_ned|), m/s (with ``convection="airspeed"``, the initial V is
-        max(airspeed, airspeed_floor): the generator's ``convection_speed``)."""
+        """V = max(airspeed, abs(mean_wind_ned)), m/s (with ``convection="airspeed"``, the initial
+        V is max(airspeed, airspeed_floor): the generator's ``convection_speed``)."""
         return float(self.scales.convection_speed)
 
     @property
@@ -256,36 +326,77 @@ class Dryden:
         return float(self.scales.model_height)
 
     def psd(self, f: ArrayLike) -> np.ndarray:
-        """Analytic one-sided power spectral densities of (u, v, w) per Hz, (m/s)^2/Hz.
+        """Analytic one-sided power spectral densities of (u, v, w) per Hz.
 
-        ``f`` in Hz (>= 0), scalar or array; returns shape ``f.shape + (3,)``. The integral over
-        f from 0 to infinity is ``sigma**2``; compare with ``scipy.signal.welch(x, fs=1/dt)``.
+        The integral over f from 0 to infinity is ``sigma**2``; compare with
+        ``scipy.signal.welch(x, fs=1/dt)``.
+
+        Parameters
+        ----------
+        f : array_like
+            Frequencies, Hz (>= 0), scalar or array.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``f.shape + (3,)``, (m/s)^2/Hz.
         """
         f = np.asarray(f, dtype=float)
         out = _core.dryden_psd(self.scales, f.ravel())
         return out.reshape(f.shape + (3,))
 
     def psd_rates(self, f: ArrayLike) -> np.ndarray:
-        """Analytic one-sided PSDs of the rotational gusts (p, q, r) per Hz, (rad/s)^2/Hz."""
+        """Analytic one-sided PSDs of the rotational gusts (p, q, r) per Hz.
+
+        Parameters
+        ----------
+        f : array_like
+            Frequencies, Hz (>= 0), scalar or array.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``f.shape + (3,)``, (rad/s)^2/Hz.
+        """
         f = np.asarray(f, dtype=float)
         out = _core.dryden_rate_psd(self.scales, f.ravel())
         return out.reshape(f.shape + (3,))
 
     # -- sampling ------------------------------------------------------------------------
     def generator(self, dt: float) -> _core.DrydenGenerator:
-        """A C++ generator stepping by ``dt`` seconds (``step()`` returns the NED gust)."""
+        """A C++ :class:`~snaphover.wind.DrydenGenerator` stepping by ``dt`` seconds (> 0; ``step()`` returns the
+        NED gust)."""
         return _core.DrydenGenerator(self.params, float(dt))
 
     def sample(self, n: int, dt: float, frame: str = "wind", rates: bool = False) -> np.ndarray:
-        """``n`` consecutive gust samples every ``dt`` seconds, shape (n, 3), m/s.
+        """``n`` consecutive gust samples every ``dt`` seconds.
 
-        With ``rates=True``, shape (n, 6): (u, v, w) in m/s then the rotational gusts (p, q, r)
-        in rad/s; the velocity columns are the same as without rates.
+        Every call restarts from the seed, so the same object always gives the same series.
+        The series is stationary from its first sample (the filter state starts in its
+        stationary distribution).
 
-        ``frame="wind"`` gives (u, v, w) in wind axes (those of :attr:`sigma` and :meth:`psd`),
-        ``frame="ned"`` the same gusts in (north, east, down). Every call restarts from the
-        seed, so the same object always gives the same series. The series is stationary from
-        its first sample (the filter state starts in its stationary distribution).
+        Parameters
+        ----------
+        n : int
+            Number of samples, >= 0.
+        dt : float
+            Sample interval, s (> 0).
+        frame : {"wind", "ned"}, default "wind"
+            ``"wind"``: (u, v, w) in wind axes (those of :attr:`sigma` and :meth:`psd`);
+            ``"ned"``: the same gusts in (north, east, down).
+        rates : bool, default False
+            Append the rotational gusts (p, q, r), rad/s; the velocity columns are the same
+            as without them.
+
+        Returns
+        -------
+        numpy.ndarray
+            (n, 3) in m/s, or (n, 6) with ``rates``.
+
+        Raises
+        ------
+        ValueError
+            For a bad ``frame``, ``n`` or ``dt``.
         """
         if frame not in ("wind", "ned"):
             raise ValueError(f"frame must be 'wind' or 'ned', got {frame!r}")
@@ -299,7 +410,7 @@ def _dryden_from_fields(items: Tuple[Tuple[str, Any], ...]) -> Dryden:
 
 
 class Vibration:
-    """Once-per-rev rotor vibration of the camera pose (SPEC section 4).
+    """Once-per-rev rotor vibration of the camera pose (:ref:`model-vibration`).
 
     A rotating imbalance: body x and y accelerations of amplitude ``horizontal_accel`` in
     quadrature (a vector of constant magnitude turning with the rotor, counter-clockwise seen
@@ -310,7 +421,32 @@ class Vibration:
 
     ``frequency_hz=None`` (or 0) means the rotor frequency: ``rotor_speed / (2 pi)`` where the
     closed loop passes its trimmed rotor speed; standalone, the default vehicle's hover trim
-    :func:`hover_rotor_speed` (~301.6 rad/s, 48.0 Hz) is used.
+    :func:`~snaphover.wind.hover_rotor_speed` (~301.6 rad/s, 48.0 Hz) is used. Immutable.
+
+    Parameters
+    ----------
+    horizontal_accel : float, default 2 g
+        Amplitude on body x and on body y, m/s^2 (>= 0).
+    vertical_accel : float, default 3 g
+        Amplitude on body z, m/s^2 (>= 0).
+    frequency_hz : float, optional
+        Frequency, Hz (> 0); None or 0: the rotor frequency.
+    horizontal_phase, vertical_phase : float, default 0
+        Phases, rad.
+
+    Raises
+    ------
+    ValueError
+        For a bad value, naming the field.
+
+    Examples
+    --------
+    >>> import snaphover as sh
+    >>> v = sh.Vibration()
+    >>> round(v.frequency(), 1)                 # Hz, at the hover rotor speed
+    48.0
+    >>> v.offset([0.0, 0.001]).shape            # m, body axes
+    (2, 3)
     """
 
     __slots__ = ("_params",)
@@ -335,10 +471,12 @@ class Vibration:
 
     @property
     def horizontal_accel(self) -> float:
+        """Amplitude on body x and y, m/s^2."""
         return float(self._params.horizontal_accel)
 
     @property
     def vertical_accel(self) -> float:
+        """Amplitude on body z, m/s^2."""
         return float(self._params.vertical_accel)
 
     @property
@@ -349,10 +487,12 @@ class Vibration:
 
     @property
     def horizontal_phase(self) -> float:
+        """Phase of the horizontal vibration, rad."""
         return float(self._params.horizontal_phase)
 
     @property
     def vertical_phase(self) -> float:
+        """Phase of the vertical vibration, rad."""
         return float(self._params.vertical_phase)
 
     def _fields(self) -> Dict[str, Any]:
@@ -377,18 +517,21 @@ class Vibration:
 
     @property
     def params(self) -> _core.VibrationParams:
-        """The C++ ``VibrationParams`` (a fresh copy; frequency_hz = 0 for "the rotor frequency")."""
+        """The C++ :class:`~snaphover.wind.VibrationParams` (a fresh copy; frequency_hz = 0 for "the rotor frequency")."""
         p = _core.VibrationParams()
         for name in VIBRATION_FIELDS:
             setattr(p, name, getattr(self._params, name))
         return p
 
     def model(self, rotor_speed: Optional[float] = None) -> _core.VibrationModel:
+        """The C++ :class:`~snaphover.wind.VibrationModel` at ``rotor_speed`` (rad/s, > 0; default
+        :func:`~snaphover.wind.hover_rotor_speed`)."""
         speed = hover_rotor_speed() if rotor_speed is None else float(rotor_speed)
         return _core.VibrationModel(self.params, speed)
 
     def frequency(self, rotor_speed: Optional[float] = None) -> float:
-        """The vibration frequency in Hz (given, or rotor_speed / (2 pi))."""
+        """The vibration frequency in Hz: the given one, or ``rotor_speed / (2 pi)`` (rad/s;
+        default :func:`~snaphover.wind.hover_rotor_speed`)."""
         return self.model(rotor_speed).frequency_hz
 
     def amplitude(self, rotor_speed: Optional[float] = None) -> np.ndarray:
@@ -396,11 +539,30 @@ class Vibration:
         return np.array(self.model(rotor_speed).amplitude)
 
     def offset(self, t: ArrayLike, rotor_speed: Optional[float] = None) -> np.ndarray:
-        """Camera position offset in body axes (m) at times ``t`` (s); shape ``t.shape + (3,)``."""
+        """Camera position offset in body axes.
+
+        Parameters
+        ----------
+        t : array_like
+            Times, s (finite).
+        rotor_speed : float, optional
+            rad/s (default :func:`~snaphover.wind.hover_rotor_speed`).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``t.shape + (3,)``, m.
+
+        Raises
+        ------
+        ValueError
+            For times that are not finite.
+        """
         return self._evaluate("offset_body", t, rotor_speed)
 
     def acceleration(self, t: ArrayLike, rotor_speed: Optional[float] = None) -> np.ndarray:
-        """The offset's second time derivative (m/s^2, body axes); shape ``t.shape + (3,)``."""
+        """The offset's second time derivative, body axes: shape ``t.shape + (3,)``, m/s^2 (as
+        :meth:`offset` for the arguments)."""
         return self._evaluate("acceleration_body", t, rotor_speed)
 
     def _evaluate(self, method: str, t: ArrayLike, rotor_speed: Optional[float]) -> np.ndarray:
