@@ -1,10 +1,10 @@
-"""Cascaded PID hover control: gains, limits and their JSON form.
+"""Cascaded PID hover control: gains, limits and their JSON form (:ref:`model-control`).
 
 The controller and its configuration are C++ types (``snaphover.CascadedController``,
-:class:`ControllerConfig`), with their plain-data side bound with them: ``to_dict``/
+:class:`~snaphover.control.ControllerConfig`), with their plain-data side bound with them: ``to_dict``/
 ``from_dict``, ``to_json``/``from_json``, ``save``/``load`` and ``ControllerConfig.default()``,
 the gains the package ships (``data/controller_gains.json``, written by
-``scripts/tune_gains.py``). This module adds the field lists and :func:`fly_truth`.
+``scripts/tune_gains.py``). This module adds the field lists and :func:`~snaphover.control.fly_truth`.
 
 Channels and units (each PID's output is an offset about the hover trim):
 
@@ -19,12 +19,23 @@ height     height error (m, up)              -climb rate (m/s)               rot
 yaw        heading error (rad)               -r (rad/s)                      -tail thrust (N)
 =========  ================================  ==============================  ===============
 
-JSON stores an unlimited (infinite) limit as ``null``.
+JSON stores an unlimited (infinite) limit as ``null``. The gains are tuned by
+:mod:`snaphover.tuning` (:ref:`model-itae`).
+
+Examples
+--------
+>>> import snaphover as sh
+>>> config = sh.ControllerConfig.default()
+>>> config.height.kp > 0, config.x.output_limit > 0
+(True, True)
+>>> hist = sh.control.fly_truth(config, duration=1.0, offset_ned=(0.1, 0.0, 0.0))
+>>> hist.status, abs(float(hist["x"][-1])) < 0.1
+('ok', True)
 """
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Optional, Sequence
+from typing import Optional, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -40,9 +51,7 @@ from ._core import (
     PidGains,
     RotorLoadModel,
 )
-
-if TYPE_CHECKING:  # model imports this module
-    from .model import HelicopterParams, StateHistory
+from .model import Helicopter, HelicopterParams, StateHistory
 
 __all__ = [
     "AttitudeCommand",
@@ -63,9 +72,13 @@ __all__ = [
 ]
 
 # The field lists are the C++ structs' own (their for_each_field visitors).
+#: The six PIDs of :class:`~snaphover.control.ControllerConfig`, in order.
 PID_NAMES = tuple(_core.ControllerConfig.pid_names())
+#: The fields of :class:`~snaphover.control.PidGains`, in order.
 GAIN_FIELDS = tuple(_core.PidGains.fields())
+#: The fields of :class:`~snaphover.control.ControllerTrim`, in order.
 TRIM_FIELDS = tuple(_core.ControllerTrim.fields())
+#: The fields of :class:`~snaphover.control.GustFeedforward`, in order.
 GUST_FIELDS = tuple(_core.GustFeedforward.fields())
 #: The shipped gains, in the package's data folder (read by ``ControllerConfig.default()``).
 DEFAULT_GAINS_FILE = "controller_gains.json"
@@ -87,23 +100,56 @@ def fly_truth(
     params: Optional[HelicopterParams] = None,
     dt: Optional[float] = None,
 ) -> StateHistory:
-    """Flies the nonlinear helicopter under the cascaded controller with truth feedback
-    (no camera): the closed loop ``sim::ClosedLoop`` in its truth mode (camera off, truth
-    height and horizontal position, no IMU noise, no vibration), the whole run one C++ call.
+    """Fly the nonlinear helicopter under the cascaded controller with truth feedback.
 
-    The helicopter starts in its hover trim at ``height`` and heading ``yaw``, displaced by
-    ``offset_ned`` (m) and ``yaw_offset`` (rad) from the target (the trim point and heading
-    ``yaw``), with the delay line full of the trim
-    controls. ``config`` defaults to the shipped gains; its trim is replaced by the model's.
-    The outer loop runs every ``outer_period`` (the closed loop's frame period).
-    Wind: ``wind`` an (n, 3) NED array or a (3,) constant (m/s), or ``w20`` for Dryden
-    turbulence (``snaphover.Dryden(w20, height, seed=seed)``, drawn by the closed loop).
-    Returns the model's :class:`~snaphover.model.StateHistory` (n + 1 rows; ``finite`` False
-    if it diverged, then ``status`` says why: a non-finite state, ground contact, a tilt
-    beyond 1 rad or a fly-away beyond 20 m).
+    The closed loop (``snaphover.ClosedLoop``) in its truth mode: camera off, truth height and
+    horizontal position, no IMU noise, no vibration; the whole run one C++ call. The helicopter
+    starts in its hover trim at ``height`` and heading ``yaw``, displaced by ``offset_ned`` and
+    ``yaw_offset`` from the target (the trim point and heading ``yaw``), with the delay line
+    full of the trim controls.
+
+    Parameters
+    ----------
+    config : snaphover.ControllerConfig, optional
+        The gains (default: the shipped ones); its trim is replaced by the model's.
+    duration : float, default 5
+        Simulated time, s (> 0).
+    offset_ned : sequence of float, default (0, 0, 0)
+        (3,) start offset from the target, NED, m.
+    height : float, default 1
+        Target (and trim) height, m.
+    yaw : float, default 0
+        Target heading, rad.
+    yaw_offset : float, default 0
+        Start heading offset from ``yaw``, rad.
+    wind : array_like, optional
+        (n, 3) per-step or (3,) constant wind, NED, m/s (n = duration / dt).
+    w20 : float, optional
+        Dryden turbulence instead: ``snaphover.Dryden(w20, height, seed=seed)``, drawn by the
+        closed loop.
+    seed : int, default 0
+        Seed of the turbulence.
+    outer_period : float, optional
+        Period of the outer loop, s: a whole number of dynamics steps (default: the closed
+        loop's frame period, 0.02).
+    position_feedback : bool, default True
+        False: velocity damping only.
+    params : snaphover.HelicopterParams, optional
+        The vehicle (default: the default one).
+    dt : float, optional
+        Dynamics step, s (default 0.001).
+
+    Returns
+    -------
+    snaphover.StateHistory
+        n + 1 rows; ``finite`` False if it diverged, and ``status`` says why ("ok", a
+        non-finite state, ground contact, a tilt beyond 1 rad or a fly-away beyond 20 m).
+
+    Raises
+    ------
+    ValueError
+        For a bad duration, offset, wind (or both ``wind`` and ``w20``) or outer period.
     """
-    from .model import Helicopter, StateHistory
-
     if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
         raise ValueError(f"duration must be positive and finite, got {duration!r}")
     offset = np.asarray(offset_ned, dtype=float)
@@ -174,5 +220,5 @@ def fly_truth(
 
 
 def default_config() -> ControllerConfig:
-    """The shipped (ITAE-tuned) controller configuration."""
+    """The shipped (ITAE-tuned) controller configuration, ``ControllerConfig.default()``."""
     return ControllerConfig.default()
