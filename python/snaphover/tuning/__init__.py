@@ -19,7 +19,7 @@ well inside them (the result reports the peak commands so you can check).
 Because the loop is linear and periodic with the outer period ``T``, its state at the outer
 instants obeys ``X[m+1] = Phi X[m] + gamma r``. The step response is computed by iterating
 that lifted map (one 51-state matrix-vector product per 20 ms), so one evaluation takes a
-few milliseconds. :attr:`TuningResult.closed_loop_poles` are the exact continuous-time
+few milliseconds. :attr:`~snaphover.tuning.search.TuningResult.closed_loop_poles` are the exact continuous-time
 equivalents ``s = ln(z)/T`` of the non-zero eigenvalues ``z`` of ``Phi`` (no Padé
 approximation is involved: the delay is part of the discrete state); the loop is stable
 iff every ``Re s < 0``.
@@ -36,7 +36,7 @@ Two choices beyond the paper, both adjustable:
   Pure ITAE of the position happily accepts attitude modes at ~20 rad/s with zeta ~ 0.1,
   which the position barely shows but which ring in turbulence; ``min_damping=0`` gives the
   paper's pure criterion.
-* ``bounds`` (default :data:`DEFAULT_BOUNDS`): box bounds on each gain. The integral gains
+* ``bounds`` (default :data:`~snaphover.tuning.channels.DEFAULT_BOUNDS`): box bounds on each gain. The integral gains
   have floors (inner 0.05, outer 0.01): on a disturbance-free step ITAE drives them to zero,
   and the shipped controller keeps some integral action for trim errors and steady wind. The
   height kp is capped at 150 (rad/s)/m (see DEFAULT_BOUNDS for why).
@@ -49,7 +49,7 @@ The package, by concern: :mod:`.channels` (which PIDs a channel tunes, starting 
 :mod:`.plants` (the linear plant: the model's linearisation, or the paper's on request),
 :mod:`.loop` (the lifted discrete loop), :mod:`.objectives` (ITAE, damping floor, the nonlinear
 evaluation) and :mod:`.search` (Nelder-Mead and its result); :mod:`.simulation`
-(:func:`tune_scenario`) tunes any settings on the whole vision-in-the-loop simulation, each
+(:func:`~snaphover.tuning.simulation.tune_scenario`) tunes any settings on the whole vision-in-the-loop simulation, each
 candidate a sweep over the same seeds.
 """
 from __future__ import annotations

@@ -52,7 +52,7 @@ DEFAULT_BOUNDS["longitudinal"] = dict(DEFAULT_BOUNDS["lateral"])
 #: whenever the step alone decides; the floors keep the integral action the shipped controller
 #: needs for trim errors and a steady wind. The height kp cap trades height against heading: with
 #: the DC-motor drivetrain every rotor-speed change also yaws the fuselage by the reaction
-#: I_r Omega' (SPEC 3.1), so a stiffer height loop swings the heading more.
+#: I_r Omega' (:ref:`model-drivetrain`), so a stiffer height loop swings the heading more.
 BOUND_REASONS: Dict[str, str] = {
     "inner_ki": "integral floor: a reference step's ITAE drives integral gains to zero; the floor keeps "
                 "integral action for trim errors and a steady wind",
@@ -64,12 +64,42 @@ BOUND_REASONS: Dict[str, str] = {
 
 
 def gain_names(channel: str) -> Tuple[str, ...]:
-    """The tuned gains of a channel, in order (six for the cascades, three otherwise)."""
+    """The tuned gains of a channel, in order.
+
+    Parameters
+    ----------
+    channel : {"lateral", "longitudinal", "height", "yaw"}
+
+    Returns
+    -------
+    tuple of str
+        Six for the cascades (inner then outer kp, ki, kd), three otherwise.
+
+    Raises
+    ------
+    ValueError
+        For an unknown channel.
+    """
     return GAIN_ORDER if _check_channel(channel) in _CASCADES else GAIN_ORDER[:3]
 
 
 def pid_names(channel: str) -> Tuple[str, ...]:
-    """The ControllerConfig PIDs a channel tunes: (inner, outer) or (single,)."""
+    """The ControllerConfig PIDs a channel tunes.
+
+    Parameters
+    ----------
+    channel : {"lateral", "longitudinal", "height", "yaw"}
+
+    Returns
+    -------
+    tuple of str
+        (inner, outer), e.g. ("roll", "y"), or (single,).
+
+    Raises
+    ------
+    ValueError
+        For an unknown channel.
+    """
     if _check_channel(channel) in _CASCADES:
         return CHANNELS[channel][:2]
     return (SINGLE_CHANNELS[channel],)

@@ -7,21 +7,20 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import TYPE_CHECKING, Dict, Optional, Sequence, Tuple, Union
+from typing import Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import scipy.linalg
 
+from .._core import HelicopterParams  # the C++ type (the model module is imported where used)
 from ..control import ControllerConfig
 from .channels import _CASCADES, _INNER_SIGN, CHANNELS, SINGLE_CHANNELS, _check_channel, pid_names
 from .plants import channel_model
 
-if TYPE_CHECKING:  # the model is imported where used
-    from ..model import HelicopterParams
-
 #: A gain vector in gain_names order: a sequence of numbers or an array.
 GainVector = Union[Sequence[float], np.ndarray]
 
+#: What a tuning may minimise: the ITAE of a reference step or of a disturbance response.
 OBJECTIVES = ("reference", "disturbance")
 #: objective="disturbance": per single channel, (sign of the unit disturbance on the core model's
 #: first state, scale of its ITAE). The disturbance is a unit step of the tracked output's
@@ -46,7 +45,8 @@ def _vehicle_defaults() -> Dict[str, float]:
 
 @dataclasses.dataclass(frozen=True)
 class LoopSpec:
-    """Everything but the gains that defines one channel's closed loop."""
+    """Everything but the gains that defines one channel's closed loop (made by
+    :func:`~snaphover.tuning.loop.loop_spec`; times in s)."""
 
     channel: str
     a: np.ndarray  # 4x4 [vel, rate, angle, flap]
@@ -64,14 +64,17 @@ class LoopSpec:
 
     @property
     def disturbance(self) -> bool:
+        """Whether the objective is the disturbance response."""
         return self.objective == "disturbance"
 
     @property
     def delay_steps(self) -> int:
+        """The delay in dynamics steps."""
         return int(round(self.delay / self.dt))
 
     @property
     def outer_steps(self) -> int:
+        """The outer period in dynamics steps."""
         return int(round(self.outer_period / self.dt))
 
 
@@ -89,12 +92,39 @@ def loop_spec(
     objective: str = "reference",
     params: Optional[HelicopterParams] = None,
 ) -> LoopSpec:
-    """Validates the settings and builds the channel's :class:`LoopSpec` (the derivative
-    filter constants come from ``base``, default the shipped configuration). ``servo_tau`` and
-    ``delay`` default to the vehicle's (``HelicopterParams``), ``dt`` and ``outer_period`` to the
-    closed loop's dynamics step and frame period (``ClosedLoopConfig``). ``params``: the vehicle
-    (default the default one): its linearisation, servo lag and delay (0 on the height and yaw
-    channels when its ``delay_rotor_and_tail`` is off)."""
+    """Validate the settings and build the channel's :class:`~snaphover.tuning.loop.LoopSpec`.
+
+    Parameters
+    ----------
+    channel : {"lateral", "longitudinal", "height", "yaw"}
+    source : {"model", "paper", "auto"}, default "model"
+        The linear plant (:func:`~snaphover.tuning.plants.channel_model`).
+    servo_tau, delay : float, optional
+        Servo lag (> 0) and delay (>= 0, a whole number of dt), s (default: the vehicle's).
+    dt, outer_period : float, optional
+        Dynamics step and outer period, s, > 0, the period a whole number of dt (default: the
+        closed loop's dynamics step and frame period, ``ClosedLoopConfig``).
+    horizon : float, default 10
+        ITAE horizon, s (at least two outer periods).
+    base : snaphover.ControllerConfig, optional
+        Where the derivative filter constants come from (default: the shipped configuration).
+    outer_latency : int, default 0
+        Outer measurement latency, 0 to 10 outer periods (cascades only).
+    objective : {"reference", "disturbance"}, default "reference"
+        The disturbance objective is for the height and yaw channels.
+    params : snaphover.HelicopterParams, optional
+        The vehicle (default the default one): its linearisation, servo lag and delay (0 on
+        the height and yaw channels when its ``delay_rotor_and_tail`` is off).
+
+    Returns
+    -------
+    LoopSpec
+
+    Raises
+    ------
+    ValueError
+        For a bad setting, naming it.
+    """
     _check_channel(channel)
     defaults = _vehicle_defaults()
     if params is not None:
@@ -138,14 +168,32 @@ def loop_spec(
 def pid_rows(kp: float, ki: float, kd: float, tau_d: float, dt: float, error_row: np.ndarray,
              rate_row: np.ndarray, integral_index: int, filtered_index: int
              ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The PID law of ``cpp/control/pid.hpp`` (one update with a measured error rate; no limits)
-    as linear maps of a state X that holds the integrator at ``integral_index`` and the
-    filtered rate at ``filtered_index``: the error is ``error_row @ X``, the error rate
-    ``rate_row @ X``. Returns the rows of ``(I+, D+, u)``:
+    """The PID law of ``cpp/control/pid.hpp`` as linear maps of a loop state X.
+
+    One update with a measured error rate and no limits, with the integrator at
+    ``integral_index`` of X and the filtered rate at ``filtered_index``; the error is
+    ``error_row @ X``, the error rate ``rate_row @ X``::
 
         I+ = I + dt e,   D+ = a D + (1 - a) de  (a = tau_d / (tau_d + dt)),   u = kp e + ki I+ + kd D+
 
-    tests/test_tuning.py runs these rows against the C++ ``Pid`` on random inputs."""
+    tests/test_tuning.py runs these rows against the C++ ``Pid`` on random inputs.
+
+    Parameters
+    ----------
+    kp, ki, kd, tau_d : float
+        The gains and the derivative filter's time constant (s).
+    dt : float
+        The update interval, s.
+    error_row, rate_row : numpy.ndarray
+        Rows over X of the error and of the error rate.
+    integral_index, filtered_index : int
+        Where X holds I and D.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        The rows of ``(I+, D+, u)`` over X.
+    """
     a = tau_d / (tau_d + dt)
     i_row = dt * np.asarray(error_row, dtype=float)
     i_row[integral_index] += 1.0

@@ -16,14 +16,47 @@ DAMPING_PENALTY = 10.0
 UNSTABLE_COST = 1e3
 
 def itae(t: np.ndarray, y: np.ndarray, target: float = 1.0) -> float:
-    """ITAE of a unit step (error ``target - y``; ``target=0`` for a disturbance response),
-    rectangle rule on the uniform grid ``t`` (t[0] = 0)."""
+    """The integral of time times absolute error, by the rectangle rule.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Uniform times, s, from t[0] = 0.
+    y : numpy.ndarray
+        The response at ``t``.
+    target : float, default 1
+        The error is ``target - y`` (0 for a disturbance response).
+
+    Returns
+    -------
+    float
+        s^2 times the unit of ``y``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from snaphover.tuning import itae
+    >>> t = np.arange(0.0, 10.0, 0.001)
+    >>> round(itae(t, 1.0 - np.exp(-t)), 3)    # a first-order lag of 1 s: ITAE = 1 s^2
+    1.0
+    """
     dt = t[1] - t[0]
     return float(np.sum(t * np.abs(target - y)) * dt)
 
 
 def damping_ratios(poles: np.ndarray) -> np.ndarray:
-    """Damping ratio ``-Re s / |s|`` of each pole."""
+    """The damping ratio ``-Re s / abs(s)`` of each pole.
+
+    Parameters
+    ----------
+    poles : numpy.ndarray
+        Complex poles, 1/s.
+
+    Returns
+    -------
+    numpy.ndarray
+        One ratio per pole (1 for a real stable pole, < 0 for an unstable one).
+    """
     ratios: np.ndarray = -poles.real / np.maximum(np.abs(poles), 1e-300)
     return ratios
 
@@ -31,8 +64,23 @@ def damping_ratios(poles: np.ndarray) -> np.ndarray:
 def itae_cost(
     spec: LoopSpec, gains: GainVector, min_damping: float = 0.0, _mats: Optional[_LoopMatrices] = None
 ) -> Tuple[float, float, float]:
-    """``(cost, itae, max Re s)`` of one gain vector (in GAIN_ORDER). Unstable: cost
-    ``1e3 + 1e3 * max Re s`` and itae inf; stable: the ITAE plus the damping penalty."""
+    """What one gain vector costs the search.
+
+    Parameters
+    ----------
+    spec : snaphover.tuning.LoopSpec
+        The channel's loop.
+    gains : array_like
+        The gains in GAIN_ORDER (six, or three for a single channel).
+    min_damping : float, default 0
+        The damping floor, [0, 1).
+
+    Returns
+    -------
+    tuple of float
+        ``(cost, itae, max Re s)``. Unstable: cost ``1e3 + 1e3 * max Re s`` and itae inf;
+        stable: the ITAE plus the damping penalty.
+    """
     mats = _mats or _LoopMatrices(spec)
     phi, _, _, _ = mats.lifted(gains)
     s, _ = _poles(phi, spec.outer_period)
@@ -55,10 +103,30 @@ NONLINEAR_STEP = {"lateral": 0.1, "longitudinal": 0.1, "height": 0.1, "yaw": 0.1
 def nonlinear_step_response(
     channel: str, config: ControllerConfig, step: float, horizon: float, outer_period: Optional[float] = None
 ) -> Tuple[np.ndarray, np.ndarray, bool]:
-    """``(t, y, finite)``: the nonlinear helicopter (truth feedback, delay, servo lags and
-    limits; one C++ call) starting ``step`` short of its hover target along the channel's axis
-    (east, north, height up, heading), normalised so that y goes from 0 to 1. If the run
-    diverges, y holds the samples up to that point."""
+    """The nonlinear helicopter's step response along one channel.
+
+    Truth feedback, delay, servo lags and limits (:func:`snaphover.control.fly_truth`, one
+    C++ call), starting ``step`` short of its hover target along the channel's axis (east,
+    north, height up, heading).
+
+    Parameters
+    ----------
+    channel : {"lateral", "longitudinal", "height", "yaw"}
+    config : snaphover.ControllerConfig
+        The gains flown.
+    step : float
+        The step, m or rad (yaw).
+    horizon : float
+        Simulated time, s.
+    outer_period : float, optional
+        The outer loop's period, s (default: the closed loop's frame period).
+
+    Returns
+    -------
+    tuple
+        ``(t, y, finite)``: times (s), the response normalised to go from 0 to 1, and whether
+        the run stayed finite (if it diverged, y holds the samples up to that point).
+    """
     from ..control import fly_truth
 
     defaults = _vehicle_defaults()

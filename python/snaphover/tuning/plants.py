@@ -8,24 +8,43 @@ from typing import TYPE_CHECKING, Optional, Tuple
 
 import numpy as np
 
+from .._core import HelicopterParams  # the C++ type (the model module is imported where used)
 from .channels import _CASCADES, SINGLE_CHANNELS, _check_channel
 
-if TYPE_CHECKING:  # the model is imported where used
-    from ..model import HelicopterParams, Linearization
+if TYPE_CHECKING:
+    from ..model import Linearization
 
 
 def channel_model(channel: str, source: str = "model",
                   params: Optional[HelicopterParams] = None) -> Tuple[np.ndarray, np.ndarray, str]:
-    """The channel's linear hover model ``(A, B, source_used)``.
+    """The channel's linear hover model.
 
-    ``params``: the vehicle (a :class:`~snaphover.HelicopterParams`; default the default
-    vehicle), linearised about its own hover trim at the default height.
+    Parameters
+    ----------
+    channel : {"lateral", "longitudinal", "height", "yaw"}
+    source : {"model", "paper", "auto"}, default "model"
+        ``"model"`` takes it from the nonlinear model's own linearisation about the hover trim
+        (``snaphover.Helicopter().linearize(trim)``); ``"paper"`` uses paper eq 7/8
+        (:func:`snaphover.model.paper_models`; the cascades only). ``"auto"`` is the same as
+        ``"model"`` (kept for old scripts): a linearisation that fails raises, it never falls
+        back to the paper's matrices.
+    params : snaphover.HelicopterParams, optional
+        The vehicle (default: the default one), linearised about its own hover trim at the
+        default height.
 
-    ``source="model"`` (default) takes it from the nonlinear model's own linearisation about the
-    hover trim (``snaphover.Helicopter().linearize(trim)``); ``"paper"`` uses paper eq 7/8
-    (:func:`snaphover.model.paper_models`; the cascades only). ``"auto"`` is the same as
-    ``"model"`` (kept for old scripts): a linearisation that fails raises, it never falls back
-    to the paper's matrices.
+    Returns
+    -------
+    tuple
+        ``(A, B, source_used)``: the (n, n) and (n,) matrices of the channel's states
+        ([velocity, rate, angle, flapping] for the cascades, [w, rotor_speed] or [r,
+        tail_thrust(, rotor_speed)] otherwise) and ``"model"`` or ``"paper"``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown channel or source, or the paper's model of a single channel.
+    RuntimeError
+        If the vehicle has no hover trim.
     """
     _check_channel(channel)
     if source not in ("auto", "model", "paper"):
@@ -61,7 +80,7 @@ def _linearization_of(params: Optional[HelicopterParams]) -> Linearization:
 
 
 _SINGLE_BLOCKS = {"height": (("w", "rotor_speed"), "rotor_speed"), "yaw": (("r", "tail_thrust"), "tail_thrust")}
-#: The blocks for the dc_motor drivetrain (SPEC 3.1), whose fuselage feels the motor's reaction:
+#: The blocks for the dc_motor drivetrain (docs/model.md § Drivetrain), whose fuselage feels the motor's reaction:
 #: the yaw block keeps the rotor speed, which the yaw rate moves (the shaft balance
 #: I_r (Omega' - r') = Q_m - Q_mr) and which moves the motor torque on the fuselage; the height
 #: block's rotor speed is the shaft's own response with the fuselage held in heading by the yaw

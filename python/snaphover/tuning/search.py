@@ -5,18 +5,16 @@ import dataclasses
 import math
 import time
 import warnings
-from typing import TYPE_CHECKING, Dict, Mapping, Optional, Sequence, Tuple, Union, cast
+from typing import Dict, Mapping, Optional, Sequence, Tuple, Union, cast
 
 import numpy as np
 import scipy.optimize
 
+from .._core import HelicopterParams  # the C++ type (the model module is imported where used)
 from ..control import ControllerConfig, PidGains
 from .channels import BOUND_REASONS, DEFAULT_BOUNDS, INITIAL_GAINS, _check_channel, gain_names, pid_names
 from .loop import GainVector, LoopSpec, _LoopMatrices, _poles, _simulate, loop_spec
 from .objectives import NONLINEAR_STEP, UNSTABLE_COST, damping_ratios, itae, itae_cost, nonlinear_step_response
-
-if TYPE_CHECKING:  # the model is imported where used
-    from ..model import HelicopterParams
 
 #: What tune_itae's x0 may be: None, gains by name, or the numbers in gain_names order.
 _StartGains = Union[None, Mapping[str, float], Sequence[float], np.ndarray]
@@ -24,7 +22,8 @@ _StartGains = Union[None, Mapping[str, float], Sequence[float], np.ndarray]
 
 @dataclasses.dataclass
 class TuningResult:
-    """Outcome of :func:`tune_itae`."""
+    """Outcome of :func:`~snaphover.tuning.search.tune_itae`: the tuned gains, their ITAE and
+    closed-loop poles, and the search's record (:ref:`model-itae`)."""
 
     channel: str
     gains: Dict[str, PidGains]  #: tuned PIDs by ControllerConfig name (e.g. {"roll": ..., "y": ...})
@@ -46,7 +45,7 @@ class TuningResult:
 
     @property
     def gain_vector(self) -> np.ndarray:
-        """The tuned gains in :func:`gain_names` order."""
+        """The tuned gains in :func:`~snaphover.tuning.channels.gain_names` order."""
         return _vector(self.channel, self.gains)
 
     @property
@@ -56,11 +55,24 @@ class TuningResult:
 
     @property
     def stable(self) -> bool:
+        """Whether every closed-loop pole has a negative real part."""
         return bool(np.all(self.closed_loop_poles.real < 0))
 
     def step_response(self, initial: bool = False) -> Tuple[np.ndarray, np.ndarray]:
-        """``(t, y)``: position response (1 = the step) of the tuned (or the initial) loop,
-        sampled at the dynamics rate over the tuning horizon."""
+        """The reference-step response of the tuned (or the initial) loop.
+
+        Parameters
+        ----------
+        initial : bool, default False
+            The starting gains' response instead.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            ``(t, y)``: times (s) at the dynamics rate over the tuning horizon and the tracked
+            output (1 = the step), on the linear loop or, with ``evaluate="nonlinear"``, the
+            nonlinear helicopter.
+        """
         gains = self.gain_vector if not initial else _vector(self.channel, self.initial_gains)
         if self.evaluate == "nonlinear":
             config = _apply(self.channel, gains, cast(ControllerConfig, self.base))  # tune_itae sets base
@@ -72,20 +84,45 @@ class TuningResult:
 
     @property
     def objective(self) -> str:
-        """What .itae scores: "reference" (a unit step of the reference) or "disturbance"."""
+        """What :attr:`itae` scores: ``"reference"`` (a unit step of the reference) or
+        ``"disturbance"``."""
         return self.spec.objective
 
     def disturbance_response(self, initial: bool = False) -> Tuple[np.ndarray, np.ndarray]:
-        """``(t, y)``: deviation of the tracked output (rad or m) after a unit step of its
-        acceleration (1 rad/s^2 of yaw, 1 m/s^2 of climb; :data:`DISTURBANCE`), on the linear
-        loop; height and yaw channels only."""
+        """The disturbance response of the tuned (or the initial) loop; height and yaw only.
+
+        Parameters
+        ----------
+        initial : bool, default False
+            The starting gains' response instead.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            ``(t, y)``: times (s) and the deviation of the tracked output (rad or m) after a
+            unit step of its acceleration (1 rad/s^2 of yaw, 1 m/s^2 of climb;
+            :data:`~snaphover.tuning.loop.DISTURBANCE`), on the linear loop.
+        """
         gains = self.gain_vector if not initial else _vector(self.channel, self.initial_gains)
         spec = dataclasses.replace(self.spec, objective="disturbance")
         t, y, _ = _simulate(spec, _LoopMatrices(spec), gains)
         return t, y
 
     def settling_time(self, band: float = 0.02, initial: bool = False) -> float:
-        """Time after which the step response stays within ``band`` of 1 (inf if never)."""
+        """The time after which the step response stays within ``band`` of 1.
+
+        Parameters
+        ----------
+        band : float, default 0.02
+            Half-width of the band, a fraction of the step.
+        initial : bool, default False
+            Of the starting gains instead.
+
+        Returns
+        -------
+        float
+            s; inf if it never settles within the horizon.
+        """
         t, y = self.step_response(initial=initial)
         outside = np.nonzero(np.abs(y - 1.0) > band)[0]
         if outside.size == 0:
@@ -94,7 +131,17 @@ class TuningResult:
         return math.inf if last + 1 >= t.size else float(t[last + 1])
 
     def apply(self, config: Optional[ControllerConfig] = None) -> ControllerConfig:
-        """A copy of ``config`` (default: the shipped one) with this channel's tuned gains."""
+        """A copy of ``config`` with this channel's tuned gains.
+
+        Parameters
+        ----------
+        config : snaphover.ControllerConfig, optional
+            Default: the shipped one.
+
+        Returns
+        -------
+        snaphover.ControllerConfig
+        """
         out = (ControllerConfig.default() if config is None else config).copy()
         for name, g in self.gains.items():
             setattr(out, name, g)
@@ -165,42 +212,88 @@ def tune_itae(
     objective: str = "reference",
     params: Optional[HelicopterParams] = None,
 ) -> TuningResult:
-    """Tunes the inner attitude and outer position PIDs of one channel for minimum ITAE.
+    """Tune one channel's PIDs for minimum ITAE with Nelder-Mead (:ref:`model-itae`).
+
+    The cascades tune the inner attitude and outer position PIDs (six gains), the height and
+    yaw channels their single PID (three). The search is over the log-gains within box bounds
+    and is deterministic (Nelder-Mead, fixed initial simplex).
 
     Parameters
     ----------
-    channel: ``"lateral"`` (roll + y PIDs) or ``"longitudinal"`` (pitch + x PIDs).
-    x0: starting gains: ``None`` (:data:`INITIAL_GAINS`), a dict by GAIN_ORDER name (missing
-        ones from INITIAL_GAINS) or six numbers ``(inner kp, ki, kd, outer kp, ki, kd)``.
-    maxiter, xatol, fatol: Nelder–Mead options (xatol in log-gain units).
-    step: initial simplex size in log-gain units (0.3 = factor 1.35 per gain).
-    min_damping: soft floor on the closed-loop damping ratio (0: pure ITAE); see the module doc.
-    bounds: per-gain (low, high) by GAIN_ORDER name, merged over :data:`DEFAULT_BOUNDS`;
-        ``x0`` must lie inside them.
-    horizon: ITAE horizon, s. servo_tau, delay: servo lag and transport delay, s (default: the
-        vehicle's, ``HelicopterParams``). dt, outer_period: dynamics step and outer (camera)
-        period, s (default: the closed loop's, ``ClosedLoopConfig``).
-    outer_latency: age of the outer loop's position and velocity measurements, in outer
-        periods (0: the current state, as with truth feedback; 1: one camera frame, as when
-        the image of frame k is processed and used at frame k + 1). Cascaded channels only.
-    source: linear model source, see :func:`channel_model`.
-    base: configuration providing the derivative filters and the non-tuned fields of the
+    channel : {"lateral", "longitudinal", "height", "yaw"}, default "lateral"
+        ``"lateral"`` (roll + y PIDs), ``"longitudinal"`` (pitch + x PIDs), ``"height"`` or
+        ``"yaw"``.
+    x0 : dict or sequence of float, optional
+        Starting gains: None (:data:`~snaphover.tuning.channels.INITIAL_GAINS`), a dict by
+        GAIN_ORDER name (missing ones from INITIAL_GAINS) or the numbers ``(inner kp, ki, kd,
+        outer kp, ki, kd)`` (three for a single channel); positive and finite.
+    maxiter : int, default 1500
+        Nelder-Mead iterations, > 0.
+    xatol, fatol : float, default 1e-3, 1e-6
+        Nelder-Mead tolerances (xatol in log-gain units).
+    step : float, default 0.3
+        Initial simplex size in log-gain units, > 0 (0.3 = a factor 1.35 per gain).
+    min_damping : float, default 0.3
+        Soft floor on the closed-loop damping ratio, [0, 1) (0: pure ITAE); see the package
+        doc.
+    bounds : dict, optional
+        Per-gain (low, high), 0 < low < high < inf, by GAIN_ORDER name, merged over
+        :data:`~snaphover.tuning.channels.DEFAULT_BOUNDS`; ``x0`` must lie inside them.
+    horizon : float, default 10
+        ITAE horizon, s (at least two outer periods).
+    servo_tau, delay : float, optional
+        Servo lag and transport delay, s (default: the vehicle's, ``HelicopterParams``).
+    dt, outer_period : float, optional
+        Dynamics step and outer (camera) period, s (default: the closed loop's,
+        ``ClosedLoopConfig``); the period a whole number of steps.
+    outer_latency : int, default 0
+        Age of the outer loop's position and velocity measurements, 0 to 10 outer periods (0:
+        the current state, as with truth feedback; 1: one camera frame, as when the image of
+        frame k is processed and used at frame k + 1). Cascaded channels only.
+    source : {"model", "paper", "auto"}, default "model"
+        The linear model, see :func:`~snaphover.tuning.plants.channel_model`.
+    base : snaphover.ControllerConfig, optional
+        Configuration providing the derivative filters and the non-tuned fields of the
         returned gains (default: the shipped configuration).
-    progress: show a tqdm bar.
-    evaluate: ``"linear"`` (default, a few ms per candidate) or ``"nonlinear"``: each
-        candidate that the linear loop finds stable is flown on the nonlinear helicopter
-        (truth feedback, delay, servo lags and limits, :func:`snaphover.control.fly_truth`;
-        ~20 ms per candidate) for a step of ``step_size`` (default :data:`NONLINEAR_STEP`),
-        and the ITAE of its normalised response is the cost; a run that diverges costs
-        ``1e3 + 1e3 * (fraction of the horizon not flown)``. The poles stay the linear ones.
-    objective: ``"reference"`` (default): ITAE of a unit reference step; ``"disturbance"``
-        (height and yaw): ITAE of the deviation after a unit step of the output's acceleration
-        entering at the plant, i.e. disturbance rejection (scaled as :data:`DISTURBANCE` says);
-        .step_response() stays the reference step, .disturbance_response() gives this one.
-    params: the vehicle to tune for (a :class:`~snaphover.HelicopterParams`, default the default
-        vehicle): its own linearisation about its hover trim, servo lag and delay.
+    progress : bool, default True
+        Show a tqdm bar.
+    evaluate : {"linear", "nonlinear"}, default "linear"
+        ``"linear"`` (a few ms per candidate) or ``"nonlinear"``: each candidate that the
+        linear loop finds stable is flown on the nonlinear helicopter (truth feedback, delay,
+        servo lags and limits, :func:`snaphover.control.fly_truth`; ~20 ms per candidate)
+        for a step of ``step_size`` (default
+        :data:`~snaphover.tuning.objectives.NONLINEAR_STEP`), and the ITAE of its normalised
+        response is the cost; a run that diverges costs ``1e3 + 1e3 * (fraction of the
+        horizon not flown)``. The poles stay the linear ones.
+    step_size : float, optional
+        The nonlinear evaluation's step, m or rad.
+    objective : {"reference", "disturbance"}, default "reference"
+        ``"reference"``: ITAE of a unit reference step; ``"disturbance"`` (height and yaw):
+        ITAE of the deviation after a unit step of the output's acceleration entering at the
+        plant, i.e. disturbance rejection (scaled as
+        :data:`~snaphover.tuning.loop.DISTURBANCE` says); ``step_response()`` stays the
+        reference step, ``disturbance_response()`` gives this one.
+    params : snaphover.HelicopterParams, optional
+        The vehicle to tune for (default: the default vehicle): its own linearisation about
+        its hover trim, servo lag and delay (linear evaluation only).
 
-    The search is deterministic (Nelder–Mead, fixed initial simplex).
+    Returns
+    -------
+    TuningResult
+
+    Raises
+    ------
+    ValueError
+        For a bad setting, naming it, or a combination the evaluation does not model.
+
+    Examples
+    --------
+    >>> from snaphover import tuning
+    >>> result = tuning.tune_itae("yaw", maxiter=40, progress=False)
+    >>> result.stable, sorted(result.gains)
+    (True, ['yaw'])
+    >>> result.itae <= result.initial_itae
+    True
     """
     _check_channel(channel)
     start = _parse_x0(channel, x0)
@@ -319,8 +412,21 @@ def tune_itae(
 
 
 def bounds_that_bind(result: TuningResult, rtol: float = 1e-6) -> Dict[str, str]:
-    """The gains of a tuning result that sit on a default bound, with the reason that bound binds
-    (``BOUND_REASONS``; "no reason recorded" means the bound should be widened)."""
+    """The gains of a tuning result that sit on a default bound, with the reason that bound binds.
+
+    Parameters
+    ----------
+    result : TuningResult
+    rtol : float, default 1e-6
+        Relative tolerance of "on the bound".
+
+    Returns
+    -------
+    dict
+        ``{gain name: "lower bound 0.05: <reason>"}`` from
+        :data:`~snaphover.tuning.channels.BOUND_REASONS`; "no reason recorded" means the bound
+        should be widened.
+    """
     bounds = DEFAULT_BOUNDS[result.channel]
     out: Dict[str, str] = {}
     for name, value in zip(gain_names(result.channel), result.gain_vector):

@@ -16,7 +16,7 @@ executor (a local pool kept for the whole search, or a Dask client). The held-ou
 flown only by the start and the best candidate, to show the improvement is not a fit to the
 tuning seeds' particular gusts.
 
-Scoring: ``objective`` is a metric of :meth:`SimResult.summary` (the mean over the seeds is
+Scoring: ``objective`` is a metric of :meth:`snaphover.SimResult.summary` (the mean over the seeds is
 minimised) or a callable taking the evaluation's sweep table and returning a number. A run
 that did not complete, or whose metric is missing (NaN: an estimate lost), makes the candidate
 cost ``failure_cost`` plus its mean over the runs that have it, so the search is pushed back to
@@ -40,13 +40,14 @@ __all__ = ["tune_scenario", "ScenarioTuningResult", "FAILURE_COST"]
 #: Added to the objective of a candidate with a run that did not complete or a missing metric.
 FAILURE_COST = 1.0e3
 
+#: A tuned parameter: a dotted key, or a tuple of keys that share one value.
 Parameter = Union[str, Sequence[str]]
-Objective = Union[str, Callable[[Any], float]]
 
 
 @dataclasses.dataclass
 class ScenarioTuningResult:
-    """Outcome of :func:`tune_scenario`."""
+    """Outcome of :func:`~snaphover.tuning.simulation.tune_scenario`: the start and best
+    settings, their scores on the tuning and held-out seeds, and every evaluation."""
 
     scenario: str
     parameters: List[Tuple[str, ...]]  #: the tuned settings; a tuple of keys shares one value
@@ -90,8 +91,28 @@ def _current_value(scenario: Scenario, key: str) -> float:
     return float(target)
 
 
-def score_table(table: pd.DataFrame, objective: Objective, failure_cost: float = FAILURE_COST) -> float:
-    """The score of one evaluation's sweep table (see the module docstring)."""
+def score_table(table: pd.DataFrame, objective: Union[str, Callable[[Any], float]],
+                failure_cost: float = FAILURE_COST) -> float:
+    """The score of one evaluation's sweep table (see the module docstring).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A sweep table (:func:`snaphover.sweep`).
+    objective : str or callable
+        A metric column (its mean over the runs that have it) or ``f(table) -> float``.
+    failure_cost : float, default 1000
+        Added when a run did not complete or misses the metric.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        For a metric not in the table.
+    """
     if callable(objective):
         return float(objective(table))
     if objective not in table:
@@ -103,38 +124,59 @@ def score_table(table: pd.DataFrame, objective: Objective, failure_cost: float =
     return mean + (failure_cost if failed.any() else 0.0)
 
 
-def tune_scenario(scenario: Any, parameters: Sequence[Parameter], seeds: Any = 8,
-                  objective: Objective = "max_distance_from_snapshot", *, executor: Any = None,
+def tune_scenario(scenario: Any, parameters: Sequence[Union[str, Sequence[str]]], seeds: Any = 8,
+                  objective: Union[str, Callable[[Any], float]] = "max_distance_from_snapshot", *,
+                  executor: Any = None,
                   workers: Optional[int] = None, held_out_seeds: Any = None,
                   settings: Optional[Mapping[str, Any]] = None, x0: Optional[Sequence[float]] = None,
                   max_evaluations: int = 40, initial_step: float = 0.2, log_scale: Optional[bool] = None,
                   failure_cost: float = FAILURE_COST, progress: bool = True) -> ScenarioTuningResult:
     """Minimise ``objective`` of ``scenario`` over ``parameters`` with Nelder-Mead.
 
+    Needs the sweep extra (pandas, dask). Every evaluation is a sweep over the same seeds.
+
     Parameters
     ----------
-    scenario:
-        a scenario name, factory or library :class:`Scenario` (as for :func:`snaphover.sweep`).
-    parameters:
-        dotted keys of numeric settings (``"controller.x.kp"``); a tuple of keys tunes one value
-        shared by all of them (``("controller.x.kp", "controller.y.kp")``).
-    seeds, held_out_seeds:
-        the seeds of every evaluation, and those flown by the start and the best candidate only.
-    objective:
-        a summary metric (its mean over the seeds is minimised) or ``f(table) -> float``.
-    executor, workers:
-        as for :func:`snaphover.sweep`; ``None`` starts one local pool for the whole search.
-    settings:
-        fixed settings of every run (e.g. ``{"duration": 6.0}``).
-    x0:
-        the starting values (default: the scenario's, the first key of each parameter).
-    max_evaluations:
-        the budget of candidates (each one sweep over ``seeds``).
-    initial_step:
-        the initial simplex's relative size (0.2: each vertex moves one parameter by 20 %).
-    log_scale:
-        search the logarithms (default: if every start value is > 0, as for gains); the
+    scenario : str or callable or snaphover.Scenario
+        A scenario name, factory or library Scenario (as for :func:`snaphover.sweep`).
+    parameters : sequence of str or tuple of str
+        Dotted keys of numeric settings (``"controller.x.kp"``); a tuple of keys tunes one
+        value shared by all of them (``("controller.x.kp", "controller.y.kp")``).
+    seeds : int or iterable of int, default 8
+        The seeds of every evaluation (an int n: 0 .. n - 1).
+    objective : str or callable, default "max_distance_from_snapshot"
+        A summary metric (its mean over the seeds is minimised) or ``f(table) -> float``.
+    executor : optional
+        As for :func:`snaphover.sweep`; None starts one local pool for the whole search.
+    workers : int, optional
+        The local pool's processes.
+    held_out_seeds : int or iterable of int, optional
+        Seeds flown by the start and the best candidate only (disjoint from ``seeds``).
+    settings : dict, optional
+        Fixed settings of every run (e.g. ``{"duration": 6.0}``).
+    x0 : sequence of float, optional
+        The starting values (default: the scenario's, the first key of each parameter).
+    max_evaluations : int, default 40
+        The budget of candidates, >= 2 (each one sweep over ``seeds``).
+    initial_step : float, default 0.2
+        The initial simplex's relative size (0.2: each vertex moves one parameter by 20 %).
+    log_scale : bool, optional
+        Search the logarithms (default: if every start value is > 0, as for gains); the
         parameters then stay positive.
+    failure_cost : float, default 1000
+        Added to a candidate with a run that did not complete or a missing metric.
+    progress : bool, default True
+        Show a tqdm bar.
+
+    Returns
+    -------
+    ScenarioTuningResult
+
+    Raises
+    ------
+    ValueError
+        For no parameters, a setting in two parameters, an unknown or non-numeric setting,
+        overlapping seeds, or a bad ``x0`` or budget.
     """
     import pandas as pd
 
