@@ -1,11 +1,11 @@
 """The study of the paper's gust swings: which of its unstated assumptions gives them.
 
 The 2D snapshot run in W20 = 5 m/s gusts swings the height and heading more here than in the
-paper. :data:`SINGLE` and :data:`COMBINED` are the candidate assumptions, each as settings of the
-scenario; :func:`retuned_gains` retunes a variant's height and yaw loops for its own vehicle;
-:func:`study_table` is the study's table (package data, written by ``scripts/paper_gusts.py``),
-:func:`summarise` its medians and worsts, :func:`figure` its figure. The variant
-:data:`PAPER_CONDITIONS` is what ``conditions="paper"`` applies (:data:`snaphover.settings.CONDITIONS`).
+paper. :data:`~snaphover.gust_study.SINGLE` and :data:`~snaphover.gust_study.COMBINED` are the candidate assumptions, each as settings of the
+scenario; :func:`~snaphover.gust_study.retuned_gains` retunes a variant's height and yaw loops for its own vehicle;
+:func:`~snaphover.gust_study.study_table` is the study's table (package data, written by ``scripts/paper_gusts.py``),
+:func:`~snaphover.gust_study.summarise` its medians and worsts, :func:`~snaphover.gust_study.figure` its figure. The variant
+:data:`~snaphover.gust_study.PAPER_CONDITIONS` is what ``conditions="paper"`` applies (:data:`snaphover.settings.CONDITIONS`).
 """
 from __future__ import annotations
 
@@ -17,13 +17,14 @@ import numpy as np
 from . import _core
 
 if TYPE_CHECKING:  # pandas (the sweep extra's) and matplotlib are imported where used
+    import matplotlib.figure
     import pandas as pd
-    from matplotlib.figure import Figure
 
 __all__ = ["PAPER", "SINGLE", "COMBINED", "PAPER_CONDITIONS", "FEEDBACK", "METRICS", "RETUNED", "variants",
            "retuned_gains", "study_table", "summarise", "figure"]
 
 IZZ = _core.HelicopterParams().izz  # the default vehicle's yaw inertia, kg m^2
+#: The study's table in the package's data folder (written by ``scripts/paper_gusts.py``).
 TABLE_FILE = "paper_gusts.parquet"
 
 #: The paper's gust numbers for the 2D run (Fig 8 and its text): height range over the run,
@@ -64,9 +65,12 @@ COMBINED: List[Tuple[str, str, Dict[str, Any]]] = [
 #: The variant shipped as ``conditions="paper"`` (data/paper_conditions.json).
 PAPER_CONDITIONS = "V = airspeed + no vertical gust + no rotor/tail delay"
 
+#: The two feedbacks each variant is flown with: name -> its settings.
 FEEDBACK = {"vision": {"horizontal_source": "vision"}, "truth": {"horizontal_source": "truth"}}
+#: The summary metrics the study reports (m, m, deg, m, m).
 METRICS = ("height_range", "height_range_after_snapshot", "heading_range_deg", "max_distance_from_snapshot",
            "snapshot_position_rms_error")
+#: The loops retuned for each variant's own vehicle.
 RETUNED = ("height", "yaw")
 #: The retuning minimises the ITAE of the response to a disturbance step (tuning's
 #: objective="disturbance"): the study measures gust rejection. The height kp cap of the
@@ -79,8 +83,19 @@ VISION_ONLY = ("max_distance_from_snapshot", "snapshot_position_rms_error")
 
 
 def retuned_gains(settings: Dict[str, Any]) -> Dict[str, float]:
-    """The height and yaw PIDs (kp, ki, kd) tuned by ITAE (disturbance rejection) on the
-    variant's own vehicle and its linearisation, as settings ``controller.<loop>.<gain>``."""
+    """The height and yaw PIDs tuned by ITAE (disturbance rejection) on a variant's own vehicle.
+
+    Parameters
+    ----------
+    settings : dict
+        The variant's settings (:func:`~snaphover.gust_study.variants`).
+
+    Returns
+    -------
+    dict
+        ``{"controller.<loop>.<gain>": value}`` for kp, ki, kd of the loops of
+        :data:`~snaphover.gust_study.RETUNED`.
+    """
     from . import scenarios, tuning
 
     vehicle = scenarios.get("snapshot-2d", overrides=settings).config.helicopter
@@ -96,14 +111,27 @@ def retuned_gains(settings: Dict[str, Any]) -> Dict[str, float]:
 
 
 def variants() -> Dict[str, Dict[str, Any]]:
-    """Every variant of the study by name: its settings (before the retuned gains)."""
+    """Every variant of the study by name.
+
+    Returns
+    -------
+    dict
+        ``{variant: settings}``, the settings before the retuned gains.
+    """
     return {name: dict(settings) for _, name, settings in SINGLE + COMBINED}
 
 
 def study_table() -> pd.DataFrame:
-    """The study's table, one row per run (package data written by ``scripts/paper_gusts.py``):
-    factor, variant, feedback, seed, status, the metrics of :data:`METRICS` and the retuned
-    gains. Needs pandas."""
+    """The study's table, one row per run (package data written by ``scripts/paper_gusts.py``).
+
+    Needs pandas (and pyarrow).
+
+    Returns
+    -------
+    pandas.DataFrame
+        factor, variant, feedback, seed, status, the metrics of
+        :data:`~snaphover.gust_study.METRICS` and the retuned gains.
+    """
     import io
     from importlib import resources
 
@@ -114,8 +142,20 @@ def study_table() -> pd.DataFrame:
 
 
 def summarise(table: pd.DataFrame) -> pd.DataFrame:
-    """Median and worst of every metric per variant and feedback: NaN where any run is missing
-    the metric or did not complete (a missing sample is not a smaller number)."""
+    """Median and worst of every metric per variant and feedback.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`~snaphover.gust_study.study_table` or a table like it.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (variant, feedback): factor, variant, feedback, runs, completed and
+        ``<metric>.median``, ``<metric>.worst``; NaN where any run is missing the metric or
+        did not complete (a missing sample is not a smaller number).
+    """
     import pandas as pd
 
     rows = []
@@ -136,10 +176,21 @@ def summarise(table: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def figure(summary: pd.DataFrame, path: Optional[str] = None) -> Figure:
+def figure(summary: pd.DataFrame, path: Optional[str] = None) -> matplotlib.figure.Figure:
     """Swing against each variant: the height range over the run, after the snapshot, and the
     heading range; median (marker) and worst (bar end) per feedback, the paper's numbers dashed.
-    Saved to ``path`` if given; returns the figure."""
+
+    Parameters
+    ----------
+    summary : pandas.DataFrame
+        :func:`~snaphover.gust_study.summarise`'s table.
+    path : str, optional
+        Where to save it.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     import matplotlib.pyplot as plt
 
     panels = [("height_range", "height range, whole run (cm)", 100.0),

@@ -2,9 +2,13 @@
 shifts and bilinear warps, for tests, benchmarks and notebooks that need images whose answer
 is known. Nothing in the simulator uses it.
 
+Examples
+--------
 >>> from snaphover import testing
 >>> texture = testing.procedural_texture("pink", size=512, seed=1)
 >>> moved = testing.fourier_shift(texture, 3.25, -1.5)   # content 3.25 px right, 1.5 px up
+>>> texture.shape, moved.shape
+((512, 512), (400, 400))
 """
 from __future__ import annotations
 
@@ -16,18 +20,35 @@ __all__ = ["procedural_texture", "fourier_shift", "warp_bilinear"]
 
 
 def procedural_texture(kind: str = "pink", size: int = 640, seed: int = 0) -> np.ndarray:
-    """A float64 texture in [0, 255] of shape (size, size).
-
-    kind: ``"pink"`` (power spectrum 1/f, fine detail), ``"brown"`` (1/f^2, smooth),
-    ``"band"`` (band-pass noise around 1/40 cycles/px), ``"blobs"`` (sum of random Gaussian
-    blobs of radii 3-30 px), and two hard scenes for sub-pixel registration:
-    ``"smooth"`` (power spectrum 1/f^4: almost all of its variance in wavelengths of a
-    hundred px and more; rescale it to a low contrast to mimic featureless ground) and
-    ``"shapes"`` (piecewise flat: random convex polygons and discs of constant gray levels
-    with sharp, aliased edges on a flat background, large flat areas).
+    """A seeded procedural texture.
 
     The Fourier kinds and ``"shapes"`` are periodic (the shapes wrap around the border), so
-    :func:`fourier_shift` displaces them without a seam.
+    :func:`~snaphover.testing.fourier_shift` displaces them without a seam.
+
+    Parameters
+    ----------
+    kind : str, default "pink"
+        ``"pink"`` (power spectrum 1/f, fine detail), ``"brown"`` (1/f^2, smooth), ``"band"``
+        (band-pass noise around 1/40 cycles/px), ``"blobs"`` (sum of random Gaussian blobs of
+        radii 3-30 px), and two hard scenes for sub-pixel registration: ``"smooth"`` (power
+        spectrum 1/f^4: almost all of its variance in wavelengths of a hundred px and more;
+        rescale it to a low contrast to mimic featureless ground) and ``"shapes"`` (piecewise
+        flat: random convex polygons and discs of constant gray levels with sharp, aliased
+        edges on a flat background, large flat areas; gray levels within [50, 205]).
+    size : int, default 640
+        Side, px (>= 8).
+    seed : int, default 0
+        Seed of NumPy's generator.
+
+    Returns
+    -------
+    numpy.ndarray
+        float64 (size, size), values in [0, 255].
+
+    Raises
+    ------
+    ValueError
+        For an unknown kind or a size below 8.
     """
     size = int(size)
     if size < 8:
@@ -109,10 +130,31 @@ def _shapes(size: int, rng: np.random.Generator) -> np.ndarray:
 
 def fourier_shift(texture: np.ndarray, dx: float, dy: float,
                   shape: Tuple[int, int] = (400, 400)) -> np.ndarray:
-    """Centre window of ``texture`` with its content displaced by exactly (dx, dy) px (+dx =
-    columns right), as a band-limited shift: a Fourier phase ramp on the whole (periodic)
-    texture, then the centre ``shape`` window is cropped. Keep |shift| below the margin
-    around the window so that no wrapped content enters it. float64; quantise as needed."""
+    """Centre window of ``texture`` with its content displaced by exactly (dx, dy) px.
+
+    A band-limited shift: a Fourier phase ramp on the whole (periodic) texture, then the
+    centre ``shape`` window is cropped. Keep the shift below the margin around the window so
+    that no wrapped content enters it.
+
+    Parameters
+    ----------
+    texture : numpy.ndarray
+        2-D, periodic.
+    dx, dy : float
+        Content displacement, +columns (right) and +rows (down), px.
+    shape : (int, int), default (400, 400)
+        The window, at most the texture's shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        float64 of ``shape``; quantise as needed.
+
+    Raises
+    ------
+    ValueError
+        For a window larger than the texture.
+    """
     texture = np.asarray(texture, dtype=float)
     rows, cols = texture.shape
     wr, wc = shape
@@ -129,10 +171,33 @@ def fourier_shift(texture: np.ndarray, dx: float, dy: float,
 def warp_bilinear(texture: np.ndarray, dx: float, dy: float, shape: Tuple[int, int] = (400, 400),
                   origin: Tuple[int, int] = (0, 0), scale: float = 1.0) -> np.ndarray:
     """Window of ``texture`` whose content is displaced by (dx, dy) px and magnified by
-    ``scale`` about the window centre, by bilinear interpolation (float64).
+    ``scale`` about the window centre, by bilinear interpolation.
 
     Output pixel (r, c) samples the texture at row ``origin[0] + cr + (r - cr - dy) / scale``,
     column ``origin[1] + cc + (c - cc - dx) / scale`` with (cr, cc) the window centre.
+
+    Parameters
+    ----------
+    texture : numpy.ndarray
+        2-D.
+    dx, dy : float
+        Content displacement, +columns and +rows, px.
+    shape : (int, int), default (400, 400)
+        The window.
+    origin : (int, int), default (0, 0)
+        (row, col) of the window's corner in the texture.
+    scale : float, default 1
+        Magnification (> 0).
+
+    Returns
+    -------
+    numpy.ndarray
+        float64 of ``shape``.
+
+    Raises
+    ------
+    ValueError
+        When the displaced window leaves the texture.
     """
     texture = np.asarray(texture, dtype=float)
     rows, cols = shape
