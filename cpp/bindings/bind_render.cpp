@@ -95,7 +95,7 @@ Texture texture_from_array(const py::handle& object, const char* name) {
 
 void bind_render(py::module_& m) {
   py::class_<Camera>(m, "Camera", R"doc(
-Downward-looking pinhole camera fixed to the body (SPEC section 5).
+Downward-looking pinhole camera fixed to the body (:ref:`model-camera`).
 
 Optical axis = camera +z (body down for the default mounting), image up = body forward (+x),
 image right = body right (+y). A point at camera coordinates (X, Y, Z), Z > 0, lands at
@@ -104,15 +104,32 @@ pixel (r, c) has its centre at (c + 0.5, r + 0.5).
 
 Parameters
 ----------
-width, height : int
-    Image size in pixels.
-fov : float
-    Horizontal field of view in radians, 1 to 150 deg (``Camera.MIN_FOV``, ``Camera.MAX_FOV``; default 60 deg), the unit of
-    ``ClosedLoopConfig.camera_fov`` and of the scenario setting ``camera_fov``.
-mount_offset : (3,) float
+width, height : int, default 400
+    Image size in pixels, 1 to 16384 each.
+fov : float, default pi/3
+    Horizontal field of view in radians, 1 to 150 deg (``Camera.MIN_FOV``, ``Camera.MAX_FOV``;
+    default 60 deg), the unit of ``ClosedLoopConfig.camera_fov`` and of the scenario setting
+    ``camera_fov``.
+mount_offset : (3,) float, default (0, 0, 0)
     Camera centre in body axes, metres.
-mount_euler : (3,) float
+mount_euler : (3,) float, default (0, 0, 0)
     Camera (roll, pitch, yaw) relative to the body, radians, 3-2-1.
+
+Raises
+------
+ValueError
+    For a size or field of view out of range, or a mounting that is not 3 finite numbers,
+    naming the argument.
+
+Examples
+--------
+>>> import math
+>>> import snaphover as sh
+>>> camera = sh.Camera(400, 400, math.radians(60))
+>>> round(camera.focal_px, 3)
+346.41
+>>> camera.project([0.1, 0.0, 0.0], position=[0.0, 0.0, -1.0], euler=[0.0, 0.0, 0.0]).round(2)
+array([200.  , 165.36])
 )doc")
       .def(py::init([](int width, int height, double fov, const py::object& mount_offset,
                        const py::object& mount_euler) {
@@ -122,19 +139,19 @@ mount_euler : (3,) float
            py::arg("fov") = Camera::kDefaultFov,
            py::arg("mount_offset") = py::make_tuple(0.0, 0.0, 0.0),
            py::arg("mount_euler") = py::make_tuple(0.0, 0.0, 0.0))
-      .def_readonly_static("MIN_FOV", &Camera::kMinFov, "rad (1 deg)")
-      .def_readonly_static("MAX_FOV", &Camera::kMaxFov, "rad (150 deg)")
-      .def_property_readonly("width", &Camera::width)
-      .def_property_readonly("height", &Camera::height)
+      .def_readonly_static("MIN_FOV", &Camera::kMinFov, "The smallest field of view, rad (1 deg).")
+      .def_readonly_static("MAX_FOV", &Camera::kMaxFov, "The largest field of view, rad (150 deg).")
+      .def_property_readonly("width", &Camera::width, "Image width, px.")
+      .def_property_readonly("height", &Camera::height, "Image height, px.")
       .def_property_readonly("shape", [](const Camera& c) { return py::make_tuple(c.height(), c.width()); },
-                             "(height, width) of the image.")
+                             "(height, width) of the image, px.")
       .def_property_readonly("fov", &Camera::fov, "Horizontal field of view, rad.")
-      .def_property_readonly("fov_deg", [](const Camera& c) { return c.fov() / kDeg; })
+      .def_property_readonly("fov_deg", [](const Camera& c) { return c.fov() / kDeg; }, "Horizontal field of view, deg.")
       .def_property_readonly("focal_px", &Camera::focal_px, "Focal length in pixels, (W/2)/tan(fov/2).")
       .def_property_readonly("principal_point", [](const Camera& c) { return py::make_tuple(c.cx(), c.cy()); },
-                             "(col, row) of the optical axis: (W/2, H/2).")
-      .def_property_readonly("mount_offset", &Camera::mount_offset_body)
-      .def_property_readonly("mount_euler", &Camera::mount_euler)
+                             "(col, row) of the optical axis: (W/2, H/2), px.")
+      .def_property_readonly("mount_offset", &Camera::mount_offset_body, "Camera centre in body axes, m (3,).")
+      .def_property_readonly("mount_euler", &Camera::mount_euler, "Camera (roll, pitch, yaw) relative to the body, rad (3,).")
       .def(
           "project",
           [](const Camera& camera, const py::object& points_ned, const py::object& position,
@@ -157,9 +174,26 @@ mount_euler : (3,) float
           py::arg("points_ned"), py::arg("position"), py::arg("euler"),
           R"doc(Continuous image coordinates of world points.
 
-points_ned (N, 3) (or one point, (3,)) in metres, body pose ``position`` (NED, m) and
-``euler`` (roll, pitch, yaw, rad). Returns (N, 2) (or (2,)) as (col, row); NaN for points on
-or behind the camera plane.)doc")
+Parameters
+----------
+points_ned : (N, 3) or (3,) float
+    World points, NED, m.
+position : (3,) float
+    Body position, NED, m.
+euler : (3,) float
+    Body (roll, pitch, yaw), rad.
+
+Returns
+-------
+numpy.ndarray
+    (N, 2), or (2,) for one point: (col, row) in px; NaN for points on or behind the camera
+    plane.
+
+Raises
+------
+ValueError
+    For arrays of the wrong shape or not finite, naming the argument.
+)doc")
       .def("__repr__", [](const Camera& c) {
         return "Camera(width=" + std::to_string(c.width()) + ", height=" + std::to_string(c.height()) +
                ", fov=" + py::str("{:.10g}").format(c.fov()).cast<std::string>() + ")  # " +
@@ -167,12 +201,20 @@ or behind the camera plane.)doc")
       });
 
   py::class_<Ground>(m, "Ground", R"doc(
-Textured ground plane z = 0, laid like a map and mirrored into an endless field.
+Textured ground plane z = 0, laid like a map and mirrored into an endless field (:ref:`model-camera`).
 
 Texel (row i, col j) covers north x in [-(i+1) s, -i s] and east y in [j s, (j+1) s] with
 s = metres_per_texel: texel (0, 0)'s corner is at the world origin, columns run east, rows run
 south. The texture repeats mirrored in x and y (the paper's tiling), so there are no seams.
-Build it with ``Ground.from_image``, ``Ground.from_tiles`` or ``Ground.default``.
+Build it with :meth:`from_image`, :meth:`from_tiles` or :meth:`default` (there is no other
+constructor).
+
+Examples
+--------
+>>> import numpy as np
+>>> import snaphover as sh
+>>> sh.Ground.from_image(np.zeros((64, 64), np.uint8), metres_per_texel=0.01).tile_size
+(0.64, 0.64)
 )doc")
       .def_static(
           "from_image",
@@ -181,7 +223,26 @@ Build it with ``Ground.from_image``, ``Ground.from_tiles`` or ``Ground.default``
             return Ground(texture_from_array(image, "image"), metres_per_texel);
           },
           py::arg("image"), py::arg("metres_per_texel") = Ground::kDefaultMetresPerTexel,
-          "Ground from a uint8 array (H, W) gray or (H, W, 3) RGB, or from an image file path.")
+          R"doc(Ground from an image array or file.
+
+Parameters
+----------
+image : numpy.ndarray or str or os.PathLike
+    A uint8 array, (H, W) gray or (H, W, 3) RGB, or the path of an 8-bit image file (gray, RGB
+    or RGBA; read with OpenCV).
+metres_per_texel : float, default 0.002
+    Size of one texel on the ground, m (> 0).
+
+Returns
+-------
+Ground
+
+Raises
+------
+ValueError
+    For an array of another dtype or shape, an empty one, a file that cannot be read, or a bad
+    ``metres_per_texel``.
+)doc")
       .def_static(
           "from_tiles",
           [](const py::sequence& tiles, std::pair<int, int> grid, double metres_per_texel) {
@@ -192,7 +253,27 @@ Build it with ``Ground.from_image``, ``Ground.from_tiles`` or ``Ground.default``
             return Ground::from_tiles(textures, grid.first, grid.second, metres_per_texel);
           },
           py::arg("tiles"), py::arg("grid") = std::make_pair(6, 6), py::arg("metres_per_texel") = Ground::kDefaultMetresPerTexel,
-          "Ground from equal uint8 tiles laid row-major in a (rows, cols) grid (the paper: 6 x 6 of 256 x 256).")
+          R"doc(Ground from equal tiles laid row-major in a grid (the paper: 6 x 6 tiles of 256 x 256).
+
+Parameters
+----------
+tiles : sequence of numpy.ndarray
+    ``rows * cols`` uint8 arrays of one shape, (h, w) or (h, w, 3).
+grid : (int, int), default (6, 6)
+    (rows, cols) of tiles.
+metres_per_texel : float, default 0.002
+    Size of one texel on the ground, m (> 0).
+
+Returns
+-------
+Ground
+
+Raises
+------
+ValueError
+    For no tiles, a count that does not fill the grid, tiles of different shapes, or a bad
+    array (naming ``tiles[k]``).
+)doc")
       .def_static(
           "default",
           [](double metres_per_texel) {
@@ -202,9 +283,20 @@ Build it with ``Ground.from_image``, ``Ground.from_tiles`` or ``Ground.default``
             return Ground::from_file(py::str(path).cast<std::string>(), metres_per_texel);
           },
           py::arg("metres_per_texel") = Ground::kDefaultMetresPerTexel,
-          "The shipped grass photograph (512 x 512 gray, CC0) as ground, 2 mm per texel by default.")
-      .def_readonly_static("DEFAULT_METRES_PER_TEXEL", &Ground::kDefaultMetresPerTexel, "m (SPEC section 5)")
-      .def_property_readonly("metres_per_texel", &Ground::metres_per_texel)
+          R"doc(The shipped grass photograph (512 x 512 gray, CC0) as ground.
+
+Parameters
+----------
+metres_per_texel : float, default 0.002
+    Size of one texel on the ground, m (> 0): 2 mm makes a 1.024 m tile.
+
+Returns
+-------
+Ground
+)doc")
+      .def_readonly_static("DEFAULT_METRES_PER_TEXEL", &Ground::kDefaultMetresPerTexel,
+                           "The default texel size, m (0.002; :ref:`model-camera`).")
+      .def_property_readonly("metres_per_texel", &Ground::metres_per_texel, "Size of one texel on the ground, m.")
       .def_property_readonly("tile_size", [](const Ground& g) { return py::make_tuple(g.tile_north(), g.tile_east()); },
                              "(north, east) extent of one texture tile, metres.")
       .def_property_readonly(
@@ -223,10 +315,25 @@ Build it with ``Ground.from_image``, ``Ground.from_tiles`` or ``Ground.default``
                py::repr(py::float_(g.metres_per_texel())).cast<std::string>() + ")";
       });
 
-  m.def("gl_backend_choices", &gl_backend_choices, "Every backend name: auto, cpu, osmesa, egl, egl-gpu.");
-  m.def("gl_backends_built", &gl_backends_built, "The backends compiled into this build (cpu, then osmesa, egl where found).");
-  m.def("resolve_gl_backend", &resolve_gl_backend, py::arg("backend"),
-        "The backend name a request means ('' = $SNAPHOVER_GL, else auto); ValueError for an unknown one.");
+  m.def("gl_backend_choices", &gl_backend_choices, "Every backend name, a list of str: auto, cpu, osmesa, egl, egl-gpu.");
+  m.def("gl_backends_built", &gl_backends_built,
+        "The backends compiled into this build, a list of str: cpu, then osmesa and egl where found.");
+  m.def("resolve_gl_backend", &resolve_gl_backend, py::arg("backend"), R"doc(The backend name a request means.
+
+Parameters
+----------
+backend : str
+    A name of :data:`~snaphover.render.GL_BACKEND_CHOICES`, or '' for ``$SNAPHOVER_GL``, else 'auto'.
+
+Returns
+-------
+str
+
+Raises
+------
+ValueError
+    For an unknown name (saying where it came from).
+)doc");
   m.def(
       "gl_info",
       [](const std::string& backend) {
@@ -237,25 +344,66 @@ Build it with ``Ground.from_image``, ``Ground.from_tiles`` or ``Ground.default``
         }
         return gl_info_dict(info);
       },
-      py::arg("backend") = "", "backend, vendor, renderer and version of a context of that backend ('' = default).");
+      py::arg("backend") = "", R"doc(What a renderer of ``backend`` gets (one small context, made and destroyed).
+
+Parameters
+----------
+backend : str, default ''
+    A backend name, or '' for ``$SNAPHOVER_GL``, else 'auto'.
+
+Returns
+-------
+dict
+    ``{"backend", "vendor", "renderer", "version"}``, str each.
+
+Raises
+------
+ValueError
+    For an unknown name.
+RuntimeError
+    Naming the library to install when the backend cannot start.
+)doc");
 
   py::class_<Renderer>(m, "Renderer", R"doc(
-The camera's view of a Ground: mipmapped trilinear sampling of the mirrored texture, drawn on
-the CPU or by OpenGL (llvmpipe through EGL or OSMesa, or a GPU).
+The camera's view of a Ground (:ref:`model-camera`).
 
-Builds the mip pyramid once (the GL backends also make a context and upload the texture,
-about 0.1 s): create it once and reuse it. Several renderers may live in one process, of any
-backends; each can be used from any thread, one call at a time. Rendering (and construction)
-release the GIL. With multiprocessing and a GL backend, create renderers inside the worker
-processes: llvmpipe's threads do not survive a fork.
+Mipmapped trilinear sampling of the mirrored texture, drawn on the CPU or by OpenGL (llvmpipe
+through EGL or OSMesa, or a GPU). Builds the mip pyramid once (the GL backends also make a
+context and upload the texture, about 0.1 s): create it once and reuse it. Several renderers
+may live in one process, of any backends; each can be used from any thread, one call at a
+time. Rendering (and construction) release the GIL. With multiprocessing and a GL backend,
+create renderers inside the worker processes: llvmpipe's threads do not survive a fork.
 
-backend: ``"auto"`` (a hardware EGL device where there is one, else ``"cpu"``), ``"cpu"``
-(no OpenGL: the ground sampled on the CPU, the same picture within a gray level or two),
-``"egl"`` (llvmpipe: EGL's software device or surfaceless platform), ``"egl-gpu"`` (the
-first hardware EGL device), ``"osmesa"``; None (or ""): the ``SNAPHOVER_GL`` environment
-variable, else ``"auto"``. threads: the cpu backend's threads per frame (1 to 64; any count
-gives the same image). ValueError for another name or thread count; RuntimeError naming the
-library to install when the backend cannot start.
+Parameters
+----------
+camera : snaphover.Camera
+    The camera (copied).
+ground : snaphover.Ground
+    The ground (its texture is copied into the renderer).
+backend : str or None, default None
+    ``"auto"`` (a hardware EGL device where there is one, else ``"cpu"``), ``"cpu"`` (no
+    OpenGL: the ground sampled on the CPU, the same picture within a gray level or two),
+    ``"egl"`` (llvmpipe: EGL's software device or surfaceless platform), ``"egl-gpu"`` (the
+    first hardware EGL device), ``"osmesa"``; None (or ""): the ``SNAPHOVER_GL`` environment
+    variable, else ``"auto"``.
+threads : int, default 1
+    The cpu backend's threads per frame, 1 to 64 (any count gives the same image; the GL
+    backends ignore it).
+
+Raises
+------
+ValueError
+    For another backend name or thread count.
+RuntimeError
+    Naming the library to install when the backend cannot start.
+
+Examples
+--------
+>>> import snaphover as sh
+>>> renderer = sh.Renderer(sh.Camera(), sh.Ground.default(), backend="auto")
+>>> image = renderer.render(position=[0.0, 0.0, -1.0], euler=[0.0, 0.0, 0.0])
+>>> image.shape, image.dtype.name
+((400, 400), 'uint8')
 )doc")
       .def(py::init([](const Camera& camera, const Ground& ground, const py::object& backend, int threads) {
              const std::string name = backend_name(backend);
@@ -263,7 +411,7 @@ library to install when the backend cannot start.
              return std::make_unique<Renderer>(camera, ground, name, threads);
            }),
            py::arg("camera"), py::arg("ground"), py::arg("backend") = py::none(), py::arg("threads") = 1)
-      .def_property_readonly("threads", &Renderer::threads, "The cpu backend's threads per frame.")
+      .def_property_readonly("threads", &Renderer::threads, "The cpu backend's threads per frame, 1 to 64.")
       .def(
           "mip_levels",
           [](Renderer& r) {
@@ -280,20 +428,25 @@ library to install when the backend cannot start.
             }
             return out;
           },
-          "The texture's mip pyramid as this renderer's backend holds it: a list of uint8 (h, w, 4) RGBA levels "
-          "(GL: read back from the driver).")
-      .def_property_readonly("camera", &Renderer::camera)
-      .def_property_readonly("metres_per_texel", &Renderer::metres_per_texel)
+          R"doc(The texture's mip pyramid as this renderer's backend holds it (GL: read back from the driver).
+
+Returns
+-------
+list of numpy.ndarray
+    uint8 (h, w, 4) RGBA levels, the full-size one first.
+)doc")
+      .def_property_readonly("camera", &Renderer::camera, "The :class:`~snaphover.Camera`.")
+      .def_property_readonly("metres_per_texel", &Renderer::metres_per_texel, "The ground's texel size, m.")
       .def("__repr__", [](const Renderer& r) {
         return "Renderer(" + std::to_string(r.camera().width()) + " x " + std::to_string(r.camera().height()) +
                ", backend='" + r.backend() + "')";
       })
       .def_property_readonly("backend", &Renderer::backend, "The backend in use: 'cpu', 'osmesa', 'egl' or 'egl-gpu'.")
       .def_property_readonly("gl_info", [](const Renderer& r) { return gl_info_dict(r.gl_info()); },
-                             "backend, vendor, renderer and version of this renderer's context.")
+                             "This renderer's context: a dict of str, backend, vendor, renderer and version.")
       .def_property_readonly("shape", [](const Renderer& r) {
         return py::make_tuple(r.camera().height(), r.camera().width());
-      })
+      }, "(height, width) of the images, px.")
       .def(
           "render",
           [](Renderer& renderer, const py::object& position, const py::object& euler, py::object out, bool rgb) {
@@ -329,12 +482,35 @@ library to install when the backend cannot start.
             return target;
           },
           py::arg("position"), py::arg("euler"), py::arg("out") = py::none(), py::arg("rgb") = false,
-          R"doc(Render the view from body pose ``position`` (NED, m) and ``euler`` (roll, pitch, yaw, rad).
+          R"doc(Render the view from a body pose.
 
-Returns uint8 (H, W) intensity, gray = (R + G + B + 1) // 3 (the channel average rounded to
-nearest) of the 24-bit render, or (H, W, 3) RGB with ``rgb=True``. ``out`` is filled and
-returned if given (uint8, C-contiguous, of that shape). Row 0 is the top of the image
-(body forward). Pixels that see no ground (above the horizon) are 0.)doc");
+Row 0 is the top of the image (body forward). Pixels that see no ground (above the horizon)
+are 0. The GIL is released while drawing.
+
+Parameters
+----------
+position : (3,) float
+    Body position, NED, m; the camera must be above the ground (z < 0).
+euler : (3,) float
+    Body (roll, pitch, yaw), rad.
+out : numpy.ndarray, optional
+    An array to fill and return instead of a new one: uint8, C-contiguous, writeable, of the
+    result's shape.
+rgb : bool, default False
+    Return the 24-bit RGB render instead of the intensity.
+
+Returns
+-------
+numpy.ndarray
+    uint8 (H, W) intensity, gray = (R + G + B + 1) // 3 (the channel average rounded to
+    nearest) of the 24-bit render, or (H, W, 3) RGB with ``rgb=True``.
+
+Raises
+------
+ValueError
+    For a pose that is not 3 finite numbers each, a camera not above the ground, or a bad
+    ``out``.
+)doc");
 }
 
 }  // namespace snaphover::bindings
