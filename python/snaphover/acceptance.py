@@ -3,17 +3,19 @@ for each number (read by ``scripts/paper_table.py``, the tests and the notebooks
 
 In W20 = 5 m/s gusts, over seeds 0-9, every run completes and:
 
-* 2D snapshot: the snapshot estimate within :data:`~snaphover.acceptance.SNAPSHOT_RMS_2D` (m, rms over the frames
-  after the snapshot) of the truth, and the vehicle within :data:`~snaphover.acceptance.HOLD` (m) of the snapshot
-  point after it is taken;
-* 3D snapshot: the height estimate within :data:`~snaphover.acceptance.HEIGHT_RMS_3D` (m, rms) of the truth;
-* take-off: the height estimate at the snapshot within :data:`~snaphover.acceptance.TAKEOFF_HEIGHT_ERROR` (a fraction
-  of the true height).
+* 2D snapshot: the snapshot estimate within :data:`~snaphover.acceptance.SNAPSHOT_RMS_2D` (m, rms
+  over the frames after the snapshot) of the truth, and the vehicle within
+  :data:`~snaphover.acceptance.HOLD` (m) of the snapshot point after it is taken;
+* 3D snapshot: the height estimate within :data:`~snaphover.acceptance.HEIGHT_RMS_3D` (m, rms) of
+  the truth;
+* take-off: the height estimate at the snapshot within
+  :data:`~snaphover.acceptance.TAKEOFF_HEIGHT_ERROR` (a fraction of the true height).
 
 In calm air the 2D run reproduces the paper's numbers: its speed at 1 s below
-:data:`~snaphover.acceptance.CALM_SPEED_AT_1S` (m/s, from 2 m/s), its height range over the run at most
-:data:`~snaphover.acceptance.CALM_HEIGHT_RANGE` (m) and after the snapshot at most :data:`~snaphover.acceptance.CALM_HEIGHT_RANGE_AFTER` (m),
-its heading range below :data:`~snaphover.acceptance.CALM_HEADING_RANGE_DEG` (deg).
+:data:`~snaphover.acceptance.CALM_SPEED_AT_1S` (m/s, from 2 m/s), its height range over the run
+at most :data:`~snaphover.acceptance.CALM_HEIGHT_RANGE` (m) and after the snapshot at most
+:data:`~snaphover.acceptance.CALM_HEIGHT_RANGE_AFTER` (m), its heading range below
+:data:`~snaphover.acceptance.CALM_HEADING_RANGE_DEG` (deg). See :ref:`model-acceptance`.
 """
 from __future__ import annotations
 

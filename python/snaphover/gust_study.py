@@ -1,11 +1,14 @@
 """The study of the paper's gust swings: which of its unstated assumptions gives them.
 
 The 2D snapshot run in W20 = 5 m/s gusts swings the height and heading more here than in the
-paper. :data:`~snaphover.gust_study.SINGLE` and :data:`~snaphover.gust_study.COMBINED` are the candidate assumptions, each as settings of the
-scenario; :func:`~snaphover.gust_study.retuned_gains` retunes a variant's height and yaw loops for its own vehicle;
-:func:`~snaphover.gust_study.study_table` is the study's table (package data, written by ``scripts/paper_gusts.py``),
-:func:`~snaphover.gust_study.summarise` its medians and worsts, :func:`~snaphover.gust_study.figure` its figure. The variant
-:data:`~snaphover.gust_study.PAPER_CONDITIONS` is what ``conditions="paper"`` applies (:data:`snaphover.settings.CONDITIONS`).
+paper. :data:`~snaphover.gust_study.SINGLE` and :data:`~snaphover.gust_study.COMBINED` are the
+candidate assumptions, each as settings of the scenario;
+:func:`~snaphover.gust_study.retuned_gains` retunes a variant's height and yaw loops for its own
+vehicle; :func:`~snaphover.gust_study.study_table` is the study's table (package data, written by
+``scripts/paper_gusts.py``), :func:`~snaphover.gust_study.summarise` its medians and worsts,
+:func:`~snaphover.gust_study.figure` its figure. The variant
+:data:`~snaphover.gust_study.PAPER_CONDITIONS` is what ``conditions="paper"`` applies
+(:data:`snaphover.settings.CONDITIONS`; :ref:`model-scenarios`).
 """
 from __future__ import annotations
 

@@ -3,8 +3,9 @@
 Both are small, immutable configuration objects with readable fields (:ref:`model-dryden`,
 :ref:`model-vibration`); the numbers come from the C++ core (``cpp/env/``), so what you
 sample here is exactly what the closed loop flies through. The C++ settings and generators
-they hand out (:class:`~snaphover.wind.DrydenParams`, :class:`~snaphover.wind.DrydenScales`, :class:`~snaphover.wind.DrydenGenerator`,
-:class:`~snaphover.wind.VibrationParams`, :class:`~snaphover.wind.VibrationModel`) are documented here too.
+they hand out (:class:`~snaphover.wind.DrydenParams`, :class:`~snaphover.wind.DrydenScales`,
+:class:`~snaphover.wind.DrydenGenerator`, :class:`~snaphover.wind.VibrationParams`,
+:class:`~snaphover.wind.VibrationModel`) are documented here too.
 
 Examples
 --------
@@ -517,7 +518,8 @@ class Vibration:
 
     @property
     def params(self) -> _core.VibrationParams:
-        """The C++ :class:`~snaphover.wind.VibrationParams` (a fresh copy; frequency_hz = 0 for "the rotor frequency")."""
+        """The C++ :class:`~snaphover.wind.VibrationParams` (a fresh copy; frequency_hz = 0 for "the
+        rotor frequency")."""
         p = _core.VibrationParams()
         for name in VIBRATION_FIELDS:
             setattr(p, name, getattr(self._params, name))
