@@ -68,6 +68,9 @@ nitpick_ignore_regex = [
     ("py:.*", rf"({'|'.join(sorted(sys.stdlib_module_names))})\..*"),
     ("py:class", r"(Path|PathLike|ArrayLike|NDArray|DTypeLike|Figure|SubFigure|Axes|DataFrame|Series|Env|Space)"),
     ("py:class", r"(typing\.)?(SupportsInt|SupportsFloat|SupportsIndex|Buffer)"),
+    # Internals that public signatures name without documenting: the compiled objects behind the
+    # Python wrappers (Helicopter.core, I2A.core) and the tuner's private cache of loop matrices.
+    ("py:class", r"snaphover\._core\.(Helicopter|I2ACore)|snaphover\.tuning\.loop\._LoopMatrices"),
 ]
 
 html_theme = "pydata_sphinx_theme"

@@ -204,12 +204,12 @@ struct HelicopterParams {
     f("servo_delay", &HelicopterParams::servo_delay, "transport delay Td, s (a whole number of dynamics steps)");
     f("delay_rotor_and_tail", &HelicopterParams::delay_rotor_and_tail,
       "False: the rotor-speed and tail-thrust commands skip the delay Td (the cyclic keeps it)");
-    f("cyclic_limit", &HelicopterParams::cyclic_limit, "|cyclic| limit at the rotor, rad");
+    f("cyclic_limit", &HelicopterParams::cyclic_limit, "limit of abs(cyclic) at the rotor, rad");
     f("cyclic_rate_limit", &HelicopterParams::cyclic_rate_limit, "cyclic servo rate limit, rad/s");
     f("rotor_speed_min", &HelicopterParams::rotor_speed_min, "rad/s");
     f("rotor_speed_max", &HelicopterParams::rotor_speed_max, "rad/s");
     f("rotor_speed_rate_limit", &HelicopterParams::rotor_speed_rate_limit, "rad/s^2");
-    f("tail_thrust_limit", &HelicopterParams::tail_thrust_limit, "|tail thrust command|, N");
+    f("tail_thrust_limit", &HelicopterParams::tail_thrust_limit, "limit of abs(tail thrust command), N");
     f("tail_thrust_rate_limit", &HelicopterParams::tail_thrust_rate_limit, "N/s");
     f("gravity", &HelicopterParams::gravity, "m/s^2");
     f("air_density", &HelicopterParams::air_density, "kg/m^3");

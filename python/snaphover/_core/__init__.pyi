@@ -145,7 +145,7 @@ class HelicopterParams:
     @property
     def cyclic_limit(self) -> float:
         """
-        |cyclic| limit at the rotor, rad; > 0; inf: no limit; default 0.2.
+        limit of abs(cyclic) at the rotor, rad; > 0; inf: no limit; default 0.2.
         """
     @cyclic_limit.setter
     def cyclic_limit(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -169,7 +169,7 @@ class HelicopterParams:
     @property
     def drivetrain(self) -> str:
         """
-        'dc_motor' (default: DC motor, rotor inertia and ESC; the fuselage feels the motor's reaction, SPEC 3.1) or 'ideal' (rotor speed a first-order lag of its command, the fuselage feels Q_mr); default 'dc_motor'.
+        'dc_motor' (default: DC motor, rotor inertia and ESC; the fuselage feels the motor's reaction, :ref:`model-drivetrain`) or 'ideal' (rotor speed a first-order lag of its command, the fuselage feels Q_mr); default 'dc_motor'.
         """
     @drivetrain.setter
     def drivetrain(self, arg1: str) -> None:
@@ -425,7 +425,7 @@ class HelicopterParams:
     @property
     def tail_thrust_limit(self) -> float:
         """
-        |tail thrust command|, N; > 0; inf: no limit; default 0.5.
+        limit of abs(tail thrust command), N; > 0; inf: no limit; default 0.5.
         """
     @tail_thrust_limit.setter
     def tail_thrust_limit(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
