@@ -19,7 +19,7 @@ well inside them (the result reports the peak commands so you can check).
 Because the loop is linear and periodic with the outer period ``T``, its state at the outer
 instants obeys ``X[m+1] = Phi X[m] + gamma r``. The step response is computed by iterating
 that lifted map (one 51-state matrix-vector product per 20 ms), so one evaluation takes a
-few milliseconds. :attr:`~snaphover.tuning.search.TuningResult.closed_loop_poles` are the exact continuous-time
+few milliseconds. The ``closed_loop_poles`` of a :class:`~snaphover.tuning.search.TuningResult` are the exact continuous-time
 equivalents ``s = ln(z)/T`` of the non-zero eigenvalues ``z`` of ``Phi`` (no Padé
 approximation is involved: the delay is part of the discrete state); the loop is stable
 iff every ``Re s < 0``.

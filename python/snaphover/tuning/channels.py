@@ -12,10 +12,12 @@ CHANNELS: Dict[str, Tuple[str, str, float]] = {
 _CASCADES = tuple(CHANNELS)
 #: single-loop channels -> their PID (the inner_* gains; no outer loop)
 SINGLE_CHANNELS: Dict[str, str] = {"height": "height", "yaw": "yaw"}
+#: every tunable channel: the cascades, then the single loops
 ALL_CHANNELS = _CASCADES + tuple(SINGLE_CHANNELS)
 # Sign of the servo command per unit PID output (cascaded.hpp: tail = trim - PID_yaw).
 _INNER_SIGN = {"lateral": 1.0, "longitudinal": 1.0, "height": 1.0, "yaw": -1.0}
 
+#: the order of a channel's gains in a gain vector (the inner PID's, then the outer one's)
 GAIN_ORDER = ("inner_kp", "inner_ki", "inner_kd", "outer_kp", "outer_ki", "outer_kd")
 
 #: Hand-set starting gains (loop-shaping estimates: inner crossover ~10 rad/s on
