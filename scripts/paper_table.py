@@ -94,7 +94,7 @@ VARIANTS: Dict[str, Tuple[str, str, str]] = {
     "dc_motor/truth": ("dc_motor", "truth", "dc_motor truth fb"),
     "paper/vision": ("dc_motor", "vision", "paper conditions vision"),
 }
-# Variants flown under named conditions (settings CONDITIONS): the others under "spec".
+# Variants flown under named conditions (settings CONDITIONS): the others under "baseline".
 VARIANT_CONDITIONS: Dict[str, str] = {"paper/vision": "paper"}
 GATE_VARIANT = "dc_motor/vision"
 

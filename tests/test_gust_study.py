@@ -33,10 +33,12 @@ def test_paper_conditions_apply_the_study_variant_and_its_retuned_gains():
 
 
 def test_spec_conditions_change_nothing_and_bad_names_are_refused():
-    assert CONDITIONS == ("spec", "paper")
-    assert conditions_settings("spec") == {}
+    assert CONDITIONS == ("baseline", "paper")
+    assert conditions_settings("baseline") == {}
+    with pytest.warns(DeprecationWarning, match="baseline"):  # the former name, for one release
+        assert conditions_settings("spec") == {}
     default = sh.scenarios.get("snapshot-2d").settings()
-    assert sh.scenarios.get("snapshot-2d", overrides={"conditions": "spec"}).settings() == default
+    assert sh.scenarios.get("snapshot-2d", overrides={"conditions": "baseline"}).settings() == default
     with pytest.raises(ValueError, match="conditions must be one of"):
         sh.scenarios.get("snapshot-2d", overrides={"conditions": "mars"})
 

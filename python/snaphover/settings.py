@@ -38,7 +38,7 @@ Keys are attribute paths into the config (``wind.w20``, ``height_filter.alpha``,
 ``record_frames``
     keep every n-th camera image in the result (0, the default: none).
 ``conditions``
-    ``"spec"`` (the model as specified, the default) or ``"paper"`` (the gust conditions
+    ``"baseline"`` (the model as it ships, the default) or ``"paper"`` (the gust conditions
     under which this model gives the paper's gust swings, an inference about the paper's
     unpublished model); see :data:`CONDITIONS`.
 
@@ -117,14 +117,15 @@ def derived_seed(seed: int, stream: int) -> int:
 #: Named sets of conditions for ``Scenario.set("conditions", name)``
 #: (:func:`conditions_settings` gives their settings):
 #:
-#: * ``"spec"``: the model as specified (changes nothing; the default);
+#: * ``"baseline"``: the model as it ships (changes nothing; the default; ``"spec"``, its
+#:   former name, still works for one release with a DeprecationWarning);
 #: * ``"paper"``: gusts convected at the vehicle's airspeed (floor 0.5 m/s), no vertical gust
 #:   through the rotor disc, no delay on the rotor-speed and tail channels, and the height and
 #:   yaw loops retuned by ITAE for that vehicle: the combination under which the 2D run's gust
 #:   swings come out as the paper's (:doc:`/results/paper_gusts`; the package's
 #:   ``data/paper_conditions.json``, written by ``scripts/paper_gusts.py``). An inference
 #:   about the paper's unpublished model, not a statement of it (:ref:`model-scenarios`).
-CONDITIONS = ("spec", "paper")
+CONDITIONS = ("baseline", "paper")
 PAPER_CONDITIONS_FILE = "paper_conditions.json"
 
 
@@ -139,7 +140,7 @@ def conditions_settings(name: str) -> Dict[str, Any]:
     Returns
     -------
     dict of str to object
-        ``{dotted key: value}`` for :meth:`Scenario.set` (empty for ``"spec"``).
+        ``{dotted key: value}`` for :meth:`Scenario.set` (empty for ``"baseline"``).
 
     Raises
     ------
@@ -149,14 +150,20 @@ def conditions_settings(name: str) -> Dict[str, Any]:
     Examples
     --------
     >>> from snaphover.settings import conditions_settings
-    >>> conditions_settings("spec")
+    >>> conditions_settings("baseline")
     {}
     >>> conditions_settings("paper")["wind.convection"]
     'airspeed'
     """
+    if name == "spec":
+        import warnings
+
+        warnings.warn('conditions "spec" is renamed "baseline"; the old name will be removed',
+                      DeprecationWarning, stacklevel=2)
+        name = "baseline"
     if name not in CONDITIONS:
         raise ValueError(f"conditions must be one of {list(CONDITIONS)}, got {name!r}")
-    if name == "spec":
+    if name == "baseline":
         return {}
     import json
     from importlib import resources
