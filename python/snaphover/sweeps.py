@@ -43,6 +43,7 @@ cluster; ``import snaphover`` does not import them (they are imported here, when
 """
 from __future__ import annotations
 
+import collections
 import concurrent.futures
 import dataclasses
 import hashlib
@@ -56,10 +57,12 @@ import socket
 import sys
 import time
 import traceback
+import warnings
 from typing import (
     TYPE_CHECKING,
     Any,
     Callable,
+    Deque,
     Dict,
     Iterable,
     Iterator,
@@ -78,7 +81,7 @@ if TYPE_CHECKING:  # annotations only: pandas is the sweep extra's; the package'
     from .settings import Scenario
 
 __all__ = ["sweep", "RunSpec", "run_key", "run_spec", "expand_grid", "parse_seeds", "setting_columns",
-           "check_out_dir", "local_pool", "SWEEP_COLUMNS", "RESULTS_FILE"]
+           "check_out_dir", "local_pool", "SWEEP_COLUMNS", "RESULTS_FILE", "MAX_WORKER_DEATHS"]
 
 #: The table's file inside ``out``.
 RESULTS_FILE = "results.parquet"
@@ -86,6 +89,13 @@ RESULTS_FILE = "results.parquet"
 SWEEP_COLUMNS = ("scenario", "seed", "status", "completed", "error", "wall_time", "worker", "key")
 # Summary entries that are not metrics (they are columns of their own).
 _NOT_METRICS = ("scenario", "status", "seed")
+# Entries of a run's row (runs/<key>.json) that are no column of the table: the traceback of a
+# run that raised, how often a dead worker made it run again.
+_ROW_ONLY = ("traceback", "retries")
+#: On a local process pool, a run whose worker process died this many times, each time the only
+#: run in the pool (so it is the run that killed it, e.g. a crash in native code or the kernel's
+#: out-of-memory killer), becomes an error row instead of being run again.
+MAX_WORKER_DEATHS = 3
 
 ScenarioRef = Union[str, Callable[..., "Scenario"]]
 
@@ -352,6 +362,30 @@ def _init_worker(lp_threads: int, overlap: Optional[bool] = None) -> None:
     _WORKER_RENDER_OVERLAP = overlap
 
 
+#: The ``per_host`` this Dask worker process was set up for (None: not yet).
+_DASK_SETUP: Optional[Dict[str, int]] = None
+
+
+def _dask_execute(spec: RunSpec, keep_telemetry: bool, per_host: Dict[str, int]) -> Tuple[Dict[str, Any], Any]:
+    """:func:`execute` on a Dask worker, set up (:func:`_dask_worker_setup`) before its first
+    run: also a worker that a nanny started after one died."""
+    global _DASK_SETUP
+    if _DASK_SETUP != per_host:
+        _dask_worker_setup(per_host)
+        _DASK_SETUP = dict(per_host)
+    return execute(spec, keep_telemetry)
+
+
+def _dask_error_text(exc: BaseException) -> str:
+    """The row's ``error`` for a Dask future that failed (no run raises through execute)."""
+    if type(exc).__name__ == "KilledWorker":
+        deaths = getattr(exc, "allowed_failures", None)
+        times = f"{deaths + 1} times" if isinstance(deaths, int) else "on every worker it was given"
+        return (f"KilledWorker: the worker process died running this run {times} (Dask's "
+                f"distributed.scheduler.allowed-failures); not run again: {exc}")
+    return f"{type(exc).__name__}: {exc}"
+
+
 def _dask_worker_setup(workers_per_host: Dict[str, int]) -> str:
     host = socket.gethostname()
     try:
@@ -386,16 +420,24 @@ def _iter_results(specs: Sequence[RunSpec], executor: Any, workers: Optional[int
         for address in info:
             host = address.split("://")[-1].rsplit(":", 1)[0]
             per_host[host] = per_host.get(host, 0) + 1
-        executor.run(_dask_worker_setup, per_host)
         # pure=False: two runs are never merged by Dask's key (our resume has its own keys).
-        futures = executor.map(execute, list(specs), keep_telemetry=keep, pure=False)
+        # A worker that dies is Dask's to handle: the scheduler runs its runs again on other
+        # workers (a nanny starts a new worker) and gives a run up with KilledWorker after
+        # distributed.scheduler.allowed-failures deaths; that run is an error row here.
+        futures = executor.map(_dask_execute, list(specs), keep_telemetry=keep, per_host=per_host, pure=False)
+        spec_of = {future.key: spec for future, spec in zip(futures, specs)}
         for future in as_completed(futures):
-            yield future.result()
+            try:
+                yield future.result()
+            except Exception as exc:  # noqa: BLE001 - (execute returns a run's own errors as its row)
+                yield _error_row(spec_of[future.key], _dask_error_text(exc)), None
             future.release()
         return
     if executor is None:
-        with local_pool(min(workers or os.cpu_count() or 1, len(specs))) as pool:
-            yield from _drain(pool, specs, keep)
+        yield from _drain_pool(local_pool(min(workers or os.cpu_count() or 1, len(specs))), specs, keep, owned=True)
+        return
+    if isinstance(executor, concurrent.futures.ProcessPoolExecutor):
+        yield from _drain_pool(executor, specs, keep, owned=False)
         return
     if isinstance(executor, concurrent.futures.Executor):
         yield from _drain(executor, specs, keep)
@@ -419,6 +461,12 @@ def local_pool(workers: Optional[int] = None, overlap: Optional[bool] = None) ->
                                                   initializer=_init_worker, initargs=(llvmpipe_threads(n), overlap))
 
 
+def _error_row(spec: RunSpec, error: str) -> Dict[str, Any]:
+    """The row of a run that has no row of its own (its worker died, it was not run)."""
+    return {"scenario": _scenario_id(spec.scenario), "seed": spec.seed, "key": spec.key, **dict(spec.settings),
+            "status": "error", "completed": False, "error": error, "wall_time": math.nan, "worker": ""}
+
+
 def _drain(pool: concurrent.futures.Executor, specs: Sequence[RunSpec],
            keep: bool) -> Iterator[Tuple[Dict[str, Any], Any]]:
     futures = {pool.submit(execute, spec, keep): spec for spec in specs}
@@ -426,14 +474,235 @@ def _drain(pool: concurrent.futures.Executor, specs: Sequence[RunSpec],
         for future in concurrent.futures.as_completed(futures):
             try:
                 yield future.result()
-            except Exception as exc:  # noqa: BLE001 - e.g. a worker process that died: the run's row says so
-                spec = futures[future]
-                yield ({"scenario": _scenario_id(spec.scenario), "seed": spec.seed, "key": spec.key,
-                        **dict(spec.settings), "status": "error", "completed": False,
-                        "error": f"{type(exc).__name__}: {exc}", "wall_time": math.nan, "worker": ""}, None)
+            except Exception as exc:  # noqa: BLE001 - e.g. a worker that died: the run's row says so
+                yield _error_row(futures[future], f"{type(exc).__name__}: {exc}"), None
     finally:
         for future in futures:
             future.cancel()
+
+
+def _pool_like(pool: concurrent.futures.ProcessPoolExecutor) -> concurrent.futures.ProcessPoolExecutor:
+    """A new process pool made as ``pool`` was: its size, start method and initializer."""
+    kwargs: Dict[str, Any] = {"max_workers": _pool_size(pool),
+                              "mp_context": getattr(pool, "_mp_context", None) or multiprocessing.get_context("spawn"),
+                              "initializer": getattr(pool, "_initializer", None),
+                              "initargs": getattr(pool, "_initargs", ())}
+    if getattr(pool, "_max_tasks_per_child", None) is not None:   # (Python 3.11+)
+        kwargs["max_tasks_per_child"] = pool._max_tasks_per_child  # type: ignore[attr-defined]
+    return concurrent.futures.ProcessPoolExecutor(**kwargs)
+
+
+def _pool_size(pool: concurrent.futures.ProcessPoolExecutor) -> int:
+    return max(1, int(getattr(pool, "_max_workers", 0) or os.cpu_count() or 1))
+
+
+def _times(n: int) -> str:
+    return f"{n} time" if n == 1 else f"{n} times"
+
+
+def _describe(specs: Sequence[RunSpec]) -> str:
+    return ", ".join(f"{spec.key} (seed {spec.seed})" for spec in specs)
+
+
+def _pool_execute(spec: RunSpec, keep_telemetry: bool, marks: str) -> Tuple[Dict[str, Any], Any]:
+    """:func:`execute` in a worker of a local pool that leaves ``marks/<pid>`` (the run's key)
+    while it runs: if the process dies, the file says which run it was running."""
+    mark = os.path.join(marks, str(os.getpid()))
+    try:
+        with open(mark, "w", encoding="utf-8") as f:
+            f.write(spec.key)
+    except OSError:
+        pass   # (then a death is not traced to its run: each run the pool held is run again alone)
+    try:
+        return execute(spec, keep_telemetry)
+    finally:
+        try:
+            os.unlink(mark)
+        except OSError:
+            pass
+
+
+def _exit_text(code: int) -> str:
+    import signal
+
+    if code < 0:
+        try:
+            return f"killed by {signal.Signals(-code).name}"
+        except ValueError:
+            return f"killed by signal {-code}"
+    return f"exit status {code}"
+
+
+def _dead_workers(processes: Any, marks: pathlib.Path) -> Dict[str, str]:
+    """After a pool broke and was shut down: the runs (by key) whose worker process died of
+    itself, each with how ({} if it cannot be told). ProcessPoolExecutor stops the workers
+    still alive with SIGTERM, so on POSIX a worker that ended otherwise (another signal,
+    os._exit, a crash) is one that died; ``marks/<pid>`` says what it was running."""
+    import signal
+
+    found: Dict[str, str] = {}
+    if os.name != "posix" or not isinstance(processes, Mapping):
+        return found
+    for pid, process in list(processes.items()):
+        code = getattr(process, "exitcode", None)
+        if code is None or code in (0, -signal.SIGTERM):
+            continue
+        try:
+            key = (marks / str(pid)).read_text(encoding="utf-8").strip()
+        except OSError:
+            continue   # (idle, or died before its run began: not told)
+        found[key] = f"pid {pid}, {_exit_text(code)}"
+    return found
+
+
+def _drain_pool(pool: concurrent.futures.ProcessPoolExecutor, specs: Sequence[RunSpec], keep: bool,
+                owned: bool) -> Iterator[Tuple[Dict[str, Any], Any]]:
+    """The runs on a process pool that outlives its workers: ``(row, result)`` as they finish.
+
+    When a worker process dies, ProcessPoolExecutor fails every run it holds (BrokenProcessPool)
+    and takes no more. The runs finished before are kept; those the pool held are run again on
+    a new pool made like it (:func:`_pool_like`; ``pool`` itself is shut down then, it cannot
+    be used any more). The pool is given at most one run per worker, so the runs it held were
+    running. The run that killed its worker is found by the worker's exit status and the file
+    its run left (:func:`_pool_execute`, :func:`_dead_workers`) and charged the death; when it
+    cannot be told (not POSIX, a worker ended by SIGTERM), each run the pool held is run
+    again alone, so that a death then is that run's. A run charged :data:`MAX_WORKER_DEATHS`
+    deaths is an error row; two such runs in a row with no run finished in between (every
+    worker dies, e.g. a broken GL driver) end the sweep's rest as error rows, not run. Rows of
+    runs run again carry ``retries``, the times they were."""
+    import shutil
+    import tempfile
+    from concurrent.futures.process import BrokenProcessPool
+
+    size = _pool_size(pool)
+    position = {spec.key: i for i, spec in enumerate(specs)}
+    queue: Deque[RunSpec] = collections.deque(specs)
+    alone: Deque[RunSpec] = collections.deque()    # each run next with no other in the pool
+    deaths: Dict[str, int] = {}
+    retries: Dict[str, int] = {}
+    killers = 0   # runs given up (they killed their workers) since a run last finished
+    made = [pool] if owned else []
+    in_flight: Dict[concurrent.futures.Future[Tuple[Dict[str, Any], Any]], RunSpec] = {}
+    lost: List[RunSpec] = []
+    marks = pathlib.Path(tempfile.mkdtemp(prefix="snaphover-sweep-"))
+    # (the pool's own record of its worker processes, pid -> Process: their exit statuses)
+    processes = getattr(pool, "_processes", None)
+
+    def finished(spec: RunSpec, row: Dict[str, Any], result: Any) -> Tuple[Dict[str, Any], Any]:
+        if retries.get(spec.key):
+            row["retries"] = retries[spec.key]
+        return row, result
+
+    def outcome(future: concurrent.futures.Future[Tuple[Dict[str, Any], Any]]) -> Optional[Tuple[Dict[str, Any], Any]]:
+        spec = in_flight.pop(future)
+        try:
+            row, result = future.result()
+        except BrokenProcessPool:
+            lost.append(spec)
+            return None
+        except Exception as exc:  # noqa: BLE001 - (e.g. a result that does not unpickle): its row says so
+            row, result = _error_row(spec, f"{type(exc).__name__}: {exc}"), None
+        return finished(spec, row, result)
+
+    def submit(spec: RunSpec) -> None:
+        in_flight[pool.submit(_pool_execute, spec, keep, str(marks))] = spec
+
+    try:
+        while queue or alone or in_flight:
+            broken = False
+            try:
+                if alone:
+                    if not in_flight:
+                        submit(alone[0])
+                        alone.popleft()
+                else:
+                    while queue and len(in_flight) < size:
+                        submit(queue[0])
+                        queue.popleft()
+            except BrokenProcessPool:   # it broke since the last wait (its futures say so too)
+                broken = True
+            lost = []
+            done = set() if broken else concurrent.futures.wait(in_flight,
+                                                                return_when=concurrent.futures.FIRST_COMPLETED)[0]
+            for future in done:
+                out = outcome(future)
+                if out is not None:
+                    killers = 0
+                    yield out
+            if not lost and not broken:
+                continue
+            # A break fails every run the pool holds: the others' futures follow (one that does
+            # not within a minute, e.g. submitted as the pool broke, is lost with them).
+            done, pending = concurrent.futures.wait(in_flight, timeout=60.0)
+            for future in done:
+                out = outcome(future)
+                if out is not None:
+                    killers = 0
+                    yield out
+            for future in pending:
+                future.cancel()
+                lost.append(in_flight.pop(future))
+            lost.sort(key=lambda spec: position[spec.key])
+            pool.shutdown(wait=True)   # (its worker processes are joined: their exit statuses are known)
+            dead = {k: how for k, how in _dead_workers(processes, marks).items() if k in position}
+            for mark in marks.iterdir():
+                mark.unlink()
+            charged = [spec for spec in lost if spec.key in dead]
+            if not charged and len(lost) == 1:   # the only run in the pool (e.g. run alone)
+                charged = lost
+            given_up = []
+            for spec in charged:
+                deaths[spec.key] = deaths.get(spec.key, 0) + 1
+                if deaths[spec.key] >= MAX_WORKER_DEATHS:
+                    given_up.append(spec)
+            again = [spec for spec in lost if spec not in given_up]
+            for spec in again:
+                retries[spec.key] = retries.get(spec.key, 0) + 1
+            if dead:
+                queue.extendleft(reversed(again))   # (the run that died is known: all run as before)
+            else:
+                alone.extendleft(reversed(again))   # (not known: each alone, a death is then its own)
+            for spec in given_up:
+                killers += 1
+                yield finished(spec, _error_row(
+                    spec, f"BrokenProcessPool: the worker process died running this run {_times(deaths[spec.key])}"
+                    f" (the last time: {dead.get(spec.key, 'the only run in the pool')}); not run again"), None)
+            if killers >= 2:
+                rest = [*alone, *queue]
+                alone.clear()
+                queue.clear()
+                warnings.warn(f"sweep: {killers} runs in a row killed their worker processes, no run finished in "
+                              f"between; the {len(rest)} runs left are not run (error rows)", RuntimeWarning,
+                              stacklevel=4)
+                for spec in rest:
+                    yield finished(spec, _error_row(
+                        spec, f"BrokenProcessPool: not run: the worker processes keep dying ({killers} runs in a "
+                        f"row each killed theirs {_times(MAX_WORKER_DEATHS)}, no run finished in between)"), None)
+                break
+            if lost:
+                said = f"a worker process of the sweep's pool died with {len(lost)} run(s) in it: {_describe(lost)}"
+            else:
+                said = "the sweep's process pool is broken (a worker process died)"
+            for spec in charged:
+                said += (f"; {spec.key} killed its worker ({dead.get(spec.key, 'the only run in the pool')}), "
+                         f"{_times(deaths[spec.key])} of {MAX_WORKER_DEATHS}")
+                said += ": an error row, not run again" if spec in given_up else ""
+            if again:
+                said += "; starting a new pool and running " + ("it" if len(again) == 1 else "them") + " again"
+                said += "" if dead else (" alone" if len(again) == 1 else ", each alone")
+            if not owned and len(made) == 0:
+                said += " (the executor given to sweep() is broken: make a new one for the next sweep)"
+            warnings.warn(said, RuntimeWarning, stacklevel=4)   # (the caller of sweep())
+            if alone or queue:
+                pool = _pool_like(pool)
+                processes = getattr(pool, "_processes", None)
+                made.append(pool)
+    finally:
+        for future in in_flight:
+            future.cancel()
+        for made_pool in made:
+            made_pool.shutdown(wait=True, cancel_futures=True)
+        shutil.rmtree(marks, ignore_errors=True)
 
 
 def _check_config(config: _core.ClosedLoopConfig) -> None:
@@ -508,7 +777,7 @@ def _table(rows: List[Dict[str, Any]], setting_keys: Sequence[str], order: Seque
     for col in SWEEP_COLUMNS:
         if col not in frame:
             frame[col] = np.nan if col == "wall_time" else ""
-    metrics = [c for c in frame.columns if c not in SWEEP_COLUMNS and c not in setting_keys and c != "traceback"]
+    metrics = [c for c in frame.columns if c not in SWEEP_COLUMNS and c not in setting_keys and c not in _ROW_ONLY]
     for c in metrics:
         # JSON null (a missing metric, or a run that raised) is NaN; numbers stay numbers.
         frame[c] = pd.to_numeric(frame[c], errors="coerce") if frame[c].dtype == object else frame[c]
@@ -563,6 +832,16 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
     worker), ``worker``, ``key`` (:func:`run_key`). Rows are in grid order, then seed order;
     the runs are submitted seed by seed, so an interrupted sweep has covered the whole grid
     for its first seeds.
+
+    A worker process that dies (a crash in native code, the out-of-memory killer, ``kill``)
+    loses no run. On a local pool (``executor=None`` or a ProcessPoolExecutor) the runs
+    finished before are kept and those the pool held are run again on a new pool, each alone
+    first (so that a death is the run's own); a run whose worker died
+    :data:`MAX_WORKER_DEATHS` times alone becomes an error row saying so. A Dask scheduler
+    runs a dead worker's runs again on other workers itself; a run it gives up on
+    (``KilledWorker``) is an error row. Each is said in a RuntimeWarning. ``table.attrs``:
+    ``executed`` and ``skipped`` (runs run now and found done in ``out``) and ``retried``
+    (runs started again after their worker died, on a local pool).
     """
     import pandas as pd  # noqa: F401 - fail here, before any run, if the extra is missing
 
@@ -605,6 +884,7 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
     keep = out_dir is not None and save_telemetry
 
     rows: List[Dict[str, Any]] = list(done.values())
+    retried = 0   # runs of this call run again after their worker died
     bar = None
     if progress:
         from tqdm.auto import tqdm
@@ -618,9 +898,11 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
             if out_dir is not None:
                 _write_row(out_dir, row, result)
             rows.append(row)
+            retried += bool(row.get("retries"))
             if bar is not None:
                 bar.update(1)
-                bar.set_postfix(failed=sum(1 for r in rows if r.get("status") != "ok"), refresh=False)
+                bar.set_postfix(failed=sum(1 for r in rows if r.get("status") != "ok"),
+                                **({"retried": retried} if retried else {}), refresh=False)
     finally:
         if bar is not None:
             bar.close()
@@ -632,6 +914,9 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
         table.to_parquet(out_dir / RESULTS_FILE, index=False)
     table.attrs["executed"] = len(todo)
     table.attrs["skipped"] = len(done)
+    # Runs run again after their worker process died (a local pool's; Dask's scheduler does
+    # not tell).
+    table.attrs["retried"] = retried
     return table
 
 
