@@ -1,4 +1,5 @@
-"""sh.sweep loses nothing to faults: a worker process that dies (local pool, Dask)."""
+"""sh.sweep loses nothing to faults: a worker process that dies (local pool, Dask) and a saved
+run that was damaged (resume)."""
 from __future__ import annotations
 
 import json
@@ -133,3 +134,66 @@ def test_dask_cluster_runs_again_the_runs_of_a_worker_that_died(reference, tmp_p
     error = u.loc[u["seed"] == 5, "error"].item()
     assert u.loc[u["seed"] == 5, "status"].item() == "error"
     assert error.startswith("KilledWorker: the worker process died running this run 2 times"), error
+
+
+# --- a damaged saved run --------------------------------------------------------------------------
+def test_resume_runs_again_a_run_whose_saved_files_are_damaged(tmp_path):
+    # Catches a resume that skips (and carries as fine) a run whose runs/<key>.npz was cut
+    # short or changed while its .json is intact, or whose .json is unreadable; and one that
+    # does so silently.
+    out = tmp_path / "sweep"
+    kw = dict(seeds=4, settings=SETTINGS, executor="sequential", out=out, progress=False)
+    first = sh.sweep("snapshot-2d", **kw)
+    runs = out / "runs"
+    key = list(first["key"])
+    truncated = runs / f"{key[1]}.npz"
+    cut = len(truncated.read_bytes()) // 2
+    truncated.write_bytes(truncated.read_bytes()[:cut])
+    changed = runs / f"{key[2]}.npz"   # same size, one byte changed
+    data = bytearray(changed.read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    changed.write_bytes(bytes(data))
+    (runs / f"{key[3]}.json").write_text('{"key": "', encoding="utf-8")   # cut short
+    with pytest.warns(RuntimeWarning) as record:
+        second = sh.sweep("snapshot-2d", **kw)
+    assert second.attrs["executed"] == 3 and second.attrs["skipped"] == 1 and second.attrs["damaged"] == 3
+    pd.testing.assert_frame_equal(_metrics(second), _metrics(first))
+    messages = "\n".join(str(w.message) for w in record)
+    assert f"{key[1]}.npz is {cut} bytes" in messages, messages
+    assert f"{key[2]}.npz does not match its checksum" in messages and f"{key[3]}.json" in messages, messages
+    for k in key[1:]:   # the files are whole again
+        assert sh.SimResult.load(runs / f"{k}.npz").summary()["frames"] > 0
+    # Nothing damaged: nothing run, nothing said.
+    third = sh.sweep("snapshot-2d", **kw)
+    assert third.attrs["executed"] == 0 and third.attrs["damaged"] == 0
+
+
+def test_resume_reads_the_telemetry_of_an_old_row_without_a_checksum(tmp_path):
+    # Catches a row of an older version (no recorded size or checksum) being trusted whatever
+    # its .npz: its zip CRCs are checked instead; and a row that saved no telemetry being run
+    # again for the lack of one.
+    out = tmp_path / "sweep"
+    kw = dict(seeds=3, settings=SETTINGS, executor="sequential", out=out, progress=False)
+    first = sh.sweep("snapshot-2d", **kw)
+    runs = out / "runs"
+    key = list(first["key"])
+    for k in key:
+        path = runs / f"{k}.json"
+        row = json.loads(path.read_text())
+        del row["npz"]
+        path.write_text(json.dumps(row))
+    npz = runs / f"{key[0]}.npz"
+    data = bytearray(npz.read_bytes())
+    data[len(data) // 2] ^= 0xFF   # inside a member: the CRC check fails
+    npz.write_bytes(bytes(data))
+    (runs / f"{key[1]}.npz").unlink()   # (an old row may have saved none: trusted)
+    with pytest.warns(RuntimeWarning, match=f"{key[0]}.npz fails its zip check"):
+        second = sh.sweep("snapshot-2d", **kw)
+    assert second.attrs["executed"] == 1 and second.attrs["damaged"] == 1
+    pd.testing.assert_frame_equal(_metrics(second), _metrics(first))
+    # A new row that saved no telemetry says so: no .npz is no damage.
+    nothing = tmp_path / "none"
+    sh.sweep("snapshot-2d", **{**kw, "out": nothing, "save_telemetry": False})
+    assert not list((nothing / "runs").glob("*.npz"))
+    again = sh.sweep("snapshot-2d", **{**kw, "out": nothing})
+    assert again.attrs["executed"] == 0 and again.attrs["damaged"] == 0

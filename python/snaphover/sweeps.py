@@ -58,6 +58,8 @@ import sys
 import time
 import traceback
 import warnings
+import zipfile
+import zlib
 from typing import (
     TYPE_CHECKING,
     Any,
@@ -90,8 +92,8 @@ SWEEP_COLUMNS = ("scenario", "seed", "status", "completed", "error", "wall_time"
 # Summary entries that are not metrics (they are columns of their own).
 _NOT_METRICS = ("scenario", "status", "seed")
 # Entries of a run's row (runs/<key>.json) that are no column of the table: the traceback of a
-# run that raised, how often a dead worker made it run again.
-_ROW_ONLY = ("traceback", "retries")
+# run that raised, how often a dead worker made it run again, what its .npz was when written.
+_ROW_ONLY = ("traceback", "retries", "npz")
 #: On a local process pool, a run whose worker process died this many times, each time the only
 #: run in the pool (so it is the run that killed it, e.g. a crash in native code or the kernel's
 #: out-of-memory killer), becomes an error row instead of being run again.
@@ -740,19 +742,76 @@ def _runs_dir(out: pathlib.Path) -> pathlib.Path:
     return out / "runs"
 
 
-def _load_done(out: pathlib.Path) -> Dict[str, Dict[str, Any]]:
-    """Rows already in ``out`` (runs that raised are not 'done': they are retried)."""
-    done = {}
+def _load_saved(out: pathlib.Path, keys: Optional[Iterable[str]] = None
+                ) -> Tuple[Dict[str, Dict[str, Any]], List[Tuple[str, str]]]:
+    """The rows already in ``out`` (of ``keys``, default all) that a resume skips, and the
+    saved runs found damaged as ``(key, what is wrong)``: those are run again.
+
+    Runs that raised are not done (they are retried; no damage). A row is checked against what
+    it recorded of its telemetry (:func:`_file_record`: the ``.npz``'s size and SHA-256) or,
+    a row of an older version that recorded nothing, by the ``.npz``'s zip CRCs (when it has
+    one: it may have been written without telemetry)."""
+    done: Dict[str, Dict[str, Any]] = {}
+    damaged: List[Tuple[str, str]] = []
     runs = _runs_dir(out)
-    if runs.is_dir():
-        for path in sorted(runs.glob("*.json")):
-            try:
-                row = json.loads(path.read_text(encoding="utf-8"))
-            except (OSError, json.JSONDecodeError):
-                continue   # a row cut short by an interrupted write: run it again
-            if row.get("status") != "error":
-                done[path.stem] = row
-    return done
+    if not runs.is_dir():
+        return done, damaged
+    wanted = None if keys is None else set(keys)
+    for path in sorted(runs.glob("*.json")):
+        key = path.stem
+        if wanted is not None and key not in wanted:
+            continue
+        try:
+            row = json.loads(path.read_text(encoding="utf-8"))
+            if not isinstance(row, dict):
+                raise ValueError(f"it holds a {type(row).__name__}, not a row")
+        except (OSError, ValueError) as exc:   # (json.JSONDecodeError is a ValueError)
+            damaged.append((key, f"its runs/{path.name} is unreadable ({type(exc).__name__}: {exc})"))
+            continue
+        if row.get("status") == "error":
+            continue
+        problem = _telemetry_problem(runs / f"{key}.npz", row.pop("npz", _MISSING))
+        if problem:
+            damaged.append((key, problem))
+            continue
+        done[key] = row
+    return done, damaged
+
+
+def _file_record(path: pathlib.Path) -> Dict[str, Any]:
+    """What a row records of its telemetry file: its size (bytes) and SHA-256 (hex)."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return {"file": path.name, "bytes": path.stat().st_size, "sha256": digest.hexdigest()}
+
+
+def _telemetry_problem(path: pathlib.Path, recorded: Any) -> str:
+    """What is wrong with the telemetry ``path`` of a row that recorded ``recorded`` of it
+    (None: saved without; _MISSING: a row of an older version); "" if nothing."""
+    name = f"runs/{path.name}"
+    if recorded is None:
+        return ""
+    if recorded is _MISSING:
+        if not path.exists():
+            return ""   # (the row does not say whether it saved any)
+        try:
+            with zipfile.ZipFile(path) as archive:
+                bad = archive.testzip()
+        except (zipfile.BadZipFile, zlib.error, OSError, EOFError, ValueError) as exc:
+            return f"its {name} fails its zip check ({type(exc).__name__}: {exc})"
+        return f"its {name} fails its zip check (member {bad} does not match its CRC)" if bad else ""
+    if not isinstance(recorded, Mapping) or not {"bytes", "sha256"} <= set(recorded):
+        return f"its row's record of {name} is unreadable ({recorded!r})"
+    if not path.is_file():
+        return f"its {name} is missing"
+    size = path.stat().st_size
+    if size != recorded["bytes"]:
+        return f"its {name} is {size} bytes, its row recorded {recorded['bytes']}"
+    if _file_record(path)["sha256"] != recorded["sha256"]:
+        return f"its {name} does not match its checksum (SHA-256) recorded in its row"
+    return ""
 
 
 def _write_row(out: pathlib.Path, row: Mapping[str, Any], result: Any) -> None:
@@ -760,10 +819,16 @@ def _write_row(out: pathlib.Path, row: Mapping[str, Any], result: Any) -> None:
 
     runs = _runs_dir(out)
     runs.mkdir(parents=True, exist_ok=True)
+    npz = runs / f"{row['key']}.npz"
     if result is not None:
-        result.save(runs / f"{row['key']}.npz")
+        # The row records the file it goes with: a resume runs the run again if the file
+        # is not that one any more (cut short, changed, missing).
+        record: Optional[Dict[str, Any]] = _file_record(result.save(npz))
+    else:
+        record = None
+        npz.unlink(missing_ok=True)   # (an older run's, damaged: not this row's)
     tmp = runs / f".{row['key']}.json.tmp"
-    tmp.write_text(dumps_json(row), encoding="utf-8")
+    tmp.write_text(dumps_json({**row, "npz": record}), encoding="utf-8")
     os.replace(tmp, runs / f"{row['key']}.json")   # the row appears only when complete (resume reads it)
 
 
@@ -818,7 +883,10 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
         a :class:`dask.distributed.Client`, or a :class:`concurrent.futures.Executor`.
     out:
         a directory: rows and telemetry per run under ``out/runs/``, the table as
-        ``out/results.parquet``; runs already there are skipped (resume).
+        ``out/results.parquet``; runs already there are skipped (resume). A skipped run's
+        ``.npz`` is checked against the size and SHA-256 its row recorded (a row of an older
+        version: the zip's CRCs); a damaged or missing one, or an unreadable row, is run
+        again, with a RuntimeWarning naming the run and what is wrong.
     save_telemetry:
         with ``out``, also save each run's :class:`SimResult` (``out/runs/<key>.npz``, ~2.5 MB
         for 10 s).
@@ -840,8 +908,9 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
     :data:`MAX_WORKER_DEATHS` times alone becomes an error row saying so. A Dask scheduler
     runs a dead worker's runs again on other workers itself; a run it gives up on
     (``KilledWorker``) is an error row. Each is said in a RuntimeWarning. ``table.attrs``:
-    ``executed`` and ``skipped`` (runs run now and found done in ``out``) and ``retried``
-    (runs started again after their worker died, on a local pool).
+    ``executed`` and ``skipped`` (runs run now and found done in ``out``), ``damaged``
+    (saved runs found damaged, run again) and ``retried`` (runs started again after their
+    worker died, on a local pool).
     """
     import pandas as pd  # noqa: F401 - fail here, before any run, if the extra is missing
 
@@ -872,10 +941,16 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
 
     out_dir = pathlib.Path(out) if out is not None else None
     done: Dict[str, Dict[str, Any]] = {}
+    damaged: List[Tuple[str, str]] = []
     if out_dir is not None:
         check_out_dir(out_dir)
         out_dir.mkdir(parents=True, exist_ok=True)
-        done = {k: v for k, v in _load_done(out_dir).items() if k in set(order)}
+        done, damaged = _load_saved(out_dir, order)
+        by_key = {spec.key: spec for spec in specs}
+        for key, problem in damaged:
+            spec = by_key[key]
+            warnings.warn(f"sweep: run {key} (seed {spec.seed}, settings {dict(spec.settings)}) is run again: "
+                          f"{problem}", RuntimeWarning, stacklevel=2)
     # Submitted seed by seed (every grid row of seed 0, then of seed 1, ...): a sweep stopped
     # early has all grid rows for its first seeds, not all seeds of its first rows.
     n_seeds = len(seed_list)
@@ -914,8 +989,9 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
         table.to_parquet(out_dir / RESULTS_FILE, index=False)
     table.attrs["executed"] = len(todo)
     table.attrs["skipped"] = len(done)
-    # Runs run again after their worker process died (a local pool's; Dask's scheduler does
-    # not tell).
+    # Saved runs found damaged and run again (also among executed), and runs run again after
+    # their worker process died (a local pool's; Dask's scheduler does not tell).
+    table.attrs["damaged"] = len(damaged)
     table.attrs["retried"] = retried
     return table
 
