@@ -9,7 +9,7 @@ import pytest
 from sweep_faults import KILL_ENV, dying_factory, kill_spec, starts
 
 import snaphover as sh
-from snaphover import sweeps
+from snaphover import cli, sweeps
 
 pd = pytest.importorskip("pandas")
 
@@ -197,3 +197,28 @@ def test_resume_reads_the_telemetry_of_an_old_row_without_a_checksum(tmp_path):
     assert not list((nothing / "runs").glob("*.npz"))
     again = sh.sweep("snapshot-2d", **{**kw, "out": nothing})
     assert again.attrs["executed"] == 0 and again.attrs["damaged"] == 0
+
+
+def test_cli_summary_counts_runs_done_again(tmp_path, capsys, monkeypatch):
+    # Catches `snaphover sweep` not saying that it ran saved runs again (damaged) or runs
+    # whose worker died (retried).
+    out = tmp_path / "cli"
+    argv = ["sweep", "snapshot-2d", "--seeds", "0:2", "--set", "duration=0.3", "--workers", "1", "--out", str(out),
+            "--quiet", "--no-figures"]
+    assert cli.main(argv) == 0
+    capsys.readouterr()
+    npz = next((out / "runs").glob("*.npz"))
+    npz.write_bytes(npz.read_bytes()[:100])
+    with pytest.warns(RuntimeWarning):
+        assert cli.main(argv) == 0
+    text = capsys.readouterr().out
+    assert "2 runs (1 run now, 1 already in" in text and "; 1 saved run was damaged and run again)" in text, text
+    # The CLI's sweep with runs that kill their worker once (scenario names are the CLI's only
+    # scenarios, so the factory is put in behind it).
+    real = sweeps.sweep
+    monkeypatch.setattr(sweeps, "sweep", lambda scenario, **kw: real(dying_factory, **kw))
+    monkeypatch.setenv(KILL_ENV, kill_spec(tmp_path, once=[0]))
+    with pytest.warns(RuntimeWarning):
+        assert cli.main([*argv[:-3], str(tmp_path / "cli2"), "--quiet", "--no-figures"]) == 0
+    text = capsys.readouterr().out
+    assert "2 completed, 0 raised" in text and "; 1 started again after its worker process died)" in text, text

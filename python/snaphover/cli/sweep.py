@@ -18,7 +18,7 @@ def add_parser(commands: argparse._SubParsersAction[Parser]) -> None:
         "DIR/results.parquet (one row per run: settings, seed, every summary metric, status, error, wall "
         "time, worker), DIR/runs/ (each run's row and telemetry) and DIR/figures/*.png (each metric's "
         "distribution against the grid values, the fraction of runs completed). Running it again with the "
-        "same DIR skips the runs already there.",
+        "same DIR skips the runs already there (a run whose saved files are damaged is run again).",
     )
     p.add_argument("scenario", choices=sorted(scenarios.SCENARIOS))
     p.add_argument("--seeds", default="0:10", help="seeds: 'A:B' (A..B-1) or a comma list (default 0:10)")
@@ -94,8 +94,15 @@ def command(args: argparse.Namespace) -> int:
             fig.savefig(path, dpi=110)
             written.append(path)
     errors = int((table["status"] == "error").sum())
+    again = []   # runs done again: saved runs found damaged, runs whose worker process died
+    damaged, retried = table.attrs.get("damaged", 0), table.attrs.get("retried", 0)
+    if damaged:
+        again.append(f"{damaged} saved run{'s were' if damaged > 1 else ' was'} damaged and run again")
+    if retried:
+        again.append(f"{retried} started again after {'their' if retried > 1 else 'its'} worker process died")
     print(f"{args.scenario}: {len(table)} runs ({table.attrs['executed']} run now, {table.attrs['skipped']} "
-          f"already in {out}); {int(table['completed'].sum())} completed, {errors} raised")
+          f"already in {out}{''.join('; ' + a for a in again)}); {int(table['completed'].sum())} completed, "
+          f"{errors} raised")
     for message, count in table.loc[table["status"] == "error", "error"].value_counts().head(3).items():
         print(f"  {count} x {message}")
     print(f"wrote {written[0]}" + (f" and {len(written) - 1} figures in {out / 'figures'}" if len(written) > 1 else ""))
