@@ -109,11 +109,12 @@ def test_dask_cluster_runs_again_the_runs_of_a_worker_that_died(reference, tmp_p
     import dask
 
     monkeypatch.setenv(KILL_ENV, kill_spec(tmp_path, once=[1], always=[5]))
-    # The reference's first GL context set LP_NUM_THREADS in this process's C environment (the
-    # core's default; os.environ does not see it), which the workers would inherit as if it
-    # were the user's (the sweep then keeps it).
-    if "LP_NUM_THREADS" not in os.environ:
-        os.unsetenv("LP_NUM_THREADS")
+    # The workers must get the sweep's own LP_NUM_THREADS, not one inherited from this process:
+    # the reference's first GL context set it in the C environment (the core's default;
+    # os.environ does not see it), and earlier tests may have set it in os.environ; the
+    # sweep keeps a value it inherits as if it were the user's.
+    monkeypatch.delenv("LP_NUM_THREADS", raising=False)
+    os.unsetenv("LP_NUM_THREADS")
     # allowed-failures 1: a run is given up after 2 deaths (the default, 3, takes 4 worker
     # restarts); worker-saturation 1.0: a worker holds only the run it runs, so a run queued
     # behind a killer is not counted as a suspect of its deaths.
