@@ -22,7 +22,7 @@ def test_the_public_api_is_exported_from_the_package():
     # What a user touches is importable from snaphover itself, never only from _core.
     for name in ("ClosedLoop", "ClosedLoopConfig", "FrameObservation", "Event", "EventKind", "HorizontalSource",
                  "HeightSource", "ScaleMode", "SnapshotLostAction", "VisionLostAction", "SnapshotTrigger",
-                 "ExternalEstimate", "Scenario", "SimResult", "sweep", "RunSpec", "local_pool", "CONDITIONS"):
+                 "ExternalEstimate", "TelemetryTooLarge", "Scenario", "SimResult", "sweep", "RunSpec", "local_pool", "CONDITIONS"):
         assert name in sh.__all__ and getattr(sh, name) is not None, name
     for name in sh.__all__:
         assert hasattr(sh, name), name

@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <cstring>
+#include <memory>
 #include <type_traits>
 #include <variant>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "common/check.hpp"
 #include "control/estimators.hpp"
 #include "sim/closed_loop.hpp"
+#include "sim/telemetry_budget.hpp"
 
 namespace py = pybind11;
 
@@ -103,21 +105,39 @@ void bind_estimators(py::module_& m) {
       .def_property_readonly("frames", &LoomHeightIntegrator::frames);
 }
 
-// Each channel as an array of its element type, shaped (rows, *channel shape).
-py::dict table_to_dict(const TelemetryTable& table, py::dict out) {
-  for (const auto& c : table.channels()) {
-    std::vector<py::ssize_t> shape{static_cast<py::ssize_t>(table.rows())};
-    shape.insert(shape.end(), c.shape.begin(), c.shape.end());
-    std::visit(
-        [&](const auto& values) {
+// Each shared channel as a read-only array of its element type, shaped (rows, *channel shape),
+// over the table's own rows (no copy): the array keeps them alive (a capsule owning the share),
+// so it outlives the loop, and the loop appending on does not change it.
+void shared_to_dict(const std::vector<TelemetryTable::SharedChannel>& channels, py::dict& out) {
+  using Owner = std::shared_ptr<const TelemetryTable::Channel>;
+  for (const auto& c : channels) {
+    std::vector<py::ssize_t> shape{static_cast<py::ssize_t>(c.rows)};
+    shape.insert(shape.end(), c.owner->shape.begin(), c.owner->shape.end());
+    py::capsule base(new Owner(c.owner), [](void* owner) { delete static_cast<Owner*>(owner); });
+    py::array a = std::visit(
+        [&](const auto& values) -> py::array {
           using T = typename std::decay_t<decltype(values)>::value_type;
-          py::array_t<T> a(shape);
-          if (!values.empty()) std::memcpy(a.mutable_data(), values.data(), values.size() * sizeof(T));
-          out[py::str(c.name)] = a;
+          return py::array_t<T>(shape, static_cast<const T*>(c.data), base);
         },
-        c.values);
+        c.owner->values);  // (only the element type is read: the values may be growing)
+    py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+    out[py::str(c.owner->name)] = a;
   }
-  return out;
+}
+
+py::dict telemetry_estimate_dict(const ClosedLoopConfig& config) {
+  const TelemetryEstimate e = estimate_telemetry(config);
+  py::dict d;
+  d["camera"] = e.camera;
+  d["dynamics"] = e.dynamics;
+  d["images"] = e.images;
+  d["states"] = e.states;
+  d["total"] = e.total();
+  d["camera_rows"] = e.camera_rows;
+  d["dynamics_rows"] = e.dynamics_rows;
+  d["image_rows"] = e.image_rows;
+  d["state_rows"] = e.state_rows;
+  return d;
 }
 
 void set_texture(ClosedLoopConfig& config, const py::object& image) {
@@ -378,7 +398,19 @@ void bind_closed_loop(py::module_& m) {
       .def_readwrite("max_attitude", &C::max_attitude, "rad")
       .def_readwrite("max_distance", &C::max_distance, "m")
       .def_readwrite("overlap_render", &C::overlap_render)
-      .def_readwrite("record_dynamics", &C::record_dynamics)
+      .def_readwrite("record_dynamics", &C::record_dynamics, "record the dynamics-rate telemetry (dyn_*)")
+      .def_readwrite("record_dynamics_every", &C::record_dynamics_every,
+                     "a dyn_* row every k-th dynamics step (steps 0, k, 2k, ...; 1: every step); nothing "
+                     "else changes")
+      .def_readwrite("max_telemetry_bytes", &C::max_telemetry_bytes,
+                     "the most the recorded telemetry may take, bytes: a loop whose whole run would record "
+                     "more is refused when built (TelemetryTooLarge); 0: no limit; -1 (default): half the "
+                     "memory available then (telemetry_limit())")
+      .def("telemetry_estimate", &telemetry_estimate_dict,
+           "The telemetry the whole run records, in bytes per table (camera, dynamics, images, states; "
+           "total) and rows (camera_rows, ...): the estimate max_telemetry_bytes is checked against.")
+      .def("telemetry_limit", &telemetry_limit,
+           "The limit max_telemetry_bytes sets now, in bytes (0: none; for -1 half the available memory).")
       .def_readwrite("record_states", &C::record_states,
                      "record the full helicopter state (Helicopter.record rows) at every step")
       .def_readwrite("record_frames", &C::record_frames,
@@ -454,14 +486,20 @@ void bind_closed_loop(py::module_& m) {
           "Raises RuntimeError with the status once the run has finished or diverged.")
       .def("telemetry", [](const ClosedLoop& s) {
         py::dict out;
-        TelemetryTable camera, dynamics, images;
-        s.copy_telemetry(&camera, &dynamics, &images);  // consistent even while run() goes on in another thread
-        table_to_dict(camera, out);
-        table_to_dict(dynamics, out);
-        table_to_dict(images, out);
+        ClosedLoop::SharedTelemetry shared;
+        {
+          py::gil_scoped_release release;  // (the table lock may wait for a frame's record)
+          shared = s.share_telemetry();    // consistent even while run() goes on in another thread
+        }
+        shared_to_dict(shared.camera, out);
+        shared_to_dict(shared.dynamics, out);
+        shared_to_dict(shared.images, out);
         return out;
-      }, "All telemetry channels as {name: ndarray}: camera rate, dyn_* at the dynamics rate, and with "
-         "config.record_frames the kept images: image_t (s), image_frame, image_pixels (n, rows, cols) uint8.")
+      }, "All telemetry channels as {name: ndarray}: camera rate, dyn_* at the dynamics rate (every "
+         "config.record_dynamics_every-th step), and with config.record_frames the kept images: image_t (s), "
+         "image_frame, image_pixels (n, rows, cols) uint8. The rows so far, consistent even during a run: "
+         "read-only arrays over the loop's own rows (no copy), which stay valid and unchanged after the loop "
+         "runs on or is gone.")
       .def_property_readonly("timing", [](const ClosedLoop& s) {
         const ClosedLoopTiming& t = s.timing();
         py::dict d;
@@ -504,6 +542,31 @@ void bind_closed_loop(py::module_& m) {
 }  // namespace
 
 void bind_sim(py::module_& m) {
+  // A ValueError that also carries the numbers: estimate and limit (bytes).
+  py::dict fields;  // (class-level defaults, so that the stubs and type checkers know them)
+  fields["estimate"] = 0;
+  fields["limit"] = 0;
+  py::object too_large = py::reinterpret_steal<py::object>(
+      PyErr_NewExceptionWithDoc("snaphover._core.TelemetryTooLarge",
+                                "A run refused before its first frame: its telemetry (estimate, bytes) would "
+                                "exceed its limit (limit, bytes; ClosedLoopConfig.max_telemetry_bytes).",
+                                PyExc_ValueError, fields.ptr()));
+  if (!too_large) throw py::error_already_set();
+  m.attr("TelemetryTooLarge") = too_large;
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const TelemetryTooLarge& e) {
+      py::object type = py::module_::import("snaphover._core").attr("TelemetryTooLarge");
+      py::object error = type(e.what());
+      error.attr("estimate") = e.estimate();
+      error.attr("limit") = e.limit();
+      PyErr_SetObject(type.ptr(), error.ptr());
+    }
+  });
+  m.def("available_memory", &available_memory,
+        "The bytes of memory this process may still take (Linux: MemAvailable, or what is left of a "
+        "container's cgroup limit if less); 0 if unknown.");
   bind_estimators(m);
   bind_frame_observation(m);
   bind_closed_loop(m);

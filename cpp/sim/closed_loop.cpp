@@ -14,6 +14,7 @@
 #include "sim/mission.hpp"
 #include "sim/recorders.hpp"
 #include "sim/records.hpp"
+#include "sim/telemetry_budget.hpp"
 #include "sim/vision_frontend.hpp"
 #include "sim/vision_monitor.hpp"
 #include "sim/wind_schedule.hpp"
@@ -28,8 +29,10 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// The configuration, validated, of a run whose telemetry fits (checked before anything is built).
 ClosedLoopConfig validated(const ClosedLoopConfig& config) {
   config.validate();
+  check_telemetry_budget(config);
   return config;
 }
 
@@ -83,20 +86,21 @@ ClosedLoop::ClosedLoop(const ClosedLoopConfig& config)
   recorder_ = std::make_unique<TelemetryRecorder>(c, camera_.get(), vision_.get(), *estimation_, *controller_,
                                                   *mission_, *winds_);
 
-  // Room for the rows of up to ten simulated minutes up front; a longer run grows the tables
-  // as it goes (a day at 1 kHz would otherwise reserve gigabytes before the first frame).
-  const std::size_t reserved_frames = std::min<std::size_t>(static_cast<std::size_t>(total_frames_),
-                                                            static_cast<std::size_t>(600.0 * c.frame_rate));
+  // Room for every row of the run up front (check_telemetry_budget found that it fits): the
+  // tables never grow by reallocation, and the rows a reader shares never move.
+  const TelemetryEstimate rows = estimate_telemetry(c);
   cam_.add_channels(CameraRecord{});
-  cam_.reserve(reserved_frames);
-  if (c.record_frames > 0) img_.add_channels(ImageRecord::of_size(c.camera_height, c.camera_width));
+  cam_.reserve(rows.camera_rows);
+  if (c.record_frames > 0) {
+    img_.add_channels(ImageRecord::of_size(c.camera_height, c.camera_width));
+    img_.reserve(rows.image_rows);
+  }
   if (c.record_dynamics) {
     dyn_.add_channels(DynamicsRecord{});
-    dyn_.reserve(reserved_frames * static_cast<std::size_t>(steps_per_frame_));
+    dyn_.reserve(rows.dynamics_rows);
   }
   if (c.record_states) {
-    state_history_.reserve(static_cast<std::size_t>(kNumRecorded) *
-                           (static_cast<std::size_t>(total_frames_) * static_cast<std::size_t>(steps_per_frame_) + 1));
+    state_history_.reserve(static_cast<std::size_t>(kNumRecorded) * rows.state_rows);
     record_state();
   }
 }
@@ -165,6 +169,11 @@ void ClosedLoop::copy_telemetry(TelemetryTable* camera, TelemetryTable* dynamics
   if (camera) *camera = cam_;
   if (dynamics) *dynamics = dyn_;
   if (images) *images = img_;
+}
+
+ClosedLoop::SharedTelemetry ClosedLoop::share_telemetry() const {
+  std::lock_guard<std::mutex> lock(shared_);
+  return {cam_.share(), dyn_.share(), img_.share()};
 }
 
 void ClosedLoop::take_snapshot() {
@@ -498,7 +507,7 @@ bool ClosedLoop::step_dynamics(double t_frame) {
                                   : controller_->update_inner(imu_, x[kOmega], mission_->height_reference() - h.height,
                                                               h.climb_rate, yaw_error, dt);
 
-    if (c.record_dynamics) {
+    if (c.record_dynamics && steps_done_ % c.record_dynamics_every == 0) {
       const DynamicsRecord d = recorder_->dynamics(t, x, command_, heli_.state().servo, wind, force);
       std::lock_guard<std::mutex> lock(shared_);
       dyn_.append(d);

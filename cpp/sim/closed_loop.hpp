@@ -70,7 +70,12 @@ class ClosedLoop {
   // Thread rules: run() and step_frame() run on one thread at a time; a second call while one
   // runs, or a command (take_snapshot, set_*, clear_*) meanwhile, throws std::runtime_error
   // ("busy"). copy_telemetry(), status(), finished(), diverged(), time() and frame() may be
-  // called from any thread at any time: the telemetry is a consistent copy of the rows so far.
+  // called from any thread at any time: the telemetry is a consistent copy of the rows so far
+  // (share_telemetry() the same rows without a copy).
+  //
+  // Memory: the loop is refused when it is built (TelemetryTooLarge, before the first frame) if
+  // the telemetry of the whole run would exceed config.max_telemetry_bytes
+  // (sim/telemetry_budget.hpp); otherwise the rows of the whole run are reserved then.
 
   // Advances up to n frames (n < 0: to the end of the duration). Returns the number of frames
   // run; stops early on divergence (see status()).
@@ -131,6 +136,13 @@ class ClosedLoop {
   // run; a null pointer skips that table). The image table has its channels only with
   // config.record_frames > 0, the dynamics table only with config.record_dynamics.
   void copy_telemetry(TelemetryTable* camera, TelemetryTable* dynamics, TelemetryTable* images = nullptr) const;
+  // The same rows without a copy (safe during a run): each channel's rows so far, kept, read-only
+  // and unchanged, by the shares for as long as they live, the loop's lifetime or not (the rows
+  // of the whole run are reserved when the loop is built, so they never move).
+  struct SharedTelemetry {
+    std::vector<TelemetryTable::SharedChannel> camera, dynamics, images;
+  };
+  SharedTelemetry share_telemetry() const;
   // The tables themselves: not while a run is in progress on another thread.
   const TelemetryTable& camera_telemetry() const { return cam_; }
   const TelemetryTable& dynamics_telemetry() const { return dyn_; }

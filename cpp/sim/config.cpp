@@ -74,6 +74,11 @@ void ClosedLoopConfig::validate() const {
   if (vibration_enabled) vibration.validate();
   imu.validate();
   if (record_frames < 0) fail("record_frames must be >= 0 (every n-th frame; 0: none), got ", record_frames);
+  if (record_dynamics_every < 1)
+    fail("record_dynamics_every must be >= 1 (a dynamics row every k-th step), got ", record_dynamics_every);
+  if (max_telemetry_bytes < kAutoTelemetryLimit)
+    fail("max_telemetry_bytes must be a number of bytes, 0 (no limit) or ", kAutoTelemetryLimit,
+         " (half the available memory), got ", max_telemetry_bytes);
   if (camera_enabled) {
     if (camera_width < 16 || camera_height < 16)
       fail("camera size must be at least 16 x 16, got ", camera_width, " x ", camera_height);

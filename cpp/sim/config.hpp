@@ -218,13 +218,22 @@ struct ClosedLoopConfig {
 
   // Performance and output.
   bool overlap_render = true;
+  // The dynamics-rate telemetry (dyn_*): a row every record_dynamics_every-th dynamics step
+  // (steps 0, k, 2k, ... of the run; 1: every step). What is recorded changes nothing else.
   bool record_dynamics = true;
+  int record_dynamics_every = 1;
   // The helicopter's full recorded state (Helicopter::record, kNumRecorded doubles a row):
   // the initial state, then one row after every dynamics step.
   bool record_states = false;
   // Keep the camera image of every n-th frame (frames 0, n, 2n, ...) for videos and
   // inspection: 0 (default) keeps none. Each costs width * height bytes.
   int record_frames = 0;
+  // The most the recorded telemetry (the tables above and state_history; sim/telemetry_budget.hpp
+  // estimates it from these settings) may take, in bytes: a ClosedLoop whose run would record
+  // more is refused when it is built, before the first frame (TelemetryTooLarge). 0: no limit;
+  // kAutoTelemetryLimit (-1, default): half the memory available when the loop is built.
+  static constexpr std::int64_t kAutoTelemetryLimit = -1;
+  std::int64_t max_telemetry_bytes = kAutoTelemetryLimit;
 
   void validate() const;
   // This configuration, validated (throws as validate()): the stages take their configuration

@@ -7,7 +7,8 @@ snapshot displacement, and cascaded PID control, in a C++ core driven from Pytho
 Everything a user touches is importable from here: the scenarios and their settings
 (:class:`Scenario`, :mod:`scenarios`), the closed loop (:class:`ClosedLoop`, its
 :class:`ClosedLoopConfig`, each frame's :class:`FrameObservation`, the mission's :class:`Event`
-and the source and action enumerations), results and sweeps (:class:`SimResult`,
+and the source and action enumerations, :class:`TelemetryTooLarge` for a run refused for its
+memory), results and sweeps (:class:`SimResult`,
 :func:`sweep`), and the parts (model, wind, renderer, vision, control). ``snaphover._core`` is
 the compiled module behind them: its other names are internals.
 """
@@ -19,7 +20,7 @@ from ._core import __version__
 # The closed loop and its configuration (C++ types, used as they are).
 from ._core import (ClosedLoop, ClosedLoopConfig, Estimate, Event, EventKind, ExternalEstimate, FrameObservation,
                     GustConvection, HeightSource, HorizontalSource, LockState, ScaleMode, SnapshotLostAction,
-                    SnapshotTrigger, VisionLostAction, VisionMeasurement)
+                    SnapshotTrigger, TelemetryTooLarge, VisionLostAction, VisionMeasurement)
 
 # Flight dynamics.
 from .model import (CONTINUOUS_STATE_NAMES, INPUT_NAMES, STATE_NAMES, Controls, Helicopter, HelicopterParams,
@@ -47,7 +48,7 @@ __all__ = [
     # closed loop
     "ClosedLoop", "ClosedLoopConfig", "Estimate", "Event", "EventKind", "ExternalEstimate", "FrameObservation",
     "GustConvection", "HeightSource", "HorizontalSource", "LockState", "ScaleMode", "SnapshotLostAction",
-    "SnapshotTrigger", "VisionLostAction", "VisionMeasurement",
+    "SnapshotTrigger", "TelemetryTooLarge", "VisionLostAction", "VisionMeasurement",
     # flight dynamics
     "CONTINUOUS_STATE_NAMES", "INPUT_NAMES", "STATE_NAMES", "Controls", "Helicopter", "HelicopterParams",
     "HelicopterState", "LinearModel", "Linearization", "StateHistory", "Trim",

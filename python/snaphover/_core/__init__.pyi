@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import typing
 from . import stages
-__all__: list[str] = ['AttitudeCommand', 'CONTINUOUS_STATE_NAMES', 'Camera', 'CascadedController', 'ClosedLoop', 'ClosedLoopConfig', 'ControllerConfig', 'ControllerTrim', 'Controls', 'DrydenGenerator', 'DrydenParams', 'DrydenScales', 'Estimate', 'Event', 'EventKind', 'ExternalEstimate', 'FlowField', 'FlowVelocityFilter', 'FrameObservation', 'Ground', 'GustConvection', 'GustFeedforward', 'HOVER_HEIGHT', 'HeightFilterParams', 'HeightSource', 'Helicopter', 'HelicopterParams', 'HelicopterState', 'HorizontalSource', 'I2ACore', 'I2AMode', 'I2AParams', 'INPUT_NAMES', 'ImuParams', 'Linearization', 'LockParams', 'LockState', 'LoomHeightIntegrator', 'Pid', 'PidGains', 'PreparedImage', 'RenderSettings', 'Renderer', 'Rng', 'RotorConstants', 'RotorLoadModel', 'RotorOutputs', 'STANDARD_GRAVITY', 'STATE_NAMES', 'ScaleMode', 'Similarity', 'SnapshotHeightFilter', 'SnapshotLostAction', 'SnapshotMatch', 'SnapshotTracker', 'SnapshotTrigger', 'Translation', 'Trim', 'VelocityFilterParams', 'VibrationModel', 'VibrationParams', 'VisionLostAction', 'VisionMeasurement', 'attitude_shift_px', 'derived_seed', 'dryden_psd', 'dryden_rate_psd', 'dryden_scales', 'gl_backend_choices', 'gl_backends_built', 'gl_info', 'height_ratio', 'image_to_body', 'image_to_ned', 'loom', 'mean_flow', 'registration_correlation', 'resolve_gl_backend', 'scale_change', 'stages', 'wrap_angle']
+__all__: list[str] = ['AttitudeCommand', 'CONTINUOUS_STATE_NAMES', 'Camera', 'CascadedController', 'ClosedLoop', 'ClosedLoopConfig', 'ControllerConfig', 'ControllerTrim', 'Controls', 'DrydenGenerator', 'DrydenParams', 'DrydenScales', 'Estimate', 'Event', 'EventKind', 'ExternalEstimate', 'FlowField', 'FlowVelocityFilter', 'FrameObservation', 'Ground', 'GustConvection', 'GustFeedforward', 'HOVER_HEIGHT', 'HeightFilterParams', 'HeightSource', 'Helicopter', 'HelicopterParams', 'HelicopterState', 'HorizontalSource', 'I2ACore', 'I2AMode', 'I2AParams', 'INPUT_NAMES', 'ImuParams', 'Linearization', 'LockParams', 'LockState', 'LoomHeightIntegrator', 'Pid', 'PidGains', 'PreparedImage', 'RenderSettings', 'Renderer', 'Rng', 'RotorConstants', 'RotorLoadModel', 'RotorOutputs', 'STANDARD_GRAVITY', 'STATE_NAMES', 'ScaleMode', 'Similarity', 'SnapshotHeightFilter', 'SnapshotLostAction', 'SnapshotMatch', 'SnapshotTracker', 'SnapshotTrigger', 'TelemetryTooLarge', 'Translation', 'Trim', 'VelocityFilterParams', 'VibrationModel', 'VibrationParams', 'VisionLostAction', 'VisionMeasurement', 'attitude_shift_px', 'available_memory', 'derived_seed', 'dryden_psd', 'dryden_rate_psd', 'dryden_scales', 'gl_backend_choices', 'gl_backends_built', 'gl_info', 'height_ratio', 'image_to_body', 'image_to_ned', 'loom', 'mean_flow', 'registration_correlation', 'resolve_gl_backend', 'scale_change', 'stages', 'wrap_angle']
 class HelicopterParams:
     """
     Revolutor H-610 parameters (SPEC section 2). Every field is settable; a bad value raises ValueError naming the field. HelicopterParams(**fields) sets several at once.
@@ -2199,6 +2199,12 @@ class CascadedController:
     @property
     def yaw_pid(self) -> Pid:
         ...
+class TelemetryTooLarge(ValueError):
+    """
+    A run refused before its first frame: its telemetry (estimate, bytes) would exceed its limit (limit, bytes; ClosedLoopConfig.max_telemetry_bytes).
+    """
+    estimate: typing.ClassVar[int] = 0
+    limit: typing.ClassVar[int] = 0
 class HeightFilterParams:
     """
     Settings of the 3D snapshot height filter (SPEC eq 11-15).
@@ -2946,7 +2952,6 @@ class ClosedLoopConfig:
     imu: ImuParams
     overlap_render: bool
     position_feedback_after_snapshot: bool
-    record_dynamics: bool
     scale_mode: ScaleMode
     snapshot_trigger: SnapshotTrigger
     velocity_filter: VelocityFilterParams
@@ -2963,6 +2968,14 @@ class ClosedLoopConfig:
     def resolved_flow_field_level(self) -> int:
         """
         flow_field_level with auto (-1) resolved for this camera and flow I2A
+        """
+    def telemetry_estimate(self) -> dict:
+        """
+        The telemetry the whole run records, in bytes per table (camera, dynamics, images, states; total) and rows (camera_rows, ...): the estimate max_telemetry_bytes is checked against.
+        """
+    def telemetry_limit(self) -> int:
+        """
+        The limit max_telemetry_bytes sets now, in bytes (0: none; for -1 half the available memory).
         """
     def validate(self) -> None:
         ...
@@ -3117,6 +3130,14 @@ class ClosedLoopConfig:
     def max_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def max_telemetry_bytes(self) -> int:
+        """
+        the most the recorded telemetry may take, bytes: a loop whose whole run would record more is refused when built (TelemetryTooLarge); 0: no limit; -1 (default): half the memory available then (telemetry_limit())
+        """
+    @max_telemetry_bytes.setter
+    def max_telemetry_bytes(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def max_vision_gap(self) -> float:
         """
         s (> 0): a vision-fed loop with no valid flow or snapshot this long has lost vision
@@ -3139,6 +3160,22 @@ class ClosedLoopConfig:
         """
     @min_height.setter
     def min_height(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def record_dynamics(self) -> bool:
+        """
+        record the dynamics-rate telemetry (dyn_*)
+        """
+    @record_dynamics.setter
+    def record_dynamics(self, arg0: bool) -> None:
+        ...
+    @property
+    def record_dynamics_every(self) -> int:
+        """
+        a dyn_* row every k-th dynamics step (steps 0, k, 2k, ...; 1: every step); nothing else changes
+        """
+    @record_dynamics_every.setter
+    def record_dynamics_every(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def record_frames(self) -> int:
@@ -3320,7 +3357,7 @@ class ClosedLoop:
         ...
     def telemetry(self) -> dict:
         """
-        All telemetry channels as {name: ndarray}: camera rate, dyn_* at the dynamics rate, and with config.record_frames the kept images: image_t (s), image_frame, image_pixels (n, rows, cols) uint8.
+        All telemetry channels as {name: ndarray}: camera rate, dyn_* at the dynamics rate (every config.record_dynamics_every-th step), and with config.record_frames the kept images: image_t (s), image_frame, image_pixels (n, rows, cols) uint8. The rows so far, consistent even during a run: read-only arrays over the loop's own rows (no copy), which stay valid and unchanged after the loop runs on or is gone.
         """
     @property
     def config(self) -> ClosedLoopConfig:
@@ -3412,6 +3449,10 @@ def _deterministic_log(arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.floa
 def attitude_shift_px(euler: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], euler_ref: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], focal_px: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
     """
     content shift (px, +columns, +rows) at the image centre caused by the attitude change from euler_ref to euler (derotation)
+    """
+def available_memory() -> int:
+    """
+    The bytes of memory this process may still take (Linux: MemAvailable, or what is left of a container's cgroup limit if less); 0 if unknown.
     """
 def derived_seed(seed: typing.SupportsInt | typing.SupportsIndex, stream: typing.SupportsInt | typing.SupportsIndex) -> int:
     """
