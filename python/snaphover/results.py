@@ -8,8 +8,10 @@ A result holds two time bases:
   ``snapshot_position``,
   ``snapshot_displacement_px``, ``height_estimate``, ``vertical_velocity_estimate``, ``loom``,
   ``rotor_speed``, ...;
-* **dynamics rate** (one row per integration step, 1 kHz by default): the same truth under the
-  ``dyn_`` prefix (``dyn_t``, ``dyn_position``, ``dyn_velocity``, ``dyn_euler``, ...);
+* **dynamics rate** (one row per integration step, 1 kHz by default; every k-th step with
+  ``ClosedLoopConfig.record_dynamics_every`` = k, none with ``record_dynamics`` off): the same
+  truth under the ``dyn_`` prefix (``dyn_t``, ``dyn_position``, ``dyn_velocity``, ``dyn_euler``,
+  ...);
 * **kept images** (only with ``ClosedLoopConfig.record_frames`` = n > 0: every n-th frame)
   under the ``image_`` prefix: ``image_t`` (s), ``image_frame`` (frame number, the row of the
   camera-rate arrays) and ``image_pixels`` (count, rows, cols) uint8, the camera's view
@@ -19,6 +21,12 @@ Conventions (SPEC section 1): positions and velocities are NED (x north, y east,
 and m/s; Euler angles (roll, pitch, yaw) in rad; ``height_estimate`` and
 ``vertical_velocity_estimate`` are *up* (height above ground, climb rate); NaN marks samples
 where a quantity is not estimated (before the snapshot, or in a scenario without it).
+
+Memory: a run records about 17 MB a simulated minute with the default rates (1.3 MB at the
+camera rate, 15.8 MB at the dynamics rate; ``ClosedLoopConfig.telemetry_estimate()`` gives any
+configuration's), held once: the arrays are read-only views of the loop's own rows. A run whose
+telemetry would exceed ``ClosedLoopConfig.max_telemetry_bytes`` (default: half the available
+memory) is refused before its first frame with :class:`~snaphover.TelemetryTooLarge`.
 
 ``status`` is ``"ok"`` for a run that reached its end, otherwise a readable reason (for example
 ``"ground contact at t = 2.340 s (height -0.001 m)"``, ``"vision lost at t = 0.520 s: no
