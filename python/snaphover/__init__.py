@@ -9,7 +9,8 @@ onwards).
 Everything a user touches is importable from here: the scenarios and their settings
 (:class:`Scenario`, :mod:`snaphover.scenarios`), the closed loop (:class:`ClosedLoop`, its
 :class:`ClosedLoopConfig`, each frame's :class:`FrameObservation`, the mission's :class:`Event`
-and the source and action enumerations), results and sweeps (:class:`SimResult`,
+and the source and action enumerations, :class:`TelemetryTooLarge` for a run refused for its
+memory), results and sweeps (:class:`SimResult`,
 :func:`sweep`), and the parts (model, wind, renderer, vision, control). The compiled core's
 classes are documented here; ``snaphover._core`` is the compiled module behind them, its other
 names are internals.
@@ -32,7 +33,7 @@ __version__: str = _core.__version__
 # The closed loop and its configuration (C++ types, used as they are).
 from ._core import (ClosedLoop, ClosedLoopConfig, Estimate, Event, EventKind, ExternalEstimate, FrameObservation,
                     GustConvection, HeightSource, HorizontalSource, LockState, ScaleMode, SnapshotLostAction,
-                    SnapshotTrigger, VisionLostAction, VisionMeasurement)
+                    SnapshotTrigger, TelemetryTooLarge, VisionLostAction, VisionMeasurement)
 
 # Flight dynamics.
 from .model import (CONTINUOUS_STATE_NAMES, INPUT_NAMES, STATE_NAMES, Controls, Helicopter, HelicopterParams,
@@ -60,7 +61,7 @@ __all__ = [
     # closed loop
     "ClosedLoop", "ClosedLoopConfig", "Estimate", "Event", "EventKind", "ExternalEstimate", "FrameObservation",
     "GustConvection", "HeightSource", "HorizontalSource", "LockState", "ScaleMode", "SnapshotLostAction",
-    "SnapshotTrigger", "VisionLostAction", "VisionMeasurement",
+    "SnapshotTrigger", "TelemetryTooLarge", "VisionLostAction", "VisionMeasurement",
     # flight dynamics
     "CONTINUOUS_STATE_NAMES", "INPUT_NAMES", "STATE_NAMES", "Controls", "Helicopter", "HelicopterParams",
     "HelicopterState", "LinearModel", "Linearization", "StateHistory", "Trim",
