@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import typing
 from . import stages
-__all__: list[str] = ['AttitudeCommand', 'CONTINUOUS_STATE_NAMES', 'Camera', 'CascadedController', 'ClosedLoop', 'ClosedLoopConfig', 'ControllerConfig', 'ControllerTrim', 'Controls', 'DrydenGenerator', 'DrydenParams', 'DrydenScales', 'Estimate', 'Event', 'EventKind', 'ExternalEstimate', 'FlowField', 'FlowVelocityFilter', 'FrameObservation', 'Ground', 'GustConvection', 'GustFeedforward', 'HOVER_HEIGHT', 'HeightFilterParams', 'HeightSource', 'Helicopter', 'HelicopterParams', 'HelicopterState', 'HorizontalSource', 'I2ACore', 'I2AMode', 'I2AParams', 'INPUT_NAMES', 'ImuParams', 'Linearization', 'LockParams', 'LockState', 'LoomHeightIntegrator', 'Pid', 'PidGains', 'PreparedImage', 'RenderSettings', 'Renderer', 'Rng', 'RotorConstants', 'RotorLoadModel', 'RotorOutputs', 'STANDARD_GRAVITY', 'STATE_NAMES', 'ScaleMode', 'Similarity', 'SnapshotHeightFilter', 'SnapshotLostAction', 'SnapshotMatch', 'SnapshotTracker', 'SnapshotTrigger', 'Translation', 'Trim', 'VelocityFilterParams', 'VibrationModel', 'VibrationParams', 'VisionLostAction', 'VisionMeasurement', 'attitude_shift_px', 'derived_seed', 'dryden_psd', 'dryden_rate_psd', 'dryden_scales', 'gl_backend_choices', 'gl_backends_built', 'gl_info', 'height_ratio', 'image_to_body', 'image_to_ned', 'loom', 'mean_flow', 'registration_correlation', 'resolve_gl_backend', 'scale_change', 'stages', 'wrap_angle']
+__all__: list[str] = ['AttitudeCommand', 'CONTINUOUS_STATE_NAMES', 'Camera', 'CascadedController', 'ClosedLoop', 'ClosedLoopConfig', 'ControllerConfig', 'ControllerTrim', 'Controls', 'DrydenGenerator', 'DrydenParams', 'DrydenScales', 'Estimate', 'Event', 'EventKind', 'ExternalEstimate', 'FlowField', 'FlowVelocityFilter', 'FrameObservation', 'Ground', 'GustConvection', 'GustFeedforward', 'HOVER_HEIGHT', 'HeightFilterParams', 'HeightSource', 'Helicopter', 'HelicopterParams', 'HelicopterState', 'HorizontalSource', 'I2ACore', 'I2AMode', 'I2AParams', 'INPUT_NAMES', 'ImuParams', 'Linearization', 'LockParams', 'LockState', 'LoomHeightIntegrator', 'Pid', 'PidGains', 'PreparedImage', 'RenderSettings', 'Renderer', 'Rng', 'RotorConstants', 'RotorLoadModel', 'RotorOutputs', 'STANDARD_GRAVITY', 'STATE_NAMES', 'ScaleMode', 'Similarity', 'SnapshotHeightFilter', 'SnapshotLostAction', 'SnapshotMatch', 'SnapshotTracker', 'SnapshotTrigger', 'TelemetryTooLarge', 'Translation', 'Trim', 'VelocityFilterParams', 'VibrationModel', 'VibrationParams', 'VisionLostAction', 'VisionMeasurement', 'attitude_shift_px', 'available_memory', 'derived_seed', 'dryden_psd', 'dryden_rate_psd', 'dryden_scales', 'gl_backend_choices', 'gl_backends_built', 'gl_info', 'height_ratio', 'image_to_body', 'image_to_ned', 'loom', 'mean_flow', 'registration_correlation', 'resolve_gl_backend', 'scale_change', 'stages', 'wrap_angle']
 class HelicopterParams:
     """
     Parameters of the Revolutor H-610 model (:ref:`model-vehicle`).
@@ -3270,6 +3270,12 @@ class CascadedController:
         """
         The heading Pid (a view).
         """
+class TelemetryTooLarge(ValueError):
+    """
+    A run refused before its first frame: its telemetry (estimate, bytes) would exceed its limit (limit, bytes; ClosedLoopConfig.max_telemetry_bytes).
+    """
+    estimate: typing.ClassVar[int] = 0
+    limit: typing.ClassVar[int] = 0
 class HeightFilterParams:
     """
     Settings of the 3D snapshot height filter (:ref:`model-loom`, paper eq 11-15).
@@ -4211,6 +4217,26 @@ class ClosedLoopConfig:
         """
         flow_field_level with auto (-1) resolved for this camera and flow I2A (0 for a paper-mode flow).
         """
+    def telemetry_estimate(self) -> dict:
+        """
+        The telemetry the whole run records.
+        
+        Returns
+        -------
+        dict
+            Bytes per table (``camera``, ``dynamics``, ``images``, ``states``) and their ``total``, and
+            the rows of each (``camera_rows``, ...): the estimate ``max_telemetry_bytes`` is checked
+            against.
+        """
+    def telemetry_limit(self) -> int:
+        """
+        The limit ``max_telemetry_bytes`` sets now.
+        
+        Returns
+        -------
+        int
+            Bytes (0: no limit; for -1, half the memory available now).
+        """
     def validate(self) -> None:
         """
         Check the whole configuration.
@@ -4445,6 +4471,14 @@ class ClosedLoopConfig:
     def max_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def max_telemetry_bytes(self) -> int:
+        """
+        The most the recorded telemetry may take, bytes: a loop whose whole run would record more is refused when built (:class:`~snaphover.TelemetryTooLarge`); 0: no limit; -1 (default): half the memory available then (telemetry_limit()).
+        """
+    @max_telemetry_bytes.setter
+    def max_telemetry_bytes(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def max_vision_gap(self) -> float:
         """
         A vision-fed loop with no valid flow or snapshot this long has lost vision, s, > 0; default 0.5.
@@ -4491,6 +4525,14 @@ class ClosedLoopConfig:
         """
     @record_dynamics.setter
     def record_dynamics(self, arg0: bool) -> None:
+        ...
+    @property
+    def record_dynamics_every(self) -> int:
+        """
+        A dyn_* row every k-th dynamics step (steps 0, k, 2k, ...), >= 1; default 1 (every step). Nothing else of the run changes.
+        """
+    @record_dynamics_every.setter
+    def record_dynamics_every(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def record_frames(self) -> int:
@@ -4800,14 +4842,18 @@ class ClosedLoop:
         """
     def telemetry(self) -> dict:
         """
-        All telemetry channels so far, a consistent copy (safe while run() goes on in another thread).
+        All telemetry channels so far, consistent even while run() goes on in another thread.
+        
+        The arrays are read-only views of the loop's own rows (no copy), which stay valid and unchanged
+        after the loop runs on or is gone.
         
         Returns
         -------
         dict
             ``{name: numpy.ndarray}``: the camera-rate channels, ``dyn_*`` at the dynamics rate (with
-            ``config.record_dynamics``), and with ``config.record_frames`` the kept images:
-            ``image_t`` (s), ``image_frame``, ``image_pixels`` (n, rows, cols) uint8.
+            ``config.record_dynamics``, every ``config.record_dynamics_every``-th step), and with
+            ``config.record_frames`` the kept images: ``image_t`` (s), ``image_frame``,
+            ``image_pixels`` (n, rows, cols) uint8.
         """
     @property
     def config(self) -> ClosedLoopConfig:
@@ -4921,6 +4967,10 @@ def _deterministic_log(arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.floa
 def attitude_shift_px(euler: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], euler_ref: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 1]"], focal_px: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:
     """
     Content shift (px, +columns, +rows) at the image centre caused by the attitude change from ``euler_ref`` to ``euler`` (rad each), focal length ``focal_px`` (px): the derotation.
+    """
+def available_memory() -> int:
+    """
+    The bytes of memory this process may still take (Linux: MemAvailable, or what is left of a container's cgroup limit if less); 0 if unknown.
     """
 def derived_seed(seed: typing.SupportsInt | typing.SupportsIndex, stream: typing.SupportsInt | typing.SupportsIndex) -> int:
     """
