@@ -13,11 +13,14 @@ feedback: the cost of everything but the camera).
 Targets: 2D >= 20x, 3D and take-off >= 12x real time overlapped on a 2-core machine.
 
     python benchmarks/closed_loop.py [--repeats 5] [--scenarios snapshot-2d,snapshot-3d,takeoff] [--stepped]
+                                     [--markdown PATH]
 """
 from __future__ import annotations
 
 import argparse
 import time
+
+from _report import Report, add_markdown_option, cpu_model, options_note
 
 from snaphover import plotting, scenarios
 
@@ -37,21 +40,27 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--scenarios", default="snapshot-2d,snapshot-3d,takeoff")
     parser.add_argument("--stepped", action="store_true", help="also time the 2D run stepped from Python")
+    add_markdown_option(parser)
     args = parser.parse_args()
 
     import os
-    import platform
 
     from snaphover import render
 
+    report = Report("Benchmark: the closed loop's real-time factor")
     gl = next((b for b in ("egl", "osmesa") if b in render.gl_backends()), None)
-    cpu_model = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
-                     platform.processor()) if os.path.exists("/proc/cpuinfo") else platform.processor()
-    print(f"{os.cpu_count()} CPUs ({cpu_model}); best of {args.repeats}; llvmpipe baseline: {gl or 'none'}")
-
-    print(f"{'scenario':<13} {'mode':<9} {'sim s':>6} {'run s':>7} {'x real':>7} {'start s':>8} "
-          f"{'render':>7} {'vision':>7} {'dynamics':>8} {'other':>6} {'wait':>6} {'python':>7} {'serial':>6}  status")
+    report.text(f"{os.cpu_count()} CPUs ({cpu_model()}); each run the best of {args.repeats}; llvmpipe baseline: "
+                f"{gl or 'none'}; LP_NUM_THREADS={os.environ.get('LP_NUM_THREADS', 'unset')}. Targets: 2D >= 20x, "
+                "3D and take-off >= 12x real time overlapped. Times in s: `run` inside run(), `start` building the "
+                "loop (the renderer's set-up), then the loop's own split: render (on the worker thread when "
+                "overlapped), vision, dynamics, other (estimators, outer loop, telemetry), wait (the main thread "
+                "waiting for the overlapped render), Python (run() outside the C++ loop); `serial`: frames rendered "
+                "on the main thread (1 when the overlap works).")
+    columns = ["mode", "sim s", "run s", "x real", "start s", "render", "vision", "dynamics", "other",
+               "wait", "python", "serial", "status"]
     for name in args.scenarios.split(","):
+        report.section(name)
+        table, notes = [], []
         rows = {}
         modes = [("overlap", {"render.backend": "cpu"}),
                  ("serial", {"render.backend": "cpu", "overlap_render": False})]
@@ -72,18 +81,18 @@ def main() -> None:
             duration = loop.time
             python = max(wall - t["wall"], 0.0)
             rows[mode] = wall
-            print(f"{name:<13} {mode:<9} {duration:6.2f} {wall:7.3f} {duration / wall:7.1f} {startup:8.3f} "
-                  f"{t['render']:7.3f} {t['vision']:7.3f} {t['dynamics']:8.3f} {t['other']:6.3f} "
-                  f"{t['render_wait']:6.3f} {python:7.4f} {t['serial_renders']:6d}  {loop.status[:40]}")
+            table.append([mode, f"{duration:.2f}", f"{wall:.3f}", f"{duration / wall:.1f}", f"{startup:.3f}",
+                          f"{t['render']:.3f}", f"{t['vision']:.3f}", f"{t['dynamics']:.3f}", f"{t['other']:.3f}",
+                          f"{t['render_wait']:.3f}", f"{python:.4f}", f"{t['serial_renders']:d}", loop.status[:40]])
         # The per-stage split of the overlapped run, ms per frame (the stages of sim/closed_loop.hpp).
         t = best_overlap.timing
         frames = max(t["frames"], 1)
         ms = lambda key, t=t, frames=frames: 1e3 * t[key] / frames  # noqa: E731
-        print(f"{'':<13} per frame, overlapped: render {ms('render'):.2f} ms (worker), wait {ms('render_wait'):.2f}; "
-              f"vision {ms('vision'):.2f} = prepare {ms('vision_prepare'):.2f} + flow "
-              f"{ms('vision_flow'):.2f} + snapshot {ms('vision_snapshot'):.2f}; estimation {ms('estimation'):.3f}; "
-              f"controller + telemetry {ms('other'):.3f} (telemetry {ms('telemetry'):.3f}); "
-              f"dynamics {ms('dynamics'):.3f} ms")
+        notes.append(f"Per frame, overlapped: render {ms('render'):.2f} ms (worker), wait {ms('render_wait'):.2f}; "
+                     f"vision {ms('vision'):.2f} = prepare {ms('vision_prepare'):.2f} + flow "
+                     f"{ms('vision_flow'):.2f} + snapshot {ms('vision_snapshot'):.2f}; estimation "
+                     f"{ms('estimation'):.3f}; controller + telemetry {ms('other'):.3f} (telemetry "
+                     f"{ms('telemetry'):.3f}); dynamics {ms('dynamics'):.3f} ms.")
         result = scenarios.result_from_loop(best[0], name, 0, {})
         t0 = time.perf_counter()
         figs = plotting.figures(result)
@@ -100,8 +109,9 @@ def main() -> None:
                     loop.step_frame()
                 wall = time.perf_counter() - t0
                 best_stepped = wall if best_stepped is None else min(best_stepped, wall)
-            print(f"{'':<13} stepped from Python (step_frame per frame): {best_stepped:.3f} s, "
-                  f"{loop.time / best_stepped:.1f}x real time, {best_stepped / rows['overlap']:.2f}x the wall time of run()")
+            notes.append(f"Stepped from Python (step_frame per frame): {best_stepped:.3f} s, "
+                         f"{loop.time / best_stepped:.1f}x real time, {best_stepped / rows['overlap']:.2f}x the wall "
+                         "time of run().")
             # ... and with a trivial Python estimator in the loop (the frame's truth, one frame late).
             # Its run flies another trajectory (truth-fed), so the wall times differ by the vision's
             # work too: the Python side (reading the observation, set_estimate) is timed apart.
@@ -121,17 +131,17 @@ def main() -> None:
                 if best_estimator is None or wall < best_estimator[0]:
                     best_estimator = (wall, python_side, loop.timing["frames"])
             wall, python_side, frames = best_estimator
-            print(f"{'':<13} stepped with a Python estimator (set_estimate per frame): {wall:.3f} s; its Python side "
-                  f"{1e6 * python_side / frames:.0f} us a frame = {100 * python_side / rows['overlap']:.1f} % of run()'s wall time")
+            notes.append(f"Stepped with a Python estimator (set_estimate per frame): {wall:.3f} s; its Python side "
+                         f"{1e6 * python_side / frames:.0f} us a frame = {100 * python_side / rows['overlap']:.1f} % "
+                         "of run()'s wall time.")
         versus = (f"; overlapped / serial {gl}: {rows[f'{gl} ser'] / rows['overlap']:.2f}x, serial cpu / serial {gl}: "
                   f"{rows[f'{gl} ser'] / rows['serial']:.2f}x") if gl else ""
-        print(f"{'':<13} overlap speed-up over serial: {rows['serial'] / rows['overlap']:.2f}x{versus}; "
-              f"plotting {len(figs)} figures: {plot_time:.2f} s")
-    print("(render time is on the worker thread when overlapped; 'wait' is the main thread "
-          "waiting for it; 'serial': frames rendered on the main thread, 1 when the overlap works. "
-          "Per-frame costs: divide by the frame count, 50 per simulated second.)")
-    print(f"load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}, "
-          f"LP_NUM_THREADS={os.environ.get('LP_NUM_THREADS', 'unset')}")
+        notes.append(f"Overlap speed-up over serial: {rows['serial'] / rows['overlap']:.2f}x{versus}; "
+                     f"plotting {len(figs)} figures: {plot_time:.2f} s.")
+        report.table(columns, table, align="lrrrrrrrrrrrl")
+        for note in notes:
+            report.text(note)
+    report.write(args.markdown, options_note(parser, args))
 
 
 if __name__ == "__main__":

@@ -6,12 +6,14 @@ ah1s helicopter at a 1 ms step runs about 80,000 steps/s and RotorPy about 700.
 Baselines run in this process: the same C++ model stepped one call per step from Python
 (what a Python-driven loop costs), and a pure-Python RK4 driving the C++ derivative function.
 
-    python benchmarks/dynamics.py [--steps 2000000] [--repeats 5]
+    python benchmarks/dynamics.py [--steps 2000000] [--repeats 5] [--markdown PATH]
 """
 from __future__ import annotations
 
 import argparse
 import time
+
+from _report import Report, add_markdown_option, cpu_model, options_note
 
 import snaphover as sh
 
@@ -29,7 +31,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--steps", type=int, default=2_000_000)
     parser.add_argument("--repeats", type=int, default=5)
+    add_markdown_option(parser)
     args = parser.parse_args()
+    report = Report("Benchmark: the nonlinear model's RK4 steps")
 
     heli = sh.Helicopter()
     trim = heli.trim_hover()
@@ -83,15 +87,21 @@ def main() -> None:
     rate_rec = best_rate(cpp_loop_recorded, args.steps // 4, args.repeats)
     rate_py = best_rate(python_stepping, py_steps, max(args.repeats // 2, 1))
     rate_rk = best_rate(python_rk4, rk_steps, max(args.repeats // 2, 1))
-    print(f"H-610 nonlinear model, RK4, dt = 1 ms, controls held at trim ({args.steps} steps, best of {args.repeats})")
-    print(f"  C++ advance(n), near hover        {rate:14,.0f} steps/s   (target 1,000,000: {'met' if rate >= 1e6 else 'NOT met'})")
-    print(f"  C++ advance(n), per CPU second    {rate_cpu:14,.0f} steps/s   (process time: less sensitive to a busy machine)")
-    print(f"  C++ advance(n), free divergence   {rate_free:14,.0f} steps/s   (tumbling and falling: large angles, slower libm paths)")
-    print(f"  C++ run(n) recording 20 states    {rate_rec:14,.0f} steps/s   ({rate_rec / rate:.2f} x advance)")
-    print(f"  Python loop of step() calls       {rate_py:14,.0f} steps/s   (advance is {rate / rate_py:.0f} x faster)")
-    print(f"  Python RK4 on C++ derivatives()   {rate_rk:14,.0f} steps/s   (advance is {rate / rate_rk:.0f} x faster)")
-    print(f"  real time factor of advance(n): {rate / 1000:,.0f} x")
-
+    report.text(f"H-610 nonlinear model, RK4, dt = 1 ms, controls held at trim ({args.steps:,} steps, best of "
+                f"{args.repeats}), one core of {cpu_model()}. Target: >= 1,000,000 steps/s.")
+    report.table(["stepping", "steps/s", "against advance(n)", "note"], [
+        ["C++ advance(n), near hover", f"{rate:,.0f}", "1", f"target 1,000,000: {'met' if rate >= 1e6 else 'NOT met'}"],
+        ["C++ advance(n), per CPU second", f"{rate_cpu:,.0f}", f"{rate_cpu / rate:.2f}",
+         "process time: less sensitive to a busy machine"],
+        ["C++ advance(n), free divergence", f"{rate_free:,.0f}", f"{rate_free / rate:.2f}",
+         "tumbling and falling: large angles, slower libm paths"],
+        ["C++ run(n) recording 20 states", f"{rate_rec:,.0f}", f"{rate_rec / rate:.2f}", ""],
+        ["Python loop of step() calls", f"{rate_py:,.0f}", f"1/{rate / rate_py:.0f}", "baseline: a Python-driven loop"],
+        ["Python RK4 on C++ derivatives()", f"{rate_rk:,.0f}", f"1/{rate / rate_rk:.0f}",
+         "baseline: the integrator in Python"],
+    ], align="lrrl")
+    report.text(f"Real-time factor of advance(n): {rate / 1000:,.0f}x.")
+    report.write(args.markdown, options_note(parser, args))
 
 if __name__ == "__main__":
     main()

@@ -1,6 +1,6 @@
 """Renderer speed of every backend, and aliasing against OpenCV's warpPerspective.
 
-    python benchmarks/render.py [--frames 500]
+    python benchmarks/render.py [--frames 500] [--markdown PATH]
 
 Speed: ms per 400 x 400 gray frame over the same 500 random hover poses (height 0.5-1.5 m,
 roll/pitch +-10 deg, any yaw): wall time and process CPU time (all threads). Each GL backend
@@ -28,6 +28,7 @@ import sys
 import time
 
 import numpy as np
+from _report import Report, add_markdown_option, cpu_model, options_note
 
 
 def hover_poses(n: int, seed: int = 7):
@@ -134,22 +135,23 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--frames", type=int, default=500)
     parser.add_argument("--worker", help=argparse.SUPPRESS)
+    add_markdown_option(parser)
     args = parser.parse_args()
     if args.worker:
         print(json.dumps(worker(args.frames, args.worker)))
         return
 
-    import platform
-
     import snaphover as sh
 
+    report = Report("Benchmark: the renderer")
     backends = [b for b in ("egl", "osmesa") if b in sh._core.gl_backends_built()]
-    cpu_model = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
-                     platform.processor()) if os.path.exists("/proc/cpuinfo") else platform.processor()
-    print(f"400 x 400 gray frames, {args.frames} hover poses, best of 3 passes; {os.cpu_count()} CPUs ({cpu_model})")
-    print(f"{'LP_NUM_THREADS':>15} {'backend':>14} {'wall ms':>8} {'cpu ms':>8} {'cpu-1 wall / this cpu':>22}"
-          f" {'/ warpPersp':>12} {'create ms':>10}")
-    summary = []
+    report.section("Speed")
+    report.text(f"400 x 400 gray frames, {args.frames} hover poses, best of 3 passes; {os.cpu_count()} CPUs "
+                f"({cpu_model()}). Each LP_NUM_THREADS setting and GL backend in its own process, with the cpu "
+                "backend (one and two threads) and OpenCV's warpPerspective timed in that same process. "
+                "`cpu-1 wall / this cpu`: the cpu backend's wall time on one thread over this row's CPU time; "
+                "`/ warpPersp`: this row's wall time over warpPerspective's.")
+    rows, summary = [], []
     for lp_threads in (None, "0", "2"):
         for backend in backends:
             env = {k: v for k, v in os.environ.items() if k != "LP_NUM_THREADS"}
@@ -164,23 +166,29 @@ def main() -> None:
             for key in (f"{backend}/1", "cpu/1", "cpu/2"):
                 t = r[key]
                 name = backend if key.startswith(backend) else key.replace("/", ", ") + " thr"
-                print(f"{label:>15} {name:>14} {t['wall_ms']:>8.3f} {t['cpu_ms']:>8.3f} {one / t['cpu_ms']:>22.2f}"
-                      f" {t['wall_ms'] / r['warp_ms']:>12.2f} {t['create_ms']:>10.1f}")
+                rows.append([label, name, f"{t['wall_ms']:.3f}", f"{t['cpu_ms']:.3f}", f"{one / t['cpu_ms']:.2f}",
+                             f"{t['wall_ms'] / r['warp_ms']:.2f}", f"{t['create_ms']:.1f}"])
             summary.append((label, backend, one, r[f"{backend}/1"]["cpu_ms"], r[f"{backend}/1"]["wall_ms"]))
-    print(f"(cpu-1 = the cpu backend on one thread, timed in the same process; OpenCV uses {r['opencv_threads']} "
-          "threads for warpPerspective)")
-    for label, backend, one, gl_cpu, gl_wall in summary:
-        print(f"cpu backend, one thread: {one:.3f} ms a frame (target <= 0.5 ms) = {one / gl_cpu:.2f}x {backend}'s CPU time "
-              f"(target <= 0.25x) and {one / gl_wall:.2f}x its wall time, LP_NUM_THREADS {label}")
+    report.table(["LP_NUM_THREADS", "backend", "wall ms", "cpu ms", "cpu-1 wall / this cpu", "/ warpPersp",
+                  "create ms"], rows, align="llrrrrr")
+    report.text(f"OpenCV used {r['opencv_threads']} threads for warpPerspective. Targets for the cpu backend on one "
+                "thread: <= 0.5 ms a frame and <= 0.25x llvmpipe's CPU time.")
+    report.table(["LP_NUM_THREADS", "against", "cpu backend, one thread (ms)", "x its CPU time", "x its wall time"],
+                 [[label, backend, f"{one:.3f}", f"{one / gl_cpu:.2f}", f"{one / gl_wall:.2f}"]
+                  for label, backend, one, gl_cpu, gl_wall in summary], align="llrrr")
 
     a = aliasing()
     e, s = a["rms_vs_reference"], a["rms_third_px_step"]
-    print("\naliasing at 3 m (4.3 texels/px), 8 poses, gray levels RMS "
-          f"(reference std {a['reference_std']:.1f}):")
-    print(f"  vs 4x4 supersampled reference: render mipmapped {e['render']:.2f}, warpPerspective {e['warp']:.2f}"
-          f"  -> render {'closer' if e['render'] < e['warp'] else 'NOT closer'} ({e['warp'] / e['render']:.2f}x)")
-    print(f"  change for a 1/3 px camera step: render {s['render']:.2f}, warpPerspective {s['warp']:.2f},"
-          f" reference {s['reference']:.2f}")
+    report.section("Aliasing")
+    report.text(f"At 3 m (4.3 texels a pixel), 8 poses, gray levels rms (the reference's standard deviation "
+                f"{a['reference_std']:.1f}): against a 4 x 4 supersampled reference, and the change for a 1/3 px "
+                f"camera step (shimmer). The mipmapped render is {'closer' if e['render'] < e['warp'] else 'NOT closer'} "
+                f"to the reference than warpPerspective ({e['warp'] / e['render']:.2f}x).")
+    report.table(["view", "vs the 4x4 supersampled reference", "change for a 1/3 px step"],
+                 [["render (mipmapped)", f"{e['render']:.2f}", f"{s['render']:.2f}"],
+                  ["warpPerspective", f"{e['warp']:.2f}", f"{s['warp']:.2f}"],
+                  ["reference", "", f"{s['reference']:.2f}"]], align="lrr")
+    report.write(args.markdown, options_note(parser, args))
 
 
 if __name__ == "__main__":

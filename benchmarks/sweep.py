@@ -10,7 +10,7 @@ does by default: about 1.5 CPUs busy. The local workers run the way sh.sweep cho
 (sweeps.render_overlap: in turn, serial, when each worker has a CPU or less), and also, for
 comparison, overlapped; the LocalCluster's workers choose the same way.
 
-    python benchmarks/sweep.py [--runs 48] [--duration 10] [--workers 2]
+    python benchmarks/sweep.py [--runs 48] [--duration 10] [--workers 2] [--markdown PATH]
 """
 from __future__ import annotations
 
@@ -18,12 +18,15 @@ import argparse
 import os
 import time
 
+from _report import Report, add_markdown_option, cpu_model, options_note
+
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=48)
     parser.add_argument("--duration", type=float, default=10.0)
     parser.add_argument("--workers", type=int, default=2)
+    add_markdown_option(parser)
     args = parser.parse_args()
 
     import pandas as pd
@@ -32,8 +35,9 @@ def main() -> None:
     import snaphover as sh
 
     common = dict(seeds=args.runs, settings={"duration": args.duration, "wind.w20": 5.0}, progress=False)
-    load = os.getloadavg()[0]
-    print(f"{args.runs} runs of snapshot-2d, {args.duration:g} s each; {os.cpu_count()} CPUs, load average {load:.1f}")
+    report = Report("Benchmark: sweep throughput")
+    report.text(f"{args.runs} runs of snapshot-2d, {args.duration:g} s each (W20 = 5 m/s), on every executor; "
+                f"{os.cpu_count()} CPUs ({cpu_model()}).")
     results = {}
 
     t0 = time.perf_counter()
@@ -63,19 +67,22 @@ def main() -> None:
     reference, base = results["sequential"]
     one_cpu = results["sequential, serial"][1]
     columns = [c for c in reference.columns if c not in ("wall_time", "worker", "overlap_render", "key")]
-    print(f"{'executor':<26} {'wall s':>7} {'runs/min':>9} {'x seq':>6} {'x 1 CPU':>8} {'cpu s/run':>10}  same table")
+    rows = []
     for name, (table, wall) in results.items():
         same = True
         try:
             pd.testing.assert_frame_equal(table[columns], reference[columns])
         except AssertionError:
             same = False
-        print(f"{name:<26} {wall:7.1f} {60 * len(table) / wall:9.1f} {base / wall:6.2f} {one_cpu / wall:8.2f} "
-              f"{table['wall_time'].mean():10.2f}  {'yes' if same else 'NO'}")
-    print(f"(the LocalCluster took {started:.1f} s to start; 'cpu s/run' is the mean wall time of one run "
-          "inside its worker; 'x seq': against the sequential runs as a run goes by default, overlapped, "
-          "about 1.5 CPUs busy; 'x 1 CPU': against the sequential runs in serial order, one CPU busy)")
-
+        rows.append([name, f"{wall:.1f}", f"{60 * len(table) / wall:.1f}", f"{base / wall:.2f}", f"{one_cpu / wall:.2f}",
+                     f"{table['wall_time'].mean():.2f}", "yes" if same else "NO"])
+    report.table(["executor", "wall s", "runs/min", "x seq", "x 1 CPU", "cpu s/run", "same table"], rows,
+                 align="lrrrrrl")
+    report.text(f"The LocalCluster took {started:.1f} s to start; `cpu s/run` is the mean wall time of one run "
+                "inside its worker; `x seq`: against the sequential runs as a run goes by default, overlapped, "
+                "about 1.5 CPUs busy; `x 1 CPU`: against the sequential runs in serial order, one CPU busy. "
+                "Target: 2 local workers >= 1.8x one CPU's runs per minute.")
+    report.write(args.markdown, options_note(parser, args))
 
 if __name__ == "__main__":
     main()

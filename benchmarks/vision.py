@@ -1,6 +1,6 @@
 """I2A speed and accuracy against OpenCV on the same frame pairs, in one run.
 
-    python benchmarks/vision.py [--pairs 40] [--repeat 5]
+    python benchmarks/vision.py [--pairs 30] [--repeat 5] [--markdown PATH]
 
 Frame pairs: 400 x 400 views of the shipped grass rendered by sh.Renderer from 1 m at random
 camera displacements (truth from Camera.project), and NumPy-warped procedural textures
@@ -41,6 +41,7 @@ import platform
 import time
 
 import numpy as np
+from _report import Report, add_markdown_option, cpu_model, options_note
 
 import snaphover as sh
 from snaphover.render import default_texture_path
@@ -131,7 +132,7 @@ def fourier_pairs(kind: str, n: int, limit: float, rng, per_scene: int = 6):
     return pairs
 
 
-def hard_scene_summary(pairs_per_kind: int, repeat: int, rng) -> None:
+def hard_scene_summary(report: Report, pairs_per_kind: int, repeat: int, rng) -> None:
     """I2A accurate on the hard scenes beside the grass photo: median / max error (px), and
     the pre-issue-12 accurate mode (fine_prefilter=0, row_stride=2) in the same process, with the cost of
     translation() on prepared 400 x 400 pairs and of prepare() as new / old ratios."""
@@ -141,17 +142,20 @@ def hard_scene_summary(pairs_per_kind: int, repeat: int, rng) -> None:
     kinds = {"grass photo (Fourier)": "grass", "smooth 1/f^4, std 6": "smooth",
              "shapes (sharp edges)": "shapes"}
     data = {label: fourier_pairs(kind, pairs_per_kind, 40.0, rng) for label, kind in kinds.items()}
-    print(f"\nHard scenes: exact Fourier shifts up to 40 px, uint8, {pairs_per_kind} pairs per kind "
-          "(error px: median / max)")
+    report.section("Hard scenes")
+    report.text(f"Exact Fourier shifts up to 40 px, uint8, {pairs_per_kind} pairs per kind; error in px, "
+                "median / max, of I2A accurate and of the earlier accurate mode, measured in the same process.")
     cost = {name: {"translation": np.inf, "prepare": np.inf, "frame": np.inf} for name in engines}
+    rows = []
     for name, core in engines.items():
-        line = f"  {name:48s}"
-        for label, pairs in data.items():
+        row = [name]
+        for pairs in data.values():
             prepared = [(core.prepare(a), core.prepare(b), s) for a, b, s in pairs]
             e = np.array([np.hypot(t.dx - s[0], t.dy - s[1])
                           for t, s in ((core.translation(a, b), s) for a, b, s in prepared)])
-            line += f" | {label} {np.median(e):.4f} / {e.max():.4f}"
-        print(line)
+            row.append(f"{np.median(e):.4f} / {e.max():.4f}")
+        rows.append(row)
+    report.table(["I2A", *data], rows, align="l" + "r" * len(data))
     # cost: the engines take turns, min over repeats of the per-call CPU time
     pairs = data["grass photo (Fourier)"] + data["shapes (sharp edges)"]
     for _ in range(max(1, repeat)):
@@ -171,11 +175,11 @@ def hard_scene_summary(pairs_per_kind: int, repeat: int, rng) -> None:
                 core.translation(a, core.prepare(b), s + 0.3)
             cost[name]["frame"] = min(cost[name]["frame"], (time.thread_time() - t0) / len(pairs))
     new, old = (cost[name] for name in engines)
-    print("  cost (min over repeats, the two take turns; new / before):")
-    for key, label in (("prepare", "prepare"), ("translation", "warm-started translation"),
-                       ("frame", "tracking frame (prepare + translation)")):
-        print(f"    {label:40s} {1e3 * new[key]:.3f} ms (before {1e3 * old[key]:.3f} ms), "
-              f"x{new[key] / old[key]:.2f}")
+    report.text("Cost, the minimum over repeats (the two take turns):")
+    report.table(["step", "accurate (ms)", "earlier accurate mode (ms)", "ratio"],
+                 [[label, f"{1e3 * new[key]:.3f}", f"{1e3 * old[key]:.3f}", f"{new[key] / old[key]:.2f}"]
+                  for key, label in (("prepare", "prepare"), ("translation", "warm-started translation"),
+                                     ("frame", "tracking frame (prepare + translation)"))], align="lrrr")
 
 
 def methods():
@@ -266,7 +270,7 @@ def _lock_ground(kind: str):
     return sh.Ground.from_image(t.astype(np.uint8), 0.002)
 
 
-def lock_summary(frames: int, repeat: int, jumps: int, rng) -> None:
+def lock_summary(report: Report, frames: int, repeat: int, jumps: int, rng) -> None:
     """The lock check's cost on the tracking path, and what becomes of jumps."""
     from snaphover import vision
 
@@ -298,16 +302,18 @@ def lock_summary(frames: int, repeat: int, jumps: int, rng) -> None:
     for _ in range(max(3, repeat)):   # the two take turns; min over repeats
         a = min(a, plain())
         b = min(b, checked())
-    print(f"\nLock check, tracking {frames} rendered grass frames, prepared: warm translation "
-          f"{1e3 * a:.3f} ms, with the check {1e3 * b:.3f} ms per frame: the check costs "
-          f"{1e3 * (b - a):.3f} ms ({b / a:.2f}x)")
+    report.section("Lock check")
+    report.text(f"Tracking {frames} rendered grass frames, prepared: warm translation {1e3 * a:.3f} ms, with the "
+                f"check {1e3 * b:.3f} ms per frame: the check costs {1e3 * (b - a):.3f} ms ({b / a:.2f}x). "
+                "Target: <= 0.05 ms.")
 
     def to_frame(r, d):
         north, east = sh.image_to_body(d[0], d[1], camera.focal_px, 1.0)
         return r.render(start + np.array([north, east, 0.0]), level)
 
-    print(f"  jumps of 60-125 px after tracking (dropped frames), {jumps} per ground: "
-          "tracked / re-acquired / flagged lost / WRONG (> 0.5 px off, valid)")
+    report.text(f"Jumps of 60-125 px after tracking (dropped frames), {jumps} per ground: how many were tracked, "
+                "re-acquired, flagged lost, or WRONG (> 0.5 px off and marked valid), with the check on and off.")
+    rows = []
     for kind in ("grass", "band", "brown"):
         r = sh.Renderer(camera, _lock_ground(kind))
         counts = {True: [0, 0, 0, 0], False: [0, 0, 0, 0]}
@@ -333,8 +339,9 @@ def lock_summary(frames: int, repeat: int, jumps: int, rng) -> None:
                 else:
                     counts[enabled][0] += 1
         on, off = counts[True], counts[False]
-        print(f"  {kind:6s} check on: {on[0]:3d} / {on[1]:3d} / {on[2]:3d} / {on[3]:3d}"
-              f"    check off: {off[0]:3d} / {off[1]:3d} / {off[2]:3d} / {off[3]:3d}")
+        rows.append([kind, *on, *off])
+    report.table(["ground", "on: tracked", "re-acquired", "lost", "WRONG", "off: tracked", "re-acquired", "lost",
+                  "WRONG"], rows)
 
 
 def main() -> None:
@@ -345,18 +352,22 @@ def main() -> None:
     parser.add_argument("--jumps", type=int, default=40, help="lock check: jumps per ground")
     parser.add_argument("--i2a-only", action="store_true",
                         help="only the hard-scene summary and I2A tracking (no OpenCV)")
+    add_markdown_option(parser)
     args = parser.parse_args()
+    report = Report("Benchmark: I2A against OpenCV")
 
     if args.i2a_only:
         rng = np.random.default_rng(2024)
-        hard_scene_summary(args.pairs, args.repeat, rng)
+        hard_scene_summary(report, args.pairs, args.repeat, rng)
         camera = sh.Camera(N, N)
         renderer = sh.Renderer(camera, sh.Ground.default())
         ms, errs, span = tracking(renderer, camera, args.frames, max(1, args.repeat // 2))
-        print(f"I2A accurate, tracking: {ms:.3f} ms per frame incl. prepare, {args.frames} rendered "
-              f"frames drifting up to {span:.1f} px, rms {np.sqrt(np.mean(errs ** 2)):.4f} px, "
-              f"max {np.max(errs):.4f} px")
-        lock_summary(args.frames, args.repeat, args.jumps, rng)
+        report.section("Tracking")
+        report.text(f"I2A accurate, tracking: {ms:.3f} ms per frame incl. prepare, {args.frames} rendered "
+                    f"frames drifting up to {span:.1f} px, rms {np.sqrt(np.mean(errs ** 2)):.4f} px, "
+                    f"max {np.max(errs):.4f} px.")
+        lock_summary(report, args.frames, args.repeat, args.jumps, rng)
+        report.write(args.markdown, options_note(parser, args))
         return
 
     import cv2
@@ -378,9 +389,13 @@ def main() -> None:
         "smooth 1/f^4 <=40": fourier_pairs("smooth", args.pairs, 40.0, rng),
         "shapes <=40": fourier_pairs("shapes", args.pairs, 40.0, rng),
     }
-    print(f"OpenCV {cv2.__version__}, 1 thread, MXCSR = {mxcsr:#06x} (FTZ+DAZ); "
-          f"{args.pairs} pairs per set, {N}x{N}, min of {args.repeat} runs per pair")
-    print(f"(phaseCorrelate before FTZ/DAZ was set: {before:.3f} ms/pair on the first set)")
+    report.section("Speed and accuracy")
+    report.text(f"OpenCV {cv2.__version__}, 1 thread, MXCSR = {mxcsr:#06x} (FTZ+DAZ); {args.pairs} pairs per set, "
+                f"{N} x {N}, the minimum of {args.repeat} runs per pair, one core of {cpu_model()} "
+                f"(phaseCorrelate before FTZ/DAZ was set: {before:.3f} ms a pair on the first set). "
+                "`ms/pair`: the median over the sets of each set's median; the speed ratio is against "
+                "phaseCorrelate; each set's error in px, rms / max. Targets for I2A accurate: <= 1 ms, >= 4x "
+                "faster than phaseCorrelate; tracking <= 0.6 ms a frame.")
     runs = methods()
     for run in runs.values():
         run(*small[0][:2])  # warm-up (allocations, DIS buffers)
@@ -388,25 +403,22 @@ def main() -> None:
     results = {name: {s: per_set[s][name] for s in sets} for name in runs}
 
     base = np.median([results["cv2.phaseCorrelate"][s][0] for s in sets])
-    header = f"{'method':20s} {'ms/pair':>8s} {'vs phaseCorr':>12s}"
-    for s in sets:
-        header += f" | {s + ' rms/max px':>30s}"
-    print(header)
-    print("-" * len(header))
+    rows = []
     for name, per_set in results.items():
         ms = float(np.median([per_set[s][0] for s in sets]))
-        line = f"{name:20s} {ms:8.3f} {base / ms:11.1f}x"
+        row = [name, f"{ms:.3f}", f"{base / ms:.1f}x"]
         for s in sets:
             e = per_set[s][1]
-            line += f" | {np.sqrt(np.mean(e ** 2)):14.4f} / {np.max(e):13.4f}"
-        print(line)
+            row.append(f"{np.sqrt(np.mean(e ** 2)):.4f} / {np.max(e):.4f}")
+        rows.append(row)
+    report.table(["method", "ms/pair", "vs phaseCorr", *sets], rows)
     ms, errs, span = tracking(renderer, camera, args.frames, max(1, args.repeat // 2))
-    print(f"{'I2A accurate, tracking':20s} {ms:8.3f} {base / ms:11.1f}x | {args.frames} rendered "
-          f"frames drifting up to {span:.1f} px from the snapshot, warm-started: rms "
-          f"{np.sqrt(np.mean(errs ** 2)):.4f} px, max {np.max(errs):.4f} px (ms per frame incl. prepare)")
-    hard_scene_summary(args.pairs, args.repeat, rng)
-    lock_summary(args.frames, args.repeat, args.jumps, rng)
-
+    report.text(f"I2A accurate, tracking: {ms:.3f} ms a frame incl. prepare ({base / ms:.1f}x phaseCorrelate's "
+                f"pair), {args.frames} rendered frames drifting up to {span:.1f} px from the snapshot, warm-started: "
+                f"rms {np.sqrt(np.mean(errs ** 2)):.4f} px, max {np.max(errs):.4f} px.")
+    hard_scene_summary(report, args.pairs, args.repeat, rng)
+    lock_summary(report, args.frames, args.repeat, args.jumps, rng)
+    report.write(args.markdown, options_note(parser, args))
 
 if __name__ == "__main__":
     main()
