@@ -27,6 +27,11 @@ Usage::
     python3 scripts/robustness_sweep.py --parts 2d-wind --seeds 0:2 --table /tmp/t.parquet \\
         --figures /tmp/fig                                       # a smoke test
     python3 scripts/robustness_sweep.py --figures-only           # redraw from the table
+    python3 scripts/robustness_sweep.py --markdown docs/results/robustness.md   # the results page, from the table
+
+``--markdown PATH`` writes the results page from ``--table`` and stops: no runs, the figures
+untouched (the tables are :func:`snaphover.sweeps.robustness_levels` and
+:func:`snaphover.sweeps.robustness_modes`, which the notebook shows too).
 """
 from __future__ import annotations
 
@@ -34,11 +39,13 @@ import argparse
 import pathlib
 import sys
 
-REPO = pathlib.Path(__file__).resolve().parents[1]
+from results_header import REPO, git_output, markdown_table, page_header, text_table, write_page
+
+from snaphover.sweeps import ROBUSTNESS_CONFIGURATIONS, ROBUSTNESS_MODES_W20
 
 #: W20 (m/s) of the wind sweeps; the mode comparisons at MODES_W20.
 WIND_LEVELS = (0.0, 2.5, 5.0, 7.5)
-MODES_W20 = 2.5
+MODES_W20 = ROBUSTNESS_MODES_W20
 #: Our configuration (the scenarios' default) and the paper's options.
 OURS = {"i2a_mode": "accurate", "derotate": True}
 MODE_ROWS = (
@@ -105,16 +112,15 @@ def config_label(i2a_mode: str, derotate: bool) -> str:
 
 def mode_rows(table, scenario: str):
     """The rows at MODES_W20 of one scenario, ours (from its wind part) and the paper's options,
-    with a ``configuration`` column, on the seeds every configuration has."""
-    t = table[(table["scenario"] == scenario) & (table["wind.w20"] == MODES_W20)].copy()
-    t["configuration"] = [config_label(m, d) for m, d in zip(t["i2a_mode"], t["derotate"])]
-    order = [config_label(OURS["i2a_mode"], OURS["derotate"])] + [config_label(r["i2a_mode"], r["derotate"])
-                                                                  for r in MODE_ROWS]
-    common = set.intersection(*[set(t.loc[t["configuration"] == c, "seed"]) for c in order if (t["configuration"] == c).any()]) \
-        if len(t) else set()
-    t = t[t["seed"].isin(common)]
-    t["configuration"] = t["configuration"].astype("category").cat.set_categories(order)
-    return t.sort_values(["configuration", "seed"])
+    with a ``configuration`` column (the figures' labels), on the seeds every configuration has."""
+    import pandas as pd
+
+    from snaphover import sweeps
+
+    t = sweeps.robustness_mode_runs(table, scenario)
+    t["configuration"] = pd.Categorical([config_label(m, d) for m, d in zip(t["i2a_mode"], t["derotate"])],
+                                        categories=[config_label(m, d) for m, d in ROBUSTNESS_CONFIGURATIONS])
+    return t
 
 
 def _bound(ax, scenario: str, metric: str) -> None:
@@ -177,47 +183,90 @@ def robustness_figures(table, directory: pathlib.Path):
     return written
 
 
-def _stats(values) -> str:
-    import numpy as np
+def _cm(value: float, digits: int = 1) -> str:
+    import math
 
-    v = np.asarray(values, dtype=float)
-    finite = v[np.isfinite(v)]
-    if not len(finite):
-        return "missing"
-    text = f"{np.median(finite) * 100:.1f} / {np.percentile(finite, 90) * 100:.1f} / {finite.max() * 100:.1f}"
-    return text + (f" ({len(v) - len(finite)} missing)" if len(finite) < len(v) else "")
+    return "missing" if not math.isfinite(value) else f"{value:.{digits}f}"
+
+
+def summary_tables(table):
+    """The page's two tables, (columns, rows, align) each: per scenario and W20 (the wind parts),
+    and per scenario and vision configuration at MODES_W20 (the mode parts)."""
+    from snaphover import sweeps
+
+    levels = sweeps.robustness_levels(table)
+    wind = (["scenario", "W20 (m/s)", "completed", "hold median (cm)", "hold p90 (cm)", "hold worst (cm)",
+             "within 8 cm", "estimate median (cm)", "estimate worst (cm)", "estimate missing",
+             "estimate within bound", "snapshot lost (runs)"],
+            [[r["scenario"], f"{r['W20 (m/s)']:g}", f"{r['completed']}/{r['runs']}", _cm(r["hold median (cm)"]),
+              _cm(r["hold p90 (cm)"]), _cm(r["hold worst (cm)"]), f"{100 * r['within 8 cm']:.0f} %",
+              _cm(r["estimate median (cm)"], 2), _cm(r["estimate worst (cm)"], 2), r["estimate missing"],
+              f"{100 * r['estimate within bound']:.0f} %", r["snapshot lost (runs)"]] for _, r in levels.iterrows()],
+            "lr" + "r" * 10)
+    modes = sweeps.robustness_modes(table).reset_index()
+    # beside the function's columns: the hold's 90th percentile and the share of frames after the
+    # snapshot that have a snapshot estimate (median over the runs)
+    extra = {}
+    for scenario in modes["scenario"].unique():
+        for config, rows in sweeps.robustness_mode_runs(table, scenario).groupby("configuration", observed=True):
+            extra[(scenario, config)] = (100 * rows["max_distance_from_snapshot"].quantile(0.9),
+                                         100 * rows["snapshot_position_finite_fraction"].median())
+    mode = (["scenario", "configuration", "completed", "hold median (cm)", "hold p90 (cm)", "hold worst (cm)",
+             "snapshot estimate exists (frames, median)", "estimate median (cm)", "estimate missing (runs)",
+             "snapshot lost (runs)"],
+            [[r["scenario"], r["configuration"], f"{r['completed']}/{r['runs']}", _cm(r["hold_median_cm"]),
+              _cm(extra[(r["scenario"], r["configuration"])][0]), _cm(r["hold_worst_cm"]),
+              f"{extra[(r['scenario'], r['configuration'])][1]:.0f} %", _cm(r["estimate_median_cm"], 2),
+              r["estimate_missing"], r["snapshot_lost_runs"]] for _, r in modes.iterrows()],
+            "ll" + "r" * 8)
+    return wind, mode
 
 
 def robustness_text(table) -> str:
-    """Markdown tables: per scenario and W20 (and per configuration at MODES_W20) the runs
-    completed, and median / 90th percentile / worst (cm) of the hold and estimate errors."""
-    lines = []
-    wind = table[table["part"].str.endswith("-wind")]
-    for scenario in ("snapshot-2d", "snapshot-3d"):
-        t = wind[wind["scenario"] == scenario]
-        if not len(t):
-            continue
-        metrics = FIGURE_METRICS[scenario][:2]
-        lines += [f"\n{scenario} ({t['seed'].nunique()} seeds; cm: median / 90th percentile / worst, "
-                  "over the runs that have the value)\n",
-                  "| W20 (m/s) | completed | " + " | ".join(metrics) + " | snapshot lost (runs) |",
-                  "|---:|---:|" + "---:|" * len(metrics) + "---:|"]
-        for w20, rows in t.groupby("wind.w20"):
-            lost = int((rows["snapshot_lost_frames"].fillna(0) > 0).sum())
-            lines.append(f"| {w20:g} | {int(rows['completed'].sum())}/{len(rows)} | "
-                         + " | ".join(_stats(rows[m]) for m in metrics) + f" | {lost} |")
-    for scenario in ("snapshot-2d", "snapshot-3d"):
-        if not (table["part"] == f"{scenario[-2:]}-modes").any():
-            continue
-        t = mode_rows(table, scenario)
-        metrics = FIGURE_METRICS[scenario][:2]
-        lines += [f"\n{scenario} at W20 = {MODES_W20} m/s ({t['seed'].nunique()} seeds)\n",
-                  "| configuration | completed | " + " | ".join(metrics) + " | snapshot estimate exists (frames, median) |",
-                  "|---|---:|" + "---:|" * len(metrics) + "---:|"]
-        for config, rows in t.groupby("configuration", observed=True):
-            lines.append(f"| {config.replace(chr(10), ' ')} | {int(rows['completed'].sum())}/{len(rows)} | "
-                         + " | ".join(_stats(rows[m]) for m in metrics)
-                         + f" | {100 * rows['snapshot_position_finite_fraction'].median():.0f} % |")
+    """The summary tables as aligned text (what a sweep prints at its end)."""
+    return "\n\n".join(text_table(*t) for t in summary_tables(table))
+
+
+def robustness_page(table, table_path: pathlib.Path, command: str) -> str:
+    """The results page (docs/results/robustness.md): the tables of the stored sweep and its figures."""
+    from snaphover import acceptance
+
+    (wind_cols, wind_rows, wind_align), (mode_cols, mode_rows_, mode_align) = summary_tables(table)
+    hold, bound_2d, bound_3d = (100 * acceptance.HOLD, 100 * acceptance.SNAPSHOT_RMS_2D,
+                                100 * acceptance.HEIGHT_RMS_3D)
+    try:
+        shown = table_path.resolve().relative_to(REPO)
+    except ValueError:
+        shown = table_path
+    made = git_output("log", "-1", "--format=commit %h, %as", "--", str(table_path)) or "not committed"
+    seeds = {part: rows["seed"].nunique() for part, rows in table.groupby("part")}
+    runs = len(table)
+    backends = ", ".join(sorted(table["render.backend"].astype(str).unique()))
+    notes = [f"From the stored table `{shown}` ({runs} runs of 10 s; last changed at {made}; "
+             + ", ".join(f"{part}: {n} seeds" for part, n in seeds.items())
+             + f"; rendered with the {backends} backend), written by `python3 scripts/robustness_sweep.py "
+             "--workers 2` in two calls, `--parts 2d-wind,2d-modes,3d-wind` then `--parts 3d-modes "
+             "--mode-seeds 0:30` (resumable). The figures are the script's, drawn from the same table."]
+    lines = [page_header("Robustness over seeds, gust strength and vision options", command, notes),
+             "The 2D (`snapshot-2d`) and 3D (`snapshot-3d`) snapshot scenarios at several Dryden gust strengths "
+             "W20 in their own configuration (accurate I2A, derotation), and at W20 = "
+             f"{MODES_W20:g} m/s with the paper's single-step I2A and without derotation, each alone and both "
+             "together. A run that stopped (status not ok) counts as outside every bound; an estimate error is "
+             "missing for a run with any frame without the estimate. Notebook 09 plots the same table, checks "
+             "what its text says and re-runs stored rows bit for bit.", "",
+             "## Against gust strength", "",
+             "The hold: the largest distance from the snapshot point after the snapshot (truth). The estimate "
+             f"error, rms over the frames after the snapshot: 2D the snapshot position (bound {bound_2d:g} cm), "
+             f"3D the height (bound {bound_3d:g} cm). `within {hold:g} cm`, `estimate within bound`: the share of "
+             "all runs that completed within the bound (the acceptance bounds, stated for seeds 0-9 at W20 = "
+             "5 m/s). Median, 90th percentile and worst over the runs that have the value.", "",
+             markdown_table(wind_cols, wind_rows, wind_align), "",
+             "![Hold, estimate error and completed runs against W20, 2D and 3D](../images/robustness_wind.png)", "",
+             f"## The paper's vision options at W20 = {MODES_W20:g} m/s", "",
+             "Each option switched back alone, and both, on the seeds every configuration has; the rest of the "
+             "configuration (the similarity registration, its lock check, the IMU-aided flow) stays.", "",
+             markdown_table(mode_cols, mode_rows_, mode_align), "",
+             "![The paper's I2A and derotation options](../images/robustness_modes.png)", ""]
     return "\n".join(lines)
 
 
@@ -238,6 +287,8 @@ def main(argv=None) -> int:
                    help="render backend of every run, recorded in the table (default cpu: what auto picks "
                         "without a GPU; determinism holds per backend)")
     p.add_argument("--figures-only", action="store_true", help="redraw the figures from --table")
+    p.add_argument("--markdown", type=pathlib.Path, default=None, metavar="PATH",
+                   help="write the results page from --table and stop (no runs, no figures)")
     args = p.parse_args(argv)
 
     import pandas as pd
@@ -245,6 +296,13 @@ def main(argv=None) -> int:
     from snaphover import sweeps
 
     table_path = pathlib.Path(args.table)
+    if args.markdown is not None:
+        from results_header import command_line
+
+        write_page(args.markdown, robustness_page(pd.read_parquet(table_path), table_path,
+                                                  command_line(argv, __file__)))
+        print(f"wrote {args.markdown}", file=sys.stderr)
+        return 0
     if not args.figures_only:
         parts = [s.strip() for s in args.parts.split(",") if s.strip()]
         unknown = sorted(set(parts) - set(PARTS))

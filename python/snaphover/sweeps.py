@@ -647,6 +647,123 @@ def robustness_table() -> pd.DataFrame:
     return pd.read_parquet(io.BytesIO(data))
 
 
+#: The gust strength (W20, m/s) at which the robustness sweep compares vision configurations.
+ROBUSTNESS_MODES_W20 = 2.5
+#: The robustness sweep's vision configurations at ROBUSTNESS_MODES_W20, (i2a_mode, derotate) ->
+#: label; the first is the scenarios' own.
+ROBUSTNESS_CONFIGURATIONS = {
+    ("accurate", True): "ours: accurate I2A, derotation",
+    ("paper", True): "paper I2A, derotation",
+    ("accurate", False): "accurate I2A, no derotation",
+    ("paper", False): "paper's own: paper I2A, no derotation",
+}
+#: Per scenario, the estimate error the robustness summaries bound, and its bound (m): the 2D
+#: snapshot position, the 3D height (:mod:`snaphover.acceptance`).
+ROBUSTNESS_ESTIMATES = {"snapshot-2d": ("snapshot_position_rms_error", "SNAPSHOT_RMS_2D"),
+                        "snapshot-3d": ("height_estimate_rms_error", "HEIGHT_RMS_3D")}
+
+
+def _robustness_estimate(scenario: str) -> Tuple[str, float]:
+    from . import acceptance
+
+    metric, bound = ROBUSTNESS_ESTIMATES[scenario]
+    return metric, float(getattr(acceptance, bound))
+
+
+def robustness_levels(table: Optional[pd.DataFrame] = None) -> pd.DataFrame:
+    """Per scenario and gust strength, what the robustness sweep's wind parts give.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame, optional
+        Rows as :func:`robustness_table` returns them (default: that table); only the rows of
+        the ``*-wind`` parts count.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (scenario, W20): the runs and how many completed; the hold (the largest
+        distance from the snapshot point after the snapshot, cm: median, 90th percentile and
+        worst); the fraction of runs that completed within 8 cm; the estimate error (cm: median
+        and worst; the runs where it is missing) and the fraction of runs that completed within
+        its bound (:data:`ROBUSTNESS_ESTIMATES`); the runs whose snapshot was lost at some frame.
+    """
+    import pandas as pd
+
+    from . import acceptance
+
+    if table is None:
+        table = robustness_table()
+    wind = table[table["part"].str.endswith("-wind")]
+    rows = []
+    for (scenario, w20), g in wind.groupby(["scenario", "wind.w20"]):
+        estimate, bound = _robustness_estimate(str(scenario))
+        hold, err = g["max_distance_from_snapshot"], g[estimate]
+        ok = g["completed"]
+        rows.append({"scenario": scenario, "W20 (m/s)": w20, "runs": len(g), "completed": int(ok.sum()),
+                     "hold median (cm)": 100 * hold.median(), "hold p90 (cm)": 100 * hold.quantile(0.9),
+                     "hold worst (cm)": 100 * hold.max(), "within 8 cm": float((ok & (hold < acceptance.HOLD)).mean()),
+                     "estimate median (cm)": 100 * err.median(), "estimate worst (cm)": 100 * err.max(),
+                     "estimate missing": int(err.isna().sum()),
+                     "estimate within bound": float((ok & (err < bound)).mean()),
+                     "snapshot lost (runs)": int((g["snapshot_lost_frames"] > 0).sum())})
+    return pd.DataFrame(rows)
+
+
+def robustness_mode_runs(table: pd.DataFrame, scenario: str) -> pd.DataFrame:
+    """The rows of one scenario at :data:`ROBUSTNESS_MODES_W20` with a ``configuration`` column (the labels
+    of :data:`ROBUSTNESS_CONFIGURATIONS`, in that order), on the seeds every configuration has."""
+    import pandas as pd
+
+    t = table[(table["scenario"] == scenario) & (table["wind.w20"] == ROBUSTNESS_MODES_W20)].copy()
+    t["configuration"] = [ROBUSTNESS_CONFIGURATIONS[(m, bool(d))] for m, d in zip(t["i2a_mode"], t["derotate"])]
+    seeds = set.intersection(*(set(g["seed"]) for _, g in t.groupby("configuration")))
+    t = t[t["seed"].isin(seeds)]
+    t["configuration"] = pd.Categorical(t["configuration"], categories=list(ROBUSTNESS_CONFIGURATIONS.values()))
+    return t.sort_values(["configuration", "seed"])
+
+
+def robustness_modes(table: Optional[pd.DataFrame] = None) -> pd.DataFrame:
+    """Per scenario and vision configuration at :data:`ROBUSTNESS_MODES_W20`, what the robustness sweep gives.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame, optional
+        Rows as :func:`robustness_table` returns them (default: that table).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by configuration (:data:`ROBUSTNESS_CONFIGURATIONS`), one row per scenario that
+        has a ``*-modes`` part and configuration, on the seeds every configuration has: the
+        runs, how many completed, the hold (cm: median and worst), the estimate error (cm:
+        median; the runs where it is missing) and the runs whose snapshot was lost.
+    """
+    import pandas as pd
+
+    if table is None:
+        table = robustness_table()
+    out = []
+    for scenario in ("snapshot-2d", "snapshot-3d"):
+        if not (table["part"] == f"{scenario[-2:]}-modes").any():
+            continue
+        estimate, _ = _robustness_estimate(scenario)
+        t = robustness_mode_runs(table, scenario)
+        per = t.groupby("configuration", observed=True).agg(
+            runs=("seed", "size"), completed=("completed", "sum"),
+            hold_median_cm=("max_distance_from_snapshot", lambda v: 100 * v.median()),
+            hold_worst_cm=("max_distance_from_snapshot", lambda v: 100 * v.max()),
+            estimate_median_cm=(estimate, lambda v: 100 * v.median()),
+            estimate_missing=(estimate, lambda v: int(v.isna().sum())),
+            snapshot_lost_runs=("snapshot_lost_frames", lambda v: int((v > 0).sum())))
+        per.insert(0, "scenario", scenario)
+        out.append(per)
+    if not out:
+        return pd.DataFrame(columns=["scenario", "runs", "completed", "hold_median_cm", "hold_worst_cm",
+                                     "estimate_median_cm", "estimate_missing", "snapshot_lost_runs"])
+    return pd.concat(out)
+
+
 # --- grid values written as text (``snaphover sweep --set KEY=V1,V2,...``) ------------------------
 def parse_grid_values(text: str) -> List[Any]:
     """The values of one ``--set KEY=V1,V2,...``: a Python literal tuple gives its items
