@@ -38,7 +38,7 @@ import pathlib
 import sys
 from typing import Any
 
-from results_header import REPO, header
+from results_header import REPO, command_line, git_output, page_header, write_page
 
 import snaphover as sh
 from snaphover.gust_study import (
@@ -111,9 +111,8 @@ def run(args) -> "Any":
     return merged[[c for c in keep if c in merged.columns]]
 
 
-def page(summary, seeds: str, figure_name: str, answer: str) -> str:
-    lines = ["# The paper's gust swings: which unstated assumption gives them", "",
-             f"Made by `scripts/paper_gusts.py --seeds {seeds}` at {header()}.", "",
+def page(summary, command: str, notes, figure_name: str, answer: str) -> str:
+    lines = [page_header("The paper's gust swings: which unstated assumption gives them", command, notes),
              "The 2D snapshot run in W20 = 5 m/s Dryden gusts, each variant flown with its height and yaw "
              "loops retuned by the ITAE tuner (disturbance rejection) on its own linearisation (the other "
              "loops: the scenario's; \"SPEC, shipped gains\": the scenario as it ships). "
@@ -185,7 +184,13 @@ def main(argv=None) -> int:
     answer_path = pathlib.Path(args.answer)
     answer = answer_path.read_text().strip() if answer_path.exists() else "(not written yet)"
     page_path = pathlib.Path(args.page)
-    page_path.write_text(page(summary, args.seeds, figure_path.name, answer))
+    notes = []
+    if args.figures_only:  # the runs were made earlier: say which, and when the table last changed
+        seeds = sorted(int(s) for s in table["seed"].unique())
+        made = git_output("log", "-1", "--format=commit %h, %as", "--", str(table_path)) or "not committed"
+        notes.append(f"From the stored table ({len(table)} runs, seeds {seeds[0]}-{seeds[-1]}; last changed at "
+                     f"{made}), made by `python3 scripts/paper_gusts.py --seeds {seeds[0]}:{seeds[-1] + 1}`.")
+    write_page(page_path, page(summary, command_line(argv, __file__), notes, figure_path.name, answer))
     print(summary.to_string(), file=sys.stderr)
     print(f"wrote {'' if args.figures_only else f'{table_path}, '}{figure_path}, {page_path}", file=sys.stderr)
     return 0

@@ -56,7 +56,9 @@ Pass/fail and exit status: the acceptance is judged per vision variant (``pass``
 ``dc_motor / ideal``); the exit status is 1 if any acceptance row fails for ``dc_motor/vision``
 (the default model; if that variant is not run, for any vision variant that is), else 0.
 ``--json PATH`` writes every run's metrics (strict JSON, NaN -> null), the rows and the
-verdicts; ``--markdown PATH`` writes the table (and the completion count) for the README.
+verdicts; ``--markdown PATH`` writes the results page (docs/results/paper_table.md): the header
+of scripts/results_header.py (the command, commit, date and machine), what the columns are, the
+table and the completion count.
 """
 from __future__ import annotations
 
@@ -71,6 +73,7 @@ from dataclasses import dataclass
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
+from results_header import command_line, page_header, write_page
 
 from snaphover import acceptance
 
@@ -405,7 +408,7 @@ def markdown_table(rows: Sequence[Dict[str, Any]], records: Sequence[Dict[str, A
                    backend: str = "") -> str:
     by_key = {(r.case, r.key): r for r in ROWS}
     vision = [v for v in variants if VARIANTS[v][1] == "vision"]
-    header = ["scenario", "metric", "paper reports", "acceptance (SPEC 8)"]
+    header = ["scenario", "metric", "paper reports", "acceptance"]
     for v in variants:
         header += [f"{VARIANTS[v][2]} median", f"{VARIANTS[v][2]} worst"]
     header.append("pass (" + " / ".join(v.split("/")[0] for v in vision) + ")")
@@ -447,6 +450,30 @@ def markdown_table(rows: Sequence[Dict[str, Any]], records: Sequence[Dict[str, A
         for rec in failed:
             notes.append(f"- {rec['case']} {rec['variant']} seed {rec['seed']}: {rec['status']}")
     return "\n".join(lines + notes) + "\n"
+
+
+PAGE_TITLE = "The paper's numbers against the simulator's"
+
+
+def results_page(table: str, command: str, elapsed: float, workers: int) -> str:
+    """The results page: the header, what is run and what the columns are, then the table."""
+    variants = "; ".join(f"`{v}` ({VARIANTS[v][2]})" for v in VARIANTS)
+    intro = (
+        "The paper's three experiments in Dryden gusts of W20 = 5 m/s, the 2D snapshot (`snapshot-2d`), the 3D "
+        "snapshot hover (`snapshot-3d`) and the bootstrapped take-off (`takeoff`), and the 2D run in calm air "
+        "(wind off, vibration on), each over seeds and in four variants: " + variants + ". `dc_motor` is the "
+        "default drivetrain, `ideal` the infinitely stiff one (flown with the gains tuned for the DC motor); "
+        "truth feedback takes the outer loop's position and velocity (in 3D and take-off the height too) from "
+        "truth on the same seeds and gusts, damping until the snapshot and then holding the snapshot point as "
+        "the vision runs do; `paper conditions` flies `conditions = \"paper\"`, the gust conditions under which "
+        "the model gives the paper's gust swings ([the gust study](paper_gusts.md)).")
+    columns = (
+        "Columns: what the paper reports; the acceptance bound the simulator must meet (the model page, "
+        "section *Acceptance bounds*; empty for a metric that is only reported); then the median and the worst "
+        "over the seeds for each variant; and whether the acceptance rows pass, per vision variant. The exit "
+        "status of the script is 1 if any acceptance row fails for `dc_motor/vision`.")
+    timing = f"The runs took {elapsed / 60:.1f} min of wall time with {workers} worker process(es)."
+    return page_header(PAGE_TITLE, command, [intro, columns, timing]) + "\n" + table
 
 
 # Command line ------------------------------------------------------------------------------
@@ -519,8 +546,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     sys.stdout.write(("\nAcceptance: all rows pass" if passed else
                       f"\nAcceptance: {len(failing)} row(s) fail for {', '.join(gate)}") + "\n")
     if args.markdown is not None:
-        args.markdown.parent.mkdir(parents=True, exist_ok=True)
-        args.markdown.write_text(text)
+        write_page(args.markdown, results_page(text, command_line(argv, __file__), elapsed, args.workers))
     if args.json is not None:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         done = sum(1 for r in records if r["completed"])

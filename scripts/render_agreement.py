@@ -17,7 +17,7 @@ import pathlib
 import sys
 
 import numpy as np
-from results_header import header
+from results_header import command_line, page_header, write_page
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 
@@ -61,10 +61,7 @@ def main() -> int:
             lines.append(f"| {name} | {size} | {backend} | {worst} | {mean:.4f} | {over / count:.1e} |")
             print(lines[-1], flush=True)
     text = "\n".join([
-        "# The cpu backend against OpenGL",
-        "",
-        f"Made by `scripts/render_agreement.py --poses {args.poses}` at {header()}.",
-        "",
+        page_header("The cpu backend against OpenGL", command_line()),
         f"{args.poses} random poses per texture (0.1-5 m, tilts up to 45 deg, any heading, over tile seams), "
         "each rendered gray and RGB; differences in gray levels over every value of every image. "
         f"Bounds: max <= {MAX_DIFFERENCE}, mean <= {MEAN_DIFFERENCE}.",
@@ -75,8 +72,7 @@ def main() -> int:
         "",
     ])
     if args.markdown is not None:
-        args.markdown.parent.mkdir(parents=True, exist_ok=True)
-        args.markdown.write_text(text)
+        write_page(args.markdown, text)
     print(f"all within the bounds: {ok}")
     return 0 if ok else 1
 

@@ -47,7 +47,7 @@ def test_table_rows_and_strict_json(tmp_path, capsys):
     # The table: one row per (scenario, metric), the columns of every variant and the verdict.
     lines = [l for l in printed.out.splitlines() if l.startswith("|")]
     header = [c.strip() for c in lines[0].strip("|").split("|")]
-    assert header[:4] == ["scenario", "metric", "paper reports", "acceptance (SPEC 8)"]
+    assert header[:4] == ["scenario", "metric", "paper reports", "acceptance"]
     assert header[4:12] == ["dc_motor vision median", "dc_motor vision worst", "ideal vision median",
                             "ideal vision worst", "dc_motor truth fb median", "dc_motor truth fb worst",
                             "paper conditions vision median", "paper conditions vision worst"]
@@ -67,7 +67,11 @@ def test_table_rows_and_strict_json(tmp_path, capsys):
     assert "missing (1)" in snapshot_rms and "**FAIL**" in snapshot_rms
     assert f"Runs completed: {data['completed']}/16" in printed.out
     assert "duration overridden to 2 s" in printed.out
-    assert out_md.read_text() in printed.out
+    # The page: the header (the command that made it), then the printed table.
+    page = out_md.read_text()
+    assert page.startswith(f"# {paper_table.PAGE_TITLE}\n") and "Made by `python3 scripts/paper_table.py --seeds 0:1" in page
+    table = printed.out[:printed.out.index("\nAcceptance:")]
+    assert table in page
     assert "paper table" in printed.err  # the tqdm bar
 
 
