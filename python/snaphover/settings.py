@@ -72,6 +72,7 @@ def conditions_settings(name: str) -> Dict[str, Any]:
     return dict(json.loads(text)["settings"])
 
 
+# The shortcuts' and every field's unit, range and meaning for the docs' table of settings: _setting_info.py.
 _ALIASES = {
     "w20": "wind.w20",
     "mean_wind": "wind.mean_wind_ned",
