@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import pathlib
+import sys
 
 import snaphover
 
@@ -19,12 +20,16 @@ copyright = "the snaphover authors"
 release = snaphover.__version__
 version = release
 
+# docs/_ext/snaphover_docs.py: the tables generated from the code (settings, command line).
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent / "_ext"))
+
 extensions = [
     "myst_nb",  # MyST Markdown pages and notebooks
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
     "sphinx.ext.mathjax",
     "numpydoc",
+    "snaphover_docs",
 ]
 # .rst first: autosummary writes the API pages it generates with the first suffix.
 source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
@@ -51,6 +56,8 @@ nitpick_ignore_regex = [
 ]
 
 html_theme = "pydata_sphinx_theme"
+html_static_path = ["_static"]
+html_css_files = ["snaphover.css"]  # the generated tables' layout
 html_title = f"snaphover {release}"
 html_theme_options = {"navigation_with_keys": False, "show_toc_level": 2}
 
