@@ -457,16 +457,17 @@ PAGE_TITLE = "The paper's numbers against the simulator's"
 
 def results_page(table: str, command: str, elapsed: float, workers: int) -> str:
     """The results page: the header, what is run and what the columns are, then the table."""
-    variants = "; ".join(f"`{v}` ({VARIANTS[v][2]})" for v in VARIANTS)
     intro = (
         "The paper's three experiments in Dryden gusts of W20 = 5 m/s, the 2D snapshot (`snapshot-2d`), the 3D "
         "snapshot hover (`snapshot-3d`) and the bootstrapped take-off (`takeoff`), and the 2D run in calm air "
-        "(wind off, vibration on), each over seeds and in four variants: " + variants + ". `dc_motor` is the "
-        "default drivetrain, `ideal` the infinitely stiff one (flown with the gains tuned for the DC motor); "
-        "truth feedback takes the outer loop's position and velocity (in 3D and take-off the height too) from "
-        "truth on the same seeds and gusts, damping until the snapshot and then holding the snapshot point as "
-        "the vision runs do; `paper conditions` flies `conditions = \"paper\"`, the gust conditions under which "
-        "the model gives the paper's gust swings ([the gust study](paper_gusts.md)).")
+        "(wind off, vibration on), each over seeds and in four variants, the column groups: "
+        f"*{VARIANTS['dc_motor/vision'][2]}*, the default DC-motor drivetrain with the scenario's vision loop; "
+        f"*{VARIANTS['ideal/vision'][2]}*, the infinitely stiff drivetrain, flown with the gains tuned for the "
+        f"DC motor; *{VARIANTS['dc_motor/truth'][2]}*, the outer loop's position and velocity (in 3D and "
+        "take-off the height too) from truth on the same seeds and gusts, damping until the snapshot and then "
+        f"holding the snapshot point as the vision runs do; *{VARIANTS['paper/vision'][2]}*, the vision loop "
+        "under `conditions = \"paper\"`, the gust conditions under which the model gives the paper's gust "
+        "swings ([the gust study](paper_gusts.md)).")
     columns = (
         "Columns: what the paper reports; the acceptance bound the simulator must meet (the model page, "
         "section *Acceptance bounds*; empty for a metric that is only reported); then the median and the worst "
