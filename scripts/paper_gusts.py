@@ -19,7 +19,7 @@ by the project's ITAE tuner (snaphover.tuning.tune_itae) on that variant's own l
 
 Each variant runs seeds 0-9 with vision feedback and with truth feedback (horizontal_source =
 truth); the default gains of the scenario ("SPEC, shipped gains") are flown once as the link
-to the README's comparison table. Reported per variant and feedback: the height range over the
+to the paper table (docs/results/paper_table.md). Reported per variant and feedback: the height range over the
 whole run and after the snapshot, the heading range, the hold error (largest distance from
 the snapshot point) and the snapshot estimate's rms error, each as median and worst.
 

@@ -31,9 +31,10 @@ def git_output(*args: str) -> str:
 
 
 def commit() -> str:
-    """'commit <sha>', with ' (and uncommitted changes)' when tracked files differ from it."""
+    """'commit <sha>', with ' (and uncommitted changes)' when tracked files other than the results
+    pages (docs/results/, which the scripts write one after another) differ from it."""
     sha = git_output("rev-parse", "--short", "HEAD") or "unknown"
-    dirty = git_output("status", "--porcelain", "--untracked-files=no")
+    dirty = git_output("status", "--porcelain", "--untracked-files=no", "--", ".", ":(exclude)docs/results")
     return f"commit {sha}" + (" (and uncommitted changes)" if dirty else "")
 
 

@@ -17,7 +17,7 @@ the table of every run (the settings, seed, the hold and estimate metrics, statu
 to ``python/snaphover/data/robustness.parquet`` (small; package data, so that
 ``notebooks/09_robustness.ipynb`` finds it wherever it runs, through
 ``snaphover.sweeps.robustness_table()``; the notebook re-runs a few of its rows to check they
-reproduce bit for bit) and the figures to ``docs/images/robustness_*.png`` (README, "Robustness").
+reproduce bit for bit) and the figures to ``docs/images/robustness_*.png`` (the results page, docs/results/robustness.md).
 
 Usage::
 
