@@ -18,11 +18,14 @@ def add_markdown_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--markdown", type=pathlib.Path, default=None, metavar="PATH",
                         help="also write what is printed as a results page (Markdown), e.g. "
                              "docs/results/benchmark_<name>.md")
+    parser.add_argument("--note", default="", metavar="TEXT",
+                        help="a sentence for the page's header, e.g. why the run is shorter than the default")
 
 
 def options_note(parser: argparse.ArgumentParser, args: argparse.Namespace) -> list:
     """The page's note on a run with other options than the defaults (e.g. fewer repeats)."""
-    changed = changed_options(parser, args)
+    changed = changed_options(parser, args, ignore=("markdown", "note"))
+    note = [args.note] if getattr(args, "note", "") else []
     if not changed:
-        return ["Every option at its default."]
-    return ["Options not at their defaults: " + ", ".join(changed) + "."]
+        return note + ["Every option at its default."]
+    return note + ["Options not at their defaults: " + ", ".join(changed) + "."]
