@@ -59,10 +59,22 @@ def header() -> str:
             f"Python {platform.python_version()}")
 
 
-def command_line(argv: Optional[Sequence[str]] = None, script: Optional[str] = None) -> str:
+def command_line(argv: Optional[Sequence[str]] = None, script: Optional[str] = None,
+                 drop: Sequence[str] = ()) -> str:
     """The command that ran this script, as a user would type it from the repository's root:
-    ``python3 <script relative to the repository> <arguments>`` (default: sys.argv)."""
+    ``python3 <script relative to the repository> <arguments>`` (default: sys.argv), without the
+    options in ``drop`` and their values (e.g. ``--note``, whose text the page shows anyway)."""
     argv = list(sys.argv[1:] if argv is None else argv)
+    kept: List[str] = []
+    skip = False
+    for arg in argv:
+        if skip:
+            skip = False
+        elif arg in drop:
+            skip = True
+        elif not any(arg.startswith(d + "=") for d in drop):
+            kept.append(arg)
+    argv = kept
     path = pathlib.Path(script or sys.argv[0]).resolve()
     try:
         shown = str(path.relative_to(REPO))
@@ -176,8 +188,9 @@ class Report:
 
     def write(self, path: Optional[pathlib.Path], notes: Iterable[str] = (), argv: Optional[Sequence[str]] = None,
               script: Optional[str] = None) -> None:
-        """Write the page to ``path`` (nothing if None); the command is this process's."""
+        """Write the page to ``path`` (nothing if None); the command is this process's (its
+        ``--note``, which is among the notes, left out)."""
         if path is None:
             return
-        write_page(path, self.markdown(command_line(argv, script), notes))
+        write_page(path, self.markdown(command_line(argv, script, drop=("--note",)), notes))
         self._print(f"wrote {path}")

@@ -19,6 +19,8 @@ def test_the_header_names_the_command_commit_and_machine():
     command = results_header.command_line(["--seeds", "0:2", "--markdown", str(REPO / "docs" / "x.md")],
                                           script=str(REPO / "scripts" / "paper_table.py"))
     assert command == "python3 scripts/paper_table.py --seeds 0:2 --markdown docs/x.md"
+    assert results_header.command_line(["--note", "a b", "--runs", "3", "--note=c"], script="x.py",
+                                       drop=("--note",)).endswith("x.py --runs 3")
     page = results_header.page_header("A title", command, ["A note."])
     lines = page.splitlines()
     assert lines[0] == "# A title" and lines[2].startswith(f"Made by `{command}` at commit ")
