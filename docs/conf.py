@@ -20,12 +20,16 @@ copyright = "the snaphover authors"
 release = snaphover.__version__
 version = release
 
+# docs/_ext/snaphover_docs.py: the tables generated from the code (settings, command line).
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent / "_ext"))
+
 extensions = [
     "myst_nb",  # MyST Markdown pages and notebooks
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
     "sphinx.ext.mathjax",
     "numpydoc",
+    "snaphover_docs",
 ]
 # .rst: the API pages (docs/_ext/apiref.py writes them).
 source_suffix = {".rst": "restructuredtext", ".md": "myst-nb", ".ipynb": "myst-nb"}
@@ -78,6 +82,7 @@ html_theme = "pydata_sphinx_theme"
 # typeset), which scripts/check_docs_browser.py reads from headless Chromium.
 html_static_path = ["_static"]
 html_js_files = ["selfcheck.js"]
+html_css_files = ["snaphover.css"]  # the generated tables' layout
 html_title = f"snaphover {release}"
 html_theme_options = {"navigation_with_keys": False, "show_toc_level": 2}
 
