@@ -16,11 +16,11 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
 # Debian's split OpenCV -dev packages ship no CMake config: try it, then fall back to paths.
-find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV QUIET COMPONENTS core imgproc)
 if(NOT OpenCV_FOUND)
   find_path(OpenCV_INCLUDE_DIRS opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
   set(OpenCV_LIBS)
-  foreach(component core imgproc imgcodecs)
+  foreach(component core imgproc)
     find_library(OpenCV_${component}_LIBRARY opencv_${component} REQUIRED)
     list(APPEND OpenCV_LIBS ${OpenCV_${component}_LIBRARY})
   endforeach()

@@ -8,8 +8,10 @@ cd "$(dirname "$0")/.."
 # (libegl-dev), Mesa's EGL vendor library (libegl-mesa0) and its llvmpipe driver
 # (libgl1-mesa-dri). OSMesa: libosmesa6-dev (Debian 12 still has it; Mesa 25.1 removed it).
 # cmake: scripts/check_egl_only.sh builds the render library without OSMesa.
+# OpenCV: core and imgproc only; image files are decoded in Python (Pillow), not by OpenCV's
+# imgcodecs, which would bring GDAL and its libraries.
 packages=(build-essential cmake libeigen3-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libosmesa6-dev
-          libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev)
+          libopencv-core-dev libopencv-imgproc-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

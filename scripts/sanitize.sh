@@ -59,7 +59,7 @@ fi
 # chosen tests do not import).
 "$VENV/bin/python" -m pip install --quiet --upgrade pip
 "$VENV/bin/python" -m pip install --quiet "scikit-build-core>=0.8" "pybind11>=2.11" cmake ninja \
-  "numpy>=1.22" "scipy>=1.8" "matplotlib>=3.5" "tqdm>=4.60" "pytest>=7" hypothesis
+  "numpy>=1.22" "scipy>=1.8" "matplotlib>=3.5" "tqdm>=4.60" "pillow>=6.2" "pytest>=7" hypothesis
 # RelWithDebInfo: -O2 -g (line numbers in the reports), NDEBUG as in the release build.
 "$VENV/bin/python" -m pip install --quiet --no-build-isolation --no-deps --force-reinstall \
   -Cbuild-dir="$BUILD_DIR" -Ccmake.build-type=RelWithDebInfo \

@@ -38,10 +38,6 @@ bool is_path(const py::handle& object) {
   return py::isinstance<py::str>(object) || py::hasattr(object, "__fspath__");
 }
 
-std::string fspath(const py::handle& object) {
-  return py::str(py::module_::import("os").attr("fspath")(object)).cast<std::string>();
-}
-
 Eigen::Vector3d vector3(const py::handle& object, const char* name) {
   py::array_t<double> a;
   try {
@@ -92,6 +88,16 @@ Texture texture_from_array(const py::handle& object, const char* name) {
   return texture;
 }
 
+
+namespace {
+
+// An image file's texture: decoded in Python (snaphover/_images.py, Pillow), since the core reads
+// no files. Its ValueError for a missing or unreadable file reaches the caller unchanged.
+Texture texture_from_file(const py::handle& path) {
+  return texture_from_array(py::module_::import("snaphover._images").attr("read_texture")(path), "image");
+}
+
+}  // namespace
 
 void bind_render(py::module_& m) {
   py::class_<Camera>(m, "Camera", R"doc(
@@ -177,11 +183,13 @@ Build it with ``Ground.from_image``, ``Ground.from_tiles`` or ``Ground.default``
       .def_static(
           "from_image",
           [](const py::object& image, double metres_per_texel) {
-            if (is_path(image)) return Ground::from_file(fspath(image), metres_per_texel);
+            if (is_path(image)) return Ground(texture_from_file(image), metres_per_texel);
             return Ground(texture_from_array(image, "image"), metres_per_texel);
           },
           py::arg("image"), py::arg("metres_per_texel") = Ground::kDefaultMetresPerTexel,
-          "Ground from a uint8 array (H, W) gray or (H, W, 3) RGB, or from an image file path.")
+          "Ground from a uint8 array (H, W) gray or (H, W, 3) RGB, or from an image file path (any format Pillow "
+          "reads: gray stays gray, colour becomes RGB with alpha dropped, 16-bit samples keep their high byte; "
+          "ValueError for a missing or unreadable file).")
       .def_static(
           "from_tiles",
           [](const py::sequence& tiles, std::pair<int, int> grid, double metres_per_texel) {
@@ -199,7 +207,7 @@ Build it with ``Ground.from_image``, ``Ground.from_tiles`` or ``Ground.default``
             // The shipped grass photograph, in the package's data folder (CC0, data/ATTRIBUTION.md).
             const py::object path =
                 py::module_::import("importlib.resources").attr("files")("snaphover").attr("joinpath")("data", "grass.png");
-            return Ground::from_file(py::str(path).cast<std::string>(), metres_per_texel);
+            return Ground(texture_from_file(py::str(path)), metres_per_texel);
           },
           py::arg("metres_per_texel") = Ground::kDefaultMetresPerTexel,
           "The shipped grass photograph (512 x 512 gray, CC0) as ground, 2 mm per texel by default.")

@@ -3,9 +3,6 @@
 #include <cstring>
 #include <utility>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include "common/check.hpp"
 
 namespace snaphover {
@@ -29,29 +26,6 @@ Ground::Ground(Texture texture, double metres_per_texel)
     : texture_(std::move(texture)), metres_per_texel_(metres_per_texel) {
   texture_.validate();
   require_positive(metres_per_texel, "metres_per_texel");
-}
-
-Ground Ground::from_file(const std::string& path, double metres_per_texel) {
-  cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (image.empty()) fail("could not read an image from path '", path, "'");
-  if (image.depth() != CV_8U) fail("texture file '", path, "' must be 8-bit, got OpenCV depth ", image.depth());
-  Texture texture;
-  texture.width = image.cols;
-  texture.height = image.rows;
-  if (image.channels() == 1) {
-    texture.channels = 1;
-  } else if (image.channels() == 3) {
-    cv::cvtColor(image, image, cv::COLOR_BGR2RGB);
-    texture.channels = 3;
-  } else if (image.channels() == 4) {
-    cv::cvtColor(image, image, cv::COLOR_BGRA2RGB);
-    texture.channels = 3;
-  } else {
-    fail("texture file '", path, "' has ", image.channels(), " channels, expected 1, 3 or 4");
-  }
-  image = image.isContinuous() ? image : image.clone();
-  texture.texels.assign(image.data, image.data + image.total() * image.elemSize());
-  return Ground(std::move(texture), metres_per_texel);
 }
 
 Ground Ground::from_tiles(const std::vector<Texture>& tiles, int grid_rows, int grid_cols,

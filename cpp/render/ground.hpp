@@ -8,7 +8,6 @@
 #pragma once
 
 #include <cstdint>
-#include <string>
 #include <vector>
 
 namespace snaphover {
@@ -30,8 +29,13 @@ class Ground {
 
   explicit Ground(Texture texture, double metres_per_texel = kDefaultMetresPerTexel);
 
-  // Reads an 8-bit PNG/JPEG/... with OpenCV: gray stays gray, colour becomes RGB, alpha dropped.
-  static Ground from_file(const std::string& path, double metres_per_texel = kDefaultMetresPerTexel);
+  // The core reads no image files (OpenCV's image codecs, which it used, brought GDAL and its
+  // libraries into every process): decode the file with the library of your choice and pass a
+  // Texture. Python does so in snaphover/_images.py (Pillow) for Ground.from_image(path) and
+  // Ground.default(). With OpenCV, an 8-bit file, continuous Mat:
+  //   cv::Mat m = cv::imread(path, cv::IMREAD_UNCHANGED);
+  //   if (m.channels() > 1) cv::cvtColor(m, m, m.channels() == 4 ? cv::COLOR_BGRA2RGB : cv::COLOR_BGR2RGB);
+  //   Ground ground(Texture{m.cols, m.rows, m.channels(), {m.data, m.data + m.total() * m.elemSize()}});
   // Lays equal-sized tiles (row-major, grid_rows x grid_cols) side by side into one texture.
   static Ground from_tiles(const std::vector<Texture>& tiles, int grid_rows, int grid_cols,
                            double metres_per_texel = kDefaultMetresPerTexel);

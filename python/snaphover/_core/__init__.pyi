@@ -1193,7 +1193,7 @@ class Ground:
     @staticmethod
     def from_image(image: typing.Any, metres_per_texel: typing.SupportsFloat | typing.SupportsIndex = 0.002) -> Ground:
         """
-        Ground from a uint8 array (H, W) gray or (H, W, 3) RGB, or from an image file path.
+        Ground from a uint8 array (H, W) gray or (H, W, 3) RGB, or from an image file path (any format Pillow reads: gray stays gray, colour becomes RGB with alpha dropped, 16-bit samples keep their high byte; ValueError for a missing or unreadable file).
         """
     @staticmethod
     def from_tiles(tiles: collections.abc.Sequence, grid: tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex] = (6, 6), metres_per_texel: typing.SupportsFloat | typing.SupportsIndex = 0.002) -> Ground:
