@@ -38,10 +38,6 @@ bool is_path(const py::handle& object) {
   return py::isinstance<py::str>(object) || py::hasattr(object, "__fspath__");
 }
 
-std::string fspath(const py::handle& object) {
-  return py::str(py::module_::import("os").attr("fspath")(object)).cast<std::string>();
-}
-
 Eigen::Vector3d vector3(const py::handle& object, const char* name) {
   py::array_t<double> a;
   try {
@@ -92,6 +88,16 @@ Texture texture_from_array(const py::handle& object, const char* name) {
   return texture;
 }
 
+
+namespace {
+
+// An image file's texture: decoded in Python (snaphover/_images.py, Pillow), since the core reads
+// no files. Its ValueError for a missing or unreadable file reaches the caller unchanged.
+Texture texture_from_file(const py::handle& path) {
+  return texture_from_array(py::module_::import("snaphover._images").attr("read_texture")(path), "image");
+}
+
+}  // namespace
 
 void bind_render(py::module_& m) {
   py::class_<Camera>(m, "Camera", R"doc(
@@ -219,7 +225,7 @@ Examples
       .def_static(
           "from_image",
           [](const py::object& image, double metres_per_texel) {
-            if (is_path(image)) return Ground::from_file(fspath(image), metres_per_texel);
+            if (is_path(image)) return Ground(texture_from_file(image), metres_per_texel);
             return Ground(texture_from_array(image, "image"), metres_per_texel);
           },
           py::arg("image"), py::arg("metres_per_texel") = Ground::kDefaultMetresPerTexel,
@@ -228,8 +234,9 @@ Examples
 Parameters
 ----------
 image : numpy.ndarray or str or os.PathLike
-    A uint8 array, (H, W) gray or (H, W, 3) RGB, or the path of an 8-bit image file (gray, RGB
-    or RGBA; read with OpenCV).
+    A uint8 array, (H, W) gray or (H, W, 3) RGB, or the path of an image file in any format
+    Pillow reads: gray stays gray, colour becomes RGB with alpha dropped, 16-bit samples keep
+    their high byte.
 metres_per_texel : float, default 0.002
     Size of one texel on the ground, m (> 0).
 
@@ -240,7 +247,7 @@ Ground
 Raises
 ------
 ValueError
-    For an array of another dtype or shape, an empty one, a file that cannot be read, or a bad
+    For an array of another dtype or shape, an empty one, a missing or unreadable file, or a bad
     ``metres_per_texel``.
 )doc")
       .def_static(
@@ -280,7 +287,7 @@ ValueError
             // The shipped grass photograph, in the package's data folder (CC0, data/ATTRIBUTION.md).
             const py::object path =
                 py::module_::import("importlib.resources").attr("files")("snaphover").attr("joinpath")("data", "grass.png");
-            return Ground::from_file(py::str(path).cast<std::string>(), metres_per_texel);
+            return Ground(texture_from_file(py::str(path)), metres_per_texel);
           },
           py::arg("metres_per_texel") = Ground::kDefaultMetresPerTexel,
           R"doc(The shipped grass photograph (512 x 512 gray, CC0) as ground.
