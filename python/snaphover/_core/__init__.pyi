@@ -1638,8 +1638,9 @@ class Ground:
         Parameters
         ----------
         image : numpy.ndarray or str or os.PathLike
-            A uint8 array, (H, W) gray or (H, W, 3) RGB, or the path of an 8-bit image file (gray, RGB
-            or RGBA; read with OpenCV).
+            A uint8 array, (H, W) gray or (H, W, 3) RGB, or the path of an image file in any format
+            Pillow reads: gray stays gray, colour becomes RGB with alpha dropped, 16-bit samples keep
+            their high byte.
         metres_per_texel : float, default 0.002
             Size of one texel on the ground, m (> 0).
         
@@ -1650,7 +1651,7 @@ class Ground:
         Raises
         ------
         ValueError
-            For an array of another dtype or shape, an empty one, a file that cannot be read, or a bad
+            For an array of another dtype or shape, an empty one, a missing or unreadable file, or a bad
             ``metres_per_texel``.
         """
     @staticmethod
