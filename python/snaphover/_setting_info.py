@@ -75,112 +75,92 @@ _SIDE = "[1, 16384]"     # I2A sizes (px); 16384 px: the largest image side
 FIELDS: Dict[str, Dict[str, Info]] = {
     "ClosedLoopConfig": {
         # Timing
-        "duration": Info("s", "(0, 86400]", "simulated time of the run"),
+        "duration": Info("s", "(0, 86400]"),
         "dt": Info("s", "(0, inf), 1 / (dt frame_rate) a whole number <= 1e6"),
         "frame_rate": Info("Hz", "(0, 1000]"),
         # Vehicle and initial condition
         "helicopter": Info(),
-        "initial_height": Info("m", "(0, inf), above min_height", "start height (the hover trim is taken there)"),
-        "initial_yaw": Info("rad", _ANY, "start heading"),
-        "initial_velocity_ned": Info("m/s", _FINITE, "start ground velocity, north, east, down"),
-        "initial_position_ne": Info("m", _FINITE, "start position, north and east (a truth-fed loop holds the "
-                                                  "origin)"),
+        "initial_height": Info("m", "(0, inf), above min_height"),
+        "initial_yaw": Info("rad", _ANY),
+        "initial_velocity_ned": Info("m/s", _FINITE),
+        "initial_position_ne": Info("m", _FINITE),
         # Disturbances
-        "wind_enabled": Info(meaning="Dryden gusts and the mean wind on"),
+        "wind_enabled": Info(),
         "wind": Info(),
         "wind_series": Info("m/s", "finite; 0 rows, 1 row or at least one a dynamics step"),
-        "vibration_enabled": Info(meaning="rotor vibration of the camera on"),
+        "vibration_enabled": Info(),
         "vibration": Info(),
         "imu": Info(),
         # Camera and ground
-        "camera_enabled": Info(meaning="false: no rendering and no vision (truth or external feedback only)"),
-        "camera_width": Info("px", "[16, inf), at least what the flow and snapshot settings need",
-                             "camera image width"),
-        "camera_height": Info("px", "[16, inf), at least what the flow and snapshot settings need",
-                              "camera image height"),
+        "camera_enabled": Info(),
+        "camera_width": Info("px", "[16, inf), at least what the flow and snapshot settings need"),
+        "camera_height": Info("px", "[16, inf), at least what the flow and snapshot settings need"),
         "camera_fov": Info("rad", "1 to 150 deg (0.01745 to 2.618 rad)"),
         "texture": Info("", "uint8 (rows, cols) or (rows, cols, 3), sides <= 16384"),
-        "metres_per_texel": Info("m", _POS, "ground size of one texel"),
+        "metres_per_texel": Info("m", _POS),
         "render": Info(),
         # Vision
         "flow": Info(),
         "snapshot": Info(),
-        "derotate": Info(meaning="subtract the IMU attitude change from the flow and the snapshot displacement "
-                                 "(not in the paper)"),
+        "derotate": Info(),
         "use_similarity": Info(),
         "flow_similarity": Info(),
         "flow_field_level": Info("", "-1 (auto) or [0, flow.levels]"),
         # Estimation
-        "horizontal_source": Info(meaning="where the outer loop's horizontal position and velocity come from "
-                                          "(external: your estimator, ClosedLoop.set_estimate)"),
-        "height_source": Info(meaning="where the height loop's height and climb rate come from: the height "
-                                      "sensor (truth), the 3D snapshot filter (snapshot), loom integration then "
-                                      "that filter (bootstrap), or your estimator (external)"),
-        "scale_mode": Info(meaning="the height that turns angles into metres: fixed (assumed_height, or Z0 once "
-                                   "a vision snapshot sets it) or the current height estimate"),
-        "assumed_height": Info("m", _POS, "the fixed scale (2D) and Z0 of the 3D snapshot"),
+        "horizontal_source": Info(),
+        "height_source": Info(),
+        "scale_mode": Info(),
+        "assumed_height": Info("m", _POS),
         "height_filter": Info(),
         "velocity_filter": Info(),
         # Events
-        "velocity_feedback_time": Info("s", _NONNEG, "optic-flow damping on from this time"),
-        "snapshot_trigger": Info(meaning="what takes the snapshot: never (events or take_snapshot()), time "
-                                         "(snapshot_time), speed_below (flow speed below snapshot_threshold after "
-                                         "snapshot_time), takeoff_complete (the height reference at its target "
-                                         "for snapshot_delay)"),
-        "snapshot_time": Info("s", _NONNEG, "when the snapshot is taken (trigger time; the earliest for "
-                                            "speed_below)"),
-        "snapshot_threshold": Info("m/s", _POS, "flow speed below which the snapshot is taken (trigger "
-                                                "speed_below)"),
-        "snapshot_delay": Info("s", _NONNEG, "time at the target height before the snapshot (trigger "
-                                             "takeoff_complete)"),
-        "position_feedback_after_snapshot": Info(meaning="hold the snapshot point once the snapshot is taken"),
+        "velocity_feedback_time": Info("s", _NONNEG),
+        "snapshot_trigger": Info(),
+        "snapshot_time": Info("s", _NONNEG),
+        "snapshot_threshold": Info("m/s", _POS),
+        "snapshot_delay": Info("s", _NONNEG),
+        "position_feedback_after_snapshot": Info(),
         "resnapshot_px": Info("px", _NONNEG),
         "resnapshot_scale": Info("", "[0, 1)"),
         "snapshot_lock": Info(),
         "snapshot_lost_action": Info(),
-        "events": Info("", "times >= 0 s; a height target > 0 m, a dropout >= 0 s",
-                       "scheduled changes, Event(time, kind, value): take_snapshot, position_feedback and "
-                       "velocity_feedback (value != 0: on), horizontal_source (0 truth, 1 vision), height_target "
-                       "(m), yaw_reference (rad), camera_dropout (s of dropped frames)"),
+        "events": Info("", "times >= 0 s; a height target > 0 m, a dropout >= 0 s"),
         # References
-        "height_target": Info("m", _POS, "the height the reference moves to"),
-        "climb_rate": Info("m/s", _NONNEG, "speed at which the height reference moves to height_target (0: it "
-                                           "jumps)"),
+        "height_target": Info("m", _POS),
+        "climb_rate": Info("m/s", _NONNEG),
         # Control
         "controller": Info(),
-        "controller_trim_from_model": Info(meaning="set the controller's trim from the model's hover trim at "
-                                                   "build (attitude, cyclic, rotor speed, tail thrust, yaw "
-                                                   "feedforward)"),
+        "controller_trim_from_model": Info(),
         # Divergence: the run stops with a readable status
         "max_vision_gap": Info("s", _POS),
         "vision_lost_action": Info(),
-        "min_height": Info("m", "[0, inf), below initial_height", "ground contact below this height stops the run"),
-        "max_attitude": Info("rad", "(0, 1.5)", "|roll| or |pitch| beyond this stops the run"),
-        "max_distance": Info("m", _POS, "horizontal distance from the start beyond which the run stops "
-                                        "(fly-away)"),
+        "min_height": Info("m", "[0, inf), below initial_height"),
+        "max_attitude": Info("rad", "(0, 1.5)"),
+        "max_distance": Info("m", _POS),
         # Performance and output
-        "overlap_render": Info(meaning="render the next frame on a worker thread while the vision runs (the "
-                                       "same results)"),
-        "record_dynamics": Info(meaning="record the telemetry table of every dynamics step"),
+        "overlap_render": Info(),
+        "record_dynamics": Info(),
+        "record_dynamics_every": Info("", "[1, inf)"),
+        "max_telemetry_bytes": Info("bytes", "[-1, inf), -1: half the memory available, 0: no limit"),
         "record_states": Info(),
         "record_frames": Info("", _NONNEG),
     },
     "HelicopterParams": {  # the physical fields' units and ranges: HelicopterParams.ranges()
-        "mass": Info(meaning="mass"),
-        "gravity": Info(meaning="gravitational acceleration"),
-        "air_density": Info(meaning="air density"),
-        "skid_half_length": Info(meaning="half the skids' length (contact points ahead of and behind the CG)"),
-        "skid_half_width": Info(meaning="half the skids' spacing (contact points left and right of the CG)"),
+        "mass": Info(),
+        "gravity": Info(),
+        "air_density": Info(),
+        "skid_half_length": Info(),
+        "skid_half_width": Info(),
         "blade_pitch": Info("rad", "(-0.5, 0.5)"),
         "drivetrain": Info("", "dc_motor, ideal"),
         "delay_rotor_and_tail": Info(),
         "cyclic_limit": Info("rad", _LIMIT),
         "cyclic_rate_limit": Info("rad/s", _LIMIT),
-        "rotor_speed_min": Info("rad/s", "[0, inf), below rotor_speed_max", "least rotor-speed command"),
-        "rotor_speed_max": Info("rad/s", "(0, inf], above rotor_speed_min", "largest rotor-speed command"),
-        "rotor_speed_rate_limit": Info("rad/s^2", _LIMIT, "rate limit of the rotor-speed command"),
+        "rotor_speed_min": Info("rad/s", "[0, inf), below rotor_speed_max"),
+        "rotor_speed_max": Info("rad/s", "(0, inf], above rotor_speed_min"),
+        "rotor_speed_rate_limit": Info("rad/s^2", _LIMIT),
         "tail_thrust_limit": Info("N", _LIMIT),
-        "tail_thrust_rate_limit": Info("N/s", _LIMIT, "rate limit of the tail-thrust command"),
+        "tail_thrust_rate_limit": Info("N/s", _LIMIT),
         "aerodynamics": Info(),
         "ground_contact": Info(),
     },
@@ -200,16 +180,16 @@ FIELDS: Dict[str, Dict[str, Info]] = {
         "horizontal_accel": Info("m/s^2", _NONNEG),
         "vertical_accel": Info("m/s^2", _NONNEG),
         "frequency_hz": Info("Hz", _NONNEG),
-        "horizontal_phase": Info("rad", _ANY, "phase of the horizontal vibration"),
-        "vertical_phase": Info("rad", _ANY, "phase of the vertical vibration"),
+        "horizontal_phase": Info("rad", _ANY),
+        "vertical_phase": Info("rad", _ANY),
     },
     "ImuParams": {
-        "attitude_noise": Info("rad", _NONNEG, "attitude noise"),
-        "gyro_noise": Info("rad/s", _NONNEG, "gyro noise"),
-        "accel_noise": Info("m/s^2", _NONNEG, "accelerometer noise"),
-        "attitude_bias": Info("rad", _FINITE, "attitude bias (roll, pitch, yaw)"),
-        "gyro_bias": Info("rad/s", _FINITE, "gyro bias (body axes)"),
-        "accel_bias": Info("m/s^2", _FINITE, "accelerometer bias (body axes)"),
+        "attitude_noise": Info("rad", _NONNEG),
+        "gyro_noise": Info("rad/s", _NONNEG),
+        "accel_noise": Info("m/s^2", _NONNEG),
+        "attitude_bias": Info("rad", _FINITE),
+        "gyro_bias": Info("rad/s", _FINITE),
+        "accel_bias": Info("m/s^2", _FINITE),
     },
     "RenderSettings": {
         "backend": Info("", "'', auto, cpu, osmesa, egl, egl-gpu"),
@@ -241,7 +221,7 @@ FIELDS: Dict[str, Dict[str, Info]] = {
         "gain": Info("", "[0, 1]"),
     },
     "LockParams": {
-        "enabled": Info(meaning="check every snapshot registration"),
+        "enabled": Info(),
         "min_correlation": Info("", "(-1, 1)"),
         "min_overlap": Info("", "(0, 1]"),
         "level": Info("", "[0, 10]"),
@@ -262,12 +242,12 @@ FIELDS: Dict[str, Dict[str, Info]] = {
         "output_limit": Info("output", _PIDLIMIT),
     },
     "ControllerTrim": {
-        "roll": Info("rad", _ANY, "hover roll angle"),
-        "pitch": Info("rad", _ANY, "hover pitch angle"),
-        "d_lon": Info("rad", _ANY, "hover longitudinal cyclic"),
-        "d_lat": Info("rad", _ANY, "hover lateral cyclic"),
-        "rotor_speed": Info("rad/s", _POS, "hover rotor speed"),
-        "tail_thrust": Info("N", _NONNEG, "hover tail-rotor thrust"),
+        "roll": Info("rad", _ANY),
+        "pitch": Info("rad", _ANY),
+        "d_lon": Info("rad", _ANY),
+        "d_lat": Info("rad", _ANY),
+        "rotor_speed": Info("rad/s", _POS),
+        "tail_thrust": Info("N", _NONNEG),
         "tail_per_rotor_speed": Info("N s/rad", _ANY),
         "tail_feedforward_tau": Info("s", _NONNEG),
         "tail_feedforward_lead": Info("s", "[0, inf), 0 when tail_feedforward_tau is 0"),
