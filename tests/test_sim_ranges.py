@@ -19,8 +19,11 @@ def test_a_duration_beyond_a_day_is_refused_before_any_count_can_wrap(duration):
 
 
 def test_a_day_is_accepted():
+    # The duration's range accepts a day; its dynamics-rate telemetry (23 GB) would not fit the
+    # memory limit (tests/test_sim_memory.py), so this run records the camera rate only.
     loop = scenarios.get("snapshot-2d", overrides={"duration": 86400.0, "camera_enabled": False,
-                                                   "horizontal_source": "truth"}).build()
+                                                   "horizontal_source": "truth", "record_dynamics": False,
+                                                   "max_telemetry_bytes": 0}).build()
     assert loop.finished is False and loop.run(5) == 5
 
 
