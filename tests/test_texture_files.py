@@ -1,8 +1,8 @@
 """Texture image files: Ground.from_image(path), Ground.default() and the scenario setting
 ``texture=PATH`` decode in Python (snaphover/_images.py, Pillow), not through OpenCV's image
 codecs in the core. The files are written here with Pillow (or a few lines of PNG for what
-Pillow cannot write) and the textures compared with the arrays written; JPEG, being lossy, with
-OpenCV's imread (what the core used), where the test extras have it."""
+Pillow cannot write) and the textures compared with the arrays written; JPEG, being lossy, also
+with OpenCV's imread (what the core used), where the test extras have it."""
 import hashlib
 import os
 import re
@@ -101,16 +101,7 @@ def test_sixteen_bit_samples_keep_their_high_byte(tmp_path):
         _texture(tmp_path / "int32_wide.tif")
 
 
-def _opencv_rgb(path):
-    """The core's former decoding: OpenCV's imread(IMREAD_UNCHANGED), BGR(A) to RGB."""
-    cv2 = pytest.importorskip("cv2")
-    image = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
-    if image.ndim == 3:
-        image = cv2.cvtColor(image, cv2.COLOR_BGRA2RGB if image.shape[2] == 4 else cv2.COLOR_BGR2RGB)
-    return image
-
-
-@pytest.mark.parametrize("name, options", [
+JPEGS = pytest.mark.parametrize("name, options", [
     ("gray.jpg", {"quality": 90}),
     ("rgb420.jpg", {"quality": 85}),                       # chroma halved both ways (the default)
     ("rgb444.jpg", {"quality": 95, "subsampling": 0}),
@@ -118,15 +109,15 @@ def _opencv_rgb(path):
     ("cmyk.jpg", {"quality": 90}),                         # Adobe's inverted CMYK
     ("rotated.jpg", {"quality": 90, "orientation": 6}),    # EXIF orientation: not applied
 ])
-def test_jpeg_texels_are_the_former_ones(tmp_path, name, options):
-    """A JPEG gives the texels OpenCV's imread gave (the same IDCT and upsampling in libjpeg-turbo,
-    OpenCV's CMYK conversion), so textures from JPEG files render as before; and they are
-    close to the image written (lossy). Catches another IDCT or chroma upsampling, Pillow's own
-    CMYK to RGB (1 level off), an applied EXIF rotation."""
+
+
+def _jpeg(tmp_path, name, options):
+    """A smooth image written as the JPEG ``name``: (its path, the array written)."""
     yy, xx = np.mgrid[0:96, 0:136]
     smooth = np.dstack([(xx * 1.8) % 256, (yy * 2.6) % 256, (xx + yy) % 256]).astype(np.uint8)
+    written = smooth[..., 0] if name.startswith("gray") else smooth
     options = dict(options)
-    image = Image.fromarray(smooth[..., 0] if name.startswith("gray") else smooth)
+    image = Image.fromarray(written)
     if name.startswith("cmyk"):
         image = image.convert("CMYK")
     if "orientation" in options:
@@ -134,11 +125,31 @@ def test_jpeg_texels_are_the_former_ones(tmp_path, name, options):
         exif[0x0112] = options.pop("orientation")
         options["exif"] = exif.tobytes()
     image.save(tmp_path / name, **options)
-    texture = _texture(tmp_path / name)
-    written = smooth[..., 0] if name.startswith("gray") else smooth
+    return tmp_path / name, written
+
+
+@JPEGS
+def test_jpeg_is_the_image_written_up_to_its_loss(tmp_path, name, options):
+    """Gray stays gray, colour is RGB, the rotated file keeps its stored rows. Catches an
+    applied EXIF rotation (a 136 x 96 texture), BGR order, CMYK left undone."""
+    path, written = _jpeg(tmp_path, name, options)
+    texture = _texture(path)
     assert texture.shape == written.shape
     assert np.median(np.abs(texture.astype(int) - written)) <= 3
-    np.testing.assert_array_equal(texture, _opencv_rgb(tmp_path / name))
+
+
+@JPEGS
+def test_jpeg_texels_are_the_former_ones(tmp_path, name, options):
+    """A JPEG gives the texels OpenCV's imread (IMREAD_UNCHANGED, then BGR to RGB) gave, what
+    the core used (the same IDCT and chroma upsampling of libjpeg-turbo, OpenCV's CMYK
+    conversion), so textures from JPEG files render as before. Catches another IDCT or
+    upsampling, and Pillow's own CMYK to RGB (1 level off)."""
+    cv2 = pytest.importorskip("cv2")
+    path, _ = _jpeg(tmp_path, name, options)
+    former = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    if former.ndim == 3:
+        former = cv2.cvtColor(former, cv2.COLOR_BGR2RGB)
+    np.testing.assert_array_equal(_texture(path), former)
 
 
 def test_the_default_ground_keeps_its_texels():
