@@ -66,7 +66,10 @@ def test_local_processes_and_dask_cluster_give_the_sequential_table(sequential):
     # put out of order by as_completed.
     pool = sh.sweep("snapshot-2d", seeds=2, grid=GRID, settings=SHORT, workers=2, progress=False)
     pd.testing.assert_frame_equal(_metrics(pool), _metrics(sequential))
-    assert pool["worker"].nunique() == 2   # both processes worked
+    # Every run went to a worker process, not this one. (Which of the two workers takes which
+    # run is the pool's choice: one may take all four while the other is still starting.)
+    parent = sequential["worker"].iloc[0]
+    assert (pool["worker"] != parent).all() and pool["worker"].nunique() <= 2
 
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
