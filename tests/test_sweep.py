@@ -211,9 +211,15 @@ def test_a_modified_scenario_is_sent_as_its_settings(sequential):
 def test_parsers():
     assert sweeps.parse_seeds("0:3") == [0, 1, 2] and sweeps.parse_seeds("4,2") == [4, 2]
     assert sweeps.parse_seeds(2) == [0, 1] and sweeps.parse_seeds(range(3, 5)) == [3, 4]
-    for bad in ("a:b", "-1", [1, 1], 0, [2.5]):
+    assert sweeps.parse_seeds(np.int64(2)) == [0, 1]
+    for bad in ("a:b", "-1", [1, 1], 0, [2.5], 2.5, None, True, b"\x00\x07"):
         with pytest.raises(ValueError):
             sweeps.parse_seeds(bad)
+    for workers in (0, -1, 2.5, "2", True):   # (0 is no "one a CPU": None is)
+        with pytest.raises(ValueError, match="workers must be an integer of at least 1"):
+            sh.sweep("snapshot-2d", seeds=1, workers=workers, executor="sequential", progress=False)
+        with pytest.raises(ValueError, match="workers must be an integer of at least 1"):
+            sweeps.local_pool(workers)
     assert sweeps.parse_grid_values("0,2.5,5") == [0, 2.5, 5]
     assert sweeps.parse_grid_values("5") == [5]
     assert sweeps.parse_grid_values("paper,accurate") == ["paper", "accurate"]

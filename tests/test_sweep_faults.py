@@ -88,16 +88,32 @@ def test_local_pool_a_run_that_always_kills_its_worker_becomes_an_error_row(refe
 
 def test_local_pool_gives_up_when_every_worker_dies(tmp_path, monkeypatch):
     # Catches a sweep whose workers all die (a broken GL driver, say) retrying every run
-    # MAX_WORKER_DEATHS times, pool after pool: two runs in a row that killed their workers,
-    # nothing finished in between, and the rest are error rows, not run.
-    monkeypatch.setenv(KILL_ENV, kill_spec(tmp_path, always=[0, 1, 2, 3]))
+    # MAX_WORKER_DEATHS times, pool after pool: after two runs in a row that killed their
+    # workers, nothing finished in between, the next is run alone, dies too, and the rest are
+    # error rows, not run.
+    monkeypatch.setenv(KILL_ENV, kill_spec(tmp_path, always=[0, 1, 2, 3, 4]))
     monkeypatch.setattr(sweeps, "MAX_WORKER_DEATHS", 1)
-    with pytest.warns(RuntimeWarning):
-        t = sh.sweep(dying_factory, seeds=4, settings=SETTINGS, workers=1, progress=False)
+    with pytest.warns(RuntimeWarning) as record:
+        t = sh.sweep(dying_factory, seeds=5, settings=SETTINGS, workers=1, progress=False)
+    assert any("the next, run alone, killed its worker too" in str(w.message) for w in record)
     assert (t["status"] == "error").all()
-    assert t["error"].str.contains("died running this run 1 time ").sum() == 2
+    assert t["error"].str.contains("died running this run 1 time ").sum() == 3
     assert t["error"].str.contains("not run: the worker processes keep dying").sum() == 2
-    assert len(starts(tmp_path)) == 2
+    assert starts(tmp_path) == [0, 1, 2]
+
+
+def test_local_pool_two_killers_side_by_side_leave_the_rest_to_run(reference, tmp_path, monkeypatch):
+    # Catches the "every worker dies" cut-off taking two neighbouring runs that each kill their
+    # worker for a dying machine: the healthy runs after them (seeds 3 and 4) ending as error
+    # rows without being run, as they did when two killers in a row were enough to give up.
+    monkeypatch.setenv(KILL_ENV, kill_spec(tmp_path, always=[1, 2]))
+    monkeypatch.setattr(sweeps, "MAX_WORKER_DEATHS", 2)
+    with pytest.warns(RuntimeWarning, match="died"):
+        t = sh.sweep(dying_factory, seeds=5, settings=SETTINGS, workers=2, progress=False)
+    bad = t["seed"].isin([1, 2]).to_numpy()
+    assert (t.loc[bad, "status"] == "error").all(), t[["seed", "status", "error"]]
+    assert t.loc[bad, "error"].str.contains("the worker process died running this run 2 times").all()
+    pd.testing.assert_frame_equal(_metrics(t[~bad]), _metrics(reference.iloc[:5][~bad]), check_dtype=False)
 
 
 def test_dask_cluster_runs_again_the_runs_of_a_worker_that_died(reference, tmp_path, monkeypatch):
@@ -167,6 +183,16 @@ def test_resume_runs_again_a_run_whose_saved_files_are_damaged(tmp_path):
     # Nothing damaged: nothing run, nothing said.
     third = sh.sweep("snapshot-2d", **kw)
     assert third.attrs["executed"] == 0 and third.attrs["damaged"] == 0
+    # Whole files of another run (copied over, say), and a row that names no run: run again.
+    for suffix in (".json", ".npz"):
+        (runs / f"{key[1]}{suffix}").write_bytes((runs / f"{key[0]}{suffix}").read_bytes())
+    (runs / f"{key[2]}.json").write_text('{"status": "ok"}', encoding="utf-8")
+    with pytest.warns(RuntimeWarning) as record:
+        fourth = sh.sweep("snapshot-2d", **kw)
+    assert fourth.attrs["executed"] == 2 and fourth.attrs["damaged"] == 2
+    pd.testing.assert_frame_equal(_metrics(fourth), _metrics(first))
+    messages = "\n".join(str(w.message) for w in record)
+    assert f"the row of run {key[0]!r}" in messages and "the row of run None" in messages, messages
 
 
 def test_resume_reads_the_telemetry_of_an_old_row_without_a_checksum(tmp_path):

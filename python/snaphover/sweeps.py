@@ -65,6 +65,7 @@ import itertools
 import json
 import math
 import multiprocessing
+import numbers
 import os
 import pathlib
 import socket
@@ -109,9 +110,11 @@ _NOT_METRICS = ("scenario", "status", "seed")
 # Entries of a run's row (runs/<key>.json) that are no column of the table: the traceback of a
 # run that raised, how often a dead worker made it run again, what its .npz was when written.
 _ROW_ONLY = ("traceback", "retries", "npz")
-#: On a local process pool, a run whose worker process died this many times, each time the only
-#: run in the pool (so it is the run that killed it, e.g. a crash in native code or the kernel's
-#: out-of-memory killer), becomes an error row instead of being run again.
+#: On a local process pool, a run charged this many deaths of its worker process becomes an
+#: error row instead of being run again (e.g. a crash in native code or the kernel's
+#: out-of-memory killer). A death is charged to the run that died (the worker's exit status and
+#: the file its run left say which), or, where that cannot be told, to a run that died as the
+#: only run in the pool.
 MAX_WORKER_DEATHS = 3
 
 #: A scenario as a sweep's task carries it: a name of :data:`snaphover.scenarios.SCENARIOS`, or
@@ -342,12 +345,13 @@ def parse_seeds(seeds: Union[int, str, Iterable[int]]) -> List[int]:
     """
     from .settings import check_seed
 
-    if isinstance(seeds, bool):
-        raise ValueError(f"seeds must be a count, a range or a list of integers, got {seeds!r}")
-    if isinstance(seeds, int):
+    not_seeds = ValueError(f"seeds must be a count, a range or a list of integers, got {seeds!r}")
+    if isinstance(seeds, (bool, bytes, bytearray)):
+        raise not_seeds
+    if isinstance(seeds, numbers.Integral):
         if seeds < 1:
             raise ValueError(f"a seed count must be at least 1, got {seeds}")
-        out = list(range(seeds))
+        out = list(range(int(seeds)))
     elif isinstance(seeds, str):
         text = seeds.strip()
         try:
@@ -358,8 +362,10 @@ def parse_seeds(seeds: Union[int, str, Iterable[int]]) -> List[int]:
                 out = [int(s) for s in text.split(",") if s.strip()]
         except ValueError:
             raise ValueError(f"seeds must look like '0:100' or '1,5,9', got {seeds!r}") from None
-    else:
+    elif isinstance(seeds, Iterable):
         out = list(seeds)
+    else:
+        raise not_seeds
     out = [check_seed(s) for s in out]
     if not out:
         raise ValueError(f"no seeds in {seeds!r}")
@@ -646,6 +652,16 @@ def _iter_results(specs: Sequence[RunSpec], executor: Any, workers: Optional[int
                      f"concurrent.futures.Executor, got {type(executor).__name__}")
 
 
+def _check_workers(workers: Any) -> Optional[int]:
+    """``workers`` as given to :func:`sweep` or :func:`local_pool`: None (one a CPU) or an
+    integer >= 1."""
+    if workers is None:
+        return None
+    if isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers < 1:
+        raise ValueError(f"workers must be an integer of at least 1 (or None: one a CPU), got {workers!r}")
+    return int(workers)
+
+
 def local_pool(workers: Optional[int] = None, overlap: Optional[bool] = None) -> concurrent.futures.ProcessPoolExecutor:
     """The local executor of :func:`sweep`: worker processes started by ``spawn``.
 
@@ -672,9 +688,7 @@ def local_pool(workers: Optional[int] = None, overlap: Optional[bool] = None) ->
     ValueError
         If ``workers`` is below 1.
     """
-    n = workers or os.cpu_count() or 1
-    if n < 1:
-        raise ValueError(f"workers must be at least 1, got {n}")
+    n = _check_workers(workers) or os.cpu_count() or 1
     if overlap is None:
         overlap = render_overlap(n)
     return concurrent.futures.ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
@@ -787,9 +801,11 @@ def _drain_pool(pool: concurrent.futures.ProcessPoolExecutor, specs: Sequence[Ru
     its run left (:func:`_pool_execute`, :func:`_dead_workers`) and charged the death; when it
     cannot be told (not POSIX, a worker ended by SIGTERM), each run the pool held is run
     again alone, so that a death then is that run's. A run charged :data:`MAX_WORKER_DEATHS`
-    deaths is an error row; two such runs in a row with no run finished in between (every
-    worker dies, e.g. a broken GL driver) end the sweep's rest as error rows, not run. Rows of
-    runs run again carry ``retries``, the times they were."""
+    deaths is an error row. After two such runs in a row with no run finished in between, the
+    next run is run alone: if it kills its worker too (every worker dies, e.g. a broken GL
+    driver), the sweep's rest are error rows, not run; if it finishes, the two were only
+    neighbours and the sweep goes on. Rows of runs run again carry ``retries``, the times they
+    were."""
     import shutil
     import tempfile
     from concurrent.futures.process import BrokenProcessPool
@@ -801,6 +817,7 @@ def _drain_pool(pool: concurrent.futures.ProcessPoolExecutor, specs: Sequence[Ru
     deaths: Dict[str, int] = {}
     retries: Dict[str, int] = {}
     killers = 0   # runs given up (they killed their workers) since a run last finished
+    probe: Optional[RunSpec] = None   # the run run alone after two killers: does every run die?
     made = [pool] if owned else []
     in_flight: Dict[concurrent.futures.Future[Tuple[Dict[str, Any], Any]], RunSpec] = {}
     lost: List[RunSpec] = []
@@ -827,6 +844,15 @@ def _drain_pool(pool: concurrent.futures.ProcessPoolExecutor, specs: Sequence[Ru
     def submit(spec: RunSpec) -> None:
         in_flight[pool.submit(_pool_execute, spec, keep, str(marks))] = spec
 
+    def finish(done: Iterable[concurrent.futures.Future[Tuple[Dict[str, Any], Any]]]
+               ) -> Iterator[Tuple[Dict[str, Any], Any]]:
+        nonlocal killers, probe
+        for future in done:
+            out = outcome(future)
+            if out is not None:
+                killers, probe = 0, None   # a run finished: the workers do not all die
+                yield out
+
     try:
         while queue or alone or in_flight:
             broken = False
@@ -844,21 +870,13 @@ def _drain_pool(pool: concurrent.futures.ProcessPoolExecutor, specs: Sequence[Ru
             lost = []
             done = set() if broken else concurrent.futures.wait(in_flight,
                                                                 return_when=concurrent.futures.FIRST_COMPLETED)[0]
-            for future in done:
-                out = outcome(future)
-                if out is not None:
-                    killers = 0
-                    yield out
+            yield from finish(done)
             if not lost and not broken:
                 continue
             # A break fails every run the pool holds: the others' futures follow (one that does
             # not within a minute, e.g. submitted as the pool broke, is lost with them).
             done, pending = concurrent.futures.wait(in_flight, timeout=60.0)
-            for future in done:
-                out = outcome(future)
-                if out is not None:
-                    killers = 0
-                    yield out
+            yield from finish(done)
             for future in pending:
                 future.cancel()
                 lost.append(in_flight.pop(future))
@@ -887,18 +905,30 @@ def _drain_pool(pool: concurrent.futures.ProcessPoolExecutor, specs: Sequence[Ru
                 yield finished(spec, _error_row(
                     spec, f"BrokenProcessPool: the worker process died running this run {_times(deaths[spec.key])}"
                     f" (the last time: {dead.get(spec.key, 'the only run in the pool')}); not run again"), None)
-            if killers >= 2:
-                rest = [*alone, *queue]
+            if probe is not None and any(spec.key == probe.key for spec in charged):
+                # The run run alone after the killers died too: every worker dies.
+                rest = [spec for spec in (*alone, *queue) if spec.key != probe.key]
                 alone.clear()
                 queue.clear()
-                warnings.warn(f"sweep: {killers} runs in a row killed their worker processes, no run finished in "
-                              f"between; the {len(rest)} runs left are not run (error rows)", RuntimeWarning,
-                              stacklevel=4)
+                warnings.warn(f"sweep: {killers} runs in a row killed their worker processes and the next, run "
+                              f"alone, killed its worker too; the {len(rest)} runs left are not run (error rows)",
+                              RuntimeWarning, stacklevel=4)
+                if probe not in given_up:
+                    yield finished(probe, _error_row(
+                        probe, f"BrokenProcessPool: the worker process died running this run alone, after {killers}"
+                        f" runs in a row had killed theirs ({dead.get(probe.key, 'the only run in the pool')}); "
+                        "the worker processes keep dying: not run again"), None)
                 for spec in rest:
                     yield finished(spec, _error_row(
                         spec, f"BrokenProcessPool: not run: the worker processes keep dying ({killers} runs in a "
-                        f"row each killed theirs {_times(MAX_WORKER_DEATHS)}, no run finished in between)"), None)
+                        f"row each killed theirs {_times(MAX_WORKER_DEATHS)}, and the next, run alone, killed its "
+                        "worker too)"), None)
                 break
+            if killers >= 2 and probe is None and (alone or queue):
+                # Every worker may be dying (a broken GL driver), or the two killers were only
+                # neighbours in the pool: the next run tells, run alone.
+                probe = alone.popleft() if alone else queue.popleft()
+                alone.appendleft(probe)
             if lost:
                 said = f"a worker process of the sweep's pool died with {len(lost)} run(s) in it: {_describe(lost)}"
             else:
@@ -1010,6 +1040,8 @@ def _load_saved(out: pathlib.Path, keys: Optional[Iterable[str]] = None
             row = json.loads(path.read_text(encoding="utf-8"))
             if not isinstance(row, dict):
                 raise ValueError(f"it holds a {type(row).__name__}, not a row")
+            if row.get("key") != key:   # (a file copied or renamed: the row of another run)
+                raise ValueError(f"it holds the row of run {row.get('key')!r}")
         except (OSError, ValueError) as exc:   # (json.JSONDecodeError is a ValueError)
             damaged.append((key, f"its runs/{path.name} is unreadable ({type(exc).__name__}: {exc})"))
             continue
@@ -1163,7 +1195,7 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
     ValueError
         Before any run: an unknown scenario, a bad seed list or grid, a setting with a bad
         key or value (checked on every distinct row), a duplicate row, an ``out`` that is
-        not a sweep's directory, an unknown executor. A run that fails while running is its
+        not a sweep's directory, an unknown executor, ``workers`` not an integer >= 1. A run that fails while running is its
         row's ``error``; the sweep goes on.
     ImportError
         Without the ``sweep`` extra (pandas).
@@ -1195,6 +1227,7 @@ def sweep(scenario: Any, seeds: Union[int, str, Iterable[int]] = 10,
     fixed = {**base, **dict(settings or {})}
     rows_of_grid = expand_grid(grid)
     seed_list = parse_seeds(seeds)
+    workers = _check_workers(workers)
     setting_keys: List[str] = list(dict.fromkeys([*fixed, *(k for r in rows_of_grid for k in r)]))
     specs = [run_spec(name, {**fixed, **row}, seed) for row in rows_of_grid for seed in seed_list]
     order = [s.key for s in specs]
