@@ -369,6 +369,8 @@ def test_bad_tiles():
     tile = np.zeros((4, 4), np.uint8)
     with pytest.raises(ValueError, match="36 tiles, got 2"):
         sh.Ground.from_tiles([tile, tile])
+    with pytest.raises(ValueError, match="needs 4294967297 tiles, got 2"):   # (counted without wrapping)
+        sh.Ground.from_tiles([tile, tile], grid=(641, 6700417))
     with pytest.raises(ValueError, match="tile 1"):
         sh.Ground.from_tiles([tile, np.zeros((4, 5), np.uint8)], grid=(1, 2))
     with pytest.raises(ValueError, match="empty"):

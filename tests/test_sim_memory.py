@@ -97,8 +97,11 @@ def test_a_run_over_its_limit_is_refused_before_the_first_frame_naming_the_size_
     assert k > 1 and scenario(duration=10.0, max_telemetry_bytes=limit, record_dynamics_every=k).build().frame == 0
     with pytest.raises(sh.TelemetryTooLarge):
         scenario(duration=10.0, max_telemetry_bytes=limit, record_dynamics_every=k - 1).build()
-    seconds = float(re.search(r"about (\d+) s fits", message).group(1))
+    seconds = float(re.search(r"about ([0-9.e+-]+) s fits", message).group(1))
     assert 1.0 < seconds < 10.0 and scenario(duration=seconds, max_telemetry_bytes=limit).build().frame == 0
+    # (and the duration said is not rounded down to whole seconds: 1 % more does not fit)
+    with pytest.raises(sh.TelemetryTooLarge):
+        scenario(duration=seconds * 1.01, max_telemetry_bytes=limit).build()
     # Kept images and states are named when they are what is recorded.
     with pytest.raises(sh.TelemetryTooLarge, match=r"record_frames = a larger n or 0 \(now 1.*record_states"):
         scenario(duration=10.0, max_telemetry_bytes=limit, record_frames=1, record_states=True).build()
@@ -122,9 +125,19 @@ def test_the_default_limit_is_half_the_available_memory_and_zero_is_none():
     config.max_telemetry_bytes = 12345
     assert config.telemetry_limit() == 12345
     for key, value, match in (("max_telemetry_bytes", -2, "max_telemetry_bytes"),
-                              ("record_dynamics_every", 0, "record_dynamics_every")):
+                              ("record_dynamics_every", 0, "record_dynamics_every"),
+                              ("record_dynamics_every", 2**31, "record_dynamics_every must be an integer of at most 31 bits"),
+                              ("max_telemetry_bytes", 2**63, "max_telemetry_bytes must be an integer of at most 63 bits")):
         with pytest.raises(ValueError, match=match):
             scenario(**{key: value}).build()
+    # The limit is a 64-bit number of bytes: more than 2 GiB is a limit the settings take.
+    assert scenario(max_telemetry_bytes=3_000_000_000).config.telemetry_limit() == 3_000_000_000
+    # An estimate of a config that is no valid run is refused, not a count that wrapped around.
+    for field, value in (("duration", 1e12), ("dt", 1e-15)):
+        config = scenario().config
+        setattr(config, field, value)   # (a field set directly is checked when the config is used)
+        with pytest.raises(ValueError, match=field):
+            config.telemetry_estimate()
 
 
 def test_a_recording_stride_keeps_every_kth_dynamics_row_and_changes_nothing_else():

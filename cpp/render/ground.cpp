@@ -32,7 +32,7 @@ Ground Ground::from_tiles(const std::vector<Texture>& tiles, int grid_rows, int 
                           double metres_per_texel) {
   if (grid_rows <= 0 || grid_cols <= 0) fail("grid must be positive, got (", grid_rows, ", ", grid_cols, ")");
   if (tiles.size() != std::size_t(grid_rows) * grid_cols)
-    fail("grid (", grid_rows, ", ", grid_cols, ") needs ", grid_rows * grid_cols, " tiles, got ", tiles.size());
+    fail("grid (", grid_rows, ", ", grid_cols, ") needs ", std::size_t(grid_rows) * grid_cols, " tiles, got ", tiles.size());
   const Texture& first = tiles.front();
   first.validate();
   for (std::size_t k = 0; k < tiles.size(); ++k) {

@@ -46,7 +46,7 @@ int ClosedLoopConfig::resolved_flow_field_level() const {
   return level;
 }
 
-void ClosedLoopConfig::validate() const {
+void ClosedLoopConfig::validate_timing() const {
   require_positive(duration, "duration");
   require_positive(dt, "dt");
   require_positive(frame_rate, "frame_rate");
@@ -59,6 +59,10 @@ void ClosedLoopConfig::validate() const {
   if (std::abs(ratio - std::round(ratio)) > 1e-6 || std::round(ratio) < 1.0)
     fail("1 / (dt * frame_rate) must be a whole number of dynamics steps per frame, got ", ratio);
   if (total_frames() < 1) fail("duration must cover at least one camera frame, got ", duration);
+}
+
+void ClosedLoopConfig::validate() const {
+  validate_timing();
   helicopter.validate();
   require_positive(initial_height, "initial_height");
   require_finite(initial_yaw, "initial_yaw");

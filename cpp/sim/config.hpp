@@ -236,6 +236,9 @@ struct ClosedLoopConfig {
   std::int64_t max_telemetry_bytes = kAutoTelemetryLimit;
 
   void validate() const;
+  // The part of validate() that total_frames() and steps_per_frame() need (duration, dt,
+  // frame_rate: counts far from wrapping, a whole number of steps a frame).
+  void validate_timing() const;
   // This configuration, validated (throws as validate()): the stages take their configuration
   // through it, so that a stage built on its own refuses what the closed loop would.
   const ClosedLoopConfig& validated() const {

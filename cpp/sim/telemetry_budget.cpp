@@ -14,6 +14,7 @@
 namespace snaphover {
 
 TelemetryEstimate estimate_telemetry(const ClosedLoopConfig& c) {
+  c.validate_timing();  // (the frame and step counts of a run that cannot be would be nonsense)
   TelemetryEstimate e;
   const std::size_t frames = static_cast<std::size_t>(std::max(c.total_frames(), 0));
   const std::size_t steps = frames * static_cast<std::size_t>(std::max(c.steps_per_frame(), 0));
@@ -134,8 +135,11 @@ TelemetryEstimate check_telemetry_budget(const ClosedLoopConfig& c) {
     sep = ", ";
   }
   const double per_second = static_cast<double>(e.total()) / c.duration;
+  // The duration that fits, rounded down to 3 significant digits (so that the one said fits).
+  const double fits = static_cast<double>(limit) / per_second;
+  const double unit = std::pow(10.0, std::floor(std::log10(fits)) - 2.0);
   m << sep << "a shorter duration (now " << c.duration << " s, " << format_bytes(per_second * 60.0)
-    << " a simulated minute: about " << std::floor(static_cast<double>(limit) / per_second) << " s fits); or raise "
+    << " a simulated minute: about " << std::floor(fits / unit) * unit << " s fits); or raise "
     << "max_telemetry_bytes (0: no limit)";
   throw TelemetryTooLarge(m.str(), e.total(), limit);
 }

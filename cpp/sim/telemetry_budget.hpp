@@ -22,6 +22,8 @@ struct TelemetryEstimate {
   std::size_t states = 0;    // state_history (record_states): kNumRecorded doubles a row
   std::size_t total() const { return camera + dynamics + images + states; }
 };
+// Throws std::invalid_argument as ClosedLoopConfig::validate_timing() for a duration, dt or
+// frame rate that is no run.
 TelemetryEstimate estimate_telemetry(const ClosedLoopConfig& config);
 
 // The bytes of memory this process may still take now: MemAvailable of /proc/meminfo, or less

@@ -7,18 +7,17 @@ from typing import Any, SupportsInt, cast
 
 import numpy as np
 
-#: The C++ settings are 32-bit ints; their own, narrower ranges are checked in C++.
-_INT_MIN, _INT_MAX = -2**31, 2**31 - 1
 
-
-def integer(name: str, value: Any) -> int:
-    """``value`` as a C++ int setting (a count, a size in px): an integer, not a bool and not a
-    float (2.5 frames is a mistake, not 2; 2.0 is refused too, as a sign of one)."""
+def integer(name: str, value: Any, bits: int = 31) -> int:
+    """``value`` as a C++ integer setting (a count, a size in px): an integer, not a bool and not
+    a float (2.5 frames is a mistake, not 2; 2.0 is refused too, as a sign of one), that fits a
+    signed integer of ``bits`` bits and a sign (31: a C++ int, the type of most settings; 63: a
+    std::int64_t). Narrower ranges that belong to a quantity are checked in C++."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Integral):
         raise ValueError(f"{name} must be an integer, got {value!r}")
     result = int(value)
-    if not _INT_MIN <= result <= _INT_MAX:
-        raise ValueError(f"{name} must be an integer of at most 31 bits, got {result}")
+    if not -2**bits <= result <= 2**bits - 1:
+        raise ValueError(f"{name} must be an integer of at most {bits} bits, got {result}")
     return result
 
 

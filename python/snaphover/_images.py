@@ -48,9 +48,11 @@ def read_texture(path: Union[str, "os.PathLike[str]"]) -> np.ndarray:
     Any format Pillow reads (PNG, JPEG, TIFF, BMP, WebP, PNM, GIF, ...); of a file with several
     frames, the first. Gray stays gray (1-, 2- and 4-bit gray scaled to 0-255); colour becomes
     RGB, a palette is expanded and alpha is dropped (not composited). 16-bit samples keep their
-    high byte (``v >> 8``, libpng's and OpenCV's conversion to 8 bits). A CMYK JPEG is
-    converted as OpenCV's imread did (``k - ((255 - c) k >> 8)`` per channel on the stored
-    inverted samples). EXIF orientation is not applied: row 0 is the file's first row.
+    high byte (``v >> 8``, libpng's and OpenCV's conversion to 8 bits), except in a 16-bit
+    colour PNM, which Pillow itself brings to 8 bits as ``round(v * 255 / 65535)`` (at most 1
+    apart). A CMYK JPEG is converted as OpenCV's imread did (``k - ((255 - c) k >> 8)`` per
+    channel on the stored inverted samples). EXIF orientation is not applied: row 0 is the
+    file's first row.
 
     Parameters
     ----------

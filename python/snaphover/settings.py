@@ -464,13 +464,21 @@ class Scenario:
                 raise ValueError(f"{key} must be true or false (or 1 or 0), got {value!r}")
             value = bool(value)
         elif isinstance(current, int):
-            value = _checks.integer(key, value)
+            # 63 bits here: a field that is a C++ int (all but the 64-bit max_telemetry_bytes)
+            # refuses a value beyond 31 bits when it is set, below.
+            value = _checks.integer(key, value, bits=63)
         elif isinstance(current, float):
             value = _checks.number(key, value)
         try:
             setattr(target, leaf, value)
         except TypeError as exc:
-            raise ValueError(f"cannot set {key} to {value!r}: {exc}") from None
+            message = f"cannot set {key} to {value!r}: {exc}"
+            if isinstance(value, int) and not isinstance(value, bool):
+                try:
+                    _checks.integer(key, value)   # a C++ int field: a value beyond 31 bits says so
+                except ValueError as narrower:
+                    message = str(narrower)
+            raise ValueError(message) from None
         except AttributeError:  # a read-only property, e.g. steps_per_frame, total_frames
             raise ValueError(f"{key} cannot be set: it follows from other settings") from None
 
